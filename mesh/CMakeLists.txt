@@ -1,0 +1,1 @@
+sailtraj_add_layer(sailtraj_mesh DEPS sailtraj_lib sailtraj_solver nlohmann_json::nlohmann_json)

@@ -1,0 +1,2 @@
+#include <iostream>
+int main() { std::cout << "sailtraj\n"; return 0; }

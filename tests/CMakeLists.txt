@@ -1,0 +1,5 @@
+include(GoogleTest)
+add_subdirectory(lib)
+add_subdirectory(solver)
+add_subdirectory(mesh)
+add_subdirectory(scenarios)

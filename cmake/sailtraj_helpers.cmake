@@ -25,7 +25,10 @@ function(sailtraj_add_tests layer_lib)
     get_filename_component(stem ${src} NAME_WE)
     add_executable(${stem} ${src})
     target_link_libraries(${stem} PRIVATE ${layer_lib} GTest::gtest_main)
-    target_compile_definitions(${stem} PRIVATE SAILTRAJ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_compile_definitions(${stem} PRIVATE SAILTRAJ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                               SAILTRAJ_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    # CLI tests run build/sailtraj: make sure it is built first.
+    add_dependencies(${stem} sailtraj)
     gtest_discover_tests(${stem} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
   endforeach()
 endfunction()

@@ -1,0 +1,17 @@
+// sailtraj family: placeholder until the command lands (exits 1 saying so).
+#include <iostream>
+
+#include "scenarios/cli_commands.h"
+#include "scenarios/cli_util.h"
+
+namespace sailtraj::cli {
+
+void RegisterFamilyCommand(CLI::App& app, int* exit_code) {
+  auto* sub = app.add_subcommand("family", "(not yet available)");
+  sub->callback([exit_code] {
+    std::cerr << "sailtraj family: not implemented yet\n";
+    *exit_code = kExitFailure;
+  });
+}
+
+}  // namespace sailtraj::cli

@@ -17,5 +17,6 @@ void RegisterCollocateCommand(CLI::App& app, int* exit_code);
 void RegisterSsoCommand(CLI::App& app, int* exit_code);
 void RegisterFamilyCommand(CLI::App& app, int* exit_code);
 void RegisterMassCommand(CLI::App& app, int* exit_code);
+void RegisterLoslMapCommand(CLI::App& app, int* exit_code);
 
 }  // namespace sailtraj::cli

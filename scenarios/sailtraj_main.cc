@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   sailtraj::cli::RegisterSsoCommand(app, &exit_code);
   sailtraj::cli::RegisterFamilyCommand(app, &exit_code);
   sailtraj::cli::RegisterMassCommand(app, &exit_code);
+  sailtraj::cli::RegisterLoslMapCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

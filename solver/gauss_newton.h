@@ -1,0 +1,151 @@
+// Minimum-norm Gauss-Newton with a line search for F(X) = 0, rows <= columns (paper
+// Sec. 5.5): DX = -J^T (J J^T)^{-1} F (Eq. 54), X_new = X + alpha DX with alpha in
+// [alpha_min, alpha_max] minimising ||F||_2 (Eq. 55), until max|F| <= 1e-10.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "solver/jacobian_check.h"
+#include "solver/nonlinear_system.h"
+#include "solver/sparse_linear_solver.h"
+
+namespace sailtraj {
+
+enum class GaussNewtonTermination {
+  kNotRun,           // Solve has not run (the Summary's initial state)
+  kConverged,        // max|F| <= constraint_tolerance
+  kIterationLimit,   // max_iterations steps taken without converging
+  kStalled,          // ||F||_2 did not reach a new best for stall_iterations steps
+  kSingular,         // J J^T singular / rank deficient, or the step did not solve J DX = -F
+  kNonFinite,        // F or J not finite at an iterate (or every trial point of a step)
+  kLinearSolverFailure,  // backend error other than singularity (out of memory, ...)
+  kInvalidOptions,   // options failed Validate, or x / system dimensions inconsistent
+};
+std::string ToString(GaussNewtonTermination termination);
+bool FromString(std::string_view text, GaussNewtonTermination* termination);
+
+// One record per Gauss-Newton step k (values at X_k before the step, then the step taken).
+struct IterationRecord {
+  int iteration = 0;                 // k, starting at 0
+  double max_abs_residual = 0.0;     // max|F(X_k)|
+  double residual_norm = 0.0;        // ||F(X_k)||_2
+  double step_norm = 0.0;            // ||DX||_2 (full step, before alpha)
+  double alpha = 0.0;                // step length taken, X_{k+1} = X_k + alpha DX
+  bool small_step = false;           // alpha = small_step_factor: no trial point decreased ||F||
+  int line_search_evaluations = 0;   // residual evaluations of this step's line search
+  double linear_relative_residual = 0.0;  // ||J DX + F||_2 / ||F||_2
+  double new_residual_norm = 0.0;    // ||F(X_{k+1})||_2
+  double new_max_abs_residual = 0.0; // max|F(X_{k+1})|
+  double cumulative_time = 0.0;      // wall time since Solve started [s]
+};
+
+struct GaussNewtonOptions {
+  // Converged (kConverged) when max|F| <= constraint_tolerance (paper: O(1e-10)).
+  double constraint_tolerance = 1e-10;
+  // kIterationLimit after this many steps without converging.
+  int max_iterations = 50;
+  // Backend of the minimum-norm step (see sparse_linear_solver.h).
+  LinearSolverType linear_solver_type = LinearSolverType::kCholmod;
+  LinearSolverOptions linear_solver_options;
+  // false: always take alpha = alpha_max (plain Gauss-Newton).
+  bool use_line_search = true;
+  // Smallest and largest step length the line search tries (paper Eq. 55: 0.1 and 1).
+  double alpha_min = 0.1;
+  double alpha_max = 1.0;
+  // alpha_max is taken without further trials when ||F(X + alpha_max DX)||_2 <=
+  // full_step_acceptance * ||F(X)||_2 (keeps quadratic convergence near the solution).
+  double full_step_acceptance = 0.5;
+  // Otherwise golden-section search over [alpha_min, alpha_max] with at most this many
+  // residual evaluations (including the full step); the best trial point is taken.
+  int line_search_max_evaluations = 8;
+  // If no trial point decreases ||F||_2, take alpha = small_step_factor anyway (the paper's
+  // "multiplies the search direction with a small number") and count it. 0 < it < alpha_min.
+  double small_step_factor = 0.02;
+  // kStalled when ||F||_2 has not fallen below (1 - stall_min_relative_decrease) times its
+  // best value for stall_iterations consecutive steps. 0 disables stall detection.
+  int stall_iterations = 8;
+  double stall_min_relative_decrease = 1e-3;
+  // kSingular when the computed step leaves ||J DX + F||_2 > max_linear_relative_residual *
+  // ||F||_2 (the factorization was too ill-conditioned to give a usable step).
+  double max_linear_relative_residual = 1e-2;
+  // Compare the system's Jacobian with central differences at the initial X before the
+  // first step; the worst error goes to Summary::jacobian_check (costs 2n residuals).
+  bool check_jacobian = false;
+  JacobianCheckOptions jacobian_check_options;
+  // Called after every step (the library never prints). May be empty.
+  std::function<void(const IterationRecord&)> progress_callback;
+
+  // Returns false and names the field and value in *message when a field is out of range.
+  bool Validate(std::string* message) const;
+};
+
+struct GaussNewtonSummary {
+  GaussNewtonTermination termination = GaussNewtonTermination::kNotRun;
+  std::string message = "not run";
+  // What was used.
+  LinearSolverType linear_solver_type = LinearSolverType::kCholmod;
+  bool line_search_used = false;
+  int num_variables = -1;
+  int num_constraints = -1;
+  int jacobian_nonzeros = -1;
+  // Counts (-1 until run).
+  int num_iterations = -1;            // steps taken
+  int num_residual_evaluations = -1;  // including line search and Jacobian check
+  int num_jacobian_evaluations = -1;
+  int num_small_steps = -1;           // steps with alpha = small_step_factor
+  int num_symbolic_analyses = -1;     // by this Solve (0 when a cached analysis was reused)
+  int num_numeric_factorizations = -1;
+  // Constraint violation at the initial and the returned X (-1 until run).
+  double initial_max_abs_residual = -1.0;
+  double initial_residual_norm = -1.0;
+  double final_max_abs_residual = -1.0;
+  double final_residual_norm = -1.0;
+  std::vector<IterationRecord> iterations;
+  // Wall-clock timings [s] (-1 until run).
+  double time_jacobian = -1.0;       // EvaluateJacobian
+  double time_normal_matrix = -1.0;  // forming J J^T values (or J^T for SPQR)
+  double time_symbolic = -1.0;       // symbolic analysis
+  double time_numeric = -1.0;        // numeric factorization
+  double time_solve = -1.0;          // triangular solves, J^T product, step residual check
+  double time_line_search = -1.0;    // residual evaluations of the line search
+  double time_jacobian_check = -1.0;
+  double time_total = -1.0;
+  // Filled when options.check_jacobian.
+  bool jacobian_checked = false;
+  JacobianCheckResult jacobian_check;
+
+  bool converged() const { return termination == GaussNewtonTermination::kConverged; }
+  std::string BriefReport() const;  // one line
+  std::string FullReport() const;   // multi-line: sizes, per-iteration table, timings
+};
+
+// A solver that keeps its linear solver (and so the symbolic analysis) between Solve calls:
+// continuation steps on an unchanged Jacobian pattern reuse the analysis.
+class GaussNewtonSolver {
+ public:
+  explicit GaussNewtonSolver(const GaussNewtonOptions& options = GaussNewtonOptions());
+  ~GaussNewtonSolver();
+  GaussNewtonSolver(const GaussNewtonSolver&) = delete;
+  GaussNewtonSolver& operator=(const GaussNewtonSolver&) = delete;
+
+  const GaussNewtonOptions& options() const { return options_; }
+  // Iterates from *x; on return *x holds the last accepted iterate. It is a solution only
+  // when the returned summary's converged() is true.
+  GaussNewtonSummary Solve(const NonlinearSystem& system, Eigen::VectorXd* x);
+
+ private:
+  GaussNewtonOptions options_;
+  std::unique_ptr<MinNormLinearSolver> linear_solver_;
+};
+
+// One-shot form of GaussNewtonSolver::Solve.
+GaussNewtonSummary Solve(const NonlinearSystem& system, const GaussNewtonOptions& options,
+                         Eigen::VectorXd* x);
+
+}  // namespace sailtraj

@@ -1,0 +1,85 @@
+// The minimum-norm Gauss-Newton step DX = -J^T (J J^T)^{-1} F (paper Eq. 54) behind one
+// interface: Analyze (symbolic, cached per Jacobian pattern), Factorize (numeric), Solve.
+// Backends: UMFPACK LU of J J^T (the paper's choice), CHOLMOD LLT of J J^T, SPQR QR of J^T, dense.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "solver/nonlinear_system.h"
+
+namespace sailtraj {
+
+// Which factorization computes the step.
+enum class LinearSolverType {
+  kUmfpack,  // UMFPACK LU of J J^T (paper Sec. 5.5); symbolic analysis once per pattern
+  kCholmod,  // CHOLMOD supernodal LLT of J J^T; cholmod_analyze once per pattern
+  kSpqr,     // SuiteSparseQR of J^T; DX = -Q R^{-T} F (no normal matrix, better conditioned)
+  kDense,    // Eigen dense LLT of J J^T; small problems and tests only
+};
+std::string ToString(LinearSolverType type);
+// Parses "umfpack", "cholmod", "spqr", "dense" (case-insensitive); false if unknown.
+bool FromString(std::string_view text, LinearSolverType* type);
+
+// The one status every backend's codes are translated to (in linear_solver_status.cc).
+enum class LinearSolverStatus {
+  kSuccess,
+  kSingular,      // J J^T singular / not positive definite, or rank(J) < rows, or rcond too small
+  kNonFinite,     // NaN/Inf in the input or the solution
+  kInvalidInput,  // wrong dimensions, pattern mismatch, rows > columns, call order
+  kOutOfMemory,
+  kFailure,       // any other backend error (message says which)
+};
+std::string ToString(LinearSolverStatus status);
+bool FromString(std::string_view text, LinearSolverStatus* status);
+
+struct LinearSolverOptions {
+  // Factorize reports kSingular when the backend's reciprocal condition estimate of the
+  // factored matrix (J J^T for UMFPACK/CHOLMOD/dense, R for SPQR squared) is below this.
+  double min_reciprocal_condition = 1e-15;
+  // UMFPACK only: force UMFPACK_STRATEGY_SYMMETRIC (false = UMFPACK_STRATEGY_AUTO).
+  bool umfpack_symmetric_strategy = false;
+  // Returns false and names the field and value in *message when a field is out of range.
+  bool Validate(std::string* message) const;
+};
+
+// Work counters and wall-clock timings [s] accumulated since construction.
+struct LinearSolverStatistics {
+  int num_analyses = 0;        // symbolic analyses actually performed (cache misses)
+  int num_factorizations = 0;  // numeric factorizations
+  int num_solves = 0;
+  double time_normal_matrix = 0.0;  // forming J J^T values (or J^T for SPQR) [s]
+  double time_symbolic = 0.0;       // pattern of J J^T + backend symbolic analysis [s]
+  double time_numeric = 0.0;        // backend numeric factorization [s]
+  double time_solve = 0.0;          // triangular solves and the product with J^T [s]
+};
+
+// Minimum-norm solver for an underdetermined (rows <= columns) sparse J of full row rank.
+class MinNormLinearSolver {
+ public:
+  virtual ~MinNormLinearSolver() = default;
+  virtual LinearSolverType type() const = 0;
+
+  // Symbolic analysis of J's pattern (values ignored). A no-op when the pattern equals the
+  // one analysed last (compared entry by entry), so callers may call it every iteration.
+  virtual LinearSolverStatus Analyze(const SparseMatrixd& jacobian_pattern,
+                                     std::string* message) = 0;
+  // Numeric factorization with J's values. J must have the analysed pattern; if it does
+  // not (or Analyze was never called) Factorize analyses it first.
+  virtual LinearSolverStatus Factorize(const SparseMatrixd& jacobian, std::string* message) = 0;
+  // dx = -J^T (J J^T)^{-1} f (Eq. 54): the minimum-norm solution of J dx = -f, using the
+  // last successful Factorize. *dx is resized to J's column count.
+  virtual LinearSolverStatus Solve(const Eigen::VectorXd& f, Eigen::VectorXd* dx,
+                                   std::string* message) = 0;
+
+  virtual const LinearSolverStatistics& statistics() const = 0;
+};
+
+// Never returns null for a valid type; options must Validate().
+std::unique_ptr<MinNormLinearSolver> CreateMinNormLinearSolver(
+    LinearSolverType type, const LinearSolverOptions& options = LinearSolverOptions());
+
+}  // namespace sailtraj

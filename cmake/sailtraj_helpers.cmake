@@ -27,8 +27,10 @@ function(sailtraj_add_tests layer_lib)
     target_link_libraries(${stem} PRIVATE ${layer_lib} GTest::gtest_main)
     target_compile_definitions(${stem} PRIVATE SAILTRAJ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                SAILTRAJ_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    # CLI tests run build/sailtraj: make sure it is built first.
-    add_dependencies(${stem} sailtraj)
+    # CLI tests (scenarios layer) run build/sailtraj: make sure it is built first.
+    if(layer_lib STREQUAL "sailtraj_scenarios")
+      add_dependencies(${stem} sailtraj)
+    endif()
     gtest_discover_tests(${stem} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
   endforeach()
 endfunction()

@@ -1,0 +1,1 @@
+sailtraj_add_tests(sailtraj_peers)

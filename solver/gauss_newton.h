@@ -3,13 +3,12 @@
 // [alpha_min, alpha_max] minimising ||F||_2 (Eq. 55), until max|F| <= 1e-10.
 #pragma once
 
+#include <Eigen/Core>
 #include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "solver/jacobian_check.h"
 #include "solver/nonlinear_system.h"
@@ -18,31 +17,31 @@
 namespace sailtraj {
 
 enum class GaussNewtonTermination {
-  kNotRun,           // Solve has not run (the Summary's initial state)
-  kConverged,        // max|F| <= constraint_tolerance
-  kIterationLimit,   // max_iterations steps taken without converging
-  kStalled,          // ||F||_2 did not reach a new best for stall_iterations steps
-  kSingular,         // J J^T singular / rank deficient, or the step did not solve J DX = -F
-  kNonFinite,        // F or J not finite at an iterate (or every trial point of a step)
+  kNotRun,               // Solve has not run (the Summary's initial state)
+  kConverged,            // max|F| <= constraint_tolerance
+  kIterationLimit,       // max_iterations steps taken without converging
+  kStalled,              // ||F||_2 did not reach a new best for stall_iterations steps
+  kSingular,             // J J^T singular / rank deficient, or the step did not solve J DX = -F
+  kNonFinite,            // F or J not finite at an iterate (or every trial point of a step)
   kLinearSolverFailure,  // backend error other than singularity (out of memory, ...)
-  kInvalidOptions,   // options failed Validate, or x / system dimensions inconsistent
+  kInvalidOptions,       // options failed Validate, or x / system dimensions inconsistent
 };
 std::string ToString(GaussNewtonTermination termination);
 bool FromString(std::string_view text, GaussNewtonTermination* termination);
 
 // One record per Gauss-Newton step k (values at X_k before the step, then the step taken).
 struct IterationRecord {
-  int iteration = 0;                 // k, starting at 0
-  double max_abs_residual = 0.0;     // max|F(X_k)|
-  double residual_norm = 0.0;        // ||F(X_k)||_2
-  double step_norm = 0.0;            // ||DX||_2 (full step, before alpha)
-  double alpha = 0.0;                // step length taken, X_{k+1} = X_k + alpha DX
-  bool small_step = false;           // alpha = small_step_factor: no trial point decreased ||F||
-  int line_search_evaluations = 0;   // residual evaluations of this step's line search
+  int iteration = 0;                // k, starting at 0
+  double max_abs_residual = 0.0;    // max|F(X_k)|
+  double residual_norm = 0.0;       // ||F(X_k)||_2
+  double step_norm = 0.0;           // ||DX||_2 (full step, before alpha)
+  double alpha = 0.0;               // step length taken, X_{k+1} = X_k + alpha DX
+  bool small_step = false;          // alpha = small_step_factor: no trial point decreased ||F||
+  int line_search_evaluations = 0;  // residual evaluations of this step's line search
   double linear_relative_residual = 0.0;  // ||J DX + F||_2 / ||F||_2
-  double new_residual_norm = 0.0;    // ||F(X_{k+1})||_2
-  double new_max_abs_residual = 0.0; // max|F(X_{k+1})|
-  double cumulative_time = 0.0;      // wall time since Solve started [s]
+  double new_residual_norm = 0.0;         // ||F(X_{k+1})||_2
+  double new_max_abs_residual = 0.0;      // max|F(X_{k+1})|
+  double cumulative_time = 0.0;           // wall time since Solve started [s]
 };
 
 struct GaussNewtonOptions {
@@ -98,8 +97,8 @@ struct GaussNewtonSummary {
   int num_iterations = -1;            // steps taken
   int num_residual_evaluations = -1;  // including line search and Jacobian check
   int num_jacobian_evaluations = -1;
-  int num_small_steps = -1;           // steps with alpha = small_step_factor
-  int num_symbolic_analyses = -1;     // by this Solve (0 when a cached analysis was reused)
+  int num_small_steps = -1;        // steps with alpha = small_step_factor
+  int num_symbolic_analyses = -1;  // by this Solve (0 when a cached analysis was reused)
   int num_numeric_factorizations = -1;
   // Constraint violation at the initial and the returned X (-1 until run).
   double initial_max_abs_residual = -1.0;

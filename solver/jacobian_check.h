@@ -3,9 +3,8 @@
 // Used by GaussNewtonOptions::check_jacobian and usable on its own in tests.
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 #include "solver/nonlinear_system.h"
 
@@ -26,8 +25,8 @@ struct JacobianCheckResult {
   double worst_absolute_error = -1.0;  // |analytic - fd| at that entry
   int worst_row = -1;
   int worst_col = -1;
-  double analytic = 0.0;           // J(worst_row, worst_col) from EvaluateJacobian
-  double finite_difference = 0.0;  // central difference at the same entry
+  double analytic = 0.0;               // J(worst_row, worst_col) from EvaluateJacobian
+  double finite_difference = 0.0;      // central difference at the same entry
   bool worst_outside_pattern = false;  // the worst entry is not in JacobianPattern()
   std::string message;                 // why evaluated is false, or a one-line summary
 };

@@ -3,11 +3,10 @@
 // Backends: UMFPACK LU of J J^T (the paper's choice), CHOLMOD LLT of J J^T, SPQR QR of J^T, dense.
 #pragma once
 
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <string_view>
-
-#include <Eigen/Core>
 
 #include "solver/nonlinear_system.h"
 
@@ -31,14 +30,15 @@ enum class LinearSolverStatus {
   kNonFinite,     // NaN/Inf in the input or the solution
   kInvalidInput,  // wrong dimensions, pattern mismatch, rows > columns, call order
   kOutOfMemory,
-  kFailure,       // any other backend error (message says which)
+  kFailure,  // any other backend error (message says which)
 };
 std::string ToString(LinearSolverStatus status);
 bool FromString(std::string_view text, LinearSolverStatus* status);
 
 struct LinearSolverOptions {
-  // Factorize reports kSingular when the backend's reciprocal condition estimate of the
-  // factored matrix (J J^T for UMFPACK/CHOLMOD/dense, R for SPQR squared) is below this.
+  // Factorize reports kSingular when the backend's reciprocal condition estimate of J J^T
+  // (UMFPACK Info[UMFPACK_RCOND], cholmod_rcond, Eigen LLT::rcond) is below this. SPQR
+  // instead uses its own rank detection (default tolerance) on J^T.
   double min_reciprocal_condition = 1e-15;
   // UMFPACK only: force UMFPACK_STRATEGY_SYMMETRIC (false = UMFPACK_STRATEGY_AUTO).
   bool umfpack_symmetric_strategy = false;

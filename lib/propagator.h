@@ -48,6 +48,9 @@ class DenseStep {
   double t_begin = 0, t_end = 0;
   Eigen::VectorXd Evaluate(double t) const;
   Eigen::MatrixXd coefficients;  // internal: DOP853 dense-output coefficients (n x 8)
+  // internal: signed length of the step the coefficients were built for [TU]; it differs
+  // from t_end - t_begin when an event truncated the step. 0 means t_end - t_begin.
+  double h = 0;
 };
 
 struct GenericResult {
@@ -102,6 +105,8 @@ struct StmResult {
   Eigen::Matrix<double, 6, 6> stm;
   // d x(tf) / d a0 (sensitivity to the characteristic acceleration), for continuation.
   State6d dx_da0;
+  double t_final = 0;               // time actually reached [TU] (tf unless it failed)
+  int accepted_steps = 0, rejected_steps = 0;
 };
 StmResult PropagateWithStm(const SailModel& model, const SteeringLaw& steering, double t0,
                            const State6d& x0, double tf, const PropagatorOptions& options);

@@ -122,8 +122,10 @@ T EffectivePotential(double mu, const Vec3<T>& r) {
 }
 template <typename T>
 T JacobiConstant(double mu, const State<T>& x) {
+  // Explicit sum: Eigen's squaredNorm() conjugates complex entries (|z|^2), which would
+  // break complex-step derivatives.
   return -2.0 * EffectivePotential<T>(mu, x.template head<3>()) -
-         x.template tail<3>().squaredNorm();
+         (x(3) * x(3) + x(4) * x(4) + x(5) * x(5));
 }
 
 // Distances to the Earth and the Moon [DU].

@@ -1,5 +1,7 @@
 #include "lib/kepler_elements.h"
 
+#include <Eigen/Geometry>  // Vec3d::cross
+
 #include <cmath>
 #include <limits>
 #include <numbers>

@@ -370,6 +370,38 @@ TEST(PropagateSail, StopEvents) {
   }
 }
 
+TEST(PropagateSail, JacobiChangeEqualsWorkOfSail) {
+  // With a sail, C = -2U - v^2 is not conserved: dC/dt = -2 v . a_sail (Eqs. 2-5). The
+  // change over the arc must equal -2 times the integral of v . a_sail, evaluated here by
+  // 5-point Gauss-Legendre quadrature on the dense output of every step.
+  SailModel m;
+  m.a0 = 0.1;
+  m.theta_s0 = 0.3;
+  const ConeClockSteering steer(-35.26 * kDegToRad, 0.0);
+  const State6d x0 = LyapunovState(kLyapunov[2]);
+  const SailTrajectory tr = PropagateSail(m, steer, 0.0, x0, 6.0, {}, PropagatorOptions{});
+  ASSERT_EQ(tr.status, PropagationStatus::kReachedFinalTime);
+  const double gx[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
+                        0.9061798459386640};
+  const double gw[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
+                        0.4786286704993665, 0.2369268850561891};
+  double work = 0;
+  for (const DenseStep& d : tr.dense) {
+    const double mid = 0.5 * (d.t_begin + d.t_end), half = 0.5 * (d.t_end - d.t_begin);
+    for (int q = 0; q < 5; ++q) {
+      const double t = mid + half * gx[q];
+      const Eigen::VectorXd x = d.Evaluate(t);
+      const Vec3d a = SailAcceleration<double>(m, t, steer.NormalSsf(m, t, x0));
+      work += half * gw[q] * a.dot(x.tail<3>());
+    }
+  }
+  const double dc = JacobiConstant<double>(m.mu, tr.x.back()) - JacobiConstant<double>(m.mu, x0);
+  EXPECT_GT(std::abs(dc), 1e-3);  // the sail does change C
+  // Dense output error ~1e-12 and quadrature error (h^10 terms, h <= 0.3) far below: the
+  // two agree to 1e-10.
+  EXPECT_NEAR(dc, -2.0 * work, 1e-10);
+}
+
 // Central finite differences of PropagateSail, one column at a time.
 TEST(PropagateWithStm, MatchesFiniteDifferences) {
   SailModel m;

@@ -10,6 +10,9 @@
 // With these conventions ElementsToCartesian(CartesianToElements(s)) == s to rounding.
 #pragma once
 
+#include <cmath>
+#include <complex>
+
 #include "lib/constants.h"
 #include "lib/frames.h"
 
@@ -32,6 +35,27 @@ KeplerElements CartesianToElements(const CartesianKm& s,
                                    double mu_km3s2 = kMuEarthCr3bpKm3S2);
 CartesianKm ElementsToCartesian(const KeplerElements& k, double mu_km3s2 = kMuEarthCr3bpKm3S2);
 
+namespace internal {
+// Complex-step-safe helpers: Eigen's dot/squaredNorm/cross conjugate complex entries and
+// std::atan2 has no complex overload, which breaks complex-step derivatives.
+template <typename T>
+T Dot(const Vec3<T>& a, const Vec3<T>& b) {
+  return a(0) * b(0) + a(1) * b(1) + a(2) * b(2);
+}
+template <typename T>
+Vec3<T> Cross(const Vec3<T>& a, const Vec3<T>& b) {
+  return Vec3<T>(a(1) * b(2) - a(2) * b(1), a(2) * b(0) - a(0) * b(2),
+                 a(0) * b(1) - a(1) * b(0));
+}
+inline double Atan2(double y, double x) { return std::atan2(y, x); }
+// First-order (exact for complex steps): Re = atan2(Re y, Re x), Im = d atan2 applied to Im.
+inline std::complex<double> Atan2(const std::complex<double>& y, const std::complex<double>& x) {
+  const double re = std::atan2(y.real(), x.real());
+  const double d = x.real() * x.real() + y.real() * y.real();
+  return {re, (x.real() * y.imag() - y.real() * x.imag()) / d};
+}
+}  // namespace internal
+
 // Scalar-generic inclination, argument of perigee and perigee radius from an ECI state,
 // for use inside constraints (complex-step friendly; no branches on degenerate cases,
 // so callers must stay away from circular or equatorial orbits).
@@ -39,21 +63,20 @@ template <typename T>
 void InclinationArgpPerigee(const Vec3<T>& r, const Vec3<T>& v, double mu_km3s2, T* incl,
                             T* cos_argp, T* sin_argp, T* perigee_km) {
   using internal::Sqrt;
-  const Vec3<T> h = r.cross(v);
-  const T hn = Sqrt(h.squaredNorm());
-  const T rn = Sqrt(r.squaredNorm());
+  const Vec3<T> h = internal::Cross(r, v);
+  const T hn = Sqrt(internal::Dot(h, h));
+  const T rn = Sqrt(internal::Dot(r, r));
   // cos i = hz / |h|; use the acos-free form i = atan2(|h_xy|, hz) via components.
   const T hxy = Sqrt(h(0) * h(0) + h(1) * h(1));
-  using std::atan2;
-  *incl = atan2(hxy, h(2));
-  const Vec3<T> e_vec = (v.cross(h)) / T(mu_km3s2) - r / rn;
-  const T en = Sqrt(e_vec.squaredNorm());
+  *incl = internal::Atan2(hxy, h(2));
+  const Vec3<T> e_vec = internal::Cross(v, h) / T(mu_km3s2) - r / rn;
+  const T en = Sqrt(internal::Dot(e_vec, e_vec));
   // Node vector n = z x h = [-hy, hx, 0]; argp is the angle from n to e in the orbit plane.
   const Vec3<T> nvec(-h(1), h(0), T(0));
   const T nn = hxy;
-  *cos_argp = nvec.dot(e_vec) / (nn * en);
-  *sin_argp = (nvec.cross(e_vec)).dot(h) / (nn * en * hn);
-  const T p = h.squaredNorm() / T(mu_km3s2);
+  *cos_argp = internal::Dot(nvec, e_vec) / (nn * en);
+  *sin_argp = internal::Dot(internal::Cross(nvec, e_vec), h) / (nn * en * hn);
+  const T p = internal::Dot(h, h) / T(mu_km3s2);
   *perigee_km = p / (T(1) + en);
 }
 

@@ -1,0 +1,227 @@
+// The 12th-order Gauss-Lobatto transcription of a multi-phase sail trajectory (paper
+// Secs. 5.1-5.5): decision vector laid out as Eqs. 48/50 per phase, constraints as Eqs. 49/51
+// (defects Eqs. 32-37, path constraints with slacks Eqs. 38-45, point constraints Eqs. 46-47),
+// implementing solver/nonlinear_system.h. The Jacobian pattern is declared once per mesh by
+// blocks; values are refilled by complex-step differentiation of each block.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "lib/constants.h"
+#include "lib/sail_model.h"
+#include "mesh/point_constraints.h"
+#include "solver/nonlinear_system.h"
+
+namespace sailtraj {
+
+// How a phase is steered.
+enum class ControlMode {
+  kNone,   // sail not deployed (ballistic); no control variables
+  kFixed,  // sail on, normal given by a law u(t) (PhaseSpec::fixed_control); no variables
+  kFree,   // sail on, u_i and udot_i per segment, semilinear normalised control (Eq. 31)
+};
+std::string ToString(ControlMode mode);
+// "none", "fixed", "free"; false if unknown.
+bool FromString(std::string_view text, ControlMode* mode);
+
+// Path constraints of one phase (paper Eqs. 38-45), evaluated at the first node of every
+// segment. The control constraints only exist in kFree phases (ignored otherwise).
+struct PathConstraintOptions {
+  bool cone = true;                // Eq. 38: u_x - eta1^2 = 0 (u_x >= 0)
+  bool unit_norm = true;           // Eq. 39: 1 - |u_i| = 0
+  bool control_continuity = true;  // Eqs. 40-42: u_i + udot_i Delta_t_i - u_i+1 = 0
+  bool earth_altitude = true;      // Eq. 43: R_E + h_min - r13 + eta2^2 = 0
+  double min_earth_altitude_km = kMinEarthAltitudeKm;  // h_31,min [km]
+  bool moon_altitude = true;       // Eq. 44: R_M + h_min - r23 + eta3^2 = 0
+  double min_moon_altitude_km = kMinMoonAltitudeKm;    // h_32,min [km]
+  bool rotation_rate = true;       // Eq. 45: scale (udot_max - |udot_i| - eta4^2) = 0
+  double max_rotation_rate_deg_per_day = kMaxSailRateDegPerDay;  // udot_max [deg/day]
+  double rotation_rate_scale = 0.01;  // the factor of Eq. 45 [-]
+  // All constraints off (a pure initial-value or boundary-value problem).
+  static PathConstraintOptions None();
+  // Empty when valid, else a message naming the field and its value.
+  std::string Validate() const;
+};
+
+struct PhaseSpec {
+  std::string name;
+  std::vector<double> t;  // node times [TU], strictly increasing, at least 2
+  ControlMode control = ControlMode::kNone;
+  // kFixed: unit SSF sail normal as a function of t [TU] (state independent).
+  std::function<Vec3d(double)> fixed_control;
+  PathConstraintOptions path;
+  bool sail_on() const { return control != ControlMode::kNone; }
+};
+
+// A node of a phase; node < 0 counts from the phase's end (-1 = the last node).
+struct NodeRef {
+  int phase = 0;
+  int node = 0;
+};
+
+struct PointConstraintSpec {
+  NodeRef where;
+  std::shared_ptr<PointConstraint> constraint;  // shared: callers keep a handle to retarget
+};
+
+struct TranscriptionSpec {
+  SailModel model;
+  std::vector<PhaseSpec> phases;  // consecutive: phase p+1 starts where phase p ends
+  std::vector<PointConstraintSpec> point_constraints;
+};
+
+// Values of one phase in physical form (what the solution file stores).
+struct PhaseValues {
+  std::string name;
+  ControlMode control = ControlMode::kNone;
+  std::vector<double> t;                            // n node times [TU]
+  std::vector<State6d> x;                           // n node states
+  std::vector<Vec3d> u;                             // n SSF normals (zeros when kNone)
+  std::vector<Vec3d> udot;                          // n-1 control rates [1/TU]
+  std::vector<std::array<State6d, 2>> x_internal;   // n-1 x (x_i2, x_i3)
+  std::vector<Eigen::VectorXd> slack;               // n-1 slack vectors (NumSlacks each)
+  bool sail_on() const { return control != ControlMode::kNone; }
+};
+
+// Kinds of constraint blocks (one per row range).
+enum class BlockKind {
+  kDefect,       // 18 rows: zeta_i1, zeta_ic, zeta_i4 (Eqs. 35-37)
+  kCone,         // Eq. 38
+  kUnitNorm,     // Eq. 39
+  kContinuity,   // Eqs. 40-42 (3 rows)
+  kEarthAltitude,  // Eq. 43
+  kMoonAltitude,   // Eq. 44
+  kRotationRate,   // Eq. 45
+  kPoint,        // a PointConstraint
+  kPhaseLink,    // 6 rows: x_last(phase p) - x_first(phase p+1)
+};
+std::string ToString(BlockKind kind);
+
+struct BlockInfo {
+  BlockKind kind = BlockKind::kDefect;
+  int phase = 0;
+  int index = 0;           // segment (path/defect), node (point), boundary (link)
+  int point = -1;          // index into spec.point_constraints for kPoint
+  int row0 = 0, rows = 0;  // constraint rows [row0, row0 + rows)
+  std::vector<int> cols;   // decision variables the block depends on
+  std::vector<char> mask;  // rows x cols (row-major): structurally non-zero entries
+  std::vector<int> slots;  // per mask entry (row-major, -1 if zero): index into values
+};
+
+class Transcription final : public NonlinearSystem {
+ public:
+  // Throws std::invalid_argument naming the phase/field on an inconsistent spec.
+  explicit Transcription(TranscriptionSpec spec);
+
+  // NonlinearSystem.
+  int NumVariables() const override { return num_variables_; }
+  int NumConstraints() const override { return num_constraints_; }
+  const SparseMatrixd& JacobianPattern() const override { return pattern_; }
+  bool EvaluateResidual(const Eigen::VectorXd& x, Eigen::VectorXd* residual) const override;
+  bool EvaluateJacobian(const Eigen::VectorXd& x, Eigen::VectorXd* residual,
+                        SparseMatrixd* jacobian) const override;
+
+  const TranscriptionSpec& spec() const { return spec_; }
+  const SailModel& model() const { return spec_.model; }
+  // Values only (a0 continuation etc.); the pattern does not depend on the model.
+  void set_model(const SailModel& model) { spec_.model = model; }
+  // Changes path-constraint bounds of a phase without touching the pattern.
+  void SetPathBounds(int phase, double min_earth_altitude_km, double min_moon_altitude_km,
+                     double max_rotation_rate_deg_per_day);
+
+  int NumPhases() const { return static_cast<int>(spec_.phases.size()); }
+  int NumNodes(int phase) const { return static_cast<int>(spec_.phases[phase].t.size()); }
+  int NumSegments(int phase) const { return NumNodes(phase) - 1; }
+  bool HasControlVariables(int phase) const {
+    return spec_.phases[phase].control == ControlMode::kFree;
+  }
+  // Slack variables per segment (eta1..eta4 of the enabled constraints, in that order).
+  int NumSlacks(int phase) const { return layout_[phase].num_slacks; }
+  // Variables per segment (28 for a free-control phase with all path constraints).
+  int VariablesPerSegment(int phase) const { return layout_[phase].per_segment; }
+
+  double time(int phase, int node) const { return spec_.phases[phase].t[node]; }
+  double time_step(int phase, int segment) const {
+    return spec_.phases[phase].t[segment + 1] - spec_.phases[phase].t[segment];
+  }
+  // Resolves a NodeRef (negative node counts from the end); throws if out of range.
+  int ResolveNode(const NodeRef& ref) const;
+
+  // Offsets into the decision vector (-1 when absent).
+  int StateIndex(int phase, int node) const;
+  int ControlIndex(int phase, int node) const;       // u_i (free phases)
+  int ControlRateIndex(int phase, int segment) const;  // udot_i (free phases)
+  int InternalStateIndex(int phase, int segment, int k) const;  // k = 0: x_i2, 1: x_i3
+  int SlackIndex(int phase, int segment) const;
+
+  // Accessors on a decision vector.
+  State6d state(const Eigen::VectorXd& X, int phase, int node) const;
+  // SSF normal at a node as the dynamics see it: free = the variable u_i, fixed = the law,
+  // none = zeros.
+  Vec3d control(const Eigen::VectorXd& X, int phase, int node) const;
+  Vec3d control_rate(const Eigen::VectorXd& X, int phase, int segment) const;
+  State6d internal_state(const Eigen::VectorXd& X, int phase, int segment, int k) const;
+  Eigen::VectorXd slack(const Eigen::VectorXd& X, int phase, int segment) const;
+
+  // Hermite data of a segment: values at tau = 0, tau_i2, tau_i3, 1 and x' = Delta_t f.
+  void SegmentData(const Eigen::VectorXd& X, int phase, int segment,
+                   std::array<State6d, 4>* values, std::array<State6d, 4>* slopes) const;
+  // The segment polynomials (Eq. 28) at any t of the phase [TU].
+  State6d InterpolateState(const Eigen::VectorXd& X, int phase, double t) const;
+  // The control the dynamics use at t (Eq. 31 in free phases; unit vector or zeros).
+  Vec3d InterpolateControl(const Eigen::VectorXd& X, int phase, double t) const;
+
+  // Pack/unpack the decision vector in physical form.
+  std::vector<PhaseValues> Unpack(const Eigen::VectorXd& X) const;
+  // Throws std::invalid_argument when the values do not fit this transcription's layout.
+  Eigen::VectorXd Pack(const std::vector<PhaseValues>& values) const;
+
+  // Initial guess from a state function of t (e.g. a propagation's dense output) and, for
+  // free phases, a control function (SSF normal, normalised here): u_i = u(t_i),
+  // udot_i = (u(t_i+1) - u(t_i)) / Delta_t_i, slacks from ComputeSlacks.
+  Eigen::VectorXd InitialGuess(const std::function<State6d(double)>& state_of_t,
+                               const std::function<Vec3d(double)>& control_of_t = {}) const;
+  // Sets every slack from the states and controls in *X: eta = sqrt(max(0, margin)).
+  void ComputeSlacks(Eigen::VectorXd* X) const;
+
+  const std::vector<BlockInfo>& blocks() const { return blocks_; }
+  // "phase 0 'transfer' segment 3 defect zeta_ic[2]" etc., for diagnostics.
+  std::string RowLabel(int row) const;
+  // Complex-step size of the Jacobian (exact to rounding; see docs/DECISIONS.md).
+  static constexpr double kComplexStep = 1e-30;
+
+ private:
+  struct PhaseLayout {
+    int offset = 0;         // first variable of the phase
+    int per_segment = 0;    // variables per segment
+    int num_slacks = 0;
+    int slack_cone = -1, slack_earth = -1, slack_moon = -1, slack_rate = -1;  // in slacks
+    bool free = false;
+    // Fixed-control phases: u at the 7 points of every segment.
+    std::vector<std::array<Vec3d, 7>> fixed_u;
+  };
+
+  void BuildLayout();
+  void BuildBlocks();
+  void AddBlock(BlockInfo block);
+  template <typename T>
+  void EvalBlock(const BlockInfo& b, const T* in, T* out) const;
+  template <typename T>
+  void EvalDefect(const BlockInfo& b, const T* in, T* out) const;
+  Vec3d NodeControlConstant(int phase, int node) const;
+
+  TranscriptionSpec spec_;
+  std::vector<PhaseLayout> layout_;
+  std::vector<BlockInfo> blocks_;
+  int num_variables_ = 0;
+  int num_constraints_ = 0;
+  SparseMatrixd pattern_;
+};
+
+}  // namespace sailtraj

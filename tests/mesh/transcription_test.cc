@@ -1,0 +1,193 @@
+// Layout, Jacobian and packing tests of mesh/transcription.h. The Jacobian (complex step per
+// block) is compared with the solver's central-difference checker, which knows nothing of the
+// blocks; the layout with the paper's count (Sec. 5.5: 50 nodes -> 1381 variables, 1286
+// constraints).
+#include "mesh/transcription.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <set>
+
+#include "lib/constants.h"
+#include "mesh/gauss_lobatto7.h"
+#include "solver/jacobian_check.h"
+
+namespace sailtraj {
+namespace {
+
+std::vector<double> Linspace(double a, double b, int n) {
+  std::vector<double> t(n);
+  for (int i = 0; i < n; ++i) t[i] = a + (b - a) * i / (n - 1);
+  return t;
+}
+
+TEST(Transcription, PaperLayoutFiftyNodes) {
+  TranscriptionSpec spec;
+  spec.model.a0 = kDefaultA0;
+  PhaseSpec ph;
+  ph.name = "transfer";
+  ph.t = Linspace(0.0, 10.0, 50);
+  ph.control = ControlMode::kFree;
+  spec.phases.push_back(ph);
+  // 3 departure conditions (Eq. 47) and 9 arrival conditions (Eq. 46).
+  spec.point_constraints.push_back({{0, 0}, std::make_shared<EarthDistanceConstraint>()});
+  spec.point_constraints.push_back(
+      {{0, 0}, std::make_shared<InclinationConstraint>(6 * kDegToRad, 0.0)});
+  spec.point_constraints.push_back({{0, 0}, std::make_shared<ArgPerigeeConstraint>(
+                                                178 * kDegToRad, 0.0, ArgPerigeeForm::kAtan2)});
+  spec.point_constraints.push_back(
+      {{0, -1}, std::make_shared<TargetStateControlConstraint>(State6d::Zero(), Vec3d::UnitX())});
+  Transcription tr(spec);
+  EXPECT_EQ(tr.VariablesPerSegment(0), 28);  // Eq. 48
+  EXPECT_EQ(tr.NumVariables(), 1381);        // 28 (n-1) + 9
+  EXPECT_EQ(tr.NumConstraints(), 1286);      // 26 (n-1) + 12
+  EXPECT_EQ(tr.JacobianPattern().rows(), 1286);
+  EXPECT_EQ(tr.JacobianPattern().cols(), 1381);
+  // Row order of Eq. 51: c_1 first, c_n last.
+  EXPECT_EQ(tr.blocks().front().kind, BlockKind::kPoint);
+  EXPECT_EQ(tr.blocks().back().kind, BlockKind::kPoint);
+  EXPECT_EQ(tr.blocks().back().rows, 9);
+}
+
+// A three-phase problem with every block kind: ballistic departure near GEO (all the
+// departure point constraints), a free-control phase with all path constraints and the
+// arrival target, and a fixed-control phase.
+struct AllBlocksProblem {
+  std::unique_ptr<Transcription> tr;
+  Eigen::VectorXd x;
+};
+
+AllBlocksProblem MakeAllBlocks(ArgPerigeeForm form) {
+  TranscriptionSpec spec;
+  spec.model.a0 = kDefaultA0;
+  spec.model.theta_s0 = 0.4;
+  PhaseSpec p0, p1, p2;
+  p0.name = "deploy";
+  p0.t = Linspace(0.0, 0.2, 3);
+  p0.control = ControlMode::kNone;
+  p1.name = "transfer";
+  p1.t = Linspace(0.2, 0.6, 5);
+  p1.control = ControlMode::kFree;
+  p2.name = "arrival";
+  p2.t = Linspace(0.6, 0.8, 3);
+  p2.control = ControlMode::kFixed;
+  p2.fixed_control = [](double t) { return ConeClockToSsf(0.6 + 0.1 * t, 0.3); };
+  spec.phases = {p0, p1, p2};
+  const double phi20 = 0.7;
+  spec.point_constraints.push_back({{0, 0}, std::make_shared<EarthDistanceConstraint>()});
+  spec.point_constraints.push_back(
+      {{0, 0}, std::make_shared<InclinationConstraint>(6 * kDegToRad, phi20)});
+  spec.point_constraints.push_back(
+      {{0, 0}, std::make_shared<ArgPerigeeConstraint>(178 * kDegToRad, phi20, form)});
+  spec.point_constraints.push_back(
+      {{0, 0}, std::make_shared<PerigeeAltitudeConstraint>(250.0, phi20)});
+  spec.point_constraints.push_back(
+      {{0, 1}, std::make_shared<FixedStateConstraint>(State6d::Constant(0.1),
+                                                      std::vector<int>{1, 3, 5})});
+  spec.point_constraints.push_back(
+      {{1, -1}, std::make_shared<TargetStateControlConstraint>(State6d::Constant(0.2),
+                                                               Vec3d(0.8, 0.1, 0.5))});
+  AllBlocksProblem out;
+  out.tr = std::make_unique<Transcription>(spec);
+  // An eccentric, inclined Earth orbit-like curve (not a solution: the check needs none).
+  const double rg = KmToDu(kGeoRadiusKm);
+  auto state = [&](double t) {
+    State6d s;
+    const double a = 2.0 * t;
+    s << -kMuEarthMoon + rg * (1.0 + 0.3 * std::cos(a)), rg * 1.2 * std::sin(a),
+        0.3 * rg * std::sin(a + 0.4), -0.6 * rg * std::sin(a), 2.4 * rg * std::cos(a),
+        0.6 * rg * std::cos(a + 0.4);
+    s.tail<3>() += Vec3d(0.05, 0.3, 0.02);
+    return s;
+  };
+  auto control = [](double t) { return Vec3d(0.8 + 0.1 * t, 0.3 - t, 0.4 + 0.5 * t); };
+  out.x = out.tr->InitialGuess(state, control);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-1e-3, 1e-3);
+  for (int i = 0; i < out.x.size(); ++i) out.x[i] += U(rng);
+  return out;
+}
+
+TEST(Transcription, EveryBlockKindPassesTheJacobianChecker) {
+  for (ArgPerigeeForm form : {ArgPerigeeForm::kSinCos, ArgPerigeeForm::kAtan2}) {
+    AllBlocksProblem pb = MakeAllBlocks(form);
+    std::set<BlockKind> kinds;
+    for (const BlockInfo& b : pb.tr->blocks()) kinds.insert(b.kind);
+    EXPECT_EQ(kinds.size(), 9u);  // all of BlockKind present
+    JacobianCheckResult res;
+    ASSERT_TRUE(CheckJacobian(*pb.tr, pb.x, JacobianCheckOptions(), &res)) << res.message;
+    // Central differences with h = 6e-6 |x| have truncation error h^2 |f'''| / 6; near the
+    // Earth (r ~ 0.11 DU) |f'''| ~ 1/r^5 ~ 1e5, so ~1e-6 relative is the differences' own
+    // accuracy; complex step is exact to rounding, so a wrong entry would show as O(1).
+    EXPECT_LT(res.worst_scaled_error, 2e-6)
+        << pb.tr->RowLabel(res.worst_row) << " col " << res.worst_col << ": " << res.analytic
+        << " vs " << res.finite_difference;
+    EXPECT_FALSE(res.worst_outside_pattern);
+    RecordProperty(form == ArgPerigeeForm::kSinCos ? "worst_scaled_error_sincos"
+                                                   : "worst_scaled_error_atan2",
+                   [&] { char b[32]; std::snprintf(b, sizeof b, "%.3g", res.worst_scaled_error); return std::string(b); }() + " at " +
+                       pb.tr->RowLabel(res.worst_row));
+  }
+}
+
+TEST(Transcription, JacobianResidualMatchesResidual) {
+  AllBlocksProblem pb = MakeAllBlocks(ArgPerigeeForm::kSinCos);
+  Eigen::VectorXd f1, f2;
+  SparseMatrixd J = pb.tr->JacobianPattern();
+  ASSERT_TRUE(pb.tr->EvaluateResidual(pb.x, &f1));
+  ASSERT_TRUE(pb.tr->EvaluateJacobian(pb.x, &f2, &J));
+  EXPECT_EQ((f1 - f2).cwiseAbs().maxCoeff(), 0.0);  // same code path in double
+}
+
+TEST(Transcription, PackUnpackRoundTrip) {
+  AllBlocksProblem pb = MakeAllBlocks(ArgPerigeeForm::kSinCos);
+  const std::vector<PhaseValues> v = pb.tr->Unpack(pb.x);
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_EQ(v[1].slack[0].size(), 4);  // eta1..eta4
+  EXPECT_EQ(v[0].slack[0].size(), 2);  // earth and moon altitude only
+  const Eigen::VectorXd x2 = pb.tr->Pack(v);
+  EXPECT_EQ((x2 - pb.x).cwiseAbs().maxCoeff(), 0.0);  // pure copies
+  std::vector<PhaseValues> bad = v;
+  bad[1].udot.pop_back();
+  EXPECT_THROW(pb.tr->Pack(bad), std::invalid_argument);
+}
+
+TEST(Transcription, SlacksSatisfySatisfiableInequalities) {
+  AllBlocksProblem pb = MakeAllBlocks(ArgPerigeeForm::kSinCos);
+  Eigen::VectorXd x = pb.tr->InitialGuess(
+      [&](double t) { return pb.tr->InterpolateState(pb.x, 0, 0.0) + State6d::Constant(t); },
+      [](double t) { return Vec3d(1.0, 0.1 * t, 0.2); });
+  Eigen::VectorXd f;
+  ASSERT_TRUE(pb.tr->EvaluateResidual(x, &f));
+  // Inequalities that hold with margin are met exactly by eta = sqrt(margin): rounding only.
+  for (const BlockInfo& b : pb.tr->blocks()) {
+    if (b.kind == BlockKind::kCone || b.kind == BlockKind::kEarthAltitude ||
+        b.kind == BlockKind::kMoonAltitude || b.kind == BlockKind::kRotationRate ||
+        b.kind == BlockKind::kContinuity)
+      EXPECT_NEAR(f[b.row0], 0.0, 1e-15) << pb.tr->RowLabel(b.row0);
+  }
+}
+
+TEST(Transcription, RejectsBadSpecs) {
+  TranscriptionSpec spec;
+  PhaseSpec ph;
+  ph.t = {0.0, 1.0, 1.0};
+  spec.phases = {ph};
+  EXPECT_THROW(Transcription{spec}, std::invalid_argument);
+  spec.phases[0].t = {0.0, 1.0};
+  spec.point_constraints.push_back(
+      {{0, -1}, std::make_shared<TargetStateControlConstraint>(State6d::Zero(), Vec3d::UnitX())});
+  EXPECT_THROW(Transcription{spec}, std::invalid_argument);  // control on a ballistic phase
+  spec.point_constraints.clear();
+  spec.point_constraints.push_back({{0, 5}, std::make_shared<EarthDistanceConstraint>()});
+  EXPECT_THROW(Transcription{spec}, std::invalid_argument);  // node out of range
+  spec.point_constraints.clear();
+  spec.phases[0].control = ControlMode::kFixed;  // no law
+  EXPECT_THROW(Transcription{spec}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sailtraj

@@ -1,0 +1,91 @@
+// End-to-end tests of `sailtraj mass`: the paper's Table 5 from the default flags, a user
+// launcher table, and exit status 2 with the flag and value named on bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string output;  // stdout and stderr together
+};
+
+CliRun Sailtraj(const std::string& args) {
+  const std::string cmd = std::string(SAILTRAJ_BINARY_DIR) + "/sailtraj " + args + " 2>&1";
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+bool Has(const std::string& text, const std::string& what) {
+  return text.find(what) != std::string::npos;
+}
+
+TEST(CliMass, DefaultsReproduceTable5) {
+  const CliRun r = Sailtraj("mass");
+  ASSERT_EQ(r.status, 0) << r.output;
+  // Paper Table 5 / Sec. 9.3 figures, as printed (2 decimals).
+  for (const char* v : {"232.89", "181.04", "30.60", "58.65", "1160.00", "185.71", "2.01",
+                        "1.56", "0.26", "2.34", "0.35", "0.51", "2.97", "10.00", "17.24"})
+    EXPECT_TRUE(Has(r.output, v)) << "missing " << v << " in\n" << r.output;
+  // The output says where the spacecraft mass came from.
+  EXPECT_TRUE(Has(r.output, "335200.0 km")) << r.output;
+  EXPECT_TRUE(Has(r.output, "only this point")) << r.output;
+}
+
+TEST(CliMass, InterpolatesAUserLauncherTable) {
+  const std::string csv = (std::filesystem::temp_directory_path() /
+                           ("cli_mass_test_" + std::to_string(::getpid()) + ".csv")).string();
+  {
+    std::ofstream out(csv);
+    out << "# made-up curve\napogee_altitude_km,mass_per_launch_kg\n300000,3000\n400000,2000\n";
+  }
+  // Midway: 2500 kg per launch, 2 spacecraft -> 1250 kg each.
+  const CliRun r = Sailtraj("mass --launcher " + csv + " --apogee-km 350000");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(Has(r.output, "1250.00 kg each")) << r.output;
+  // Outside the table (beyond the tolerance): exit 2 naming the apogee.
+  const CliRun out = Sailtraj("mass --launcher " + csv + " --apogee-km 450000");
+  EXPECT_EQ(out.status, 2) << out.output;
+  EXPECT_TRUE(Has(out.output, "450000")) << out.output;
+  std::filesystem::remove(csv);
+}
+
+TEST(CliMass, BadInputExitsTwoNamingFlagAndValue) {
+  struct Case {
+    std::string args, flag, value;
+  };
+  for (const Case& c : {Case{"--a0 abc", "--a0", "abc"}, Case{"--a0 -0.1", "--a0", "-0.1"},
+                        Case{"--apogee-km 5e5", "--apogee-km", "500000"},
+                        Case{"--mass-kg 0", "--mass-kg", "0"},
+                        Case{"--spacecraft-per-launch 1.5", "--spacecraft-per-launch", "1.5"},
+                        Case{"--launcher /nonexistent.csv", "--launcher", "/nonexistent.csv"},
+                        Case{"--cubesat-kg nan", "--cubesat-kg", "nan"}}) {
+    const CliRun r = Sailtraj("mass " + c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_TRUE(Has(r.output, c.flag)) << c.args << "\n" << r.output;
+    EXPECT_TRUE(Has(r.output, c.value)) << c.args << "\n" << r.output;
+  }
+}
+
+TEST(CliMass, InfeasibleSailExitsOne) {
+  // a0 = 0.4: the sail alone would outweigh the spacecraft (sail fraction > 1).
+  const CliRun r = Sailtraj("mass --a0 0.4");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_TRUE(Has(r.output, "infeasible")) << r.output;
+}
+
+}  // namespace

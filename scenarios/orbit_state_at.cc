@@ -30,6 +30,16 @@ OrbitStateResult OrbitStateAt(const OrbitTable& orbit, double t,
     return r;
   }
   const ConeClockSteering steering(orbit.cone, orbit.clock);
+  const double dt = tau - orbit.t[k];
+  if (dt <= 1e-12) {
+    // Too short for an adaptive step (t + 2T - 2T lands an ulp off a table time): one Euler
+    // step, whose error dt^2 |f'| / 2 <= 1e-24 is far below the table's own accuracy.
+    r.x = orbit.x[k] + dt * SailDynamics<double>(orbit.model, orbit.t[k], orbit.x[k],
+                                                 steering.NormalSsf(orbit.model, orbit.t[k],
+                                                                    orbit.x[k]));
+    r.status = PropagationStatus::kReachedFinalTime;
+    return r;
+  }
   const SailTrajectory traj =
       PropagateSail(orbit.model, steering, orbit.t[k], orbit.x[k], tau, {}, options);
   r.status = traj.status;

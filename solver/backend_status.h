@@ -2,9 +2,8 @@
 // become a LinearSolverStatus with a message naming the backend code.
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 #include "solver/sparse_linear_solver.h"
 
@@ -13,16 +12,13 @@ namespace sailtraj {
 // status: an UMFPACK return value (UMFPACK_OK, UMFPACK_WARNING_*,
 // UMFPACK_ERROR_*). what: the call, e.g. "umfpack_di_numeric". Warnings other
 // than singularity are success.
-LinearSolverStatus TranslateUmfpackStatus(int status, const char *what,
-                                          std::string *message);
+LinearSolverStatus TranslateUmfpackStatus(int status, const char* what, std::string* message);
 // status: cholmod_common::status after a CHOLMOD or SuiteSparseQR call.
-LinearSolverStatus TranslateCholmodStatus(int status, const char *what,
-                                          std::string *message);
-LinearSolverStatus TranslateEigenStatus(Eigen::ComputationInfo info,
-                                        const char *what, std::string *message);
+LinearSolverStatus TranslateCholmodStatus(int status, const char* what, std::string* message);
+LinearSolverStatus TranslateEigenStatus(Eigen::ComputationInfo info, const char* what,
+                                        std::string* message);
 // kSingular when rcond is below the threshold or not a number, else kSuccess.
-LinearSolverStatus CheckReciprocalCondition(double rcond, double min_rcond,
-                                            const char *what,
-                                            std::string *message);
+LinearSolverStatus CheckReciprocalCondition(double rcond, double min_rcond, const char* what,
+                                            std::string* message);
 
-} // namespace sailtraj
+}  // namespace sailtraj

@@ -11,27 +11,27 @@
 namespace sailtraj {
 
 class CholmodNormalSolver final : public MinNormSolverBase {
-public:
-  explicit CholmodNormalSolver(const LinearSolverOptions &options);
+ public:
+  explicit CholmodNormalSolver(const LinearSolverOptions& options);
   ~CholmodNormalSolver() override;
-  CholmodNormalSolver(const CholmodNormalSolver &) = delete;
-  CholmodNormalSolver &operator=(const CholmodNormalSolver &) = delete;
+  CholmodNormalSolver(const CholmodNormalSolver&) = delete;
+  CholmodNormalSolver& operator=(const CholmodNormalSolver&) = delete;
   LinearSolverType type() const override { return LinearSolverType::kCholmod; }
 
-private:
-  LinearSolverStatus DoAnalyze(std::string *message) override;
-  LinearSolverStatus DoFactorize(std::string *message) override;
-  LinearSolverStatus DoSolve(const Eigen::VectorXd &f, Eigen::VectorXd *dx,
-                             std::string *message) override;
+ private:
+  LinearSolverStatus DoAnalyze(std::string* message) override;
+  LinearSolverStatus DoFactorize(std::string* message) override;
+  LinearSolverStatus DoSolve(const Eigen::VectorXd& f, Eigen::VectorXd* dx,
+                             std::string* message) override;
   cholmod_sparse NormalMatrixView();
 
-  NormalMatrixBuilder normal_; // lower triangle of J J^T
+  NormalMatrixBuilder normal_;  // lower triangle of J J^T
   cholmod_common common_;
-  cholmod_factor *factor_ = nullptr;
-  cholmod_dense *solution_ = nullptr; // reused by cholmod_solve2
-  cholmod_dense *work_y_ = nullptr;
-  cholmod_dense *work_e_ = nullptr;
+  cholmod_factor* factor_ = nullptr;
+  cholmod_dense* solution_ = nullptr;  // reused by cholmod_solve2
+  cholmod_dense* work_y_ = nullptr;
+  cholmod_dense* work_e_ = nullptr;
   Eigen::VectorXd rhs_;
 };
 
-} // namespace sailtraj
+}  // namespace sailtraj

@@ -10,19 +10,18 @@
 namespace sailtraj {
 
 class DenseSolver final : public MinNormSolverBase {
-public:
-  explicit DenseSolver(const LinearSolverOptions &options)
-      : MinNormSolverBase(options) {}
+ public:
+  explicit DenseSolver(const LinearSolverOptions& options) : MinNormSolverBase(options) {}
   LinearSolverType type() const override { return LinearSolverType::kDense; }
 
-private:
-  LinearSolverStatus DoAnalyze(std::string *message) override;
-  LinearSolverStatus DoFactorize(std::string *message) override;
-  LinearSolverStatus DoSolve(const Eigen::VectorXd &f, Eigen::VectorXd *dx,
-                             std::string *message) override;
+ private:
+  LinearSolverStatus DoAnalyze(std::string* message) override;
+  LinearSolverStatus DoFactorize(std::string* message) override;
+  LinearSolverStatus DoSolve(const Eigen::VectorXd& f, Eigen::VectorXd* dx,
+                             std::string* message) override;
 
   Eigen::MatrixXd jacobian_dense_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
 };
 
-} // namespace sailtraj
+}  // namespace sailtraj

@@ -15,39 +15,32 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double MaxAbs(const Eigen::VectorXd &v) {
-  return v.size() == 0 ? 0.0 : v.cwiseAbs().maxCoeff();
-}
+double MaxAbs(const Eigen::VectorXd& v) { return v.size() == 0 ? 0.0 : v.cwiseAbs().maxCoeff(); }
 
 // NaN-propagating versions: a non-finite residual must not look small.
-double MaxAbsOrNaN(const Eigen::VectorXd &v) {
-  return v.allFinite() ? MaxAbs(v) : kNaN;
-}
-double NormOrNaN(const Eigen::VectorXd &v) {
-  return v.allFinite() ? v.norm() : kNaN;
-}
+double MaxAbsOrNaN(const Eigen::VectorXd& v) { return v.allFinite() ? MaxAbs(v) : kNaN; }
+double NormOrNaN(const Eigen::VectorXd& v) { return v.allFinite() ? v.norm() : kNaN; }
 
 GaussNewtonTermination FromLinearStatus(LinearSolverStatus status) {
   switch (status) {
-  case LinearSolverStatus::kSingular:
-    return GaussNewtonTermination::kSingular;
-  case LinearSolverStatus::kNonFinite:
-    return GaussNewtonTermination::kNonFinite;
-  default:
-    return GaussNewtonTermination::kLinearSolverFailure;
+    case LinearSolverStatus::kSingular:
+      return GaussNewtonTermination::kSingular;
+    case LinearSolverStatus::kNonFinite:
+      return GaussNewtonTermination::kNonFinite;
+    default:
+      return GaussNewtonTermination::kLinearSolverFailure;
   }
 }
 
-std::string Format(const char *format, double value) {
+std::string Format(const char* format, double value) {
   char buffer[64];
   std::snprintf(buffer, sizeof(buffer), format, value);
   return buffer;
 }
 
 template <typename T>
-bool OutOfRange(const char *field, T value, bool bad, std::string *message) {
-  if (!bad)
-    return false;
+bool OutOfRange(const char* field, T value, bool bad, std::string* message) {
+  if (!bad) return false;
   if (message != nullptr) {
     std::ostringstream text;
     text << "GaussNewtonOptions::" << field << " out of range: " << value;
@@ -59,17 +52,14 @@ bool OutOfRange(const char *field, T value, bool bad, std::string *message) {
 // Line search of Eq. 55 on phi(alpha) = ||F(x + alpha dx)||_2. Keeps the best
 // trial point.
 class LineSearch {
-public:
-  LineSearch(const NonlinearSystem &system, const Eigen::VectorXd &x,
-             const Eigen::VectorXd &dx)
-      : system_(system), x_(x), dx_(dx), trial_(x.size()),
-        f_trial_(system.NumConstraints()) {}
+ public:
+  LineSearch(const NonlinearSystem& system, const Eigen::VectorXd& x, const Eigen::VectorXd& dx)
+      : system_(system), x_(x), dx_(dx), trial_(x.size()), f_trial_(system.NumConstraints()) {}
 
   double Evaluate(double alpha) {
     ++evaluations_;
     trial_ = x_ + alpha * dx_;
-    const bool ok =
-        system_.EvaluateResidual(trial_, &f_trial_) && f_trial_.allFinite();
+    const bool ok = system_.EvaluateResidual(trial_, &f_trial_) && f_trial_.allFinite();
     const double phi = ok ? f_trial_.norm() : kInf;
     if (phi < best_phi_ || best_alpha_ < 0.0) {
       best_phi_ = phi;
@@ -81,16 +71,16 @@ public:
   int evaluations() const { return evaluations_; }
   double best_alpha() const { return best_alpha_; }
   double best_phi() const { return best_phi_; }
-  const Eigen::VectorXd &best_f() const { return best_f_; }
+  const Eigen::VectorXd& best_f() const { return best_f_; }
   void Reset() {
     best_alpha_ = -1.0;
     best_phi_ = kInf;
   }
 
-private:
-  const NonlinearSystem &system_;
-  const Eigen::VectorXd &x_;
-  const Eigen::VectorXd &dx_;
+ private:
+  const NonlinearSystem& system_;
+  const Eigen::VectorXd& x_;
+  const Eigen::VectorXd& dx_;
   Eigen::VectorXd trial_;
   Eigen::VectorXd f_trial_;
   Eigen::VectorXd best_f_;
@@ -99,42 +89,39 @@ private:
   int evaluations_ = 0;
 };
 
-} // namespace
+}  // namespace
 
 std::string ToString(GaussNewtonTermination termination) {
   switch (termination) {
-  case GaussNewtonTermination::kNotRun:
-    return "not_run";
-  case GaussNewtonTermination::kConverged:
-    return "converged";
-  case GaussNewtonTermination::kIterationLimit:
-    return "iteration_limit";
-  case GaussNewtonTermination::kStalled:
-    return "stalled";
-  case GaussNewtonTermination::kSingular:
-    return "singular";
-  case GaussNewtonTermination::kNonFinite:
-    return "non_finite";
-  case GaussNewtonTermination::kLinearSolverFailure:
-    return "linear_solver_failure";
-  case GaussNewtonTermination::kInvalidOptions:
-    return "invalid_options";
+    case GaussNewtonTermination::kNotRun:
+      return "not_run";
+    case GaussNewtonTermination::kConverged:
+      return "converged";
+    case GaussNewtonTermination::kIterationLimit:
+      return "iteration_limit";
+    case GaussNewtonTermination::kStalled:
+      return "stalled";
+    case GaussNewtonTermination::kSingular:
+      return "singular";
+    case GaussNewtonTermination::kNonFinite:
+      return "non_finite";
+    case GaussNewtonTermination::kLinearSolverFailure:
+      return "linear_solver_failure";
+    case GaussNewtonTermination::kInvalidOptions:
+      return "invalid_options";
   }
   return "unknown";
 }
 
-bool FromString(std::string_view text, GaussNewtonTermination *termination) {
+bool FromString(std::string_view text, GaussNewtonTermination* termination) {
   std::string lower(text);
-  std::transform(
-      lower.begin(), lower.end(), lower.begin(),
-      [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   for (GaussNewtonTermination candidate :
        {GaussNewtonTermination::kNotRun, GaussNewtonTermination::kConverged,
-        GaussNewtonTermination::kIterationLimit,
-        GaussNewtonTermination::kStalled, GaussNewtonTermination::kSingular,
-        GaussNewtonTermination::kNonFinite,
-        GaussNewtonTermination::kLinearSolverFailure,
-        GaussNewtonTermination::kInvalidOptions}) {
+        GaussNewtonTermination::kIterationLimit, GaussNewtonTermination::kStalled,
+        GaussNewtonTermination::kSingular, GaussNewtonTermination::kNonFinite,
+        GaussNewtonTermination::kLinearSolverFailure, GaussNewtonTermination::kInvalidOptions}) {
     if (lower == ToString(candidate)) {
       *termination = candidate;
       return true;
@@ -143,31 +130,22 @@ bool FromString(std::string_view text, GaussNewtonTermination *termination) {
   return false;
 }
 
-bool GaussNewtonOptions::Validate(std::string *message) const {
+bool GaussNewtonOptions::Validate(std::string* message) const {
   const double kMaxAlpha = 1.0;
-  if (OutOfRange(
-          "constraint_tolerance", constraint_tolerance,
-          !(constraint_tolerance > 0.0 && std::isfinite(constraint_tolerance)),
-          message) ||
-      OutOfRange("max_iterations", max_iterations, max_iterations < 0,
-                 message) ||
-      OutOfRange("alpha_max", alpha_max,
-                 !(alpha_max > 0.0 && alpha_max <= kMaxAlpha), message) ||
-      OutOfRange("alpha_min", alpha_min,
-                 !(alpha_min > 0.0 && alpha_min <= alpha_max), message) ||
+  if (OutOfRange("constraint_tolerance", constraint_tolerance,
+                 !(constraint_tolerance > 0.0 && std::isfinite(constraint_tolerance)), message) ||
+      OutOfRange("max_iterations", max_iterations, max_iterations < 0, message) ||
+      OutOfRange("alpha_max", alpha_max, !(alpha_max > 0.0 && alpha_max <= kMaxAlpha), message) ||
+      OutOfRange("alpha_min", alpha_min, !(alpha_min > 0.0 && alpha_min <= alpha_max), message) ||
       OutOfRange("full_step_acceptance", full_step_acceptance,
-                 !(full_step_acceptance >= 0.0 && full_step_acceptance <= 1.0),
-                 message) ||
+                 !(full_step_acceptance >= 0.0 && full_step_acceptance <= 1.0), message) ||
       OutOfRange("line_search_max_evaluations", line_search_max_evaluations,
                  line_search_max_evaluations < 1, message) ||
       OutOfRange("small_step_factor", small_step_factor,
-                 !(small_step_factor > 0.0 && small_step_factor < alpha_min),
-                 message) ||
-      OutOfRange("stall_iterations", stall_iterations, stall_iterations < 0,
-                 message) ||
+                 !(small_step_factor > 0.0 && small_step_factor < alpha_min), message) ||
+      OutOfRange("stall_iterations", stall_iterations, stall_iterations < 0, message) ||
       OutOfRange("stall_min_relative_decrease", stall_min_relative_decrease,
-                 !(stall_min_relative_decrease >= 0.0 &&
-                   stall_min_relative_decrease < 1.0),
+                 !(stall_min_relative_decrease >= 0.0 && stall_min_relative_decrease < 1.0),
                  message) ||
       OutOfRange("max_linear_relative_residual", max_linear_relative_residual,
                  !(max_linear_relative_residual > 0.0), message)) {
@@ -176,8 +154,7 @@ bool GaussNewtonOptions::Validate(std::string *message) const {
   std::string inner;
   if (!linear_solver_options.Validate(&inner) ||
       (check_jacobian && !jacobian_check_options.Validate(&inner))) {
-    if (message != nullptr)
-      *message = "GaussNewtonOptions: " + inner;
+    if (message != nullptr) *message = "GaussNewtonOptions: " + inner;
     return false;
   }
   return true;
@@ -186,97 +163,81 @@ bool GaussNewtonOptions::Validate(std::string *message) const {
 std::string GaussNewtonSummary::BriefReport() const {
   std::ostringstream text;
   text << "Gauss-Newton (" << ToString(linear_solver_type)
-       << (line_search_used ? ", line search" : ", full steps")
-       << "): " << ToString(termination);
+       << (line_search_used ? ", line search" : ", full steps") << "): " << ToString(termination);
   if (num_iterations >= 0) {
     text << " after " << num_iterations << " iterations, max|F| "
          << Format("%.3e", initial_max_abs_residual) << " -> "
-         << Format("%.3e", final_max_abs_residual) << ", "
-         << Format("%.3f", time_total) << " s";
+         << Format("%.3e", final_max_abs_residual) << ", " << Format("%.3f", time_total) << " s";
   }
-  if (termination != GaussNewtonTermination::kConverged)
-    text << " (" << message << ")";
+  if (termination != GaussNewtonTermination::kConverged) text << " (" << message << ")";
   return text.str();
 }
 
 std::string GaussNewtonSummary::FullReport() const {
   std::ostringstream text;
   text << BriefReport() << "\n";
-  text << "  problem: " << num_constraints << " constraints x " << num_variables
-       << " variables, " << jacobian_nonzeros << " Jacobian non-zeros\n";
+  text << "  problem: " << num_constraints << " constraints x " << num_variables << " variables, "
+       << jacobian_nonzeros << " Jacobian non-zeros\n";
   text << "  message: " << message << "\n";
-  text << "  evaluations: " << num_residual_evaluations << " residual, "
-       << num_jacobian_evaluations << " Jacobian; small steps "
-       << num_small_steps << "; symbolic analyses " << num_symbolic_analyses
-       << ", numeric factorizations " << num_numeric_factorizations << "\n";
-  if (jacobian_checked)
-    text << "  Jacobian check: " << jacobian_check.message << "\n";
+  text << "  evaluations: " << num_residual_evaluations << " residual, " << num_jacobian_evaluations
+       << " Jacobian; small steps " << num_small_steps << "; symbolic analyses "
+       << num_symbolic_analyses << ", numeric factorizations " << num_numeric_factorizations
+       << "\n";
+  if (jacobian_checked) text << "  Jacobian check: " << jacobian_check.message << "\n";
   text << "  iter      max|F|        ||F||        ||DX||    alpha  ls  "
           "lin.res\n";
-  for (const IterationRecord &r : iterations) {
+  for (const IterationRecord& r : iterations) {
     char line[160];
-    std::snprintf(line, sizeof(line),
-                  "  %4d  %.4e  %.4e  %.4e  %6.4f%s %3d  %.1e\n", r.iteration,
+    std::snprintf(line, sizeof(line), "  %4d  %.4e  %.4e  %.4e  %6.4f%s %3d  %.1e\n", r.iteration,
                   r.max_abs_residual, r.residual_norm, r.step_norm, r.alpha,
-                  r.small_step ? "*" : " ", r.line_search_evaluations,
-                  r.linear_relative_residual);
+                  r.small_step ? "*" : " ", r.line_search_evaluations, r.linear_relative_residual);
     text << line;
   }
-  text << "  final max|F| " << Format("%.4e", final_max_abs_residual)
-       << ", ||F|| " << Format("%.4e", final_residual_norm) << "\n";
+  text << "  final max|F| " << Format("%.4e", final_max_abs_residual) << ", ||F|| "
+       << Format("%.4e", final_residual_norm) << "\n";
   text << "  time [s]: jacobian " << Format("%.4f", time_jacobian) << ", J J^T "
-       << Format("%.4f", time_normal_matrix) << ", symbolic "
-       << Format("%.4f", time_symbolic) << ", numeric "
-       << Format("%.4f", time_numeric) << ", solve "
-       << Format("%.4f", time_solve) << ", line search "
-       << Format("%.4f", time_line_search) << ", jacobian check "
-       << Format("%.4f", time_jacobian_check) << ", total "
-       << Format("%.4f", time_total) << "\n";
+       << Format("%.4f", time_normal_matrix) << ", symbolic " << Format("%.4f", time_symbolic)
+       << ", numeric " << Format("%.4f", time_numeric) << ", solve " << Format("%.4f", time_solve)
+       << ", line search " << Format("%.4f", time_line_search) << ", jacobian check "
+       << Format("%.4f", time_jacobian_check) << ", total " << Format("%.4f", time_total) << "\n";
   return text.str();
 }
 
-GaussNewtonSolver::GaussNewtonSolver(const GaussNewtonOptions &options)
-    : options_(options) {}
+GaussNewtonSolver::GaussNewtonSolver(const GaussNewtonOptions& options) : options_(options) {}
 GaussNewtonSolver::~GaussNewtonSolver() = default;
 
-GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem &system,
-                                            Eigen::VectorXd *x) {
+GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen::VectorXd* x) {
   const double start = WallTimeSeconds();
   GaussNewtonSummary s;
   s.linear_solver_type = options_.linear_solver_type;
   s.line_search_used = options_.use_line_search;
-  auto finish = [&](GaussNewtonTermination termination,
-                    const std::string &message) {
+  auto finish = [&](GaussNewtonTermination termination, const std::string& message) {
     s.termination = termination;
     s.message = message;
     s.time_total = WallTimeSeconds() - start;
     return s;
   };
   std::string message;
-  if (!options_.Validate(&message))
-    return finish(GaussNewtonTermination::kInvalidOptions, message);
-  if (x == nullptr)
-    return finish(GaussNewtonTermination::kInvalidOptions, "x is null");
+  if (!options_.Validate(&message)) return finish(GaussNewtonTermination::kInvalidOptions, message);
+  if (x == nullptr) return finish(GaussNewtonTermination::kInvalidOptions, "x is null");
   const int m = system.NumConstraints();
   const int n = system.NumVariables();
-  const SparseMatrixd &pattern = system.JacobianPattern();
+  const SparseMatrixd& pattern = system.JacobianPattern();
   s.num_constraints = m;
   s.num_variables = n;
   s.jacobian_nonzeros = static_cast<int>(pattern.nonZeros());
-  if (x->size() != n || pattern.rows() != m || pattern.cols() != n || m <= 0 ||
-      m > n || !pattern.isCompressed()) {
+  if (x->size() != n || pattern.rows() != m || pattern.cols() != n || m <= 0 || m > n ||
+      !pattern.isCompressed()) {
     std::ostringstream text;
-    text << "inconsistent problem: x has " << x->size() << " entries, system "
-         << m << " x " << n << ", pattern " << pattern.rows() << " x "
-         << pattern.cols()
+    text << "inconsistent problem: x has " << x->size() << " entries, system " << m << " x " << n
+         << ", pattern " << pattern.rows() << " x " << pattern.cols()
          << (pattern.isCompressed() ? "" : " (not compressed)")
          << "; the minimum-norm step needs 0 < constraints <= variables";
     return finish(GaussNewtonTermination::kInvalidOptions, text.str());
   }
-  if (linear_solver_ == nullptr ||
-      linear_solver_->type() != options_.linear_solver_type) {
-    linear_solver_ = CreateMinNormLinearSolver(options_.linear_solver_type,
-                                               options_.linear_solver_options);
+  if (linear_solver_ == nullptr || linear_solver_->type() != options_.linear_solver_type) {
+    linear_solver_ =
+        CreateMinNormLinearSolver(options_.linear_solver_type, options_.linear_solver_options);
   }
   const LinearSolverStatistics before = linear_solver_->statistics();
   s.num_iterations = 0;
@@ -288,10 +249,9 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem &system,
   s.time_jacobian_check = 0.0;
   double time_step_check = 0.0;
   auto fill_linear_stats = [&]() {
-    const LinearSolverStatistics &after = linear_solver_->statistics();
+    const LinearSolverStatistics& after = linear_solver_->statistics();
     s.num_symbolic_analyses = after.num_analyses - before.num_analyses;
-    s.num_numeric_factorizations =
-        after.num_factorizations - before.num_factorizations;
+    s.num_numeric_factorizations = after.num_factorizations - before.num_factorizations;
     s.time_normal_matrix = after.time_normal_matrix - before.time_normal_matrix;
     s.time_symbolic = after.time_symbolic - before.time_symbolic;
     s.time_numeric = after.time_numeric - before.time_numeric;
@@ -303,20 +263,18 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem &system,
   const bool initial_ok = system.EvaluateResidual(*x, &f) && f.allFinite();
   s.initial_max_abs_residual = s.final_max_abs_residual = MaxAbsOrNaN(f);
   s.initial_residual_norm = s.final_residual_norm = NormOrNaN(f);
-  auto done = [&](GaussNewtonTermination termination, const std::string &text) {
+  auto done = [&](GaussNewtonTermination termination, const std::string& text) {
     fill_linear_stats();
     s.final_max_abs_residual = MaxAbsOrNaN(f);
     s.final_residual_norm = NormOrNaN(f);
     return finish(termination, text);
   };
   if (!initial_ok) {
-    return done(GaussNewtonTermination::kNonFinite,
-                "the residual is not finite at the initial X");
+    return done(GaussNewtonTermination::kNonFinite, "the residual is not finite at the initial X");
   }
   if (options_.check_jacobian) {
     const double t = WallTimeSeconds();
-    CheckJacobian(system, *x, options_.jacobian_check_options,
-                  &s.jacobian_check);
+    CheckJacobian(system, *x, options_.jacobian_check_options, &s.jacobian_check);
     s.jacobian_checked = true;
     s.num_residual_evaluations += 2 * n;
     ++s.num_jacobian_evaluations;
@@ -333,18 +291,15 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem &system,
     const double max_abs = MaxAbs(f);
     if (max_abs <= options_.constraint_tolerance) {
       return done(GaussNewtonTermination::kConverged,
-                  "max|F| " + Format("%.3e", max_abs) +
-                      " <= constraint_tolerance " +
+                  "max|F| " + Format("%.3e", max_abs) + " <= constraint_tolerance " +
                       Format("%.3e", options_.constraint_tolerance));
     }
-    if (options_.stall_iterations > 0 &&
-        since_best >= options_.stall_iterations) {
+    if (options_.stall_iterations > 0 && since_best >= options_.stall_iterations) {
       return done(GaussNewtonTermination::kStalled,
                   "||F||_2 has not fallen below (1 - " +
-                      Format("%g", options_.stall_min_relative_decrease) +
-                      ") x its best " + Format("%.3e", best_norm) + " for " +
-                      std::to_string(options_.stall_iterations) +
-                      " iterations");
+                      Format("%g", options_.stall_min_relative_decrease) + ") x its best " +
+                      Format("%.3e", best_norm) + " for " +
+                      std::to_string(options_.stall_iterations) + " iterations");
     }
     if (k >= options_.max_iterations) {
       return done(GaussNewtonTermination::kIterationLimit,
@@ -356,32 +311,25 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem &system,
     ++s.num_jacobian_evaluations;
     const bool jacobian_ok =
         system.EvaluateJacobian(*x, &f_jacobian, &jacobian) &&
-        Eigen::Map<const Eigen::VectorXd>(jacobian.valuePtr(),
-                                          jacobian.nonZeros())
-            .allFinite();
+        Eigen::Map<const Eigen::VectorXd>(jacobian.valuePtr(), jacobian.nonZeros()).allFinite();
     s.time_jacobian += WallTimeSeconds() - t;
     if (!jacobian_ok) {
       return done(GaussNewtonTermination::kNonFinite,
-                  "the Jacobian is not finite at iteration " +
-                      std::to_string(k));
+                  "the Jacobian is not finite at iteration " + std::to_string(k));
     }
     LinearSolverStatus status = linear_solver_->Factorize(jacobian, &message);
-    if (status == LinearSolverStatus::kSuccess)
-      status = linear_solver_->Solve(f, &dx, &message);
+    if (status == LinearSolverStatus::kSuccess) status = linear_solver_->Solve(f, &dx, &message);
     if (status != LinearSolverStatus::kSuccess) {
-      return done(FromLinearStatus(status), "iteration " + std::to_string(k) +
-                                                ": " + ToString(status) + ": " +
-                                                message);
+      return done(FromLinearStatus(status),
+                  "iteration " + std::to_string(k) + ": " + ToString(status) + ": " + message);
     }
     t = WallTimeSeconds();
     const double linear_residual = (jacobian * dx + f).norm() / norm;
     time_step_check += WallTimeSeconds() - t;
     if (!(linear_residual <= options_.max_linear_relative_residual)) {
       return done(GaussNewtonTermination::kSingular,
-                  "iteration " + std::to_string(k) +
-                      ": the step leaves ||J DX + F|| / ||F|| = " +
-                      Format("%.3e", linear_residual) +
-                      " > max_linear_relative_residual " +
+                  "iteration " + std::to_string(k) + ": the step leaves ||J DX + F|| / ||F|| = " +
+                      Format("%.3e", linear_residual) + " > max_linear_relative_residual " +
                       Format("%.3e", options_.max_linear_relative_residual) +
                       " (J J^T too ill-conditioned)");
     }
@@ -405,10 +353,8 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem &system,
         double d = a + kRatio * (b - a);
         double phi_c = kInf;
         double phi_d = kInf;
-        if (search.evaluations() < options_.line_search_max_evaluations)
-          phi_c = search.Evaluate(c);
-        if (search.evaluations() < options_.line_search_max_evaluations)
-          phi_d = search.Evaluate(d);
+        if (search.evaluations() < options_.line_search_max_evaluations) phi_c = search.Evaluate(c);
+        if (search.evaluations() < options_.line_search_max_evaluations) phi_d = search.Evaluate(d);
         while (search.evaluations() < options_.line_search_max_evaluations) {
           if (phi_c <= phi_d) {
             b = d;
@@ -426,8 +372,7 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem &system,
         }
         // Golden section never reaches the bracket's end: try alpha_min itself
         // before giving up on a decrease.
-        if (!(search.best_phi() < norm))
-          search.Evaluate(options_.alpha_min);
+        if (!(search.best_phi() < norm)) search.Evaluate(options_.alpha_min);
       }
       if (!(search.best_phi() < norm)) {
         // No trial point in [alpha_min, alpha_max] decreases ||F||: the paper's
@@ -464,8 +409,7 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem &system,
     record.cumulative_time = WallTimeSeconds() - start;
     s.iterations.push_back(record);
     s.num_iterations = k + 1;
-    if (options_.progress_callback)
-      options_.progress_callback(record);
+    if (options_.progress_callback) options_.progress_callback(record);
 
     if (norm < (1.0 - options_.stall_min_relative_decrease) * best_norm) {
       best_norm = norm;
@@ -476,11 +420,10 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem &system,
   }
 }
 
-GaussNewtonSummary Solve(const NonlinearSystem &system,
-                         const GaussNewtonOptions &options,
-                         Eigen::VectorXd *x) {
+GaussNewtonSummary Solve(const NonlinearSystem& system, const GaussNewtonOptions& options,
+                         Eigen::VectorXd* x) {
   GaussNewtonSolver solver(options);
   return solver.Solve(system, x);
 }
 
-} // namespace sailtraj
+}  // namespace sailtraj

@@ -61,7 +61,8 @@ struct GaussNewtonOptions {
   // full_step_acceptance * ||F(X)||_2 (keeps quadratic convergence near the solution).
   double full_step_acceptance = 0.5;
   // Otherwise golden-section search over [alpha_min, alpha_max] with at most this many
-  // residual evaluations (including the full step); the best trial point is taken.
+  // residual evaluations (including the full step); the best trial point is taken. When none
+  // decreases ||F||_2, alpha_min and then the small step cost one evaluation each on top.
   int line_search_max_evaluations = 8;
   // If no trial point decreases ||F||_2, take alpha = small_step_factor anyway (the paper's
   // "multiplies the search direction with a small number") and count it. 0 < it < alpha_min.

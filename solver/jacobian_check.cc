@@ -7,11 +7,10 @@
 
 namespace sailtraj {
 
-bool JacobianCheckOptions::Validate(std::string *message) const {
+bool JacobianCheckOptions::Validate(std::string* message) const {
   std::ostringstream text;
   if (!(relative_step > 0.0 && relative_step < 1.0)) {
-    text << "JacobianCheckOptions::relative_step must be in (0, 1), got "
-         << relative_step;
+    text << "JacobianCheckOptions::relative_step must be in (0, 1), got " << relative_step;
   } else if (!(error_scale_floor > 0.0 && std::isfinite(error_scale_floor))) {
     text << "JacobianCheckOptions::error_scale_floor must be positive and "
             "finite, got "
@@ -19,32 +18,26 @@ bool JacobianCheckOptions::Validate(std::string *message) const {
   } else {
     return true;
   }
-  if (message != nullptr)
-    *message = text.str();
+  if (message != nullptr) *message = text.str();
   return false;
 }
 
-bool CheckJacobian(const NonlinearSystem &system, const Eigen::VectorXd &x,
-                   const JacobianCheckOptions &options,
-                   JacobianCheckResult *result) {
+bool CheckJacobian(const NonlinearSystem& system, const Eigen::VectorXd& x,
+                   const JacobianCheckOptions& options, JacobianCheckResult* result) {
   *result = JacobianCheckResult();
-  if (!options.Validate(&result->message))
-    return false;
+  if (!options.Validate(&result->message)) return false;
   const int m = system.NumConstraints();
   const int n = system.NumVariables();
   if (x.size() != n) {
-    result->message = "x has " + std::to_string(x.size()) +
-                      " entries, the system " + std::to_string(n) +
-                      " variables";
+    result->message = "x has " + std::to_string(x.size()) + " entries, the system " +
+                      std::to_string(n) + " variables";
     return false;
   }
   SparseMatrixd jacobian = system.JacobianPattern();
   Eigen::VectorXd f0(m);
-  if (!system.EvaluateJacobian(x, &f0, &jacobian) ||
-      !Eigen::Map<const Eigen::VectorXd>(jacobian.valuePtr(),
-                                         jacobian.nonZeros())
-           .allFinite()) {
-    result->message = "the Jacobian could not be evaluated (non-finite) at x";
+  if (!system.EvaluateJacobian(x, &f0, &jacobian) || !f0.allFinite() ||
+      !Eigen::Map<const Eigen::VectorXd>(jacobian.valuePtr(), jacobian.nonZeros()).allFinite()) {
+    result->message = "the residual or Jacobian is not finite at x";
     return false;
   }
   Eigen::VectorXd x_trial = x;
@@ -59,16 +52,13 @@ bool CheckJacobian(const NonlinearSystem &system, const Eigen::VectorXd &x,
     // was evaluated.
     x_trial[j] = x[j] + h;
     const double h_plus = x_trial[j] - x[j];
-    const bool ok_plus =
-        system.EvaluateResidual(x_trial, &f_plus) && f_plus.allFinite();
+    const bool ok_plus = system.EvaluateResidual(x_trial, &f_plus) && f_plus.allFinite();
     x_trial[j] = x[j] - h;
     const double h_minus = x[j] - x_trial[j];
-    const bool ok_minus =
-        system.EvaluateResidual(x_trial, &f_minus) && f_minus.allFinite();
+    const bool ok_minus = system.EvaluateResidual(x_trial, &f_minus) && f_minus.allFinite();
     x_trial[j] = x[j];
     if (!ok_plus || !ok_minus) {
-      result->message =
-          "the residual is not finite at x +/- h e_" + std::to_string(j);
+      result->message = "the residual is not finite at x +/- h e_" + std::to_string(j);
       return false;
     }
     analytic_column.setZero();
@@ -81,8 +71,8 @@ bool CheckJacobian(const NonlinearSystem &system, const Eigen::VectorXd &x,
       const double fd = (f_plus[i] - f_minus[i]) / (h_plus + h_minus);
       const double a = analytic_column[i];
       const double absolute = std::abs(a - fd);
-      const double scaled = absolute / std::max({options.error_scale_floor,
-                                                 std::abs(a), std::abs(fd)});
+      const double scaled =
+          absolute / std::max({options.error_scale_floor, std::abs(a), std::abs(fd)});
       if (scaled > result->worst_scaled_error ||
           (result->worst_row < 0 && scaled >= result->worst_scaled_error)) {
         result->worst_scaled_error = scaled;
@@ -97,13 +87,12 @@ bool CheckJacobian(const NonlinearSystem &system, const Eigen::VectorXd &x,
   }
   result->evaluated = true;
   std::ostringstream text;
-  text << "worst scaled Jacobian error " << result->worst_scaled_error
-       << " at (" << result->worst_row << ", " << result->worst_col
-       << "): analytic " << result->analytic << ", central difference "
-       << result->finite_difference
+  text << "worst scaled Jacobian error " << result->worst_scaled_error << " at ("
+       << result->worst_row << ", " << result->worst_col << "): analytic " << result->analytic
+       << ", central difference " << result->finite_difference
        << (result->worst_outside_pattern ? " (outside the pattern)" : "");
   result->message = text.str();
   return true;
 }
 
-} // namespace sailtraj
+}  // namespace sailtraj

@@ -13,26 +13,22 @@ double WallTimeSeconds() {
   return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
 }
 
-LinearSolverStatus
-MinNormSolverBase::Analyze(const SparseMatrixd &jacobian_pattern,
-                           std::string *message) {
-  if (analyzed_ && SamePattern(jacobian_pattern, jacobian_))
-    return LinearSolverStatus::kSuccess;
+LinearSolverStatus MinNormSolverBase::Analyze(const SparseMatrixd& jacobian_pattern,
+                                              std::string* message) {
+  if (analyzed_ && SamePattern(jacobian_pattern, jacobian_)) return LinearSolverStatus::kSuccess;
   analyzed_ = false;
   factorized_ = false;
   const auto rows = jacobian_pattern.rows();
   const auto cols = jacobian_pattern.cols();
   if (rows <= 0 || rows > cols) {
     if (message != nullptr) {
-      *message = ToString(type()) +
-                 ": the minimum-norm step needs 0 < rows <= columns, got " +
+      *message = ToString(type()) + ": the minimum-norm step needs 0 < rows <= columns, got " +
                  std::to_string(rows) + " x " + std::to_string(cols);
     }
     return LinearSolverStatus::kInvalidInput;
   }
   if (!jacobian_pattern.isCompressed()) {
-    if (message != nullptr)
-      *message = ToString(type()) + ": Jacobian must be compressed";
+    if (message != nullptr) *message = ToString(type()) + ": Jacobian must be compressed";
     return LinearSolverStatus::kInvalidInput;
   }
   const double start = WallTimeSeconds();
@@ -44,18 +40,16 @@ MinNormSolverBase::Analyze(const SparseMatrixd &jacobian_pattern,
   return status;
 }
 
-LinearSolverStatus MinNormSolverBase::Factorize(const SparseMatrixd &jacobian,
-                                                std::string *message) {
+LinearSolverStatus MinNormSolverBase::Factorize(const SparseMatrixd& jacobian,
+                                                std::string* message) {
   factorized_ = false;
   const LinearSolverStatus analysis = Analyze(jacobian, message);
-  if (analysis != LinearSolverStatus::kSuccess)
-    return analysis;
-  const double *values = jacobian.valuePtr();
+  if (analysis != LinearSolverStatus::kSuccess) return analysis;
+  const double* values = jacobian.valuePtr();
   const int nnz = static_cast<int>(jacobian.nonZeros());
   for (int p = 0; p < nnz; ++p) {
     if (!std::isfinite(values[p])) {
-      if (message != nullptr)
-        *message = ToString(type()) + ": Jacobian has a non-finite entry";
+      if (message != nullptr) *message = ToString(type()) + ": Jacobian has a non-finite entry";
       return LinearSolverStatus::kNonFinite;
     }
   }
@@ -63,39 +57,33 @@ LinearSolverStatus MinNormSolverBase::Factorize(const SparseMatrixd &jacobian,
   const double start = WallTimeSeconds();
   const double normal_before = stats_.time_normal_matrix;
   const LinearSolverStatus status = DoFactorize(message);
-  stats_.time_numeric +=
-      (WallTimeSeconds() - start) - (stats_.time_normal_matrix - normal_before);
+  stats_.time_numeric += (WallTimeSeconds() - start) - (stats_.time_normal_matrix - normal_before);
   ++stats_.num_factorizations;
   factorized_ = status == LinearSolverStatus::kSuccess;
   return status;
 }
 
-LinearSolverStatus MinNormSolverBase::Solve(const Eigen::VectorXd &f,
-                                            Eigen::VectorXd *dx,
-                                            std::string *message) {
+LinearSolverStatus MinNormSolverBase::Solve(const Eigen::VectorXd& f, Eigen::VectorXd* dx,
+                                            std::string* message) {
   if (!factorized_) {
-    if (message != nullptr)
-      *message = ToString(type()) + ": Solve without a successful Factorize";
+    if (message != nullptr) *message = ToString(type()) + ": Solve without a successful Factorize";
     return LinearSolverStatus::kInvalidInput;
   }
   if (f.size() != jacobian_.rows()) {
     if (message != nullptr) {
-      *message = ToString(type()) + ": right-hand side has " +
-                 std::to_string(f.size()) + " entries, J has " +
-                 std::to_string(jacobian_.rows()) + " rows";
+      *message = ToString(type()) + ": right-hand side has " + std::to_string(f.size()) +
+                 " entries, J has " + std::to_string(jacobian_.rows()) + " rows";
     }
     return LinearSolverStatus::kInvalidInput;
   }
   if (!f.allFinite()) {
-    if (message != nullptr)
-      *message = ToString(type()) + ": right-hand side is not finite";
+    if (message != nullptr) *message = ToString(type()) + ": right-hand side is not finite";
     return LinearSolverStatus::kNonFinite;
   }
   const double start = WallTimeSeconds();
   LinearSolverStatus status = DoSolve(f, dx, message);
   if (status == LinearSolverStatus::kSuccess && !dx->allFinite()) {
-    if (message != nullptr)
-      *message = ToString(type()) + ": step is not finite";
+    if (message != nullptr) *message = ToString(type()) + ": step is not finite";
     status = LinearSolverStatus::kNonFinite;
   }
   stats_.time_solve += WallTimeSeconds() - start;
@@ -103,19 +91,18 @@ LinearSolverStatus MinNormSolverBase::Solve(const Eigen::VectorXd &f,
   return status;
 }
 
-void MinNormSolverBase::ApplyMinusTranspose(
-    const Eigen::Ref<const Eigen::VectorXd> &y, Eigen::VectorXd *dx) const {
+void MinNormSolverBase::ApplyMinusTranspose(const Eigen::Ref<const Eigen::VectorXd>& y,
+                                            Eigen::VectorXd* dx) const {
   const int cols = static_cast<int>(jacobian_.cols());
   dx->resize(cols);
-  const int *outer = jacobian_.outerIndexPtr();
-  const int *inner = jacobian_.innerIndexPtr();
-  const double *values = jacobian_.valuePtr();
+  const int* outer = jacobian_.outerIndexPtr();
+  const int* inner = jacobian_.innerIndexPtr();
+  const double* values = jacobian_.valuePtr();
   for (int c = 0; c < cols; ++c) {
     double sum = 0.0;
-    for (int p = outer[c]; p < outer[c + 1]; ++p)
-      sum += values[p] * y[inner[p]];
+    for (int p = outer[c]; p < outer[c + 1]; ++p) sum += values[p] * y[inner[p]];
     (*dx)[c] = -sum;
   }
 }
 
-} // namespace sailtraj
+}  // namespace sailtraj

@@ -10,39 +10,34 @@
 namespace sailtraj {
 
 class MinNormSolverBase : public MinNormLinearSolver {
-public:
-  explicit MinNormSolverBase(const LinearSolverOptions &options)
-      : options_(options) {}
+ public:
+  explicit MinNormSolverBase(const LinearSolverOptions& options) : options_(options) {}
 
-  LinearSolverStatus Analyze(const SparseMatrixd &jacobian_pattern,
-                             std::string *message) final;
-  LinearSolverStatus Factorize(const SparseMatrixd &jacobian,
-                               std::string *message) final;
-  LinearSolverStatus Solve(const Eigen::VectorXd &f, Eigen::VectorXd *dx,
-                           std::string *message) final;
-  const LinearSolverStatistics &statistics() const final { return stats_; }
+  LinearSolverStatus Analyze(const SparseMatrixd& jacobian_pattern, std::string* message) final;
+  LinearSolverStatus Factorize(const SparseMatrixd& jacobian, std::string* message) final;
+  LinearSolverStatus Solve(const Eigen::VectorXd& f, Eigen::VectorXd* dx,
+                           std::string* message) final;
+  const LinearSolverStatistics& statistics() const final { return stats_; }
 
-protected:
+ protected:
   // Backend symbolic analysis of jacobian_ 's pattern (checked: rows <= cols,
   // compressed).
-  virtual LinearSolverStatus DoAnalyze(std::string *message) = 0;
+  virtual LinearSolverStatus DoAnalyze(std::string* message) = 0;
   // Backend numeric factorization of jacobian_ (its values are current and
   // finite). Time spent forming J J^T is added to stats_.time_normal_matrix by
   // the backend.
-  virtual LinearSolverStatus DoFactorize(std::string *message) = 0;
+  virtual LinearSolverStatus DoFactorize(std::string* message) = 0;
   // dx = -J^T (J J^T)^{-1} f with the current factorization.
-  virtual LinearSolverStatus DoSolve(const Eigen::VectorXd &f,
-                                     Eigen::VectorXd *dx,
-                                     std::string *message) = 0;
+  virtual LinearSolverStatus DoSolve(const Eigen::VectorXd& f, Eigen::VectorXd* dx,
+                                     std::string* message) = 0;
   // dx = -J^T y with jacobian_'s values.
-  void ApplyMinusTranspose(const Eigen::Ref<const Eigen::VectorXd> &y,
-                           Eigen::VectorXd *dx) const;
+  void ApplyMinusTranspose(const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::VectorXd* dx) const;
 
   LinearSolverOptions options_;
   LinearSolverStatistics stats_;
-  SparseMatrixd jacobian_; // analysed pattern; values of the last Factorize
+  SparseMatrixd jacobian_;  // analysed pattern; values of the last Factorize
 
-private:
+ private:
   bool analyzed_ = false;
   bool factorized_ = false;
 };
@@ -50,4 +45,4 @@ private:
 // Wall-clock seconds since an arbitrary origin (steady clock).
 double WallTimeSeconds();
 
-} // namespace sailtraj
+}  // namespace sailtraj

@@ -5,17 +5,15 @@
 
 namespace sailtraj {
 
-void RowOrderMap::Build(const SparseMatrixd &jacobian) {
+void RowOrderMap::Build(const SparseMatrixd& jacobian) {
   rows = static_cast<int>(jacobian.rows());
   cols = static_cast<int>(jacobian.cols());
   const int nnz = static_cast<int>(jacobian.nonZeros());
-  const int *outer = jacobian.outerIndexPtr();
-  const int *inner = jacobian.innerIndexPtr();
+  const int* outer = jacobian.outerIndexPtr();
+  const int* inner = jacobian.innerIndexPtr();
   row_ptr.assign(rows + 1, 0);
-  for (int p = 0; p < nnz; ++p)
-    ++row_ptr[inner[p] + 1];
-  for (int r = 0; r < rows; ++r)
-    row_ptr[r + 1] += row_ptr[r];
+  for (int p = 0; p < nnz; ++p) ++row_ptr[inner[p] + 1];
+  for (int r = 0; r < rows; ++r) row_ptr[r + 1] += row_ptr[r];
   col_index.resize(nnz);
   csc_position.resize(nnz);
   std::vector<int> next(row_ptr.begin(), row_ptr.end() - 1);
@@ -30,32 +28,28 @@ void RowOrderMap::Build(const SparseMatrixd &jacobian) {
   }
 }
 
-bool SamePattern(const SparseMatrixd &a, const SparseMatrixd &b) {
-  if (a.rows() != b.rows() || a.cols() != b.cols() ||
-      a.nonZeros() != b.nonZeros()) {
+bool SamePattern(const SparseMatrixd& a, const SparseMatrixd& b) {
+  if (a.rows() != b.rows() || a.cols() != b.cols() || a.nonZeros() != b.nonZeros()) {
     return false;
   }
-  if (!a.isCompressed() || !b.isCompressed())
-    return false;
+  if (!a.isCompressed() || !b.isCompressed()) return false;
   const size_t outer_bytes = sizeof(int) * (a.outerSize() + 1);
   const size_t inner_bytes = sizeof(int) * a.nonZeros();
   return std::memcmp(a.outerIndexPtr(), b.outerIndexPtr(), outer_bytes) == 0 &&
          std::memcmp(a.innerIndexPtr(), b.innerIndexPtr(), inner_bytes) == 0;
 }
 
-void NormalMatrixBuilder::Analyze(const SparseMatrixd &jacobian,
-                                  Storage storage) {
+void NormalMatrixBuilder::Analyze(const SparseMatrixd& jacobian, Storage storage) {
   storage_ = storage;
   size_ = static_cast<int>(jacobian.rows());
   row_order_.Build(jacobian);
   const int m = size_;
   const int nnz = static_cast<int>(jacobian.nonZeros());
-  const int *outer = jacobian.outerIndexPtr();
-  const int *inner = jacobian.innerIndexPtr();
+  const int* outer = jacobian.outerIndexPtr();
+  const int* inner = jacobian.innerIndexPtr();
 
   col_end_.resize(nnz);
-  for (int k = 0; k < nnz; ++k)
-    col_end_[k] = outer[row_order_.col_index[k] + 1];
+  for (int k = 0; k < nnz; ++k) col_end_[k] = outer[row_order_.col_index[k] + 1];
 
   // Lower triangle: column i of A holds rows r >= i sharing a column of J with
   // row i. In column c of J (rows sorted), the entries at or below row i start
@@ -96,13 +90,11 @@ void NormalMatrixBuilder::Analyze(const SparseMatrixd &jacobian,
     for (int p = lower_col_ptr_[i]; p < lower_col_ptr_[i + 1]; ++p) {
       const int r = lower_row_index_[p];
       ++count[i];
-      if (r != i)
-        ++count[r];
+      if (r != i) ++count[r];
     }
   }
   col_ptr_.assign(m + 1, 0);
-  for (int c = 0; c < m; ++c)
-    col_ptr_[c + 1] = col_ptr_[c] + count[c];
+  for (int c = 0; c < m; ++c) col_ptr_[c + 1] = col_ptr_[c] + count[c];
   row_index_.assign(col_ptr_[m], 0);
   full_from_lower_.assign(col_ptr_[m], 0);
   std::vector<int> next(col_ptr_.begin(), col_ptr_.end() - 1);
@@ -111,9 +103,8 @@ void NormalMatrixBuilder::Analyze(const SparseMatrixd &jacobian,
   for (int i = 0; i < m; ++i) {
     for (int p = lower_col_ptr_[i]; p < lower_col_ptr_[i + 1]; ++p) {
       const int r = lower_row_index_[p];
-      if (r == i)
-        continue;
-      const int t = next[r]++; // entry (i, r): column r, row i < r
+      if (r == i) continue;
+      const int t = next[r]++;  // entry (i, r): column r, row i < r
       row_index_[t] = i;
       full_from_lower_[t] = p;
     }
@@ -128,15 +119,14 @@ void NormalMatrixBuilder::Analyze(const SparseMatrixd &jacobian,
   values_.assign(row_index_.size(), 0.0);
 }
 
-void NormalMatrixBuilder::Compute(const SparseMatrixd &jacobian) {
-  const double *jx = jacobian.valuePtr();
-  const int *inner = jacobian.innerIndexPtr();
+void NormalMatrixBuilder::Compute(const SparseMatrixd& jacobian) {
+  const double* jx = jacobian.valuePtr();
+  const int* inner = jacobian.innerIndexPtr();
   const int m = size_;
-  double *w = work_.data();
+  double* w = work_.data();
   // kLower writes straight into the output; kFull goes through the lower
   // triangle.
-  double *lower =
-      storage_ == Storage::kLower ? values_.data() : lower_values_.data();
+  double* lower = storage_ == Storage::kLower ? values_.data() : lower_values_.data();
   for (int i = 0; i < m; ++i) {
     // Column i of the lower triangle: sum over J's columns c in row i of J(i,c)
     // * J(r>=i, c).
@@ -144,8 +134,7 @@ void NormalMatrixBuilder::Compute(const SparseMatrixd &jacobian) {
       const int p = row_order_.csc_position[k];
       const double v = jx[p];
       const int end = col_end_[k];
-      for (int q = p; q < end; ++q)
-        w[inner[q]] += v * jx[q];
+      for (int q = p; q < end; ++q) w[inner[q]] += v * jx[q];
     }
     for (int t = lower_col_ptr_[i]; t < lower_col_ptr_[i + 1]; ++t) {
       const int r = lower_row_index_[t];
@@ -155,8 +144,7 @@ void NormalMatrixBuilder::Compute(const SparseMatrixd &jacobian) {
   }
   if (storage_ == Storage::kFull) {
     const int n = static_cast<int>(values_.size());
-    for (int t = 0; t < n; ++t)
-      values_[t] = lower_values_[full_from_lower_[t]];
+    for (int t = 0; t < n; ++t) values_[t] = lower_values_[full_from_lower_[t]];
   }
 }
 
@@ -173,4 +161,4 @@ SparseMatrixd NormalMatrixBuilder::ToSparse() const {
   return a;
 }
 
-} // namespace sailtraj
+}  // namespace sailtraj

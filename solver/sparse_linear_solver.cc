@@ -15,33 +15,31 @@ namespace {
 
 std::string Lower(std::string_view text) {
   std::string out(text);
-  std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) {
-    return static_cast<char>(std::tolower(c));
-  });
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return out;
 }
 
-} // namespace
+}  // namespace
 
 std::string ToString(LinearSolverType type) {
   switch (type) {
-  case LinearSolverType::kUmfpack:
-    return "umfpack";
-  case LinearSolverType::kCholmod:
-    return "cholmod";
-  case LinearSolverType::kSpqr:
-    return "spqr";
-  case LinearSolverType::kDense:
-    return "dense";
+    case LinearSolverType::kUmfpack:
+      return "umfpack";
+    case LinearSolverType::kCholmod:
+      return "cholmod";
+    case LinearSolverType::kSpqr:
+      return "spqr";
+    case LinearSolverType::kDense:
+      return "dense";
   }
   return "unknown";
 }
 
-bool FromString(std::string_view text, LinearSolverType *type) {
+bool FromString(std::string_view text, LinearSolverType* type) {
   const std::string lower = Lower(text);
-  for (LinearSolverType candidate :
-       {LinearSolverType::kUmfpack, LinearSolverType::kCholmod,
-        LinearSolverType::kSpqr, LinearSolverType::kDense}) {
+  for (LinearSolverType candidate : {LinearSolverType::kUmfpack, LinearSolverType::kCholmod,
+                                     LinearSolverType::kSpqr, LinearSolverType::kDense}) {
     if (lower == ToString(candidate)) {
       *type = candidate;
       return true;
@@ -52,28 +50,28 @@ bool FromString(std::string_view text, LinearSolverType *type) {
 
 std::string ToString(LinearSolverStatus status) {
   switch (status) {
-  case LinearSolverStatus::kSuccess:
-    return "success";
-  case LinearSolverStatus::kSingular:
-    return "singular";
-  case LinearSolverStatus::kNonFinite:
-    return "non_finite";
-  case LinearSolverStatus::kInvalidInput:
-    return "invalid_input";
-  case LinearSolverStatus::kOutOfMemory:
-    return "out_of_memory";
-  case LinearSolverStatus::kFailure:
-    return "failure";
+    case LinearSolverStatus::kSuccess:
+      return "success";
+    case LinearSolverStatus::kSingular:
+      return "singular";
+    case LinearSolverStatus::kNonFinite:
+      return "non_finite";
+    case LinearSolverStatus::kInvalidInput:
+      return "invalid_input";
+    case LinearSolverStatus::kOutOfMemory:
+      return "out_of_memory";
+    case LinearSolverStatus::kFailure:
+      return "failure";
   }
   return "unknown";
 }
 
-bool FromString(std::string_view text, LinearSolverStatus *status) {
+bool FromString(std::string_view text, LinearSolverStatus* status) {
   const std::string lower = Lower(text);
   for (LinearSolverStatus candidate :
-       {LinearSolverStatus::kSuccess, LinearSolverStatus::kSingular,
-        LinearSolverStatus::kNonFinite, LinearSolverStatus::kInvalidInput,
-        LinearSolverStatus::kOutOfMemory, LinearSolverStatus::kFailure}) {
+       {LinearSolverStatus::kSuccess, LinearSolverStatus::kSingular, LinearSolverStatus::kNonFinite,
+        LinearSolverStatus::kInvalidInput, LinearSolverStatus::kOutOfMemory,
+        LinearSolverStatus::kFailure}) {
     if (lower == ToString(candidate)) {
       *status = candidate;
       return true;
@@ -82,7 +80,7 @@ bool FromString(std::string_view text, LinearSolverStatus *status) {
   return false;
 }
 
-bool LinearSolverOptions::Validate(std::string *message) const {
+bool LinearSolverOptions::Validate(std::string* message) const {
   if (!(min_reciprocal_condition >= 0.0 && min_reciprocal_condition < 1.0)) {
     if (message != nullptr) {
       std::ostringstream text;
@@ -96,20 +94,19 @@ bool LinearSolverOptions::Validate(std::string *message) const {
   return true;
 }
 
-std::unique_ptr<MinNormLinearSolver>
-CreateMinNormLinearSolver(LinearSolverType type,
-                          const LinearSolverOptions &options) {
+std::unique_ptr<MinNormLinearSolver> CreateMinNormLinearSolver(LinearSolverType type,
+                                                               const LinearSolverOptions& options) {
   switch (type) {
-  case LinearSolverType::kUmfpack:
-    return std::make_unique<UmfpackNormalSolver>(options);
-  case LinearSolverType::kCholmod:
-    return std::make_unique<CholmodNormalSolver>(options);
-  case LinearSolverType::kSpqr:
-    return std::make_unique<SpqrMinNormSolver>(options);
-  case LinearSolverType::kDense:
-    return std::make_unique<DenseSolver>(options);
+    case LinearSolverType::kUmfpack:
+      return std::make_unique<UmfpackNormalSolver>(options);
+    case LinearSolverType::kCholmod:
+      return std::make_unique<CholmodNormalSolver>(options);
+    case LinearSolverType::kSpqr:
+      return std::make_unique<SpqrMinNormSolver>(options);
+    case LinearSolverType::kDense:
+      return std::make_unique<DenseSolver>(options);
   }
   return nullptr;
 }
 
-} // namespace sailtraj
+}  // namespace sailtraj

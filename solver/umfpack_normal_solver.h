@@ -3,9 +3,9 @@
 // every Factorize.
 #pragma once
 
-#include <vector>
-
 #include <umfpack.h>
+
+#include <vector>
 
 #include "solver/min_norm_solver_base.h"
 #include "solver/normal_matrix.h"
@@ -13,26 +13,26 @@
 namespace sailtraj {
 
 class UmfpackNormalSolver final : public MinNormSolverBase {
-public:
-  explicit UmfpackNormalSolver(const LinearSolverOptions &options);
+ public:
+  explicit UmfpackNormalSolver(const LinearSolverOptions& options);
   ~UmfpackNormalSolver() override;
-  UmfpackNormalSolver(const UmfpackNormalSolver &) = delete;
-  UmfpackNormalSolver &operator=(const UmfpackNormalSolver &) = delete;
+  UmfpackNormalSolver(const UmfpackNormalSolver&) = delete;
+  UmfpackNormalSolver& operator=(const UmfpackNormalSolver&) = delete;
   LinearSolverType type() const override { return LinearSolverType::kUmfpack; }
 
-private:
-  LinearSolverStatus DoAnalyze(std::string *message) override;
-  LinearSolverStatus DoFactorize(std::string *message) override;
-  LinearSolverStatus DoSolve(const Eigen::VectorXd &f, Eigen::VectorXd *dx,
-                             std::string *message) override;
+ private:
+  LinearSolverStatus DoAnalyze(std::string* message) override;
+  LinearSolverStatus DoFactorize(std::string* message) override;
+  LinearSolverStatus DoSolve(const Eigen::VectorXd& f, Eigen::VectorXd* dx,
+                             std::string* message) override;
   void FreeAll();
 
-  NormalMatrixBuilder normal_; // full storage of J J^T
-  void *symbolic_ = nullptr;
-  void *numeric_ = nullptr;
+  NormalMatrixBuilder normal_;  // full storage of J J^T
+  void* symbolic_ = nullptr;
+  void* numeric_ = nullptr;
   double control_[UMFPACK_CONTROL];
   double info_[UMFPACK_INFO];
-  Eigen::VectorXd y_; // (J J^T)^{-1} f
+  Eigen::VectorXd y_;  // (J J^T)^{-1} f
 };
 
-} // namespace sailtraj
+}  // namespace sailtraj

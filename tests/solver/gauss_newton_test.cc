@@ -1,0 +1,394 @@
+// Tests of solver/gauss_newton.h: the step is the pseudo-inverse solution on linear systems,
+// convergence is quadratic, every backend reaches the same point, and failures (singular,
+// non-finite, no solution, bad options) are reported in the Summary, never as a solution.
+#include "solver/gauss_newton.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "tests/solver/test_systems.h"
+
+namespace sailtraj {
+namespace {
+
+using testing::DensePattern;
+using testing::FunctionSystem;
+using testing::MakeChainSystem;
+using testing::MakeLinearSystem;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+Eigen::MatrixXd RandomSparseMatrix(int rows, int cols, double fill, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::bernoulli_distribution present(fill);
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(rows, cols);
+  for (int i = 0; i < rows; ++i) {
+    a(i, i) = 2.0 + u(rng);  // full row rank
+    for (int j = 0; j < cols; ++j) {
+      if (j != i && present(rng)) a(i, j) = u(rng);
+    }
+  }
+  return a;
+}
+
+// Three spheres |x - c_k|^2 = r_k^2 through the point (1, 2, 3): a square system whose
+// Jacobian 2 (x - c_k)^T is regular at the root.
+FunctionSystem MakeSpheresSystem() {
+  Eigen::Matrix3d centers;
+  centers << 0, 0, 0, 3, 0, 1, 0, 4, -1;
+  const Eigen::Vector3d root(1, 2, 3);
+  Eigen::Vector3d radius2;
+  for (int k = 0; k < 3; ++k) radius2[k] = (root - centers.row(k).transpose()).squaredNorm();
+  return FunctionSystem(
+      DensePattern(3, 3),
+      [centers, radius2](const Eigen::VectorXd& x, Eigen::VectorXd* f) {
+        for (int k = 0; k < 3; ++k) {
+          (*f)[k] = (x - centers.row(k).transpose()).squaredNorm() - radius2[k];
+        }
+        return true;
+      },
+      [centers](const Eigen::VectorXd& x, Eigen::MatrixXd* j) {
+        for (int k = 0; k < 3; ++k) j->row(k) = 2.0 * (x - centers.row(k).transpose()).transpose();
+      });
+}
+
+// Rosenbrock as a square system: F = [10 (x1 - x0^2), 1 - x0], root (1, 1).
+FunctionSystem MakeRosenbrockSystem() {
+  return FunctionSystem(
+      DensePattern(2, 2),
+      [](const Eigen::VectorXd& x, Eigen::VectorXd* f) {
+        (*f)[0] = 10.0 * (x[1] - x[0] * x[0]);
+        (*f)[1] = 1.0 - x[0];
+        return true;
+      },
+      [](const Eigen::VectorXd& x, Eigen::MatrixXd* j) { *j << -20.0 * x[0], 10.0, -1.0, 0.0; });
+}
+
+// F = atan(x): Newton overshoots for |x| > 1.39; from x = 100 no step length in [0.1, 1]
+// decreases |F|, so only the paper's small step makes progress.
+FunctionSystem MakeAtanSystem() {
+  return FunctionSystem(
+      DensePattern(1, 1),
+      [](const Eigen::VectorXd& x, Eigen::VectorXd* f) {
+        (*f)[0] = std::atan(x[0]);
+        return true;
+      },
+      [](const Eigen::VectorXd& x, Eigen::MatrixXd* j) { (*j)(0, 0) = 1.0 / (1.0 + x[0] * x[0]); });
+}
+
+class GaussNewtonBackendTest : public ::testing::TestWithParam<LinearSolverType> {
+ protected:
+  GaussNewtonOptions Options() const {
+    GaussNewtonOptions options;
+    options.linear_solver_type = GetParam();
+    return options;
+  }
+};
+
+TEST_P(GaussNewtonBackendTest, LinearUnderdeterminedStepIsPseudoInverse) {
+  const Eigen::MatrixXd a = RandomSparseMatrix(12, 20, 0.3, 1);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(12, -1.0, 2.0);
+  const FunctionSystem system = MakeLinearSystem(a, b);
+  const Eigen::VectorXd x0 = Eigen::VectorXd::LinSpaced(20, 0.5, -0.5);
+  Eigen::VectorXd x = x0;
+  GaussNewtonOptions options = Options();
+  options.constraint_tolerance = 1e-12;
+  const GaussNewtonSummary summary = Solve(system, options, &x);
+  ASSERT_TRUE(summary.converged()) << summary.FullReport();
+  EXPECT_EQ(summary.num_iterations, 1);  // linear: one full step solves it
+  EXPECT_EQ(summary.iterations[0].alpha, 1.0);
+  // X1 = X0 + pinv(A) (b - A X0): the minimum-norm correction (Eq. 54).
+  const Eigen::VectorXd expected = x0 + a.completeOrthogonalDecomposition().solve(b - a * x0);
+  // cond(A) ~ 10 here: cond^2 eps ~ 1e-14 relative to ||x|| ~ 1.
+  EXPECT_LE((x - expected).norm(), 1e-12);
+}
+
+TEST_P(GaussNewtonBackendTest, ChainConvergesToSamePointForEveryBackend) {
+  const int m = 60;
+  const Eigen::VectorXd c = Eigen::VectorXd::LinSpaced(m, 1.0, 2.0);
+  const FunctionSystem system = MakeChainSystem(m, c);
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(m + 2, 0.8);
+  const GaussNewtonSummary summary = Solve(system, Options(), &x);
+  ASSERT_TRUE(summary.converged()) << summary.FullReport();
+  EXPECT_LE(summary.final_max_abs_residual, 1e-10);
+  EXPECT_LE(summary.num_iterations, 12);
+  // Reference: the same iteration with the dense backend. The iterates differ only by the
+  // rounding of the steps (cond^2 eps ~ 1e-13); the final point is fixed by the converged
+  // path, so agreement to 1e-9 shows the same solution, not a neighbouring one on the manifold.
+  GaussNewtonOptions dense = Options();
+  dense.linear_solver_type = LinearSolverType::kDense;
+  Eigen::VectorXd x_dense = Eigen::VectorXd::Constant(m + 2, 0.8);
+  ASSERT_TRUE(Solve(system, dense, &x_dense).converged());
+  EXPECT_LE((x - x_dense).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_EQ(summary.linear_solver_type, GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(AllBackends, GaussNewtonBackendTest,
+                         ::testing::Values(LinearSolverType::kUmfpack, LinearSolverType::kCholmod,
+                                           LinearSolverType::kSpqr, LinearSolverType::kDense),
+                         [](const ::testing::TestParamInfo<LinearSolverType>& info) {
+                           return ToString(info.param);
+                         });
+
+TEST(GaussNewtonTest, QuadraticConvergenceOnSpheres) {
+  const FunctionSystem system = MakeSpheresSystem();
+  Eigen::VectorXd x(3);
+  x << 1.3, 1.6, 3.4;
+  GaussNewtonOptions options;
+  options.constraint_tolerance = 1e-13;
+  const GaussNewtonSummary summary = Solve(system, options, &x);
+  ASSERT_TRUE(summary.converged()) << summary.FullReport();
+  EXPECT_LE((x - Eigen::Vector3d(1, 2, 3)).norm(), 1e-12);
+  ASSERT_GE(summary.iterations.size(), 3u);
+  for (const IterationRecord& r : summary.iterations) {
+    EXPECT_EQ(r.alpha, 1.0);  // near the root the full step is always taken
+    // Newton: |F_{k+1}| <= C |F_k|^2 with C ~ |F''| |J^-1|^2 / 2 = O(1) here; 10 is a bound
+    // with margin. Skip steps whose |F_{k+1}| is at the rounding floor (1e-13).
+    if (r.new_max_abs_residual > 1e-13) {
+      EXPECT_LE(r.new_max_abs_residual / (r.max_abs_residual * r.max_abs_residual), 10.0)
+          << "iteration " << r.iteration;
+    }
+  }
+}
+
+TEST(GaussNewtonTest, RosenbrockWithAndWithoutLineSearch) {
+  const FunctionSystem system = MakeRosenbrockSystem();
+  for (bool line_search : {true, false}) {
+    Eigen::VectorXd x(2);
+    x << -1.2, 1.0;
+    GaussNewtonOptions options;
+    options.use_line_search = line_search;
+    const GaussNewtonSummary summary = Solve(system, options, &x);
+    ASSERT_TRUE(summary.converged()) << summary.FullReport();
+    EXPECT_EQ(summary.line_search_used, line_search);
+    EXPECT_LE((x - Eigen::Vector2d(1, 1)).norm(), 1e-10);  // |F| <= 1e-10, J^-1 = O(1)
+  }
+}
+
+TEST(GaussNewtonTest, SmallStepEscapesWhenNoTrialPointDecreases) {
+  const FunctionSystem system = MakeAtanSystem();
+  Eigen::VectorXd x(1);
+  x << 100.0;
+  GaussNewtonOptions options;
+  options.small_step_factor = 0.005;
+  options.max_iterations = 100;
+  options.stall_iterations = 0;  // the walk down from x = 100 is slow on purpose
+  const GaussNewtonSummary summary = Solve(system, options, &x);
+  ASSERT_FALSE(summary.iterations.empty());
+  EXPECT_TRUE(summary.iterations[0].small_step);
+  EXPECT_EQ(summary.iterations[0].alpha, 0.005);
+  EXPECT_GE(summary.num_small_steps, 1);
+  ASSERT_TRUE(summary.converged()) << summary.FullReport();
+  EXPECT_LE(std::abs(x[0]), 1e-10);  // atan(x) ~ x near the root
+}
+
+TEST(GaussNewtonTest, NoSolutionStallsInsteadOfConverging) {
+  // F = x^2 + 1 >= 1: GN walks towards x = 0 where |F| = 1 and stops improving.
+  const FunctionSystem system(
+      DensePattern(1, 1),
+      [](const Eigen::VectorXd& x, Eigen::VectorXd* f) {
+        (*f)[0] = x[0] * x[0] + 1.0;
+        return true;
+      },
+      [](const Eigen::VectorXd& x, Eigen::MatrixXd* j) { (*j)(0, 0) = 2.0 * x[0]; });
+  Eigen::VectorXd x(1);
+  x << 2.0;
+  GaussNewtonOptions options;
+  options.max_iterations = 200;
+  const GaussNewtonSummary summary = Solve(system, options, &x);
+  EXPECT_FALSE(summary.converged());
+  EXPECT_TRUE(summary.termination == GaussNewtonTermination::kStalled ||
+              summary.termination == GaussNewtonTermination::kSingular)
+      << summary.FullReport();
+  EXPECT_GE(summary.final_max_abs_residual, 1.0);  // the violation shows it is no solution
+}
+
+TEST(GaussNewtonTest, IterationLimitIsReported) {
+  const FunctionSystem system = MakeRosenbrockSystem();
+  Eigen::VectorXd x(2);
+  x << -1.2, 1.0;
+  GaussNewtonOptions options;
+  options.max_iterations = 1;
+  const GaussNewtonSummary summary = Solve(system, options, &x);
+  EXPECT_EQ(summary.termination, GaussNewtonTermination::kIterationLimit);
+  EXPECT_FALSE(summary.converged());
+  EXPECT_EQ(summary.num_iterations, 1);
+  EXPECT_GT(summary.final_max_abs_residual, options.constraint_tolerance);
+}
+
+TEST(GaussNewtonTest, SingularJacobianIsReported) {
+  // F = [x0 + x1 - 1, 2 x0 + 2 x1 - 3]: rank 1, inconsistent.
+  Eigen::MatrixXd a(2, 2);
+  a << 1, 1, 2, 2;
+  const FunctionSystem system = MakeLinearSystem(a, Eigen::Vector2d(1, 3));
+  for (LinearSolverType type : {LinearSolverType::kUmfpack, LinearSolverType::kCholmod,
+                                LinearSolverType::kSpqr, LinearSolverType::kDense}) {
+    Eigen::VectorXd x = Eigen::Vector2d(0.3, -0.2);
+    GaussNewtonOptions options;
+    options.linear_solver_type = type;
+    const GaussNewtonSummary summary = Solve(system, options, &x);
+    EXPECT_EQ(summary.termination, GaussNewtonTermination::kSingular)
+        << ToString(type) << ": " << summary.FullReport();
+    EXPECT_FALSE(summary.converged());
+    EXPECT_EQ(x, Eigen::Vector2d(0.3, -0.2));  // no step taken
+  }
+}
+
+TEST(GaussNewtonTest, NonFiniteResidualIsReported) {
+  // F = sqrt(x) - 2 is NaN at the initial x = -1.
+  const FunctionSystem system(
+      DensePattern(1, 1),
+      [](const Eigen::VectorXd& x, Eigen::VectorXd* f) {
+        (*f)[0] = std::sqrt(x[0]) - 2.0;
+        return true;
+      },
+      [](const Eigen::VectorXd& x, Eigen::MatrixXd* j) { (*j)(0, 0) = 0.5 / std::sqrt(x[0]); });
+  Eigen::VectorXd x(1);
+  x << -1.0;
+  GaussNewtonSummary summary = Solve(system, GaussNewtonOptions(), &x);
+  EXPECT_EQ(summary.termination, GaussNewtonTermination::kNonFinite);
+  EXPECT_TRUE(std::isnan(summary.final_max_abs_residual));
+  EXPECT_FALSE(summary.converged());
+
+  // A residual that reports failure (returns false) is the same status.
+  const FunctionSystem failing(
+      DensePattern(1, 1), [](const Eigen::VectorXd&, Eigen::VectorXd*) { return false; },
+      [](const Eigen::VectorXd&, Eigen::MatrixXd* j) { (*j)(0, 0) = 1.0; });
+  summary = Solve(failing, GaussNewtonOptions(), &x);
+  EXPECT_EQ(summary.termination, GaussNewtonTermination::kNonFinite);
+
+  // Finite residual, NaN Jacobian.
+  const FunctionSystem nan_jacobian(
+      DensePattern(1, 1),
+      [](const Eigen::VectorXd& x, Eigen::VectorXd* f) {
+        (*f)[0] = x[0] - 1.0;
+        return true;
+      },
+      [](const Eigen::VectorXd&, Eigen::MatrixXd* j) { (*j)(0, 0) = kNaN; });
+  x << 3.0;
+  summary = Solve(nan_jacobian, GaussNewtonOptions(), &x);
+  EXPECT_EQ(summary.termination, GaussNewtonTermination::kNonFinite);
+  EXPECT_EQ(x[0], 3.0);
+}
+
+TEST(GaussNewtonTest, SummaryStartsNotRun) {
+  const GaussNewtonSummary summary;
+  EXPECT_EQ(summary.termination, GaussNewtonTermination::kNotRun);
+  EXPECT_FALSE(summary.converged());
+  EXPECT_EQ(summary.num_iterations, -1);
+  EXPECT_EQ(summary.num_residual_evaluations, -1);
+  EXPECT_EQ(summary.num_jacobian_evaluations, -1);
+  EXPECT_LT(summary.time_total, 0.0);
+  EXPECT_NE(summary.BriefReport().find("not_run"), std::string::npos);
+}
+
+TEST(GaussNewtonTest, ValidateNamesFieldAndValue) {
+  struct Case {
+    const char* field;
+    std::function<void(GaussNewtonOptions*)> set;
+    const char* value;
+  };
+  const std::vector<Case> cases = {
+      {"constraint_tolerance", [](GaussNewtonOptions* o) { o->constraint_tolerance = -1e-3; },
+       "-0.001"},
+      {"max_iterations", [](GaussNewtonOptions* o) { o->max_iterations = -2; }, "-2"},
+      {"alpha_min", [](GaussNewtonOptions* o) { o->alpha_min = 0.0; }, "0"},
+      {"alpha_min", [](GaussNewtonOptions* o) { o->alpha_min = 1.5; }, "1.5"},
+      {"alpha_max", [](GaussNewtonOptions* o) { o->alpha_max = 2.0; }, "2"},
+      {"small_step_factor", [](GaussNewtonOptions* o) { o->small_step_factor = 0.2; }, "0.2"},
+      {"line_search_max_evaluations",
+       [](GaussNewtonOptions* o) { o->line_search_max_evaluations = 0; }, "0"},
+      {"stall_iterations", [](GaussNewtonOptions* o) { o->stall_iterations = -1; }, "-1"},
+      {"max_linear_relative_residual",
+       [](GaussNewtonOptions* o) { o->max_linear_relative_residual = 0.0; }, "0"},
+      {"min_reciprocal_condition",
+       [](GaussNewtonOptions* o) { o->linear_solver_options.min_reciprocal_condition = 2.0; }, "2"},
+  };
+  std::string message;
+  EXPECT_TRUE(GaussNewtonOptions().Validate(&message)) << message;
+  const FunctionSystem system = MakeRosenbrockSystem();
+  for (const Case& c : cases) {
+    GaussNewtonOptions options;
+    c.set(&options);
+    ASSERT_FALSE(options.Validate(&message)) << c.field;
+    EXPECT_NE(message.find(c.field), std::string::npos) << message;
+    EXPECT_NE(message.find(c.value), std::string::npos) << message;
+    Eigen::VectorXd x = Eigen::Vector2d(-1.2, 1.0);
+    const GaussNewtonSummary summary = Solve(system, options, &x);
+    EXPECT_EQ(summary.termination, GaussNewtonTermination::kInvalidOptions);
+    EXPECT_EQ(x, Eigen::Vector2d(-1.2, 1.0));
+  }
+}
+
+TEST(GaussNewtonTest, InconsistentDimensionsAreInvalid) {
+  const FunctionSystem system = MakeRosenbrockSystem();
+  Eigen::VectorXd x(3);
+  x.setZero();
+  const GaussNewtonSummary summary = Solve(system, GaussNewtonOptions(), &x);
+  EXPECT_EQ(summary.termination, GaussNewtonTermination::kInvalidOptions);
+  EXPECT_NE(summary.message.find("x has 3"), std::string::npos) << summary.message;
+}
+
+TEST(GaussNewtonTest, TerminationRoundTrips) {
+  for (GaussNewtonTermination t :
+       {GaussNewtonTermination::kNotRun, GaussNewtonTermination::kConverged,
+        GaussNewtonTermination::kIterationLimit, GaussNewtonTermination::kStalled,
+        GaussNewtonTermination::kSingular, GaussNewtonTermination::kNonFinite,
+        GaussNewtonTermination::kLinearSolverFailure, GaussNewtonTermination::kInvalidOptions}) {
+    GaussNewtonTermination parsed = GaussNewtonTermination::kNotRun;
+    ASSERT_TRUE(FromString(ToString(t), &parsed)) << ToString(t);
+    EXPECT_EQ(parsed, t);
+  }
+  GaussNewtonTermination parsed = GaussNewtonTermination::kNotRun;
+  EXPECT_FALSE(FromString("finished", &parsed));
+}
+
+TEST(GaussNewtonTest, SolverReusesSymbolicAnalysisAcrossSolves) {
+  const int m = 40;
+  const FunctionSystem system = MakeChainSystem(m, Eigen::VectorXd::LinSpaced(m, 1.0, 1.5));
+  GaussNewtonSolver solver;
+  Eigen::VectorXd x = Eigen::VectorXd::Constant(m + 2, 0.8);
+  const GaussNewtonSummary first = solver.Solve(system, &x);
+  ASSERT_TRUE(first.converged()) << first.FullReport();
+  EXPECT_EQ(first.num_symbolic_analyses, 1);
+  EXPECT_EQ(first.num_numeric_factorizations, first.num_iterations);
+  x = Eigen::VectorXd::Constant(m + 2, 0.9);
+  const GaussNewtonSummary second = solver.Solve(system, &x);
+  ASSERT_TRUE(second.converged()) << second.FullReport();
+  EXPECT_EQ(second.num_symbolic_analyses, 0);  // same pattern: analysis reused
+  EXPECT_GT(second.num_numeric_factorizations, 0);
+}
+
+TEST(GaussNewtonTest, RecordsCallbackAndJacobianCheck) {
+  const FunctionSystem system = MakeSpheresSystem();
+  std::vector<IterationRecord> seen;
+  GaussNewtonOptions options;
+  options.check_jacobian = true;
+  options.progress_callback = [&seen](const IterationRecord& r) { seen.push_back(r); };
+  Eigen::VectorXd x = Eigen::Vector3d(0.5, 2.5, 2.0);
+  const GaussNewtonSummary summary = Solve(system, options, &x);
+  ASSERT_TRUE(summary.converged()) << summary.FullReport();
+  ASSERT_EQ(seen.size(), summary.iterations.size());
+  EXPECT_EQ(static_cast<int>(seen.size()), summary.num_iterations);
+  for (size_t k = 0; k + 1 < seen.size(); ++k) {
+    EXPECT_EQ(seen[k].iteration, static_cast<int>(k));
+    EXPECT_EQ(seen[k].new_residual_norm, seen[k + 1].residual_norm);  // chained records
+  }
+  EXPECT_DOUBLE_EQ(summary.initial_residual_norm, seen.front().residual_norm);
+  EXPECT_DOUBLE_EQ(summary.final_residual_norm, seen.back().new_residual_norm);
+  ASSERT_TRUE(summary.jacobian_checked);
+  ASSERT_TRUE(summary.jacobian_check.evaluated);
+  // Quadratic residual: central differences are exact up to rounding eps |F| / h ~ 1e-10.
+  EXPECT_LE(summary.jacobian_check.worst_scaled_error, 1e-8);
+  EXPECT_GE(summary.time_total, 0.0);
+  EXPECT_GE(summary.time_numeric, 0.0);
+  EXPECT_NE(summary.FullReport().find("iter"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sailtraj

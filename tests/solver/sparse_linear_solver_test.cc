@@ -1,0 +1,246 @@
+// Tests of solver/sparse_linear_solver.h and solver/normal_matrix.h: every backend's step is
+// the pseudo-inverse solution (Eigen's CompleteOrthogonalDecomposition), the symbolic
+// analysis is reused while the pattern holds, and rank deficiency is a status.
+#include "solver/sparse_linear_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <Eigen/SVD>
+#include <limits>
+#include <random>
+
+#include "solver/normal_matrix.h"
+#include "solver/synthetic_jacobian.h"
+
+namespace sailtraj {
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+Eigen::VectorXd RandomVector(int size, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::VectorXd v(size);
+  for (int i = 0; i < size; ++i) v[i] = u(rng);
+  return v;
+}
+
+// Same pattern, new values.
+SparseMatrixd Revalue(const SparseMatrixd& j, unsigned seed) {
+  SparseMatrixd out = j;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int p = 0; p < out.nonZeros(); ++p) out.valuePtr()[p] += 0.5 * u(rng);
+  return out;
+}
+
+// The reference: minimum-norm solution of J dx = -f by complete orthogonal decomposition.
+Eigen::VectorXd PseudoInverseStep(const SparseMatrixd& j, const Eigen::VectorXd& f) {
+  const Eigen::MatrixXd dense(j);
+  return dense.completeOrthogonalDecomposition().solve(-f);
+}
+
+double Condition(const SparseMatrixd& j) {
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd{Eigen::MatrixXd(j)};
+  const Eigen::VectorXd s = svd.singularValues();
+  return s[0] / s[s.size() - 1];
+}
+
+TEST(NormalMatrixTest, LowerAndFullMatchEigenProduct) {
+  const SparseMatrixd j = MakeSyntheticTranscriptionJacobian(4, 0.57, 11);
+  const Eigen::MatrixXd reference = Eigen::MatrixXd(j) * Eigen::MatrixXd(j).transpose();
+  for (auto storage : {NormalMatrixBuilder::Storage::kLower, NormalMatrixBuilder::Storage::kFull}) {
+    NormalMatrixBuilder builder;
+    builder.Analyze(j, storage);
+    builder.Compute(j);
+    Eigen::MatrixXd built = Eigen::MatrixXd(builder.ToSparse());
+    Eigen::MatrixXd expected = reference;
+    if (storage == NormalMatrixBuilder::Storage::kLower) {
+      expected = reference.triangularView<Eigen::Lower>();
+    }
+    // Same products summed in a different order: rounding of ~37 terms of size <= 9.
+    EXPECT_LE((built - expected).cwiseAbs().maxCoeff(), 1e-13);
+    // Refill with new values on the same pattern (no new Analyze).
+    const SparseMatrixd j2 = Revalue(j, 5);
+    builder.Compute(j2);
+    Eigen::MatrixXd expected2 = Eigen::MatrixXd(j2) * Eigen::MatrixXd(j2).transpose();
+    if (storage == NormalMatrixBuilder::Storage::kLower) {
+      expected2 = Eigen::MatrixXd(expected2.triangularView<Eigen::Lower>());
+    }
+    EXPECT_LE((Eigen::MatrixXd(builder.ToSparse()) - expected2).cwiseAbs().maxCoeff(), 1e-13);
+  }
+}
+
+TEST(NormalMatrixTest, FullPatternIsSymmetricAndSorted) {
+  const SparseMatrixd j = MakeSyntheticTranscriptionJacobian(3, 0.3, 2);
+  NormalMatrixBuilder builder;
+  builder.Analyze(j, NormalMatrixBuilder::Storage::kFull);
+  for (int c = 0; c < builder.size(); ++c) {
+    for (int p = builder.col_ptr()[c] + 1; p < builder.col_ptr()[c + 1]; ++p) {
+      ASSERT_LT(builder.row_index()[p - 1], builder.row_index()[p]) << "column " << c;
+    }
+  }
+  builder.Compute(j);
+  const Eigen::MatrixXd a = Eigen::MatrixXd(builder.ToSparse());
+  EXPECT_EQ((a - a.transpose()).cwiseAbs().maxCoeff(), 0.0);  // mirrored copies, bit equal
+}
+
+class BackendTest : public ::testing::TestWithParam<LinearSolverType> {};
+
+TEST_P(BackendTest, StepIsPseudoInverseSolution) {
+  const SparseMatrixd j = MakeSyntheticTranscriptionJacobian(3, 0.57, 7);
+  ASSERT_LT(j.rows(), j.cols());
+  const Eigen::VectorXd f = RandomVector(static_cast<int>(j.rows()), 3);
+  auto solver = CreateMinNormLinearSolver(GetParam());
+  ASSERT_NE(solver, nullptr);
+  EXPECT_EQ(solver->type(), GetParam());
+  std::string message;
+  ASSERT_EQ(solver->Analyze(j, &message), LinearSolverStatus::kSuccess) << message;
+  ASSERT_EQ(solver->Factorize(j, &message), LinearSolverStatus::kSuccess) << message;
+  Eigen::VectorXd dx;
+  ASSERT_EQ(solver->Solve(f, &dx, &message), LinearSolverStatus::kSuccess) << message;
+  const Eigen::VectorXd expected = PseudoInverseStep(j, f);
+  // Normal equations lose cond(J)^2 * eps; the factor 100 covers the size-dependent constants.
+  const double cond = Condition(j);
+  const double tolerance = 100.0 * cond * cond * kEps;
+  ASSERT_LT(tolerance, 1e-8) << "test matrix too ill-conditioned: cond " << cond;
+  EXPECT_LE((dx - expected).norm() / expected.norm(), tolerance);
+  // J dx = -f to the same accuracy (the defining equation, Eq. 52).
+  EXPECT_LE((j * dx + f).norm() / f.norm(), tolerance);
+}
+
+TEST_P(BackendTest, AllBackendsAgreeOnLargerTranscriptionShape) {
+  const SparseMatrixd j = MakeSyntheticTranscriptionJacobian(20, 0.57, 21);
+  const Eigen::VectorXd f = RandomVector(static_cast<int>(j.rows()), 4);
+  auto solver = CreateMinNormLinearSolver(GetParam());
+  auto reference = CreateMinNormLinearSolver(LinearSolverType::kDense);
+  std::string message;
+  Eigen::VectorXd dx;
+  Eigen::VectorXd dx_reference;
+  ASSERT_EQ(solver->Factorize(j, &message), LinearSolverStatus::kSuccess) << message;
+  ASSERT_EQ(solver->Solve(f, &dx, &message), LinearSolverStatus::kSuccess) << message;
+  ASSERT_EQ(reference->Factorize(j, &message), LinearSolverStatus::kSuccess) << message;
+  ASSERT_EQ(reference->Solve(f, &dx_reference, &message), LinearSolverStatus::kSuccess);
+  const double cond = Condition(j);
+  EXPECT_LE((dx - dx_reference).norm() / dx_reference.norm(), 100.0 * cond * cond * kEps);
+}
+
+TEST_P(BackendTest, SecondFactorizeReusesAnalysis) {
+  const SparseMatrixd j1 = MakeSyntheticTranscriptionJacobian(4, 0.57, 8);
+  const SparseMatrixd j2 = Revalue(j1, 9);
+  const Eigen::VectorXd f = RandomVector(static_cast<int>(j1.rows()), 10);
+  auto solver = CreateMinNormLinearSolver(GetParam());
+  std::string message;
+  Eigen::VectorXd dx;
+  ASSERT_EQ(solver->Analyze(j1, &message), LinearSolverStatus::kSuccess) << message;
+  ASSERT_EQ(solver->Factorize(j1, &message), LinearSolverStatus::kSuccess) << message;
+  ASSERT_EQ(solver->Analyze(j2, &message), LinearSolverStatus::kSuccess);  // same pattern
+  ASSERT_EQ(solver->Factorize(j2, &message), LinearSolverStatus::kSuccess) << message;
+  ASSERT_EQ(solver->Solve(f, &dx, &message), LinearSolverStatus::kSuccess) << message;
+  EXPECT_EQ(solver->statistics().num_analyses, 1);
+  EXPECT_EQ(solver->statistics().num_factorizations, 2);
+  const double cond = Condition(j2);
+  const Eigen::VectorXd expected = PseudoInverseStep(j2, f);
+  EXPECT_LE((dx - expected).norm() / expected.norm(), 100.0 * cond * cond * kEps);
+
+  // A different pattern (one more segment) is re-analysed automatically.
+  const SparseMatrixd j3 = MakeSyntheticTranscriptionJacobian(5, 0.57, 12);
+  const Eigen::VectorXd f3 = RandomVector(static_cast<int>(j3.rows()), 13);
+  ASSERT_EQ(solver->Factorize(j3, &message), LinearSolverStatus::kSuccess) << message;
+  ASSERT_EQ(solver->Solve(f3, &dx, &message), LinearSolverStatus::kSuccess) << message;
+  EXPECT_EQ(solver->statistics().num_analyses, 2);
+  const double cond3 = Condition(j3);
+  const Eigen::VectorXd expected3 = PseudoInverseStep(j3, f3);
+  EXPECT_LE((dx - expected3).norm() / expected3.norm(), 100.0 * cond3 * cond3 * kEps);
+}
+
+TEST_P(BackendTest, DuplicateRowIsSingular) {
+  SparseMatrixd j = MakeSyntheticTranscriptionJacobian(3, 0.57, 14);
+  // Make row 1 a copy of row 0: J rank deficient, J J^T exactly singular.
+  Eigen::MatrixXd dense(j);
+  dense.row(1) = dense.row(0);
+  j = dense.sparseView();
+  j.makeCompressed();
+  auto solver = CreateMinNormLinearSolver(GetParam());
+  std::string message;
+  EXPECT_EQ(solver->Factorize(j, &message), LinearSolverStatus::kSingular) << message;
+  EXPECT_FALSE(message.empty());
+  Eigen::VectorXd dx;
+  EXPECT_EQ(solver->Solve(Eigen::VectorXd::Ones(j.rows()), &dx, &message),
+            LinearSolverStatus::kInvalidInput);  // no valid factorization to solve with
+}
+
+TEST_P(BackendTest, EmptyRowIsSingular) {
+  Eigen::MatrixXd dense = Eigen::MatrixXd(MakeSyntheticTranscriptionJacobian(3, 0.57, 15));
+  dense.row(5).setZero();
+  SparseMatrixd j = dense.sparseView();
+  j.makeCompressed();
+  auto solver = CreateMinNormLinearSolver(GetParam());
+  std::string message;
+  EXPECT_EQ(solver->Factorize(j, &message), LinearSolverStatus::kSingular) << message;
+}
+
+TEST_P(BackendTest, BadInputIsAStatus) {
+  auto solver = CreateMinNormLinearSolver(GetParam());
+  std::string message;
+  // More rows than columns: no minimum-norm step.
+  const SparseMatrixd tall = MakeSyntheticTranscriptionJacobian(3, 0.57, 16).transpose();
+  EXPECT_EQ(solver->Analyze(SparseMatrixd(tall), &message), LinearSolverStatus::kInvalidInput);
+  EXPECT_NE(message.find("rows <= columns"), std::string::npos) << message;
+  // Solve before any Factorize.
+  Eigen::VectorXd dx;
+  EXPECT_EQ(solver->Solve(Eigen::VectorXd::Ones(3), &dx, &message),
+            LinearSolverStatus::kInvalidInput);
+  // NaN in the Jacobian values.
+  SparseMatrixd j = MakeSyntheticTranscriptionJacobian(3, 0.57, 17);
+  j.valuePtr()[7] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(solver->Factorize(j, &message), LinearSolverStatus::kNonFinite);
+  // Wrong right-hand side length after a good factorization.
+  j.valuePtr()[7] = 0.5;
+  ASSERT_EQ(solver->Factorize(j, &message), LinearSolverStatus::kSuccess) << message;
+  EXPECT_EQ(solver->Solve(Eigen::VectorXd::Ones(j.rows() + 1), &dx, &message),
+            LinearSolverStatus::kInvalidInput);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllBackends, BackendTest,
+                         ::testing::Values(LinearSolverType::kUmfpack, LinearSolverType::kCholmod,
+                                           LinearSolverType::kSpqr, LinearSolverType::kDense),
+                         [](const ::testing::TestParamInfo<LinearSolverType>& info) {
+                           return ToString(info.param);
+                         });
+
+TEST(LinearSolverEnumTest, RoundTrip) {
+  for (LinearSolverType type : {LinearSolverType::kUmfpack, LinearSolverType::kCholmod,
+                                LinearSolverType::kSpqr, LinearSolverType::kDense}) {
+    LinearSolverType parsed = LinearSolverType::kDense;
+    ASSERT_TRUE(FromString(ToString(type), &parsed)) << ToString(type);
+    EXPECT_EQ(parsed, type);
+  }
+  for (LinearSolverStatus status :
+       {LinearSolverStatus::kSuccess, LinearSolverStatus::kSingular, LinearSolverStatus::kNonFinite,
+        LinearSolverStatus::kInvalidInput, LinearSolverStatus::kOutOfMemory,
+        LinearSolverStatus::kFailure}) {
+    LinearSolverStatus parsed = LinearSolverStatus::kFailure;
+    ASSERT_TRUE(FromString(ToString(status), &parsed)) << ToString(status);
+    EXPECT_EQ(parsed, status);
+  }
+  LinearSolverType type = LinearSolverType::kDense;
+  EXPECT_TRUE(FromString("UMFPACK", &type));
+  EXPECT_EQ(type, LinearSolverType::kUmfpack);
+  EXPECT_FALSE(FromString("superlu", &type));
+  EXPECT_EQ(type, LinearSolverType::kUmfpack);  // unchanged on failure
+}
+
+TEST(LinearSolverOptionsTest, ValidateNamesFieldAndValue) {
+  LinearSolverOptions options;
+  std::string message;
+  EXPECT_TRUE(options.Validate(&message));
+  options.min_reciprocal_condition = -1.0;
+  EXPECT_FALSE(options.Validate(&message));
+  EXPECT_NE(message.find("min_reciprocal_condition"), std::string::npos) << message;
+  EXPECT_NE(message.find("-1"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace sailtraj

@@ -1,0 +1,402 @@
+#include "scenarios/transfer_pipeline.h"
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "lib/frames.h"
+#include "lib/steering_law.h"
+#include "mesh/point_constraints.h"
+#include "mesh/trajectory_guess.h"
+
+namespace sailtraj {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double WrapPi(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+
+// The problem being continued: its spec (phases, point constraints), the transcription built
+// from it and the current decision vector.
+struct Problem {
+  TranscriptionSpec spec;
+  std::unique_ptr<Transcription> tr;
+  Eigen::VectorXd X;
+  int Segments() const {
+    int s = 0;
+    for (int p = 0; p < tr->NumPhases(); ++p) s += tr->NumSegments(p);
+    return s;
+  }
+  void Rebuild() { tr = std::make_unique<Transcription>(spec); }
+};
+
+PathConstraintOptions SailPath(const TransferOptions& o) {
+  PathConstraintOptions p;
+  p.min_earth_altitude_km = o.min_earth_altitude_km;
+  p.min_moon_altitude_km = o.min_moon_altitude_km;
+  p.rotation_rate = o.rate_limit;
+  p.max_rotation_rate_deg_per_day = o.max_rotation_rate_deg_per_day;
+  return p;
+}
+
+PathConstraintOptions BallisticPath(const TransferOptions& o) {
+  PathConstraintOptions p = PathConstraintOptions::None();
+  p.earth_altitude = true;
+  p.min_earth_altitude_km = o.min_earth_altitude_km;
+  p.moon_altitude = true;
+  p.min_moon_altitude_km = o.min_moon_altitude_km;
+  return p;
+}
+
+TransferSolution Snapshot(const Problem& pb, double phi20, const GaussNewtonSummary& s) {
+  TransferSolution sol;
+  sol.model = pb.spec.model;
+  sol.phi20 = phi20;
+  sol.phases = pb.tr->Unpack(pb.X);
+  sol.iterations = s.num_iterations;
+  sol.max_constraint = s.final_max_abs_residual;
+  return sol;
+}
+
+// Osculating elements of the first node at phi20.
+KeplerElements ElementsAt(const SailModel& m, double t, const State6d& x, double phi20) {
+  return CartesianToElements(SynodicToEci(m.mu, t, phi20, x));
+}
+
+}  // namespace
+
+std::string ToString(TransferStage stage) {
+  switch (stage) {
+    case TransferStage::kNone: return "none";
+    case TransferStage::kGuess: return "guess";
+    case TransferStage::kGeo: return "geo";
+    case TransferStage::kPerigee: return "perigee";
+    case TransferStage::kHeo: return "heo";
+    case TransferStage::kPair: return "pair";
+  }
+  return "unknown";
+}
+
+std::string TransferOptions::Validate() const {
+  std::ostringstream os;
+  auto bad = [&](const char* field, double v) {
+    os << field << ": invalid value " << v;
+    return os.str();
+  };
+  if (geo_steps < 1) return bad("geo_steps", geo_steps);
+  if (perigee_steps < 1) return bad("perigee_steps", perigee_steps);
+  if (!(perigee_altitude_km > -kEarthRadiusKm)) return bad("perigee_altitude_km", perigee_altitude_km);
+  if (!(inclination_deg >= 0 && inclination_deg <= 180)) return bad("inclination_deg", inclination_deg);
+  if (!std::isfinite(argp_deg)) return bad("argp_deg", argp_deg);
+  if (!(phi20_grid_step_deg > 0 && phi20_grid_step_deg <= 90))
+    return bad("phi20_grid_step_deg", phi20_grid_step_deg);
+  if (!(ballistic_days > 0)) return bad("ballistic_days", ballistic_days);
+  if (!(node_spacing > 0)) return bad("node_spacing", node_spacing);
+  if (!(trim_tolerance_km > 0)) return bad("trim_tolerance_km", trim_tolerance_km);
+  if (!(max_rotation_rate_deg_per_day > 0))
+    return bad("max_rotation_rate_deg_per_day", max_rotation_rate_deg_per_day);
+  if (max_segments < 10) return bad("max_segments", max_segments);
+  std::string msg;
+  if (!solver.Validate(&msg)) return "solver." + msg;
+  return "";
+}
+
+KeplerElements DepartureElements(const TransferSolution& s) {
+  return ElementsAt(s.model, s.t_departure(), s.phases.front().x.front(), s.phi20);
+}
+
+namespace {
+
+class Designer {
+ public:
+  Designer(const OrbitTable& sso, const TransferOptions& o, const TransferProgress& progress,
+           TransferResult* result)
+      : sso_(sso), o_(o), progress_(progress), r_(*result) {}
+
+  void Run(double arrival_phase, int window) {
+    if (!BuildGuess(arrival_phase, window)) return;
+    r_.stage = TransferStage::kGuess;
+    if (!GeoStage()) return;
+    r_.stage = TransferStage::kGeo;
+    if (!PerigeeStage()) return;
+    r_.stage = TransferStage::kPerigee;
+    if (o_.stop_after_perigee) {
+      r_.reason = "completed (stopped after the perigee stage)";
+      return;
+    }
+    if (!HeoStage()) return;
+    r_.stage = TransferStage::kHeo;
+    r_.reason = "completed";
+  }
+
+ private:
+  bool Fail(const std::string& why) {
+    r_.reason = why;
+    return false;
+  }
+
+  void Record(TransferStepRecord rec) {
+    r_.steps.push_back(rec);
+    if (progress_) progress_(rec);
+  }
+
+  // Solves the current problem; records it. True when converged.
+  bool Solve(const std::string& stage, int step, double target, GaussNewtonSummary* out) {
+    const auto t0 = Clock::now();
+    GaussNewtonSolver solver(o_.solver);
+    const GaussNewtonSummary s = solver.Solve(*pb_.tr, &pb_.X);
+    TransferStepRecord rec;
+    rec.stage = stage;
+    rec.step = step;
+    rec.target = target;
+    rec.converged = s.converged();
+    rec.termination = ToString(s.termination);
+    rec.iterations = s.num_iterations;
+    rec.max_constraint = s.final_max_abs_residual;
+    rec.segments = pb_.Segments();
+    rec.wall_s = Seconds(t0);
+    Record(rec);
+    if (out) *out = s;
+    return s.converged();
+  }
+
+  bool BuildGuess(double arrival_phase, int window) {
+    LoslArcOptions arc_opt = o_.arc;
+    arc_opt.max_transfer_time = std::max(arc_opt.max_transfer_time, TransferWindow(window));
+    const LoslArc arc = PropagateLoslArc(sso_, arrival_phase, arc_opt);
+    if (!arc.ok) return Fail("initial guess: backward LOSL propagation failed (" + arc.stop_reason + ")");
+    const Cutoff cut = FindCutoff(arc, TransferWindow(window));
+    if (!cut.found) return Fail("initial guess: no cut-off point within the window");
+    r_.cutoff_distance_km = cut.earth_distance_km;
+    TransferGrid grid;
+    try {
+      grid = MakeTransferGrid(cut.t, arc.t_arrival, o_.ballistic_days, o_.node_spacing);
+    } catch (const std::invalid_argument& e) {
+      return Fail(std::string("initial guess: ") + e.what());
+    }
+    pb_.spec.model = sso_.model;
+    PhaseSpec ballistic;
+    ballistic.name = "ballistic";
+    ballistic.t = grid.ballistic_t;
+    ballistic.control = ControlMode::kNone;
+    ballistic.path = BallisticPath(o_);
+    PhaseSpec sail;
+    sail.name = "sail";
+    sail.t = grid.sail_t;
+    sail.control = ControlMode::kFree;
+    sail.path = SailPath(o_);
+    pb_.spec.phases = {ballistic, sail};
+    departure_distance_ = std::make_shared<EarthDistanceConstraint>(
+        EarthDistance<double>(sso_.model.mu, DenseStateFunction(arc.trajectory)(cut.t).head<3>()));
+    const Vec3d u_sso = ConeClockToSsf(sso_.cone, sso_.clock);
+    arrival_ = std::make_shared<TargetStateControlConstraint>(arc.x_arrival, u_sso);
+    pb_.spec.point_constraints = {{{0, 0}, departure_distance_}, {{1, -1}, arrival_}};
+    try {
+      pb_.Rebuild();
+      const auto state = DenseStateFunction(arc.trajectory);
+      const auto control = SteeringControlFunction(
+          sso_.model, std::make_shared<LoslSteering>(), state);
+      pb_.X = pb_.tr->InitialGuess(state, control);
+    } catch (const std::invalid_argument& e) {
+      return Fail(std::string("initial guess: ") + e.what());
+    }
+    return true;
+  }
+
+  // Equidistributes the mesh of the current (converged) solution. Placeholder until the mesh
+  // refiner is wired in: keeps the mesh.
+  bool Refine() { return true; }
+
+  bool GeoStage() {
+    const double d0 = departure_distance_->distance();
+    const double d_geo = KmToDu(kGeoRadiusKm);
+    GaussNewtonSummary s;
+    for (int k = 1; k <= o_.geo_steps; ++k) {
+      const double d = d0 + (d_geo - d0) * k / o_.geo_steps;
+      departure_distance_->set_distance(d);
+      if (!Solve("geo", k, d * kLengthUnitKm - kEarthRadiusKm, &s))
+        return Fail(StepFailure("geo", k, o_.geo_steps, s));
+      if (o_.refine_mesh && !Refine()) return Fail("geo: mesh refinement failed");
+    }
+    if (o_.refine_mesh && !Solve("geo", o_.geo_steps, kGeoAltitudeKm, &s))
+      return Fail(StepFailure("geo", o_.geo_steps, o_.geo_steps, s));
+    r_.geo = Snapshot(pb_, 0.0, s);
+    Summarise(*r_.geo);
+    return true;
+  }
+
+  static std::string StepFailure(const std::string& stage, int k, int n,
+                                 const GaussNewtonSummary& s) {
+    std::ostringstream os;
+    os << stage << " step " << k << "/" << n << " did not converge: " << ToString(s.termination)
+       << " after " << s.num_iterations << " iterations, max|F| = " << s.final_max_abs_residual;
+    return os.str();
+  }
+
+  // Swaps the departure point constraints (rebuilds the transcription; X keeps its layout).
+  void SetDepartureConstraints(std::vector<std::shared_ptr<PointConstraint>> cs) {
+    std::vector<PointConstraintSpec> pcs;
+    for (auto& c : cs) pcs.push_back({{0, 0}, c});
+    pcs.push_back({{1, -1}, arrival_});
+    pb_.spec.point_constraints = pcs;
+    pb_.Rebuild();
+  }
+
+  State6d DepartureState() const { return pb_.tr->state(pb_.X, 0, 0); }
+  double DepartureTime() const { return pb_.tr->time(0, 0); }
+
+  // Moves the start of the ballistic phase to where the ballistic arc through the current
+  // departure state crosses the GEO radius (nearest crossing forward or backward), then
+  // rebuilds phase 0 on the new interval. True when nothing had to be done or it worked.
+  bool TrimToGeo(int step) {
+    const SailModel& m = pb_.spec.model;
+    const State6d x0 = DepartureState();
+    const double t0 = DepartureTime();
+    const double r0_km = EarthDistance<double>(m.mu, x0.head<3>()) * kLengthUnitKm;
+    if (std::abs(r0_km - kGeoRadiusKm) <= o_.trim_tolerance_km) return true;
+    const double t_deploy = pb_.tr->time(1, 0);
+    const double rdot = (x0(0) + m.mu) * x0(3) + x0(1) * x0(4) + x0(2) * x0(5);
+    // Outbound above GEO or inbound below it: the crossing is in the past.
+    const bool backward = (rdot > 0) == (r0_km > kGeoRadiusKm);
+    PropagatorOptions po;
+    po.rtol = po.atol = 1e-12;
+    const std::vector<StopEvent> geo = {{StopEventKind::kEarthAltitudeBelow, kGeoAltitudeKm}};
+    const double span = t_deploy - t0;  // never trim more than the ballistic phase
+    const SailTrajectory to_geo = PropagateSail(m, SailOffSteering(), t0, x0,
+                                                backward ? t0 - span : t0 + 0.9 * span, geo, po);
+    if (to_geo.status != PropagationStatus::kEvent)
+      return Fail("trim: no GEO crossing within the ballistic phase (departure at " +
+                  std::to_string(r0_km) + " km)");
+    const double t_new = to_geo.t.back();
+    // Ballistic arc over the new phase: from the old start to the deployment, and back.
+    const SailTrajectory fwd = PropagateSail(m, SailOffSteering(), t0, x0, t_deploy, {}, po);
+    const auto fwd_state = DenseStateFunction(fwd);
+    const auto back_state = DenseStateFunction(to_geo);
+    const Transcription old = *pb_.tr;
+    const Eigen::VectorXd X_old = pb_.X;
+    auto state = [&](double t) -> State6d {
+      if (t >= t_deploy - 1e-12) return old.InterpolateState(X_old, 1, t);
+      if (t < t0) return back_state(t);
+      return fwd_state(t);
+    };
+    auto control = [&](double t) -> Vec3d { return old.InterpolateControl(X_old, 1, t); };
+    const int n0 = old.NumNodes(0);
+    std::vector<double> t_ball(n0);
+    for (int i = 0; i < n0; ++i) t_ball[i] = t_new + (t_deploy - t_new) * i / (n0 - 1);
+    pb_.spec.phases[0].t = t_ball;
+    pb_.Rebuild();
+    // Phase 1 keeps its exact values; phase 0 comes from the ballistic arc.
+    std::vector<PhaseValues> vals = old.Unpack(X_old);
+    const std::vector<PhaseValues> fresh = pb_.tr->Unpack(pb_.tr->InitialGuess(state, control));
+    vals[0] = fresh[0];
+    pb_.X = pb_.tr->Pack(vals);
+    pb_.tr->ComputeSlacks(&pb_.X);
+    TransferStepRecord rec;
+    rec.stage = "trim";
+    rec.step = step;
+    rec.target = TuToDays(t_new - t0);  // shift of the departure [days]
+    rec.converged = true;
+    rec.segments = pb_.Segments();
+    Record(rec);
+    return true;
+  }
+
+  bool PerigeeStage() {
+    const SailModel& m = pb_.spec.model;
+    const double h0 = ElementsAt(m, DepartureTime(), DepartureState(), 0.0).PerigeeRadiusKm() -
+                      kEarthRadiusKm;
+    perigee_ = std::make_shared<PerigeeAltitudeConstraint>(h0, 0.0);
+    SetDepartureConstraints({perigee_});
+    GaussNewtonSummary s;
+    for (int k = 1; k <= o_.perigee_steps; ++k) {
+      const double h = h0 + (o_.perigee_altitude_km - h0) * k / o_.perigee_steps;
+      perigee_->set_target_km(h);
+      if (!Solve("perigee", k, h, &s)) return Fail(StepFailure("perigee", k, o_.perigee_steps, s));
+      if (!TrimToGeo(k)) return false;
+      if (o_.refine_mesh && !Refine()) return Fail("perigee: mesh refinement failed");
+    }
+    // Final solve on the trimmed / refined mesh; trimming changes the departure a little, so
+    // trim and solve until the start stays at GEO altitude.
+    for (int round = 0; round < 3; ++round) {
+      if (!Solve("perigee", o_.perigee_steps, o_.perigee_altitude_km, &s))
+        return Fail(StepFailure("perigee", o_.perigee_steps, o_.perigee_steps, s));
+      const double r_km = EarthDistance<double>(m.mu, DepartureState().head<3>()) * kLengthUnitKm;
+      if (std::abs(r_km - kGeoRadiusKm) <= o_.trim_tolerance_km) break;
+      if (!TrimToGeo(o_.perigee_steps)) return false;
+    }
+    r_.perigee = Snapshot(pb_, 0.0, s);
+    Summarise(*r_.perigee);
+    return true;
+  }
+
+  // phi_2,0 minimising the departure's miss of the HEO inclination and argument of perigee.
+  double SearchPhi20() const {
+    const SailModel& m = pb_.spec.model;
+    const double i_t = o_.inclination_deg * kDegToRad, w_t = o_.argp_deg * kDegToRad;
+    double best = 0, best_cost = 1e300;
+    const int n = static_cast<int>(std::ceil(360.0 / o_.phi20_grid_step_deg));
+    for (int k = 0; k < n; ++k) {
+      const double phi = k * 2.0 * std::numbers::pi / n;
+      const KeplerElements e = ElementsAt(m, DepartureTime(), DepartureState(), phi);
+      const double cost = std::pow(e.i - i_t, 2) + std::pow(WrapPi(e.argp - w_t), 2);
+      if (cost < best_cost) best_cost = cost, best = phi;
+    }
+    return best;
+  }
+
+  bool HeoStage() {
+    const double phi20 = SearchPhi20();
+    auto radius = std::make_shared<EarthDistanceConstraint>(KmToDu(kGeoRadiusKm));
+    auto incl = std::make_shared<InclinationConstraint>(o_.inclination_deg * kDegToRad, phi20);
+    auto argp = std::make_shared<ArgPerigeeConstraint>(o_.argp_deg * kDegToRad, phi20);
+    perigee_->set_phi20(phi20);
+    perigee_->set_target_km(o_.perigee_altitude_km);
+    SetDepartureConstraints({radius, incl, argp, perigee_});
+    GaussNewtonSummary s;
+    if (!Solve("heo", 1, phi20 * kRadToDeg, &s)) return Fail(StepFailure("heo", 1, 1, s));
+    if (o_.refine_mesh) {
+      if (!Refine()) return Fail("heo: mesh refinement failed");
+      if (!Solve("heo", 1, phi20 * kRadToDeg, &s)) return Fail(StepFailure("heo", 1, 1, s));
+    }
+    r_.heo = Snapshot(pb_, phi20, s);
+    Summarise(*r_.heo);
+    return true;
+  }
+
+  void Summarise(const TransferSolution& sol) {
+    r_.departure = DepartureElements(sol);
+    r_.transfer_days = sol.TransferDays();
+    r_.apogee_altitude_km = r_.departure.ApogeeRadiusKm() - kEarthRadiusKm;
+  }
+
+  const OrbitTable& sso_;
+  const TransferOptions& o_;
+  const TransferProgress& progress_;
+  TransferResult& r_;
+  Problem pb_;
+  std::shared_ptr<EarthDistanceConstraint> departure_distance_;
+  std::shared_ptr<TargetStateControlConstraint> arrival_;
+  std::shared_ptr<PerigeeAltitudeConstraint> perigee_;
+};
+
+}  // namespace
+
+TransferResult DesignTransfer(const OrbitTable& sso, double arrival_phase, int window,
+                              const TransferOptions& options, const TransferProgress& progress) {
+  const std::string invalid = options.Validate();
+  if (!invalid.empty()) throw std::invalid_argument(invalid);
+  TransferWindow(window);  // validates the index
+  const auto t0 = Clock::now();
+  TransferResult result;
+  result.arrival_phase = arrival_phase;
+  result.window = window;
+  Designer(sso, options, progress, &result).Run(arrival_phase, window);
+  result.wall_s = Seconds(t0);
+  return result;
+}
+
+}  // namespace sailtraj

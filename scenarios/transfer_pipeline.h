@@ -1,0 +1,102 @@
+// The transfer design process of paper Secs. 7.1-7.3 for one initial guess: backward LOSL arc
+// -> collocation problem (one-day ballistic phase, then the sail phase) -> departure radius
+// brought to GEO in steps -> parking-orbit perigee brought to 250 km in steps, trimming the
+// start at GEO altitude -> inclination and argument of perigee of the Soyuz HEO, with phi_2,0
+// from a grid search. Every step is recorded, so a guess that fails reports how far it got.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lib/kepler_elements.h"
+#include "mesh/transcription.h"
+#include "scenarios/initial_guess.h"
+#include "scenarios/orbit_table.h"
+#include "solver/gauss_newton.h"
+
+namespace sailtraj {
+
+enum class TransferStage { kNone, kGuess, kGeo, kPerigee, kHeo, kPair };
+std::string ToString(TransferStage stage);  // "none", "guess", "geo", "perigee", "heo", "pair"
+
+struct TransferOptions {
+  bool rate_limit = true;                   // Eq. 45 on (false: --no-rate-limit)
+  double max_rotation_rate_deg_per_day = kMaxSailRateDegPerDay;  // [deg/day]
+  double min_earth_altitude_km = kMinEarthAltitudeKm;            // Eq. 43 [km]
+  double min_moon_altitude_km = kMinMoonAltitudeKm;              // Eq. 44 [km]
+  int geo_steps = 10;                       // departure radius -> GEO in this many steps
+  int perigee_steps = 20;                   // perigee altitude -> target in this many steps
+  double perigee_altitude_km = kHeoPerigeeAltitudeKm;  // [km]
+  double inclination_deg = kHeoInclinationDeg;         // ECI inclination of the HEO [deg]
+  double argp_deg = kHeoArgPerigeeDeg;                 // ECI argument of perigee [deg]
+  double phi20_grid_step_deg = 0.25;        // grid of the phi_2,0 search [deg]
+  double ballistic_days = 1.0;              // sail deployment after departure [days]
+  double node_spacing = 2.0 * 3.14159265358979323846 / 100.0;  // guess grid [TU]
+  double trim_tolerance_km = 1.0;           // trim the start when |r_dep - r_GEO| exceeds it
+  bool refine_mesh = true;                  // equidistribute the mesh after every step
+  int max_segments = 1500;                  // refinement never exceeds this per phase
+  bool stop_after_perigee = false;          // skip the HEO stage
+  GaussNewtonOptions solver;                // every step's Gauss-Newton solve
+  LoslArcOptions arc;                       // the backward LOSL propagation
+  // Empty when valid, else a message naming the field and its value.
+  std::string Validate() const;
+};
+
+// One continuation step's solve.
+struct TransferStepRecord {
+  std::string stage;          // "geo", "perigee", "heo", "trim", "refine"
+  int step = 0;               // 1-based within the stage
+  double target = 0;          // the stage's target value at this step ([km] or [deg])
+  bool converged = false;
+  std::string termination;    // Gauss-Newton termination
+  int iterations = 0;
+  double max_constraint = 0;  // max|F| at the end of the solve
+  int segments = 0;           // total segments of the mesh solved on
+  double wall_s = 0;
+};
+
+// A converged collocation solution in physical form.
+struct TransferSolution {
+  SailModel model;
+  double phi20 = 0;           // Moon's ecliptic longitude at t = 0 [rad]
+  std::vector<PhaseValues> phases;
+  int iterations = 0;         // Gauss-Newton iterations of the final solve
+  double max_constraint = 0;
+  double t_departure() const { return phases.front().t.front(); }
+  double t_arrival() const { return phases.back().t.back(); }
+  double TransferDays() const { return TuToDays(t_arrival() - t_departure()); }
+};
+
+struct TransferResult {
+  TransferStage stage = TransferStage::kNone;  // the last stage completed
+  std::string reason;          // why the design stopped ("completed" on success)
+  double arrival_phase = 0;    // [fraction of the orbit period]
+  int window = 0;              // 0..3 -> maximum transfer time (3 + window) pi
+  double cutoff_distance_km = 0;
+  std::vector<TransferStepRecord> steps;
+  std::optional<TransferSolution> geo, perigee, heo;  // one per stage reached
+  // Departure of the last solution reached (ECI osculating elements, CR3BP Earth GM).
+  KeplerElements departure;
+  double transfer_days = 0;
+  double apogee_altitude_km = 0;
+  double wall_s = 0;
+  const TransferSolution* best() const {
+    return heo ? &*heo : perigee ? &*perigee : geo ? &*geo : nullptr;
+  }
+};
+
+using TransferProgress = std::function<void(const TransferStepRecord&)>;
+
+// Runs the design process for the guess (arrival_phase, window). Never throws for numerical
+// failure (the result says where it stopped); throws std::invalid_argument on invalid options.
+TransferResult DesignTransfer(const OrbitTable& sso, double arrival_phase, int window,
+                              const TransferOptions& options,
+                              const TransferProgress& progress = {});
+
+// Departure elements of a solution (first node of the first phase), ECI with its phi20.
+KeplerElements DepartureElements(const TransferSolution& solution);
+
+}  // namespace sailtraj

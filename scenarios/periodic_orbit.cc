@@ -34,7 +34,7 @@ State6d ProblemRhs(const SymmetricOrbitProblem& p, const Vec3d& n, double t, con
 
 std::string SymmetricOrbitProblem::Validate() const {
   std::ostringstream os;
-  os.precision(17);
+  os.precision(15);
   if (!(model.mu > 0.0 && model.mu < 0.5)) {
     os << "model.mu = " << model.mu << " must lie in (0, 0.5)";
   } else if (!std::isfinite(model.a0) || model.a0 < 0.0) {

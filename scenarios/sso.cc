@@ -88,7 +88,7 @@ State6d SsoNaturalTip() {
 
 std::string SsoOptions::Validate() const {
   std::ostringstream os;
-  os.precision(17);
+  os.precision(15);
   if (!(std::isfinite(a0) && a0 >= 0.0)) {
     os << "a0 = " << a0 << " must be finite and >= 0";
   } else if (!(std::isfinite(pitch) && std::abs(pitch) <= std::numbers::pi / 2)) {

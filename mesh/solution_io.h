@@ -1,0 +1,57 @@
+// Solution files: a collocated trajectory (the transcription's variables in physical form,
+// paper Eqs. 48-50 per phase) with its model and solver summary, as JSON
+// "sailtraj.solution.v1" (docs/solution-format.md).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "lib/sail_model.h"
+#include "mesh/transcription.h"
+#include "solver/gauss_newton.h"
+
+namespace sailtraj {
+
+inline constexpr char kSolutionFormatV1[] = "sailtraj.solution.v1";
+
+// A malformed solution file. The message names the source, the field (e.g.
+// "phases[1].x[3]") and what is wrong with it.
+class SolutionFormatError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+struct SolutionSummary {
+  bool converged = false;
+  int iterations = -1;          // Gauss-Newton steps
+  double max_constraint = -1;   // max|F| at the written solution
+  double wall_s = -1;           // wall-clock time of the solve(s) [s]
+};
+
+struct Solution {
+  SailModel model;
+  double phi20_deg = 0.0;  // Moon's ecliptic longitude at t = 0 (Eq. 16) [deg]
+  std::vector<PhaseValues> phases;
+  SolutionSummary summary;
+};
+
+// From a transcription and its decision vector (summary fields left at their defaults).
+Solution MakeSolution(const Transcription& transcription, const Eigen::VectorXd& X,
+                      double phi20_deg = 0.0);
+SolutionSummary MakeSolutionSummary(const GaussNewtonSummary& summary);
+
+// Shape checks (lengths n, n-1, 6, 3, equal slack counts, finite numbers, increasing t).
+// Throws SolutionFormatError naming the field.
+void ValidateSolution(const Solution& solution, const std::string& source = "solution");
+
+nlohmann::json SolutionToJson(const Solution& solution);
+std::string SolutionToText(const Solution& solution);  // indented JSON text
+// Parses and validates; `source` names the input in error messages.
+Solution SolutionFromJson(const nlohmann::json& json, const std::string& source = "<json>");
+Solution SolutionFromText(const std::string& text, const std::string& source = "<string>");
+// Reads a file (std::runtime_error if it cannot be opened).
+Solution ReadSolutionFile(const std::string& path);
+
+}  // namespace sailtraj

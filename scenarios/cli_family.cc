@@ -2,6 +2,7 @@
 // natural (a0 = 0) family labelled by the tip height z0 (free period); with --a0-max the
 // paper's sail-displaced family (Sec. 3.1, Fig. 4): the SSO's natural start continued in a0
 // at a fixed period with the pitched Sun-tracking law. One CSV row per member.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -95,7 +96,10 @@ int RunFamily(const FamilyArgs& args) {
     parameter = ContinuationParameter::kTipHeight;
     co.initial_step = 0.01;
     co.max_step = 0.02;
-    if (!VerticalLyapunovGuess(kMuEarthMoon, point, first, shooting, &start, &message)) {
+    // The linear guess is good only for small tips (at z0 = 0.05 it already converges onto
+    // another family): start at z0 <= 0.02 and continue from there to --z0-min.
+    if (!VerticalLyapunovGuess(kMuEarthMoon, point, std::min(first, 0.02), shooting, &start,
+                               &message)) {
       std::cerr << "sailtraj family: failed: " << message << "\n";
       return kExitFailure;
     }

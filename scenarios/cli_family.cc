@@ -127,7 +127,8 @@ int RunFamily(const FamilyArgs& args) {
             << args.point << " vertical Lyapunov family, " << name << " from " << first
             << " to " << last << " in " << steps << " intervals\n";
   std::ostream& csv = out.stream();
-  csv << name << ",period,x0,y0,z0,vx0,vy0,vz0,nu1,nu2,nu3,iterations\n";
+  csv << "param_" << name
+      << ",a0,cone,theta_s0,period,x0,y0,z0,vx0,vy0,vz0,nu1,nu2,nu3,iterations\n";
   PeriodicOrbit current = start;
   int total_iterations = 0, accepted = 0, rejected = 0;
   for (int i = 0; i <= steps; ++i) {
@@ -148,7 +149,8 @@ int RunFamily(const FamilyArgs& args) {
       return kExitFailure;
     }
     const State6d& x = current.tip();
-    csv << target << "," << current.problem.period;
+    csv << target << "," << current.problem.model.a0 << "," << current.problem.cone << ","
+        << current.problem.model.theta_s0 << "," << current.problem.period;
     for (int j = 0; j < 6; ++j) csv << "," << x(j);
     for (double nu : an.stability_indices) csv << "," << nu;
     csv << "," << r.iterations.back() << "\n";
@@ -176,7 +178,8 @@ void RegisterFamilyCommand(CLI::App& app, int* exit_code) {
       "Continue the vertical Lyapunov family: natural (a0 = 0) members labelled by the tip "
       "height z0, or with --a0-max the sail-displaced family of the SSO (period two synodic "
       "periods, pitched Sun-tracking law) as a function of a0. Writes one CSV row per member: "
-      "parameter, period [TU], tip state [DU, DU/TU], stability indices, iterations.");
+      "parameter, a0, cone [rad], theta_s0 [rad], period [TU], tip state [DU, DU/TU], stability "
+      "indices, iterations.");
   sub->add_option("--kind", args->kind, "orbit family (vertical-lyapunov)");
   sub->add_option("--point", args->point, "libration point: L2 (default) or L1");
   sub->add_option("--a0-max", args->a0_max,

@@ -5,7 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <cmath>
 #include <sstream>
 
@@ -266,6 +272,67 @@ TEST(LoslMap, InvalidOptionsNameTheField) {
   o.cutoff_windows_tu[2] = -1;
   EXPECT_NE(o.Validate().find("cutoff_windows_tu[2] = -1"), std::string::npos) << o.Validate();
   EXPECT_THROW(ComputeLoslMap(Orbit(), o), std::invalid_argument);
+}
+
+// --- The CLI ------------------------------------------------------------------------------
+struct CliRun {
+  int status = -1;
+  std::string output;
+};
+CliRun Sailtraj(const std::string& args) {
+  const std::string cmd = std::string(SAILTRAJ_BINARY_DIR) + "/sailtraj " + args + " 2>&1";
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+TEST(LoslMapCli, WritesBothFilesAndRejectsBadInput) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("losl_map_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string orbit = (dir / "natural.json").string();
+  WriteOrbitFile(Orbit(), orbit);
+  const std::string out = (dir / "map.csv").string();
+  const CliRun ok = Sailtraj("losl-map --sso " + orbit + " --samples 4 --days 40 --jobs 2 " +
+                             "--transfer-a0 0.1 --quiet --out " + out);
+  ASSERT_EQ(ok.status, 0) << ok.output;
+  ASSERT_TRUE(fs::exists(out));
+  ASSERT_TRUE(fs::exists(dir / "map_distance.csv"));
+  // Same numbers as the library with the same options.
+  LoslMapOptions o = SmallMap(4, 40.0);
+  std::ostringstream expected;
+  WriteLoslMapCsv(ComputeLoslMap(Orbit(), o), expected);
+  std::ifstream in(out);
+  std::stringstream got;
+  got << in.rdbuf();
+  EXPECT_EQ(got.str(), expected.str());
+  EXPECT_NE(ok.output.find("earth-altitude"), std::string::npos) << ok.output;
+
+  struct Case {
+    std::string args, what;
+  };
+  for (const Case& c :
+       {Case{"--samples 0", "--samples"}, Case{"--samples 2.5", "2.5"},
+        Case{"--days -3", "--days"}, Case{"--jobs x", "'x'"}, Case{"--transfer-a0 -1", "-1"},
+        Case{"--tolerance 0", "--tolerance"}}) {
+    const CliRun r = Sailtraj("losl-map --sso " + orbit + " --out " + out + " " + c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.what), std::string::npos) << c.args << "\n" << r.output;
+  }
+  const CliRun missing = Sailtraj("losl-map --sso " + (dir / "none.json").string() +
+                                  " --out " + out);
+  EXPECT_EQ(missing.status, 2) << missing.output;
+  EXPECT_NE(missing.output.find("--sso"), std::string::npos) << missing.output;
+  const CliRun unwritable = Sailtraj("losl-map --sso " + orbit + " --out /nonexistent/dir/m.csv");
+  EXPECT_EQ(unwritable.status, 2) << unwritable.output;
+  EXPECT_NE(unwritable.output.find("--out"), std::string::npos) << unwritable.output;
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -504,11 +504,9 @@ GenericResult IntegrateDop853(const Rhs& f, double t0, const Eigen::VectorXd& x0
     if (fired >= 0) {
       const Eigen::VectorXd x_event = t_event == t_new ? y1 : dense.Evaluate(t_event);
       dense.t_end = t_event;
-      if (options.record_steps) {
-        res.t.push_back(t_event);
-        res.x.push_back(x_event);
-        res.dense.push_back(std::move(dense));
-      }
+      res.t.push_back(t_event);
+      res.x.push_back(x_event);
+      if (options.record_steps) res.dense.push_back(std::move(dense));
       res.t_final = t_event;
       res.x_final = x_event;
       res.status = PropagationStatus::kEvent;

@@ -180,6 +180,28 @@ TEST(Dop853, EventMatchesClosedFormAndBisection) {
   }
 }
 
+TEST(Dop853, WithoutRecordingKeepsStartAndEnd) {
+  Rhs osc = [](double, const Eigen::VectorXd& s, Eigen::VectorXd* d) {
+    d->resize(2);
+    *d << s(1), -s(0);
+  };
+  Eigen::VectorXd s0(2);
+  s0 << 1.0, 0.0;
+  PropagatorOptions o;
+  o.record_steps = false;
+  const GenericResult r = IntegrateDop853(osc, 0.0, s0, 3.0, {}, o);
+  ASSERT_EQ(r.t.size(), 2u);
+  EXPECT_EQ(r.t.back(), 3.0);
+  EXPECT_TRUE(r.dense.empty());
+  EXPECT_NEAR(r.x.back()(0), std::cos(3.0), 1e-11);
+  std::vector<EventFunction> ev = {{"x=0", [](double, const Eigen::VectorXd& s) { return s(0); }}};
+  const GenericResult e = IntegrateDop853(osc, 0.0, s0, 3.0, ev, o);
+  ASSERT_EQ(e.status, PropagationStatus::kEvent);
+  ASSERT_EQ(e.t.size(), 2u);
+  EXPECT_NEAR(e.t.back(), kPi / 2, 2e-12);
+  EXPECT_EQ(e.t.back(), e.t_final);
+}
+
 TEST(Dop853, EventOnFirstStepNotTriggeredByStartOnSurface) {
   Rhs osc = [](double, const Eigen::VectorXd& s, Eigen::VectorXd* d) {
     d->resize(2);

@@ -8,6 +8,9 @@
 #include <sstream>
 #include <string>
 
+#include "lib/frames.h"
+#include "lib/kepler_elements.h"
+#include "mesh/solution_io.h"
 #include "scenarios/cli_commands.h"
 #include "scenarios/cli_util.h"
 #include "scenarios/launcher_performance.h"
@@ -17,7 +20,7 @@ namespace sailtraj::cli {
 namespace {
 
 struct MassArgs {
-  std::string a0, apogee_km, launcher, per_launch = "2", mass_kg, cubesat_kg = "10",
+  std::string sol, a0, apogee_km, launcher, per_launch = "2", mass_kg, cubesat_kg = "10",
                                       tolerance_km = "1000", sigma_star, sail_loading;
 };
 
@@ -25,6 +28,34 @@ std::string Fixed(double v, int digits) {
   std::ostringstream os;
   os << std::fixed << std::setprecision(digits) << v;
   return os.str();
+}
+
+// a0 and the departure orbit's apogee altitude of a solution file: the osculating Earth
+// orbit (two-body, the CR3BP's own mu_Earth) of the first node of the first phase.
+struct SolutionDeparture {
+  double a0 = 0, apogee_km = 0, perigee_km = 0, t = 0;
+};
+SolutionDeparture ReadDeparture(const std::string& path) {
+  Solution sol;
+  try {
+    sol = ReadSolutionFile(path);
+  } catch (const std::exception& e) {
+    throw InputError(std::string("--sol: ") + e.what());
+  }
+  if (sol.phases.empty() || sol.phases[0].x.empty())
+    throw InputError("--sol: '" + path + "' has no trajectory nodes");
+  SolutionDeparture d;
+  d.a0 = sol.model.a0;
+  d.t = sol.phases[0].t[0];
+  const CartesianKm ecl =
+      SynodicToEcliptic(sol.model.mu, d.t, sol.phi20_deg * kDegToRad, sol.phases[0].x[0]);
+  const KeplerElements k = CartesianToElements(ecl);
+  if (!(k.e < 1))
+    throw InputError("--sol: the departure orbit of '" + path + "' is not elliptic (e = " +
+                     std::to_string(k.e) + "): no apogee");
+  d.apogee_km = k.ApogeeRadiusKm() - kEarthRadiusKm;
+  d.perigee_km = k.PerigeeRadiusKm() - kEarthRadiusKm;
+  return d;
 }
 
 int RunMass(const MassArgs& a) {
@@ -37,7 +68,14 @@ int RunMass(const MassArgs& a) {
     opt.sail_loading_g_m2 = ParseNumber("--sail-loading", a.sail_loading);
     RequireFinite("--sail-loading", opt.sail_loading_g_m2, true);
   }
-  const double a0 = a.a0.empty() ? kDefaultA0 : ParseNumber("--a0", a.a0);
+  SolutionDeparture dep;
+  const bool from_sol = !a.sol.empty();
+  if (from_sol) {
+    if (!a.a0.empty() || !a.apogee_km.empty() || !a.mass_kg.empty())
+      throw InputError("--sol: give either --sol or --a0/--apogee-km/--mass-kg, not both");
+    dep = ReadDeparture(a.sol);
+  }
+  const double a0 = from_sol ? dep.a0 : a.a0.empty() ? kDefaultA0 : ParseNumber("--a0", a.a0);
   if (a0 < 0) throw InputError("--a0: value " + a.a0 + " must be >= 0");
   const double cubesat = ParseNumber("--cubesat-kg", a.cubesat_kg);
   RequireFinite("--cubesat-kg", cubesat, true);
@@ -52,8 +90,9 @@ int RunMass(const MassArgs& a) {
     RequireFinite("--mass-kg", mass, true);
     source << "spacecraft mass " << Fixed(mass, 2) << " kg given by --mass-kg";
   } else {
-    const double apogee =
-        a.apogee_km.empty() ? 335200.0 : ParseNumber("--apogee-km", a.apogee_km);
+    const double apogee = from_sol             ? dep.apogee_km
+                          : a.apogee_km.empty() ? 335200.0
+                                                : ParseNumber("--apogee-km", a.apogee_km);
     RequireFinite("--apogee-km", apogee, true);
     const double tol = ParseNumber("--apogee-tolerance-km", a.tolerance_km);
     if (tol < 0) throw InputError("--apogee-tolerance-km: value " + a.tolerance_km + " < 0");
@@ -73,13 +112,18 @@ int RunMass(const MassArgs& a) {
     try {
       per_launch_kg = table->MassPerLaunchKg(apogee, tol);
     } catch (const std::invalid_argument& e) {
-      throw InputError(std::string("--apogee-km: ") + e.what());
+      throw InputError(std::string(from_sol ? "--sol: departure " : "--apogee-km: ") +
+                       e.what());
     }
+    if (from_sol)
+      source << "solution " << a.sol << ": a0 = " << a0 << ", departure at t = " << dep.t
+             << " TU on an osculating orbit of perigee altitude " << Fixed(dep.perigee_km, 1)
+             << " km, apogee altitude " << Fixed(dep.apogee_km, 1) << " km\n  ";
     mass = per_launch_kg / per;
     source << "launcher table " << table->source() << " ("
            << table->apogee_km().size() << (table->apogee_km().size() == 1 ? " point" : " points")
            << ")\n  HEO apogee altitude " << Fixed(apogee, 1) << " km"
-           << (a.apogee_km.empty() ? " (paper, Sec. 9.3)" : "") << " -> "
+           << (a.apogee_km.empty() && !from_sol ? " (paper, Sec. 9.3)" : "") << " -> "
            << Fixed(per_launch_kg, 2) << " kg per launch / " << static_cast<int>(per)
            << " spacecraft = " << Fixed(mass, 2) << " kg each";
     if (apogee < table->apogee_km().front() || apogee > table->apogee_km().back())
@@ -95,7 +139,7 @@ int RunMass(const MassArgs& a) {
 
   std::cout << "Spacecraft mass budget (paper Sec. 7.5, Eqs. 63-64, Tables 4-5)\n"
             << "  a0 = " << a0 << " (" << Fixed(big.a0_mm_s2, 4) << " mm/s^2)"
-            << (a.a0.empty() ? " (default)" : "") << ", lightness number beta0 = "
+            << (a.a0.empty() && !from_sol ? " (default)" : "") << ", lightness number beta0 = "
             << Fixed(big.beta0, 6) << "\n"
             << "  sigma* = " << opt.critical_loading_g_m2 << " g/m^2, sail loading "
             << opt.sail_loading_g_m2 << " g/m^2\n"
@@ -133,9 +177,12 @@ void RegisterMassCommand(CLI::App& app, int* exit_code) {
       "a0, sail area from the critical loading sigma* = 1.53 g/m^2, sail mass at 10 g/m^2, "
       "other subsystems from the normalised fractions of Table 4. Prints a CubeSat column "
       "(--cubesat-kg) and a column for the spacecraft mass a launcher delivers to the HEO "
-      "with the given apogee altitude (table: data/soyuz_heo_performance.csv format, "
+      "with the given apogee altitude, or a0 and apogee from a solution file (--sol) (table: data/soyuz_heo_performance.csv format, "
       "'apogee_altitude_km,mass_per_launch_kg'; the built-in default is the paper's single "
       "point 335,200 km -> 2 x 1160 kg). With no flags it reproduces the paper's Table 5.");
+  sub->add_option("--sol", args->sol,
+                  "solution file (sailtraj.solution.v1): a0 from model.a0, the apogee from the "
+                  "osculating Earth orbit at the first node (the departure)");
   sub->add_option("--a0", args->a0,
                   "characteristic acceleration, dimensionless [DU/TU^2] (default 0.1)");
   sub->add_option("--apogee-km", args->apogee_km,

@@ -10,6 +10,10 @@
 #include <string>
 #include <unistd.h>
 
+#include "lib/frames.h"
+#include "lib/kepler_elements.h"
+#include "mesh/solution_io.h"
+
 namespace {
 
 struct CliRun {
@@ -86,6 +90,59 @@ TEST(CliMass, InfeasibleSailExitsOne) {
   const CliRun r = Sailtraj("mass --a0 0.4");
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_TRUE(Has(r.output, "infeasible")) << r.output;
+}
+
+// A solution file whose first node lies on the paper's HEO (perigee 250 km, apogee
+// 335,200 km altitude, i = 6 deg, argp = 178 deg): `mass --sol` must find that apogee and
+// hence the 1160-kg spacecraft.
+TEST(CliMass, ReadsA0AndApogeeFromASolutionFile) {
+  using namespace sailtraj;
+  KeplerElements k;
+  const double rp = kEarthRadiusKm + 250.0, ra = kEarthRadiusKm + 335200.0;
+  k.a_km = (rp + ra) / 2;
+  k.e = (ra - rp) / (ra + rp);
+  k.i = 6.0 * kDegToRad;
+  k.raan = 0.3;
+  k.argp = 178.0 * kDegToRad;
+  k.ta = 0.2;
+  const double t0 = 1.25, phi20 = 135.4;
+  const State6d x0 = EclipticToSynodic(kMuEarthMoon, t0, phi20 * kDegToRad,
+                                       ElementsToCartesian(k));
+  Solution sol;
+  sol.model.a0 = 0.1;
+  sol.phi20_deg = phi20;
+  PhaseValues ph;
+  ph.name = "ballistic";
+  ph.control = ControlMode::kNone;
+  ph.t = {t0, t0 + 0.1};
+  ph.x = {x0, x0};
+  ph.u = {Vec3d::Zero(), Vec3d::Zero()};
+  ph.udot = {Vec3d::Zero()};
+  ph.x_internal = {{x0, x0}};
+  ph.slack = {Eigen::VectorXd()};
+  sol.phases.push_back(ph);
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("cli_mass_sol_" + std::to_string(::getpid()) + ".json")).string();
+  {
+    std::ofstream out(path);
+    out << SolutionToText(sol);
+  }
+  const CliRun r = Sailtraj("mass --sol " + path);
+  EXPECT_EQ(r.status, 0) << r.output;
+  // Elements -> state -> elements round trip to ~1e-9 relative: the apogee prints as
+  // 335200.0 km and the mass is the paper's.
+  EXPECT_TRUE(Has(r.output, "apogee altitude 335200.0 km")) << r.output;
+  EXPECT_TRUE(Has(r.output, "perigee altitude 250.0 km")) << r.output;
+  EXPECT_TRUE(Has(r.output, "1160.00 kg each")) << r.output;
+  EXPECT_TRUE(Has(r.output, "232.89")) << r.output;
+  // --sol excludes the direct flags.
+  const CliRun both = Sailtraj("mass --sol " + path + " --a0 0.1");
+  EXPECT_EQ(both.status, 2) << both.output;
+  EXPECT_TRUE(Has(both.output, "--sol")) << both.output;
+  std::filesystem::remove(path);
+  const CliRun missing = Sailtraj("mass --sol /nonexistent/sol.json");
+  EXPECT_EQ(missing.status, 2) << missing.output;
+  EXPECT_TRUE(Has(missing.output, "/nonexistent/sol.json")) << missing.output;
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ struct FamilyArgs {
   std::string z0_min = "0.02";
   std::string z0_max = "0.7";
   std::string alpha_deg = "-35.26";
-  std::string theta_s0 = "0";
+  std::string theta_s0 = "pi";
   std::string max_step;
   std::string min_step;
   std::string out;
@@ -70,7 +70,8 @@ int RunFamily(const FamilyArgs& args) {
     const double alpha = ParseNumber("--alpha-deg", args.alpha_deg);
     if (std::abs(alpha) > 90.0)
       throw InputError("--alpha-deg: '" + args.alpha_deg + "' must lie in [-90, 90]");
-    const double theta = ParseNumber("--theta-s0", args.theta_s0);
+    const double theta = args.theta_s0 == "pi" ? std::numbers::pi
+                                                : ParseNumber("--theta-s0", args.theta_s0);
     if (std::abs(std::remainder(theta, std::numbers::pi)) > 1e-6)
       throw InputError("--theta-s0: '" + args.theta_s0 + "' must be 0 or pi");
     SymmetricOrbitProblem p;
@@ -189,7 +190,7 @@ void RegisterFamilyCommand(CLI::App& app, int* exit_code) {
   sub->add_option("--z0-min", args->z0_min, "natural family: first tip height [DU] (0.02)");
   sub->add_option("--z0-max", args->z0_max, "natural family: last tip height [DU] (0.7)");
   sub->add_option("--alpha-deg", args->alpha_deg, "sail family: pitch angle [deg] (-35.26)");
-  sub->add_option("--theta-s0", args->theta_s0, "sail family: Sun angle at the tip, 0 or pi");
+  sub->add_option("--theta-s0", args->theta_s0, "sail family: Sun angle at the tip, pi (default) or 0");
   sub->add_option("--max-step", args->max_step, "largest continuation step");
   sub->add_option("--min-step", args->min_step,
                   "smallest continuation step before giving up (exit 1)");

@@ -20,7 +20,7 @@ struct SsoArgs {
   std::string alpha_deg = "-35.26";
   std::string periods = "2";
   std::string revolutions = "0";
-  std::string theta_s0 = "0";
+  std::string theta_s0 = "pi";
   std::string samples = "400";
   std::string arcs = "8";
   std::string out;
@@ -46,7 +46,8 @@ int RunSso(const SsoArgs& args) {
   opt.pitch = alpha * kDegToRad;
   opt.synodic_periods = ParseCount("--periods", args.periods, 1);
   opt.revolutions = ParseCount("--revolutions", args.revolutions, 0);
-  const double theta = ParseNumber("--theta-s0", args.theta_s0);
+  const double theta = args.theta_s0 == "pi" ? std::numbers::pi
+                                                : ParseNumber("--theta-s0", args.theta_s0);
   if (std::abs(std::remainder(theta, std::numbers::pi)) > 1e-6)
     throw InputError("--theta-s0: '" + args.theta_s0 +
                      "' must be 0 or pi (3.141592653589793) rad: the symmetric formulation "
@@ -125,7 +126,8 @@ void RegisterSsoCommand(CLI::App& app, int* exit_code) {
   sub->add_option("--revolutions", args->revolutions,
                   "revolutions per period (0 = fewest that exist; 3 for 2 periods)");
   sub->add_option("--theta-s0", args->theta_s0,
-                  "Sun angle at the northern tip [rad]: 0 (default) or pi");
+                  "Sun angle at the northern tip [rad]: pi (default; the phase whose LOSL "
+                  "map matches the paper's Fig. 11) or 0; 'pi' is accepted as text");
   sub->add_option("--samples", args->samples, "table intervals over one period (default 400)");
   sub->add_option("--arcs-per-rev", args->arcs, "shooting arcs per revolution (default 8)");
   sub->add_option("--out", args->out, "output orbit file (JSON)")->required();

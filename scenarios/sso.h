@@ -4,6 +4,7 @@
 // the natural member with period 2 P_syn / 3, continued in a0 from 0 at fixed period.
 #pragma once
 
+#include <numbers>
 #include <string>
 
 #include "scenarios/orbit_continuation.h"
@@ -21,7 +22,7 @@ struct SsoOptions {
   double pitch = kSsoPitchDeg * kDegToRad; // cone angle a of n_SSF = [cos a, 0, sin a] [rad]
   int synodic_periods = 2;                 // period = synodic_periods * 2 pi / omega_s
   int revolutions = 3;                     // revolutions per period of the natural start
-  double theta_s0 = 0.0;                   // Sun angle at the northern tip, 0 or pi [rad]
+  double theta_s0 = std::numbers::pi;      // Sun angle at the northern tip, 0 or pi [rad]
                                            // (docs/DECISIONS.md: "SSO default Sun phase")
   int samples = 400;                       // table intervals over one period (n = samples + 1)
   ShootingOptions shooting;                // multiple-shooting discretisation and tolerance

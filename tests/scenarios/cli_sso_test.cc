@@ -57,6 +57,7 @@ TEST(CliSso, DefaultWritesThePapersOrbit) {
   EXPECT_NEAR(t.period, 4.0 * 3.141592653589793 / 0.9252, 1e-12);
   EXPECT_DOUBLE_EQ(t.model.a0, 0.1);
   EXPECT_EQ(t.revolutions, 3);
+  EXPECT_DOUBLE_EQ(t.model.theta_s0, 3.141592653589793);  // the default Sun phase
   EXPECT_EQ(t.t.size(), 401u);
   EXPECT_EQ(t.monodromy_eigenvalues.size(), 6u);
   // Read back, a mid-table state still propagates onto its successor (the file keeps every
@@ -72,10 +73,10 @@ TEST(CliSso, DefaultWritesThePapersOrbit) {
 
 TEST(CliSso, OtherSunPhaseIsAvailable) {
   const std::string path = TempPath("sso_pi.json");
-  const CliRun r = Sailtraj("sso --theta-s0 3.141592653589793 --out " + path);
+  const CliRun r = Sailtraj("sso --theta-s0 0 --out " + path);
   ASSERT_EQ(r.status, 0) << r.output;
   const OrbitTable t = ReadOrbitFile(path);
-  EXPECT_DOUBLE_EQ(t.model.theta_s0, 3.141592653589793);
+  EXPECT_EQ(t.model.theta_s0, 0.0);
   std::filesystem::remove(path);
 }
 

@@ -10,6 +10,7 @@
 
 #include "lib/libration_points.h"
 #include "lib/propagator.h"
+#include "scenarios/losl_map.h"
 #include "scenarios/orbit_io.h"
 #include "scenarios/sso.h"
 
@@ -136,7 +137,7 @@ TEST(Sso, IdenticalFromRunToRun) {
   SsoOptions o;
   const SsoResult again = GenerateSso(o);
   ASSERT_TRUE(again.ok) << again.message;
-  const SsoResult& first = Sso(0.0);
+  const SsoResult& first = Sso(std::numbers::pi);  // the default phase
   ASSERT_EQ(again.table.x.size(), first.table.x.size());
   for (size_t k = 0; k < first.table.x.size(); ++k) {
     ASSERT_EQ(again.table.t[k], first.table.t[k]) << k;
@@ -151,6 +152,30 @@ TEST(Sso, TheTwoSunPhasesGiveDistinctOrbits) {
   const double d = (Sso(0.0).orbit.tip() - Sso(std::numbers::pi).orbit.tip())
                        .lpNorm<Eigen::Infinity>();
   EXPECT_GT(d, 0.01);  // REFERENCE.md: two distinct solutions at a0 = 0.1
+}
+
+TEST(Sso, DefaultSunPhaseReproducesThePapersLoslMapFeatures) {
+  // Paper Sec. 8, Fig. 11 (REFERENCE.md: a shape check): backward LOSL transfers from
+  // arrival phases 0.456-0.507 P escape, 0.556-0.573 P hit the Moon, and the quickest
+  // 250-km transfer arrives at 0.1205 P after 50.7 days. With 200 phases (0.005 P apart),
+  // theta_s0 = pi gives escapes over 0.46-0.505, Moon impacts over 0.56-0.57 and 50.74
+  // days at 0.12 P; theta_s0 = 0 matches none of these (docs/DECISIONS.md).
+  const SsoResult& def = Sso(std::numbers::pi);
+  ASSERT_TRUE(def.ok) << def.message;
+  LoslMapOptions lo;
+  lo.samples = 200;
+  lo.jobs = 1;
+  for (int k : {93, 96, 100})  // phases 0.465, 0.48, 0.50
+    EXPECT_EQ(ComputeLoslMapSample(def.table, k, lo).stop, LoslStop::kEarthDistance) << k;
+  for (int k : {112, 114})  // phases 0.56, 0.57
+    EXPECT_EQ(ComputeLoslMapSample(def.table, k, lo).stop, LoslStop::kMoonImpact) << k;
+  const LoslMapSample quick = ComputeLoslMapSample(def.table, 24, lo);  // phase 0.12
+  EXPECT_EQ(quick.stop, LoslStop::kEarthAltitude);
+  EXPECT_NEAR(quick.stop_days, 50.7, 0.5);  // the paper's value; sampling offset 0.0005 P
+  // The other phase: phase 0.48 reaches the Earth instead of escaping.
+  const SsoResult& other = Sso(0.0);
+  ASSERT_TRUE(other.ok) << other.message;
+  EXPECT_NE(ComputeLoslMapSample(other.table, 96, lo).stop, LoslStop::kEarthDistance);
 }
 
 TEST(Sso, BadOptionsThrowNamingTheField) {

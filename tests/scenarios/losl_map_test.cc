@@ -17,7 +17,9 @@
 
 #include "lib/losl_steering.h"
 #include "lib/steering_law.h"
+#include "scenarios/initial_guess.h"
 #include "scenarios/orbit_io.h"
+#include "scenarios/sso.h"
 #include "tests/scenarios/natural_orbit_fixture.h"
 
 namespace sailtraj {
@@ -272,6 +274,38 @@ TEST(LoslMap, InvalidOptionsNameTheField) {
   o.cutoff_windows_tu[2] = -1;
   EXPECT_NE(o.Validate().find("cutoff_windows_tu[2] = -1"), std::string::npos) << o.Validate();
   EXPECT_THROW(ComputeLoslMap(Orbit(), o), std::invalid_argument);
+}
+
+// --- The paper's SSO (theta_s0 = pi) ------------------------------------------------------
+TEST(LoslMap, PaperQuickestTransferAndCutoffsOnTheSso) {
+  const SsoResult sso = GenerateSso(SsoOptions());
+  ASSERT_TRUE(sso.ok) << sso.message;
+  ASSERT_EQ(sso.table.model.theta_s0, std::numbers::pi);
+  // Paper Sec. 8: the quickest transfer reaching 250 km arrives at 0.1205 P_SSO and takes
+  // 50.7 days. Sample 241 of 2000 is that phase; the full 2000-sample map (docs/losl-map.md)
+  // finds it the quickest, at 50.69 days. 0.06 days = the paper's rounding plus margin for
+  // the SSO's own digits.
+  LoslMapOptions o;
+  o.samples = 2000;
+  const LoslMapSample s = ComputeLoslMapSample(sso.table, 241, o);
+  EXPECT_DOUBLE_EQ(s.arrival_phase, 0.1205);
+  ASSERT_EQ(s.stop, LoslStop::kEarthAltitude) << ToString(s.stop) << " " << s.failure;
+  EXPECT_NEAR(s.stop_days, 50.7, 0.06);
+  // The design process cuts its initial guesses with initial_guess.h's FindCutoff; the map's
+  // crosses must be the same points (same arc: both propagate from OrbitStateAt with
+  // default tolerances, so they agree to rounding).
+  LoslArcOptions ao;
+  ao.max_transfer_time = DaysToTu(o.max_days);
+  const LoslArc arc = PropagateLoslArc(sso.table, s.arrival_phase, ao);
+  ASSERT_TRUE(arc.ok) << arc.stop_reason;
+  EXPECT_EQ(arc.stop_reason, ToString(s.stop));
+  for (int w = 0; w < kNumTransferWindows; ++w) {
+    const Cutoff c = FindCutoff(arc, TransferWindow(w));
+    ASSERT_EQ(c.found, s.cutoffs[w].found) << w;
+    EXPECT_EQ(c.at_flyby, s.cutoffs[w].at_flyby) << w;
+    EXPECT_NEAR(c.t, s.cutoffs[w].t, 1e-9) << w;
+    EXPECT_NEAR(c.earth_distance_km, s.cutoffs[w].earth_distance_km, 1e-3) << w;
+  }
 }
 
 // --- The CLI ------------------------------------------------------------------------------

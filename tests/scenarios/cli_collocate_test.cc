@@ -1,0 +1,165 @@
+// Tests of the collocate scenario (scenarios/ivp_collocation.h) and of `sailtraj collocate`:
+// the must-show vertical Lyapunov period against an independent DOP853 propagation, the
+// solution file, exit codes and messages.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+#include "lib/propagator.h"
+#include "lib/steering_law.h"
+#include "mesh/solution_io.h"
+#include "scenarios/ivp_collocation.h"
+
+namespace sailtraj {
+namespace {
+
+// REFERENCE.md: L2 vertical Lyapunov orbit with vz0 = 0.10.
+const char kStateFlag[] = "1.153069440014226,0,0,0,-0.005976575784901,0.10";
+const State6d kX0 =
+    (State6d() << 1.153069440014226, 0, 0, 0, -0.005976575784901, 0.10).finished();
+constexpr double kPeriod = 3.532526939851;
+
+State6d Reference(const SailModel& m, const SteeringLaw& law, double tf) {
+  PropagatorOptions o;
+  o.rtol = o.atol = 1e-13;
+  return PropagateSail(m, law, 0.0, kX0, tf, {}, o).x.back();
+}
+
+struct CliRun {
+  int code = -1;
+  std::string out;  // stdout + stderr
+};
+
+CliRun Sailtraj(const std::string& args) {
+  // One log per test (ctest may run the tests of this file in parallel).
+  const std::string log = std::string(SAILTRAJ_BINARY_DIR) + "/cli_collocate_test_" +
+                          ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+                          ".log";
+  const std::string cmd =
+      std::string(SAILTRAJ_BINARY_DIR) + "/sailtraj collocate " + args + " > " + log + " 2>&1";
+  CliRun r;
+  const int status = std::system(cmd.c_str());
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(log);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.out = ss.str();
+  return r;
+}
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("sailtraj_cli_collocate_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+TEST(IvpCollocation, LyapunovPeriodLibrary) {
+  IvpCollocationOptions o;
+  o.x0 = kX0;
+  o.tf = kPeriod;
+  o.segments = 40;
+  const IvpCollocationResult r = CollocateIvp(o);
+  ASSERT_TRUE(r.converged) << r.message;
+  SailOffSteering off;
+  // Must-show: 1e-8 after one period (measured 3e-9: the 1e-10 defect tolerance amplified
+  // by the orbit's instability, not the discretisation error, which is ~1e-13 here).
+  EXPECT_LT((r.FinalState() - Reference(o.model, off, kPeriod)).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LE(r.solution.summary.iterations, 3);
+  EXPECT_TRUE(r.solution.summary.converged);
+}
+
+TEST(IvpCollocation, SailArcWithRefinement) {
+  IvpCollocationOptions o;
+  o.x0 = kX0;
+  o.tf = 2.0;
+  o.model.a0 = 0.1;
+  o.model.theta_s0 = 0.5;
+  o.steering = "cone-clock:35.26,90";
+  o.segments = 30;
+  o.refine = 1;
+  o.solver.constraint_tolerance = 1e-12;
+  const IvpCollocationResult r = CollocateIvp(o);
+  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_EQ(r.solves.size(), 2u);
+  ConeClockSteering law(35.26 * kDegToRad, 90 * kDegToRad);
+  // Tolerance 1e-12 on the defects, 2 TU of a milder arc: ~1e-10 in the final state.
+  EXPECT_LT((r.FinalState() - Reference(o.model, law, o.tf)).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(CliCollocate, LyapunovPeriodWritesSolution) {
+  const std::string path = TempPath("lyapunov.json");
+  std::filesystem::remove(path);
+  const CliRun r = Sailtraj(std::string("--state ") + kStateFlag +
+                         " --t0 0 --tf 3.532526939851 --segments 40 --out " + path);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("converged"), std::string::npos) << r.out;
+  const Solution s = ReadSolutionFile(path);
+  ASSERT_EQ(s.phases.size(), 1u);
+  EXPECT_EQ(s.phases[0].t.size(), 41u);
+  EXPECT_FALSE(s.phases[0].sail_on());
+  EXPECT_TRUE(s.summary.converged);
+  EXPECT_LE(s.summary.max_constraint, 1e-10);
+  SailOffSteering off;
+  EXPECT_LT((s.phases[0].x.back() - Reference(SailModel(), off, kPeriod)).cwiseAbs().maxCoeff(),
+            1e-8);  // must-show (as above)
+  std::filesystem::remove(path);
+}
+
+TEST(CliCollocate, VerboseRefineAndSail) {
+  const std::string path = TempPath("sail.json");
+  const CliRun r = Sailtraj(std::string("--state ") + kStateFlag +
+                         " --t0 0 --tf 2 --a0 0.1 --theta-s0 0.5 --steering cone-clock:35.26,90"
+                         " --segments 30 --refine 1 --verbose --out " + path);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("solve after refinement 1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("iter"), std::string::npos) << r.out;  // the per-iteration table
+  const Solution s = ReadSolutionFile(path);
+  EXPECT_TRUE(s.phases[0].sail_on());
+  EXPECT_EQ(s.model.a0, 0.1);
+  std::filesystem::remove(path);
+}
+
+TEST(CliCollocate, BadInputExitsTwoNamingTheFlag) {
+  const std::string path = TempPath("bad.json");
+  std::filesystem::remove(path);
+  const std::string base = std::string("--state ") + kStateFlag + " --t0 0 --tf 1 --out " + path;
+  struct Case {
+    std::string args, needle;
+  } cases[] = {
+      {base + " --segments 0", "--segments"},
+      {base + " --segments 2.5", "--segments"},
+      {base + " --segments 10 --refine -1", "--refine"},
+      {base + " --segments 10 --steering losl", "--steering"},
+      {base + " --segments 10 --steering cone-clock:35", "--steering"},
+      {base + " --segments 10 --a0 -0.1", "--a0"},
+      {base + " --segments 10 --tf -1", "--tf"},
+      {"--state 1,2,3 --t0 0 --tf 1 --segments 4 --out " + path, "--state"},
+      {base + " --segments 10 --linear-solver lapack", "--linear-solver"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = Sailtraj(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.needle), std::string::npos) << c.args << "\n" << r.out;
+    EXPECT_FALSE(std::filesystem::exists(path)) << c.args;
+  }
+}
+
+TEST(CliCollocate, NoConvergenceExitsOneWithoutFile) {
+  const std::string path = TempPath("fail.json");
+  std::filesystem::remove(path);
+  // A tolerance below rounding (defects are O(1e-16) at best) cannot be met.
+  const CliRun r = Sailtraj(std::string("--state ") + kStateFlag +
+                            " --t0 0 --tf 3 --segments 10 --tolerance 1e-25 --out " + path);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("no solution written"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+}  // namespace
+}  // namespace sailtraj

@@ -323,14 +323,26 @@ TEST(PropagateSail, ForwardThenBackwardReturnsToStart) {
   m.a0 = 0.1;
   const ConeClockSteering steer(35.0 * kDegToRad, 20.0 * kDegToRad);
   const State6d x0 = LyapunovState(kLyapunov[1]);
-  const SailTrajectory f = PropagateSail(m, steer, 0.3, x0, 5.3, {}, PropagatorOptions{});
+  PropagatorOptions o;
+  o.rtol = o.atol = 1e-13;
+  const SailTrajectory f = PropagateSail(m, steer, 0.3, x0, 5.3, {}, o);
   ASSERT_EQ(f.status, PropagationStatus::kReachedFinalTime);
-  const SailTrajectory b = PropagateSail(m, steer, 5.3, f.x.back(), 0.3, {}, PropagatorOptions{});
+  const SailTrajectory b = PropagateSail(m, steer, 5.3, f.x.back(), 0.3, {}, o);
   ASSERT_EQ(b.status, PropagationStatus::kReachedFinalTime);
   EXPECT_EQ(b.t.back(), 0.3);
-  // The orbit amplifies errors by ~1e3 per period (REFERENCE.md); over 5 TU and back with
-  // rtol 1e-12 the round trip stays below 1e-10.
+  // Errors are amplified along the unstable arc (REFERENCE.md: ~1e3 per period). Measured
+  // round trips: 2.6e-11 at rtol 1e-12, 2.3e-12 at 1e-13, so 1e-10 has a margin of 40.
   EXPECT_LT((b.x.back() - x0).norm(), 1e-10);
+  // Ballistic, 5 TU from the same state: more amplification (1.4e-9 at rtol 1e-12,
+  // 1.3e-10 at 1e-13, 1.4e-11 at 1e-14, measured): rtol 1e-14 for the same bound.
+  {
+    PropagatorOptions t14;
+    t14.rtol = t14.atol = 1e-14;
+    const SailModel m0;
+    const SailTrajectory f0 = PropagateSail(m0, SailOffSteering(), 0.0, x0, 5.0, {}, t14);
+    const SailTrajectory b0 = PropagateSail(m0, SailOffSteering(), 5.0, f0.x.back(), 0.0, {}, t14);
+    EXPECT_LT((b0.x.back() - x0).norm(), 1e-10);
+  }
   // The recorded normal is the steering law's, rotated into SYN: unit length, and its
   // SSF x-component equals cos(cone).
   for (size_t i = 0; i < f.t.size(); i += 7) {

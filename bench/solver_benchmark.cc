@@ -1,7 +1,8 @@
 // Cost of one minimum-norm Gauss-Newton step (paper Eq. 54) per backend on synthetic Jacobians
 // with the transcription's block structure (solver/synthetic_jacobian.h, paper density 0.57):
 // J J^T formation, symbolic analysis, numeric factorization and solve, timed separately.
-// Run: build/bench/solver_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only
+// Run: OMP_NUM_THREADS=1 build/bench/solver_benchmark --benchmark_repetitions=5
+//      --benchmark_report_aggregates_only=true (CPU time is the robust figure on a shared box)
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -36,13 +37,13 @@ SparseMatrixd Revalued(const SparseMatrixd& j) {
   return out;
 }
 
-// One Gauss-Newton linear step per iteration: Factorize (J J^T values + numeric) and Solve.
-// Counters split the time (ms per iteration) using the solver's own timers.
-void BM_Step(benchmark::State& state, LinearSolverType type) {
+// Numeric part of one Gauss-Newton linear step: Factorize = J J^T values (or J^T for SPQR)
+// + numeric factorization, alternating two value sets of one pattern as iterations do. The
+// counters split the wall time with the solver's own timers.
+void BM_Factorize(benchmark::State& state, LinearSolverType type) {
   const int segments = static_cast<int>(state.range(0));
   const SparseMatrixd j0 = Jacobian(segments, 1);
   const SparseMatrixd j1 = Revalued(j0);
-  const Eigen::VectorXd f = Rhs(static_cast<int>(j0.rows()));
   auto solver = CreateMinNormLinearSolver(type);
   std::string message;
   if (solver->Analyze(j0, &message) != LinearSolverStatus::kSuccess) {
@@ -50,25 +51,42 @@ void BM_Step(benchmark::State& state, LinearSolverType type) {
     return;
   }
   const LinearSolverStatistics before = solver->statistics();
-  Eigen::VectorXd dx;
   int k = 0;
   for (auto _ : state) {
     const SparseMatrixd& j = (k++ % 2 == 0) ? j0 : j1;
-    if (solver->Factorize(j, &message) != LinearSolverStatus::kSuccess ||
-        solver->Solve(f, &dx, &message) != LinearSolverStatus::kSuccess) {
+    if (solver->Factorize(j, &message) != LinearSolverStatus::kSuccess) {
+      state.SkipWithError(message.c_str());
+      return;
+    }
+  }
+  const LinearSolverStatistics& after = solver->statistics();
+  const double n = static_cast<double>(state.iterations());
+  state.counters["normal_wall_ms"] =
+      1e3 * (after.time_normal_matrix - before.time_normal_matrix) / n;
+  state.counters["numeric_wall_ms"] = 1e3 * (after.time_numeric - before.time_numeric) / n;
+  state.counters["rows"] = static_cast<double>(j0.rows());
+  state.counters["nnz"] = static_cast<double>(j0.nonZeros());
+}
+
+// Solve with a fixed factorization: triangular solves (or Q, R^T for SPQR) and -J^T y.
+void BM_Solve(benchmark::State& state, LinearSolverType type) {
+  const int segments = static_cast<int>(state.range(0));
+  const SparseMatrixd j = Jacobian(segments, 1);
+  const Eigen::VectorXd f = Rhs(static_cast<int>(j.rows()));
+  auto solver = CreateMinNormLinearSolver(type);
+  std::string message;
+  if (solver->Factorize(j, &message) != LinearSolverStatus::kSuccess) {
+    state.SkipWithError(message.c_str());
+    return;
+  }
+  Eigen::VectorXd dx;
+  for (auto _ : state) {
+    if (solver->Solve(f, &dx, &message) != LinearSolverStatus::kSuccess) {
       state.SkipWithError(message.c_str());
       return;
     }
     benchmark::DoNotOptimize(dx.data());
   }
-  const LinearSolverStatistics& after = solver->statistics();
-  const double n = static_cast<double>(state.iterations());
-  state.counters["normal_ms"] = 1e3 * (after.time_normal_matrix - before.time_normal_matrix) / n;
-  state.counters["numeric_ms"] = 1e3 * (after.time_numeric - before.time_numeric) / n;
-  state.counters["solve_ms"] = 1e3 * (after.time_solve - before.time_solve) / n;
-  state.counters["symbolic_ms"] = 1e3 * before.time_symbolic;  // the one analysis of this run
-  state.counters["rows"] = static_cast<double>(j0.rows());
-  state.counters["nnz"] = static_cast<double>(j0.nonZeros());
 }
 
 // Symbolic analysis alone: a fresh solver each iteration (the cache would make it a no-op).
@@ -109,14 +127,20 @@ void BM_NormalMatrixEigenProduct(benchmark::State& state) {
 
 void Sizes(benchmark::internal::Benchmark* b) {
   for (int segments : {50, 100, 200, 400}) b->Arg(segments);
-  b->Unit(benchmark::kMillisecond);
+  b->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 }
 
-BENCHMARK_CAPTURE(BM_Step, umfpack, LinearSolverType::kUmfpack)->Apply(Sizes);
-BENCHMARK_CAPTURE(BM_Step, cholmod, LinearSolverType::kCholmod)->Apply(Sizes);
-BENCHMARK_CAPTURE(BM_Step, spqr, LinearSolverType::kSpqr)->Apply(Sizes);
+BENCHMARK_CAPTURE(BM_Factorize, umfpack, LinearSolverType::kUmfpack)->Apply(Sizes);
+BENCHMARK_CAPTURE(BM_Factorize, cholmod, LinearSolverType::kCholmod)->Apply(Sizes);
+BENCHMARK_CAPTURE(BM_Factorize, spqr, LinearSolverType::kSpqr)->Apply(Sizes);
 // Dense LLT is O(m^3): 50 segments only (1312 rows).
-BENCHMARK_CAPTURE(BM_Step, dense, LinearSolverType::kDense)->Arg(50)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Factorize, dense, LinearSolverType::kDense)
+    ->Arg(50)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(BM_Solve, umfpack, LinearSolverType::kUmfpack)->Apply(Sizes);
+BENCHMARK_CAPTURE(BM_Solve, cholmod, LinearSolverType::kCholmod)->Apply(Sizes);
+BENCHMARK_CAPTURE(BM_Solve, spqr, LinearSolverType::kSpqr)->Apply(Sizes);
 BENCHMARK_CAPTURE(BM_Symbolic, umfpack, LinearSolverType::kUmfpack)->Apply(Sizes);
 BENCHMARK_CAPTURE(BM_Symbolic, cholmod, LinearSolverType::kCholmod)->Apply(Sizes);
 BENCHMARK_CAPTURE(BM_Symbolic, spqr, LinearSolverType::kSpqr)->Apply(Sizes);

@@ -50,7 +50,7 @@ struct GaussNewtonOptions {
   // kIterationLimit after this many steps without converging.
   int max_iterations = 50;
   // Backend of the minimum-norm step (see sparse_linear_solver.h).
-  LinearSolverType linear_solver_type = LinearSolverType::kCholmod;
+  LinearSolverType linear_solver_type = LinearSolverType::kSpqr;
   LinearSolverOptions linear_solver_options;
   // false: always take alpha = alpha_max (plain Gauss-Newton).
   bool use_line_search = true;
@@ -89,7 +89,7 @@ struct GaussNewtonSummary {
   GaussNewtonTermination termination = GaussNewtonTermination::kNotRun;
   std::string message = "not run";
   // What was used.
-  LinearSolverType linear_solver_type = LinearSolverType::kCholmod;
+  LinearSolverType linear_solver_type = LinearSolverType::kSpqr;
   bool line_search_used = false;
   int num_variables = -1;
   int num_constraints = -1;

@@ -54,6 +54,26 @@ LinearSolverStatus MinNormSolverBase::Factorize(const SparseMatrixd& jacobian,
     }
   }
   std::copy(values, values + nnz, jacobian_.valuePtr());
+  const int rows = static_cast<int>(jacobian_.rows());
+  row_scale_.setOnes(rows);
+  if (options_.equilibrate_rows) {
+    // D J with D = diag(1 / ||J_i||): the same minimum-norm step for D F (Eq. 54).
+    Eigen::VectorXd row_norm2 = Eigen::VectorXd::Zero(rows);
+    const int* inner = jacobian_.innerIndexPtr();
+    double* scaled = jacobian_.valuePtr();
+    for (int p = 0; p < nnz; ++p) row_norm2[inner[p]] += scaled[p] * scaled[p];
+    for (int i = 0; i < rows; ++i) {
+      if (!(row_norm2[i] > 0.0)) {
+        if (message != nullptr) {
+          *message = ToString(type()) + ": row " + std::to_string(i) +
+                     " of J is zero (that constraint does not depend on X here)";
+        }
+        return LinearSolverStatus::kSingular;
+      }
+      row_scale_[i] = 1.0 / std::sqrt(row_norm2[i]);
+    }
+    for (int p = 0; p < nnz; ++p) scaled[p] *= row_scale_[inner[p]];
+  }
   const double start = WallTimeSeconds();
   const double normal_before = stats_.time_normal_matrix;
   const LinearSolverStatus status = DoFactorize(message);
@@ -81,7 +101,8 @@ LinearSolverStatus MinNormSolverBase::Solve(const Eigen::VectorXd& f, Eigen::Vec
     return LinearSolverStatus::kNonFinite;
   }
   const double start = WallTimeSeconds();
-  LinearSolverStatus status = DoSolve(f, dx, message);
+  scaled_f_ = f.cwiseProduct(row_scale_);
+  LinearSolverStatus status = DoSolve(scaled_f_, dx, message);
   if (status == LinearSolverStatus::kSuccess && !dx->allFinite()) {
     if (message != nullptr) *message = ToString(type()) + ": step is not finite";
     status = LinearSolverStatus::kNonFinite;

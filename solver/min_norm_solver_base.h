@@ -27,7 +27,7 @@ class MinNormSolverBase : public MinNormLinearSolver {
   // finite). Time spent forming J J^T is added to stats_.time_normal_matrix by
   // the backend.
   virtual LinearSolverStatus DoFactorize(std::string* message) = 0;
-  // dx = -J^T (J J^T)^{-1} f with the current factorization.
+  // dx = -J^T (J J^T)^{-1} f with the current factorization (J and f row-scaled alike).
   virtual LinearSolverStatus DoSolve(const Eigen::VectorXd& f, Eigen::VectorXd* dx,
                                      std::string* message) = 0;
   // dx = -J^T y with jacobian_'s values.
@@ -35,9 +35,12 @@ class MinNormSolverBase : public MinNormLinearSolver {
 
   LinearSolverOptions options_;
   LinearSolverStatistics stats_;
-  SparseMatrixd jacobian_;  // analysed pattern; values of the last Factorize
+  // Analysed pattern; values of the last Factorize, rows scaled by row_scale_.
+  SparseMatrixd jacobian_;
+  Eigen::VectorXd row_scale_;  // 1 / ||row i of J||_2 (all ones without equilibration)
 
  private:
+  Eigen::VectorXd scaled_f_;
   bool analyzed_ = false;
   bool factorized_ = false;
 };

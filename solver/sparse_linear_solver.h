@@ -40,6 +40,11 @@ struct LinearSolverOptions {
   // (UMFPACK Info[UMFPACK_RCOND], cholmod_rcond, Eigen LLT::rcond) is below this. SPQR
   // instead uses its own rank detection (default tolerance) on J^T.
   double min_reciprocal_condition = 1e-15;
+  // Scale each row of J (and entry of F) to unit 2-norm before factorizing. The minimum-norm
+  // step is invariant under row scaling, so this only improves the conditioning of J J^T and
+  // makes the rcond test and SPQR's rank tolerance independent of the constraints' units.
+  // A zero row of J is then reported as kSingular naming the row.
+  bool equilibrate_rows = true;
   // UMFPACK only: force UMFPACK_STRATEGY_SYMMETRIC (false = UMFPACK_STRATEGY_AUTO).
   bool umfpack_symmetric_strategy = false;
   // Returns false and names the field and value in *message when a field is out of range.

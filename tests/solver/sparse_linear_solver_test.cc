@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/SVD>
+#include <cmath>
 #include <limits>
 #include <random>
 
@@ -153,6 +154,26 @@ TEST_P(BackendTest, SecondFactorizeReusesAnalysis) {
   const double cond3 = Condition(j3);
   const Eigen::VectorXd expected3 = PseudoInverseStep(j3, f3);
   EXPECT_LE((dx - expected3).norm() / expected3.norm(), 100.0 * cond3 * cond3 * kEps);
+}
+
+TEST_P(BackendTest, RowScalingDoesNotChangeTheStep) {
+  // Constraints in wildly different units: rows scaled by 1e-6 .. 1e6 (J J^T spans 1e24).
+  const SparseMatrixd j = MakeSyntheticTranscriptionJacobian(3, 0.57, 18);
+  const Eigen::VectorXd f = RandomVector(static_cast<int>(j.rows()), 19);
+  Eigen::VectorXd scale(j.rows());
+  for (int i = 0; i < j.rows(); ++i) scale[i] = std::pow(10.0, (i % 13) - 6.0);
+  const SparseMatrixd scaled_j = scale.asDiagonal() * j;
+  const Eigen::VectorXd scaled_f = scale.cwiseProduct(f);
+  auto solver = CreateMinNormLinearSolver(GetParam());
+  std::string message;
+  Eigen::VectorXd dx;
+  ASSERT_EQ(solver->Factorize(scaled_j, &message), LinearSolverStatus::kSuccess) << message;
+  ASSERT_EQ(solver->Solve(scaled_f, &dx, &message), LinearSolverStatus::kSuccess) << message;
+  // The minimum-norm solution of D J dx = -D f is that of J dx = -f; equilibration recovers
+  // the unscaled problem up to the rounding of the scaling (powers of ten: ~1 ulp per entry).
+  const Eigen::VectorXd expected = PseudoInverseStep(j, f);
+  const double cond = Condition(j);
+  EXPECT_LE((dx - expected).norm() / expected.norm(), 100.0 * cond * cond * kEps);
 }
 
 TEST_P(BackendTest, DuplicateRowIsSingular) {

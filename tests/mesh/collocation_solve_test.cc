@@ -211,5 +211,64 @@ TEST(CollocationSolve, SailOffThenSailOnPhases) {
   EXPECT_GT((g.x.back() - b.x.back()).cwiseAbs().maxCoeff(), 1e-3);
 }
 
+
+TEST(CollocationSolve, FreeControlWithPathConstraintsReproducesItsOwnControl) {
+  // Underdetermined (minimum-norm Gauss-Newton) problem: free control with all path
+  // constraints, initial state fixed and the final state moved 1e-4 DU away from where the
+  // guess's fixed law ends. The solution's control history (u_i, udot_i) is then flown by
+  // DOP853 through TabulatedSteering (lib/, an independent implementation of Eq. 31): the
+  // propagated final state must land on the target.
+  SailModel m;
+  m.a0 = kDefaultA0;
+  m.theta_s0 = 0.5;
+  const double tf = 2.0;
+  const Vec3d n0 = ConeClockToSsf(35.26 * kDegToRad, 1.2);
+  ConeClockSteering law(35.26 * kDegToRad, 1.2);
+  const SailTrajectory g = Propagate(m, law, 0.0, kLyapunovX0, tf, 1e-10);
+  State6d target = g.x.back();
+  target(0) += 1e-4;
+  target(2) -= 1e-4;
+  TranscriptionSpec spec;
+  spec.model = m;
+  PhaseSpec ph;
+  ph.t = Linspace(0.0, tf, 49);
+  ph.control = ControlMode::kFree;  // default path options: all 8 constraints
+  spec.phases = {ph};
+  spec.point_constraints.push_back({{0, 0}, std::make_shared<FixedStateConstraint>(kLyapunovX0)});
+  spec.point_constraints.push_back({{0, -1}, std::make_shared<FixedStateConstraint>(target)});
+  Transcription tr(spec);
+  ASSERT_EQ(tr.NumSlacks(0), 4);
+  // A slowly turning guess control (udot != 0 keeps |udot| differentiable).
+  Eigen::VectorXd X = tr.InitialGuess(DenseStateFunction(g), [&](double t) {
+    return Vec3d(n0 + Vec3d(0.0, 0.01 * t, 0.0));
+  });
+  GaussNewtonOptions opt;
+  opt.constraint_tolerance = 1e-12;
+  const GaussNewtonSummary s = Solve(tr, opt, &X);
+  ASSERT_TRUE(s.converged()) << s.FullReport();
+  EXPECT_LT(tr.NumConstraints(), tr.NumVariables());
+  std::vector<double> t;
+  std::vector<Vec3d> u, udot;
+  for (int i = 0; i < tr.NumNodes(0); ++i) {
+    t.push_back(tr.time(0, i));
+    u.push_back(tr.control(X, 0, i));
+    if (i + 1 == tr.NumNodes(0)) break;  // u_n has no path constraints (Eq. 50 count)
+    EXPECT_NEAR(u.back().norm(), 1.0, 1e-12);  // Eq. 39 holds (tolerance 1e-12)
+    EXPECT_GE(u.back()(0), -1e-12);            // Eq. 38 through its slack
+    udot.push_back(tr.control_rate(X, 0, i));
+  }
+  TabulatedSteering table(t, u, udot);
+  // Segment by segment: udot jumps at the nodes, and DOP853 steps must not straddle a kink.
+  State6d flown = kLyapunovX0;
+  for (size_t i = 0; i + 1 < t.size(); ++i)
+    flown = Propagate(m, table, t[i], flown, t[i + 1], 1e-13).x.back();
+  // Measured discretisation error of the flown control: 1.9e-6 with 12 segments, 1.3e-9
+  // with 24 (ratio 2^10.5), below 1e-11 with 48; the defects are met to 1e-12.
+  RecordProperty("flown_error", std::to_string((flown - target).cwiseAbs().maxCoeff() * 1e12) +
+                                    "e-12");
+  EXPECT_LT((flown - target).cwiseAbs().maxCoeff(), 1e-10)
+      << (flown - target).transpose() << "\n" << s.BriefReport();
+}
+
 }  // namespace
 }  // namespace sailtraj

@@ -190,7 +190,8 @@ void RegisterFamilyCommand(CLI::App& app, int* exit_code) {
   sub->add_option("--z0-min", args->z0_min, "natural family: first tip height [DU] (0.02)");
   sub->add_option("--z0-max", args->z0_max, "natural family: last tip height [DU] (0.7)");
   sub->add_option("--alpha-deg", args->alpha_deg, "sail family: pitch angle [deg] (-35.26)");
-  sub->add_option("--theta-s0", args->theta_s0, "sail family: Sun angle at the tip, pi (default) or 0");
+  sub->add_option("--theta-s0", args->theta_s0,
+                  "sail family: Sun angle at the tip [rad], pi (default) or 0");
   sub->add_option("--max-step", args->max_step, "largest continuation step");
   sub->add_option("--min-step", args->min_step,
                   "smallest continuation step before giving up (exit 1)");

@@ -98,7 +98,8 @@ std::string ContinuationResult::BriefReport() const {
   os << ToString(status) << ": " << members.size() << " members, " << accepted_steps
      << " accepted / " << rejected_steps << " rejected steps, " << total_iterations
      << " Gauss-Newton iterations";
-  if (!parameters.empty()) os << ", parameter " << parameters.front() << " -> " << parameters.back();
+  if (!parameters.empty())
+    os << ", parameter " << parameters.front() << " -> " << parameters.back();
   if (!ok()) os << " (" << message << ")";
   return os.str();
 }

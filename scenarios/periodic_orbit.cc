@@ -459,6 +459,45 @@ OrbitAnalysis AnalyzeOrbit(const PeriodicOrbit& orbit, const ShootingOptions& op
     a.min_moon_distance =
         std::min(a.min_moon_distance, MoonDistance<double>(p.model.mu, x[j].head<3>()));
   }
+  // Refine each sampled local minimum of the Moon distance by golden-section search over the
+  // two neighbouring intervals, propagating from the sample before it.
+  {
+    std::vector<double> d(samples + 1);
+    for (int j = 0; j <= samples; ++j) d[j] = MoonDistance<double>(p.model.mu, x[j].head<3>());
+    for (int j = 0; j < samples; ++j) {
+      const int jm = (j == 0) ? samples - 1 : j - 1, jp = j + 1;
+      if (!(d[j] <= d[jm] && d[j] <= d[jp])) continue;
+      const double ta = (j == 0) ? t[samples - 1] - period : t[jm];
+      const State6d& xa = x[jm];
+      const double t_base = (j == 0) ? t[samples - 1] : t[jm];
+      auto dist = [&](double tt) {
+        const SailTrajectory r = PropagateSail(p.model, steering, t_base, xa, t_base + (tt - ta),
+                                               {}, options.propagator);
+        if (r.status != PropagationStatus::kReachedFinalTime) return d[j];
+        return MoonDistance<double>(p.model.mu, r.x.back().head<3>());
+      };
+      constexpr double kGolden = 0.6180339887498949;
+      double lo = ta, hi = t[jp];
+      double c1 = hi - kGolden * (hi - lo), c2 = lo + kGolden * (hi - lo);
+      double f1 = dist(c1), f2 = dist(c2);
+      for (int it = 0; it < 40; ++it) {
+        if (f1 < f2) {
+          hi = c2;
+          c2 = c1;
+          f2 = f1;
+          c1 = hi - kGolden * (hi - lo);
+          f1 = dist(c1);
+        } else {
+          lo = c1;
+          c1 = c2;
+          f1 = f2;
+          c2 = lo + kGolden * (hi - lo);
+          f2 = dist(c2);
+        }
+      }
+      a.min_moon_distance = std::min({a.min_moon_distance, f1, f2});
+    }
+  }
   if (t_out) *t_out = std::move(t);
   if (x_out) *x_out = std::move(x);
   a.ok = true;

@@ -132,7 +132,8 @@ struct OrbitAnalysis {
   std::vector<double> stability_indices;
   double periodicity_error = -1;  // max|x(T) - x(0)| propagated once round from the tip
   double continuity_error = -1;   // max mismatch between consecutive full-period arcs
-  double min_moon_distance = -1;  // over the tabulated states [DU]
+  double min_moon_distance = -1;  // closest approach over the period (sampled minima refined
+                                  // by golden-section search) [DU]
 };
 // Tabulates the orbit over [0, T] with `samples` + 1 states (re-starting from the mirrored
 // shooting nodes so that every state is accurate) and analyses it. t and x receive the table.

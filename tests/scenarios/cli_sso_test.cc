@@ -86,9 +86,10 @@ TEST(CliSso, BadInputExits2NamingTheFlag) {
     const char* args;
     const char* flag;
   };
-  for (const Case& c : {Case{"--a0 -0.1", "--a0"}, Case{"--a0 abc", "--a0"},
-                        Case{"--theta-s0 1.0", "--theta-s0"}, Case{"--alpha-deg 120", "--alpha-deg"},
-                        Case{"--periods 1.5", "--periods"}, Case{"--samples 10", "--samples"}}) {
+  for (const Case& c :
+       {Case{"--a0 -0.1", "--a0"}, Case{"--a0 abc", "--a0"}, Case{"--theta-s0 1.0", "--theta-s0"},
+        Case{"--alpha-deg 120", "--alpha-deg"}, Case{"--periods 1.5", "--periods"},
+        Case{"--samples 10", "--samples"}}) {
     const CliRun r = Sailtraj(std::string("sso ") + c.args + " --out " + path);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
     EXPECT_TRUE(Has(r.output, c.flag)) << r.output;

@@ -178,6 +178,24 @@ TEST(Sso, DefaultSunPhaseReproducesThePapersLoslMapFeatures) {
   EXPECT_NE(ComputeLoslMapSample(other.table, 96, lo).stop, LoslStop::kEarthDistance);
 }
 
+TEST(Sso, MinimumMoonDistanceMatchesBruteForceSampling) {
+  // The refined closest approach (400 samples + golden section) against the plain minimum of
+  // an 8000-sample table: 8000 samples leave at most ~(0.3 DU/TU * T/8000)^2 / (2 r) ~ 1e-7 DU,
+  // so the two agree to 1e-6 DU (0.4 km), and the refined one is never larger.
+  const SsoResult& r = Sso(std::numbers::pi);
+  ASSERT_TRUE(r.ok) << r.message;
+  std::vector<double> t;
+  std::vector<State6d> x;
+  SsoOptions o;
+  const OrbitAnalysis dense = AnalyzeOrbit(r.orbit, o.shooting, 8000, &t, &x);
+  ASSERT_TRUE(dense.ok) << dense.message;
+  double brute = 1e9;
+  for (const State6d& s : x)
+    brute = std::min(brute, MoonDistance<double>(kMuEarthMoon, s.head<3>()));
+  EXPECT_LE(r.analysis.min_moon_distance, brute + 1e-12);
+  EXPECT_NEAR(r.analysis.min_moon_distance, brute, 1e-6);
+}
+
 TEST(Sso, BadOptionsThrowNamingTheField) {
   SsoOptions o;
   o.theta_s0 = 1.0;

@@ -7,6 +7,7 @@
 
 #include "lib/frames.h"
 #include "lib/steering_law.h"
+#include "mesh/mesh_refiner.h"
 #include "mesh/point_constraints.h"
 #include "mesh/trajectory_guess.h"
 
@@ -32,6 +33,13 @@ struct Problem {
     return s;
   }
   void Rebuild() { tr = std::make_unique<Transcription>(spec); }
+  Problem Copy() const {
+    Problem q;
+    q.spec = spec;
+    q.tr = std::make_unique<Transcription>(*tr);
+    q.X = X;
+    return q;
+  }
 };
 
 PathConstraintOptions SailPath(const TransferOptions& o) {
@@ -100,6 +108,8 @@ std::string TransferOptions::Validate() const {
   if (!(max_rotation_rate_deg_per_day > 0))
     return bad("max_rotation_rate_deg_per_day", max_rotation_rate_deg_per_day);
   if (max_segments < 10) return bad("max_segments", max_segments);
+  if (heo_steps < 1) return bad("heo_steps", heo_steps);
+  if (max_step_halvings < 0) return bad("max_step_halvings", max_step_halvings);
   std::string msg;
   if (!solver.Validate(&msg)) return "solver." + msg;
   return "";
@@ -207,23 +217,93 @@ class Designer {
     return true;
   }
 
-  // Equidistributes the mesh of the current (converged) solution. Placeholder until the mesh
-  // refiner is wired in: keeps the mesh.
-  bool Refine() { return true; }
+  // Equidistributes the error over the same number of segments (paper Sec. 6, 7.2): the
+  // refined transcription keeps the blocks and the shared point constraints.
+  bool Refine() {
+    MeshRefinerOptions ro;
+    ro.num_segments = std::min(pb_.Segments(), o_.max_segments);
+    ro.max_segments = o_.max_segments;
+    ro.min_segments_per_phase = 3;
+    try {
+      RefinedMesh rm = RefineMesh(*pb_.tr, pb_.X, ro);
+      pb_.tr = std::move(rm.transcription);
+      pb_.X = std::move(rm.guess);
+      pb_.spec = pb_.tr->spec();
+    } catch (const std::exception& e) {
+      r_.reason = std::string("mesh refinement: ") + e.what();
+      return false;
+    }
+    return true;
+  }
+
+  // Continuation of one target from `from` to `to` in `nsteps` nominal steps (paper Sec. 7.2).
+  // Each converged step is followed by the stage's trim (perigee stage) and a mesh
+  // refinement; a step that does not converge is retried from the last converged solution
+  // with half the step (at most max_step_halvings times in the stage; the step grows back
+  // after two successes). Ends with a converged solve on the final mesh.
+  bool Continue(const std::string& stage, double from, double to, int nsteps,
+                const std::function<void(double)>& set_target, bool trim,
+                GaussNewtonSummary* s) {
+    const double nominal = (to - from) / nsteps;
+    double step = nominal, done = from;
+    int k = 0, halvings = 0, streak = 0;
+    Problem saved = pb_.Copy();
+    while (done != to) {
+      const double next = std::abs(to - done) <= std::abs(step) * (1 + 1e-12) ? to : done + step;
+      set_target(next);
+      if (!Solve(stage, ++k, next, s)) {
+        if (++halvings > o_.max_step_halvings)
+          return Fail(StepFailure(stage, k, nsteps, *s) + " (after " +
+                      std::to_string(halvings - 1) + " step halvings)");
+        pb_ = saved.Copy();
+        step *= 0.5;
+        streak = 0;
+        continue;
+      }
+      done = next;
+      saved = pb_.Copy();
+      if (++streak >= 2 && std::abs(step) < std::abs(nominal)) {
+        step *= 2;
+        streak = 0;
+      }
+      if (trim && !TrimToGeo(k)) return false;
+      if (o_.refine_mesh && !Refine()) return false;
+    }
+    if (!(o_.refine_mesh || trim)) return true;
+    // Converged solution on the final (refined, trimmed) mesh; trimming moves the start a
+    // little, so trim and solve until it stays at GEO altitude.
+    for (int round = 0; round < 3; ++round) {
+      if (!Solve(stage, k, to, s)) return Fail(StepFailure(stage, k, nsteps, *s));
+      if (!trim || (DepartureMissKm() <= o_.trim_tolerance_km && DepartureOutbound())) return true;
+      if (!TrimToGeo(k)) return false;
+    }
+    return Fail(stage + ": the departure does not stay at GEO altitude after trimming");
+  }
+
+  bool DepartureOutbound() const {
+    const State6d x = DepartureState();
+    return (x(0) + pb_.spec.model.mu) * x(3) + x(1) * x(4) + x(2) * x(5) > 0;
+  }
+
+  double DepartureMissKm() const {
+    return std::abs(EarthDistance<double>(pb_.spec.model.mu, DepartureState().head<3>()) *
+                        kLengthUnitKm - kGeoRadiusKm);
+  }
 
   bool GeoStage() {
-    const double d0 = departure_distance_->distance();
-    const double d_geo = KmToDu(kGeoRadiusKm);
+    const double d0 = departure_distance_->distance() * kLengthUnitKm - kEarthRadiusKm;
     GaussNewtonSummary s;
-    for (int k = 1; k <= o_.geo_steps; ++k) {
-      const double d = d0 + (d_geo - d0) * k / o_.geo_steps;
-      departure_distance_->set_distance(d);
-      if (!Solve("geo", k, d * kLengthUnitKm - kEarthRadiusKm, &s))
-        return Fail(StepFailure("geo", k, o_.geo_steps, s));
-      if (o_.refine_mesh && !Refine()) return Fail("geo: mesh refinement failed");
+    auto set = [this](double alt_km) {
+      departure_distance_->set_distance(KmToDu(kEarthRadiusKm + alt_km));
+    };
+    if (!Continue("geo", d0, kGeoAltitudeKm, o_.geo_steps, set, false, &s)) return false;
+    // An inbound departure is moved through the perigee to the outbound crossing (TrimToGeo).
+    for (int round = 0; round < 3 && !DepartureOutbound(); ++round) {
+      if (!TrimToGeo(o_.geo_steps)) return false;
+      if (!Solve("geo", o_.geo_steps, kGeoAltitudeKm, &s))
+        return Fail(StepFailure("geo", o_.geo_steps, o_.geo_steps, s) + " (after trimming)");
     }
-    if (o_.refine_mesh && !Solve("geo", o_.geo_steps, kGeoAltitudeKm, &s))
-      return Fail(StepFailure("geo", o_.geo_steps, o_.geo_steps, s));
+    if (!DepartureOutbound()) return Fail("geo: the departure stays on the inbound leg");
     r_.geo = Snapshot(pb_, 0.0, s);
     Summarise(*r_.geo);
     return true;
@@ -249,33 +329,59 @@ class Designer {
   State6d DepartureState() const { return pb_.tr->state(pb_.X, 0, 0); }
   double DepartureTime() const { return pb_.tr->time(0, 0); }
 
-  // Moves the start of the ballistic phase to where the ballistic arc through the current
-  // departure state crosses the GEO radius (nearest crossing forward or backward), then
-  // rebuilds phase 0 on the new interval. True when nothing had to be done or it worked.
+  // The nearest time, scanning from the trajectory's start, at which the ballistic arc crosses
+  // the GEO radius outbound (|r13| = R_GEO with r13 . v > 0), located by bisection on the
+  // dense output; NaN when there is none.
+  double OutboundGeoCrossing(const SailTrajectory& tr) const {
+    const double mu = pb_.spec.model.mu, r_geo = KmToDu(kGeoRadiusKm);
+    auto f = [&](const State6d& x) { return EarthDistance<double>(mu, x.head<3>()) - r_geo; };
+    auto rdot = [&](const State6d& x) {
+      return (x(0) + mu) * x(3) + x(1) * x(4) + x(2) * x(5);
+    };
+    for (size_t k = 0; k + 1 < tr.t.size(); ++k) {
+      const double fa = f(tr.x[k]), fb = f(tr.x[k + 1]);
+      if ((fa > 0) == (fb > 0)) continue;
+      const DenseStep& d = tr.dense[k];
+      double a = tr.t[k], b = tr.t[k + 1];
+      const bool a_positive = fa > 0;
+      for (int it = 0; it < 100 && std::abs(b - a) > 1e-14; ++it) {
+        const double mid = 0.5 * (a + b);
+        ((f(d.Evaluate(mid).head<6>()) > 0) == a_positive ? a : b) = mid;
+      }
+      const double tc = 0.5 * (a + b);
+      if (rdot(d.Evaluate(tc).head<6>()) > 0) return tc;
+    }
+    return std::nan("");
+  }
+
+  // Moves the start of the ballistic phase to the outbound GEO crossing of the ballistic arc
+  // through the current departure state: a Soyuz HEO departure at GEO altitude is on the way
+  // up from perigee (an inbound start would fly through the parking orbit's perigee and the
+  // 3,000 km minimum altitude would block the perigee reduction). Outbound above GEO: the
+  // crossing is in the past; otherwise it is ahead, possibly beyond the perigee. Phase 0 is
+  // rebuilt on the new interval from the ballistic arc; phase 1 keeps its values.
   bool TrimToGeo(int step) {
     const SailModel& m = pb_.spec.model;
     const State6d x0 = DepartureState();
     const double t0 = DepartureTime();
     const double r0_km = EarthDistance<double>(m.mu, x0.head<3>()) * kLengthUnitKm;
-    if (std::abs(r0_km - kGeoRadiusKm) <= o_.trim_tolerance_km) return true;
-    const double t_deploy = pb_.tr->time(1, 0);
     const double rdot = (x0(0) + m.mu) * x0(3) + x0(1) * x0(4) + x0(2) * x0(5);
-    // Outbound above GEO or inbound below it: the crossing is in the past.
-    const bool backward = (rdot > 0) == (r0_km > kGeoRadiusKm);
+    if (std::abs(r0_km - kGeoRadiusKm) <= o_.trim_tolerance_km && rdot > 0) return true;
+    const double t_deploy = pb_.tr->time(1, 0);
+    const double span = t_deploy - t0;
+    const bool backward = rdot > 0 && r0_km > kGeoRadiusKm;
     PropagatorOptions po;
     po.rtol = po.atol = 1e-12;
-    const std::vector<StopEvent> geo = {{StopEventKind::kEarthAltitudeBelow, kGeoAltitudeKm}};
-    const double span = t_deploy - t0;  // never trim more than the ballistic phase
-    const SailTrajectory to_geo = PropagateSail(m, SailOffSteering(), t0, x0,
-                                                backward ? t0 - span : t0 + 0.9 * span, geo, po);
-    if (to_geo.status != PropagationStatus::kEvent)
-      return Fail("trim: no GEO crossing within the ballistic phase (departure at " +
-                  std::to_string(r0_km) + " km)");
-    const double t_new = to_geo.t.back();
+    const SailTrajectory search = PropagateSail(m, SailOffSteering(), t0, x0,
+                                                backward ? t0 - span : t0 + 0.9 * span, {}, po);
+    const double t_new = OutboundGeoCrossing(search);
+    if (!std::isfinite(t_new))
+      return Fail("trim: no outbound GEO crossing within the ballistic phase (departure at " +
+                  std::to_string(r0_km) + " km, " + (rdot > 0 ? "outbound" : "inbound") + ")");
     // Ballistic arc over the new phase: from the old start to the deployment, and back.
     const SailTrajectory fwd = PropagateSail(m, SailOffSteering(), t0, x0, t_deploy, {}, po);
     const auto fwd_state = DenseStateFunction(fwd);
-    const auto back_state = DenseStateFunction(to_geo);
+    const auto back_state = backward ? DenseStateFunction(search) : fwd_state;
     const Transcription old = *pb_.tr;
     const Eigen::VectorXd X_old = pb_.X;
     auto state = [&](double t) -> State6d {
@@ -287,6 +393,7 @@ class Designer {
     const int n0 = old.NumNodes(0);
     std::vector<double> t_ball(n0);
     for (int i = 0; i < n0; ++i) t_ball[i] = t_new + (t_deploy - t_new) * i / (n0 - 1);
+    t_ball.back() = t_deploy;
     pb_.spec.phases[0].t = t_ball;
     pb_.Rebuild();
     // Phase 1 keeps its exact values; phase 0 comes from the ballistic arc.
@@ -312,22 +419,9 @@ class Designer {
     perigee_ = std::make_shared<PerigeeAltitudeConstraint>(h0, 0.0);
     SetDepartureConstraints({perigee_});
     GaussNewtonSummary s;
-    for (int k = 1; k <= o_.perigee_steps; ++k) {
-      const double h = h0 + (o_.perigee_altitude_km - h0) * k / o_.perigee_steps;
-      perigee_->set_target_km(h);
-      if (!Solve("perigee", k, h, &s)) return Fail(StepFailure("perigee", k, o_.perigee_steps, s));
-      if (!TrimToGeo(k)) return false;
-      if (o_.refine_mesh && !Refine()) return Fail("perigee: mesh refinement failed");
-    }
-    // Final solve on the trimmed / refined mesh; trimming changes the departure a little, so
-    // trim and solve until the start stays at GEO altitude.
-    for (int round = 0; round < 3; ++round) {
-      if (!Solve("perigee", o_.perigee_steps, o_.perigee_altitude_km, &s))
-        return Fail(StepFailure("perigee", o_.perigee_steps, o_.perigee_steps, s));
-      const double r_km = EarthDistance<double>(m.mu, DepartureState().head<3>()) * kLengthUnitKm;
-      if (std::abs(r_km - kGeoRadiusKm) <= o_.trim_tolerance_km) break;
-      if (!TrimToGeo(o_.perigee_steps)) return false;
-    }
+    auto set = [this](double h_km) { perigee_->set_target_km(h_km); };
+    if (!Continue("perigee", h0, o_.perigee_altitude_km, o_.perigee_steps, set, true, &s))
+      return false;
     r_.perigee = Snapshot(pb_, 0.0, s);
     Summarise(*r_.perigee);
     return true;
@@ -348,20 +442,29 @@ class Designer {
     return best;
   }
 
+  // HEO stage (paper Sec. 7.3): phi_2,0 from the grid search, then the departure radius
+  // (GEO), inclination, argument of perigee and perigee altitude enforced together. The paper
+  // takes one step; sailtraj moves (i, argp) from the departure's values at that phi_2,0 to the
+  // targets in heo_steps steps with the same step control as the other stages.
   bool HeoStage() {
     const double phi20 = SearchPhi20();
+    const KeplerElements e0 = ElementsAt(pb_.spec.model, DepartureTime(), DepartureState(), phi20);
+    const double i_t = o_.inclination_deg * kDegToRad, w_t = o_.argp_deg * kDegToRad;
     auto radius = std::make_shared<EarthDistanceConstraint>(KmToDu(kGeoRadiusKm));
-    auto incl = std::make_shared<InclinationConstraint>(o_.inclination_deg * kDegToRad, phi20);
-    auto argp = std::make_shared<ArgPerigeeConstraint>(o_.argp_deg * kDegToRad, phi20);
+    auto incl = std::make_shared<InclinationConstraint>(e0.i, phi20);
+    // One row (atan2 form): the sin/cos pair is rank one in a single angle, so J J^T would
+    // be singular.
+    auto argp = std::make_shared<ArgPerigeeConstraint>(e0.argp, phi20, ArgPerigeeForm::kAtan2);
     perigee_->set_phi20(phi20);
     perigee_->set_target_km(o_.perigee_altitude_km);
     SetDepartureConstraints({radius, incl, argp, perigee_});
+    const double di = i_t - e0.i, dw = WrapPi(w_t - e0.argp);
+    auto set = [&](double lambda) {
+      incl->set_target(e0.i + lambda * di);
+      argp->set_target(e0.argp + lambda * dw);
+    };
     GaussNewtonSummary s;
-    if (!Solve("heo", 1, phi20 * kRadToDeg, &s)) return Fail(StepFailure("heo", 1, 1, s));
-    if (o_.refine_mesh) {
-      if (!Refine()) return Fail("heo: mesh refinement failed");
-      if (!Solve("heo", 1, phi20 * kRadToDeg, &s)) return Fail(StepFailure("heo", 1, 1, s));
-    }
+    if (!Continue("heo", 0.0, 1.0, o_.heo_steps, set, false, &s)) return false;
     r_.heo = Snapshot(pb_, phi20, s);
     Summarise(*r_.heo);
     return true;

@@ -29,6 +29,7 @@ struct TransferOptions {
   double min_moon_altitude_km = kMinMoonAltitudeKm;              // Eq. 44 [km]
   int geo_steps = 10;                       // departure radius -> GEO in this many steps
   int perigee_steps = 20;                   // perigee altitude -> target in this many steps
+  int heo_steps = 1;                        // (i, argp) -> HEO values in this many steps
   double perigee_altitude_km = kHeoPerigeeAltitudeKm;  // [km]
   double inclination_deg = kHeoInclinationDeg;         // ECI inclination of the HEO [deg]
   double argp_deg = kHeoArgPerigeeDeg;                 // ECI argument of perigee [deg]
@@ -39,10 +40,18 @@ struct TransferOptions {
   bool refine_mesh = true;                  // equidistribute the mesh after every step
   int max_segments = 1500;                  // refinement never exceeds this per phase
   bool stop_after_perigee = false;          // skip the HEO stage
-  GaussNewtonOptions solver;                // every step's Gauss-Newton solve
+  int max_step_halvings = 6;                // failed continuation steps retried per stage
+  GaussNewtonOptions solver = DefaultSolverOptions();  // every step's Gauss-Newton solve
   LoslArcOptions arc;                       // the backward LOSL propagation
   // Empty when valid, else a message naming the field and its value.
   std::string Validate() const;
+  // Gauss-Newton defaults for the transfer: 100 iterations (large min-norm steps near flybys
+  // make the line search take short steps for a while before converging quadratically).
+  static GaussNewtonOptions DefaultSolverOptions() {
+    GaussNewtonOptions g;
+    g.max_iterations = 100;
+    return g;
+  }
 };
 
 // One continuation step's solve.

@@ -402,12 +402,24 @@ void Transcription::EvalDefect(const BlockInfo& b, const T* in, T* out) const {
     if (ph.control == ControlMode::kFixed) return L.fixed_u[seg][k].template cast<T>();
     return Vec3<T>::Zero();
   };
+  // f at point k. The node times are constants, so the Sun-sail frame is evaluated in double
+  // once per point and the sail term of Eq. 10, a0 (n_x)^2 R n, is added here (the same
+  // expression as lib's SailAcceleration); this avoids complex cos/sin in the complex step.
+  std::array<Mat3d, 7> frame;
+  if (sail && spec_.model.a0 != 0.0)
+    for (int k = 0; k < 7; ++k) frame[k] = SunSailFrame<double>(spec_.model, t0 + g.tau[k] * dt);
+  auto dynamics = [&](int k, const State<T>& x) -> State<T> {
+    State<T> f = SailDynamics<T>(spec_.model, T(t0 + g.tau[k] * dt), x, Vec3<T>::Zero(), false);
+    if (sail && spec_.model.a0 != 0.0) {
+      const Vec3<T> n = control_at(k);
+      const Vec3<T> n_syn = frame[k].template cast<T>() * n;
+      f.template tail<3>() += (T(spec_.model.a0) * n(0) * n(0)) * n_syn;
+    }
+    return f;
+  };
   // Dynamics at the state points, then the states and defects at the defect points.
   std::array<State<T>, 4> fs;
-  for (int j = 0; j < 4; ++j) {
-    const int k = GaussLobatto7::kStatePoint[j];
-    fs[j] = SailDynamics<T>(spec_.model, T(t0 + g.tau[k] * dt), xs[j], control_at(k), sail);
-  }
+  for (int j = 0; j < 4; ++j) fs[j] = dynamics(GaussLobatto7::kStatePoint[j], xs[j]);
   const T dtt(dt);
   for (int d = 0; d < 3; ++d) {
     const int k = GaussLobatto7::kDefectPoint[d];
@@ -419,8 +431,7 @@ void Transcription::EvalDefect(const BlockInfo& b, const T* in, T* out) const {
       fsum += T(g.v[d][j]) * fs[j];
     }
     xd += dtt * fsum;
-    const State<T> fd = SailDynamics<T>(spec_.model, T(t0 + g.tau[k] * dt), xd, control_at(k),
-                                        sail);
+    const State<T> fd = dynamics(k, xd);
     State<T> wsum = T(g.w_self[d]) * fd;  // Eqs. 35-37
     for (int j = 0; j < 4; ++j) {
       zeta += T(g.b[d][j]) * xs[j];

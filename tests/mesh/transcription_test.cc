@@ -189,5 +189,51 @@ TEST(Transcription, RejectsBadSpecs) {
   EXPECT_THROW(Transcription{spec}, std::invalid_argument);
 }
 
+
+TEST(Transcription, RetargetingKeepsThePattern) {
+  // Continuation steps change targets and bounds between solves: residuals follow, the
+  // Jacobian pattern object stays the same.
+  TranscriptionSpec spec;
+  spec.model.a0 = kDefaultA0;
+  PhaseSpec ph;
+  ph.t = Linspace(0.0, 1.0, 4);
+  ph.control = ControlMode::kFree;
+  spec.phases = {ph};
+  auto dist = std::make_shared<EarthDistanceConstraint>(0.5);
+  spec.point_constraints.push_back({{0, 0}, dist});
+  Transcription tr(spec);
+  const SparseMatrixd pattern = tr.JacobianPattern();
+  State6d s0;
+  s0 << 0.3, 0.1, 0.0, 0.0, 1.0, 0.1;
+  Eigen::VectorXd X = tr.InitialGuess([&](double t) { return State6d(s0 + 0.01 * t * s0); },
+                                      [](double) { return Vec3d(1, 0.2, 0.1); });
+  Eigen::VectorXd f1, f2;
+  ASSERT_TRUE(tr.EvaluateResidual(X, &f1));
+  dist->set_distance(0.4);  // [DU]
+  tr.SetPathBounds(0, 1000.0, 5000.0, 10.0);
+  SailModel m = tr.model();
+  m.a0 = 0.05;
+  tr.set_model(m);
+  ASSERT_TRUE(tr.EvaluateResidual(X, &f2));
+  EXPECT_NEAR(f2[0] - f1[0], 0.1, 1e-15);  // |r13| - d: exactly the change of d
+  EXPECT_NE((f2 - f1).tail(f1.size() - 1).cwiseAbs().maxCoeff(), 0.0);  // bounds and a0
+  const SparseMatrixd& after = tr.JacobianPattern();
+  ASSERT_EQ(after.nonZeros(), pattern.nonZeros());
+  for (int k = 0; k < pattern.nonZeros(); ++k)
+    ASSERT_EQ(after.innerIndexPtr()[k], pattern.innerIndexPtr()[k]);
+  EXPECT_THROW(tr.SetPathBounds(0, 1000.0, 5000.0, -1.0), std::invalid_argument);
+}
+
+
+TEST(Transcription, ControlModeStringsRoundTrip) {
+  for (ControlMode m : {ControlMode::kNone, ControlMode::kFixed, ControlMode::kFree}) {
+    ControlMode back = ControlMode::kNone;
+    ASSERT_TRUE(FromString(ToString(m), &back)) << ToString(m);
+    EXPECT_EQ(back, m);
+  }
+  ControlMode m;
+  EXPECT_FALSE(FromString("losl", &m));
+}
+
 }  // namespace
 }  // namespace sailtraj

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <unistd.h>
 
 #include "scenarios/cli_commands.h"
 #include "scenarios/cli_util.h"
@@ -80,17 +81,20 @@ int RunLoslMap(const LoslMapArgs& a) {
               << (opt.transfer_a0 >= 0 ? opt.transfer_a0 : orbit.model.a0) << ", "
               << opt.max_days << " days backward, " << opt.jobs << " jobs\n";
   const auto start = std::chrono::steady_clock::now();
-  int last_percent = -1;
+  // A terminal gets one self-overwriting line per percent; a log gets a line per 10%.
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  const int granularity = tty ? 1 : 10;
+  int last_step = -1;
   const LoslMapProgress progress = [&](int done, int total) {
     if (a.quiet) return;
     const int percent = static_cast<int>(100.0 * done / total);
-    if (percent == last_percent && done != total) return;
-    last_percent = percent;
+    if (percent / granularity == last_step && done != total) return;
+    last_step = percent / granularity;
     const double s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::cerr << "\rlosl-map: " << done << "/" << total << " samples (" << percent << "%), "
-              << std::fixed << std::setprecision(1) << s << " s" << std::defaultfloat
-              << (done == total ? "\n" : "") << std::flush;
+    std::cerr << (tty ? "\r" : "") << "losl-map: " << done << "/" << total << " samples ("
+              << percent << "%), " << std::fixed << std::setprecision(1) << s << " s"
+              << std::defaultfloat << (tty && done != total ? "" : "\n") << std::flush;
   };
   const LoslMapResult map = ComputeLoslMap(orbit, opt, progress);
 
@@ -100,9 +104,8 @@ int RunLoslMap(const LoslMapArgs& a) {
   dist_file.Commit();
 
   const LoslMapSummary s = SummarizeLoslMap(map);
-  std::cout << std::fixed << std::setprecision(4);
   std::cout << "LOSL map: " << map.samples.size() << " arrival phases, " << opt.max_days
-            << " days, " << std::setprecision(1) << map.wall_seconds << " s on " << opt.jobs
+            << " days, " << std::fixed << std::setprecision(1) << map.wall_seconds << " s on " << opt.jobs
             << " jobs\n"
             << std::setprecision(4);
   for (LoslStop st : {LoslStop::kEarthAltitude, LoslStop::kEarthDistance, LoslStop::kMoonImpact,

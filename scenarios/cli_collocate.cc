@@ -18,7 +18,8 @@ namespace {
 
 struct CollocateArgs {
   std::string state, t0, tf, a0 = "0", theta_s0 = "0", steering = "off";
-  std::string segments, refine = "0", linear_solver = "cholmod", tolerance = "1e-10", out;
+  std::string segments, refine = "0", tolerance = "1e-12", out;
+  std::string linear_solver = ToString(GaussNewtonOptions().linear_solver_type);
   bool verbose = false;
 };
 
@@ -119,10 +120,12 @@ void RegisterCollocateCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   sub->add_option("--linear-solver", args->linear_solver,
                   "backend of the Gauss-Newton step: umfpack, cholmod, spqr, dense; default "
-                  "cholmod")
+                  "the solver's")
       ->capture_default_str();
   sub->add_option("--tolerance", args->tolerance,
-                  "converged when max|F| <= this (defects in state units); default 1e-10")
+                  "converged when max|F| <= this (defects in state units); default 1e-12, "
+                  "tighter than the paper's 1e-10 because unstable orbits amplify the defect "
+                  "tolerance (~1e3 per Lyapunov period) into the final state")
       ->capture_default_str();
   sub->add_flag("--verbose", args->verbose, "print the per-iteration table of every solve");
   sub->add_option("--out", args->out, "output solution file (JSON)")->required();

@@ -67,8 +67,9 @@ TEST(IvpCollocation, LyapunovPeriodLibrary) {
   const IvpCollocationResult r = CollocateIvp(o);
   ASSERT_TRUE(r.converged) << r.message;
   SailOffSteering off;
-  // Must-show: 1e-8 after one period (measured 3e-9: the 1e-10 defect tolerance amplified
-  // by the orbit's instability, not the discretisation error, which is ~1e-13 here).
+  // Must-show: 1e-8 after one period. With the library's default tolerance 1e-10 the
+  // measured error is 5.8e-9: the defect residual 4e-11 amplified ~1e3 by the orbit's
+  // instability, not the discretisation error (~1e-13 here).
   EXPECT_LT((r.FinalState() - Reference(o.model, off, kPeriod)).cwiseAbs().maxCoeff(), 1e-8);
   EXPECT_LE(r.solution.summary.iterations, 3);
   EXPECT_TRUE(r.solution.summary.converged);
@@ -104,10 +105,11 @@ TEST(CliCollocate, LyapunovPeriodWritesSolution) {
   EXPECT_EQ(s.phases[0].t.size(), 41u);
   EXPECT_FALSE(s.phases[0].sail_on());
   EXPECT_TRUE(s.summary.converged);
-  EXPECT_LE(s.summary.max_constraint, 1e-10);
+  EXPECT_LE(s.summary.max_constraint, 1e-12);  // the CLI's default tolerance
   SailOffSteering off;
+  // Must-show 1e-8; measured 1e-12 with the CLI's tolerance 1e-12 (2 iterations).
   EXPECT_LT((s.phases[0].x.back() - Reference(SailModel(), off, kPeriod)).cwiseAbs().maxCoeff(),
-            1e-8);  // must-show (as above)
+            1e-10);
   std::filesystem::remove(path);
 }
 

@@ -18,5 +18,9 @@ void RegisterSsoCommand(CLI::App& app, int* exit_code);
 void RegisterFamilyCommand(CLI::App& app, int* exit_code);
 void RegisterMassCommand(CLI::App& app, int* exit_code);
 void RegisterLoslMapCommand(CLI::App& app, int* exit_code);
+void RegisterTransferCommand(CLI::App& app, int* exit_code);
+void RegisterPairCommand(CLI::App& app, int* exit_code);
+void RegisterBatchCommand(CLI::App& app, int* exit_code);
+void RegisterVerifyCommand(CLI::App& app, int* exit_code);
 
 }  // namespace sailtraj::cli

@@ -19,6 +19,10 @@ int main(int argc, char** argv) {
   sailtraj::cli::RegisterFamilyCommand(app, &exit_code);
   sailtraj::cli::RegisterMassCommand(app, &exit_code);
   sailtraj::cli::RegisterLoslMapCommand(app, &exit_code);
+  sailtraj::cli::RegisterTransferCommand(app, &exit_code);
+  sailtraj::cli::RegisterPairCommand(app, &exit_code);
+  sailtraj::cli::RegisterBatchCommand(app, &exit_code);
+  sailtraj::cli::RegisterVerifyCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

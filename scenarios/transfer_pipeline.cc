@@ -60,13 +60,9 @@ PathConstraintOptions BallisticPath(const TransferOptions& o) {
   return p;
 }
 
-TransferSolution Snapshot(const Problem& pb, double phi20, const GaussNewtonSummary& s) {
-  TransferSolution sol;
-  sol.model = pb.spec.model;
-  sol.phi20 = phi20;
-  sol.phases = pb.tr->Unpack(pb.X);
-  sol.iterations = s.num_iterations;
-  sol.max_constraint = s.final_max_abs_residual;
+Solution Snapshot(const Problem& pb, double phi20, const GaussNewtonSummary& s) {
+  Solution sol = MakeSolution(*pb.tr, pb.X, phi20 * kRadToDeg);
+  sol.summary = MakeSolutionSummary(s);
   return sol;
 }
 
@@ -115,8 +111,13 @@ std::string TransferOptions::Validate() const {
   return "";
 }
 
-KeplerElements DepartureElements(const TransferSolution& s) {
-  return ElementsAt(s.model, s.t_departure(), s.phases.front().x.front(), s.phi20);
+KeplerElements DepartureElements(const Solution& s) {
+  return ElementsAt(s.model, s.phases.front().t.front(), s.phases.front().x.front(),
+                    s.phi20_deg * kDegToRad);
+}
+
+double TransferDays(const Solution& s) {
+  return TuToDays(s.phases.back().t.back() - s.phases.front().t.front());
 }
 
 namespace {
@@ -470,9 +471,9 @@ class Designer {
     return true;
   }
 
-  void Summarise(const TransferSolution& sol) {
+  void Summarise(const Solution& sol) {
     r_.departure = DepartureElements(sol);
-    r_.transfer_days = sol.TransferDays();
+    r_.transfer_days = TransferDays(sol);
     r_.apogee_altitude_km = r_.departure.ApogeeRadiusKm() - kEarthRadiusKm;
   }
 

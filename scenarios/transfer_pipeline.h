@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "lib/kepler_elements.h"
+#include "mesh/solution_io.h"
 #include "mesh/transcription.h"
 #include "scenarios/initial_guess.h"
 #include "scenarios/orbit_table.h"
@@ -67,17 +68,10 @@ struct TransferStepRecord {
   double wall_s = 0;
 };
 
-// A converged collocation solution in physical form.
-struct TransferSolution {
-  SailModel model;
-  double phi20 = 0;           // Moon's ecliptic longitude at t = 0 [rad]
-  std::vector<PhaseValues> phases;
-  int iterations = 0;         // Gauss-Newton iterations of the final solve
-  double max_constraint = 0;
-  double t_departure() const { return phases.front().t.front(); }
-  double t_arrival() const { return phases.back().t.back(); }
-  double TransferDays() const { return TuToDays(t_arrival() - t_departure()); }
-};
+// Transfer time [days] and departure elements (first node of the first phase; ECI with the
+// solution's phi20, CR3BP-consistent Earth GM) of a solution.
+double TransferDays(const Solution& solution);
+KeplerElements DepartureElements(const Solution& solution);
 
 struct TransferResult {
   TransferStage stage = TransferStage::kNone;  // the last stage completed
@@ -86,13 +80,13 @@ struct TransferResult {
   int window = 0;              // 0..3 -> maximum transfer time (3 + window) pi
   double cutoff_distance_km = 0;
   std::vector<TransferStepRecord> steps;
-  std::optional<TransferSolution> geo, perigee, heo;  // one per stage reached
+  std::optional<Solution> geo, perigee, heo;  // converged solution of each stage reached
   // Departure of the last solution reached (ECI osculating elements, CR3BP Earth GM).
   KeplerElements departure;
   double transfer_days = 0;
   double apogee_altitude_km = 0;
   double wall_s = 0;
-  const TransferSolution* best() const {
+  const Solution* best() const {
     return heo ? &*heo : perigee ? &*perigee : geo ? &*geo : nullptr;
   }
 };
@@ -105,7 +99,5 @@ TransferResult DesignTransfer(const OrbitTable& sso, double arrival_phase, int w
                               const TransferOptions& options,
                               const TransferProgress& progress = {});
 
-// Departure elements of a solution (first node of the first phase), ECI with its phi20.
-KeplerElements DepartureElements(const TransferSolution& solution);
 
 }  // namespace sailtraj

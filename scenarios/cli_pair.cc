@@ -1,0 +1,17 @@
+// sailtraj pair: placeholder until the command lands (exits 1 saying so).
+#include <iostream>
+
+#include "scenarios/cli_commands.h"
+#include "scenarios/cli_util.h"
+
+namespace sailtraj::cli {
+
+void RegisterPairCommand(CLI::App& app, int* exit_code) {
+  auto* sub = app.add_subcommand("pair", "(not yet available)");
+  sub->callback([exit_code] {
+    std::cerr << "sailtraj pair: not implemented yet\n";
+    *exit_code = kExitFailure;
+  });
+}
+
+}  // namespace sailtraj::cli

@@ -1,0 +1,17 @@
+// sailtraj transfer: placeholder until the command lands (exits 1 saying so).
+#include <iostream>
+
+#include "scenarios/cli_commands.h"
+#include "scenarios/cli_util.h"
+
+namespace sailtraj::cli {
+
+void RegisterTransferCommand(CLI::App& app, int* exit_code) {
+  auto* sub = app.add_subcommand("transfer", "(not yet available)");
+  sub->callback([exit_code] {
+    std::cerr << "sailtraj transfer: not implemented yet\n";
+    *exit_code = kExitFailure;
+  });
+}
+
+}  // namespace sailtraj::cli

@@ -162,6 +162,27 @@ void Transcription::BuildLayout() {
     }
   }
   num_variables_ = offset;
+  UpdateFrames();
+}
+
+void Transcription::UpdateFrames() {
+  const auto& g = GaussLobatto7Constants();
+  for (int p = 0; p < NumPhases(); ++p) {
+    const PhaseSpec& ph = spec_.phases[p];
+    PhaseLayout& L = layout_[p];
+    L.frames.clear();
+    if (!ph.sail_on()) continue;
+    L.frames.resize(ph.t.size() - 1);
+    for (size_t i = 0; i + 1 < ph.t.size(); ++i)
+      for (int k = 0; k < 7; ++k)
+        L.frames[i][k] =
+            SunSailFrame<double>(spec_.model, ph.t[i] + g.tau[k] * (ph.t[i + 1] - ph.t[i]));
+  }
+}
+
+void Transcription::set_model(const SailModel& model) {
+  spec_.model = model;
+  UpdateFrames();
 }
 
 int Transcription::ResolveNode(const NodeRef& ref) const {
@@ -379,7 +400,9 @@ Vec3d Transcription::NodeControlConstant(int phase, int node) const {
 }
 
 template <typename T>
-void Transcription::EvalDefect(const BlockInfo& b, const T* in, T* out) const {
+void Transcription::EvalDefect(const BlockInfo& b, const T* in, T* out,
+                               const std::array<State<T>, 4>* reuse, int changed,
+                               std::array<State<T>, 4>* fs_out) const {
   const auto& g = GaussLobatto7Constants();
   const PhaseSpec& ph = spec_.phases[b.phase];
   const PhaseLayout& L = layout_[b.phase];
@@ -403,41 +426,41 @@ void Transcription::EvalDefect(const BlockInfo& b, const T* in, T* out) const {
     return Vec3<T>::Zero();
   };
   // f at point k. The node times are constants, so the Sun-sail frame is evaluated in double
-  // once per point and the sail term of Eq. 10, a0 (n_x)^2 R n, is added here (the same
+  // once per mesh and model (UpdateFrames) and the sail term of Eq. 10, a0 (n_x)^2 R n, is added here (the same
   // expression as lib's SailAcceleration); this avoids complex cos/sin in the complex step.
-  std::array<Mat3d, 7> frame;
-  if (sail && spec_.model.a0 != 0.0)
-    for (int k = 0; k < 7; ++k) frame[k] = SunSailFrame<double>(spec_.model, t0 + g.tau[k] * dt);
+  const std::array<Mat3d, 7>* frame = sail ? &L.frames[seg] : nullptr;
   auto dynamics = [&](int k, const State<T>& x) -> State<T> {
     State<T> f = SailDynamics<T>(spec_.model, T(t0 + g.tau[k] * dt), x, Vec3<T>::Zero(), false);
     if (sail && spec_.model.a0 != 0.0) {
       const Vec3<T> n = control_at(k);
-      const Vec3<T> n_syn = frame[k].template cast<T>() * n;
+      const Vec3<T> n_syn = (*frame)[k] * n;
       f.template tail<3>() += (T(spec_.model.a0) * n(0) * n(0)) * n_syn;
     }
     return f;
   };
   // Dynamics at the state points, then the states and defects at the defect points.
   std::array<State<T>, 4> fs;
-  for (int j = 0; j < 4; ++j) fs[j] = dynamics(GaussLobatto7::kStatePoint[j], xs[j]);
-  const T dtt(dt);
+  for (int j = 0; j < 4; ++j)
+    fs[j] = (reuse && j != changed) ? (*reuse)[j]
+                                    : dynamics(GaussLobatto7::kStatePoint[j], xs[j]);
+  if (fs_out) *fs_out = fs;
   for (int d = 0; d < 3; ++d) {
     const int k = GaussLobatto7::kDefectPoint[d];
     State<T> xd = State<T>::Zero();  // Eqs. 32-34
     State<T> zeta = State<T>::Zero();
     State<T> fsum = State<T>::Zero();
     for (int j = 0; j < 4; ++j) {
-      xd += T(g.a[d][j]) * xs[j];
-      fsum += T(g.v[d][j]) * fs[j];
+      xd += g.a[d][j] * xs[j];
+      fsum += g.v[d][j] * fs[j];
     }
-    xd += dtt * fsum;
+    xd += dt * fsum;
     const State<T> fd = dynamics(k, xd);
-    State<T> wsum = T(g.w_self[d]) * fd;  // Eqs. 35-37
+    State<T> wsum = g.w_self[d] * fd;  // Eqs. 35-37
     for (int j = 0; j < 4; ++j) {
-      zeta += T(g.b[d][j]) * xs[j];
-      wsum += T(g.w[d][j]) * fs[j];
+      zeta += g.b[d][j] * xs[j];
+      wsum += g.w[d][j] * fs[j];
     }
-    zeta += dtt * wsum;
+    zeta += dt * wsum;
     for (int c = 0; c < 6; ++c) out[6 * d + c] = zeta(c);
   }
 }
@@ -527,9 +550,22 @@ bool Transcription::EvaluateJacobian(const Eigen::VectorXd& x, Eigen::VectorXd* 
     EvalBlock<double>(b, in.data(), out.data());
     for (int r = 0; r < b.rows; ++r) (*residual)[b.row0 + r] = out[r];
     for (int c = 0; c < nc; ++c) inc[c] = Complex(in[c], 0.0);
+    // Defects: a state column changes f at its own state point only, so the other three are
+    // reused from the unperturbed evaluation (the defect points are always re-evaluated).
+    std::array<State<Complex>, 4> base_fs;
+    const bool defect = b.kind == BlockKind::kDefect;
+    const bool free = defect && layout_[b.phase].free;
+    if (defect) EvalDefect<Complex>(b, inc.data(), outc.data(), nullptr, -1, &base_fs);
     for (int c = 0; c < nc; ++c) {
       inc[c] = Complex(in[c], h);
-      EvalBlock<Complex>(b, inc.data(), outc.data());
+      if (defect) {
+        // Inputs: x_i [0, 6), (u_i, udot_i) [6, 12) when free, x_i2, x_i3, x_i+1.
+        int point = c / 6;
+        if (free) point = c < 6 ? 0 : (c < 12 ? -1 : c / 6 - 1);
+        EvalDefect<Complex>(b, inc.data(), outc.data(), point >= 0 ? &base_fs : nullptr, point);
+      } else {
+        EvalBlock<Complex>(b, inc.data(), outc.data());
+      }
       inc[c] = Complex(in[c], 0.0);
       for (int r = 0; r < b.rows; ++r) {
         const int slot = b.slots[r * nc + c];

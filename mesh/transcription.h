@@ -130,7 +130,7 @@ class Transcription final : public NonlinearSystem {
   const TranscriptionSpec& spec() const { return spec_; }
   const SailModel& model() const { return spec_.model; }
   // Values only (a0 continuation etc.); the pattern does not depend on the model.
-  void set_model(const SailModel& model) { spec_.model = model; }
+  void set_model(const SailModel& model);
   // Changes path-constraint bounds of a phase without touching the pattern.
   void SetPathBounds(int phase, double min_earth_altitude_km, double min_moon_altitude_km,
                      double max_rotation_rate_deg_per_day);
@@ -205,15 +205,22 @@ class Transcription final : public NonlinearSystem {
     bool free = false;
     // Fixed-control phases: u at the 7 points of every segment.
     std::vector<std::array<Vec3d, 7>> fixed_u;
+    // Sail-on phases: the Sun-sail frame (Eqs. 6-8) at the 7 points of every segment.
+    std::vector<std::array<Mat3d, 7>> frames;
   };
+  void UpdateFrames();
 
   void BuildLayout();
   void BuildBlocks();
   void AddBlock(BlockInfo block);
   template <typename T>
   void EvalBlock(const BlockInfo& b, const T* in, T* out) const;
+  // reuse: f at the state points of an earlier evaluation whose inputs differ from `in` only
+  // in the values of state point `changed` (0-3), or nullptr; fs_out: f at the state points.
   template <typename T>
-  void EvalDefect(const BlockInfo& b, const T* in, T* out) const;
+  void EvalDefect(const BlockInfo& b, const T* in, T* out,
+                  const std::array<State<T>, 4>* reuse = nullptr, int changed = -1,
+                  std::array<State<T>, 4>* fs_out = nullptr) const;
   Vec3d NodeControlConstant(int phase, int node) const;
 
   TranscriptionSpec spec_;

@@ -1,0 +1,112 @@
+#!/usr/bin/python3
+"""Plots a sailtraj transfer batch like the paper's Figs. 13/16.
+
+  plot_batch.py RESULTS.jsonl --out batch.png [--title TEXT] [--min-stage perigee]
+
+RESULTS.jsonl: one JSON record per line (the batch runner's results file) with at least
+  id, arrival_phase (fraction of the SSO period), window (0..3: cut-off (3 + window) pi),
+  stage ("guess", "geo", "perigee", "heo", "pair"; "error"/"none" are skipped),
+  transfer_days and apogee_km (HEO apogee altitude [km]; "apogee_altitude_km" also read).
+Draws transfer time [days] against apogee altitude [1e3 km], coloured by arrival phase,
+one marker per stage (paper: circle = perigee-feasible, triangle = HEO-feasible, star = with a
+spacecraft-2 partner; here also square = GEO only, plus = guess only). Records below
+--min-stage (default "perigee", as in the paper) are left out; the counts per stage are
+printed and put in the legend. Run with Debian's /usr/bin/python3 (python3-matplotlib).
+"""
+import argparse
+import json
+import math
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+STAGES = ["guess", "geo", "perigee", "heo", "pair"]
+MARKERS = {"guess": "+", "geo": "s", "perigee": "o", "heo": "^", "pair": "*"}
+LABELS = {"guess": "guess only", "geo": "GEO departure", "perigee": "perigee 250 km",
+          "heo": "HEO-feasible", "pair": "with spacecraft 2"}
+
+
+def read_records(path):
+    recs = []
+    try:
+        f = open(path)
+    except OSError as e:
+        sys.exit(f"plot_batch.py: cannot read {path}: {e}")
+    with f:
+        for n, line in enumerate(f, 1):
+            line = line.strip()
+            if not line:
+                continue
+            try:
+                recs.append(json.loads(line))
+            except ValueError:
+                print(f"plot_batch.py: {path}:{n}: skipping a malformed line", file=sys.stderr)
+    return recs
+
+
+def number(rec, *keys):
+    for k in keys:
+        v = rec.get(k)
+        if isinstance(v, (int, float)) and math.isfinite(v):
+            return float(v)
+    return None
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("results", help="batch results (JSON lines)")
+    p.add_argument("--out", required=True, help="output PNG")
+    p.add_argument("--title", default="Feasible transfer trajectories")
+    p.add_argument("--min-stage", default="perigee", choices=STAGES,
+                   help="leave out records that did not reach this stage (default perigee)")
+    a = p.parse_args(argv)
+    recs = read_records(a.results)
+    counts = {s: 0 for s in STAGES}
+    for r in recs:
+        if r.get("stage") in counts:
+            counts[r["stage"]] += 1
+    # Cumulative: a pair also reached heo, perigee, ... (the paper's 36 -> 24 -> 8 funnel).
+    reached = {s: sum(counts[t] for t in STAGES[i:]) for i, s in enumerate(STAGES)}
+    print(f"{len(recs)} records; reached: " +
+          ", ".join(f"{s} {reached[s]}" for s in STAGES))
+    lo = STAGES.index(a.min_stage)
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    sc = None
+    best = None
+    for s in STAGES[lo:]:
+        pts = [(number(r, "transfer_days"), number(r, "apogee_km", "apogee_altitude_km"),
+                number(r, "arrival_phase")) for r in recs if r.get("stage") == s]
+        pts = [q for q in pts if None not in q]
+        if not pts:
+            continue
+        x, y, c = zip(*pts)
+        sc = ax.scatter(x, [v / 1e3 for v in y], c=c, cmap="viridis", vmin=0, vmax=1,
+                        marker=MARKERS[s], s=90 if s == "pair" else 45,
+                        edgecolors="k" if s != "guess" else None, linewidths=0.5,
+                        label=f"{LABELS[s]} ({counts[s]})")
+        q = min(pts)
+        best = q if best is None or q < best else best
+    if sc is None:
+        sys.exit(f"plot_batch.py: {a.results}: no records at or beyond stage {a.min_stage}")
+    cb = fig.colorbar(sc, ax=ax)
+    cb.set_label("arrival phase on the SSO [fraction of the period]")
+    ax.set_xlabel("transfer time [days]")
+    ax.set_ylabel("HEO apogee altitude [10$^3$ km]")
+    ax.set_title(a.title)
+    ax.grid(True, lw=0.3)
+    leg = ax.legend(fontsize=8, loc="best")
+    for h in leg.legend_handles if hasattr(leg, "legend_handles") else leg.legendHandles:
+        h.set_facecolor("0.6")
+    if best:
+        print(f"quickest shown: {best[0]:.2f} days, apogee {best[1]:.0f} km, "
+              f"arrival phase {best[2]:.4f}")
+    fig.tight_layout()
+    fig.savefig(a.out, dpi=110)
+    print(f"wrote {a.out}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,6 +1,7 @@
 // Verification of transfer solutions by re-propagation (see verify.h).
 #include "scenarios/verify.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -165,7 +166,7 @@ VerificationReport VerifyTransfer(const Solution& sol, const OrbitTable& target,
   double worst = 0, worst_pos = 0, worst_vel = 0;
   std::string worst_at = "none";
   double min_re = kInf, min_rm = kInf, t_re = 0, t_rm = 0;
-  double max_rate = 0, max_cone = 0, max_norm_err = 0, max_cont = 0;
+  double max_rate = 0, max_cone = 0, max_norm_err = 0, max_cont = 0, max_turn = 0;
   std::string rate_at = "none", cone_at = "none", cont_at = "none";
   auto earth_alt = [mu](const Eigen::VectorXd& x) {
     return EarthDistance<double>(mu, x.head<3>()) * kLengthUnitKm - kEarthRadiusKm;
@@ -205,6 +206,11 @@ VerificationReport VerifyTransfer(const Solution& sol, const OrbitTable& target,
         if (rate > max_rate) max_rate = rate, rate_at = Where(p, i);
         const double dt = ph.t[i + 1] - ph.t[i];
         const Vec3d u_end = ph.u[i] + dt * ph.udot[i];
+        // Mean turn rate of the normalised normal over the segment [rad/TU]: the angle it
+        // sweeps, which |udot_i| approximates for short segments (paper Sec. 5.3.3).
+        const double turn =
+            std::atan2(ph.u[i].cross(u_end).norm(), ph.u[i].dot(u_end)) / dt;
+        max_turn = std::max(max_turn, turn);
         // n_x is linear in t on the segment (Eq. 31 before normalising): its extremes, and so
         // the largest cone angle, are at the segment's ends.
         for (const Vec3d& u : {ph.u[i], u_end}) {
@@ -246,6 +252,8 @@ VerificationReport VerifyTransfer(const Solution& sol, const OrbitTable& target,
   else
     Add(&r, "max_rotation_rate", r.max_rate_deg_per_day, "info", 0, 0, "deg/day",
         "|udot_i| (Eq. 45, not limited), worst at " + rate_at);
+  Add(&r, "max_turn_rate", max_turn / DegPerDayToRadPerTu(1.0), "info", 0, 0, "deg/day",
+      "angle swept by n over a segment / its duration");
   Add(&r, "max_cone_angle", max_cone, "<=", 90.0, o.cone_tolerance_deg, "deg",
       "n_x >= 0 (Eq. 38), worst at " + cone_at);
   Add(&r, "unit_norm", max_norm_err, "<=", 0.0, o.unit_norm_tolerance, "-", "| |u_i| - 1 | (Eq. 39)");

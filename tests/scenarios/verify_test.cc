@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "lib/constants.h"
+#include "lib/propagator.h"
+#include "lib/steering_law.h"
 #include "mesh/solution_io.h"
 #include "scenarios/orbit_io.h"
 
@@ -101,6 +104,37 @@ TEST_F(VerifyTest, DenseMinimumAltitudeIsBelowEveryNodeAltitude) {
   EXPECT_LE(r.min_moon_altitude_km, node_min_moon + 1e-5);
   EXPECT_GT(r.min_earth_altitude_km, 0.99 * node_min_earth);
   EXPECT_GT(r.min_moon_altitude_km, 0.99 * node_min_moon);
+}
+
+TEST_F(VerifyTest, DenseMinimumAgreesWithBruteForceSampling) {
+  // Brute force: every segment re-propagated and its dense output sampled at 400 points; the
+  // refined minimum must not be above the sampled one (to rounding, 1e-6 km) and the sampled
+  // one must come within the curvature error of a 400-point grid (well under 1 km here).
+  const VerificationReport r = VerifyTransfer(*sol_, *sso_, Opts());
+  PropagatorOptions po;
+  double brute = 1e300;
+  for (const PhaseValues& ph : sol_->phases) {
+    std::unique_ptr<SteeringLaw> law;
+    if (ph.sail_on()) law = std::make_unique<TabulatedSteering>(ph.t, ph.u, ph.udot);
+    else law = std::make_unique<SailOffSteering>();
+    for (size_t i = 0; i + 1 < ph.t.size(); ++i) {
+      const SailTrajectory tr =
+          PropagateSail(sol_->model, *law, ph.t[i], ph.x[i], ph.t[i + 1], {}, po);
+      ASSERT_EQ(tr.status, PropagationStatus::kReachedFinalTime);
+      for (const DenseStep& st : tr.dense)
+        for (int k = 0; k <= 400; ++k) {
+          const Eigen::VectorXd x = st.Evaluate(st.t_begin + (st.t_end - st.t_begin) * k / 400);
+          brute = std::min(brute, EarthDistance<double>(kMuEarthMoon, x.head<3>()) *
+                                          kLengthUnitKm - kEarthRadiusKm);
+        }
+    }
+  }
+  EXPECT_LE(r.min_earth_altitude_km, brute + 1e-6);
+  EXPECT_GT(r.min_earth_altitude_km, brute - 1.0);
+  // The turn rate of the normalised normal is what |udot| approximates (Sec. 5.3.3): with
+  // ~0.06 TU segments they agree to within 10% at the peak.
+  const double turn = r.Find("max_turn_rate")->value;
+  EXPECT_NEAR(turn, r.max_rate_deg_per_day, 0.1 * r.max_rate_deg_per_day);
 }
 
 TEST_F(VerifyTest, PerturbedNodeStateFailsThePropagationCheck) {

@@ -51,7 +51,8 @@ int RunVerify(const VerifyArgs& a) {
   VerifyOptions o;
   o.rate_limit = !a.no_rate_limit;
   o.expect_heo = !a.no_heo;
-  if (!a.target_offset.empty()) o.target_time_offset = ParseNumber("--target-offset", a.target_offset);
+  if (!a.target_offset.empty())
+    o.target_time_offset = ParseNumber("--target-offset", a.target_offset);
   const VerificationReport r = VerifyTransfer(sol, sso, o);
 
   if (a.json) {

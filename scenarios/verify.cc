@@ -256,7 +256,8 @@ VerificationReport VerifyTransfer(const Solution& sol, const OrbitTable& target,
       "angle swept by n over a segment / its duration");
   Add(&r, "max_cone_angle", max_cone, "<=", 90.0, o.cone_tolerance_deg, "deg",
       "n_x >= 0 (Eq. 38), worst at " + cone_at);
-  Add(&r, "unit_norm", max_norm_err, "<=", 0.0, o.unit_norm_tolerance, "-", "| |u_i| - 1 | (Eq. 39)");
+  Add(&r, "unit_norm", max_norm_err, "<=", 0.0, o.unit_norm_tolerance, "-",
+      "| |u_i| - 1 | (Eq. 39)");
   Add(&r, "control_continuity", max_cont, "<=", 0.0, o.control_continuity_tolerance, "-",
       "|u_i + dt udot_i - u_i+1| (Eqs. 40-42), worst at " + cont_at);
 

@@ -57,10 +57,19 @@ std::set<int> RecordedIds(const std::string& path) {
 BatchSummary RunBatch(int count, const BatchJob& job, const std::string& results_path,
                       const BatchOptions& options,
                       const std::function<void(const BatchProgress&)>& progress) {
+  if (count < 0) throw std::invalid_argument("count: value " + std::to_string(count) + " < 0");
+  std::vector<int> ids(count);
+  for (int id = 0; id < count; ++id) ids[id] = id;
+  return RunBatch(ids, job, results_path, options, progress);
+}
+
+BatchSummary RunBatch(const std::vector<int>& ids, const BatchJob& job,
+                      const std::string& results_path, const BatchOptions& options,
+                      const std::function<void(const BatchProgress&)>& progress) {
+  const int count = static_cast<int>(ids.size());
   if (options.jobs < 1)
     throw std::invalid_argument("jobs: value " + std::to_string(options.jobs) +
                                 " must be at least 1");
-  if (count < 0) throw std::invalid_argument("count: value " + std::to_string(count) + " < 0");
   const auto start = std::chrono::steady_clock::now();
   std::set<int> done_before;
   if (options.resume) {
@@ -70,7 +79,7 @@ BatchSummary RunBatch(int count, const BatchJob& job, const std::string& results
     if (!trunc) throw std::invalid_argument("out: cannot write '" + results_path + "'");
   }
   std::vector<int> todo;
-  for (int id = 0; id < count; ++id)
+  for (int id : ids)
     if (!done_before.count(id)) todo.push_back(id);
 
   // One O_APPEND descriptor; each record is written with a single write() of the whole line

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <vector>
 
 namespace sailtraj {
 
@@ -36,6 +37,12 @@ struct BatchSummary {
 // Ids already recorded in a JSON-lines file (complete lines with an integer "id").
 // Rewrites the file without a torn final line. Missing file = none.
 std::set<int> RecordedIds(const std::string& path);
+
+// Runs job(id) for every id in `ids`, in parallel, appending each record to results_path.
+// Throws std::invalid_argument for invalid options; never leaves a partial line.
+BatchSummary RunBatch(const std::vector<int>& ids, const BatchJob& job,
+                      const std::string& results_path, const BatchOptions& options,
+                      const std::function<void(const BatchProgress&)>& progress = {});
 
 // Runs job(id) for id in [0, count), in parallel, appending each record to results_path.
 // Throws std::invalid_argument for invalid options; never leaves a partial line.

@@ -1,5 +1,7 @@
 #include "scenarios/cli_util.h"
 
+#include "scenarios/orbit_io.h"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -42,6 +44,14 @@ void RequireFinite(const std::string& flag, double value, bool positive) {
     std::ostringstream os;
     os << flag << ": value " << value << " must be positive";
     throw InputError(os.str());
+  }
+}
+
+OrbitTable ReadOrbitFlag(const std::string& flag, const std::string& path) {
+  try {
+    return ReadOrbitFile(path);
+  } catch (const std::exception& e) {
+    throw InputError(flag + ": " + e.what());
   }
 }
 

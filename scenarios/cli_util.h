@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "scenarios/orbit_table.h"
+
 namespace sailtraj::cli {
 
 inline constexpr int kExitOk = 0;
@@ -47,5 +49,8 @@ class AtomicOutputFile {
   std::ofstream out_;
   bool committed_ = false;
 };
+
+// Reads an orbit file named by `flag`; InputError naming the flag and the problem otherwise.
+OrbitTable ReadOrbitFlag(const std::string& flag, const std::string& path);
 
 }  // namespace sailtraj::cli

@@ -1,0 +1,191 @@
+#include "scenarios/spacecraft2.h"
+
+#include <chrono>
+#include <numbers>
+
+#include "mesh/mesh_refiner.h"
+#include "mesh/point_constraints.h"
+#include "scenarios/orbit_io.h"
+
+namespace sailtraj {
+
+State6d MirrorInEarthMoonPlane(const State6d& x) {
+  State6d m = x;
+  m(2) = -m(2);
+  m(5) = -m(5);
+  return m;
+}
+
+Vec3d MirrorControlInEarthMoonPlane(const Vec3d& u) { return Vec3d(u(0), u(1), -u(2)); }
+
+namespace {
+
+PhaseValues MirrorPhase(const PhaseValues& p) {
+  PhaseValues m = p;
+  for (auto& x : m.x) x = MirrorInEarthMoonPlane(x);
+  for (auto& xi : m.x_internal) {
+    xi[0] = MirrorInEarthMoonPlane(xi[0]);
+    xi[1] = MirrorInEarthMoonPlane(xi[1]);
+  }
+  for (auto& u : m.u) u = MirrorControlInEarthMoonPlane(u);
+  for (auto& ud : m.udot) ud = MirrorControlInEarthMoonPlane(ud);
+  return m;
+}
+
+}  // namespace
+
+PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOptions& options,
+                      const TransferProgress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  PairResult result;
+  auto finish = [&](const std::string& why) {
+    result.reason = why;
+    result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return result;
+  };
+  if (sc1.phases.size() != 2 || sc1.phases[1].control != ControlMode::kFree)
+    return finish("spacecraft 1: expected a two-phase transfer (ballistic, free-control sail)");
+  const TransferOptions& o = options.transfer;
+  const std::string invalid = o.Validate();
+  if (!invalid.empty()) throw std::invalid_argument(invalid);
+  if (options.departure_steps < 1)
+    throw std::invalid_argument("departure_steps: value " +
+                                std::to_string(options.departure_steps) + " must be at least 1");
+  if (options.turn_nodes < 3)
+    throw std::invalid_argument("turn_nodes: value " + std::to_string(options.turn_nodes) +
+                                " must be at least 3");
+
+  // Phases: the mirrored spacecraft-1 phases, then the turn phase along the orbit.
+  const double t_arr = sc1.phases[1].t.back();
+  const double t_end = t_arr + std::numbers::pi / sso.model.omega_s;
+  const double half = 0.5 * sso.period;
+  TranscriptionSpec spec;
+  spec.model = sc1.model;
+  for (int p = 0; p < 2; ++p) {
+    PhaseSpec ph;
+    ph.name = sc1.phases[p].name;
+    ph.t = sc1.phases[p].t;
+    ph.control = sc1.phases[p].control;
+    ph.path = PathConstraintOptions::None();
+    ph.path.earth_altitude = ph.path.moon_altitude = true;
+    ph.path.min_earth_altitude_km = o.min_earth_altitude_km;
+    ph.path.min_moon_altitude_km = o.min_moon_altitude_km;
+    if (ph.control == ControlMode::kFree) {
+      ph.path.cone = ph.path.unit_norm = ph.path.control_continuity = true;
+      ph.path.rotation_rate = o.rate_limit;
+      ph.path.max_rotation_rate_deg_per_day = o.max_rotation_rate_deg_per_day;
+    }
+    spec.phases.push_back(ph);
+  }
+  PhaseSpec turn = spec.phases[1];
+  turn.name = "turn";
+  turn.t.resize(options.turn_nodes);
+  for (int i = 0; i < options.turn_nodes; ++i)
+    turn.t[i] = t_arr + (t_end - t_arr) * i / (options.turn_nodes - 1);
+  turn.t.back() = t_end;
+  spec.phases.push_back(turn);
+
+  // Same launch: spacecraft 1's departure state. Arrival: half a period from spacecraft 1.
+  const Vec3d u_sso = ConeClockToSsf(sso.cone, sso.clock);
+  const OrbitStateResult target = OrbitStateAt(sso, t_end + half);
+  if (!target.ok()) return finish("target state on the orbit: " + ToString(target.status));
+  // The departure target moves from the mirrored departure (where the guess starts) to
+  // spacecraft 1's departure by continuation: mirroring flips z and vz, which at the HEO's
+  // inclination to the ecliptic is far from a small violation.
+  const State6d x_dep = sc1.phases[0].x.front(), x_dep_mirror = MirrorInEarthMoonPlane(x_dep);
+  auto departure = std::make_shared<FixedStateConstraint>(x_dep_mirror);
+  spec.point_constraints = {
+      {{0, 0}, departure},
+      {{2, -1}, std::make_shared<TargetStateControlConstraint>(target.x, u_sso)}};
+
+  std::unique_ptr<Transcription> tr;
+  Eigen::VectorXd X;
+  try {
+    tr = std::make_unique<Transcription>(spec);
+    // Turn-phase guess: the orbit's states half a period ahead; the normal turning
+    // semilinearly from the mirrored attitude to the orbit's (Eq. 31).
+    const Vec3d u0 = MirrorControlInEarthMoonPlane(u_sso);
+    auto state = [&](double t) -> State6d {
+      const OrbitStateResult s = OrbitStateAt(sso, t + half);
+      return s.x;
+    };
+    auto control = [&](double t) -> Vec3d {
+      const double f = (t - t_arr) / (t_end - t_arr);
+      return u0 + f * (u_sso - u0);
+    };
+    std::vector<PhaseValues> vals = {MirrorPhase(sc1.phases[0]), MirrorPhase(sc1.phases[1])};
+    vals.push_back(tr->Unpack(tr->InitialGuess(state, control))[2]);
+    X = tr->Pack(vals);
+    tr->ComputeSlacks(&X);
+  } catch (const std::invalid_argument& e) {
+    return finish(std::string("spacecraft 2 guess: ") + e.what());
+  }
+
+  auto solve = [&](int step) {
+    const auto t0 = std::chrono::steady_clock::now();
+    GaussNewtonSolver solver(o.solver);
+    const GaussNewtonSummary s = solver.Solve(*tr, &X);
+    TransferStepRecord rec;
+    rec.stage = "pair";
+    rec.step = step;
+    rec.converged = s.converged();
+    rec.termination = ToString(s.termination);
+    rec.iterations = s.num_iterations;
+    rec.max_constraint = s.final_max_abs_residual;
+    for (int p = 0; p < tr->NumPhases(); ++p) rec.segments += tr->NumSegments(p);
+    rec.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    result.steps.push_back(rec);
+    if (progress) progress(rec);
+    return s;
+  };
+  GaussNewtonSummary s;
+  double done = 0.0, step = 1.0 / options.departure_steps;
+  int k = 0, halvings = 0;
+  std::unique_ptr<Transcription> saved_tr = std::make_unique<Transcription>(*tr);
+  Eigen::VectorXd saved_X = X;
+  while (done < 1.0) {
+    const double next = std::min(1.0, done + step);
+    departure->set_target(x_dep_mirror + next * (x_dep - x_dep_mirror));
+    s = solve(++k);
+    if (!s.converged()) {
+      if (++halvings > o.max_step_halvings)
+        return finish("pair: departure continuation step " + std::to_string(k) +
+                      " did not converge: " + ToString(s.termination) + ", max|F| = " +
+                      std::to_string(s.final_max_abs_residual) + " (after " +
+                      std::to_string(halvings - 1) + " step halvings)");
+      tr = std::make_unique<Transcription>(*saved_tr);
+      X = saved_X;
+      step *= 0.5;
+      continue;
+    }
+    done = next;
+    saved_tr = std::make_unique<Transcription>(*tr);
+    saved_X = X;
+  }
+  if (o.refine_mesh) {
+    try {
+      MeshRefinerOptions ro;
+      int segments = 0;
+      for (int p = 0; p < tr->NumPhases(); ++p) segments += tr->NumSegments(p);
+      ro.num_segments = std::min(segments, o.max_segments);
+      ro.max_segments = o.max_segments;
+      ro.min_segments_per_phase = 3;
+      RefinedMesh rm = RefineMesh(*tr, X, ro);
+      tr = std::move(rm.transcription);
+      X = std::move(rm.guess);
+    } catch (const std::exception& e) {
+      return finish(std::string("pair: mesh refinement: ") + e.what());
+    }
+    s = solve(++k);
+    if (!s.converged())
+      return finish("pair: Gauss-Newton did not converge after refinement: " +
+                    ToString(s.termination));
+  }
+  result.solution = MakeSolution(*tr, X, sc1.phi20_deg);
+  result.solution.summary = MakeSolutionSummary(s);
+  result.converged = true;
+  result.transfer_days = TransferDays(result.solution);
+  return finish("completed");
+}
+
+}  // namespace sailtraj

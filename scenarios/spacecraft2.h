@@ -1,0 +1,41 @@
+// The second spacecraft of the constellation (paper Sec. 7.4): from a converged spacecraft-1
+// transfer, mirror it in the Earth-Moon plane, append a phase of length pi / Omega_S along the
+// target orbit half a period ahead in which the sail normal turns from [cos a, 0, -sin a] to
+// [cos a, 0, sin a] (the mirror image of the orbit's attitude to the attitude itself), and solve
+// for a transfer with spacecraft 1's departure state (same launch) arriving half an orbit
+// period away from spacecraft 1.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "mesh/solution_io.h"
+#include "scenarios/orbit_table.h"
+#include "scenarios/transfer_pipeline.h"
+
+namespace sailtraj {
+
+struct PairOptions {
+  int turn_nodes = 50;               // nodes of the appended phase (paper: 50)
+  int departure_steps = 10;          // departure target: mirrored -> spacecraft 1's, in steps
+  TransferOptions transfer;          // path constraints, solver, refinement as for spacecraft 1
+};
+
+struct PairResult {
+  bool converged = false;
+  std::string reason;                // "completed" or why it failed
+  std::vector<TransferStepRecord> steps;
+  Solution solution;                 // valid when converged (3 phases)
+  double transfer_days = 0;          // spacecraft 2, departure to the end of the turn phase
+  double wall_s = 0;
+};
+
+// Mirror image of a state in the Earth-Moon plane: (x, y, -z, vx, vy, -vz). The SSF frame's
+// third axis is +z, so an SSF sail normal mirrors as (nx, ny, -nz).
+State6d MirrorInEarthMoonPlane(const State6d& x);
+Vec3d MirrorControlInEarthMoonPlane(const Vec3d& u);
+
+PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOptions& options,
+                      const TransferProgress& progress = {});
+
+}  // namespace sailtraj

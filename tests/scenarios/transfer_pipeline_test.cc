@@ -1,0 +1,119 @@
+// One guess through the whole design process (paper Secs. 7.1-7.3) on a target orbit built in
+// the test, checked by independent re-propagation (scenarios/verify.h), plus the failure path:
+// a guess that cannot converge ends with its stage and reason, never a crash or a solution.
+#include "scenarios/transfer_pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "scenarios/initial_guess.h"
+#include "scenarios/spacecraft2.h"
+#include "scenarios/sso.h"
+#include "scenarios/verify.h"
+
+namespace sailtraj {
+namespace {
+
+// The theta_s0 = 0 SSO: arrival phase 0.125 with the 4 pi window reaches the HEO stage
+// without the rate limit in ~20 s (measured while developing the pipeline).
+const OrbitTable& Target() {
+  static const OrbitTable table = [] {
+    SsoOptions o;
+    o.theta_s0 = 0.0;
+    const SsoResult r = GenerateSso(o);
+    EXPECT_TRUE(r.ok) << r.message;
+    return r.table;
+  }();
+  return table;
+}
+
+TEST(TransferPipeline, OneGuessReachesTheHeoAndPassesIndependentVerification) {
+  TransferOptions opt;
+  opt.rate_limit = false;
+  const TransferResult r = DesignTransfer(Target(), 0.125, /*window=*/1, opt);
+  ASSERT_EQ(r.stage, TransferStage::kHeo) << r.reason;
+  ASSERT_TRUE(r.heo.has_value());
+  EXPECT_EQ(r.reason, "completed");
+  // Every recorded solve of a stage that was reached converged at its last step.
+  EXPECT_TRUE(r.geo && r.perigee);
+  const Solution& s = *r.heo;
+  EXPECT_TRUE(s.summary.converged);
+  EXPECT_LE(s.summary.max_constraint, 1e-10);  // the solver's stopping test
+  // The departure satisfies Eq. 47 and the HEO conditions to the solver tolerance, so to
+  // well within 1 km / 1e-6 deg.
+  EXPECT_NEAR(r.departure.PerigeeRadiusKm() - kEarthRadiusKm, kHeoPerigeeAltitudeKm, 1e-3);
+  EXPECT_NEAR(r.departure.i * kRadToDeg, kHeoInclinationDeg, 1e-6);
+  EXPECT_NEAR(r.departure.argp * kRadToDeg, kHeoArgPerigeeDeg, 1e-6);
+  const Vec3d r0 = s.phases.front().x.front().head<3>();
+  EXPECT_NEAR(EarthDistance<double>(s.model.mu, r0) * kLengthUnitKm, kGeoRadiusKm, 1e-3);
+  // A plausible transfer (the paper's quickest pairs take 53-68 days; window 4 pi = 55 days).
+  EXPECT_GT(r.transfer_days, 20.0);
+  EXPECT_LT(r.transfer_days, TuToDays(TransferWindow(1)) + 1.0);
+  // Independent check: every segment re-propagated under its own control, the path
+  // constraints along the arcs, arrival on the orbit, the HEO elements.
+  VerifyOptions v;
+  v.rate_limit = false;
+  const VerificationReport report = VerifyTransfer(s, Target(), v);
+  for (const auto& c : report.checks) EXPECT_TRUE(c.pass) << c.name << " = " << c.value;
+  EXPECT_TRUE(report.passed());
+}
+
+TEST(TransferPipeline, AGuessThatCannotConvergeReportsItsStageAndReason) {
+  // Arrival phase 0.25 with the 4 pi window: the backward LOSL arc never comes near the Earth
+  // (cut-off ~390,000 km), and the first GEO step cannot be solved.
+  const TransferResult r = DesignTransfer(Target(), 0.25, 1, TransferOptions());
+  EXPECT_LT(static_cast<int>(r.stage), static_cast<int>(TransferStage::kHeo));
+  EXPECT_FALSE(r.heo.has_value());
+  EXPECT_FALSE(r.reason.empty());
+  EXPECT_NE(r.reason, "completed");
+  ASSERT_FALSE(r.steps.empty());
+  EXPECT_FALSE(r.steps.back().converged);
+}
+
+TEST(TransferPipeline, InvalidOptionsNameTheField) {
+  TransferOptions opt;
+  opt.perigee_steps = 0;
+  try {
+    DesignTransfer(Target(), 0.1, 0, opt);
+    FAIL() << "expected invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("perigee_steps"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(DesignTransfer(Target(), 0.1, 4, TransferOptions()), std::invalid_argument);
+}
+
+TEST(InitialGuess, GridHasOneBallisticDayAndAtMostTheNodeSpacing) {
+  const double spacing = 2.0 * std::numbers::pi / 100.0;
+  const TransferGrid g = MakeTransferGrid(-10.0, 0.0, 1.0, spacing);
+  EXPECT_DOUBLE_EQ(g.ballistic_t.front(), -10.0);
+  EXPECT_NEAR(g.ballistic_t.back() - g.ballistic_t.front(), DaysToTu(1.0), 1e-14);
+  EXPECT_DOUBLE_EQ(g.sail_t.front(), g.ballistic_t.back());
+  EXPECT_DOUBLE_EQ(g.sail_t.back(), 0.0);
+  for (size_t i = 1; i < g.sail_t.size(); ++i)
+    EXPECT_LE(g.sail_t[i] - g.sail_t[i - 1], spacing * (1 + 1e-12));
+}
+
+TEST(InitialGuess, CutoffIsAFlybyWithinTheWindow) {
+  const LoslArc arc = PropagateLoslArc(Target(), 0.125);
+  ASSERT_TRUE(arc.ok) << arc.stop_reason;
+  for (int w = 0; w < kNumTransferWindows; ++w) {
+    const Cutoff c = FindCutoff(arc, TransferWindow(w));
+    ASSERT_TRUE(c.found);
+    EXPECT_LE(arc.t_arrival - c.t, TransferWindow(w) + 1e-12);
+    EXPECT_LT(c.t, arc.t_arrival);
+  }
+}
+
+TEST(Spacecraft2, MirrorIsAnInvolutionAndFlipsTheOutOfPlaneParts) {
+  State6d x;
+  x << 0.9, 0.1, 0.2, 0.3, -0.4, 0.5;
+  const State6d m = MirrorInEarthMoonPlane(x);
+  EXPECT_EQ(m(2), -0.2);
+  EXPECT_EQ(m(5), -0.5);
+  EXPECT_EQ(MirrorInEarthMoonPlane(m), x);
+  EXPECT_EQ(MirrorControlInEarthMoonPlane(Vec3d(0.8, 0.1, -0.6)), Vec3d(0.8, 0.1, 0.6));
+}
+
+}  // namespace
+}  // namespace sailtraj

@@ -1,15 +1,36 @@
 #!/usr/bin/env bash
-# The README's main command: install what is missing, build Release, and run the default
-# case. Leaves the CLI at build/sailtraj and the outputs in out/.
+# The README's main command: install what is missing, build Release, and run a short default
+# case of the paper's design process. Leaves the CLI at build/sailtraj and the outputs in out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install_deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSAILTRAJ_BUILD_TESTS=OFF -DSAILTRAJ_BUILD_BENCH=OFF
 cmake --build build -j2 --target sailtraj
 mkdir -p out
-set -x
-# 1. One period of the classical L2 vertical Lyapunov orbit (vz0 = 0.10, REFERENCE.md).
-build/sailtraj propagate --state 1.153069440014226,0,0,0,-0.005976575784901,0.10 \
-  --t0 0 --tf 3.532526939851 --out out/lyapunov_vz010.csv
-# 2. Its osculating Earth-centred elements at t = 0.
-build/sailtraj elements --state 1.153069440014226,0,0,0,-0.005976575784901,0.10 --t 0
+S=${SAILTRAJ_BIN:-build/sailtraj}
+step() { printf '\n== %s\n' "$*"; }
+
+step "1. Target orbit: the paper's SSO (a0 = 0.1, pitch -35.26 deg, two synodic periods)"
+$S sso --out out/sso.json
+
+step "2. LOSL map: 200 arrival phases, backward 365 days (paper Fig. 11 uses 2000)"
+$S losl-map --sso out/sso.json --samples 200 --days 365 --jobs 2 --out out/losl_map.csv
+
+step "3. One transfer: guess 52 (arrival phase 0.3, window 4 pi TU), rate limit 20 deg/day"
+$S transfer --sso out/sso.json --guess 52 --out out/transfer_52.json
+
+step "4. Independent verification by re-propagation"
+$S verify out/transfer_52.json --sso out/sso.json
+
+step "5. Mass budget (paper Table 5; the launcher table holds only the paper's 335,200 km point)"
+$S mass
+
+step "6. Figures (PNG, in out/)"
+if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
+  /usr/bin/python3 tools/plot_orbit.py orbit out/sso.json --out out/sso.png
+  /usr/bin/python3 tools/plot_losl_map.py out/losl_map.csv --out out/losl_map.png
+  /usr/bin/python3 tools/plot_transfer.py out/transfer_52.json --sso out/sso.json --out out/transfer_52
+  ls -1 out/*.png
+else
+  echo "matplotlib not available for /usr/bin/python3: figures skipped"
+fi

@@ -3,21 +3,24 @@
 // solution file, exit codes and messages.
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
-#include <unistd.h>
 
 #include "lib/propagator.h"
 #include "lib/steering_law.h"
 #include "mesh/solution_io.h"
 #include "scenarios/ivp_collocation.h"
+#include "tests/scenarios/cli_test_util.h"
 
 namespace sailtraj {
 namespace {
+
+using cli_test::CliRun;
+using cli_test::Sailtraj;
+
+std::string TempPath(const std::string& name) {
+  return cli_test::TempPath("sailtraj_cli_collocate", name);
+}
 
 // REFERENCE.md: L2 vertical Lyapunov orbit with vz0 = 0.10.
 const char kStateFlag[] = "1.153069440014226,0,0,0,-0.005976575784901,0.10";
@@ -29,34 +32,6 @@ State6d Reference(const SailModel& m, const SteeringLaw& law, double tf) {
   PropagatorOptions o;
   o.rtol = o.atol = 1e-13;
   return PropagateSail(m, law, 0.0, kX0, tf, {}, o).x.back();
-}
-
-struct CliRun {
-  int code = -1;
-  std::string out;  // stdout + stderr
-};
-
-CliRun Sailtraj(const std::string& args) {
-  // One log per test (ctest may run the tests of this file in parallel).
-  const std::string log = std::string(SAILTRAJ_BINARY_DIR) + "/cli_collocate_test_" +
-                          ::testing::UnitTest::GetInstance()->current_test_info()->name() +
-                          ".log";
-  const std::string cmd =
-      std::string(SAILTRAJ_BINARY_DIR) + "/sailtraj collocate " + args + " > " + log + " 2>&1";
-  CliRun r;
-  const int status = std::system(cmd.c_str());
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.out = ss.str();
-  return r;
-}
-
-std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          ("sailtraj_cli_collocate_" + std::to_string(::getpid()) + "_" + name))
-      .string();
 }
 
 TEST(IvpCollocation, LyapunovPeriodLibrary) {
@@ -96,10 +71,10 @@ TEST(IvpCollocation, SailArcWithRefinement) {
 TEST(CliCollocate, LyapunovPeriodWritesSolution) {
   const std::string path = TempPath("lyapunov.json");
   std::filesystem::remove(path);
-  const CliRun r = Sailtraj(std::string("--state ") + kStateFlag +
+  const CliRun r = Sailtraj(std::string("collocate --state ") + kStateFlag +
                          " --t0 0 --tf 3.532526939851 --segments 40 --out " + path);
-  ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("converged"), std::string::npos) << r.out;
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("converged"), std::string::npos) << r.output;
   const Solution s = ReadSolutionFile(path);
   ASSERT_EQ(s.phases.size(), 1u);
   EXPECT_EQ(s.phases[0].t.size(), 41u);
@@ -115,12 +90,12 @@ TEST(CliCollocate, LyapunovPeriodWritesSolution) {
 
 TEST(CliCollocate, VerboseRefineAndSail) {
   const std::string path = TempPath("sail.json");
-  const CliRun r = Sailtraj(std::string("--state ") + kStateFlag +
+  const CliRun r = Sailtraj(std::string("collocate --state ") + kStateFlag +
                          " --t0 0 --tf 2 --a0 0.1 --theta-s0 0.5 --steering cone-clock:35.26,90"
                          " --segments 30 --refine 1 --verbose --out " + path);
-  ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("solve after refinement 1"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("iter"), std::string::npos) << r.out;  // the per-iteration table
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("solve after refinement 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("iter"), std::string::npos) << r.output;  // the per-iteration table
   const Solution s = ReadSolutionFile(path);
   EXPECT_TRUE(s.phases[0].sail_on());
   EXPECT_EQ(s.model.a0, 0.1);
@@ -145,9 +120,9 @@ TEST(CliCollocate, BadInputExitsTwoNamingTheFlag) {
       {base + " --segments 10 --linear-solver lapack", "--linear-solver"},
   };
   for (const Case& c : cases) {
-    const CliRun r = Sailtraj(c.args);
-    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.out;
-    EXPECT_NE(r.out.find(c.needle), std::string::npos) << c.args << "\n" << r.out;
+    const CliRun r = Sailtraj("collocate " + c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.needle), std::string::npos) << c.args << "\n" << r.output;
     EXPECT_FALSE(std::filesystem::exists(path)) << c.args;
   }
 }
@@ -156,10 +131,10 @@ TEST(CliCollocate, NoConvergenceExitsOneWithoutFile) {
   const std::string path = TempPath("fail.json");
   std::filesystem::remove(path);
   // A tolerance below rounding (defects are O(1e-16) at best) cannot be met.
-  const CliRun r = Sailtraj(std::string("--state ") + kStateFlag +
+  const CliRun r = Sailtraj(std::string("collocate --state ") + kStateFlag +
                             " --t0 0 --tf 3 --segments 10 --tolerance 1e-25 --out " + path);
-  EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_NE(r.out.find("no solution written"), std::string::npos) << r.out;
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("no solution written"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(path));
 }
 

@@ -2,11 +2,8 @@
 // (through the library's inverse transformation) is printed back with those elements;
 // bad input exits 2 naming the flag and the value.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
 #include <cmath>
-#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -14,34 +11,16 @@
 #include "lib/constants.h"
 #include "lib/frames.h"
 #include "lib/kepler_elements.h"
+#include "tests/scenarios/cli_test_util.h"
 
 namespace {
 
 using namespace sailtraj;
-
-struct CliRun {
-  int status = -1;
-  std::string out, err;
-};
+using cli_test::CliRun;
+using cli_test::CliStderr;
 
 CliRun Sailtraj(const std::string& args) {
-  const std::string err_file = ::testing::TempDir() + "/cli_elements_stderr.txt";
-  const std::string cmd =
-      std::string(SAILTRAJ_BINARY_DIR) + "/sailtraj " + args + " 2>" + err_file;
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  FILE* e = fopen(err_file.c_str(), "r");
-  if (e) {
-    while ((n = fread(buf.data(), 1, buf.size(), e)) > 0) r.err.append(buf.data(), n);
-    fclose(e);
-  }
-  return r;
+  return cli_test::Sailtraj(args, CliStderr::kSeparate);
 }
 
 std::string StateText(const State6d& x) {
@@ -65,8 +44,8 @@ TEST(CliElements, RecoversKnownElements) {
   const CartesianKm eci = ElementsToCartesian(el);
   const State6d x = EciToSynodic(kMuEarthMoon, t, phi20_deg * kDegToRad, eci);
   const CliRun r = Sailtraj("elements --state " + StateText(x) + " --t 1.7 --phi20 135.4");
-  ASSERT_EQ(r.status, 0) << r.out << r.err;
-  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(r.status, 0) << r.output << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
   // %.17g text of the state and two frame rotations: relative errors ~1e-15; angles of an
   // e = 0.93 orbit are well conditioned, so 1e-9 (relative or degrees) is generous.
   EXPECT_NEAR(j["a_km"].get<double>() / el.a_km, 1.0, 1e-12);
@@ -89,8 +68,8 @@ TEST(CliElements, HyperbolicHasNullApogeeAndDefaultsApply) {
   // 0.062 DU from the Earth at 8 DU/TU (escape speed there is 5.6 DU/TU): unbound.
   // Defaults --t 0 --phi20 0.
   const CliRun r = Sailtraj("elements --state 0.05,0.0,0.01,0,8,0");
-  ASSERT_EQ(r.status, 0) << r.out << r.err;
-  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(r.status, 0) << r.output << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
   EXPECT_GT(j["e"].get<double>(), 1.0);
   EXPECT_LT(j["a_km"].get<double>(), 0.0);
   EXPECT_TRUE(j["apogee_alt_km"].is_null());
@@ -113,7 +92,7 @@ TEST(CliElements, BadInputExitsTwo) {
     const CliRun r = Sailtraj(c.args);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.must_name), std::string::npos) << c.args << "\n" << r.err;
-    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_TRUE(r.output.empty()) << r.output;
   }
 }
 
@@ -121,7 +100,7 @@ TEST(CliElements, HelpExplainsUnits) {
   const CliRun r = Sailtraj("elements --help");
   EXPECT_EQ(r.status, 0);
   for (const char* s : {"--state", "[DU, DU/TU]", "--t", "[TU]", "--phi20", "[deg]"})
-    EXPECT_NE(r.out.find(s), std::string::npos) << s;
+    EXPECT_NE(r.output.find(s), std::string::npos) << s;
 }
 
 }  // namespace

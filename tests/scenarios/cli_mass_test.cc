@@ -1,42 +1,22 @@
 // End-to-end tests of `sailtraj mass`: the paper's Table 5 from the default flags, a user
 // launcher table, and exit status 2 with the flag and value named on bad input.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include "lib/frames.h"
 #include "lib/kepler_elements.h"
 #include "mesh/solution_io.h"
+#include "tests/scenarios/cli_test_util.h"
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string output;  // stdout and stderr together
-};
-
-CliRun Sailtraj(const std::string& args) {
-  const std::string cmd = std::string(SAILTRAJ_BINARY_DIR) + "/sailtraj " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-bool Has(const std::string& text, const std::string& what) {
-  return text.find(what) != std::string::npos;
-}
+namespace cli_test = sailtraj::cli_test;
+using cli_test::CliRun;
+using cli_test::Has;
+using cli_test::Sailtraj;
 
 TEST(CliMass, DefaultsReproduceTable5) {
   const CliRun r = Sailtraj("mass");
@@ -51,8 +31,7 @@ TEST(CliMass, DefaultsReproduceTable5) {
 }
 
 TEST(CliMass, InterpolatesAUserLauncherTable) {
-  const std::string csv = (std::filesystem::temp_directory_path() /
-                           ("cli_mass_test_" + std::to_string(::getpid()) + ".csv")).string();
+  const std::string csv = cli_test::TempPath("cli_mass_test", "launcher.csv");
   {
     std::ofstream out(csv);
     out << "# made-up curve\napogee_altitude_km,mass_per_launch_kg\n300000,3000\n400000,2000\n";
@@ -121,8 +100,7 @@ TEST(CliMass, ReadsA0AndApogeeFromASolutionFile) {
   ph.x_internal = {{x0, x0}};
   ph.slack = {Eigen::VectorXd()};
   sol.phases.push_back(ph);
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("cli_mass_sol_" + std::to_string(::getpid()) + ".json")).string();
+  const std::string path = cli_test::TempPath("cli_mass_sol", "sol.json");
   {
     std::ofstream out(path);
     out << SolutionToText(sol);

@@ -2,12 +2,8 @@
 // whose last row is exactly at TF; backward sail propagation; stop events; a numerical
 // failure exits 1 and keeps the file; every kind of bad input exits 2 and leaves no file.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <array>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,41 +11,20 @@
 #include <vector>
 
 #include "lib/constants.h"
+#include "tests/scenarios/cli_test_util.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CliRun {
-  int status = -1;
-  std::string output;  // stdout and stderr together
-};
-
-CliRun Sailtraj(const std::string& args) {
-  const std::string cmd = std::string(SAILTRAJ_BINARY_DIR) + "/sailtraj " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-bool Has(const std::string& text, const std::string& what) {
-  return text.find(what) != std::string::npos;
-}
+namespace cli_test = sailtraj::cli_test;
+using cli_test::CliRun;
+using cli_test::Has;
+using cli_test::Sailtraj;
 
 class CliPropagate : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("cli_propagate_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = cli_test::FreshTestDir("cli_propagate_test");
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string Out(const std::string& name = "traj.csv") const { return (dir_ / name).string(); }

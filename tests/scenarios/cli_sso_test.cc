@@ -2,49 +2,27 @@
 // and closes, the family CSV has one row per member, bad input exits 2 naming the flag and
 // leaves no file, and an impossible continuation step exits 1 with the reason.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 #include "lib/propagator.h"
 #include "scenarios/orbit_io.h"
+#include "tests/scenarios/cli_test_util.h"
 
 namespace sailtraj {
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string output;  // stdout and stderr together
-};
-
-CliRun Sailtraj(const std::string& args) {
-  const std::string cmd = std::string(SAILTRAJ_BINARY_DIR) + "/sailtraj " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-bool Has(const std::string& text, const std::string& what) {
-  return text.find(what) != std::string::npos;
-}
+using cli_test::CliRun;
+using cli_test::Has;
+using cli_test::Sailtraj;
 
 std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          ("cli_sso_test_" + std::to_string(::getpid()) + "_" + name))
-      .string();
+  return cli_test::TempPath("cli_sso_test", name);
 }
+
 
 TEST(CliSso, DefaultWritesThePapersOrbit) {
   const std::string path = TempPath("sso.json");

@@ -2,51 +2,30 @@
 // --json), 1 on a corrupted copy naming the failed check, 2 on missing or malformed input
 // with the flag and value named.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "mesh/solution_io.h"
+#include "tests/scenarios/cli_test_util.h"
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string output;  // stdout (and stderr when merged)
-};
+namespace cli_test = sailtraj::cli_test;
+using cli_test::CliRun;
+using cli_test::Has;
+using cli_test::Sailtraj;
+using cli_test::CliStderr;
 
-CliRun Sailtraj(const std::string& args, bool merge_stderr = true) {
-  const std::string cmd = std::string(SAILTRAJ_BINARY_DIR) + "/sailtraj " + args +
-                          (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-bool Has(const std::string& text, const std::string& what) {
-  return text.find(what) != std::string::npos;
-}
 
 const std::string kData = std::string(SAILTRAJ_SOURCE_DIR) + "/tests/data/";
 const std::string kSol = kData + "verify_heo_0125_w1.json";
 const std::string kSso = kData + "verify_sso_theta0.json";
 
 std::string TempPath(const std::string& stem) {
-  return (std::filesystem::temp_directory_path() /
-          (stem + "_" + std::to_string(::getpid()) + ".json"))
-      .string();
+  return cli_test::TempPath(stem, "in.json");
 }
 
 // The reference transfer was designed without the rate limit (max |udot| = 276 deg/day), so
@@ -63,7 +42,8 @@ TEST(CliVerify, ProvidedTransferPasses) {
 }
 
 TEST(CliVerify, JsonIsOneObjectWithEveryCheck) {
-  const CliRun r = Sailtraj("verify " + kSol + " --sso " + kSso + " --json --no-rate-limit", false);
+  const CliRun r = Sailtraj("verify " + kSol + " --sso " + kSso + " --json --no-rate-limit",
+                           CliStderr::kDiscard);
   ASSERT_EQ(r.status, 0) << r.output;
   const nlohmann::json j = nlohmann::json::parse(r.output);
   EXPECT_EQ(j.at("format"), "sailtraj.verify.v1");
@@ -93,7 +73,8 @@ TEST(CliVerify, CorruptedCopyExitsOneNamingTheCheck) {
   EXPECT_TRUE(Has(r.output, "FAIL")) << r.output;
   // Only the propagation check fails (the table marks one row).
   EXPECT_TRUE(Has(r.output, "propagation_mismatch")) << r.output;
-  const CliRun j = Sailtraj("verify " + bad + " --sso " + kSso + " --json --no-rate-limit", false);
+  const CliRun j = Sailtraj("verify " + bad + " --sso " + kSso + " --json --no-rate-limit",
+                           CliStderr::kDiscard);
   EXPECT_EQ(j.status, 1);
   const nlohmann::json parsed = nlohmann::json::parse(j.output);
   for (const auto& c : parsed.at("checks")) {

@@ -7,8 +7,6 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
-#include <numbers>
-#include <sstream>
 
 #include "scenarios/cli_commands.h"
 #include "scenarios/cli_util.h"
@@ -31,16 +29,6 @@ struct FamilyArgs {
   std::string min_step;
   std::string out;
 };
-
-int ParseCount(const std::string& flag, const std::string& text, int min_value) {
-  const double v = ParseNumber(flag, text);
-  if (v != std::floor(v) || v < min_value || v > 1e6) {
-    std::ostringstream os;
-    os << flag << ": '" << text << "' must be an integer >= " << min_value;
-    throw InputError(os.str());
-  }
-  return static_cast<int>(v);
-}
 
 int RunFamily(const FamilyArgs& args) {
   if (args.kind != "vertical-lyapunov")
@@ -67,16 +55,9 @@ int RunFamily(const FamilyArgs& args) {
                        args.point + ")");
     last = ParseNumber("--a0-max", args.a0_max);
     if (!(last > 0.0)) throw InputError("--a0-max: '" + args.a0_max + "' must be > 0");
-    const double alpha = ParseNumber("--alpha-deg", args.alpha_deg);
-    if (std::abs(alpha) > 90.0)
-      throw InputError("--alpha-deg: '" + args.alpha_deg + "' must lie in [-90, 90]");
-    const double theta = args.theta_s0 == "pi" ? std::numbers::pi
-                                                : ParseNumber("--theta-s0", args.theta_s0);
-    if (std::abs(std::remainder(theta, std::numbers::pi)) > 1e-6)
-      throw InputError("--theta-s0: '" + args.theta_s0 + "' must be 0 or pi");
+    const double alpha = ParseNumberIn("--alpha-deg", args.alpha_deg, -90.0, 90.0);
     SymmetricOrbitProblem p;
-    p.model.theta_s0 =
-        std::abs(std::remainder(theta, 2.0 * std::numbers::pi)) < 1.0 ? 0.0 : std::numbers::pi;
+    p.model.theta_s0 = ParseSymmetricSunPhase("--theta-s0", args.theta_s0);
     p.cone = alpha * kDegToRad;
     p.period = 2.0 * kSynodicPeriodTu;
     p.revolutions = 3;

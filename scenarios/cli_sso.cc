@@ -4,8 +4,6 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
-#include <numbers>
-#include <sstream>
 
 #include "scenarios/cli_commands.h"
 #include "scenarios/cli_util.h"
@@ -26,36 +24,15 @@ struct SsoArgs {
   std::string out;
 };
 
-int ParseCount(const std::string& flag, const std::string& text, int min_value) {
-  const double v = ParseNumber(flag, text);
-  if (v != std::floor(v) || v < min_value || v > 1e6) {
-    std::ostringstream os;
-    os << flag << ": '" << text << "' must be an integer >= " << min_value;
-    throw InputError(os.str());
-  }
-  return static_cast<int>(v);
-}
-
 int RunSso(const SsoArgs& args) {
   SsoOptions opt;
   opt.a0 = ParseNumber("--a0", args.a0);
   if (opt.a0 < 0.0) throw InputError("--a0: '" + args.a0 + "' must be >= 0");
-  const double alpha = ParseNumber("--alpha-deg", args.alpha_deg);
-  if (std::abs(alpha) > 90.0)
-    throw InputError("--alpha-deg: '" + args.alpha_deg + "' must lie in [-90, 90]");
+  const double alpha = ParseNumberIn("--alpha-deg", args.alpha_deg, -90.0, 90.0);
   opt.pitch = alpha * kDegToRad;
   opt.synodic_periods = ParseCount("--periods", args.periods, 1);
   opt.revolutions = ParseCount("--revolutions", args.revolutions, 0);
-  const double theta = args.theta_s0 == "pi" ? std::numbers::pi
-                                                : ParseNumber("--theta-s0", args.theta_s0);
-  if (std::abs(std::remainder(theta, std::numbers::pi)) > 1e-6)
-    throw InputError("--theta-s0: '" + args.theta_s0 +
-                     "' must be 0 or pi (3.141592653589793) rad: the symmetric formulation "
-                     "needs the Sun on the x-axis at the northern tip");
-  // Snap to exactly 0 or pi so that the model is exactly symmetric.
-  opt.theta_s0 = std::abs(std::remainder(theta, 2.0 * std::numbers::pi)) < 1.0
-                     ? 0.0
-                     : std::numbers::pi;
+  opt.theta_s0 = ParseSymmetricSunPhase("--theta-s0", args.theta_s0);
   opt.samples = ParseCount("--samples", args.samples, 199);
   opt.shooting.arcs_per_revolution = ParseCount("--arcs-per-rev", args.arcs, 2);
   AtomicOutputFile out("--out", args.out);  // fails now on an unwritable path

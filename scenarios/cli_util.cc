@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <numbers>
 #include <sstream>
 #include <unistd.h>
 
@@ -45,6 +46,37 @@ void RequireFinite(const std::string& flag, double value, bool positive) {
     os << flag << ": value " << value << " must be positive";
     throw InputError(os.str());
   }
+}
+
+int ParseCount(const std::string& flag, const std::string& text, int min_value) {
+  const double v = ParseNumber(flag, text);
+  if (v != std::floor(v) || v < min_value || v > 1e6) {
+    std::ostringstream os;
+    os << flag << ": '" << text << "' must be an integer >= " << min_value;
+    throw InputError(os.str());
+  }
+  return static_cast<int>(v);
+}
+
+double ParseNumberIn(const std::string& flag, const std::string& text, double lo, double hi) {
+  const double v = ParseNumber(flag, text);
+  if (v < lo || v > hi) {
+    std::ostringstream os;
+    os << flag << ": '" << text << "' must lie in [" << lo << ", " << hi << "]";
+    throw InputError(os.str());
+  }
+  return v;
+}
+
+double ParseSymmetricSunPhase(const std::string& flag, const std::string& text) {
+  const double theta = text == "pi" ? std::numbers::pi : ParseNumber(flag, text);
+  if (std::abs(std::remainder(theta, std::numbers::pi)) > 1e-6)
+    throw InputError(flag + ": '" + text +
+                     "' must be 0 or pi (3.141592653589793) rad: the symmetric formulation "
+                     "needs the Sun on the x-axis at the northern tip");
+  // Snap to exactly 0 or pi so that the model is exactly symmetric.
+  return std::abs(std::remainder(theta, 2.0 * std::numbers::pi)) < 1.0 ? 0.0
+                                                                       : std::numbers::pi;
 }
 
 OrbitTable ReadOrbitFlag(const std::string& flag, const std::string& path) {

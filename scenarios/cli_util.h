@@ -29,6 +29,14 @@ std::vector<double> ParseNumberList(const std::string& flag, const std::string& 
 double ParseNumber(const std::string& flag, const std::string& text);
 // Throws InputError unless value is finite (and > 0 when positive is set).
 void RequireFinite(const std::string& flag, double value, bool positive = false);
+// A whole number in [min_value, 1e6] or InputError naming `flag` and the text.
+int ParseCount(const std::string& flag, const std::string& text, int min_value);
+// One finite number in [lo, hi] or InputError naming `flag` and the text.
+double ParseNumberIn(const std::string& flag, const std::string& text, double lo, double hi);
+// A Sun phase theta_S0 that the symmetric orbit formulation allows: "pi" (the text) or a
+// number within 1e-6 of a multiple of pi [rad]; returned snapped to exactly 0 or pi.
+// InputError naming `flag` and the text otherwise.
+double ParseSymmetricSunPhase(const std::string& flag, const std::string& text);
 
 // An output file written atomically: Open() checks at once that the target's folder is
 // writable (InputError naming `flag` otherwise) so that bad paths fail before any work;

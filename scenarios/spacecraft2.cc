@@ -3,7 +3,6 @@
 #include <chrono>
 #include <numbers>
 
-#include "mesh/mesh_refiner.h"
 #include "mesh/point_constraints.h"
 #include "scenarios/orbit_io.h"
 
@@ -122,21 +121,7 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
   }
 
   auto solve = [&](int step) {
-    const auto t0 = std::chrono::steady_clock::now();
-    GaussNewtonSolver solver(o.solver);
-    const GaussNewtonSummary s = solver.Solve(*tr, &X);
-    TransferStepRecord rec;
-    rec.stage = "pair";
-    rec.step = step;
-    rec.converged = s.converged();
-    rec.termination = ToString(s.termination);
-    rec.iterations = s.num_iterations;
-    rec.max_constraint = s.final_max_abs_residual;
-    for (int p = 0; p < tr->NumPhases(); ++p) rec.segments += tr->NumSegments(p);
-    rec.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    result.steps.push_back(rec);
-    if (progress) progress(rec);
-    return s;
+    return SolveTransferStep(o.solver, *tr, &X, "pair", step, 0.0, &result.steps, progress);
   };
   GaussNewtonSummary s;
   double done = 0.0, step = 1.0 / options.departure_steps;
@@ -164,13 +149,7 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
   }
   if (o.refine_mesh) {
     try {
-      MeshRefinerOptions ro;
-      int segments = 0;
-      for (int p = 0; p < tr->NumPhases(); ++p) segments += tr->NumSegments(p);
-      ro.num_segments = std::min(segments, o.max_segments);
-      ro.max_segments = o.max_segments;
-      ro.min_segments_per_phase = 3;
-      RefinedMesh rm = RefineMesh(*tr, X, ro);
+      RefinedMesh rm = RefineSameSize(*tr, X, o.max_segments);
       tr = std::move(rm.transcription);
       X = std::move(rm.guess);
     } catch (const std::exception& e) {

@@ -111,6 +111,40 @@ std::string TransferOptions::Validate() const {
   return "";
 }
 
+GaussNewtonSummary SolveTransferStep(const GaussNewtonOptions& options,
+                                     const Transcription& transcription, Eigen::VectorXd* X,
+                                     const std::string& stage, int step, double target,
+                                     std::vector<TransferStepRecord>* records,
+                                     const TransferProgress& progress) {
+  const auto t0 = Clock::now();
+  GaussNewtonSolver solver(options);
+  const GaussNewtonSummary s = solver.Solve(transcription, X);
+  TransferStepRecord rec;
+  rec.stage = stage;
+  rec.step = step;
+  rec.target = target;
+  rec.converged = s.converged();
+  rec.termination = ToString(s.termination);
+  rec.iterations = s.num_iterations;
+  rec.max_constraint = s.final_max_abs_residual;
+  for (int p = 0; p < transcription.NumPhases(); ++p) rec.segments += transcription.NumSegments(p);
+  rec.wall_s = Seconds(t0);
+  records->push_back(rec);
+  if (progress) progress(rec);
+  return s;
+}
+
+RefinedMesh RefineSameSize(const Transcription& transcription, const Eigen::VectorXd& X,
+                           int max_segments) {
+  int segments = 0;
+  for (int p = 0; p < transcription.NumPhases(); ++p) segments += transcription.NumSegments(p);
+  MeshRefinerOptions ro;
+  ro.num_segments = std::min(segments, max_segments);
+  ro.max_segments = max_segments;
+  ro.min_segments_per_phase = 3;
+  return RefineMesh(transcription, X, ro);
+}
+
 KeplerElements DepartureElements(const Solution& s) {
   return ElementsAt(s.model, s.phases.front().t.front(), s.phases.front().x.front(),
                     s.phi20_deg * kDegToRad);
@@ -157,20 +191,8 @@ class Designer {
 
   // Solves the current problem; records it. True when converged.
   bool Solve(const std::string& stage, int step, double target, GaussNewtonSummary* out) {
-    const auto t0 = Clock::now();
-    GaussNewtonSolver solver(o_.solver);
-    const GaussNewtonSummary s = solver.Solve(*pb_.tr, &pb_.X);
-    TransferStepRecord rec;
-    rec.stage = stage;
-    rec.step = step;
-    rec.target = target;
-    rec.converged = s.converged();
-    rec.termination = ToString(s.termination);
-    rec.iterations = s.num_iterations;
-    rec.max_constraint = s.final_max_abs_residual;
-    rec.segments = pb_.Segments();
-    rec.wall_s = Seconds(t0);
-    Record(rec);
+    const GaussNewtonSummary s =
+        SolveTransferStep(o_.solver, *pb_.tr, &pb_.X, stage, step, target, &r_.steps, progress_);
     if (out) *out = s;
     return s.converged();
   }
@@ -201,14 +223,14 @@ class Designer {
     sail.control = ControlMode::kFree;
     sail.path = SailPath(o_);
     pb_.spec.phases = {ballistic, sail};
+    const auto state = DenseStateFunction(arc.trajectory);
     departure_distance_ = std::make_shared<EarthDistanceConstraint>(
-        EarthDistance<double>(sso_.model.mu, DenseStateFunction(arc.trajectory)(cut.t).head<3>()));
+        EarthDistance<double>(sso_.model.mu, state(cut.t).head<3>()));
     const Vec3d u_sso = ConeClockToSsf(sso_.cone, sso_.clock);
     arrival_ = std::make_shared<TargetStateControlConstraint>(arc.x_arrival, u_sso);
     pb_.spec.point_constraints = {{{0, 0}, departure_distance_}, {{1, -1}, arrival_}};
     try {
       pb_.Rebuild();
-      const auto state = DenseStateFunction(arc.trajectory);
       const auto control = SteeringControlFunction(
           sso_.model, std::make_shared<LoslSteering>(), state);
       pb_.X = pb_.tr->InitialGuess(state, control);
@@ -221,12 +243,8 @@ class Designer {
   // Equidistributes the error over the same number of segments (paper Sec. 6, 7.2): the
   // refined transcription keeps the blocks and the shared point constraints.
   bool Refine() {
-    MeshRefinerOptions ro;
-    ro.num_segments = std::min(pb_.Segments(), o_.max_segments);
-    ro.max_segments = o_.max_segments;
-    ro.min_segments_per_phase = 3;
     try {
-      RefinedMesh rm = RefineMesh(*pb_.tr, pb_.X, ro);
+      RefinedMesh rm = RefineSameSize(*pb_.tr, pb_.X, o_.max_segments);
       pb_.tr = std::move(rm.transcription);
       pb_.X = std::move(rm.guess);
       pb_.spec = pb_.tr->spec();

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "lib/kepler_elements.h"
+#include "mesh/mesh_refiner.h"
 #include "mesh/solution_io.h"
 #include "mesh/transcription.h"
 #include "scenarios/initial_guess.h"
@@ -92,6 +93,20 @@ struct TransferResult {
 };
 
 using TransferProgress = std::function<void(const TransferStepRecord&)>;
+
+// One Gauss-Newton solve of a continuation step, recorded (stage, step, target, outcome,
+// segments, time) and reported to `progress`. Shared by the transfer and spacecraft-2 stages.
+GaussNewtonSummary SolveTransferStep(const GaussNewtonOptions& options,
+                                     const Transcription& transcription, Eigen::VectorXd* X,
+                                     const std::string& stage, int step, double target,
+                                     std::vector<TransferStepRecord>* records,
+                                     const TransferProgress& progress);
+
+// Mesh refinement of the design process (paper Secs. 6, 7.2): the error equidistributed over
+// the same number of segments (capped at max_segments), at least 3 per phase. Throws what
+// RefineMesh throws.
+RefinedMesh RefineSameSize(const Transcription& transcription, const Eigen::VectorXd& X,
+                           int max_segments);
 
 // Runs the design process for the guess (arrival_phase, window). Never throws for numerical
 // failure (the result says where it stopped); throws std::invalid_argument on invalid options.

@@ -154,6 +154,54 @@ double TransferDays(const Solution& s) {
   return TuToDays(s.phases.back().t.back() - s.phases.front().t.front());
 }
 
+TransferGuess BuildTransferGuess(const OrbitTable& sso, double arrival_phase, int window,
+                                 const TransferOptions& o) {
+  TransferGuess g;
+  LoslArcOptions arc_opt = o.arc;
+  arc_opt.max_transfer_time = std::max(arc_opt.max_transfer_time, TransferWindow(window));
+  const LoslArc arc = PropagateLoslArc(sso, arrival_phase, arc_opt);
+  if (!arc.ok) {
+    g.error = "initial guess: backward LOSL propagation failed (" + arc.stop_reason + ")";
+    return g;
+  }
+  const Cutoff cut = FindCutoff(arc, TransferWindow(window));
+  if (!cut.found) {
+    g.error = "initial guess: no cut-off point within the window";
+    return g;
+  }
+  g.cutoff_distance_km = cut.earth_distance_km;
+  try {
+    const TransferGrid grid =
+        MakeTransferGrid(cut.t, arc.t_arrival, o.ballistic_days, o.node_spacing);
+    g.spec.model = sso.model;
+    PhaseSpec ballistic;
+    ballistic.name = "ballistic";
+    ballistic.t = grid.ballistic_t;
+    ballistic.control = ControlMode::kNone;
+    ballistic.path = BallisticPath(o);
+    PhaseSpec sail;
+    sail.name = "sail";
+    sail.t = grid.sail_t;
+    sail.control = ControlMode::kFree;
+    sail.path = SailPath(o);
+    g.spec.phases = {ballistic, sail};
+    const auto state = DenseStateFunction(arc.trajectory);
+    g.departure_distance = std::make_shared<EarthDistanceConstraint>(
+        EarthDistance<double>(sso.model.mu, state(cut.t).head<3>()));
+    const Vec3d u_sso = ConeClockToSsf(sso.cone, sso.clock);
+    g.arrival = std::make_shared<TargetStateControlConstraint>(arc.x_arrival, u_sso);
+    g.spec.point_constraints = {{{0, 0}, g.departure_distance}, {{1, -1}, g.arrival}};
+    const Transcription tr(g.spec);
+    const auto control =
+        SteeringControlFunction(sso.model, std::make_shared<LoslSteering>(), state);
+    g.X = tr.InitialGuess(state, control);
+  } catch (const std::invalid_argument& e) {
+    g = TransferGuess();
+    g.error = std::string("initial guess: ") + e.what();
+  }
+  return g;
+}
+
 namespace {
 
 class Designer {
@@ -198,45 +246,14 @@ class Designer {
   }
 
   bool BuildGuess(double arrival_phase, int window) {
-    LoslArcOptions arc_opt = o_.arc;
-    arc_opt.max_transfer_time = std::max(arc_opt.max_transfer_time, TransferWindow(window));
-    const LoslArc arc = PropagateLoslArc(sso_, arrival_phase, arc_opt);
-    if (!arc.ok) return Fail("initial guess: backward LOSL propagation failed (" + arc.stop_reason + ")");
-    const Cutoff cut = FindCutoff(arc, TransferWindow(window));
-    if (!cut.found) return Fail("initial guess: no cut-off point within the window");
-    r_.cutoff_distance_km = cut.earth_distance_km;
-    TransferGrid grid;
-    try {
-      grid = MakeTransferGrid(cut.t, arc.t_arrival, o_.ballistic_days, o_.node_spacing);
-    } catch (const std::invalid_argument& e) {
-      return Fail(std::string("initial guess: ") + e.what());
-    }
-    pb_.spec.model = sso_.model;
-    PhaseSpec ballistic;
-    ballistic.name = "ballistic";
-    ballistic.t = grid.ballistic_t;
-    ballistic.control = ControlMode::kNone;
-    ballistic.path = BallisticPath(o_);
-    PhaseSpec sail;
-    sail.name = "sail";
-    sail.t = grid.sail_t;
-    sail.control = ControlMode::kFree;
-    sail.path = SailPath(o_);
-    pb_.spec.phases = {ballistic, sail};
-    const auto state = DenseStateFunction(arc.trajectory);
-    departure_distance_ = std::make_shared<EarthDistanceConstraint>(
-        EarthDistance<double>(sso_.model.mu, state(cut.t).head<3>()));
-    const Vec3d u_sso = ConeClockToSsf(sso_.cone, sso_.clock);
-    arrival_ = std::make_shared<TargetStateControlConstraint>(arc.x_arrival, u_sso);
-    pb_.spec.point_constraints = {{{0, 0}, departure_distance_}, {{1, -1}, arrival_}};
-    try {
-      pb_.Rebuild();
-      const auto control = SteeringControlFunction(
-          sso_.model, std::make_shared<LoslSteering>(), state);
-      pb_.X = pb_.tr->InitialGuess(state, control);
-    } catch (const std::invalid_argument& e) {
-      return Fail(std::string("initial guess: ") + e.what());
-    }
+    TransferGuess g = BuildTransferGuess(sso_, arrival_phase, window, o_);
+    if (!g.ok()) return Fail(g.error);
+    r_.cutoff_distance_km = g.cutoff_distance_km;
+    pb_.spec = std::move(g.spec);
+    pb_.X = std::move(g.X);
+    departure_distance_ = std::move(g.departure_distance);
+    arrival_ = std::move(g.arrival);
+    pb_.Rebuild();
     return true;
   }
 

@@ -13,6 +13,7 @@
 
 #include "lib/kepler_elements.h"
 #include "mesh/mesh_refiner.h"
+#include "mesh/point_constraints.h"
 #include "mesh/solution_io.h"
 #include "mesh/transcription.h"
 #include "scenarios/initial_guess.h"
@@ -107,6 +108,24 @@ GaussNewtonSummary SolveTransferStep(const GaussNewtonOptions& options,
 // RefineMesh throws.
 RefinedMesh RefineSameSize(const Transcription& transcription, const Eigen::VectorXd& X,
                            int max_segments);
+
+// The collocation problem of a guess before any continuation (paper Secs. 7.1, 9.1): the
+// backward LOSL arc cut at the flyby closest to GEO, a one-day ballistic phase and the sail
+// phase on the guess grid, the departure Earth distance held at the cut-off value and the
+// arrival on the target orbit in state and control (Eq. 46). The GEO stage moves
+// `departure_distance` to the GEO radius. `error` is empty on success, else it says why no
+// guess exists.
+struct TransferGuess {
+  std::string error;
+  double cutoff_distance_km = 0;  // Earth distance of the cut-off point [km]
+  TranscriptionSpec spec;
+  Eigen::VectorXd X;              // LOSL states and controls, slacks filled in
+  std::shared_ptr<EarthDistanceConstraint> departure_distance;
+  std::shared_ptr<TargetStateControlConstraint> arrival;
+  bool ok() const { return error.empty(); }
+};
+TransferGuess BuildTransferGuess(const OrbitTable& sso, double arrival_phase, int window,
+                                 const TransferOptions& options);
 
 // Runs the design process for the guess (arrival_phase, window). Never throws for numerical
 // failure (the result says where it stopped); throws std::invalid_argument on invalid options.

@@ -339,16 +339,26 @@ void Transcription::BuildBlocks() {
         AddBlock(std::move(b));
       }
     }
-    if (p + 1 < NumPhases()) {  // State continuity across the phase boundary.
+    if (p + 1 < NumPhases()) {
+      // State continuity across the phase boundary; between two free-control phases also the
+      // sail normal (the attitude cannot jump).
+      const bool link_control = L.free && layout_[p + 1].free;
       BlockInfo b;
       b.kind = BlockKind::kPhaseLink;
       b.phase = p;
       b.index = p;
-      b.rows = 6;
+      b.rows = link_control ? 9 : 6;
       range(StateIndex(p, n - 1), 6, &b.cols);
       range(StateIndex(p + 1, 0), 6, &b.cols);
-      b.mask.assign(6 * 12, 0);
-      for (int c = 0; c < 6; ++c) b.mask[c * 12 + c] = b.mask[c * 12 + 6 + c] = 1;
+      if (link_control) {
+        range(ControlIndex(p, n - 1), 3, &b.cols);
+        range(ControlIndex(p + 1, 0), 3, &b.cols);
+      }
+      const int nc = static_cast<int>(b.cols.size());
+      b.mask.assign(b.rows * nc, 0);
+      for (int c = 0; c < 6; ++c) b.mask[c * nc + c] = b.mask[c * nc + 6 + c] = 1;
+      for (int c = 0; link_control && c < 3; ++c)
+        b.mask[(6 + c) * nc + 12 + c] = b.mask[(6 + c) * nc + 15 + c] = 1;
       AddBlock(std::move(b));
     }
   }
@@ -514,6 +524,7 @@ void Transcription::EvalBlock(const BlockInfo& b, const T* in, T* out) const {
     }
     case BlockKind::kPhaseLink:
       for (int c = 0; c < 6; ++c) out[c] = in[c] - in[6 + c];
+      for (int c = 0; c < b.rows - 6; ++c) out[6 + c] = in[12 + c] - in[15 + c];
       return;
   }
 }
@@ -809,7 +820,10 @@ std::string Transcription::RowLabel(int row) const {
          << spec_.point_constraints[b.point].constraint->Name() << ")[" << local << "]";
       break;
     case BlockKind::kPhaseLink:
-      os << "boundary to phase " << b.phase + 1 << " state continuity[" << local << "]";
+      if (local < 6)
+        os << "boundary to phase " << b.phase + 1 << " state continuity[" << local << "]";
+      else
+        os << "boundary to phase " << b.phase + 1 << " control continuity[" << local - 6 << "]";
       break;
     default:
       os << "segment " << b.index << " " << ToString(b.kind) << "[" << local << "]";

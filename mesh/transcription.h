@@ -99,7 +99,7 @@ enum class BlockKind {
   kMoonAltitude,   // Eq. 44
   kRotationRate,   // Eq. 45
   kPoint,        // a PointConstraint
-  kPhaseLink,    // 6 rows: x_last(phase p) - x_first(phase p+1)
+  kPhaseLink,    // x_last(p) - x_first(p+1) (6 rows), + u_last(p) - u_first(p+1) when both free
 };
 std::string ToString(BlockKind kind);
 

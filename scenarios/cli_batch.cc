@@ -168,6 +168,8 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
           const std::optional<Solution> sc2 = p.solution;
           save(sc2, "sc2");
           rec["sc2_transfer_days"] = p.transfer_days;
+          rec["sc2_departure"] = ElementsJson(p.sc2_departure);
+          rec["sc2_apogee_km"] = p.sc2_departure.ApogeeRadiusKm() - kEarthRadiusKm;
           if (v.passed()) stage = "pair";
         }
       }

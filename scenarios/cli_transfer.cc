@@ -90,17 +90,33 @@ void RegisterPairCommand(CLI::App& app, int* exit_code) {
       "pair",
       "Design spacecraft 2 for a spacecraft-1 transfer (paper Sec. 7.4): mirror it in the "
       "Earth-Moon plane, append a pi/Omega_S phase (50 nodes) in which the sail turns to the "
-      "orbit's attitude, and solve for a transfer from the same departure state that arrives "
-      "half an orbit period away from spacecraft 1. Exit 1 (no file) when it does not converge.");
+      "orbit's attitude, and solve for a transfer with the same departure that arrives half an "
+      "orbit period away from spacecraft 1. 'Same departure' is spacecraft 1's HEO constraint "
+      "set by default (GEO radius, perigee altitude, inclination, argument of perigee at its "
+      "phi_2,0; apogee and RAAN free and reported), or its six departure states with "
+      "--departure same-state. Exit 1 (no file) when it does not converge.");
   auto sso = std::make_shared<std::string>();
   auto sc1 = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto no_rate = std::make_shared<bool>(false);
+  auto departure = std::make_shared<std::string>("same-heo");
   sub->add_option("--sso", *sso, "target orbit file (sailtraj.orbit.v1)")->required();
+  sub->add_option("--departure", *departure,
+                  "same-heo (spacecraft 1's HEO constraints) or same-state (its six states)")
+      ->capture_default_str();
   sub->add_option("--sc1", *sc1, "spacecraft-1 solution (from 'sailtraj transfer')")->required();
   sub->add_flag("--no-rate-limit", *no_rate, "drop the 20 deg/day rotation-rate constraint");
   sub->add_option("--out", *out, "spacecraft-2 solution file to write (JSON)")->required();
   sub->callback([=] {
+    PairOptions opt;
+    if (*departure == "same-heo") {
+      opt.departure = PairDeparture::kSameHeo;
+    } else if (*departure == "same-state") {
+      opt.departure = PairDeparture::kSameState;
+    } else {
+      throw InputError("--departure: value '" + *departure +
+                       "' is not one of same-heo, same-state");
+    }
     const OrbitTable target = ReadOrbitFlag("--sso", *sso);
     Solution first;
     try {
@@ -109,7 +125,6 @@ void RegisterPairCommand(CLI::App& app, int* exit_code) {
       throw InputError(std::string("--sc1: ") + e.what());
     }
     AtomicOutputFile file("--out", *out);
-    PairOptions opt;
     opt.transfer.rate_limit = !*no_rate;
     const PairResult r = DesignPair(target, first, opt, PrintStep);
     std::cout << "spacecraft 2: " << r.reason << " (" << r.wall_s << " s)\n";
@@ -117,8 +132,17 @@ void RegisterPairCommand(CLI::App& app, int* exit_code) {
       *exit_code = kExitFailure;
       return;
     }
+    std::cout.precision(6);
     std::cout << "spacecraft 1 " << TransferDays(first) << " days, spacecraft 2 "
-              << r.transfer_days << " days\n";
+              << r.transfer_days << " days (departure: " << ToString(opt.departure) << ")\n";
+    auto line = [](const char* who, const KeplerElements& e) {
+      std::cout << "  " << who << " departure: perigee " << e.PerigeeRadiusKm() - kEarthRadiusKm
+                << " km, apogee " << e.ApogeeRadiusKm() - kEarthRadiusKm << " km, i "
+                << e.i * kRadToDeg << " deg, argp " << e.argp * kRadToDeg << " deg, RAAN "
+                << e.raan * kRadToDeg << " deg\n";
+    };
+    line("spacecraft 1", r.sc1_departure);
+    line("spacecraft 2", r.sc2_departure);
     file.stream() << SolutionToText(r.solution);
     file.Commit();
     std::cout << "wrote " << *out << "\n";

@@ -1,8 +1,11 @@
 #include "scenarios/spacecraft2.h"
 
 #include <chrono>
+#include <cmath>
+#include <functional>
 #include <numbers>
 
+#include "lib/frames.h"
 #include "mesh/point_constraints.h"
 #include "scenarios/orbit_io.h"
 
@@ -16,6 +19,10 @@ State6d MirrorInEarthMoonPlane(const State6d& x) {
 }
 
 Vec3d MirrorControlInEarthMoonPlane(const Vec3d& u) { return Vec3d(u(0), u(1), -u(2)); }
+
+std::string ToString(PairDeparture departure) {
+  return departure == PairDeparture::kSameHeo ? "same-heo" : "same-state";
+}
 
 namespace {
 
@@ -84,18 +91,48 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
   turn.t.back() = t_end;
   spec.phases.push_back(turn);
 
-  // Same launch: spacecraft 1's departure state. Arrival: half a period from spacecraft 1.
+  // Arrival: half a period from spacecraft 1.
   const Vec3d u_sso = ConeClockToSsf(sso.cone, sso.clock);
   const OrbitStateResult target = OrbitStateAt(sso, t_end + half);
   if (!target.ok()) return finish("target state on the orbit: " + ToString(target.status));
-  // The departure target moves from the mirrored departure (where the guess starts) to
-  // spacecraft 1's departure by continuation: mirroring flips z and vz, which at the HEO's
-  // inclination to the ecliptic is far from a small violation.
+  // The departure targets move from the mirrored departure (where the guess starts) to
+  // spacecraft 1's by continuation: mirroring flips z and vz, which at the HEO's inclination
+  // to the ecliptic is far from a small violation.
   const State6d x_dep = sc1.phases[0].x.front(), x_dep_mirror = MirrorInEarthMoonPlane(x_dep);
-  auto departure = std::make_shared<FixedStateConstraint>(x_dep_mirror);
-  spec.point_constraints = {
-      {{0, 0}, departure},
-      {{2, -1}, std::make_shared<TargetStateControlConstraint>(target.x, u_sso)}};
+  const double t_dep = sc1.phases[0].t.front(), phi20 = sc1.phi20_deg * kDegToRad;
+  result.sc1_departure = DepartureElements(sc1);
+  auto elements = [&](const State6d& x) {
+    return CartesianToElements(SynodicToEci(sc1.model.mu, t_dep, phi20, x));
+  };
+  const KeplerElements e1 = result.sc1_departure, em = elements(x_dep_mirror);
+  std::function<void(double)> set_departure;
+  std::vector<PointConstraintSpec> departure_rows;
+  if (options.departure == PairDeparture::kSameState) {
+    auto departure = std::make_shared<FixedStateConstraint>(x_dep_mirror);
+    departure_rows = {{{0, 0}, departure}};
+    set_departure = [=](double f) { departure->set_target(x_dep_mirror + f * (x_dep - x_dep_mirror)); };
+  } else {
+    // Spacecraft 1's HEO constraint set (GEO radius, perigee, i, argp at its phi_2,0).
+    const double r1 = EarthDistance<double>(sc1.model.mu, x_dep.head<3>());
+    const double rm = EarthDistance<double>(sc1.model.mu, x_dep_mirror.head<3>());
+    const double hp1 = e1.PerigeeRadiusKm() - kEarthRadiusKm;
+    const double hpm = em.PerigeeRadiusKm() - kEarthRadiusKm;
+    const double dw = std::remainder(e1.argp - em.argp, 2.0 * std::numbers::pi);
+    auto radius = std::make_shared<EarthDistanceConstraint>(rm);
+    auto perigee = std::make_shared<PerigeeAltitudeConstraint>(hpm, phi20);
+    auto incl = std::make_shared<InclinationConstraint>(em.i, phi20);
+    auto argp = std::make_shared<ArgPerigeeConstraint>(em.argp, phi20, ArgPerigeeForm::kAtan2);
+    departure_rows = {{{0, 0}, radius}, {{0, 0}, incl}, {{0, 0}, argp}, {{0, 0}, perigee}};
+    set_departure = [=](double f) {
+      radius->set_distance(rm + f * (r1 - rm));
+      perigee->set_target_km(hpm + f * (hp1 - hpm));
+      incl->set_target(em.i + f * (e1.i - em.i));
+      argp->set_target(em.argp + f * dw);
+    };
+  }
+  spec.point_constraints = departure_rows;
+  spec.point_constraints.push_back(
+      {{2, -1}, std::make_shared<TargetStateControlConstraint>(target.x, u_sso)});
 
   std::unique_ptr<Transcription> tr;
   Eigen::VectorXd X;
@@ -120,8 +157,10 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
     return finish(std::string("spacecraft 2 guess: ") + e.what());
   }
 
-  auto solve = [&](int step) {
-    return SolveTransferStep(o.solver, *tr, &X, "pair", step, 0.0, &result.steps, progress);
+  // Target recorded per step: the fraction of the way from the mirrored departure to
+  // spacecraft 1's.
+  auto solve = [&](int step, double fraction) {
+    return SolveTransferStep(o.solver, *tr, &X, "pair", step, fraction, &result.steps, progress);
   };
   GaussNewtonSummary s;
   double done = 0.0, step = 1.0 / options.departure_steps;
@@ -129,9 +168,9 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
   std::unique_ptr<Transcription> saved_tr = std::make_unique<Transcription>(*tr);
   Eigen::VectorXd saved_X = X;
   while (done < 1.0) {
-    const double next = std::min(1.0, done + step);
-    departure->set_target(x_dep_mirror + next * (x_dep - x_dep_mirror));
-    s = solve(++k);
+    const double next = done + step >= 1.0 - 1e-12 ? 1.0 : done + step;
+    set_departure(next);
+    s = solve(++k, next);
     if (!s.converged()) {
       if (++halvings > o.max_step_halvings)
         return finish("pair: departure continuation step " + std::to_string(k) +
@@ -146,25 +185,47 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
     done = next;
     saved_tr = std::make_unique<Transcription>(*tr);
     saved_X = X;
+    // As in spacecraft 1's stages, the next step starts on a mesh equidistributed for this
+    // solution (the mirrored trajectory drifts away from the mesh it was refined for).
+    if (o.refine_mesh && done < 1.0) {
+      try {
+        RefinedMesh rm = RefineSameSize(*tr, X, o.max_segments);
+        tr = std::move(rm.transcription);
+        X = std::move(rm.guess);
+      } catch (const std::exception& e) {
+        return finish(std::string("pair: mesh refinement: ") + e.what());
+      }
+    }
   }
+  // Equidistribute the error and solve again. The refined mesh redistributes the segments
+  // between the phases; when that solve fails the converged unrefined solution is kept (it
+  // satisfies every constraint on its own mesh; `verify` checks it by re-propagation).
+  std::string note;
   if (o.refine_mesh) {
     try {
       RefinedMesh rm = RefineSameSize(*tr, X, o.max_segments);
-      tr = std::move(rm.transcription);
-      X = std::move(rm.guess);
+      Eigen::VectorXd X_refined = std::move(rm.guess);
+      const GaussNewtonSummary sr = SolveTransferStep(o.solver, *rm.transcription, &X_refined,
+                                                      "refine", ++k, 0.0, &result.steps, progress);
+      if (sr.converged()) {
+        tr = std::move(rm.transcription);
+        X = std::move(X_refined);
+        s = sr;
+      } else {
+        note = " (the solve on the refined mesh " + ToString(sr.termination) +
+               "; the unrefined solution is kept)";
+      }
     } catch (const std::exception& e) {
-      return finish(std::string("pair: mesh refinement: ") + e.what());
+      note = std::string(" (mesh refinement failed: ") + e.what() +
+             "; the unrefined solution is kept)";
     }
-    s = solve(++k);
-    if (!s.converged())
-      return finish("pair: Gauss-Newton did not converge after refinement: " +
-                    ToString(s.termination));
   }
   result.solution = MakeSolution(*tr, X, sc1.phi20_deg);
   result.solution.summary = MakeSolutionSummary(s);
   result.converged = true;
   result.transfer_days = TransferDays(result.solution);
-  return finish("completed");
+  result.sc2_departure = DepartureElements(result.solution);
+  return finish("completed" + note);
 }
 
 }  // namespace sailtraj

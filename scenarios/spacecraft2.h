@@ -15,9 +15,23 @@
 
 namespace sailtraj {
 
+// What "the same departure" means for spacecraft 2.
+enum class PairDeparture {
+  // The HEO point constraints of spacecraft 1's HEO stage (paper Secs. 7.3-7.4): departure at
+  // GEO radius on an osculating orbit with spacecraft 1's perigee altitude, inclination and
+  // argument of perigee, at spacecraft 1's phi_2,0 (same launch epoch). Apogee and RAAN are
+  // free; PairResult reports how far they are from spacecraft 1's.
+  kSameHeo,
+  // Spacecraft 1's six departure states at the same time (both leave the parking orbit at
+  // the same point together).
+  kSameState,
+};
+std::string ToString(PairDeparture departure);  // "same-heo", "same-state"
+
 struct PairOptions {
   int turn_nodes = 50;               // nodes of the appended phase (paper: 50)
-  int departure_steps = 10;          // departure target: mirrored -> spacecraft 1's, in steps
+  PairDeparture departure = PairDeparture::kSameHeo;
+  int departure_steps = 10;          // departure targets: mirrored -> spacecraft 1's, in steps
   TransferOptions transfer;          // path constraints, solver, refinement as for spacecraft 1
 };
 
@@ -27,6 +41,9 @@ struct PairResult {
   std::vector<TransferStepRecord> steps;
   Solution solution;                 // valid when converged (3 phases)
   double transfer_days = 0;          // spacecraft 2, departure to the end of the turn phase
+  // Osculating departure elements (ECI, spacecraft 1's phi_2,0) of both spacecraft; with
+  // kSameHeo they share perigee, inclination and argument of perigee, not apogee or RAAN.
+  KeplerElements sc1_departure, sc2_departure;
   double wall_s = 0;
 };
 

@@ -142,6 +142,48 @@ TEST(Transcription, JacobianResidualMatchesResidual) {
   EXPECT_EQ((f1 - f2).cwiseAbs().maxCoeff(), 0.0);  // same code path in double
 }
 
+// Between two free-control phases the sail normal is continuous: the link block has 3 more
+// rows, u_last(p) - u_first(p+1), on top of the 6 state rows; other boundaries keep 6.
+TEST(Transcription, FreeToFreeBoundaryLinksTheControl) {
+  TranscriptionSpec spec;
+  spec.model.a0 = kDefaultA0;
+  PhaseSpec p0, p1, p2;
+  p0.t = Linspace(0.0, 0.2, 3);
+  p0.control = ControlMode::kNone;
+  p1.t = Linspace(0.2, 0.6, 4);
+  p1.control = ControlMode::kFree;
+  p2.t = Linspace(0.6, 0.9, 4);
+  p2.control = ControlMode::kFree;
+  spec.phases = {p0, p1, p2};
+  const Transcription tr(spec);
+  std::vector<int> link_rows;
+  for (const BlockInfo& b : tr.blocks())
+    if (b.kind == BlockKind::kPhaseLink) link_rows.push_back(b.rows);
+  EXPECT_EQ(link_rows, (std::vector<int>{6, 9}));
+  auto state = [](double t) {
+    State6d s;
+    s << 0.8 + 0.1 * t, 0.1 * t, 0.05, 0.1, 0.2 - t, 0.01;
+    return s;
+  };
+  auto control = [](double t) { return Vec3d(0.8, 0.3 * t, 0.5).normalized(); };
+  Eigen::VectorXd x = tr.InitialGuess(state, control);
+  std::vector<PhaseValues> v = tr.Unpack(x);
+  v[2].u.front() += Vec3d(1e-3, -2e-3, 3e-3);  // a jump of the normal at the boundary
+  x = tr.Pack(v);
+  Eigen::VectorXd f;
+  ASSERT_TRUE(tr.EvaluateResidual(x, &f));
+  const BlockInfo* link = nullptr;
+  for (const BlockInfo& b : tr.blocks())
+    if (b.kind == BlockKind::kPhaseLink && b.rows == 9) link = &b;
+  ASSERT_NE(link, nullptr);
+  const Eigen::Vector3d expected = v[1].u.back() - v[2].u.front();
+  for (int c = 0; c < 3; ++c)  // exact: a difference of two stored values
+    EXPECT_EQ(f[link->row0 + 6 + c], expected[c]);
+  JacobianCheckResult res;
+  ASSERT_TRUE(CheckJacobian(tr, x, JacobianCheckOptions(), &res)) << res.message;
+  EXPECT_LT(res.worst_scaled_error, 2e-6);  // as in the all-blocks test above
+}
+
 TEST(Transcription, PackUnpackRoundTrip) {
   AllBlocksProblem pb = MakeAllBlocks(ArgPerigeeForm::kSinCos);
   const std::vector<PhaseValues> v = pb.tr->Unpack(pb.x);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "scenarios/initial_guess.h"
 #include "scenarios/spacecraft2.h"
@@ -28,10 +29,18 @@ const OrbitTable& Target() {
   return table;
 }
 
+// Arrival phase 0.125, window 1, no rate limit: designed once, shared by the tests below.
+const TransferResult& ReferenceTransfer() {
+  static const TransferResult r = [] {
+    TransferOptions opt;
+    opt.rate_limit = false;
+    return DesignTransfer(Target(), 0.125, /*window=*/1, opt);
+  }();
+  return r;
+}
+
 TEST(TransferPipeline, OneGuessReachesTheHeoAndPassesIndependentVerification) {
-  TransferOptions opt;
-  opt.rate_limit = false;
-  const TransferResult r = DesignTransfer(Target(), 0.125, /*window=*/1, opt);
+  const TransferResult& r = ReferenceTransfer();
   ASSERT_EQ(r.stage, TransferStage::kHeo) << r.reason;
   ASSERT_TRUE(r.heo.has_value());
   EXPECT_EQ(r.reason, "completed");
@@ -103,6 +112,38 @@ TEST(InitialGuess, CutoffIsAFlybyWithinTheWindow) {
     EXPECT_LE(arc.t_arrival - c.t, TransferWindow(w) + 1e-12);
     EXPECT_LT(c.t, arc.t_arrival);
   }
+}
+
+TEST(Spacecraft2, PairWithTheSameHeoPassesIndependentVerification) {
+  const TransferResult& r1 = ReferenceTransfer();
+  ASSERT_TRUE(r1.heo.has_value()) << r1.reason;
+  PairOptions opt;
+  opt.transfer.rate_limit = false;
+  const PairResult p = DesignPair(Target(), *r1.heo, opt);
+  ASSERT_TRUE(p.converged) << p.reason;
+  EXPECT_LE(p.solution.summary.max_constraint, 1e-10);  // the solver's stopping test
+  // Three phases (ballistic, sail, turn) ending pi / Omega_S after spacecraft 1's arrival.
+  ASSERT_EQ(p.solution.phases.size(), 3u);
+  EXPECT_NEAR(p.solution.phases[2].t.back() - r1.heo->phases[1].t.back(),
+              std::numbers::pi / Target().model.omega_s, 1e-12);
+  // Same launch epoch and departure time; spacecraft 1's perigee, inclination and argument
+  // of perigee to the solver tolerance (1e-10 DU ~ 4e-5 km, 1e-10 rad).
+  EXPECT_EQ(p.solution.phi20_deg, r1.heo->phi20_deg);
+  EXPECT_EQ(p.solution.phases[0].t.front(), r1.heo->phases[0].t.front());
+  EXPECT_NEAR(p.sc2_departure.PerigeeRadiusKm(), p.sc1_departure.PerigeeRadiusKm(), 1e-3);
+  EXPECT_NEAR(p.sc2_departure.i, p.sc1_departure.i, 1e-8);
+  EXPECT_NEAR(p.sc2_departure.argp, p.sc1_departure.argp, 1e-8);
+  const Vec3d r0 = p.solution.phases[0].x.front().head<3>();
+  EXPECT_NEAR(EarthDistance<double>(p.solution.model.mu, r0) * kLengthUnitKm, kGeoRadiusKm, 1e-3);
+  // The sail normal is continuous into the turn phase (the link's control rows).
+  EXPECT_LT((p.solution.phases[1].u.back() - p.solution.phases[2].u.front()).norm(), 1e-10);
+  // Independent check against the orbit half a period ahead of spacecraft 1.
+  VerifyOptions v;
+  v.rate_limit = false;
+  v.target_time_offset = 0.5 * Target().period;
+  const VerificationReport report = VerifyTransfer(p.solution, Target(), v);
+  for (const auto& c : report.checks) EXPECT_TRUE(c.pass) << c.name << " = " << c.value;
+  EXPECT_TRUE(report.passed());
 }
 
 TEST(Spacecraft2, MirrorIsAnInvolutionAndFlipsTheOutOfPlaneParts) {

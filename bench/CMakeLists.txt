@@ -16,3 +16,12 @@ foreach(src ${benches})
   add_executable(${stem} ${src})
   target_link_libraries(${stem} PRIVATE sailtraj_scenarios sailtraj_peers benchmark::benchmark)
 endforeach()
+
+# The solver comparison harness (issue #5): problems from the design process, every solver on
+# them, JSON + markdown. A plain program (not a *_benchmark.cc): tools/run_benchmarks.sh runs
+# it; tests/peers/solver_comparison_test.cc runs its quick mode so it cannot rot.
+add_library(sailtraj_bench_problems STATIC transfer_problems.cc)
+target_include_directories(sailtraj_bench_problems PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sailtraj_bench_problems PUBLIC sailtraj_scenarios)
+add_executable(solver_comparison solver_comparison.cc)
+target_link_libraries(solver_comparison PRIVATE sailtraj_bench_problems sailtraj_peers)

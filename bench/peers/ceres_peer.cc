@@ -148,6 +148,7 @@ PeerResult SolveWithCeres(const NonlinearSystem& system, const Eigen::VectorXd& 
     return result;
   }
   sopts.max_num_iterations = options.max_iterations;
+  sopts.max_solver_time_in_seconds = options.max_solver_time_s;
   // Stop on the residual, not on the cost change: F = 0 is the target.
   sopts.function_tolerance = 1e-30;
   sopts.gradient_tolerance = 1e-30;

@@ -19,6 +19,12 @@ class FeasibilityNlp : public Ipopt::TNLP {
   FeasibilityNlp(const NonlinearSystem& system, const Eigen::VectorXd& x0)
       : system_(system), x0_(x0), jac_(system.JacobianPattern()) {}
 
+  // Exact-Hessian mode with H = 0 (no entries): see ipopt_peer.h.
+  bool eval_h(Index, const Number*, bool, Number, Index, const Number*, bool, Index,
+              Index*, Index*, Number*) override {
+    return true;
+  }
+
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
     n = system_.NumVariables();
@@ -95,7 +101,13 @@ PeerResult SolveWithIpopt(const NonlinearSystem& system, const Eigen::VectorXd& 
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", options.print_level);
   app->Options()->SetStringValue("sb", "yes");  // no banner
-  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  if (options.hessian != "limited-memory" && options.hessian != "zero") {
+    result.message = "unknown IPOPT Hessian mode '" + options.hessian + "'";
+    return result;
+  }
+  app->Options()->SetStringValue("hessian_approximation",
+                                 options.hessian == "zero" ? "exact" : "limited-memory");
+  app->Options()->SetNumericValue("max_cpu_time", options.max_cpu_time_s);
   app->Options()->SetNumericValue("constr_viol_tol", options.constraint_tolerance);
   app->Options()->SetNumericValue("tol", 1e-8);
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);

@@ -56,6 +56,7 @@ const std::vector<std::string> kKnownSolvers = {"gn-umfpack",
                                                 "gn-spqr",
                                                 "gn-spqr-full-step",
                                                 "ceres-sparse-normal-cholesky",
+                                                "ceres-sparse-normal-cholesky-row-scaled",
                                                 "ceres-dense-qr",
                                                 "ipopt",
                                                 "ipopt-lbfgs",
@@ -273,6 +274,45 @@ LinearSolverType Backend(const std::string& s) {
 }
 bool FullStep(const std::string& s) { return s.find("-full-step") != std::string::npos; }
 
+// F scaled row by row with the fixed weights 1 / ||row of J(X0)||_2: the same zero set, but the
+// least-squares cost of Ceres no longer weighs the constraints by their units (sailtraj's
+// Gauss-Newton equilibrates the rows the same way inside every factorization).
+class RowScaledSystem final : public NonlinearSystem {
+ public:
+  RowScaledSystem(const NonlinearSystem& system, const Eigen::VectorXd& x0)
+      : system_(system), w_(Eigen::VectorXd::Ones(system.NumConstraints())) {
+    SparseMatrixd J = system.JacobianPattern();
+    Eigen::VectorXd f(system.NumConstraints());
+    if (!system.EvaluateJacobian(x0, &f, &J)) return;
+    Eigen::VectorXd norm2 = Eigen::VectorXd::Zero(J.rows());
+    for (int c = 0; c < J.outerSize(); ++c)
+      for (SparseMatrixd::InnerIterator it(J, c); it; ++it)
+        norm2(it.row()) += it.value() * it.value();
+    for (int r = 0; r < J.rows(); ++r)
+      if (norm2(r) > 0) w_(r) = 1.0 / std::sqrt(norm2(r));
+  }
+  int NumVariables() const override { return system_.NumVariables(); }
+  int NumConstraints() const override { return system_.NumConstraints(); }
+  const SparseMatrixd& JacobianPattern() const override { return system_.JacobianPattern(); }
+  bool EvaluateResidual(const Eigen::VectorXd& x, Eigen::VectorXd* f) const override {
+    if (!system_.EvaluateResidual(x, f)) return false;
+    f->array() *= w_.array();
+    return true;
+  }
+  bool EvaluateJacobian(const Eigen::VectorXd& x, Eigen::VectorXd* f,
+                        SparseMatrixd* jac) const override {
+    if (!system_.EvaluateJacobian(x, f, jac)) return false;
+    f->array() *= w_.array();
+    for (int c = 0; c < jac->outerSize(); ++c)
+      for (SparseMatrixd::InnerIterator it(*jac, c); it; ++it) it.valueRef() *= w_(it.row());
+    return true;
+  }
+
+ private:
+  const NonlinearSystem& system_;
+  Eigen::VectorXd w_;
+};
+
 // The IPOPT Hessian mode behind the name "ipopt" (docs/DECISIONS.md: "IPOPT Hessian").
 constexpr const char* kIpoptDefaultHessian = "limited-memory";
 
@@ -313,7 +353,14 @@ Outcome RunOnce(const std::string& solver, const Transcription& tr, const Eigen:
       c.constraint_tolerance = kTolerance;
       c.max_iterations = o.ceres_max_iterations;
       c.max_solver_time_s = o.ceres_max_s;
-      r = peers::SolveWithCeres(tr, x0, c);
+      if (solver.find("-row-scaled") != std::string::npos) {
+        const RowScaledSystem scaled(tr, x0);
+        // The scaled system's tolerance is irrelevant: success is judged on F below.
+        c.constraint_tolerance = kTolerance * 1e-3;
+        r = peers::SolveWithCeres(scaled, x0, c);
+      } else {
+        r = peers::SolveWithCeres(tr, x0, c);
+      }
     } else {
       peers::IpoptPeerOptions p;
       p.constraint_tolerance = kTolerance;

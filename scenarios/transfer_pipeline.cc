@@ -1,5 +1,6 @@
 #include "scenarios/transfer_pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -92,6 +93,7 @@ std::string TransferOptions::Validate() const {
     return os.str();
   };
   if (geo_steps < 1) return bad("geo_steps", geo_steps);
+  if (rate_steps < 0) return bad("rate_steps", rate_steps);
   if (perigee_steps < 1) return bad("perigee_steps", perigee_steps);
   if (!(perigee_altitude_km > -kEarthRadiusKm)) return bad("perigee_altitude_km", perigee_altitude_km);
   if (!(inclination_deg >= 0 && inclination_deg <= 180)) return bad("inclination_deg", inclination_deg);
@@ -105,6 +107,7 @@ std::string TransferOptions::Validate() const {
     return bad("max_rotation_rate_deg_per_day", max_rotation_rate_deg_per_day);
   if (max_segments < 10) return bad("max_segments", max_segments);
   if (heo_steps < 1) return bad("heo_steps", heo_steps);
+  if (phi20_candidates < 1) return bad("phi20_candidates", phi20_candidates);
   if (max_step_halvings < 0) return bad("max_step_halvings", max_step_halvings);
   std::string msg;
   if (!solver.Validate(&msg)) return "solver." + msg;
@@ -213,6 +216,7 @@ class Designer {
   void Run(double arrival_phase, int window) {
     if (!BuildGuess(arrival_phase, window)) return;
     r_.stage = TransferStage::kGuess;
+    if (!RateStage()) return;
     if (!GeoStage()) return;
     r_.stage = TransferStage::kGeo;
     if (!PerigeeStage()) return;
@@ -239,8 +243,10 @@ class Designer {
 
   // Solves the current problem; records it. True when converged.
   bool Solve(const std::string& stage, int step, double target, GaussNewtonSummary* out) {
+    const Eigen::VectorXd x_start = o_.on_solve ? pb_.X : Eigen::VectorXd();
     const GaussNewtonSummary s =
         SolveTransferStep(o_.solver, *pb_.tr, &pb_.X, stage, step, target, &r_.steps, progress_);
+    if (o_.on_solve) o_.on_solve(*pb_.tr, x_start, pb_.X, r_.steps.back());
     if (out) *out = s;
     return s.converged();
   }
@@ -277,9 +283,12 @@ class Designer {
   // refinement; a step that does not converge is retried from the last converged solution
   // with half the step (at most max_step_halvings times in the stage; the step grows back
   // after two successes). Ends with a converged solve on the final mesh.
+  // `shown` maps the continuation parameter to the target recorded per step (identity when
+  // empty).
   bool Continue(const std::string& stage, double from, double to, int nsteps,
                 const std::function<void(double)>& set_target, bool trim,
-                GaussNewtonSummary* s) {
+                GaussNewtonSummary* s, const std::function<double(double)>& shown = {}) {
+    auto recorded = [&](double v) { return shown ? shown(v) : v; };
     const double nominal = (to - from) / nsteps;
     double step = nominal, done = from;
     int k = 0, halvings = 0, streak = 0;
@@ -287,7 +296,7 @@ class Designer {
     while (done != to) {
       const double next = std::abs(to - done) <= std::abs(step) * (1 + 1e-12) ? to : done + step;
       set_target(next);
-      if (!Solve(stage, ++k, next, s)) {
+      if (!Solve(stage, ++k, recorded(next), s)) {
         if (++halvings > o_.max_step_halvings)
           return Fail(StepFailure(stage, k, nsteps, *s) + " (after " +
                       std::to_string(halvings - 1) + " step halvings)");
@@ -309,7 +318,7 @@ class Designer {
     // Converged solution on the final (refined, trimmed) mesh; trimming moves the start a
     // little, so trim and solve until it stays at GEO altitude.
     for (int round = 0; round < 3; ++round) {
-      if (!Solve(stage, k, to, s)) return Fail(StepFailure(stage, k, nsteps, *s));
+      if (!Solve(stage, k, recorded(to), s)) return Fail(StepFailure(stage, k, nsteps, *s));
       if (!trim || (DepartureMissKm() <= o_.trim_tolerance_km && DepartureOutbound())) return true;
       if (!TrimToGeo(k)) return false;
     }
@@ -324,6 +333,40 @@ class Designer {
   double DepartureMissKm() const {
     return std::abs(EarthDistance<double>(pb_.spec.model.mu, DepartureState().head<3>()) *
                         kLengthUnitKm - kGeoRadiusKm);
+  }
+
+  // Largest sail rotation rate |udot_i| of the sail phase [deg/day].
+  double MaxRateDegPerDay() const {
+    double w = 0;
+    for (const Vec3d& ud : pb_.tr->Unpack(pb_.X)[1].udot) w = std::max(w, ud.norm());
+    return w * kRadToDeg / TuToDays(1.0);
+  }
+
+  void SetRateBound(double deg_per_day) {
+    PathConstraintOptions& p = pb_.spec.phases[1].path;
+    p.max_rotation_rate_deg_per_day = deg_per_day;
+    pb_.tr->SetPathBounds(1, p.min_earth_altitude_km, p.min_moon_altitude_km, deg_per_day);
+  }
+
+  // Rate-limit continuation (sailtraj's addition to paper Sec. 7.2): the LOSL guess turns the
+  // sail at up to thousands of deg/day near flybys, and enforcing 20 deg/day at once together
+  // with every other path constraint is the commonest failure of the first GEO step. The
+  // bound of Eq. 45 starts at the guess's largest rate (the guess satisfies it) and moves
+  // geometrically (linearly in its logarithm) to the limit, each step solved and refined.
+  bool RateStage() {
+    if (!o_.rate_limit || o_.rate_steps == 0) return true;
+    const double limit = o_.max_rotation_rate_deg_per_day;
+    const double start = 1.01 * MaxRateDegPerDay();
+    if (!(start > limit)) return true;
+    SetRateBound(start);
+    pb_.tr->ComputeSlacks(&pb_.X);
+    GaussNewtonSummary s;
+    auto set = [this](double log_rate) { SetRateBound(std::exp(log_rate)); };
+    auto rate = [](double log_rate) { return std::exp(log_rate); };
+    if (!Continue("rate", std::log(start), std::log(limit), o_.rate_steps, set, false, &s, rate))
+      return false;
+    SetRateBound(limit);  // exactly, whatever exp(log(limit)) rounds to
+    return true;
   }
 
   bool GeoStage() {
@@ -463,27 +506,63 @@ class Designer {
     return true;
   }
 
-  // phi_2,0 minimising the departure's miss of the HEO inclination and argument of perigee.
-  double SearchPhi20() const {
+  // phi_2,0 candidates for the HEO stage, best first: the local minima over the grid of the
+  // departure's squared miss of the HEO inclination and argument of perigee [rad^2] (the
+  // global minimum first), then those of the inclination miss alone (a plane change is
+  // hard for the sail; rotating the line of apsides in the plane is often easier), without
+  // repeats closer than 5 deg.
+  std::vector<double> Phi20Candidates() const {
     const SailModel& m = pb_.spec.model;
     const double i_t = o_.inclination_deg * kDegToRad, w_t = o_.argp_deg * kDegToRad;
-    double best = 0, best_cost = 1e300;
     const int n = static_cast<int>(std::ceil(360.0 / o_.phi20_grid_step_deg));
+    std::vector<double> both(n), incl(n);
     for (int k = 0; k < n; ++k) {
-      const double phi = k * 2.0 * std::numbers::pi / n;
-      const KeplerElements e = ElementsAt(m, DepartureTime(), DepartureState(), phi);
-      const double cost = std::pow(e.i - i_t, 2) + std::pow(WrapPi(e.argp - w_t), 2);
-      if (cost < best_cost) best_cost = cost, best = phi;
+      const KeplerElements e = ElementsAt(m, DepartureTime(), DepartureState(), Phi(k, n));
+      incl[k] = std::pow(e.i - i_t, 2);
+      both[k] = incl[k] + std::pow(WrapPi(e.argp - w_t), 2);
     }
-    return best;
+    std::vector<double> out;
+    auto add_minima = [&](const std::vector<double>& cost) {
+      std::vector<int> minima;
+      for (int k = 0; k < n; ++k)
+        if (cost[k] <= cost[(k + n - 1) % n] && cost[k] < cost[(k + 1) % n]) minima.push_back(k);
+      std::sort(minima.begin(), minima.end(), [&](int a, int b) { return cost[a] < cost[b]; });
+      for (int k : minima) {
+        const double phi = Phi(k, n);
+        bool repeat = false;
+        for (double q : out) repeat |= std::abs(WrapPi(phi - q)) < 5.0 * kDegToRad;
+        if (!repeat) out.push_back(phi);
+      }
+    };
+    add_minima(both);
+    add_minima(incl);
+    if (static_cast<int>(out.size()) > o_.phi20_candidates) out.resize(o_.phi20_candidates);
+    return out;
   }
+  static double Phi(int k, int n) { return k * 2.0 * std::numbers::pi / n; }
 
   // HEO stage (paper Sec. 7.3): phi_2,0 from the grid search, then the departure radius
   // (GEO), inclination, argument of perigee and perigee altitude enforced together. The paper
   // takes one step; sailtraj moves (i, argp) from the departure's values at that phi_2,0 to the
-  // targets in heo_steps steps with the same step control as the other stages.
+  // targets in heo_steps steps with the same step control as the other stages. When that
+  // fails, the next phi_2,0 candidate is tried from the perigee-stage solution.
   bool HeoStage() {
-    const double phi20 = SearchPhi20();
+    const std::vector<double> candidates = Phi20Candidates();
+    const Problem perigee_problem = pb_.Copy();
+    std::string failures;
+    for (size_t c = 0; c < candidates.size(); ++c) {
+      if (c > 0) pb_ = perigee_problem.Copy();
+      if (HeoAttempt(candidates[c])) return true;
+      std::ostringstream os;
+      os.precision(5);
+      os << (c ? "; " : "") << "phi20 " << candidates[c] * kRadToDeg << " deg: " << r_.reason;
+      failures += os.str();
+    }
+    pb_ = perigee_problem.Copy();
+    return Fail(failures);
+  }
+
+  bool HeoAttempt(double phi20) {
     const KeplerElements e0 = ElementsAt(pb_.spec.model, DepartureTime(), DepartureState(), phi20);
     const double i_t = o_.inclination_deg * kDegToRad, w_t = o_.argp_deg * kDegToRad;
     auto radius = std::make_shared<EarthDistanceConstraint>(KmToDu(kGeoRadiusKm));

@@ -23,13 +23,21 @@
 namespace sailtraj {
 
 enum class TransferStage { kNone, kGuess, kGeo, kPerigee, kHeo, kPair };
+// (The rate-limit continuation, when it runs, is part of the GEO stage: a guess that fails
+// in it ends at kGuess.)
 std::string ToString(TransferStage stage);  // "none", "guess", "geo", "perigee", "heo", "pair"
+
+struct TransferStepRecord;
 
 struct TransferOptions {
   bool rate_limit = true;                   // Eq. 45 on (false: --no-rate-limit)
   double max_rotation_rate_deg_per_day = kMaxSailRateDegPerDay;  // [deg/day]
   double min_earth_altitude_km = kMinEarthAltitudeKm;            // Eq. 43 [km]
   double min_moon_altitude_km = kMinMoonAltitudeKm;              // Eq. 44 [km]
+  // With the rate limit on, the bound of Eq. 45 is first brought from the guess's largest
+  // rate down to max_rotation_rate_deg_per_day in this many steps (geometric), at the guess's
+  // departure distance, before the GEO stage. 0: enforce the limit at once.
+  int rate_steps = 10;
   int geo_steps = 10;                       // departure radius -> GEO in this many steps
   int perigee_steps = 20;                   // perigee altitude -> target in this many steps
   int heo_steps = 1;                        // (i, argp) -> HEO values in this many steps
@@ -37,6 +45,9 @@ struct TransferOptions {
   double inclination_deg = kHeoInclinationDeg;         // ECI inclination of the HEO [deg]
   double argp_deg = kHeoArgPerigeeDeg;                 // ECI argument of perigee [deg]
   double phi20_grid_step_deg = 0.25;        // grid of the phi_2,0 search [deg]
+  // HEO stage attempts: phi_2,0 candidates from the grid search tried in turn until one
+  // converges (local minima of the (i, argp) miss, then of the inclination miss alone).
+  int phi20_candidates = 3;
   double ballistic_days = 1.0;              // sail deployment after departure [days]
   double node_spacing = 2.0 * 3.14159265358979323846 / 100.0;  // guess grid [TU]
   double trim_tolerance_km = 1.0;           // trim the start when |r_dep - r_GEO| exceeds it
@@ -45,6 +56,12 @@ struct TransferOptions {
   bool stop_after_perigee = false;          // skip the HEO stage
   int max_step_halvings = 6;                // failed continuation steps retried per stage
   GaussNewtonOptions solver = DefaultSolverOptions();  // every step's Gauss-Newton solve
+  // Called after every spacecraft-1 solve with the problem, the start and end iterates and
+  // the step's record (diagnostics, capturing benchmark problems). The point constraints are
+  // live: copy what you need during the call. May be empty.
+  std::function<void(const Transcription& problem, const Eigen::VectorXd& x_start,
+                     const Eigen::VectorXd& x_end, const TransferStepRecord& record)>
+      on_solve;
   LoslArcOptions arc;                       // the backward LOSL propagation
   // Empty when valid, else a message naming the field and its value.
   std::string Validate() const;
@@ -59,7 +76,7 @@ struct TransferOptions {
 
 // One continuation step's solve.
 struct TransferStepRecord {
-  std::string stage;          // "geo", "perigee", "heo", "trim", "refine"
+  std::string stage;          // "rate", "geo", "perigee", "heo", "trim", "refine"
   int step = 0;               // 1-based within the stage
   double target = 0;          // the stage's target value at this step ([km] or [deg])
   bool converged = false;

@@ -68,6 +68,32 @@ TEST(TransferPipeline, OneGuessReachesTheHeoAndPassesIndependentVerification) {
   EXPECT_TRUE(report.passed());
 }
 
+// The README's default case (theta_s0 = pi SSO, guess 52: arrival phase 0.3, 4 pi window) with
+// the 20 deg/day limit: the rate stage brings the bound of Eq. 45 down geometrically from the
+// LOSL guess's largest rate, then the GEO and perigee stages run at the limit.
+TEST(TransferPipeline, RateStageTightensTheBoundToTheLimit) {
+  SsoOptions so;
+  so.theta_s0 = std::numbers::pi;
+  const SsoResult sso = GenerateSso(so);
+  ASSERT_TRUE(sso.ok) << sso.message;
+  TransferOptions opt;
+  opt.stop_after_perigee = true;
+  const TransferResult r = DesignTransfer(sso.table, 0.3, 1, opt);
+  ASSERT_TRUE(r.perigee.has_value()) << r.reason;
+  std::vector<double> bounds;  // the converged rate steps' bounds, in order
+  for (const TransferStepRecord& s : r.steps)
+    if (s.stage == "rate" && s.converged) bounds.push_back(s.target);
+  ASSERT_GE(bounds.size(), 2u);
+  EXPECT_GT(bounds.front(), kMaxSailRateDegPerDay);  // the guess turns faster than the limit
+  for (size_t k = 1; k < bounds.size(); ++k) EXPECT_LE(bounds[k], bounds[k - 1]);
+  EXPECT_NEAR(bounds.back(), kMaxSailRateDegPerDay, 1e-9);  // exp(log(20)) to rounding
+  // Independent check of the perigee-stage solution at the limit (no HEO elements yet).
+  VerifyOptions v;
+  v.expect_heo = false;
+  const VerificationReport report = VerifyTransfer(*r.perigee, sso.table, v);
+  for (const auto& c : report.checks) EXPECT_TRUE(c.pass) << c.name << " = " << c.value;
+}
+
 TEST(TransferPipeline, AGuessThatCannotConvergeReportsItsStageAndReason) {
   // Arrival phase 0.25 with the 4 pi window: the backward LOSL arc never comes near the Earth
   // (cut-off ~390,000 km), and the first GEO step cannot be solved.

@@ -85,7 +85,9 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
       "transfer design process, verified by re-propagation, then spacecraft 2 for every "
       "verified HEO-feasible transfer. Writes DIR/results.jsonl (one JSON record per guess: id, "
       "arrival_phase, window, stage, reason, transfer_days, apogee_km, departure, "
-      "max_constraint, iterations, wall_s, solution file names), the solutions "
+      "max_constraint, iterations per stage, wall_s, solution file names, heo_verified; for "
+      "spacecraft 2 pair_reason, sc2_verified, sc2_transfer_days, sc2_departure, "
+      "sc2_apogee_km), the solutions "
       "DIR/guess_K_<stage>.json, and prints the counts per stage next to the paper's 36/24/8. "
       "Progress on stderr.");
   auto sso = std::make_shared<std::string>();

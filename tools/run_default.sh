@@ -22,14 +22,20 @@ $S transfer --sso out/sso.json --guess 52 --out out/transfer_52.json
 step "4. Independent verification by re-propagation"
 $S verify out/transfer_52.json --sso out/sso.json
 
-step "5. Mass budget (paper Table 5; the launcher table holds only the paper's 335,200 km point)"
+step "5. Spacecraft 2: same launch (spacecraft 1's HEO), arrival half an orbit period later"
+$S pair --sso out/sso.json --sc1 out/transfer_52.json --out out/transfer_52_sc2.json
+half=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["period"] / 2)' out/sso.json)
+$S verify out/transfer_52_sc2.json --sso out/sso.json --target-offset "$half"
+
+step "6. Mass budget (paper Table 5; the launcher table holds only the paper's 335,200 km point)"
 $S mass
 
-step "6. Figures (PNG, in out/)"
+step "7. Figures (PNG, in out/)"
 if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
   /usr/bin/python3 tools/plot_orbit.py orbit out/sso.json --out out/sso.png
   /usr/bin/python3 tools/plot_losl_map.py out/losl_map.csv --out out/losl_map.png
-  /usr/bin/python3 tools/plot_transfer.py out/transfer_52.json --sso out/sso.json --out out/transfer_52
+  /usr/bin/python3 tools/plot_transfer.py out/transfer_52.json --sol2 out/transfer_52_sc2.json \
+    --sso out/sso.json --out out/transfer_52
   ls -1 out/*.png
 else
   echo "matplotlib not available for /usr/bin/python3: figures skipped"

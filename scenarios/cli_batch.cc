@@ -85,7 +85,8 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
       "transfer design process, verified by re-propagation, then spacecraft 2 for every "
       "verified HEO-feasible transfer. Writes DIR/results.jsonl (one JSON record per guess: id, "
       "arrival_phase, window, stage, reason, transfer_days, apogee_km, departure, "
-      "max_constraint, iterations per stage, wall_s, solution file names, heo_verified; for "
+      "max_constraint, iterations per stage, wall_s, solution file names, perigee_verified, "
+      "heo_verified; for "
       "spacecraft 2 pair_reason, sc2_verified, sc2_transfer_days, sc2_departure, "
       "sc2_apogee_km), the solutions "
       "DIR/guess_K_<stage>.json, and prints the counts per stage next to the paper's 36/24/8. "
@@ -147,7 +148,18 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
         rec["phi20_deg"] = best->phi20_deg;
         rec["max_constraint"] = best->summary.max_constraint;
       }
-      // Only verified transfers count as feasible at the HEO stage.
+      // Only verified transfers count as feasible: the perigee-stage solution without the HEO
+      // elements (not enforced yet), the HEO-stage one with them.
+      if (r.perigee) {
+        VerifyOptions vp = vopt;
+        vp.expect_heo = false;
+        const VerificationReport v = VerifyTransfer(*r.perigee, target, vp);
+        rec["perigee_verified"] = v.passed();
+        if (!v.passed() && !r.heo) {
+          stage = "geo";
+          rec["reason"] = "perigee-stage solution failed verification";
+        }
+      }
       if (r.heo) {
         const VerificationReport v = VerifyTransfer(*r.heo, target, vopt);
         rec["heo_verified"] = v.passed();

@@ -222,6 +222,7 @@ Options ParseOptions(int argc, char** argv) {
     o.repeats = 1;
     o.ipopt_max_cpu_s = std::min(o.ipopt_max_cpu_s, 5.0);
     o.ceres_max_s = 5.0;
+    o.ceres_max_iterations = 200;
     o.floor_repeats = 3;
   }
   if (problems) o.problems = ParseProblems(*problems);
@@ -408,8 +409,9 @@ Record Measure(const BenchProblem& p, const std::string& solver, const Options& 
       r.message = out.message;
       r.counts = out.counts;
       r.iteration_log = out.iteration_log;
-      // Slow solvers are timed fewer times (the record says how many).
-      if (r.times[0] > o.slow_run_s)
+      // Slow solvers are timed fewer times (the record says how many); a failed solve once:
+      // its time is a lower bound, not the cost of a solve.
+      if (r.times[0] > o.slow_run_s || !r.success)
         planned = 1;
       else if (r.times[0] > o.slow_run_s / 6)
         planned = std::min(planned, 3);
@@ -752,6 +754,7 @@ int Run(const Options& o) {
   // Runs.
   Json runs = Json::array();
   std::vector<Record> records;
+  std::map<std::pair<std::string, std::string>, Floor> measured_floors;
   for (const BenchProblem& p : problems) {
     if (!p.ok()) continue;
     for (const std::string& s : o.solvers) {
@@ -763,6 +766,11 @@ int Run(const Options& o) {
       runs.push_back(RecordJson(r));
       records.push_back(r);
     }
+    // The floor right after the runs it is compared with (the machine's load drifts).
+    if (p.name.rfind("transfer-", 0) == 0)
+      for (const std::string& s : o.solvers)
+        if (IsGaussNewton(s) && !FullStep(s))
+          measured_floors[{p.name, s}] = MeasureFloor(p, s, o.floor_repeats);
   }
   doc["runs"] = runs;
 
@@ -773,8 +781,8 @@ int Run(const Options& o) {
     if (!IsGaussNewton(s) || FullStep(s)) continue;
     std::vector<double> nodes, per_it, floor_t;
     for (const BenchProblem& p : problems) {
-      if (!p.ok() || p.name.rfind("transfer-", 0) != 0) continue;
-      const Floor f = MeasureFloor(p, s, o.floor_repeats);
+      if (!measured_floors.count({p.name, s})) continue;
+      const Floor& f = measured_floors.at({p.name, s});
       Json fj;
       fj["problem"] = f.problem;
       fj["nodes"] = f.nodes;

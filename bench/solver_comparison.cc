@@ -610,27 +610,28 @@ std::string Markdown(const Json& doc) {
           "floor [ms] | residual [ms] | per iteration [ms] | per iteration / floor | split per "
           "iteration [ms]: jac / normal / numeric / solve / line search / symbolic |\n"
           "|---|---|---|---|---|---|---|---|---|---|\n";
-    for (const Json& f : doc["floor"]) {
-      md << "| " << f["problem"].get<std::string>() << " | " << f["solver"].get<std::string>()
-         << " | " << Fmt("%.3g", 1e3 * f["jacobian_s"].get<double>()) << " | "
-         << Fmt("%.3g", 1e3 * f["factorize_s"].get<double>()) << " | "
-         << Fmt("%.3g", 1e3 * f["solve_s"].get<double>()) << " | "
-         << Fmt("%.3g", 1e3 * f["floor_s"].get<double>()) << " | "
-         << Fmt("%.3g", 1e3 * f["residual_s"].get<double>()) << " | ";
-      if (f.contains("per_iteration_s")) {
-        md << Fmt("%.3g", 1e3 * f["per_iteration_s"].get<double>()) << " | "
-           << Fmt("%.2f", f["per_iteration_over_floor"].get<double>()) << " | ";
-        const Json& s = f["split_per_iteration_s"];
-        md << Fmt("%.3g", 1e3 * s["jacobian"].get<double>()) << " / "
-           << Fmt("%.3g", 1e3 * s["normal_matrix"].get<double>()) << " / "
-           << Fmt("%.3g", 1e3 * s["numeric"].get<double>()) << " / "
-           << Fmt("%.3g", 1e3 * s["solve"].get<double>()) << " / "
-           << Fmt("%.3g", 1e3 * s["line_search"].get<double>()) << " / "
-           << Fmt("%.3g", 1e3 * s["symbolic"].get<double>()) << " |\n";
-      } else {
-        md << "- | - | - |\n";
+    for (const auto& [solver, per_problem] : doc["floor"].items())
+      for (const auto& [problem, f] : per_problem.items()) {
+        md << "| " << f["problem"].get<std::string>() << " | " << f["solver"].get<std::string>()
+           << " | " << Fmt("%.3g", 1e3 * f["jacobian_s"].get<double>()) << " | "
+           << Fmt("%.3g", 1e3 * f["factorize_s"].get<double>()) << " | "
+           << Fmt("%.3g", 1e3 * f["solve_s"].get<double>()) << " | "
+           << Fmt("%.3g", 1e3 * f["floor_s"].get<double>()) << " | "
+           << Fmt("%.3g", 1e3 * f["residual_s"].get<double>()) << " | ";
+        if (f.contains("per_iteration_s")) {
+          md << Fmt("%.3g", 1e3 * f["per_iteration_s"].get<double>()) << " | "
+             << Fmt("%.2f", f["per_iteration_over_floor"].get<double>()) << " | ";
+          const Json& s = f["split_per_iteration_s"];
+          md << Fmt("%.3g", 1e3 * s["jacobian"].get<double>()) << " / "
+             << Fmt("%.3g", 1e3 * s["normal_matrix"].get<double>()) << " / "
+             << Fmt("%.3g", 1e3 * s["numeric"].get<double>()) << " / "
+             << Fmt("%.3g", 1e3 * s["solve"].get<double>()) << " / "
+             << Fmt("%.3g", 1e3 * s["line_search"].get<double>()) << " / "
+             << Fmt("%.3g", 1e3 * s["symbolic"].get<double>()) << " |\n";
+        } else {
+          md << "- | - | - |\n";
+        }
       }
-    }
   }
   if (doc.contains("scaling") && !doc["scaling"].empty()) {
     md << "\n## Scaling from 50 to 400 nodes (log-log least-squares slope)\n\n| solver | "
@@ -775,7 +776,7 @@ int Run(const Options& o) {
   doc["runs"] = runs;
 
   // Floor and scaling over the transfer-N family, per Gauss-Newton backend.
-  Json floors = Json::array();
+  Json floors = Json::object();  // backend -> problem -> entry
   Json scaling = Json::object();
   for (const std::string& s : o.solvers) {
     if (!IsGaussNewton(s) || FullStep(s)) continue;
@@ -814,7 +815,7 @@ int Run(const Options& o) {
                 << " ms (jacobian " << Fmt("%.3g", 1e3 * f.jacobian_s) << ", factorize "
                 << Fmt("%.3g", 1e3 * f.factorize_s) << ", solve " << Fmt("%.3g", 1e3 * f.solve_s)
                 << ")" << std::endl;
-      floors.push_back(fj);
+      floors[s][p.name] = fj;
     }
     if (!nodes.empty()) {
       Json sj;

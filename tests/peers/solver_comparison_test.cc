@@ -100,9 +100,13 @@ TEST(SolverComparison, QuickModeWritesTheSchemaAndGaussNewtonSolvesTransfer50) {
     // It moved: the departure radius changed by 1/10 of the GEO stage.
     EXPECT_GT(run["distance_from_guess"].get<double>(), 0.0);
   }
-  // One floor entry per Gauss-Newton backend, its parts adding up to the floor.
+  // One floor entry per Gauss-Newton backend (backend -> problem -> entry), its parts adding
+  // up to the floor.
   ASSERT_EQ(doc["floor"].size(), 3u);
-  for (const auto& f : doc["floor"]) {
+  for (const char* backend : {"gn-umfpack", "gn-cholmod", "gn-spqr"}) {
+    ASSERT_TRUE(doc["floor"].contains(backend)) << backend;
+    ASSERT_TRUE(doc["floor"][backend].contains("transfer-50")) << backend;
+    const auto& f = doc["floor"][backend]["transfer-50"];
     EXPECT_EQ(f["error"], "");
     const double sum =
         f["jacobian_s"].get<double>() + f["factorize_s"].get<double>() + f["solve_s"].get<double>();

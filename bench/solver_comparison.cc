@@ -55,6 +55,7 @@ const std::vector<std::string> kKnownSolvers = {"gn-umfpack",
                                                 "gn-cholmod",
                                                 "gn-spqr",
                                                 "gn-spqr-full-step",
+                                                "gn-spqr-armijo",
                                                 "ceres-sparse-normal-cholesky",
                                                 "ceres-sparse-normal-cholesky-row-scaled",
                                                 "ceres-dense-qr",
@@ -209,7 +210,7 @@ Options ParseOptions(int argc, char** argv) {
                    "[--quick] [--out-json FILE] [--out-md FILE] [--machine NAME] "
                    "[--commit TEXT] [--cache-dir DIR] [--ipopt-max-cpu-s S]\n"
                    "  problems: transfer-<nodes>, batch-<id>, transfer, batch, all (default)\n"
-                   "  solvers: gn-umfpack, gn-cholmod, gn-spqr, gn-spqr-full-step, "
+                   "  solvers: gn-umfpack, gn-cholmod, gn-spqr, gn-spqr-full-step, gn-spqr-armijo, "
                    "ceres-sparse-normal-cholesky, ceres-dense-qr, ipopt, ipopt-lbfgs, "
                    "ipopt-zero-hessian, all (default)\n";
       std::exit(0);
@@ -266,7 +267,7 @@ struct Outcome {
 };
 
 bool IsGaussNewton(const std::string& s) { return s.rfind("gn-", 0) == 0; }
-// "gn-<backend>[-full-step]".
+// "gn-<backend>[-full-step|-armijo]".
 LinearSolverType Backend(const std::string& s) {
   LinearSolverType t = LinearSolverType::kSpqr;
   const size_t end = s.find('-', 3);
@@ -274,6 +275,10 @@ LinearSolverType Backend(const std::string& s) {
   return t;
 }
 bool FullStep(const std::string& s) { return s.find("-full-step") != std::string::npos; }
+// Diagnostic variant: the line search of Eq. 55 only when the full step does not decrease
+// ||F||_2 (full_step_acceptance 0.9999 instead of 0.5).
+bool Armijo(const std::string& s) { return s.find("-armijo") != std::string::npos; }
+bool Variant(const std::string& s) { return FullStep(s) || Armijo(s); }
 
 // F scaled row by row with the fixed weights 1 / ||row of J(X0)||_2: the same zero set, but the
 // least-squares cost of Ceres no longer weighs the constraints by their units (sailtraj's
@@ -326,6 +331,7 @@ Outcome RunOnce(const std::string& solver, const Transcription& tr, const Eigen:
     g.constraint_tolerance = kTolerance;
     // Diagnostic variant: plain Gauss-Newton, alpha = 1 (no line search of Eq. 55).
     if (FullStep(solver)) g.use_line_search = false;
+    if (Armijo(solver)) g.full_step_acceptance = 0.9999;
     GaussNewtonSolver gn(g);
     out.x = x0;
     const GaussNewtonSummary s = gn.Solve(tr, &out.x);
@@ -770,7 +776,7 @@ int Run(const Options& o) {
     // The floor right after the runs it is compared with (the machine's load drifts).
     if (p.name.rfind("transfer-", 0) == 0)
       for (const std::string& s : o.solvers)
-        if (IsGaussNewton(s) && !FullStep(s))
+        if (IsGaussNewton(s) && !Variant(s))
           measured_floors[{p.name, s}] = MeasureFloor(p, s, o.floor_repeats);
   }
   doc["runs"] = runs;
@@ -779,7 +785,7 @@ int Run(const Options& o) {
   Json floors = Json::object();  // backend -> problem -> entry
   Json scaling = Json::object();
   for (const std::string& s : o.solvers) {
-    if (!IsGaussNewton(s) || FullStep(s)) continue;
+    if (!IsGaussNewton(s) || Variant(s)) continue;
     std::vector<double> nodes, per_it, floor_t;
     for (const BenchProblem& p : problems) {
       if (!measured_floors.count({p.name, s})) continue;

@@ -8,7 +8,6 @@
 #include "lib/frames.h"
 #include "mesh/point_constraints.h"
 #include "scenarios/orbit_io.h"
-#include "scenarios/verify.h"
 
 namespace sailtraj {
 
@@ -58,10 +57,6 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
   if (options.departure_steps < 1)
     throw std::invalid_argument("departure_steps: value " +
                                 std::to_string(options.departure_steps) + " must be at least 1");
-  if (!(options.altitude_backoff_margin_km >= 0) || options.altitude_rounds < 0)
-    throw std::invalid_argument("altitude_backoff_margin_km / altitude_rounds: values " +
-                                std::to_string(options.altitude_backoff_margin_km) + " / " +
-                                std::to_string(options.altitude_rounds) + " are invalid");
   if (options.turn_nodes < 3)
     throw std::invalid_argument("turn_nodes: value " + std::to_string(options.turn_nodes) +
                                 " must be at least 3");
@@ -225,37 +220,10 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
              "; the unrefined solution is kept)";
     }
   }
-  // Altitude back-off: re-propagate the arcs between the nodes and raise a node bound that
-  // the arcs violate (paper Eqs. 43-44 hold at the nodes only).
-  VerifyOptions vo;
-  vo.rate_limit = o.rate_limit;
-  vo.max_rotation_rate_deg_per_day = o.max_rotation_rate_deg_per_day;
-  vo.min_earth_altitude_km = o.min_earth_altitude_km;
-  vo.min_moon_altitude_km = o.min_moon_altitude_km;
-  vo.target_time_offset = half;
-  vo.expect_heo = false;
-  double earth_km = o.min_earth_altitude_km, moon_km = o.min_moon_altitude_km;
-  for (int round = 0; round < options.altitude_rounds; ++round) {
-    const VerificationReport v = VerifyTransfer(MakeSolution(*tr, X, sc1.phi20_deg), sso, vo);
-    const double earth_dip = o.min_earth_altitude_km - v.min_earth_altitude_km;
-    const double moon_dip = o.min_moon_altitude_km - v.min_moon_altitude_km;
-    const double tol = vo.altitude_tolerance_km;
-    if (!(earth_dip > tol || moon_dip > tol)) break;
-    if (earth_dip > tol) earth_km += earth_dip + options.altitude_backoff_margin_km;
-    if (moon_dip > tol) moon_km += moon_dip + options.altitude_backoff_margin_km;
-    for (int p = 0; p < tr->NumPhases(); ++p)
-      tr->SetPathBounds(p, earth_km, moon_km, tr->spec().phases[p].path.max_rotation_rate_deg_per_day);
-    Eigen::VectorXd X_try = X;
-    const GaussNewtonSummary sa = SolveTransferStep(o.solver, *tr, &X_try, "altitude", ++k,
-                                                    std::max(earth_km, moon_km), &result.steps,
-                                                    progress);
-    if (!sa.converged()) {
-      note += " (raising the node altitude bounds to keep the arcs above them did not converge)";
-      break;
-    }
-    X = X_try;
-    s = sa;
-  }
+  // Altitude back-off: the arcs between the nodes kept above the minimum altitudes.
+  if (!BackOffAltitudes(sso, o, half, sc1.phi20_deg, tr.get(), &X, &s, "altitude", &k,
+                        &result.steps, progress))
+    note += " (raising the node altitude bounds to keep the arcs above them did not converge)";
   result.solution = MakeSolution(*tr, X, sc1.phi20_deg);
   result.solution.summary = MakeSolutionSummary(s);
   result.converged = true;

@@ -32,12 +32,8 @@ struct PairOptions {
   int turn_nodes = 50;               // nodes of the appended phase (paper: 50)
   PairDeparture departure = PairDeparture::kSameHeo;
   int departure_steps = 10;          // departure targets: mirrored -> spacecraft 1's, in steps
-  // The altitude bounds hold at the nodes only. When the re-propagated arcs dip below a bound
-  // (beyond `verify`'s 1 km tolerance) at a close flyby, the node bound of that body is raised
-  // by the dip plus this margin and the problem solved again, at most altitude_rounds times.
-  double altitude_backoff_margin_km = 2.0;
-  int altitude_rounds = 3;
-  TransferOptions transfer;          // path constraints, solver, refinement as for spacecraft 1
+  TransferOptions transfer;          // path constraints, solver, refinement, altitude back-off
+                                     // as for spacecraft 1
 };
 
 struct PairResult {

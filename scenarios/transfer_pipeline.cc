@@ -11,6 +11,7 @@
 #include "mesh/mesh_refiner.h"
 #include "mesh/point_constraints.h"
 #include "mesh/trajectory_guess.h"
+#include "scenarios/verify.h"
 
 namespace sailtraj {
 namespace {
@@ -109,6 +110,9 @@ std::string TransferOptions::Validate() const {
   if (heo_steps < 1) return bad("heo_steps", heo_steps);
   if (phi20_candidates < 1) return bad("phi20_candidates", phi20_candidates);
   if (max_step_halvings < 0) return bad("max_step_halvings", max_step_halvings);
+  if (!(altitude_backoff_margin_km >= 0))
+    return bad("altitude_backoff_margin_km", altitude_backoff_margin_km);
+  if (altitude_backoff_rounds < 0) return bad("altitude_backoff_rounds", altitude_backoff_rounds);
   std::string msg;
   if (!solver.Validate(&msg)) return "solver." + msg;
   return "";
@@ -146,6 +150,40 @@ RefinedMesh RefineSameSize(const Transcription& transcription, const Eigen::Vect
   ro.max_segments = max_segments;
   ro.min_segments_per_phase = 3;
   return RefineMesh(transcription, X, ro);
+}
+
+bool BackOffAltitudes(const OrbitTable& sso, const TransferOptions& o,
+                      double target_time_offset, double phi20_deg, Transcription* tr,
+                      Eigen::VectorXd* X, GaussNewtonSummary* summary, const std::string& stage,
+                      int* step, std::vector<TransferStepRecord>* records,
+                      const TransferProgress& progress) {
+  VerifyOptions vo;
+  vo.rate_limit = false;  // only the altitudes are used
+  vo.min_earth_altitude_km = o.min_earth_altitude_km;
+  vo.min_moon_altitude_km = o.min_moon_altitude_km;
+  vo.target_time_offset = target_time_offset;
+  vo.expect_heo = false;
+  const double tol = vo.altitude_tolerance_km;
+  double earth_km = o.min_earth_altitude_km, moon_km = o.min_moon_altitude_km;
+  for (int round = 0; round < o.altitude_backoff_rounds; ++round) {
+    const VerificationReport v = VerifyTransfer(MakeSolution(*tr, *X, phi20_deg), sso, vo);
+    const double earth_dip = o.min_earth_altitude_km - v.min_earth_altitude_km;
+    const double moon_dip = o.min_moon_altitude_km - v.min_moon_altitude_km;
+    if (!(earth_dip > tol || moon_dip > tol)) return true;
+    double raised = 0;  // the bound raised in this round (recorded as the step's target)
+    if (earth_dip > tol) raised = earth_km += earth_dip + o.altitude_backoff_margin_km;
+    if (moon_dip > tol) raised = moon_km += moon_dip + o.altitude_backoff_margin_km;
+    for (int p = 0; p < tr->NumPhases(); ++p)
+      tr->SetPathBounds(p, earth_km, moon_km,
+                        tr->spec().phases[p].path.max_rotation_rate_deg_per_day);
+    Eigen::VectorXd X_try = *X;
+    const GaussNewtonSummary s = SolveTransferStep(o.solver, *tr, &X_try, stage, ++*step,
+                                                   raised, records, progress);
+    if (!s.converged()) return false;
+    *X = std::move(X_try);
+    *summary = s;
+  }
+  return true;
 }
 
 KeplerElements DepartureElements(const Solution& s) {
@@ -501,6 +539,7 @@ class Designer {
     auto set = [this](double h_km) { perigee_->set_target_km(h_km); };
     if (!Continue("perigee", h0, o_.perigee_altitude_km, o_.perigee_steps, set, true, &s))
       return false;
+    BackOff(0.0, &s);
     r_.perigee = Snapshot(pb_, 0.0, s);
     Summarise(*r_.perigee);
     return true;
@@ -580,9 +619,19 @@ class Designer {
     };
     GaussNewtonSummary s;
     if (!Continue("heo", 0.0, 1.0, o_.heo_steps, set, false, &s)) return false;
+    BackOff(phi20, &s);
     r_.heo = Snapshot(pb_, phi20, s);
     Summarise(*r_.heo);
     return true;
+  }
+
+  // The altitude back-off on the stage's converged solution; a re-solve that does not
+  // converge leaves the solution as it was (`verify` then reports the dip).
+  void BackOff(double phi20, GaussNewtonSummary* s) {
+    int k = 0;
+    BackOffAltitudes(sso_, o_, 0.0, phi20 * kRadToDeg, pb_.tr.get(), &pb_.X, s, "altitude", &k,
+                     &r_.steps, progress_);
+    pb_.spec = pb_.tr->spec();
   }
 
   void Summarise(const Solution& sol) {

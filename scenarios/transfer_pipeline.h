@@ -55,6 +55,12 @@ struct TransferOptions {
   int max_segments = 1500;                  // refinement never exceeds this per phase
   bool stop_after_perigee = false;          // skip the HEO stage
   int max_step_halvings = 6;                // failed continuation steps retried per stage
+  // The altitude bounds hold at the nodes only. When the re-propagated arcs of a converged
+  // stage dip below a bound by more than `verify`'s 1 km tolerance (a close flyby between
+  // nodes), that body's node bound is raised by the dip plus this margin [km] and the stage
+  // solved again, at most altitude_backoff_rounds times.
+  double altitude_backoff_margin_km = 2.0;
+  int altitude_backoff_rounds = 3;
   GaussNewtonOptions solver = DefaultSolverOptions();  // every step's Gauss-Newton solve
   // Called after every spacecraft-1 solve with the problem, the start and end iterates and
   // the step's record (diagnostics, capturing benchmark problems). The point constraints are
@@ -143,6 +149,16 @@ struct TransferGuess {
 };
 TransferGuess BuildTransferGuess(const OrbitTable& sso, double arrival_phase, int window,
                                  const TransferOptions& options);
+
+// The altitude back-off of TransferOptions on a converged solution (*X on *transcription): the
+// arcs re-propagated as `verify` does (target orbit sampled at t_f + target_time_offset), the
+// node bounds raised and the problem re-solved while they dip. *X and *summary change only on a
+// converged re-solve. False when a re-solve did not converge.
+bool BackOffAltitudes(const OrbitTable& sso, const TransferOptions& options,
+                      double target_time_offset, double phi20_deg, Transcription* transcription,
+                      Eigen::VectorXd* X, GaussNewtonSummary* summary, const std::string& stage,
+                      int* step, std::vector<TransferStepRecord>* records,
+                      const TransferProgress& progress);
 
 // Runs the design process for the guess (arrival_phase, window). Never throws for numerical
 // failure (the result says where it stopped); throws std::invalid_argument on invalid options.

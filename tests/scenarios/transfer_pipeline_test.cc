@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "mesh/point_constraints.h"
 #include "scenarios/initial_guess.h"
 #include "scenarios/spacecraft2.h"
 #include "scenarios/sso.h"
@@ -92,6 +93,59 @@ TEST(TransferPipeline, RateStageTightensTheBoundToTheLimit) {
   v.expect_heo = false;
   const VerificationReport report = VerifyTransfer(*r.perigee, sso.table, v);
   for (const auto& c : report.checks) EXPECT_TRUE(c.pass) << c.name << " = " << c.value;
+}
+
+// The altitude back-off keeps the arcs between the nodes above the bound: the reference HEO
+// solution re-posed with its departure state fixed and a minimum Earth altitude 20 km above
+// the lowest point of its re-propagated arcs. The nodes alone cannot see that (the minimum is
+// between nodes or the bound is new), so the back-off must raise the node bound and re-solve
+// until `verify` finds the arcs above it.
+TEST(TransferPipeline, AltitudeBackOffLiftsTheArcsAboveTheBound) {
+  const TransferResult& r = ReferenceTransfer();
+  ASSERT_TRUE(r.heo.has_value()) << r.reason;
+  const Solution& sol = *r.heo;
+  VerifyOptions v;
+  v.rate_limit = false;
+  v.expect_heo = false;
+  const double dense_min = VerifyTransfer(sol, Target(), v).min_earth_altitude_km;
+  TransferOptions o;
+  o.rate_limit = false;
+  o.min_earth_altitude_km = dense_min + 20.0;
+  TranscriptionSpec spec;
+  spec.model = sol.model;
+  for (const PhaseValues& pv : sol.phases) {
+    PhaseSpec ph;
+    ph.t = pv.t;
+    ph.control = pv.control;
+    ph.path = pv.control == ControlMode::kFree ? PathConstraintOptions()
+                                               : PathConstraintOptions::None();
+    ph.path.earth_altitude = ph.path.moon_altitude = true;
+    ph.path.rotation_rate = false;
+    ph.path.min_earth_altitude_km = o.min_earth_altitude_km;
+    spec.phases.push_back(ph);
+  }
+  spec.point_constraints = {
+      {{0, 0}, std::make_shared<FixedStateConstraint>(sol.phases.front().x.front())},
+      {{1, -1}, std::make_shared<TargetStateControlConstraint>(sol.phases.back().x.back(),
+                                                               sol.phases.back().u.back())}};
+  Transcription tr(spec);
+  std::vector<PhaseValues> vals = sol.phases;
+  for (size_t p = 0; p < vals.size(); ++p)  // slacks sized for this spec, filled below
+    for (Eigen::VectorXd& sl : vals[p].slack) sl = Eigen::VectorXd::Zero(tr.NumSlacks(p));
+  Eigen::VectorXd X = tr.Pack(vals);
+  tr.ComputeSlacks(&X);
+  GaussNewtonSummary s = Solve(tr, o.solver, &X);
+  ASSERT_TRUE(s.converged()) << s.BriefReport();
+  int step = 0;
+  std::vector<TransferStepRecord> records;
+  ASSERT_TRUE(BackOffAltitudes(Target(), o, 0.0, sol.phi20_deg, &tr, &X, &s, "altitude", &step,
+                               &records, {}));
+  EXPECT_TRUE(s.converged());
+  const VerificationReport after = VerifyTransfer(MakeSolution(tr, X, sol.phi20_deg), Target(), v);
+  // verify's own tolerance: the arcs may sit 1 km below the bound.
+  EXPECT_GE(after.min_earth_altitude_km, o.min_earth_altitude_km - 1.0);
+  EXPECT_GE(step, 1);  // it had to raise the bound at least once
+  EXPECT_EQ(static_cast<int>(records.size()), step);
 }
 
 TEST(TransferPipeline, AGuessThatCannotConvergeReportsItsStageAndReason) {

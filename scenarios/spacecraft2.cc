@@ -110,7 +110,9 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
   if (options.departure == PairDeparture::kSameState) {
     auto departure = std::make_shared<FixedStateConstraint>(x_dep_mirror);
     departure_rows = {{{0, 0}, departure}};
-    set_departure = [=](double f) { departure->set_target(x_dep_mirror + f * (x_dep - x_dep_mirror)); };
+    set_departure = [=](double f) {
+      departure->set_target(x_dep_mirror + f * (x_dep - x_dep_mirror));
+    };
   } else {
     // Spacecraft 1's HEO constraint set (GEO radius, perigee, i, argp at its phi_2,0).
     const double r1 = EarthDistance<double>(sc1.model.mu, x_dep.head<3>());

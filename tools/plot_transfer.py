@@ -24,21 +24,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from plot_orbit import l2_x  # noqa: E402  (same folder: on sys.path when run as a script)
+
 TU_DAYS = 0.3775e6 / 86400.0
 DU_KM = 384400.0
 R_EARTH_KM = 6378.137
 R_MOON_KM = 1738.0
 SAIL_COLOURS = ["tab:red", "tab:purple", "tab:brown"]
-
-
-def l2_x(mu):
-    x = 1 - mu + (mu / 3) ** (1 / 3)
-    for _ in range(50):
-        d1, d2 = x + mu, x - 1 + mu
-        g = x - (1 - mu) * d1 / abs(d1) ** 3 - mu * d2 / abs(d2) ** 3
-        dg = 1 + 2 * (1 - mu) / abs(d1) ** 3 + 2 * mu / abs(d2) ** 3
-        x -= g / dg
-    return x
 
 
 def load(path, fmt):

@@ -376,7 +376,8 @@ class Designer {
   // Largest sail rotation rate |udot_i| of the sail phase [deg/day].
   double MaxRateDegPerDay() const {
     double w = 0;
-    for (const Vec3d& ud : pb_.tr->Unpack(pb_.X)[1].udot) w = std::max(w, ud.norm());
+    const std::vector<PhaseValues> values = pb_.tr->Unpack(pb_.X);  // outlives the loop
+    for (const Vec3d& ud : values[1].udot) w = std::max(w, ud.norm());
     return w * kRadToDeg / TuToDays(1.0);
   }
 

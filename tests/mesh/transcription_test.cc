@@ -200,7 +200,11 @@ TEST(Transcription, PackUnpackRoundTrip) {
 TEST(Transcription, SlacksSatisfySatisfiableInequalities) {
   AllBlocksProblem pb = MakeAllBlocks(ArgPerigeeForm::kSinCos);
   Eigen::VectorXd x = pb.tr->InitialGuess(
-      [&](double t) { return pb.tr->InterpolateState(pb.x, 0, 0.0) + State6d::Constant(t); },
+      // The return type is spelled out: an Eigen sum returned by a lambda would refer to the
+      // InterpolateState temporary after the lambda returns.
+      [&](double t) -> State6d {
+        return pb.tr->InterpolateState(pb.x, 0, 0.0) + State6d::Constant(t);
+      },
       [](double t) { return Vec3d(1.0, 0.1 * t, 0.2); });
   Eigen::VectorXd f;
   ASSERT_TRUE(pb.tr->EvaluateResidual(x, &f));

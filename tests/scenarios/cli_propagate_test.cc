@@ -147,7 +147,8 @@ TEST_F(CliPropagate, StopsAtMoonAltitudeEvent) {
                             " --t0 0 --tf 10 --stop-moon-altitude 100 --out " + Out());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(Has(r.output, "Moon altitude below 100 km")) << r.output;
-  const auto& last = ReadCsv(Out()).rows.back();
+  const auto csv = ReadCsv(Out());  // a named copy: rows.back() of a temporary would dangle
+  const auto& last = csv.rows.back();
   const double dx = last[1] - (1 - sailtraj::kMuEarthMoon);
   EXPECT_NEAR(std::sqrt(dx * dx + last[2] * last[2] + last[3] * last[3]) *
                       sailtraj::kLengthUnitKm - sailtraj::kMoonRadiusKm,

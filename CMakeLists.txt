@@ -1,58 +1,67 @@
 # sailtraj: solar-sail trajectory design in the Earth-Moon system.
-# Layers (each links only the ones before it): lib (physics) <- solver (generic
-# sparse Gauss-Newton) <- mesh (Gauss-Lobatto transcription) <- scenarios (design
-# process, CLI). See docs/DECISIONS.md for why solver sits below mesh.
+# Layers (each links only the ones before it): lib (physics) <- solver (generic sparse
+# Gauss-Newton) <- mesh (Gauss-Lobatto transcription) <- scenarios (target orbits, the design
+# process) <- the command-line application (scenarios/cli). docs/DECISIONS.md says why solver
+# sits below mesh and how the tree maps onto the <sailtraj/...> include prefix.
 cmake_minimum_required(VERSION 3.25)
-project(sailtraj VERSION 0.1.0 LANGUAGES CXX)
+project(sailtraj VERSION 0.2.0 LANGUAGES CXX)
 
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+# Settings a consumer's build owns are set only when sailtraj is the top-level project.
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (Release, Debug, Asan, Tsan)" FORCE)
+  endif()
+  # Sanitizer build types: -DCMAKE_BUILD_TYPE=Asan (ASan + UBSan, a UBSan report aborts) and
+  # -DCMAKE_BUILD_TYPE=Tsan (ThreadSanitizer). tools/run_sanitizers.sh runs both.
+  set(CMAKE_CXX_FLAGS_ASAN
+      "-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+      CACHE STRING "Flags for the ASan+UBSan build")
+  set(CMAKE_EXE_LINKER_FLAGS_ASAN "-fsanitize=address,undefined" CACHE STRING "")
+  set(CMAKE_SHARED_LINKER_FLAGS_ASAN "-fsanitize=address,undefined" CACHE STRING "")
+  set(CMAKE_MODULE_LINKER_FLAGS_ASAN "-fsanitize=address,undefined" CACHE STRING "")
+  set(CMAKE_CXX_FLAGS_TSAN "-O1 -g -fsanitize=thread -fno-omit-frame-pointer"
+      CACHE STRING "Flags for the ThreadSanitizer build")
+  set(CMAKE_EXE_LINKER_FLAGS_TSAN "-fsanitize=thread" CACHE STRING "")
+  set(CMAKE_SHARED_LINKER_FLAGS_TSAN "-fsanitize=thread" CACHE STRING "")
+  set(CMAKE_MODULE_LINKER_FLAGS_TSAN "-fsanitize=thread" CACHE STRING "")
 endif()
 
-# Sanitizer build type: cmake -DCMAKE_BUILD_TYPE=Asan (ASan + UBSan).
-set(CMAKE_CXX_FLAGS_ASAN "-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
-    CACHE STRING "Flags for the ASan+UBSan build" FORCE)
-set(CMAKE_EXE_LINKER_FLAGS_ASAN "-fsanitize=address,undefined" CACHE STRING "" FORCE)
-set(CMAKE_SHARED_LINKER_FLAGS_ASAN "-fsanitize=address,undefined" CACHE STRING "" FORCE)
+option(SAILTRAJ_BUILD_CLI "Build the sailtraj command-line tool" ON)
+option(SAILTRAJ_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(SAILTRAJ_BUILD_BENCH "Build the benchmark harnesses (needs Ceres, IPOPT, Google Benchmark)" OFF)
+option(SAILTRAJ_INSTALL "Install the libraries, headers, CLI and CMake package" ${PROJECT_IS_TOP_LEVEL})
 
-option(SAILTRAJ_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(SAILTRAJ_BUILD_BENCH "Build the Google Benchmark harnesses" ON)
-
-add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
-
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 QUIET CONFIG)
-find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+find_package(SailtrajSuiteSparse REQUIRED)
 
-# SuiteSparse 5.12 from Debian ships no CMake config: locate the pieces directly.
-find_path(SUITESPARSE_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
-foreach(lib umfpack cholmod spqr suitesparseconfig amd colamd)
-  find_library(SUITESPARSE_${lib}_LIBRARY ${lib} REQUIRED)
-endforeach()
-add_library(sailtraj_suitesparse INTERFACE)
-target_include_directories(sailtraj_suitesparse INTERFACE ${SUITESPARSE_INCLUDE_DIR})
-target_link_libraries(sailtraj_suitesparse INTERFACE
-  ${SUITESPARSE_umfpack_LIBRARY} ${SUITESPARSE_cholmod_LIBRARY} ${SUITESPARSE_spqr_LIBRARY}
-  ${SUITESPARSE_amd_LIBRARY} ${SUITESPARSE_colamd_LIBRARY} ${SUITESPARSE_suitesparseconfig_LIBRARY})
-
-include(cmake/sailtraj_helpers.cmake)
+include(sailtraj_helpers)
+sailtraj_make_include_root()
 
 add_subdirectory(lib)
 add_subdirectory(solver)
 add_subdirectory(mesh)
 add_subdirectory(scenarios)
 
+# sailtraj::sailtraj: everything a consumer links.
+add_library(sailtraj_sailtraj INTERFACE)
+set_target_properties(sailtraj_sailtraj PROPERTIES EXPORT_NAME sailtraj)
+target_link_libraries(sailtraj_sailtraj INTERFACE sailtraj_scenarios)
+add_library(sailtraj::sailtraj ALIAS sailtraj_sailtraj)
+
+if(SAILTRAJ_BUILD_CLI OR SAILTRAJ_BUILD_TESTS)
+  add_subdirectory(scenarios/cli)
+endif()
 if(SAILTRAJ_BUILD_BENCH)
-  find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
 if(SAILTRAJ_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(SAILTRAJ_INSTALL)
+  include(sailtraj_install)
 endif()

@@ -13,12 +13,12 @@
 #include <map>
 #include <memory>
 
-#include "lib/constants.h"
-#include "lib/propagator.h"
-#include "lib/steering_law.h"
-#include "mesh/trajectory_guess.h"
-#include "mesh/transcription.h"
-#include "solver/sparse_linear_solver.h"
+#include "sailtraj/lib/constants.h"
+#include "sailtraj/lib/propagator.h"
+#include "sailtraj/lib/steering_law.h"
+#include "sailtraj/mesh/trajectory_guess.h"
+#include "sailtraj/mesh/transcription.h"
+#include "sailtraj/solver/sparse_linear_solver.h"
 
 namespace sailtraj {
 namespace {

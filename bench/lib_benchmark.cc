@@ -6,9 +6,9 @@
 
 #include <complex>
 
-#include "lib/propagator.h"
-#include "lib/sail_model.h"
-#include "lib/steering_law.h"
+#include "sailtraj/lib/propagator.h"
+#include "sailtraj/lib/sail_model.h"
+#include "sailtraj/lib/steering_law.h"
 
 namespace sailtraj {
 namespace {

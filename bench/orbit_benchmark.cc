@@ -5,8 +5,8 @@
 //       (add --benchmark_report_aggregates_only=true for medians only)
 #include <benchmark/benchmark.h>
 
-#include "scenarios/periodic_orbit.h"
-#include "scenarios/sso.h"
+#include "sailtraj/scenarios/orbits/periodic_orbit.h"
+#include "sailtraj/scenarios/orbits/sso.h"
 
 namespace sailtraj {
 namespace {

@@ -9,9 +9,9 @@
 #include <random>
 #include <string>
 
-#include "solver/normal_matrix.h"
-#include "solver/sparse_linear_solver.h"
-#include "solver/synthetic_jacobian.h"
+#include "sailtraj/solver/internal/normal_matrix.h"
+#include "sailtraj/solver/sparse_linear_solver.h"
+#include "support/synthetic_jacobian.h"
 
 namespace sailtraj {
 namespace {

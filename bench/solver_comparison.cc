@@ -15,30 +15,57 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
+#include <limits>
 #include <functional>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include "bench/peers/ceres_peer.h"
-#include "bench/peers/ipopt_peer.h"
-#include "bench/transfer_problems.h"
-#include "lib/constants.h"
-#include "scenarios/cli_util.h"
-#include "solver/gauss_newton.h"
-#include "solver/sparse_linear_solver.h"
+#include "peers/ceres_peer.h"
+#include "peers/ipopt_peer.h"
+#include "transfer_problems.h"
+#include "sailtraj/lib/constants.h"
+#include "sailtraj/solver/gauss_newton.h"
+#include "sailtraj/solver/sparse_linear_solver.h"
 
 namespace sailtraj::bench {
 namespace {
 
 using Json = nlohmann::ordered_json;
-using cli::InputError;
+
+// The harness's own flag handling (the CLI's helpers belong to the application, not to the
+// libraries a harness links): bad flags exit 2, failed runs 1.
+constexpr int kExitOk = 0, kExitFailure = 1, kExitBadInput = 2;
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A number in [lo, hi] spelled by the whole of `text` (integral when `integer`).
+double FlagValue(const std::string& flag, const std::string& text, double lo, double hi,
+                 bool integer = false) {
+  size_t used = 0;
+  double v = std::numeric_limits<double>::quiet_NaN();
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+  }
+  if (used != text.size() || !(v >= lo && v <= hi) || (integer && v != std::floor(v))) {
+    std::ostringstream os;
+    os << flag << ": '" << text << "' must be " << (integer ? "an integer" : "a number")
+       << " in [" << lo << ", " << hi << "]";
+    throw InputError(os.str());
+  }
+  return v;
+}
 
 // Batch-study guesses of the default run: the first GEO step of ids spread over the four
 // windows (docs/benchmarks.md lists why these; most converge for Gauss-Newton).
@@ -137,7 +164,7 @@ std::vector<std::string> ParseProblems(const std::string& text) {
     int value = -1;
     try {
       if (kind == "transfer" || kind == "batch")
-        value = cli::ParseCount("--problems", item.substr(dash + 1), 0);
+        value = static_cast<int>(FlagValue("--problems", item.substr(dash + 1), 0, 1e6, true));
     } catch (const InputError&) {
       value = -1;
     }
@@ -204,7 +231,7 @@ Options ParseOptions(int argc, char** argv) {
     else if (a == "--cache-dir")
       o.cache_dir = value();
     else if (a == "--ipopt-max-cpu-s")
-      o.ipopt_max_cpu_s = cli::ParseNumberIn(a, value(), 1e-3, 1e5);
+      o.ipopt_max_cpu_s = FlagValue(a, value(), 1e-3, 1e5);
     else if (a == "--help" || a == "-h") {
       std::cout << "usage: solver_comparison [--problems LIST] [--solvers LIST] [--repeats N] "
                    "[--quick] [--out-json FILE] [--out-md FILE] [--machine NAME] "
@@ -229,7 +256,7 @@ Options ParseOptions(int argc, char** argv) {
   if (problems) o.problems = ParseProblems(*problems);
   if (o.problems.empty()) o.problems = ParseProblems("all");
   if (solvers) o.solvers = ParseSolvers(*solvers);
-  if (repeats) o.repeats = cli::ParseCount("--repeats", *repeats, 1);
+  if (repeats) o.repeats = static_cast<int>(FlagValue("--repeats", *repeats, 1, 1e6, true));
   if (o.machine.empty()) {
     char host[256] = {0};
     o.machine = gethostname(host, sizeof(host) - 1) == 0 && host[0] ? host : "unknown";
@@ -668,17 +695,30 @@ std::string Markdown(const Json& doc) {
   return md.str();
 }
 
+// Fails with InputError naming the flag when `path` cannot be written.
+void CheckWritable(const std::string& flag, const std::string& path) {
+  const std::string probe = path + ".probe";
+  if (std::filesystem::is_directory(path) || !std::ofstream(probe))
+    throw InputError(flag + ": cannot write '" + path + "'");
+  std::filesystem::remove(probe);
+}
+
+// Written beside the target and renamed onto it: a reader never sees half a file.
 void WriteFile(const std::string& flag, const std::string& path, const std::string& text) {
-  cli::AtomicOutputFile f(flag, path);
-  f.stream() << text;
-  f.Commit();
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out.flush()) throw InputError(flag + ": cannot write '" + path + "'");
+  }
+  std::filesystem::rename(tmp, path);
 }
 
 int Run(const Options& o) {
   const double t_start = Now();
   // Check the outputs before any work.
   for (const auto& [flag, path] : {std::pair{"--out-json", o.out_json}, {"--out-md", o.out_md}})
-    if (!path.empty()) cli::AtomicOutputFile probe(flag, path);
+    if (!path.empty()) CheckWritable(flag, path);
 
   Json doc;
   doc["machine"] = o.machine;
@@ -842,7 +882,7 @@ int Run(const Options& o) {
   if (!o.out_md.empty()) WriteFile("--out-md", o.out_md, Markdown(doc));
   if (o.out_json.empty() && o.out_md.empty()) std::cout << doc.dump(2) << "\n";
   std::cerr << "done in " << Fmt("%.0f", Now() - t_start) << " s" << std::endl;
-  return all_built ? cli::kExitOk : cli::kExitFailure;
+  return all_built ? kExitOk : kExitFailure;
 }
 
 }  // namespace
@@ -853,17 +893,17 @@ int main(int argc, char** argv) {
   bench::Options o;
   try {
     o = bench::ParseOptions(argc, argv);
-  } catch (const cli::InputError& e) {
+  } catch (const bench::InputError& e) {
     std::cerr << "solver_comparison: " << e.what() << "\n";
-    return cli::kExitBadInput;
+    return bench::kExitBadInput;
   }
   try {
     return bench::Run(o);
-  } catch (const cli::InputError& e) {
+  } catch (const bench::InputError& e) {
     std::cerr << "solver_comparison: " << e.what() << "\n";
-    return cli::kExitBadInput;
+    return bench::kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "solver_comparison: " << e.what() << "\n";
-    return cli::kExitFailure;
+    return bench::kExitFailure;
   }
 }

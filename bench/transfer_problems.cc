@@ -1,4 +1,4 @@
-#include "bench/transfer_problems.h"
+#include "transfer_problems.h"
 
 #include <cmath>
 #include <cstdio>
@@ -7,11 +7,11 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "lib/constants.h"
-#include "mesh/mesh_refiner.h"
-#include "mesh/point_constraints.h"
-#include "scenarios/initial_guess.h"
-#include "scenarios/sso.h"
+#include "sailtraj/lib/constants.h"
+#include "sailtraj/mesh/mesh_refiner.h"
+#include "sailtraj/mesh/point_constraints.h"
+#include "sailtraj/scenarios/design/initial_guess.h"
+#include "sailtraj/scenarios/orbits/sso.h"
 
 namespace sailtraj::bench {
 namespace {

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "mesh/solution_io.h"
-#include "mesh/transcription.h"
-#include "scenarios/orbit_table.h"
-#include "scenarios/transfer_pipeline.h"
+#include "sailtraj/mesh/solution_io.h"
+#include "sailtraj/mesh/transcription.h"
+#include "sailtraj/scenarios/orbits/orbit_table.h"
+#include "sailtraj/scenarios/design/transfer_pipeline.h"
 
 namespace sailtraj::bench {
 

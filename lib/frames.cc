@@ -1,4 +1,4 @@
-#include "lib/frames.h"
+#include "sailtraj/lib/frames.h"
 
 namespace sailtraj {
 

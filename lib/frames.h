@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "lib/sail_model.h"
+#include "sailtraj/lib/sail_model.h"
 
 namespace sailtraj {
 

@@ -1,4 +1,4 @@
-#include "lib/kepler_elements.h"
+#include "sailtraj/lib/kepler_elements.h"
 
 #include <Eigen/Geometry>  // Vec3d::cross
 

@@ -13,8 +13,8 @@
 #include <cmath>
 #include <complex>
 
-#include "lib/constants.h"
-#include "lib/frames.h"
+#include "sailtraj/lib/constants.h"
+#include "sailtraj/lib/frames.h"
 
 namespace sailtraj {
 

@@ -1,4 +1,4 @@
-#include "lib/libration_points.h"
+#include "sailtraj/lib/libration_points.h"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,7 +1,7 @@
 // Collinear libration points of the CR3BP (roots of dU/dx = 0 on the x-axis).
 #pragma once
 
-#include "lib/sail_model.h"
+#include "sailtraj/lib/sail_model.h"
 
 namespace sailtraj {
 

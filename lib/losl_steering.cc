@@ -1,4 +1,4 @@
-#include "lib/losl_steering.h"
+#include "sailtraj/lib/losl_steering.h"
 
 #include <cmath>
 

@@ -2,7 +2,7 @@
 // rate of change of the spacecraft's inertial energy, a . v = a0 n_x^2 (n . v).
 #pragma once
 
-#include "lib/sail_model.h"
+#include "sailtraj/lib/sail_model.h"
 
 namespace sailtraj {
 

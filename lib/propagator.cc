@@ -2,7 +2,7 @@
 // Sec. II.10): the explicit Runge-Kutta pair of order 8 with the 5th- and 3rd-order error
 // estimators and the 7th-order continuous extension, plus event location and the sail-CR3BP
 // wrappers (state propagation and variational equations).
-#include "lib/propagator.h"
+#include "sailtraj/lib/propagator.h"
 
 #include <algorithm>
 #include <cmath>

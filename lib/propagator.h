@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "lib/sail_model.h"
-#include "lib/steering_law.h"
+#include "sailtraj/lib/sail_model.h"
+#include "sailtraj/lib/steering_law.h"
 
 namespace sailtraj {
 

@@ -1,4 +1,4 @@
-#include "lib/sail_model.h"
+#include "sailtraj/lib/sail_model.h"
 
 namespace sailtraj {
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <complex>
 
-#include "lib/constants.h"
+#include "sailtraj/lib/constants.h"
 
 namespace sailtraj {
 

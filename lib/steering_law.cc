@@ -1,11 +1,11 @@
-#include "lib/steering_law.h"
+#include "sailtraj/lib/steering_law.h"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
-#include "lib/losl_steering.h"
+#include "sailtraj/lib/losl_steering.h"
 
 namespace sailtraj {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "lib/sail_model.h"
+#include "sailtraj/lib/sail_model.h"
 
 namespace sailtraj {
 

@@ -1,4 +1,4 @@
-#include "mesh/gauss_lobatto7.h"
+#include "sailtraj/mesh/gauss_lobatto7.h"
 
 #include <cmath>
 

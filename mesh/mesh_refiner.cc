@@ -1,4 +1,4 @@
-#include "mesh/mesh_refiner.h"
+#include "sailtraj/mesh/mesh_refiner.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "mesh/gauss_lobatto7.h"
+#include "sailtraj/mesh/gauss_lobatto7.h"
 
 namespace sailtraj {
 

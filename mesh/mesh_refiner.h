@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "mesh/transcription.h"
+#include "sailtraj/mesh/transcription.h"
 
 namespace sailtraj {
 

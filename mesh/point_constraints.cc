@@ -1,11 +1,11 @@
-#include "mesh/point_constraints.h"
+#include "sailtraj/mesh/point_constraints.h"
 
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-#include "lib/frames.h"
-#include "lib/kepler_elements.h"
+#include "sailtraj/lib/frames.h"
+#include "sailtraj/lib/kepler_elements.h"
 
 namespace sailtraj {
 namespace {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "lib/constants.h"
-#include "lib/sail_model.h"
+#include "sailtraj/lib/constants.h"
+#include "sailtraj/lib/sail_model.h"
 
 namespace sailtraj {
 

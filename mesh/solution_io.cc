@@ -1,4 +1,4 @@
-#include "mesh/solution_io.h"
+#include "sailtraj/mesh/solution_io.h"
 
 #include <cmath>
 #include <fstream>

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "lib/sail_model.h"
-#include "mesh/transcription.h"
-#include "solver/gauss_newton.h"
+#include "sailtraj/lib/sail_model.h"
+#include "sailtraj/mesh/transcription.h"
+#include "sailtraj/solver/gauss_newton.h"
 
 namespace sailtraj {
 

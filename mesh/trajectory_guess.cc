@@ -1,4 +1,4 @@
-#include "mesh/trajectory_guess.h"
+#include "sailtraj/mesh/trajectory_guess.h"
 
 #include <algorithm>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "mesh/transcription.h"
+#include "sailtraj/mesh/transcription.h"
 
 #include <Eigen/SparseCore>
 #include <algorithm>
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "mesh/gauss_lobatto7.h"
+#include "sailtraj/mesh/gauss_lobatto7.h"
 
 namespace sailtraj {
 namespace {

@@ -13,10 +13,10 @@
 #include <string_view>
 #include <vector>
 
-#include "lib/constants.h"
-#include "lib/sail_model.h"
-#include "mesh/point_constraints.h"
-#include "solver/nonlinear_system.h"
+#include "sailtraj/lib/constants.h"
+#include "sailtraj/lib/sail_model.h"
+#include "sailtraj/mesh/point_constraints.h"
+#include "sailtraj/solver/nonlinear_system.h"
 
 namespace sailtraj {
 

@@ -1,1 +1,2 @@
-sailtraj_add_layer(sailtraj_solver DEPS Eigen3::Eigen sailtraj_suitesparse)
+# The backends (solver/internal) are compiled into the layer; their headers are not installed.
+sailtraj_add_layer(sailtraj_solver DIRS . internal DEPS Eigen3::Eigen SailtrajSuiteSparse::SuiteSparse)

@@ -1,4 +1,4 @@
-#include "solver/gauss_newton.h"
+#include "sailtraj/solver/gauss_newton.h"
 
 #include <algorithm>
 #include <cctype>
@@ -7,7 +7,7 @@
 #include <limits>
 #include <sstream>
 
-#include "solver/min_norm_solver_base.h"
+#include "sailtraj/solver/internal/min_norm_solver_base.h"
 
 namespace sailtraj {
 namespace {

@@ -10,9 +10,9 @@
 #include <string_view>
 #include <vector>
 
-#include "solver/jacobian_check.h"
-#include "solver/nonlinear_system.h"
-#include "solver/sparse_linear_solver.h"
+#include "sailtraj/solver/jacobian_check.h"
+#include "sailtraj/solver/nonlinear_system.h"
+#include "sailtraj/solver/sparse_linear_solver.h"
 
 namespace sailtraj {
 

@@ -1,4 +1,4 @@
-#include "solver/jacobian_check.h"
+#include "sailtraj/solver/jacobian_check.h"
 
 #include <algorithm>
 #include <cmath>

@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "solver/nonlinear_system.h"
+#include "sailtraj/solver/nonlinear_system.h"
 
 namespace sailtraj {
 

@@ -1,14 +1,14 @@
-#include "solver/sparse_linear_solver.h"
+#include "sailtraj/solver/sparse_linear_solver.h"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <sstream>
 
-#include "solver/cholmod_normal_solver.h"
-#include "solver/dense_solver.h"
-#include "solver/spqr_min_norm_solver.h"
-#include "solver/umfpack_normal_solver.h"
+#include "sailtraj/solver/internal/cholmod_normal_solver.h"
+#include "sailtraj/solver/internal/dense_solver.h"
+#include "sailtraj/solver/internal/spqr_min_norm_solver.h"
+#include "sailtraj/solver/internal/umfpack_normal_solver.h"
 
 namespace sailtraj {
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "solver/nonlinear_system.h"
+#include "sailtraj/solver/nonlinear_system.h"
 
 namespace sailtraj {
 

@@ -1,4 +1,4 @@
-#include "bench/peers/ceres_peer.h"
+#include "peers/ceres_peer.h"
 
 #include <ceres/ceres.h>
 

@@ -1,4 +1,4 @@
-#include "bench/peers/ipopt_peer.h"
+#include "peers/ipopt_peer.h"
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>

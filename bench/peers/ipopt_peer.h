@@ -8,8 +8,8 @@
 
 #include <string>
 
-#include "bench/peers/peer_result.h"
-#include "solver/nonlinear_system.h"
+#include "peers/peer_result.h"
+#include "sailtraj/solver/nonlinear_system.h"
 
 namespace sailtraj::peers {
 

@@ -1,7 +1,7 @@
 // Tests of lib/frames.h: SYN -> ECL -> ECI (paper Eqs. 14-18) round trips, the Moon's
 // ecliptic longitude phi20 + t, the obliquity rotation, and the velocity transformation
 // checked against the time derivative of the transformed position.
-#include "lib/frames.h"
+#include "sailtraj/lib/frames.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Tests of lib/kepler_elements.h: Cartesian <-> Keplerian round trips in every quadrant
 // (random orientations, prograde and retrograde, elliptic and hyperbolic), the documented
 // conventions of the degenerate orbits, and closed-form values.
-#include "lib/kepler_elements.h"
+#include "sailtraj/lib/kepler_elements.h"
 
 #include <gtest/gtest.h>
 

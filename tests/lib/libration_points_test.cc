@@ -1,12 +1,12 @@
 // Tests of lib/libration_points.h: the collinear points are zeros of dU/dx on the x-axis
 // (U of paper Eq. 3) and match the published values for mu = 0.01215.
-#include "lib/libration_points.h"
+#include "sailtraj/lib/libration_points.h"
 
 #include <gtest/gtest.h>
 
 #include <complex>
 
-#include "lib/sail_model.h"
+#include "sailtraj/lib/sail_model.h"
 
 namespace sailtraj {
 namespace {

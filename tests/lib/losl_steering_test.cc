@@ -1,7 +1,7 @@
 // Tests of lib/losl_steering.h: the closed-form locally optimal steering law (paper
 // Eqs. 19-26) against a brute-force maximisation of a.v = a0 n_x^2 (n . v) over the
 // hemisphere n_x >= 0, and the inertial velocity in the SSF frame (Eq. 19).
-#include "lib/losl_steering.h"
+#include "sailtraj/lib/losl_steering.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <numbers>
 #include <random>
 
-#include "lib/steering_law.h"
+#include "sailtraj/lib/steering_law.h"
 
 namespace sailtraj {
 namespace {

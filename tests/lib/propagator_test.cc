@@ -2,7 +2,7 @@
 // solutions, event location, forward/backward consistency, failure statuses, and the
 // sail-CR3BP wrappers (Jacobi constant, periodic orbits of REFERENCE.md, STM against
 // finite differences).
-#include "lib/propagator.h"
+#include "sailtraj/lib/propagator.h"
 
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "lib/sail_model.h"
-#include "lib/steering_law.h"
+#include "sailtraj/lib/sail_model.h"
+#include "sailtraj/lib/steering_law.h"
 
 namespace sailtraj {
 namespace {

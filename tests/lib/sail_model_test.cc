@@ -1,7 +1,7 @@
 // Tests of lib/sail_model.h: the Sun-sail frame (Eqs. 6-8, 13), the ideal-sail
 // acceleration (Eqs. 9-10), and complex-step derivatives of SailDynamics against central
 // differences (w.r.t. the state, the sail normal and time).
-#include "lib/sail_model.h"
+#include "sailtraj/lib/sail_model.h"
 
 #include <gtest/gtest.h>
 

@@ -7,11 +7,11 @@
 #include <cstdio>
 #include <random>
 
-#include "lib/propagator.h"
-#include "lib/steering_law.h"
-#include "mesh/trajectory_guess.h"
-#include "mesh/transcription.h"
-#include "solver/gauss_newton.h"
+#include "sailtraj/lib/propagator.h"
+#include "sailtraj/lib/steering_law.h"
+#include "sailtraj/mesh/trajectory_guess.h"
+#include "sailtraj/mesh/transcription.h"
+#include "sailtraj/solver/gauss_newton.h"
 
 namespace sailtraj {
 namespace {

@@ -2,7 +2,7 @@
 // Table 3, the Legendre polynomial P6', mirror symmetry of the segment, and exactness on
 // degree-7 polynomials (the interpolant is unique, so any polynomial of degree <= 7 must be
 // reproduced to rounding).
-#include "mesh/gauss_lobatto7.h"
+#include "sailtraj/mesh/gauss_lobatto7.h"
 
 #include <gtest/gtest.h>
 

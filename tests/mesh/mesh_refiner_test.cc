@@ -1,17 +1,17 @@
 // Tests of mesh/mesh_refiner.h: the 7th-derivative estimate against a closed form, the
 // equidistribution of the error after refinement, the reduction of the true error (against a
 // tight DOP853 propagation), and phase boundaries kept as nodes.
-#include "mesh/mesh_refiner.h"
+#include "sailtraj/mesh/mesh_refiner.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 
-#include "lib/propagator.h"
-#include "lib/steering_law.h"
-#include "mesh/trajectory_guess.h"
-#include "solver/gauss_newton.h"
+#include "sailtraj/lib/propagator.h"
+#include "sailtraj/lib/steering_law.h"
+#include "sailtraj/mesh/trajectory_guess.h"
+#include "sailtraj/solver/gauss_newton.h"
 
 namespace sailtraj {
 namespace {

@@ -1,10 +1,10 @@
 // Tests of mesh/solution_io.h: bit-exact round trip through the JSON text (a solved
 // multi-phase transcription), and errors that name the offending field.
-#include "mesh/solution_io.h"
+#include "sailtraj/mesh/solution_io.h"
 
 #include <gtest/gtest.h>
 
-#include "lib/constants.h"
+#include "sailtraj/lib/constants.h"
 
 namespace sailtraj {
 namespace {

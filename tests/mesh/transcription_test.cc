@@ -2,7 +2,7 @@
 // block) is compared with the solver's central-difference checker, which knows nothing of the
 // blocks; the layout with the paper's count (Sec. 5.5: 50 nodes -> 1381 variables, 1286
 // constraints).
-#include "mesh/transcription.h"
+#include "sailtraj/mesh/transcription.h"
 
 #include <gtest/gtest.h>
 
@@ -11,9 +11,9 @@
 #include <random>
 #include <set>
 
-#include "lib/constants.h"
-#include "mesh/gauss_lobatto7.h"
-#include "solver/jacobian_check.h"
+#include "sailtraj/lib/constants.h"
+#include "sailtraj/mesh/gauss_lobatto7.h"
+#include "sailtraj/solver/jacobian_check.h"
 
 namespace sailtraj {
 namespace {

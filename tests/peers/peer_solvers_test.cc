@@ -5,9 +5,9 @@
 #include <cmath>
 #include <vector>
 
-#include "bench/peers/ceres_peer.h"
-#include "bench/peers/ipopt_peer.h"
-#include "tests/peers/chain_system.h"
+#include "peers/ceres_peer.h"
+#include "peers/ipopt_peer.h"
+#include "support/chain_system.h"
 
 namespace sailtraj::peers {
 namespace {

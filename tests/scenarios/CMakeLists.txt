@@ -1,1 +1,10 @@
-sailtraj_add_tests(sailtraj_scenarios)
+sailtraj_add_tests(sailtraj_scenarios DIR orbits)
+sailtraj_add_tests(sailtraj_scenarios DIR design)
+# CLI tests run build/sailtraj: build it first.
+sailtraj_add_tests(sailtraj_cli DIR cli)
+file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cc)
+foreach(src ${cli_tests})
+  get_filename_component(stem ${src} NAME_WE)
+  add_dependencies(${stem} sailtraj_app)
+endforeach()
+add_dependencies(losl_map_test sailtraj_app)

@@ -1,7 +1,7 @@
 // Tests of solver/gauss_newton.h: the step is the pseudo-inverse solution on linear systems,
 // convergence is quadratic, every backend reaches the same point, and failures (singular,
 // non-finite, no solution, bad options) are reported in the Summary, never as a solution.
-#include "solver/gauss_newton.h"
+#include "sailtraj/solver/gauss_newton.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <limits>
 #include <random>
 
-#include "tests/solver/test_systems.h"
+#include "support/test_systems.h"
 
 namespace sailtraj {
 namespace {

@@ -1,12 +1,12 @@
 // Tests of solver/jacobian_check.h: a correct Jacobian passes to central-difference accuracy,
 // a deliberately wrong derivative and an entry missing from the pattern are found.
-#include "solver/jacobian_check.h"
+#include "sailtraj/solver/jacobian_check.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "tests/solver/test_systems.h"
+#include "support/test_systems.h"
 
 namespace sailtraj {
 namespace {

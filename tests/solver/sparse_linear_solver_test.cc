@@ -1,7 +1,7 @@
 // Tests of solver/sparse_linear_solver.h and solver/normal_matrix.h: every backend's step is
 // the pseudo-inverse solution (Eigen's CompleteOrthogonalDecomposition), the symbolic
 // analysis is reused while the pattern holds, and rank deficiency is a status.
-#include "solver/sparse_linear_solver.h"
+#include "sailtraj/solver/sparse_linear_solver.h"
 
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include <limits>
 #include <random>
 
-#include "solver/normal_matrix.h"
-#include "solver/synthetic_jacobian.h"
+#include "sailtraj/solver/internal/normal_matrix.h"
+#include "support/synthetic_jacobian.h"
 
 namespace sailtraj {
 namespace {

@@ -1,0 +1,251 @@
+// sailtraj batch: the 160-guess study of paper Sec. 9 (40 arrival phases x 4 windows), with
+// spacecraft 2 for every verified HEO-feasible transfer. One JSON record per guess is
+// appended to DIR/results.jsonl as it finishes; --resume skips the guesses already recorded.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "sailtraj/mesh/solution_io.h"
+#include "sailtraj/scenarios/design/batch_runner.h"
+#include "sailtraj/scenarios/cli/cli_commands.h"
+#include "sailtraj/scenarios/cli/cli_util.h"
+#include "sailtraj/scenarios/orbits/orbit_io.h"
+#include "sailtraj/scenarios/design/spacecraft2.h"
+#include "sailtraj/scenarios/design/transfer_pipeline.h"
+#include "sailtraj/scenarios/design/verify.h"
+
+namespace sailtraj::cli {
+namespace {
+
+constexpr int kPhases = 40;
+constexpr int kGuesses = kPhases * kNumTransferWindows;
+const char* kStageOrder[] = {"none", "guess", "geo", "perigee", "heo", "pair"};
+
+int StageRank(const std::string& s) {
+  for (int k = 0; k < 6; ++k)
+    if (s == kStageOrder[k]) return k;
+  return -1;
+}
+
+// "0-3,10,20-22" -> ids; InputError naming --guesses otherwise.
+std::vector<int> ParseGuessList(const std::string& text) {
+  std::vector<int> ids;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto dash = item.find('-');
+    try {
+      size_t used = 0;
+      const int a = std::stoi(item.substr(0, dash), &used);
+      const int b = dash == std::string::npos ? a : std::stoi(item.substr(dash + 1));
+      if (a < 0 || b >= kGuesses || b < a) throw std::out_of_range(item);
+      for (int k = a; k <= b; ++k) ids.push_back(k);
+    } catch (const std::exception&) {
+      throw InputError("--guesses: '" + item + "' is not a guess or range within 0..159");
+    }
+  }
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  if (ids.empty()) throw InputError("--guesses: '" + text + "' selects no guess");
+  return ids;
+}
+
+nlohmann::json ElementsJson(const KeplerElements& e) {
+  return {{"a_km", e.a_km},
+          {"e", e.e},
+          {"i_deg", e.i * kRadToDeg},
+          {"raan_deg", e.raan * kRadToDeg},
+          {"argp_deg", e.argp * kRadToDeg},
+          {"ta_deg", e.ta * kRadToDeg},
+          {"perigee_alt_km", e.PerigeeRadiusKm() - kEarthRadiusKm},
+          {"apogee_alt_km", e.ApogeeRadiusKm() - kEarthRadiusKm}};
+}
+
+void WriteSolution(const Solution& s, const std::filesystem::path& path) {
+  const std::string tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << SolutionToText(s);
+    if (!out) throw std::runtime_error("cannot write " + path.string());
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace
+
+void RegisterBatchCommand(CLI::App& app, int* exit_code) {
+  auto* sub = app.add_subcommand(
+      "batch",
+      "Run the paper's 160-guess study (Sec. 9): guess K = window * 40 + phase index, arrival "
+      "phase (K mod 40)/40, maximum transfer time (3 + K div 40) pi TU; each through the "
+      "transfer design process, verified by re-propagation, then spacecraft 2 for every "
+      "verified HEO-feasible transfer. Writes DIR/results.jsonl (one JSON record per guess: id, "
+      "arrival_phase, window, stage, reason, transfer_days, apogee_km, departure, "
+      "max_constraint, iterations per stage, wall_s, solution file names, perigee_verified, "
+      "heo_verified; for "
+      "spacecraft 2 pair_reason, sc2_verified, sc2_transfer_days, sc2_departure, "
+      "sc2_apogee_km), the solutions "
+      "DIR/guess_K_<stage>.json, and prints the counts per stage next to the paper's 36/24/8. "
+      "Progress on stderr.");
+  auto sso = std::make_shared<std::string>();
+  auto dir = std::make_shared<std::string>();
+  auto jobs = std::make_shared<int>(2);
+  auto no_rate = std::make_shared<bool>(false);
+  auto resume = std::make_shared<bool>(false);
+  auto no_pair = std::make_shared<bool>(false);
+  auto guesses = std::make_shared<std::string>("0-159");
+  sub->add_option("--sso", *sso, "target orbit file (sailtraj.orbit.v1)")->required();
+  sub->add_option("--jobs", *jobs, "worker threads (default 2)");
+  sub->add_flag("--no-rate-limit", *no_rate, "drop the 20 deg/day rotation-rate constraint");
+  sub->add_flag("--resume", *resume, "keep DIR/results.jsonl and skip the guesses it records");
+  sub->add_flag("--no-pair", *no_pair, "skip spacecraft 2");
+  sub->add_option("--guesses", *guesses, "guesses to run, e.g. '0-159' (default) or '5,45-47'");
+  sub->add_option("--out", *dir, "output folder (created)")->required();
+  sub->callback([=] {
+    if (*jobs < 1) throw InputError("--jobs: value " + std::to_string(*jobs) + " must be >= 1");
+    const std::vector<int> ids = ParseGuessList(*guesses);
+    const OrbitTable target = ReadOrbitFlag("--sso", *sso);
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::create_directories(*dir, ec);
+    if (!fs::is_directory(*dir)) throw InputError("--out: cannot create folder '" + *dir + "'");
+    const fs::path root(*dir);
+    const std::string results = (root / "results.jsonl").string();
+    TransferOptions topt;
+    topt.rate_limit = !*no_rate;
+    VerifyOptions vopt;
+    vopt.rate_limit = topt.rate_limit;
+    std::mutex log_mu;
+
+    auto job = [&](int id) -> nlohmann::json {
+      const double phase = (id % kPhases) / static_cast<double>(kPhases);
+      const int window = id / kPhases;
+      const TransferResult r = DesignTransfer(target, phase, window, topt);
+      nlohmann::json rec = {{"arrival_phase", phase},
+                            {"window", window},
+                            {"window_tu", TransferWindow(window)},
+                            {"reason", r.reason},
+                            {"cutoff_distance_km", r.cutoff_distance_km}};
+      std::map<std::string, int> iterations;
+      for (const auto& s : r.steps) iterations[s.stage] += s.iterations;
+      std::string stage = ToString(r.stage);
+      auto save = [&](const std::optional<Solution>& s, const std::string& name) {
+        if (!s) return;
+        const std::string file = "guess_" + std::to_string(id) + "_" + name + ".json";
+        WriteSolution(*s, root / file);
+        rec[name + "_solution"] = file;
+      };
+      save(r.perigee, "perigee");
+      save(r.heo, "heo");
+      if (const Solution* best = r.best()) {
+        rec["transfer_days"] = r.transfer_days;
+        rec["apogee_km"] = r.apogee_altitude_km;
+        rec["departure"] = ElementsJson(r.departure);
+        rec["phi20_deg"] = best->phi20_deg;
+        rec["max_constraint"] = best->summary.max_constraint;
+      }
+      // Only verified transfers count as feasible: the perigee-stage solution without the HEO
+      // elements (not enforced yet), the HEO-stage one with them.
+      if (r.perigee) {
+        VerifyOptions vp = vopt;
+        vp.expect_heo = false;
+        const VerificationReport v = VerifyTransfer(*r.perigee, target, vp);
+        rec["perigee_verified"] = v.passed();
+        if (!v.passed() && !r.heo) {
+          stage = "geo";
+          rec["reason"] = "perigee-stage solution failed verification";
+        }
+      }
+      if (r.heo) {
+        const VerificationReport v = VerifyTransfer(*r.heo, target, vopt);
+        rec["heo_verified"] = v.passed();
+        if (!v.passed()) {
+          stage = "perigee";
+          rec["reason"] = "HEO solution failed verification";
+        }
+      }
+      if (stage == "heo" && !*no_pair) {
+        PairOptions popt;
+        popt.transfer = topt;
+        const PairResult p = DesignPair(target, *r.heo, popt);
+        for (const auto& s : p.steps) iterations["pair"] += s.iterations;
+        rec["pair_reason"] = p.reason;
+        if (p.converged) {
+          VerifyOptions v2 = vopt;
+          v2.target_time_offset = 0.5 * target.period;
+          const VerificationReport v = VerifyTransfer(p.solution, target, v2);
+          rec["sc2_verified"] = v.passed();
+          const std::optional<Solution> sc2 = p.solution;
+          save(sc2, "sc2");
+          rec["sc2_transfer_days"] = p.transfer_days;
+          rec["sc2_departure"] = ElementsJson(p.sc2_departure);
+          rec["sc2_apogee_km"] = p.sc2_departure.ApogeeRadiusKm() - kEarthRadiusKm;
+          if (v.passed()) stage = "pair";
+        }
+      }
+      rec["stage"] = stage;
+      rec["iterations"] = iterations;
+      return rec;
+    };
+
+    BatchOptions bopt;
+    bopt.jobs = *jobs;
+    bopt.resume = *resume;
+    auto progress = [&](const BatchProgress& p) {
+      std::lock_guard<std::mutex> lock(log_mu);
+      std::cerr << "[" << p.done << "/" << p.total << "] guess " << p.id << " done ("
+                << p.elapsed_s << " s elapsed, " << p.skipped << " skipped)\n";
+    };
+    std::cerr << "sailtraj batch: " << ids.size() << " guesses on " << *jobs << " jobs -> "
+              << results << "\n";
+    const BatchSummary summary = RunBatch(ids, job, results, bopt, progress);
+
+    // Summary over every record in the file (this run and resumed ones).
+    std::ifstream in(results);
+    std::string line;
+    int n = 0, perigee = 0, heo = 0, pair = 0, errors = 0;
+    double quickest = 1e300, best_sc1 = 1e300, best_sc2 = 1e300;
+    int quickest_id = -1, best_id = -1;
+    while (std::getline(in, line)) {
+      const auto rec = nlohmann::json::parse(line, nullptr, false);
+      if (!rec.is_object()) continue;
+      ++n;
+      const int rank = StageRank(rec.value("stage", std::string("none")));
+      if (rec.value("stage", std::string()) == "error") ++errors;
+      if (rank >= 3) {
+        ++perigee;
+        const double d = rec.value("transfer_days", 1e300);
+        if (d < quickest) quickest = d, quickest_id = rec.value("id", -1);
+      }
+      if (rank >= 4) ++heo;
+      if (rank >= 5) {
+        ++pair;
+        const double d1 = rec.value("transfer_days", 1e300);
+        if (d1 < best_sc1)
+          best_sc1 = d1, best_sc2 = rec.value("sc2_transfer_days", 0.0),
+          best_id = rec.value("id", -1);
+      }
+    }
+    std::cout << "batch: " << summary.ran << " run, " << summary.skipped << " skipped, "
+              << summary.wall_s << " s wall on " << *jobs << " jobs, rate limit "
+              << (topt.rate_limit ? "on" : "off") << "\n";
+    std::cout << "stage reached        count   paper (160 guesses)\n"
+              << "  perigee-feasible   " << perigee << "       36\n"
+              << "  HEO-feasible       " << heo << "       24   (verified by re-propagation)\n"
+              << "  with spacecraft 2  " << pair << "        8\n"
+              << "  (of " << n << " guesses recorded; " << errors << " raised errors)\n";
+    if (quickest_id >= 0)
+      std::cout << "quickest perigee-feasible transfer: guess " << quickest_id << ", "
+                << quickest << " days (paper: 39.6 days)\n";
+    if (best_id >= 0)
+      std::cout << "quickest pair: guess " << best_id << ", spacecraft 1 " << best_sc1
+                << " days, spacecraft 2 " << best_sc2 << " days (paper: 53.1 / 67.9 days)\n";
+    *exit_code = kExitOk;
+  });
+}
+
+}  // namespace sailtraj::cli

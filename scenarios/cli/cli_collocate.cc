@@ -1,0 +1,135 @@
+// sailtraj collocate: solves an initial-value problem of the sail CR3BP as a 12th-order
+// Gauss-Lobatto collocation problem (paper Secs. 5-6) with Gauss-Newton, optionally refining
+// the mesh, and writes a sailtraj.solution.v1 file (docs/solution-format.md).
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "sailtraj/lib/constants.h"
+#include "sailtraj/lib/steering_law.h"
+#include "sailtraj/mesh/solution_io.h"
+#include "sailtraj/scenarios/cli/cli_commands.h"
+#include "sailtraj/scenarios/cli/cli_util.h"
+#include "sailtraj/scenarios/design/ivp_collocation.h"
+
+namespace sailtraj::cli {
+namespace {
+
+struct CollocateArgs {
+  std::string state, t0, tf, a0 = "0", theta_s0 = "0", steering = "off";
+  std::string segments, refine = "0", tolerance = "1e-12", out;
+  std::string linear_solver = ToString(GaussNewtonOptions().linear_solver_type);
+  bool verbose = false;
+};
+
+int ParseCount(const std::string& flag, const std::string& text, int lo, int hi) {
+  const double v = ParseNumber(flag, text);
+  if (v != std::floor(v) || v < lo || v > hi)
+    throw InputError(flag + ": value '" + text + "' must be an integer in [" +
+                     std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<int>(v);
+}
+
+int RunCollocate(const CollocateArgs& a) {
+  // --- Validate everything and open the output before any work. -----------------------
+  IvpCollocationOptions o;
+  const std::vector<double> s = ParseNumberList("--state", a.state, 6);
+  for (int i = 0; i < 6; ++i) o.x0(i) = s[i];
+  o.t0 = ParseNumber("--t0", a.t0);
+  o.tf = ParseNumber("--tf", a.tf);
+  if (!(o.tf > o.t0))
+    throw InputError("--tf: value '" + a.tf + "' must be greater than --t0 '" + a.t0 + "'");
+  o.model.a0 = ParseNumber("--a0", a.a0);
+  if (!(o.model.a0 >= 0)) throw InputError("--a0: value '" + a.a0 + "' must be non-negative");
+  o.model.theta_s0 = ParseNumber("--theta-s0", a.theta_s0);
+  try {
+    const auto law = ParseSteeringLaw(a.steering);
+    if (!law->StateIndependent())
+      throw InputError("--steering: value '" + a.steering +
+                       "' depends on the state; collocate fixes the control: use off or "
+                       "cone-clock:ALPHA_DEG,DELTA_DEG");
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--steering: ") + e.what());
+  }
+  o.steering = a.steering;
+  o.segments = ParseCount("--segments", a.segments, 1, 100000);
+  o.refine = ParseCount("--refine", a.refine, 0, 100);
+  if (!FromString(a.linear_solver, &o.solver.linear_solver_type))
+    throw InputError("--linear-solver: value '" + a.linear_solver +
+                     "' is not one of umfpack, cholmod, spqr, dense");
+  o.solver.constraint_tolerance = ParseNumber("--tolerance", a.tolerance);
+  if (!(o.solver.constraint_tolerance > 0))
+    throw InputError("--tolerance: value '" + a.tolerance + "' must be positive");
+  AtomicOutputFile out("--out", a.out);
+
+  const IvpCollocationResult r = CollocateIvp(o);
+  for (size_t k = 0; k < r.solves.size(); ++k) {
+    std::cout << (k == 0 ? "solve: " : "solve after refinement " + std::to_string(k) + ": ")
+              << (a.verbose ? r.solves[k].FullReport() : r.solves[k].BriefReport()) << "\n";
+  }
+  if (!r.converged) {
+    std::cerr << "sailtraj collocate: " << r.message << "; no solution written\n";
+    return kExitFailure;
+  }
+  out.stream() << SolutionToText(r.solution);
+  out.Commit();
+  const State6d xf = r.FinalState();
+  std::cout.precision(16);
+  std::cout << "segments: " << r.transcription->NumSegments(0)
+            << ", max segment error estimate (Eq. 56): " << r.max_segment_error << "\n"
+            << "final state at t = " << o.tf << " TU: " << xf(0) << "," << xf(1) << ","
+            << xf(2) << "," << xf(3) << "," << xf(4) << "," << xf(5) << "\n"
+            << "solution written to " << a.out << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterCollocateCommand(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<CollocateArgs>();
+  auto* sub = app.add_subcommand(
+      "collocate",
+      "Solve an initial-value problem of the sail Earth-Moon CR3BP as a 12th-order "
+      "Gauss-Lobatto collocation problem: the initial state is fixed by point constraints, "
+      "the sail normal by the steering law, the guess comes from a coarse DOP853 "
+      "propagation (rtol 1e-6), and Gauss-Newton drives the defects to max|F| <= --tolerance; "
+      "--refine K then equidistributes the mesh error K times (same segment count), "
+      "re-solving each time. Writes a sailtraj.solution.v1 JSON file "
+      "(docs/solution-format.md), only when every solve converged. Synodic frame, "
+      "dimensionless units: 1 DU = 384,400 km, 1 TU = 377,500 s = 4.369 days. Exit 0 on "
+      "success, 1 if a solve did not converge (no file written), 2 on bad input.");
+  sub->add_option("--state", args->state,
+                  "initial synodic state x,y,z,vx,vy,vz [DU, DU/TU], six comma-separated "
+                  "numbers (barycentric)")
+      ->required();
+  sub->add_option("--t0", args->t0, "initial time T0 [TU]")->required();
+  sub->add_option("--tf", args->tf, "final time TF [TU], > T0")->required();
+  sub->add_option("--a0", args->a0, "characteristic sail acceleration [DU/TU^2]; default 0")
+      ->capture_default_str();
+  sub->add_option("--theta-s0", args->theta_s0, "Sun angle at t = 0 [rad]; default 0")
+      ->capture_default_str();
+  sub->add_option("--steering", args->steering,
+                  "off (sail not deployed) or cone-clock:ALPHA_DEG,DELTA_DEG (fixed SSF "
+                  "normal); default off")
+      ->capture_default_str();
+  sub->add_option("--segments", args->segments, "number of equal collocation segments")
+      ->required();
+  sub->add_option("--refine", args->refine,
+                  "mesh refinements (each followed by a re-solve); default 0")
+      ->capture_default_str();
+  sub->add_option("--linear-solver", args->linear_solver,
+                  "backend of the Gauss-Newton step: umfpack, cholmod, spqr, dense; default "
+                  "the solver's")
+      ->capture_default_str();
+  sub->add_option("--tolerance", args->tolerance,
+                  "converged when max|F| <= this (defects in state units); default 1e-12, "
+                  "tighter than the paper's 1e-10 because unstable orbits amplify the defect "
+                  "tolerance (~1e3 per Lyapunov period) into the final state")
+      ->capture_default_str();
+  sub->add_flag("--verbose", args->verbose, "print the per-iteration table of every solve");
+  sub->add_option("--out", args->out, "output solution file (JSON)")->required();
+  sub->callback([args, exit_code] { *exit_code = RunCollocate(*args); });
+}
+
+}  // namespace sailtraj::cli

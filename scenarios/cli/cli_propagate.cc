@@ -1,0 +1,170 @@
+// sailtraj propagate: integrates one state of the sail CR3BP (paper Eqs. 2-13) under a
+// steering law with DOP853 (lib/propagator.h), forward or backward, with stop events, and
+// writes every accepted step to a CSV file.
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sailtraj/lib/constants.h"
+#include "sailtraj/lib/propagator.h"
+#include "sailtraj/lib/steering_law.h"
+#include "sailtraj/scenarios/cli/cli_commands.h"
+#include "sailtraj/scenarios/cli/cli_util.h"
+
+namespace sailtraj::cli {
+namespace {
+
+struct PropagateArgs {
+  std::string state, t0, tf, a0 = "0", theta_s0 = "0", steering = "off";
+  std::string stop_earth_altitude, stop_moon_altitude, max_earth_distance;
+  std::string rtol = "1e-12", max_steps = "1000000", out;
+};
+
+// Parses an optional non-negative (or positive) number flag; empty = not given.
+std::optional<double> OptionalNumber(const std::string& flag, const std::string& text,
+                                     bool strictly_positive) {
+  if (text.empty()) return std::nullopt;
+  const double v = ParseNumber(flag, text);
+  if (strictly_positive ? !(v > 0) : !(v >= 0)) {
+    throw InputError(flag + ": value '" + text + "' must be " +
+                     (strictly_positive ? "positive" : "non-negative"));
+  }
+  return v;
+}
+
+int RunPropagate(const PropagateArgs& a) {
+  // --- Validate everything before any work, and open the output first. ---------------
+  const std::vector<double> s = ParseNumberList("--state", a.state, 6);
+  const double t0 = ParseNumber("--t0", a.t0);
+  const double tf = ParseNumber("--tf", a.tf);
+  if (tf == t0) throw InputError("--tf: value '" + a.tf + "' equals --t0 (nothing to propagate)");
+  SailModel model;
+  model.a0 = ParseNumber("--a0", a.a0);
+  if (!(model.a0 >= 0)) throw InputError("--a0: value '" + a.a0 + "' must be non-negative");
+  model.theta_s0 = ParseNumber("--theta-s0", a.theta_s0);
+  std::unique_ptr<SteeringLaw> steering;
+  try {
+    steering = ParseSteeringLaw(a.steering);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--steering: ") + e.what());
+  }
+  PropagatorOptions options;
+  options.rtol = ParseNumber("--rtol", a.rtol);
+  if (!(options.rtol > 0)) throw InputError("--rtol: value '" + a.rtol + "' must be positive");
+  options.atol = options.rtol;
+  {
+    const double m = ParseNumber("--max-steps", a.max_steps);
+    if (!(m >= 1) || m != std::floor(m) || m > 2e9)
+      throw InputError("--max-steps: value '" + a.max_steps +
+                       "' must be a positive integer (at most 2e9)");
+    options.max_steps = static_cast<int>(m);
+  }
+  std::vector<StopEvent> events;
+  std::vector<std::string> event_names;
+  if (auto v = OptionalNumber("--stop-earth-altitude", a.stop_earth_altitude, false)) {
+    events.push_back({StopEventKind::kEarthAltitudeBelow, *v});
+    event_names.push_back("Earth altitude below " + a.stop_earth_altitude + " km");
+  }
+  if (auto v = OptionalNumber("--stop-moon-altitude", a.stop_moon_altitude, false)) {
+    events.push_back({StopEventKind::kMoonAltitudeBelow, *v});
+    event_names.push_back("Moon altitude below " + a.stop_moon_altitude + " km");
+  }
+  if (auto v = OptionalNumber("--max-earth-distance", a.max_earth_distance, true)) {
+    events.push_back({StopEventKind::kEarthDistanceAbove, *v});
+    event_names.push_back("Earth distance above " + a.max_earth_distance + " DU");
+  }
+  AtomicOutputFile out("--out", a.out);
+
+  State6d x0;
+  for (int i = 0; i < 6; ++i) x0(i) = s[i];
+  const SailTrajectory tr = PropagateSail(model, *steering, t0, x0, tf, events, options);
+
+  // --- Write the trajectory (also after a numerical failure: it is valid up to there). -
+  std::ostream& csv = out.stream();
+  csv << "t,x,y,z,vx,vy,vz,nx,ny,nz\n";
+  for (size_t k = 0; k < tr.t.size(); ++k) {
+    csv << tr.t[k];
+    for (int i = 0; i < 6; ++i) csv << ',' << tr.x[k](i);
+    for (int i = 0; i < 3; ++i) csv << ',' << tr.n_syn[k](i);
+    csv << '\n';
+  }
+  out.Commit();
+
+  const double t_end = tr.t.back();
+  std::cout.precision(12);
+  std::cout << "status: " << ToString(tr.status) << "\n";
+  if (tr.status == PropagationStatus::kEvent)
+    std::cout << "stopped by: " << event_names[tr.event_index] << "\n";
+  std::cout << "final time: " << t_end << " TU (" << TuToDays(t_end) << " days)\n"
+            << "steps: " << tr.accepted_steps << " accepted, " << tr.rejected_steps
+            << " rejected\n"
+            << "rows written: " << tr.t.size() << " to " << a.out << "\n";
+  if (tr.status == PropagationStatus::kReachedFinalTime ||
+      tr.status == PropagationStatus::kEvent)
+    return kExitOk;
+  std::cerr << "sailtraj propagate: the integration failed (" << ToString(tr.status)
+            << ") at t = " << t_end << " TU; " << a.out
+            << " holds the trajectory up to that point\n";
+  return kExitFailure;
+}
+
+}  // namespace
+
+void RegisterPropagateCommand(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<PropagateArgs>();
+  auto* sub = app.add_subcommand(
+      "propagate",
+      "Propagate one state of the sail Earth-Moon CR3BP with DOP853 (adaptive 8th order), "
+      "forward or backward (TF < T0), until TF or a stop event. Writes a CSV with header "
+      "t,x,y,z,vx,vy,vz,nx,ny,nz: one row per accepted step, full precision, the last row at "
+      "TF or at the event; n is the unit sail normal in the synodic frame (zeros when the "
+      "sail is off). Synodic frame, dimensionless units: 1 DU = 384,400 km, "
+      "1 TU = 377,500 s = 4.369 days. Exit 0 on success, 1 if the integration failed "
+      "(max steps, non-finite state, step too small: the CSV is still written up to the "
+      "failure), 2 on bad input (no file written).");
+  sub->add_option("--state", args->state,
+                  "initial synodic state x,y,z,vx,vy,vz [DU, DU/TU], six comma-separated "
+                  "numbers (barycentric; Earth at x = -mu, Moon at 1 - mu)")
+      ->required();
+  sub->add_option("--t0", args->t0, "initial time T0 [TU]")->required();
+  sub->add_option("--tf", args->tf, "final time TF [TU]; TF < T0 propagates backward")
+      ->required();
+  sub->add_option("--a0", args->a0,
+                  "characteristic sail acceleration [DU/TU^2] (0.1 = 0.2698 mm/s^2); "
+                  "default 0")
+      ->capture_default_str();
+  sub->add_option("--theta-s0", args->theta_s0,
+                  "Sun angle at t = 0 [rad]: Sun direction [cos(0.9252 t + theta_s0), "
+                  "-sin(0.9252 t + theta_s0), 0]; default 0")
+      ->capture_default_str();
+  sub->add_option("--steering", args->steering,
+                  "steering law: off (sail not deployed), losl (locally optimal: maximises "
+                  "the rate of inertial energy), or cone-clock:ALPHA_DEG,DELTA_DEG (fixed cone "
+                  "ALPHA in [-90, 90] deg and clock DELTA [deg] in the Sun-sail frame); "
+                  "default off")
+      ->capture_default_str();
+  sub->add_option("--stop-earth-altitude", args->stop_earth_altitude,
+                  "stop when the altitude above the Earth (radius 6378.137 km) crosses this "
+                  "value [km]");
+  sub->add_option("--stop-moon-altitude", args->stop_moon_altitude,
+                  "stop when the altitude above the Moon (radius 1738 km) crosses this "
+                  "value [km]");
+  sub->add_option("--max-earth-distance", args->max_earth_distance,
+                  "stop when the distance from the Earth's centre crosses this value [DU]");
+  sub->add_option("--rtol", args->rtol,
+                  "relative integration tolerance (> 0); the absolute tolerance equals it; "
+                  "default 1e-12")
+      ->capture_default_str();
+  sub->add_option("--max-steps", args->max_steps,
+                  "give up (exit 1) after this many accepted + rejected steps; default "
+                  "1000000 (a 365-day arc normally needs a few thousand)")
+      ->capture_default_str();
+  sub->add_option("--out", args->out, "output CSV file")->required();
+  sub->callback([args, exit_code] { *exit_code = RunPropagate(*args); });
+}
+
+}  // namespace sailtraj::cli

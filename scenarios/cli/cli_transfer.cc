@@ -1,0 +1,152 @@
+// sailtraj transfer / pair: one guess of the design process (paper Secs. 7.1-7.3) and the
+// second spacecraft for it (Sec. 7.4).
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "sailtraj/mesh/solution_io.h"
+#include "sailtraj/scenarios/cli/cli_commands.h"
+#include "sailtraj/scenarios/cli/cli_util.h"
+#include "sailtraj/scenarios/orbits/orbit_io.h"
+#include "sailtraj/scenarios/design/spacecraft2.h"
+#include "sailtraj/scenarios/design/transfer_pipeline.h"
+
+namespace sailtraj::cli {
+namespace {
+
+void PrintStep(const TransferStepRecord& s) {
+  std::ostringstream os;
+  os.precision(6);
+  os << "  " << s.stage << " step " << s.step << "  target " << s.target << "  "
+     << (s.stage == "trim" ? "shift [days]" : s.termination) << "  iterations " << s.iterations
+     << "  max|F| " << s.max_constraint << "  segments " << s.segments << "  " << s.wall_s
+     << " s\n";
+  std::cerr << os.str();
+}
+
+}  // namespace
+
+void RegisterTransferCommand(CLI::App& app, int* exit_code) {
+  auto* sub = app.add_subcommand(
+      "transfer",
+      "Design one transfer from a Soyuz HEO to the target orbit (paper Secs. 7.1-7.3): backward "
+      "LOSL initial guess, departure radius to GEO (10 steps), perigee to 250 km (20 steps), then "
+      "inclination 6 deg and argument of perigee 178 deg with phi_2,0 from a grid search. Each "
+      "step is a Gauss-Newton solve followed by mesh refinement; progress goes to stderr. Writes "
+      "the HEO-stage solution (sailtraj.solution.v1); exit 1 (no file) when the design stops "
+      "earlier.");
+  auto sso = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto guess = std::make_shared<int>(-1);
+  auto no_rate = std::make_shared<bool>(false);
+  auto stop_perigee = std::make_shared<bool>(false);
+  sub->add_option("--sso", *sso, "target orbit file (sailtraj.orbit.v1, from 'sailtraj sso')")
+      ->required();
+  sub->add_option("--guess", *guess,
+                  "initial guess K in 0..159: arrival phase (K mod 40)/40 of the orbit period, "
+                  "maximum transfer time (3 + K div 40) pi TU")
+      ->required();
+  sub->add_flag("--no-rate-limit", *no_rate, "drop the 20 deg/day sail rotation-rate constraint");
+  sub->add_flag("--stop-after-perigee", *stop_perigee,
+                "stop after the perigee stage and write that solution");
+  sub->add_option("--out", *out, "solution file to write (JSON)")->required();
+  sub->callback([=] {
+    if (*guess < 0 || *guess >= 40 * kNumTransferWindows)
+      throw InputError("--guess: value " + std::to_string(*guess) + " is outside 0..159");
+    const OrbitTable target = ReadOrbitFlag("--sso", *sso);
+    AtomicOutputFile file("--out", *out);
+    TransferOptions opt;
+    opt.rate_limit = !*no_rate;
+    opt.stop_after_perigee = *stop_perigee;
+    const double phase = (*guess % 40) / 40.0;
+    const int window = *guess / 40;
+    std::cerr << "sailtraj transfer: guess " << *guess << " (arrival phase " << phase
+              << ", window " << (3 + window) << " pi TU), rate limit "
+              << (opt.rate_limit ? "on" : "off") << "\n";
+    const TransferResult r = DesignTransfer(target, phase, window, opt, PrintStep);
+    const Solution* best = *stop_perigee ? (r.perigee ? &*r.perigee : nullptr)
+                                         : (r.heo ? &*r.heo : nullptr);
+    std::cout << "stage reached: " << ToString(r.stage) << " (" << r.reason << ")\n";
+    if (!best) {
+      std::cout << "no solution written: the design did not reach the "
+                << (*stop_perigee ? "perigee" : "HEO") << " stage\n";
+      *exit_code = kExitFailure;
+      return;
+    }
+    std::cout.precision(6);
+    std::cout << "transfer time " << r.transfer_days << " days, departure perigee "
+              << r.departure.PerigeeRadiusKm() - kEarthRadiusKm << " km, apogee "
+              << r.apogee_altitude_km << " km, i " << r.departure.i * kRadToDeg << " deg, argp "
+              << r.departure.argp * kRadToDeg << " deg, phi20 " << best->phi20_deg
+              << " deg, max|F| " << best->summary.max_constraint << ", " << r.wall_s << " s\n";
+    file.stream() << SolutionToText(*best);
+    file.Commit();
+    std::cout << "wrote " << *out << "\n";
+  });
+}
+
+void RegisterPairCommand(CLI::App& app, int* exit_code) {
+  auto* sub = app.add_subcommand(
+      "pair",
+      "Design spacecraft 2 for a spacecraft-1 transfer (paper Sec. 7.4): mirror it in the "
+      "Earth-Moon plane, append a pi/Omega_S phase (50 nodes) in which the sail turns to the "
+      "orbit's attitude, and solve for a transfer with the same departure that arrives half an "
+      "orbit period away from spacecraft 1. 'Same departure' is spacecraft 1's HEO constraint "
+      "set by default (GEO radius, perigee altitude, inclination, argument of perigee at its "
+      "phi_2,0; apogee and RAAN free and reported), or its six departure states with "
+      "--departure same-state. Exit 1 (no file) when it does not converge.");
+  auto sso = std::make_shared<std::string>();
+  auto sc1 = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto no_rate = std::make_shared<bool>(false);
+  auto departure = std::make_shared<std::string>("same-heo");
+  sub->add_option("--sso", *sso, "target orbit file (sailtraj.orbit.v1)")->required();
+  sub->add_option("--departure", *departure,
+                  "same-heo (spacecraft 1's HEO constraints) or same-state (its six states)")
+      ->capture_default_str();
+  sub->add_option("--sc1", *sc1, "spacecraft-1 solution (from 'sailtraj transfer')")->required();
+  sub->add_flag("--no-rate-limit", *no_rate, "drop the 20 deg/day rotation-rate constraint");
+  sub->add_option("--out", *out, "spacecraft-2 solution file to write (JSON)")->required();
+  sub->callback([=] {
+    PairOptions opt;
+    if (*departure == "same-heo") {
+      opt.departure = PairDeparture::kSameHeo;
+    } else if (*departure == "same-state") {
+      opt.departure = PairDeparture::kSameState;
+    } else {
+      throw InputError("--departure: value '" + *departure +
+                       "' is not one of same-heo, same-state");
+    }
+    const OrbitTable target = ReadOrbitFlag("--sso", *sso);
+    Solution first;
+    try {
+      first = ReadSolutionFile(*sc1);
+    } catch (const std::exception& e) {
+      throw InputError(std::string("--sc1: ") + e.what());
+    }
+    AtomicOutputFile file("--out", *out);
+    opt.transfer.rate_limit = !*no_rate;
+    const PairResult r = DesignPair(target, first, opt, PrintStep);
+    std::cout << "spacecraft 2: " << r.reason << " (" << r.wall_s << " s)\n";
+    if (!r.converged) {
+      *exit_code = kExitFailure;
+      return;
+    }
+    std::cout.precision(6);
+    std::cout << "spacecraft 1 " << TransferDays(first) << " days, spacecraft 2 "
+              << r.transfer_days << " days (departure: " << ToString(opt.departure) << ")\n";
+    auto line = [](const char* who, const KeplerElements& e) {
+      std::cout << "  " << who << " departure: perigee " << e.PerigeeRadiusKm() - kEarthRadiusKm
+                << " km, apogee " << e.ApogeeRadiusKm() - kEarthRadiusKm << " km, i "
+                << e.i * kRadToDeg << " deg, argp " << e.argp * kRadToDeg << " deg, RAAN "
+                << e.raan * kRadToDeg << " deg\n";
+    };
+    line("spacecraft 1", r.sc1_departure);
+    line("spacecraft 2", r.sc2_departure);
+    file.stream() << SolutionToText(r.solution);
+    file.Commit();
+    std::cout << "wrote " << *out << "\n";
+  });
+}
+
+}  // namespace sailtraj::cli

@@ -1,0 +1,120 @@
+#include "sailtraj/scenarios/cli/cli_util.h"
+
+#include "sailtraj/scenarios/orbits/orbit_io.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <sstream>
+#include <unistd.h>
+
+namespace sailtraj::cli {
+
+double ParseNumber(const std::string& flag, const std::string& text) {
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    throw InputError(flag + ": '" + text + "' is not a number");
+  }
+  if (used != text.size()) throw InputError(flag + ": '" + text + "' is not a number");
+  if (!std::isfinite(v)) throw InputError(flag + ": '" + text + "' is not finite");
+  return v;
+}
+
+std::vector<double> ParseNumberList(const std::string& flag, const std::string& text,
+                                    int count) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(ParseNumber(flag, item));
+  if (!text.empty() && text.back() == ',') out.push_back(ParseNumber(flag, ""));
+  if (static_cast<int>(out.size()) != count)
+    throw InputError(flag + ": expected " + std::to_string(count) +
+                     " comma-separated numbers, got " + std::to_string(out.size()) + " in '" +
+                     text + "'");
+  return out;
+}
+
+void RequireFinite(const std::string& flag, double value, bool positive) {
+  if (!std::isfinite(value))
+    throw InputError(flag + ": value " + std::to_string(value) + " is not finite");
+  if (positive && !(value > 0)) {
+    std::ostringstream os;
+    os << flag << ": value " << value << " must be positive";
+    throw InputError(os.str());
+  }
+}
+
+int ParseCount(const std::string& flag, const std::string& text, int min_value) {
+  const double v = ParseNumber(flag, text);
+  if (v != std::floor(v) || v < min_value || v > 1e6) {
+    std::ostringstream os;
+    os << flag << ": '" << text << "' must be an integer >= " << min_value;
+    throw InputError(os.str());
+  }
+  return static_cast<int>(v);
+}
+
+double ParseNumberIn(const std::string& flag, const std::string& text, double lo, double hi) {
+  const double v = ParseNumber(flag, text);
+  if (v < lo || v > hi) {
+    std::ostringstream os;
+    os << flag << ": '" << text << "' must lie in [" << lo << ", " << hi << "]";
+    throw InputError(os.str());
+  }
+  return v;
+}
+
+double ParseSymmetricSunPhase(const std::string& flag, const std::string& text) {
+  const double theta = text == "pi" ? std::numbers::pi : ParseNumber(flag, text);
+  if (std::abs(std::remainder(theta, std::numbers::pi)) > 1e-6)
+    throw InputError(flag + ": '" + text +
+                     "' must be 0 or pi (3.141592653589793) rad: the symmetric formulation "
+                     "needs the Sun on the x-axis at the northern tip");
+  // Snap to exactly 0 or pi so that the model is exactly symmetric.
+  return std::abs(std::remainder(theta, 2.0 * std::numbers::pi)) < 1.0 ? 0.0
+                                                                       : std::numbers::pi;
+}
+
+OrbitTable ReadOrbitFlag(const std::string& flag, const std::string& path) {
+  try {
+    return ReadOrbitFile(path);
+  } catch (const std::exception& e) {
+    throw InputError(flag + ": " + e.what());
+  }
+}
+
+AtomicOutputFile::AtomicOutputFile(std::string flag, std::string path)
+    : flag_(std::move(flag)), path_(std::move(path)) {
+  if (path_.empty()) throw InputError(flag_ + ": empty output path");
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path_, ec))
+    throw InputError(flag_ + ": '" + path_ + "' is a directory");
+  tmp_path_ = path_ + ".tmp." + std::to_string(::getpid());
+  out_.open(tmp_path_, std::ios::out | std::ios::trunc);
+  if (!out_) throw InputError(flag_ + ": cannot write '" + path_ + "'");
+  out_.precision(17);
+}
+
+AtomicOutputFile::~AtomicOutputFile() {
+  if (!committed_) {
+    out_.close();
+    std::remove(tmp_path_.c_str());
+  }
+}
+
+void AtomicOutputFile::Commit() {
+  out_.flush();
+  if (!out_) throw std::runtime_error("writing '" + path_ + "' failed");
+  out_.close();
+  std::error_code ec;
+  std::filesystem::rename(tmp_path_, path_, ec);
+  if (ec) throw std::runtime_error("cannot rename onto '" + path_ + "': " + ec.message());
+  committed_ = true;
+}
+
+}  // namespace sailtraj::cli

@@ -1,0 +1,64 @@
+// Helpers shared by the sailtraj subcommands: strict parsing of numeric flags, and output
+// files that appear only when complete (written to a temporary beside the target and
+// renamed on Commit; removed otherwise).
+#pragma once
+
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sailtraj/scenarios/orbits/orbit_table.h"
+
+namespace sailtraj::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitBadInput = 2;
+
+// Bad user input. The message names the flag and the offending value.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// "1,2,3" -> {1, 2, 3}; exactly `count` finite numbers or InputError naming `flag`.
+std::vector<double> ParseNumberList(const std::string& flag, const std::string& text,
+                                    int count);
+// One finite number or InputError naming `flag`.
+double ParseNumber(const std::string& flag, const std::string& text);
+// Throws InputError unless value is finite (and > 0 when positive is set).
+void RequireFinite(const std::string& flag, double value, bool positive = false);
+// A whole number in [min_value, 1e6] or InputError naming `flag` and the text.
+int ParseCount(const std::string& flag, const std::string& text, int min_value);
+// One finite number in [lo, hi] or InputError naming `flag` and the text.
+double ParseNumberIn(const std::string& flag, const std::string& text, double lo, double hi);
+// A Sun phase theta_S0 that the symmetric orbit formulation allows: "pi" (the text) or a
+// number within 1e-6 of a multiple of pi [rad]; returned snapped to exactly 0 or pi.
+// InputError naming `flag` and the text otherwise.
+double ParseSymmetricSunPhase(const std::string& flag, const std::string& text);
+
+// An output file written atomically: Open() checks at once that the target's folder is
+// writable (InputError naming `flag` otherwise) so that bad paths fail before any work;
+// Commit() renames the temporary onto the target; the destructor removes an uncommitted
+// temporary, so a failed run leaves nothing behind.
+class AtomicOutputFile {
+ public:
+  AtomicOutputFile(std::string flag, std::string path);
+  ~AtomicOutputFile();
+  AtomicOutputFile(const AtomicOutputFile&) = delete;
+  AtomicOutputFile& operator=(const AtomicOutputFile&) = delete;
+  std::ofstream& stream() { return out_; }
+  void Commit();
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string flag_, path_, tmp_path_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
+// Reads an orbit file named by `flag`; InputError naming the flag and the problem otherwise.
+OrbitTable ReadOrbitFlag(const std::string& flag, const std::string& path);
+
+}  // namespace sailtraj::cli

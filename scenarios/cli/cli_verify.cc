@@ -1,0 +1,139 @@
+// sailtraj verify: independent verification of a transfer solution (scenarios/verify.h):
+// re-propagates every segment under the solution's own control and re-checks the path,
+// arrival and departure constraints. Exit 0 when every check passes, 1 when one fails,
+// 2 on bad input.
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "sailtraj/mesh/solution_io.h"
+#include "sailtraj/scenarios/cli/cli_commands.h"
+#include "sailtraj/scenarios/cli/cli_util.h"
+#include "sailtraj/scenarios/orbits/orbit_io.h"
+#include "sailtraj/scenarios/design/verify.h"
+
+namespace sailtraj::cli {
+namespace {
+
+struct VerifyArgs {
+  std::string sol, sso, target_offset;
+  bool no_rate_limit = false, no_heo = false, json = false;
+};
+
+nlohmann::json Num(double v) {  // JSON has no inf/NaN
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+std::string Short(double v) {
+  std::ostringstream os;
+  os << std::setprecision(6) << v;
+  return os.str();
+}
+
+int RunVerify(const VerifyArgs& a) {
+  Solution sol;
+  try {
+    sol = ReadSolutionFile(a.sol);
+  } catch (const std::exception& e) {
+    throw InputError("SOL '" + a.sol + "': " + e.what());
+  }
+  if (a.sso.empty()) throw InputError("--sso: the target orbit file is required");
+  OrbitTable sso;
+  try {
+    sso = ReadOrbitFile(a.sso);
+  } catch (const std::exception& e) {
+    throw InputError("--sso '" + a.sso + "': " + e.what());
+  }
+  VerifyOptions o;
+  o.rate_limit = !a.no_rate_limit;
+  o.expect_heo = !a.no_heo;
+  if (!a.target_offset.empty())
+    o.target_time_offset = ParseNumber("--target-offset", a.target_offset);
+  const VerificationReport r = VerifyTransfer(sol, sso, o);
+
+  if (a.json) {
+    nlohmann::json j;
+    j["format"] = "sailtraj.verify.v1";
+    j["solution"] = a.sol;
+    j["sso"] = a.sso;
+    j["passed"] = r.passed();
+    j["segments"] = r.segments;
+    j["failure"] = r.failure;
+    nlohmann::json checks = nlohmann::json::array();
+    for (const VerifyCheck& c : r.checks)
+      checks.push_back({{"name", c.name}, {"value", Num(c.value)}, {"relation", c.relation},
+                        {"bound", Num(c.bound)}, {"tolerance", Num(c.tolerance)},
+                        {"unit", c.unit}, {"pass", c.pass}, {"detail", c.detail}});
+    j["checks"] = checks;
+    j["figures"] = {{"transfer_days", Num(r.transfer_days)},
+                    {"max_mismatch", Num(r.max_mismatch_du)},
+                    {"max_position_mismatch_km", Num(r.max_position_mismatch_km)},
+                    {"max_velocity_mismatch_m_s", Num(r.max_velocity_mismatch_m_s)},
+                    {"min_earth_altitude_km", Num(r.min_earth_altitude_km)},
+                    {"min_moon_altitude_km", Num(r.min_moon_altitude_km)},
+                    {"max_rate_deg_per_day", Num(r.max_rate_deg_per_day)},
+                    {"max_cone_deg", Num(r.max_cone_deg)},
+                    {"arrival_state_error", Num(r.arrival_state_error)},
+                    {"arrival_control_error", Num(r.arrival_control_error)},
+                    {"departure_altitude_km", Num(r.departure_altitude_km)},
+                    {"perigee_altitude_km", Num(r.perigee_altitude_km)},
+                    {"apogee_altitude_km", Num(r.apogee_altitude_km)},
+                    {"inclination_deg", Num(r.departure.i * kRadToDeg)},
+                    {"argp_deg", Num(r.departure.argp * kRadToDeg)},
+                    {"raan_deg", Num(r.departure.raan * kRadToDeg)},
+                    {"phi20_deg", Num(sol.phi20_deg)}};
+    std::cout << j.dump(1) << "\n";
+  } else {
+    std::cout << "Verification of " << a.sol << " against " << a.sso << " (" << r.segments
+              << " segments re-propagated, DOP853 rtol 1e-12)\n";
+    std::cout << std::left << std::setw(22) << "check" << std::right << std::setw(15) << "value"
+              << std::setw(4) << "" << std::left << std::setw(24) << "bound" << std::setw(12)
+              << "unit" << std::setw(6) << "pass" << "detail\n";
+    for (const VerifyCheck& c : r.checks) {
+      std::string bound = "-";
+      if (c.relation == "=")
+        bound = "= " + Short(c.bound) + " +- " + Short(c.tolerance);
+      else if (c.relation != "info")
+        bound = c.relation + " " + Short(c.bound) +
+                (c.tolerance > 0 ? (c.relation == "<=" ? " + " : " - ") + Short(c.tolerance)
+                                 : "");
+      std::cout << std::left << std::setw(22) << c.name << std::right << std::setw(15)
+                << Short(c.value) << std::setw(4) << "" << std::left << std::setw(24) << bound
+                << std::setw(12) << c.unit << std::setw(6)
+                << (c.relation == "info" ? "" : c.pass ? "ok" : "FAIL") << c.detail << "\n";
+    }
+    if (!r.failure.empty()) std::cout << "propagation failure: " << r.failure << "\n";
+    std::cout << (r.passed() ? "PASSED" : "FAILED") << "\n";
+  }
+  return r.passed() ? kExitOk : kExitFailure;
+}
+
+}  // namespace
+
+void RegisterVerifyCommand(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<VerifyArgs>();
+  auto* sub = app.add_subcommand(
+      "verify",
+      "Verify a transfer solution independently: re-propagate every segment (DOP853, rtol "
+      "1e-12) under its own semilinear control (Eq. 31), check the node mismatch, the minimum "
+      "Earth/Moon altitudes along the arcs (Eqs. 43-44), the sail rotation rate (Eq. 45), the "
+      "cone angle (Eq. 38), arrival on the target orbit (Eq. 46) and the departure HEO "
+      "(Eq. 47, Sec. 7.3). Exit 0 all checks pass, 1 a check fails, 2 bad input.");
+  sub->add_option("SOL", args->sol, "solution file (sailtraj.solution.v1)")->required();
+  sub->add_option("--sso", args->sso, "target orbit file (sailtraj.orbit.v1)")->required();
+  sub->add_flag("--no-rate-limit", args->no_rate_limit,
+                "report the rotation rate without checking it against 20 deg/day");
+  sub->add_flag("--no-heo", args->no_heo,
+                "skip the HEO checks (perigee 250 km, i 6 deg, argp 178 deg): GEO/perigee-stage "
+                "solutions");
+  sub->add_option("--target-offset", args->target_offset,
+                  "compare the arrival with the orbit at t_f + this [TU] (default 0)");
+  sub->add_flag("--json", args->json, "print one JSON object instead of the table");
+  sub->callback([args, exit_code] { *exit_code = RunVerify(*args); });
+}
+
+}  // namespace sailtraj::cli

@@ -1,0 +1,126 @@
+// End-to-end tests of `sailtraj mass`: the paper's Table 5 from the default flags, a user
+// launcher table, and exit status 2 with the flag and value named on bad input.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "sailtraj/lib/frames.h"
+#include "sailtraj/lib/kepler_elements.h"
+#include "sailtraj/mesh/solution_io.h"
+#include "support/cli_test_util.h"
+
+namespace {
+
+namespace cli_test = sailtraj::cli_test;
+using cli_test::CliRun;
+using cli_test::Has;
+using cli_test::Sailtraj;
+
+TEST(CliMass, DefaultsReproduceTable5) {
+  const CliRun r = Sailtraj("mass");
+  ASSERT_EQ(r.status, 0) << r.output;
+  // Paper Table 5 / Sec. 9.3 figures, as printed (2 decimals).
+  for (const char* v : {"232.89", "181.04", "30.60", "58.65", "1160.00", "185.71", "2.01",
+                        "1.56", "0.26", "2.34", "0.35", "0.51", "2.97", "10.00", "17.24"})
+    EXPECT_TRUE(Has(r.output, v)) << "missing " << v << " in\n" << r.output;
+  // The output says where the spacecraft mass came from.
+  EXPECT_TRUE(Has(r.output, "335200.0 km")) << r.output;
+  EXPECT_TRUE(Has(r.output, "only this point")) << r.output;
+}
+
+TEST(CliMass, InterpolatesAUserLauncherTable) {
+  const std::string csv = cli_test::TempPath("cli_mass_test", "launcher.csv");
+  {
+    std::ofstream out(csv);
+    out << "# made-up curve\napogee_altitude_km,mass_per_launch_kg\n300000,3000\n400000,2000\n";
+  }
+  // Midway: 2500 kg per launch, 2 spacecraft -> 1250 kg each.
+  const CliRun r = Sailtraj("mass --launcher " + csv + " --apogee-km 350000");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(Has(r.output, "1250.00 kg each")) << r.output;
+  // Outside the table (beyond the tolerance): exit 2 naming the apogee.
+  const CliRun out = Sailtraj("mass --launcher " + csv + " --apogee-km 450000");
+  EXPECT_EQ(out.status, 2) << out.output;
+  EXPECT_TRUE(Has(out.output, "450000")) << out.output;
+  std::filesystem::remove(csv);
+}
+
+TEST(CliMass, BadInputExitsTwoNamingFlagAndValue) {
+  struct Case {
+    std::string args, flag, value;
+  };
+  for (const Case& c : {Case{"--a0 abc", "--a0", "abc"}, Case{"--a0 -0.1", "--a0", "-0.1"},
+                        Case{"--apogee-km 5e5", "--apogee-km", "500000"},
+                        Case{"--mass-kg 0", "--mass-kg", "0"},
+                        Case{"--spacecraft-per-launch 1.5", "--spacecraft-per-launch", "1.5"},
+                        Case{"--launcher /nonexistent.csv", "--launcher", "/nonexistent.csv"},
+                        Case{"--cubesat-kg nan", "--cubesat-kg", "nan"}}) {
+    const CliRun r = Sailtraj("mass " + c.args);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_TRUE(Has(r.output, c.flag)) << c.args << "\n" << r.output;
+    EXPECT_TRUE(Has(r.output, c.value)) << c.args << "\n" << r.output;
+  }
+}
+
+TEST(CliMass, InfeasibleSailExitsOne) {
+  // a0 = 0.4: the sail alone would outweigh the spacecraft (sail fraction > 1).
+  const CliRun r = Sailtraj("mass --a0 0.4");
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_TRUE(Has(r.output, "infeasible")) << r.output;
+}
+
+// A solution file whose first node lies on the paper's HEO (perigee 250 km, apogee
+// 335,200 km altitude, i = 6 deg, argp = 178 deg): `mass --sol` must find that apogee and
+// hence the 1160-kg spacecraft.
+TEST(CliMass, ReadsA0AndApogeeFromASolutionFile) {
+  using namespace sailtraj;
+  KeplerElements k;
+  const double rp = kEarthRadiusKm + 250.0, ra = kEarthRadiusKm + 335200.0;
+  k.a_km = (rp + ra) / 2;
+  k.e = (ra - rp) / (ra + rp);
+  k.i = 6.0 * kDegToRad;
+  k.raan = 0.3;
+  k.argp = 178.0 * kDegToRad;
+  k.ta = 0.2;
+  const double t0 = 1.25, phi20 = 135.4;
+  const State6d x0 = EclipticToSynodic(kMuEarthMoon, t0, phi20 * kDegToRad,
+                                       ElementsToCartesian(k));
+  Solution sol;
+  sol.model.a0 = 0.1;
+  sol.phi20_deg = phi20;
+  PhaseValues ph;
+  ph.name = "ballistic";
+  ph.control = ControlMode::kNone;
+  ph.t = {t0, t0 + 0.1};
+  ph.x = {x0, x0};
+  ph.u = {Vec3d::Zero(), Vec3d::Zero()};
+  ph.udot = {Vec3d::Zero()};
+  ph.x_internal = {{x0, x0}};
+  ph.slack = {Eigen::VectorXd()};
+  sol.phases.push_back(ph);
+  const std::string path = cli_test::TempPath("cli_mass_sol", "sol.json");
+  {
+    std::ofstream out(path);
+    out << SolutionToText(sol);
+  }
+  const CliRun r = Sailtraj("mass --sol " + path);
+  EXPECT_EQ(r.status, 0) << r.output;
+  // Elements -> state -> elements round trip to ~1e-9 relative: the apogee prints as
+  // 335200.0 km and the mass is the paper's.
+  EXPECT_TRUE(Has(r.output, "apogee altitude 335200.0 km")) << r.output;
+  EXPECT_TRUE(Has(r.output, "perigee altitude 250.0 km")) << r.output;
+  EXPECT_TRUE(Has(r.output, "1160.00 kg each")) << r.output;
+  EXPECT_TRUE(Has(r.output, "232.89")) << r.output;
+  // --sol excludes the direct flags.
+  const CliRun both = Sailtraj("mass --sol " + path + " --a0 0.1");
+  EXPECT_EQ(both.status, 2) << both.output;
+  EXPECT_TRUE(Has(both.output, "--sol")) << both.output;
+  std::filesystem::remove(path);
+  const CliRun missing = Sailtraj("mass --sol /nonexistent/sol.json");
+  EXPECT_EQ(missing.status, 2) << missing.output;
+  EXPECT_TRUE(Has(missing.output, "/nonexistent/sol.json")) << missing.output;
+}
+
+}  // namespace

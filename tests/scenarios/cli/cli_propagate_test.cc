@@ -1,0 +1,223 @@
+// End-to-end tests of `sailtraj propagate`: a periodic orbit closes in the written CSV
+// whose last row is exactly at TF; backward sail propagation; stop events; a numerical
+// failure exits 1 and keeps the file; every kind of bad input exits 2 and leaves no file.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sailtraj/lib/constants.h"
+#include "support/cli_test_util.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace cli_test = sailtraj::cli_test;
+using cli_test::CliRun;
+using cli_test::Has;
+using cli_test::Sailtraj;
+
+class CliPropagate : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = cli_test::FreshTestDir("cli_propagate_test");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Out(const std::string& name = "traj.csv") const { return (dir_ / name).string(); }
+  bool DirEmpty() const { return fs::is_empty(dir_); }
+
+  struct Csv {
+    std::string header;
+    std::vector<std::vector<double>> rows;
+  };
+  static Csv ReadCsv(const std::string& path) {
+    Csv c;
+    std::ifstream in(path);
+    std::getline(in, c.header);
+    std::string line;
+    while (std::getline(in, line)) {
+      std::vector<double> row;
+      std::stringstream ss(line);
+      std::string item;
+      while (std::getline(ss, item, ',')) row.push_back(std::stod(item));
+      c.rows.push_back(row);
+    }
+    return c;
+  }
+
+  fs::path dir_;
+};
+
+constexpr const char* kHeader = "t,x,y,z,vx,vy,vz,nx,ny,nz";
+// REFERENCE.md, vz0 = 0.30 member of the L2 vertical Lyapunov family.
+constexpr const char* kLyapunovState = "1.132718797987354,0,0,0,-0.063655747270531,0.30";
+constexpr const char* kLyapunovPeriod = "3.724990786036";
+
+TEST_F(CliPropagate, PeriodicOrbitClosesAndLastRowIsAtTf) {
+  const CliRun r = Sailtraj(std::string("propagate --state ") + kLyapunovState +
+                            " --t0 0 --tf " + kLyapunovPeriod + " --rtol 1e-13 --out " + Out());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(Has(r.output, "reached-final-time")) << r.output;
+  EXPECT_TRUE(Has(r.output, "days")) << r.output;
+  const Csv c = ReadCsv(Out());
+  EXPECT_EQ(c.header, kHeader);
+  ASSERT_GT(c.rows.size(), 10u);
+  for (const auto& row : c.rows) {
+    ASSERT_EQ(row.size(), 10u);
+    EXPECT_EQ(row[7], 0.0);  // sail off: zero normal
+    EXPECT_EQ(row[8], 0.0);
+    EXPECT_EQ(row[9], 0.0);
+  }
+  // %.17g round-trips doubles: the last time is TF exactly.
+  EXPECT_EQ(c.rows.back()[0], std::stod(kLyapunovPeriod));
+  EXPECT_EQ(c.rows.front()[0], 0.0);
+  // Closure after one period: REFERENCE.md measures 4e-12 at rtol 1e-13; 1e-9 bound.
+  double err = 0;
+  const std::vector<double> x0 = {1.132718797987354, 0, 0, 0, -0.063655747270531, 0.30};
+  for (int i = 0; i < 6; ++i) err += std::pow(c.rows.back()[1 + i] - x0[i], 2);
+  EXPECT_LT(std::sqrt(err), 1e-9);
+  for (size_t k = 1; k < c.rows.size(); ++k) EXPECT_GT(c.rows[k][0], c.rows[k - 1][0]);
+}
+
+TEST_F(CliPropagate, BackwardSailPropagation) {
+  const CliRun r = Sailtraj(std::string("propagate --state ") + kLyapunovState +
+                            " --t0 1 --tf -2.5 --a0 0.1 --theta-s0 0.5 "
+                            "--steering cone-clock:-35.26,0 --out " + Out());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Csv c = ReadCsv(Out());
+  EXPECT_EQ(c.rows.front()[0], 1.0);
+  EXPECT_EQ(c.rows.back()[0], -2.5);
+  for (size_t k = 1; k < c.rows.size(); ++k) EXPECT_LT(c.rows[k][0], c.rows[k - 1][0]);
+  for (const auto& row : c.rows) {
+    // Unit normal; its component along the incoming radiation r43_hat = -r4_hat
+    // (Eq. 13) is cos(35.26 deg).
+    const double ang = sailtraj::kOmegaSun * row[0] + 0.5;
+    const double nx = row[7], ny = row[8], nz = row[9];
+    EXPECT_NEAR(std::sqrt(nx * nx + ny * ny + nz * nz), 1.0, 1e-15);
+    EXPECT_NEAR(-std::cos(ang) * nx + std::sin(ang) * ny, std::cos(35.26 * sailtraj::kDegToRad),
+                1e-14);
+  }
+  // Forward from the backward end returns to the start (through the CLI's %.17g text).
+  const Csv& b = c;
+  std::ostringstream st;
+  st.precision(17);
+  for (int i = 1; i <= 6; ++i) st << (i > 1 ? "," : "") << b.rows.back()[i];
+  const CliRun f = Sailtraj("propagate --state " + st.str() +
+                            " --t0 -2.5 --tf 1 --a0 0.1 --theta-s0 0.5 "
+                            "--steering cone-clock:-35.26,0 --out " + Out("fwd.csv"));
+  ASSERT_EQ(f.status, 0) << f.output;
+  const Csv fc = ReadCsv(Out("fwd.csv"));
+  const std::vector<double> x0 = {1.132718797987354, 0, 0, 0, -0.063655747270531, 0.30};
+  double err = 0;
+  for (int i = 0; i < 6; ++i) err += std::pow(fc.rows.back()[1 + i] - x0[i], 2);
+  // 3.5 TU each way at rtol 1e-12 on an unstable orbit: 1e-9.
+  EXPECT_LT(std::sqrt(err), 1e-9);
+}
+
+TEST_F(CliPropagate, StopsAtEarthAltitudeEvent) {
+  // Radial fall from 0.05 DU above the Earth's centre (x = -mu + 0.05).
+  const CliRun r = Sailtraj("propagate --state -0.01215,0,0.05,0,0,0 --t0 0 --tf 5 "
+                            "--stop-earth-altitude 250 --max-earth-distance 2 --out " + Out());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(Has(r.output, "status: event")) << r.output;
+  EXPECT_TRUE(Has(r.output, "Earth altitude below 250 km")) << r.output;
+  const Csv c = ReadCsv(Out());
+  const auto& last = c.rows.back();
+  const double dx = last[1] + sailtraj::kMuEarthMoon;
+  const double alt_km =
+      std::sqrt(dx * dx + last[2] * last[2] + last[3] * last[3]) * sailtraj::kLengthUnitKm -
+      sailtraj::kEarthRadiusKm;
+  // Event time to 1e-12 TU at ~1.3 DU/TU: altitude to ~5e-7 km.
+  EXPECT_NEAR(alt_km, 250.0, 1e-5);
+  EXPECT_LT(last[0], 5.0);
+}
+
+TEST_F(CliPropagate, StopsAtMoonAltitudeEvent) {
+  // Start 20,000 km above the Moon at rest in the synodic frame: it falls in.
+  const double x = 1 - sailtraj::kMuEarthMoon + (sailtraj::kMoonRadiusKm + 20000.0) /
+                                                    sailtraj::kLengthUnitKm;
+  std::ostringstream st;
+  st.precision(17);
+  st << x << ",0,0,0,0,0";
+  const CliRun r = Sailtraj("propagate --state " + st.str() +
+                            " --t0 0 --tf 10 --stop-moon-altitude 100 --out " + Out());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(Has(r.output, "Moon altitude below 100 km")) << r.output;
+  const auto csv = ReadCsv(Out());  // a named copy: rows.back() of a temporary would dangle
+  const auto& last = csv.rows.back();
+  const double dx = last[1] - (1 - sailtraj::kMuEarthMoon);
+  EXPECT_NEAR(std::sqrt(dx * dx + last[2] * last[2] + last[3] * last[3]) *
+                      sailtraj::kLengthUnitKm - sailtraj::kMoonRadiusKm,
+              100.0, 1e-5);
+}
+
+TEST_F(CliPropagate, NumericalFailureExitsOneAndKeepsFile) {
+  // Exactly at the Earth's centre the right-hand side is 0/0.
+  const CliRun r = Sailtraj("propagate --state -0.01215,0,0,0,0,0 --t0 0 --tf 1 --out " + Out());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_TRUE(Has(r.output, "non-finite")) << r.output;
+  EXPECT_TRUE(fs::exists(Out())) << r.output;
+  EXPECT_EQ(ReadCsv(Out()).header, kHeader);
+  // Max steps reached.
+  const CliRun m = Sailtraj(std::string("propagate --state ") + kLyapunovState +
+                            " --t0 0 --tf 30 --max-steps 5 --out " + Out("m.csv"));
+  EXPECT_EQ(m.status, 1) << m.output;
+  EXPECT_TRUE(Has(m.output, "max-steps")) << m.output;
+  EXPECT_TRUE(fs::exists(Out("m.csv")));
+}
+
+TEST_F(CliPropagate, BadInputExitsTwoAndWritesNothing) {
+  const std::string good = std::string("--state ") + kLyapunovState + " --t0 0 --tf 1 ";
+  struct Case {
+    std::string args, must_name;
+  };
+  const std::vector<Case> cases = {
+      {"--state 1,2,3,4,5 --t0 0 --tf 1", "--state"},
+      {"--state 1,2,3,4,5,6,7 --t0 0 --tf 1", "--state"},
+      {"--state 1,2,nan,4,5,6 --t0 0 --tf 1", "nan"},
+      {"--state 1,2,3,4,x,6 --t0 0 --tf 1", "'x'"},
+      {"--state 1.1,0,0,0,0,0 --t0 0.5 --tf 0.5", "--tf"},
+      {good + "--rtol 0", "--rtol"},
+      {good + "--rtol -1e-9", "-1e-9"},
+      {good + "--rtol inf", "--rtol"},
+      {good + "--steering sideways", "sideways"},
+      {good + "--steering cone-clock:120,0", "120"},
+      {good + "--steering cone-clock:30", "cone-clock:30"},
+      {good + "--a0 -0.1", "--a0"},
+      {good + "--theta-s0 nan", "--theta-s0"},
+      {good + "--stop-earth-altitude -5", "--stop-earth-altitude"},
+      {good + "--stop-moon-altitude abc", "abc"},
+      {good + "--max-earth-distance 0", "--max-earth-distance"},
+      {good + "--max-steps 2.5", "--max-steps"},
+      {"--state 1,0,0,0,0,0 --tf 1", "--t0"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = Sailtraj("propagate " + c.args + " --out " + Out());
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_TRUE(Has(r.output, c.must_name)) << c.args << "\n" << r.output;
+    EXPECT_TRUE(DirEmpty()) << c.args;
+  }
+  // Unwritable output path.
+  const CliRun r = Sailtraj("propagate " + good + "--out " + (dir_ / "no/such/dir/x.csv").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(Has(r.output, "--out")) << r.output;
+  EXPECT_TRUE(DirEmpty());
+  // Missing --out.
+  EXPECT_EQ(Sailtraj("propagate " + good).status, 2);
+}
+
+TEST_F(CliPropagate, HelpExplainsFlagsWithUnits) {
+  const CliRun r = Sailtraj("propagate --help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* s : {"--state", "[DU, DU/TU]", "--t0", "[TU]", "--a0", "[DU/TU^2]",
+                        "--theta-s0", "[rad]", "--steering", "cone-clock:ALPHA_DEG,DELTA_DEG",
+                        "--stop-earth-altitude", "[km]", "--stop-moon-altitude",
+                        "--max-earth-distance", "[DU]", "--rtol", "--out"})
+    EXPECT_TRUE(Has(r.output, s)) << s;
+}
+
+}  // namespace

@@ -1,0 +1,240 @@
+// One guess through the whole design process (paper Secs. 7.1-7.3) on a target orbit built in
+// the test, checked by independent re-propagation (scenarios/verify.h), plus the failure path:
+// a guess that cannot converge ends with its stage and reason, never a crash or a solution.
+#include "sailtraj/scenarios/design/transfer_pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "sailtraj/mesh/point_constraints.h"
+#include "sailtraj/scenarios/design/initial_guess.h"
+#include "sailtraj/scenarios/design/spacecraft2.h"
+#include "sailtraj/scenarios/orbits/sso.h"
+#include "sailtraj/scenarios/design/verify.h"
+
+namespace sailtraj {
+namespace {
+
+// The theta_s0 = 0 SSO: arrival phase 0.125 with the 4 pi window reaches the HEO stage
+// without the rate limit in ~20 s (measured while developing the pipeline).
+const OrbitTable& Target() {
+  static const OrbitTable table = [] {
+    SsoOptions o;
+    o.theta_s0 = 0.0;
+    const SsoResult r = GenerateSso(o);
+    EXPECT_TRUE(r.ok) << r.message;
+    return r.table;
+  }();
+  return table;
+}
+
+// Arrival phase 0.125, window 1, no rate limit: designed once, shared by the tests below.
+const TransferResult& ReferenceTransfer() {
+  static const TransferResult r = [] {
+    TransferOptions opt;
+    opt.rate_limit = false;
+    return DesignTransfer(Target(), 0.125, /*window=*/1, opt);
+  }();
+  return r;
+}
+
+TEST(TransferPipeline, OneGuessReachesTheHeoAndPassesIndependentVerification) {
+  const TransferResult& r = ReferenceTransfer();
+  ASSERT_EQ(r.stage, TransferStage::kHeo) << r.reason;
+  ASSERT_TRUE(r.heo.has_value());
+  EXPECT_EQ(r.reason, "completed");
+  // Every recorded solve of a stage that was reached converged at its last step.
+  EXPECT_TRUE(r.geo && r.perigee);
+  const Solution& s = *r.heo;
+  EXPECT_TRUE(s.summary.converged);
+  EXPECT_LE(s.summary.max_constraint, 1e-10);  // the solver's stopping test
+  // The departure satisfies Eq. 47 and the HEO conditions to the solver tolerance, so to
+  // well within 1 km / 1e-6 deg.
+  EXPECT_NEAR(r.departure.PerigeeRadiusKm() - kEarthRadiusKm, kHeoPerigeeAltitudeKm, 1e-3);
+  EXPECT_NEAR(r.departure.i * kRadToDeg, kHeoInclinationDeg, 1e-6);
+  EXPECT_NEAR(r.departure.argp * kRadToDeg, kHeoArgPerigeeDeg, 1e-6);
+  const Vec3d r0 = s.phases.front().x.front().head<3>();
+  EXPECT_NEAR(EarthDistance<double>(s.model.mu, r0) * kLengthUnitKm, kGeoRadiusKm, 1e-3);
+  // A plausible transfer (the paper's quickest pairs take 53-68 days; window 4 pi = 55 days).
+  EXPECT_GT(r.transfer_days, 20.0);
+  EXPECT_LT(r.transfer_days, TuToDays(TransferWindow(1)) + 1.0);
+  // Independent check: every segment re-propagated under its own control, the path
+  // constraints along the arcs, arrival on the orbit, the HEO elements.
+  VerifyOptions v;
+  v.rate_limit = false;
+  const VerificationReport report = VerifyTransfer(s, Target(), v);
+  for (const auto& c : report.checks) EXPECT_TRUE(c.pass) << c.name << " = " << c.value;
+  EXPECT_TRUE(report.passed());
+}
+
+// The README's default case (theta_s0 = pi SSO, guess 52: arrival phase 0.3, 4 pi window) with
+// the 20 deg/day limit: the rate stage brings the bound of Eq. 45 down geometrically from the
+// LOSL guess's largest rate, then the GEO and perigee stages run at the limit.
+TEST(TransferPipeline, RateStageTightensTheBoundToTheLimit) {
+  SsoOptions so;
+  so.theta_s0 = std::numbers::pi;
+  const SsoResult sso = GenerateSso(so);
+  ASSERT_TRUE(sso.ok) << sso.message;
+  TransferOptions opt;
+  opt.stop_after_perigee = true;
+  const TransferResult r = DesignTransfer(sso.table, 0.3, 1, opt);
+  ASSERT_TRUE(r.perigee.has_value()) << r.reason;
+  std::vector<double> bounds;  // the converged rate steps' bounds, in order
+  for (const TransferStepRecord& s : r.steps)
+    if (s.stage == "rate" && s.converged) bounds.push_back(s.target);
+  ASSERT_GE(bounds.size(), 2u);
+  EXPECT_GT(bounds.front(), kMaxSailRateDegPerDay);  // the guess turns faster than the limit
+  for (size_t k = 1; k < bounds.size(); ++k) EXPECT_LE(bounds[k], bounds[k - 1]);
+  EXPECT_NEAR(bounds.back(), kMaxSailRateDegPerDay, 1e-9);  // exp(log(20)) to rounding
+  // Independent check of the perigee-stage solution at the limit (no HEO elements yet).
+  VerifyOptions v;
+  v.expect_heo = false;
+  const VerificationReport report = VerifyTransfer(*r.perigee, sso.table, v);
+  for (const auto& c : report.checks) EXPECT_TRUE(c.pass) << c.name << " = " << c.value;
+}
+
+// The altitude back-off keeps the arcs between the nodes above the bound: the reference HEO
+// solution re-posed with its departure state fixed and a minimum Earth altitude 20 km above
+// the lowest point of its re-propagated arcs. The nodes alone cannot see that (the minimum is
+// between nodes or the bound is new), so the back-off must raise the node bound and re-solve
+// until `verify` finds the arcs above it.
+TEST(TransferPipeline, AltitudeBackOffLiftsTheArcsAboveTheBound) {
+  const TransferResult& r = ReferenceTransfer();
+  ASSERT_TRUE(r.heo.has_value()) << r.reason;
+  const Solution& sol = *r.heo;
+  VerifyOptions v;
+  v.rate_limit = false;
+  v.expect_heo = false;
+  const double dense_min = VerifyTransfer(sol, Target(), v).min_earth_altitude_km;
+  TransferOptions o;
+  o.rate_limit = false;
+  o.min_earth_altitude_km = dense_min + 20.0;
+  TranscriptionSpec spec;
+  spec.model = sol.model;
+  for (const PhaseValues& pv : sol.phases) {
+    PhaseSpec ph;
+    ph.t = pv.t;
+    ph.control = pv.control;
+    ph.path = pv.control == ControlMode::kFree ? PathConstraintOptions()
+                                               : PathConstraintOptions::None();
+    ph.path.earth_altitude = ph.path.moon_altitude = true;
+    ph.path.rotation_rate = false;
+    ph.path.min_earth_altitude_km = o.min_earth_altitude_km;
+    spec.phases.push_back(ph);
+  }
+  spec.point_constraints = {
+      {{0, 0}, std::make_shared<FixedStateConstraint>(sol.phases.front().x.front())},
+      {{1, -1}, std::make_shared<TargetStateControlConstraint>(sol.phases.back().x.back(),
+                                                               sol.phases.back().u.back())}};
+  Transcription tr(spec);
+  std::vector<PhaseValues> vals = sol.phases;
+  for (size_t p = 0; p < vals.size(); ++p)  // slacks sized for this spec, filled below
+    for (Eigen::VectorXd& sl : vals[p].slack) sl = Eigen::VectorXd::Zero(tr.NumSlacks(p));
+  Eigen::VectorXd X = tr.Pack(vals);
+  tr.ComputeSlacks(&X);
+  GaussNewtonSummary s = Solve(tr, o.solver, &X);
+  ASSERT_TRUE(s.converged()) << s.BriefReport();
+  int step = 0;
+  std::vector<TransferStepRecord> records;
+  ASSERT_TRUE(BackOffAltitudes(Target(), o, 0.0, sol.phi20_deg, &tr, &X, &s, "altitude", &step,
+                               &records, {}));
+  EXPECT_TRUE(s.converged());
+  const VerificationReport after = VerifyTransfer(MakeSolution(tr, X, sol.phi20_deg), Target(), v);
+  // verify's own tolerance: the arcs may sit 1 km below the bound.
+  EXPECT_GE(after.min_earth_altitude_km, o.min_earth_altitude_km - 1.0);
+  EXPECT_GE(step, 1);  // it had to raise the bound at least once
+  EXPECT_EQ(static_cast<int>(records.size()), step);
+}
+
+TEST(TransferPipeline, AGuessThatCannotConvergeReportsItsStageAndReason) {
+  // Arrival phase 0.25 with the 4 pi window: the backward LOSL arc never comes near the Earth
+  // (cut-off ~390,000 km), and the first GEO step cannot be solved.
+  const TransferResult r = DesignTransfer(Target(), 0.25, 1, TransferOptions());
+  EXPECT_LT(static_cast<int>(r.stage), static_cast<int>(TransferStage::kHeo));
+  EXPECT_FALSE(r.heo.has_value());
+  EXPECT_FALSE(r.reason.empty());
+  EXPECT_NE(r.reason, "completed");
+  ASSERT_FALSE(r.steps.empty());
+  EXPECT_FALSE(r.steps.back().converged);
+}
+
+TEST(TransferPipeline, InvalidOptionsNameTheField) {
+  TransferOptions opt;
+  opt.perigee_steps = 0;
+  try {
+    DesignTransfer(Target(), 0.1, 0, opt);
+    FAIL() << "expected invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("perigee_steps"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(DesignTransfer(Target(), 0.1, 4, TransferOptions()), std::invalid_argument);
+}
+
+TEST(InitialGuess, GridHasOneBallisticDayAndAtMostTheNodeSpacing) {
+  const double spacing = 2.0 * std::numbers::pi / 100.0;
+  const TransferGrid g = MakeTransferGrid(-10.0, 0.0, 1.0, spacing);
+  EXPECT_DOUBLE_EQ(g.ballistic_t.front(), -10.0);
+  EXPECT_NEAR(g.ballistic_t.back() - g.ballistic_t.front(), DaysToTu(1.0), 1e-14);
+  EXPECT_DOUBLE_EQ(g.sail_t.front(), g.ballistic_t.back());
+  EXPECT_DOUBLE_EQ(g.sail_t.back(), 0.0);
+  for (size_t i = 1; i < g.sail_t.size(); ++i)
+    EXPECT_LE(g.sail_t[i] - g.sail_t[i - 1], spacing * (1 + 1e-12));
+}
+
+TEST(InitialGuess, CutoffIsAFlybyWithinTheWindow) {
+  const LoslArc arc = PropagateLoslArc(Target(), 0.125);
+  ASSERT_TRUE(arc.ok) << arc.stop_reason;
+  for (int w = 0; w < kNumTransferWindows; ++w) {
+    const Cutoff c = FindCutoff(arc, TransferWindow(w));
+    ASSERT_TRUE(c.found);
+    EXPECT_LE(arc.t_arrival - c.t, TransferWindow(w) + 1e-12);
+    EXPECT_LT(c.t, arc.t_arrival);
+  }
+}
+
+TEST(Spacecraft2, PairWithTheSameHeoPassesIndependentVerification) {
+  const TransferResult& r1 = ReferenceTransfer();
+  ASSERT_TRUE(r1.heo.has_value()) << r1.reason;
+  PairOptions opt;
+  opt.transfer.rate_limit = false;
+  const PairResult p = DesignPair(Target(), *r1.heo, opt);
+  ASSERT_TRUE(p.converged) << p.reason;
+  EXPECT_LE(p.solution.summary.max_constraint, 1e-10);  // the solver's stopping test
+  // Three phases (ballistic, sail, turn) ending pi / Omega_S after spacecraft 1's arrival.
+  ASSERT_EQ(p.solution.phases.size(), 3u);
+  EXPECT_NEAR(p.solution.phases[2].t.back() - r1.heo->phases[1].t.back(),
+              std::numbers::pi / Target().model.omega_s, 1e-12);
+  // Same launch epoch and departure time; spacecraft 1's perigee, inclination and argument
+  // of perigee to the solver tolerance (1e-10 DU ~ 4e-5 km, 1e-10 rad).
+  EXPECT_EQ(p.solution.phi20_deg, r1.heo->phi20_deg);
+  EXPECT_EQ(p.solution.phases[0].t.front(), r1.heo->phases[0].t.front());
+  EXPECT_NEAR(p.sc2_departure.PerigeeRadiusKm(), p.sc1_departure.PerigeeRadiusKm(), 1e-3);
+  EXPECT_NEAR(p.sc2_departure.i, p.sc1_departure.i, 1e-8);
+  EXPECT_NEAR(p.sc2_departure.argp, p.sc1_departure.argp, 1e-8);
+  const Vec3d r0 = p.solution.phases[0].x.front().head<3>();
+  EXPECT_NEAR(EarthDistance<double>(p.solution.model.mu, r0) * kLengthUnitKm, kGeoRadiusKm, 1e-3);
+  // The sail normal is continuous into the turn phase (the link's control rows).
+  EXPECT_LT((p.solution.phases[1].u.back() - p.solution.phases[2].u.front()).norm(), 1e-10);
+  // Independent check against the orbit half a period ahead of spacecraft 1.
+  VerifyOptions v;
+  v.rate_limit = false;
+  v.target_time_offset = 0.5 * Target().period;
+  const VerificationReport report = VerifyTransfer(p.solution, Target(), v);
+  for (const auto& c : report.checks) EXPECT_TRUE(c.pass) << c.name << " = " << c.value;
+  EXPECT_TRUE(report.passed());
+}
+
+TEST(Spacecraft2, MirrorIsAnInvolutionAndFlipsTheOutOfPlaneParts) {
+  State6d x;
+  x << 0.9, 0.1, 0.2, 0.3, -0.4, 0.5;
+  const State6d m = MirrorInEarthMoonPlane(x);
+  EXPECT_EQ(m(2), -0.2);
+  EXPECT_EQ(m(5), -0.5);
+  EXPECT_EQ(MirrorInEarthMoonPlane(m), x);
+  EXPECT_EQ(MirrorControlInEarthMoonPlane(Vec3d(0.8, 0.1, -0.6)), Vec3d(0.8, 0.1, 0.6));
+}
+
+}  // namespace
+}  // namespace sailtraj

@@ -42,8 +42,8 @@ const Problem& TransferProblem(int segments) {
   PropagatorOptions po;
   po.rtol = po.atol = 1e-9;
   const double t_arrival = 0.0, t_back = -12.0;  // ~52 days of LOSL backward
-  const SailTrajectory g = PropagateSail(
-      m, *losl, t_arrival, xa, t_back, {{StopEventKind::kEarthAltitudeBelow, 3000.0}}, po);
+  const SailTrajectory g = PropagateSail(m, *losl, t_arrival, xa, t_back,
+                                         {{StopEventKind::kEarthAltitudeBelow, 3000.0}}, po);
   const double t_start = g.t.back();
   TranscriptionSpec spec;
   spec.model = m;
@@ -58,8 +58,9 @@ const Problem& TransferProblem(int segments) {
   spec.point_constraints.push_back(
       {{0, 0}, std::make_shared<InclinationConstraint>(kHeoInclinationDeg * kDegToRad, 0.0)});
   spec.point_constraints.push_back(
-      {{0, 0}, std::make_shared<ArgPerigeeConstraint>(kHeoArgPerigeeDeg * kDegToRad, 0.0,
-                                                      ArgPerigeeForm::kAtan2)});
+      {{0, 0},
+       std::make_shared<ArgPerigeeConstraint>(kHeoArgPerigeeDeg * kDegToRad, 0.0,
+                                              ArgPerigeeForm::kAtan2)});
   auto state = DenseStateFunction(g);
   auto control = SteeringControlFunction(m, losl, state);
   spec.point_constraints.push_back(

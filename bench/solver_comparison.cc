@@ -17,9 +17,9 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -31,10 +31,10 @@
 
 #include "peers/ceres_peer.h"
 #include "peers/ipopt_peer.h"
-#include "transfer_problems.h"
 #include "sailtraj/lib/constants.h"
 #include "sailtraj/solver/gauss_newton.h"
 #include "sailtraj/solver/sparse_linear_solver.h"
+#include "transfer_problems.h"
 
 namespace sailtraj::bench {
 namespace {
@@ -60,8 +60,8 @@ double FlagValue(const std::string& flag, const std::string& text, double lo, do
   }
   if (used != text.size() || !(v >= lo && v <= hi) || (integer && v != std::floor(v))) {
     std::ostringstream os;
-    os << flag << ": '" << text << "' must be " << (integer ? "an integer" : "a number")
-       << " in [" << lo << ", " << hi << "]";
+    os << flag << ": '" << text << "' must be " << (integer ? "an integer" : "a number") << " in ["
+       << lo << ", " << hi << "]";
     throw InputError(os.str());
   }
   return v;

@@ -8,9 +8,9 @@
 namespace sailtraj {
 
 // --- Canonical units (paper Table 1) -------------------------------------------------
-inline constexpr double kMuEarthMoon = 0.01215;        // CR3BP mass fraction [-]
-inline constexpr double kLengthUnitKm = 384400.0;      // 1 DU = Earth-Moon distance [km]
-inline constexpr double kTimeUnitS = 0.3775e6;         // 1 TU [s] (= 4.36921 days)
+inline constexpr double kMuEarthMoon = 0.01215;    // CR3BP mass fraction [-]
+inline constexpr double kLengthUnitKm = 384400.0;  // 1 DU = Earth-Moon distance [km]
+inline constexpr double kTimeUnitS = 0.3775e6;     // 1 TU [s] (= 4.36921 days)
 inline constexpr double kSecondsPerDay = 86400.0;
 inline constexpr double kTimeUnitDays = kTimeUnitS / kSecondsPerDay;
 inline constexpr double kVelocityUnitKmS = kLengthUnitKm / kTimeUnitS;  // [km/s]
@@ -19,7 +19,7 @@ inline constexpr double kAccelerationUnitKmS2 = kLengthUnitKm / (kTimeUnitS * kT
 // --- Sun motion in the synodic frame (paper Table 2, Eqs. 11-13) ----------------------
 // Omega_S = P_M / P_syn with the sidereal month 27.3217 d and P_syn = 29.5306 d. Table 1's
 // "P_M = 27.4520 d" is just 2*pi*TU and must not be used for Omega_S (REFERENCE.md).
-inline constexpr double kOmegaSun = 0.9252;            // [rad/TU]
+inline constexpr double kOmegaSun = 0.9252;  // [rad/TU]
 inline constexpr double kSiderealMonthDays = 27.3217;
 inline constexpr double kSynodicMonthDays = 29.5306;
 inline constexpr double kEarthYearDays = 365.256;
@@ -39,9 +39,8 @@ inline constexpr double kObliquityDeg = 23.44;
 // (1 - mu) DU^3 / TU^2 = 393,737.9 km^3/s^2. Osculating elements use this value so that
 // they describe the two-body orbit the integrated dynamics actually follow near the Earth
 // (docs/DECISIONS.md). The standard value is given for reference.
-inline constexpr double kMuEarthCr3bpKm3S2 =
-    (1.0 - kMuEarthMoon) * kLengthUnitKm * kLengthUnitKm * kLengthUnitKm /
-    (kTimeUnitS * kTimeUnitS);
+inline constexpr double kMuEarthCr3bpKm3S2 = (1.0 - kMuEarthMoon) * kLengthUnitKm * kLengthUnitKm *
+                                             kLengthUnitKm / (kTimeUnitS * kTimeUnitS);
 inline constexpr double kMuEarthStandardKm3S2 = 398600.4418;
 // Sun's gravitational parameter (the paper prints 1.32712e6: a typo, REFERENCE.md).
 inline constexpr double kMuSunKm3S2 = 1.32712e11;

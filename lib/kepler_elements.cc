@@ -1,7 +1,6 @@
 #include "sailtraj/lib/kepler_elements.h"
 
 #include <Eigen/Geometry>  // Vec3d::cross
-
 #include <cmath>
 #include <limits>
 #include <numbers>

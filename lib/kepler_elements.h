@@ -19,20 +19,19 @@
 namespace sailtraj {
 
 struct KeplerElements {
-  double a_km = 0;      // semi-major axis [km]; negative for hyperbolic orbits
-  double e = 0;         // eccentricity [-]
-  double i = 0;         // inclination [rad], in [0, pi]
-  double raan = 0;      // right ascension of the ascending node [rad], in [0, 2 pi)
-  double argp = 0;      // argument of perigee [rad], in [0, 2 pi)
-  double ta = 0;        // true anomaly [rad], in [0, 2 pi)
+  double a_km = 0;  // semi-major axis [km]; negative for hyperbolic orbits
+  double e = 0;     // eccentricity [-]
+  double i = 0;     // inclination [rad], in [0, pi]
+  double raan = 0;  // right ascension of the ascending node [rad], in [0, 2 pi)
+  double argp = 0;  // argument of perigee [rad], in [0, 2 pi)
+  double ta = 0;    // true anomaly [rad], in [0, 2 pi)
   double PerigeeRadiusKm() const { return a_km * (1.0 - e); }
   double ApogeeRadiusKm() const;  // +inf for e >= 1
 };
 
 inline constexpr double kDegenerateTol = 1e-11;
 
-KeplerElements CartesianToElements(const CartesianKm& s,
-                                   double mu_km3s2 = kMuEarthCr3bpKm3S2);
+KeplerElements CartesianToElements(const CartesianKm& s, double mu_km3s2 = kMuEarthCr3bpKm3S2);
 CartesianKm ElementsToCartesian(const KeplerElements& k, double mu_km3s2 = kMuEarthCr3bpKm3S2);
 
 namespace internal {
@@ -44,8 +43,7 @@ T Dot(const Vec3<T>& a, const Vec3<T>& b) {
 }
 template <typename T>
 Vec3<T> Cross(const Vec3<T>& a, const Vec3<T>& b) {
-  return Vec3<T>(a(1) * b(2) - a(2) * b(1), a(2) * b(0) - a(0) * b(2),
-                 a(0) * b(1) - a(1) * b(0));
+  return Vec3<T>(a(1) * b(2) - a(2) * b(1), a(2) * b(0) - a(0) * b(2), a(0) * b(1) - a(1) * b(0));
 }
 inline double Atan2(double y, double x) { return std::atan2(y, x); }
 // First-order (exact for complex steps): Re = atan2(Re y, Re x), Im = d atan2 applied to Im.

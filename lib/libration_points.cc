@@ -11,9 +11,15 @@ double CollinearPointX(double mu, CollinearPoint point) {
   const double hill = std::cbrt(mu / 3.0);
   double x = 0;
   switch (point) {
-    case CollinearPoint::kL1: x = 1.0 - mu - hill; break;
-    case CollinearPoint::kL2: x = 1.0 - mu + hill; break;
-    case CollinearPoint::kL3: x = -1.0 - 5.0 * mu / 12.0; break;
+    case CollinearPoint::kL1:
+      x = 1.0 - mu - hill;
+      break;
+    case CollinearPoint::kL2:
+      x = 1.0 - mu + hill;
+      break;
+    case CollinearPoint::kL3:
+      x = -1.0 - 5.0 * mu / 12.0;
+      break;
   }
   for (int it = 0; it < 100; ++it) {
     const double d1 = x + mu, d2 = x - 1.0 + mu;

@@ -20,8 +20,8 @@ Vec3d LoslNormalSsf(const Vec3d& v) {
   double best_obj = -1e300;
   for (double sign : {1.0, -1.0}) {
     const double k = (-3.0 * v(0) + sign * disc) / (4.0 * vl);  // tan(cone), Eq. 21
-    const double c = 1.0 / std::sqrt(1.0 + k * k);               // cos(cone) >= 0, Eq. 23
-    const Vec3d n = Vec3d(c, 0, 0) + (k * c) * lateral;          // Eqs. 24-25
+    const double c = 1.0 / std::sqrt(1.0 + k * k);              // cos(cone) >= 0, Eq. 23
+    const Vec3d n = Vec3d(c, 0, 0) + (k * c) * lateral;         // Eqs. 24-25
     const double obj = LoslObjective(n, v);
     if (obj > best_obj) {
       best_obj = obj;

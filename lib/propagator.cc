@@ -195,9 +195,8 @@ bool AllFinite(const Eigen::VectorXd& v) { return v.allFinite(); }
 double MinStep(double t) { return 16.0 * kEps * std::max(1.0, std::abs(t)); }
 
 // Hairer's initial step estimate (HINIT in dop853.f), order 8.
-double InitialStep(const Rhs& f, double t0, const Eigen::VectorXd& y0,
-                   const Eigen::VectorXd& f0, double direction, double hmax,
-                   const PropagatorOptions& o, int* nfev) {
+double InitialStep(const Rhs& f, double t0, const Eigen::VectorXd& y0, const Eigen::VectorXd& f0,
+                   double direction, double hmax, const PropagatorOptions& o, int* nfev) {
   const Eigen::VectorXd sk = (o.atol + o.rtol * y0.array().abs()).matrix();
   const double dnf = (f0.array() / sk.array()).square().sum();
   const double dny = (y0.array() / sk.array()).square().sum();
@@ -230,8 +229,12 @@ double BrentRoot(const G& g, double a, double b, double fa, double fb, double to
       d = e = b - a;
     }
     if (std::abs(fc) < std::abs(fb)) {
-      a = b; b = c; c = a;
-      fa = fb; fb = fc; fc = fa;
+      a = b;
+      b = c;
+      c = a;
+      fa = fb;
+      fb = fc;
+      fc = fa;
     }
     const double tol1 = 2.0 * kEps * std::abs(b) + 0.5 * tol;
     const double m = 0.5 * (c - b);
@@ -249,7 +252,10 @@ double BrentRoot(const G& g, double a, double b, double fa, double fb, double to
         p = s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0));
         q = (q - 1.0) * (r - 1.0) * (s - 1.0);
       }
-      if (p > 0) q = -q; else p = -p;
+      if (p > 0)
+        q = -q;
+      else
+        p = -p;
       if (2.0 * p < std::min(3.0 * m * q - std::abs(tol1 * q), std::abs(e * q))) {
         e = d;
         d = p / q;
@@ -273,12 +279,16 @@ double BrentRoot(const G& g, double a, double b, double fa, double fb, double to
 
 std::string PropagatorOptions::Validate() const {
   std::ostringstream os;
-  if (!(rtol > 0) || !std::isfinite(rtol)) os << "rtol must be finite and > 0, got " << rtol;
-  else if (!(atol > 0) || !std::isfinite(atol)) os << "atol must be finite and > 0, got " << atol;
+  if (!(rtol > 0) || !std::isfinite(rtol))
+    os << "rtol must be finite and > 0, got " << rtol;
+  else if (!(atol > 0) || !std::isfinite(atol))
+    os << "atol must be finite and > 0, got " << atol;
   else if (!(initial_step >= 0) || !std::isfinite(initial_step))
     os << "initial_step must be finite and >= 0, got " << initial_step;
-  else if (!(max_step > 0)) os << "max_step must be > 0, got " << max_step;
-  else if (max_steps <= 0) os << "max_steps must be > 0, got " << max_steps;
+  else if (!(max_step > 0))
+    os << "max_step must be > 0, got " << max_step;
+  else if (max_steps <= 0)
+    os << "max_steps must be > 0, got " << max_steps;
   else if (!(event_tolerance > 0) || !std::isfinite(event_tolerance))
     os << "event_tolerance must be finite and > 0, got " << event_tolerance;
   return os.str();
@@ -286,11 +296,16 @@ std::string PropagatorOptions::Validate() const {
 
 std::string ToString(PropagationStatus s) {
   switch (s) {
-    case PropagationStatus::kReachedFinalTime: return "reached-final-time";
-    case PropagationStatus::kEvent: return "event";
-    case PropagationStatus::kMaxSteps: return "max-steps";
-    case PropagationStatus::kStepTooSmall: return "step-too-small";
-    case PropagationStatus::kNonFinite: return "non-finite";
+    case PropagationStatus::kReachedFinalTime:
+      return "reached-final-time";
+    case PropagationStatus::kEvent:
+      return "event";
+    case PropagationStatus::kMaxSteps:
+      return "max-steps";
+    case PropagationStatus::kStepTooSmall:
+      return "step-too-small";
+    case PropagationStatus::kNonFinite:
+      return "non-finite";
   }
   return "unknown";
 }
@@ -332,8 +347,8 @@ GenericResult IntegrateDop853(const Rhs& f, double t0, const Eigen::VectorXd& x0
   const double dir = tf > t0 ? 1.0 : -1.0;
   const double hmax = std::min(options.max_step, std::abs(tf - t0));
 
-  Eigen::VectorXd k1(n), k2(n), k3(n), k4(n), k5(n), k6(n), k7(n), k8(n), k9(n), k10(n),
-      k11(n), k12(n), k13(n), k14(n), k15(n), k16(n), y1(n), yt(n);
+  Eigen::VectorXd k1(n), k2(n), k3(n), k4(n), k5(n), k6(n), k7(n), k8(n), k9(n), k10(n), k11(n),
+      k12(n), k13(n), k14(n), k15(n), k16(n), y1(n), yt(n);
   double t = t0;
   Eigen::VectorXd y = x0;
   f(t, y, &k1);
@@ -358,8 +373,8 @@ GenericResult IntegrateDop853(const Rhs& f, double t0, const Eigen::VectorXd& x0
       break;
     }
     if (std::abs(h) < MinStep(t)) {
-      res.status = last_nonfinite ? PropagationStatus::kNonFinite
-                                  : PropagationStatus::kStepTooSmall;
+      res.status =
+          last_nonfinite ? PropagationStatus::kNonFinite : PropagationStatus::kStepTooSmall;
       break;
     }
     bool last = false;
@@ -385,8 +400,8 @@ GenericResult IntegrateDop853(const Rhs& f, double t0, const Eigen::VectorXd& x0
     f(t + c8 * h, yt, &k8);
     yt = y + h * (a91 * k1 + a94 * k4 + a95 * k5 + a96 * k6 + a97 * k7 + a98 * k8);
     f(t + c9 * h, yt, &k9);
-    yt = y + h * (a101 * k1 + a104 * k4 + a105 * k5 + a106 * k6 + a107 * k7 + a108 * k8 +
-                  a109 * k9);
+    yt =
+        y + h * (a101 * k1 + a104 * k4 + a105 * k5 + a106 * k6 + a107 * k7 + a108 * k8 + a109 * k9);
     f(t + c10 * h, yt, &k10);
     yt = y + h * (a111 * k1 + a114 * k4 + a115 * k5 + a116 * k6 + a117 * k7 + a118 * k8 +
                   a119 * k9 + a1110 * k10);
@@ -396,8 +411,8 @@ GenericResult IntegrateDop853(const Rhs& f, double t0, const Eigen::VectorXd& x0
                   a129 * k9 + a1210 * k10 + a1211 * k11);
     f(t + h, yt, &k12);
     res.rhs_evaluations += 11;
-    const Eigen::VectorXd incr = b1 * k1 + b6 * k6 + b7 * k7 + b8 * k8 + b9 * k9 + b10 * k10 +
-                                 b11 * k11 + b12 * k12;
+    const Eigen::VectorXd incr =
+        b1 * k1 + b6 * k6 + b7 * k7 + b8 * k8 + b9 * k9 + b10 * k10 + b11 * k11 + b12 * k12;
     y1 = y + h * incr;
 
     // Error estimate: the 5th-order estimator stretched by the 3rd-order one (Hairer).
@@ -457,14 +472,14 @@ GenericResult IntegrateDop853(const Rhs& f, double t0, const Eigen::VectorXd& x0
       r.col(1) = ydiff;
       r.col(2) = bspl;
       r.col(3) = ydiff - h * k13 - bspl;
-      r.col(4) = d41 * k1 + d46 * k6 + d47 * k7 + d48 * k8 + d49 * k9 + d410 * k10 +
-                 d411 * k11 + d412 * k12;
-      r.col(5) = d51 * k1 + d56 * k6 + d57 * k7 + d58 * k8 + d59 * k9 + d510 * k10 +
-                 d511 * k11 + d512 * k12;
-      r.col(6) = d61 * k1 + d66 * k6 + d67 * k7 + d68 * k8 + d69 * k9 + d610 * k10 +
-                 d611 * k11 + d612 * k12;
-      r.col(7) = d71 * k1 + d76 * k6 + d77 * k7 + d78 * k8 + d79 * k9 + d710 * k10 +
-                 d711 * k11 + d712 * k12;
+      r.col(4) = d41 * k1 + d46 * k6 + d47 * k7 + d48 * k8 + d49 * k9 + d410 * k10 + d411 * k11 +
+                 d412 * k12;
+      r.col(5) = d51 * k1 + d56 * k6 + d57 * k7 + d58 * k8 + d59 * k9 + d510 * k10 + d511 * k11 +
+                 d512 * k12;
+      r.col(6) = d61 * k1 + d66 * k6 + d67 * k7 + d68 * k8 + d69 * k9 + d610 * k10 + d611 * k11 +
+                 d612 * k12;
+      r.col(7) = d71 * k1 + d76 * k6 + d77 * k7 + d78 * k8 + d79 * k9 + d710 * k10 + d711 * k11 +
+                 d712 * k12;
       // The three extra stages of the continuous extension.
       yt = y + h * (a141 * k1 + a147 * k7 + a148 * k8 + a149 * k9 + a1410 * k10 + a1411 * k11 +
                     a1412 * k12 + a1413 * k13);

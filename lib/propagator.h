@@ -15,23 +15,23 @@
 namespace sailtraj {
 
 struct PropagatorOptions {
-  double rtol = 1e-12;           // relative tolerance per component (> 0)
-  double atol = 1e-12;           // absolute tolerance per component (> 0)
-  double initial_step = 0.0;     // |h0| [TU]; 0 = automatic (Hairer's estimate)
+  double rtol = 1e-12;        // relative tolerance per component (> 0)
+  double atol = 1e-12;        // absolute tolerance per component (> 0)
+  double initial_step = 0.0;  // |h0| [TU]; 0 = automatic (Hairer's estimate)
   double max_step = std::numeric_limits<double>::infinity();  // |h| <= max_step [TU]
-  int max_steps = 10'000'000;    // accepted + rejected steps before giving up
+  int max_steps = 10'000'000;      // accepted + rejected steps before giving up
   double event_tolerance = 1e-12;  // event time located to this [TU]
-  bool record_steps = true;      // keep every accepted step in the result
+  bool record_steps = true;        // keep every accepted step in the result
   // Returns an empty string when valid, else a message naming the field and its value.
   std::string Validate() const;
 };
 
 enum class PropagationStatus {
   kReachedFinalTime,
-  kEvent,          // a terminal event fired; see event_index
+  kEvent,  // a terminal event fired; see event_index
   kMaxSteps,
   kStepTooSmall,
-  kNonFinite,      // the right-hand side produced NaN/inf
+  kNonFinite,  // the right-hand side produced NaN/inf
 };
 std::string ToString(PropagationStatus s);
 
@@ -55,10 +55,10 @@ class DenseStep {
 
 struct GenericResult {
   PropagationStatus status = PropagationStatus::kMaxSteps;
-  int event_index = -1;                 // which event fired, else -1
-  std::vector<double> t;                // accepted step ends (t[0] = t0); last = final time
-  std::vector<Eigen::VectorXd> x;       // states at t
-  std::vector<DenseStep> dense;         // dense.size() == t.size() - 1 when recorded
+  int event_index = -1;            // which event fired, else -1
+  std::vector<double> t;           // accepted step ends (t[0] = t0); last = final time
+  std::vector<Eigen::VectorXd> x;  // states at t
+  std::vector<DenseStep> dense;    // dense.size() == t.size() - 1 when recorded
   double t_final = 0;
   Eigen::VectorXd x_final;
   int accepted_steps = 0, rejected_steps = 0, rhs_evaluations = 0;
@@ -84,10 +84,10 @@ struct StopEvent {
 
 struct SailTrajectory {
   PropagationStatus status = PropagationStatus::kMaxSteps;
-  int event_index = -1;            // index into the events passed in
+  int event_index = -1;  // index into the events passed in
   std::vector<double> t;
   std::vector<State6d> x;
-  std::vector<Vec3d> n_syn;        // sail normal in SYN at each t (zeros when the sail is off)
+  std::vector<Vec3d> n_syn;  // sail normal in SYN at each t (zeros when the sail is off)
   std::vector<DenseStep> dense;
   int accepted_steps = 0, rejected_steps = 0, rhs_evaluations = 0;
   std::string StopDescription() const;  // one human-readable line
@@ -105,7 +105,7 @@ struct StmResult {
   Eigen::Matrix<double, 6, 6> stm;
   // d x(tf) / d a0 (sensitivity to the characteristic acceleration), for continuation.
   State6d dx_da0;
-  double t_final = 0;               // time actually reached [TU] (tf unless it failed)
+  double t_final = 0;  // time actually reached [TU] (tf unless it failed)
   int accepted_steps = 0, rejected_steps = 0;
 };
 StmResult PropagateWithStm(const SailModel& model, const SteeringLaw& steering, double t0,

@@ -24,10 +24,10 @@ using State6d = State<double>;
 
 // Model parameters. Dimensionless units throughout (constants.h).
 struct SailModel {
-  double mu = kMuEarthMoon;     // mass fraction [-]
-  double a0 = 0.0;              // characteristic sail acceleration [DU/TU^2]; 0 = ballistic
-  double omega_s = kOmegaSun;   // Sun rate in the synodic frame [rad/TU]
-  double theta_s0 = 0.0;        // Sun angle since full Moon at t = 0 [rad] (Eq. 13)
+  double mu = kMuEarthMoon;    // mass fraction [-]
+  double a0 = 0.0;             // characteristic sail acceleration [DU/TU^2]; 0 = ballistic
+  double omega_s = kOmegaSun;  // Sun rate in the synodic frame [rad/TU]
+  double theta_s0 = 0.0;       // Sun angle since full Moon at t = 0 [rad] (Eq. 13)
 };
 
 namespace internal {
@@ -36,11 +36,17 @@ using std::cos;
 using std::sin;
 using std::sqrt;
 template <typename T>
-T Sqrt(const T& v) { return sqrt(v); }
+T Sqrt(const T& v) {
+  return sqrt(v);
+}
 template <typename T>
-T Cos(const T& v) { return cos(v); }
+T Cos(const T& v) {
+  return cos(v);
+}
 template <typename T>
-T Sin(const T& v) { return sin(v); }
+T Sin(const T& v) {
+  return sin(v);
+}
 }  // namespace internal
 
 // Sun direction seen from the barycentre, r4_hat (Eq. 13).
@@ -58,9 +64,7 @@ Mat3<T> SunSailFrame(const SailModel& m, const T& t) {
   const T ang = m.omega_s * t + m.theta_s0;
   const T c = internal::Cos(ang), s = internal::Sin(ang);
   Mat3<T> R;
-  R << -c, -s, T(0),
-        s, -c, T(0),
-       T(0), T(0), T(1);
+  R << -c, -s, T(0), s, -c, T(0), T(0), T(0), T(1);
   return R;
 }
 

@@ -36,8 +36,8 @@ class SailOffSteering final : public SteeringLaw {
 // clock 0 is n_SSF = [cos a, 0, sin a]).
 class ConeClockSteering final : public SteeringLaw {
  public:
-  ConeClockSteering(double cone, double clock) : n_(ConeClockToSsf(cone, clock)), cone_(cone),
-                                                 clock_(clock) {}
+  ConeClockSteering(double cone, double clock)
+      : n_(ConeClockToSsf(cone, clock)), cone_(cone), clock_(clock) {}
   Vec3d NormalSsf(const SailModel&, double, const State6d&) const override { return n_; }
   std::string Name() const override;
   double cone() const { return cone_; }

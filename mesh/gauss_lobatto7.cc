@@ -13,12 +13,8 @@ std::array<Real, 7> LglPoints() {
   const Real s15 = std::sqrt(15.0L);
   const Real x_outer = std::sqrt((15.0L + 2.0L * s15) / 33.0L);
   const Real x_inner = std::sqrt((15.0L - 2.0L * s15) / 33.0L);
-  return {0.0L,
-          (1.0L - x_outer) / 2.0L,
-          (1.0L - x_inner) / 2.0L,
-          0.5L,
-          (1.0L + x_inner) / 2.0L,
-          (1.0L + x_outer) / 2.0L,
+  return {0.0L, (1.0L - x_outer) / 2.0L, (1.0L - x_inner) / 2.0L,
+          0.5L, (1.0L + x_inner) / 2.0L, (1.0L + x_outer) / 2.0L,
           1.0L};
 }
 

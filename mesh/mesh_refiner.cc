@@ -12,10 +12,12 @@ namespace sailtraj {
 
 std::string MeshRefinerOptions::Validate() const {
   std::ostringstream os;
-  if (num_segments < 0) os << "num_segments = " << num_segments << " must be >= 0";
+  if (num_segments < 0)
+    os << "num_segments = " << num_segments << " must be >= 0";
   else if (num_segments == 0 && !(tolerance > 0 && std::isfinite(tolerance)))
     os << "tolerance = " << tolerance << " must be finite and positive";
-  else if (max_segments < 1) os << "max_segments = " << max_segments << " must be >= 1";
+  else if (max_segments < 1)
+    os << "max_segments = " << max_segments << " must be >= 1";
   else if (min_segments_per_phase < 1)
     os << "min_segments_per_phase = " << min_segments_per_phase << " must be >= 1";
   else if (!(relative_density_floor > 0 && relative_density_floor <= 1))
@@ -52,9 +54,12 @@ std::vector<SegmentErrorEstimate> EstimateSegmentErrors(const Transcription& tr,
              (tr.time_step(p, i) + tr.time_step(p, i + 1));
     for (int i = 0; i < ns; ++i) {
       State6d th;
-      if (i == 0) th = 2.0 * q[0];                    // Eq. 57
-      else if (i == ns - 1) th = 2.0 * q[ns - 2];     // Eq. 59
-      else th = q[i - 1] + q[i];                      // Eq. 58 (neighbours of segment i)
+      if (i == 0)
+        th = 2.0 * q[0];  // Eq. 57
+      else if (i == ns - 1)
+        th = 2.0 * q[ns - 2];  // Eq. 59
+      else
+        th = q[i - 1] + q[i];  // Eq. 58 (neighbours of segment i)
       est.theta8[i] = th.maxCoeff();
       est.error[i] = GaussLobatto7::kErrorConstant * std::pow(tr.time_step(p, i), 8) *
                      est.theta8[i];  // Eq. 56
@@ -109,7 +114,8 @@ RefinedMesh RefineMesh(const Transcription& tr, const Eigen::VectorXd& X,
       rho[p][i] = std::pow(out.before[p].theta8[i], 1.0 / 8.0);
       rmax = std::max(rmax, rho[p][i]);
     }
-    if (rmax == 0) std::fill(rho[p].begin(), rho[p].end(), 1.0);  // uniform
+    if (rmax == 0)
+      std::fill(rho[p].begin(), rho[p].end(), 1.0);  // uniform
     else
       for (double& r : rho[p]) r = std::max(r, options.relative_density_floor * rmax);
     for (int i = 0; i < ns; ++i) integral[p] += rho[p][i] * tr.time_step(p, i);
@@ -126,8 +132,8 @@ RefinedMesh RefineMesh(const Transcription& tr, const Eigen::VectorXd& X,
     for (int p = 0; p < np; ++p) {
       const bool estimated = tr.NumSegments(p) >= 2 && out.before[p].MaxError() > 0;
       // Without an estimate keep the phase's current count.
-      n[p] = estimated ? static_cast<int>(std::ceil(integral[p] * c8 /
-                                                    std::pow(options.tolerance, 1.0 / 8.0)))
+      n[p] = estimated ? static_cast<int>(
+                             std::ceil(integral[p] * c8 / std::pow(options.tolerance, 1.0 / 8.0)))
                        : tr.NumSegments(p);
       n[p] = std::max(n[p], options.min_segments_per_phase);
     }
@@ -144,8 +150,8 @@ RefinedMesh RefineMesh(const Transcription& tr, const Eigen::VectorXd& X,
   TranscriptionSpec spec = tr.spec();
   for (int p = 0; p < np; ++p) {
     const double scale = integral[p] / n[p];
-    out.predicted_error = std::max(out.predicted_error,
-                                   GaussLobatto7::kErrorConstant * std::pow(scale, 8));
+    out.predicted_error =
+        std::max(out.predicted_error, GaussLobatto7::kErrorConstant * std::pow(scale, 8));
     if (tr.NumSegments(p) >= 2 || n[p] != tr.NumSegments(p))
       spec.phases[p].t = Equidistribute(tr.spec().phases[p].t, rho[p], n[p]);
     if (p > 0) spec.phases[p].t.front() = spec.phases[p - 1].t.back();  // boundary node
@@ -190,7 +196,8 @@ RefinedMesh RefineMesh(const Transcription& tr, const Eigen::VectorXd& X,
                               tr.InterpolateState(X, p, t + g.tau[4] * dt)});
     }
     if (nt.HasControlVariables(p))
-      for (int i = 0; i + 1 < nn; ++i) v.udot.push_back((v.u[i + 1] - v.u[i]) / (v.t[i + 1] - v.t[i]));
+      for (int i = 0; i + 1 < nn; ++i)
+        v.udot.push_back((v.u[i + 1] - v.u[i]) / (v.t[i + 1] - v.t[i]));
   }
   out.guess = nt.Pack(values);  // slacks empty: recomputed (eta = sqrt(max(0, margin)))
   return out;

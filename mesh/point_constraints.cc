@@ -30,21 +30,20 @@ void NodeEciElements(const SailModel& m, double t, double phi20, const State<T>&
                      T* cos_argp, T* sin_argp, T* perigee_km) {
   Vec3<T> r_km, v_kms;
   SynodicToEci<T>(m.mu, T(t), phi20, x, &r_km, &v_kms);  // Eqs. 14-18
-  InclinationArgpPerigee<T>(r_km, v_kms, kMuEarthCr3bpKm3S2, incl, cos_argp, sin_argp,
-                            perigee_km);
+  InclinationArgpPerigee<T>(r_km, v_kms, kMuEarthCr3bpKm3S2, incl, cos_argp, sin_argp, perigee_km);
 }
 
 template <typename T>
-void InclinationConstraint::Eval(const SailModel& m, double t, const State<T>& x,
-                                 const Vec3<T>&, T* c) const {
+void InclinationConstraint::Eval(const SailModel& m, double t, const State<T>& x, const Vec3<T>&,
+                                 T* c) const {
   T incl, ca, sa, rp;
   NodeEciElements<T>(m, t, phi20_, x, &incl, &ca, &sa, &rp);
   c[0] = incl - T(target_);
 }
 
 template <typename T>
-void ArgPerigeeConstraint::Eval(const SailModel& m, double t, const State<T>& x,
-                                const Vec3<T>&, T* c) const {
+void ArgPerigeeConstraint::Eval(const SailModel& m, double t, const State<T>& x, const Vec3<T>&,
+                                T* c) const {
   T incl, ca, sa, rp;
   NodeEciElements<T>(m, t, phi20_, x, &incl, &ca, &sa, &rp);
   if (form_ == ArgPerigeeForm::kSinCos) {
@@ -67,14 +66,14 @@ void PerigeeAltitudeConstraint::Eval(const SailModel& m, double t, const State<T
   c[0] = (rp - T(kEarthRadiusKm + target_km_)) / T(kLengthUnitKm);
 }
 
-#define SAILTRAJ_INSTANTIATE(T)                                                              \
-  template void NodeEciElements<T>(const SailModel&, double, double, const State<T>&, T*,    \
-                                   T*, T*, T*);                                              \
-  template void InclinationConstraint::Eval<T>(const SailModel&, double, const State<T>&,    \
-                                               const Vec3<T>&, T*) const;                    \
-  template void ArgPerigeeConstraint::Eval<T>(const SailModel&, double, const State<T>&,     \
-                                              const Vec3<T>&, T*) const;                     \
-  template void PerigeeAltitudeConstraint::Eval<T>(const SailModel&, double, const State<T>&, \
+#define SAILTRAJ_INSTANTIATE(T)                                                                   \
+  template void NodeEciElements<T>(const SailModel&, double, double, const State<T>&, T*, T*, T*, \
+                                   T*);                                                           \
+  template void InclinationConstraint::Eval<T>(const SailModel&, double, const State<T>&,         \
+                                               const Vec3<T>&, T*) const;                         \
+  template void ArgPerigeeConstraint::Eval<T>(const SailModel&, double, const State<T>&,          \
+                                              const Vec3<T>&, T*) const;                          \
+  template void PerigeeAltitudeConstraint::Eval<T>(const SailModel&, double, const State<T>&,     \
                                                    const Vec3<T>&, T*) const;
 SAILTRAJ_INSTANTIATE(double)
 SAILTRAJ_INSTANTIATE(Complex)

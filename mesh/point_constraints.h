@@ -23,8 +23,8 @@ class PointConstraint {
   // True when the residual depends on u (then the node must carry control variables).
   virtual bool UsesControl() const { return false; }
   virtual std::string Name() const = 0;
-  virtual void Evaluate(const SailModel& m, double t, const State<double>& x,
-                        const Vec3<double>& u, double* c) const = 0;
+  virtual void Evaluate(const SailModel& m, double t, const State<double>& x, const Vec3<double>& u,
+                        double* c) const = 0;
   virtual void Evaluate(const SailModel& m, double t, const State<Complex>& x,
                         const Vec3<Complex>& u, Complex* c) const = 0;
 };
@@ -64,8 +64,7 @@ class FixedStateConstraint final : public PointConstraintT<FixedStateConstraint>
 };
 
 // Eq. 46: [x; u] - [x_target; u_target] (9 rows); needs control variables at the node.
-class TargetStateControlConstraint final
-    : public PointConstraintT<TargetStateControlConstraint> {
+class TargetStateControlConstraint final : public PointConstraintT<TargetStateControlConstraint> {
  public:
   TargetStateControlConstraint(const State6d& x_target, const Vec3d& u_target)
       : x_(x_target), u_(u_target) {}

@@ -153,8 +153,8 @@ Solution SolutionFromJson(const json& j, const std::string& source) {
   Solution s;
   const json& fmt = Member(j, "format", source, "");
   if (!fmt.is_string() || fmt.get<std::string>() != kSolutionFormatV1)
-    Fail(source, "format", "expected \"" + std::string(kSolutionFormatV1) + "\", got " +
-                               fmt.dump());
+    Fail(source, "format",
+         "expected \"" + std::string(kSolutionFormatV1) + "\", got " + fmt.dump());
   const json& m = Member(j, "model", source, "");
   s.model.mu = Number(Member(m, "mu", source, "model"), source, "model.mu");
   s.model.a0 = Number(Member(m, "a0", source, "model"), source, "model.a0");
@@ -187,10 +187,12 @@ Solution SolutionFromJson(const json& j, const std::string& source) {
       v.t.push_back(Number(t[i], source, f + ".t[" + std::to_string(i) + "]"));
     const json& x = Array(Member(pj, "x", source, f), source, f + ".x");
     NeedSize(x, n, source, f + ".x", "one per node");
-    for (size_t i = 0; i < n; ++i) v.x.push_back(Vector<6>(x[i], source, f + ".x[" + std::to_string(i) + "]"));
+    for (size_t i = 0; i < n; ++i)
+      v.x.push_back(Vector<6>(x[i], source, f + ".x[" + std::to_string(i) + "]"));
     const json& u = Array(Member(pj, "u", source, f), source, f + ".u");
     NeedSize(u, n, source, f + ".u", "one per node");
-    for (size_t i = 0; i < n; ++i) v.u.push_back(Vector<3>(u[i], source, f + ".u[" + std::to_string(i) + "]"));
+    for (size_t i = 0; i < n; ++i)
+      v.u.push_back(Vector<3>(u[i], source, f + ".u[" + std::to_string(i) + "]"));
     const json& ud = Array(Member(pj, "udot", source, f), source, f + ".udot");
     NeedSize(ud, n - 1, source, f + ".udot", "one per segment");
     for (size_t i = 0; i + 1 < n; ++i)
@@ -201,8 +203,8 @@ Solution SolutionFromJson(const json& j, const std::string& source) {
       const std::string fi = f + ".x_internal[" + std::to_string(i) + "]";
       if (!xi[i].is_array() || xi[i].size() != 2)
         Fail(source, fi, "expected 2 states [x_i2, x_i3]");
-      v.x_internal.push_back({Vector<6>(xi[i][0], source, fi + "[0]"),
-                              Vector<6>(xi[i][1], source, fi + "[1]")});
+      v.x_internal.push_back(
+          {Vector<6>(xi[i][0], source, fi + "[0]"), Vector<6>(xi[i][1], source, fi + "[1]")});
     }
     const json& sl = Array(Member(pj, "slack", source, f), source, f + ".slack");
     NeedSize(sl, n - 1, source, f + ".slack", "one per segment");

@@ -25,9 +25,9 @@ class SolutionFormatError : public std::invalid_argument {
 
 struct SolutionSummary {
   bool converged = false;
-  int iterations = -1;          // Gauss-Newton steps
-  double max_constraint = -1;   // max|F| at the written solution
-  double wall_s = -1;           // wall-clock time of the solve(s) [s]
+  int iterations = -1;         // Gauss-Newton steps
+  double max_constraint = -1;  // max|F| at the written solution
+  double wall_s = -1;          // wall-clock time of the solve(s) [s]
 };
 
 struct Solution {

@@ -41,32 +41,48 @@ std::string PhaseName(const TranscriptionSpec& spec, int p) {
 
 std::string ToString(ControlMode mode) {
   switch (mode) {
-    case ControlMode::kNone: return "none";
-    case ControlMode::kFixed: return "fixed";
-    case ControlMode::kFree: return "free";
+    case ControlMode::kNone:
+      return "none";
+    case ControlMode::kFixed:
+      return "fixed";
+    case ControlMode::kFree:
+      return "free";
   }
   return "unknown";
 }
 
 bool FromString(std::string_view text, ControlMode* mode) {
-  if (text == "none") *mode = ControlMode::kNone;
-  else if (text == "fixed") *mode = ControlMode::kFixed;
-  else if (text == "free") *mode = ControlMode::kFree;
-  else return false;
+  if (text == "none")
+    *mode = ControlMode::kNone;
+  else if (text == "fixed")
+    *mode = ControlMode::kFixed;
+  else if (text == "free")
+    *mode = ControlMode::kFree;
+  else
+    return false;
   return true;
 }
 
 std::string ToString(BlockKind kind) {
   switch (kind) {
-    case BlockKind::kDefect: return "defect";
-    case BlockKind::kCone: return "cone";
-    case BlockKind::kUnitNorm: return "unit_norm";
-    case BlockKind::kContinuity: return "control_continuity";
-    case BlockKind::kEarthAltitude: return "earth_altitude";
-    case BlockKind::kMoonAltitude: return "moon_altitude";
-    case BlockKind::kRotationRate: return "rotation_rate";
-    case BlockKind::kPoint: return "point";
-    case BlockKind::kPhaseLink: return "phase_link";
+    case BlockKind::kDefect:
+      return "defect";
+    case BlockKind::kCone:
+      return "cone";
+    case BlockKind::kUnitNorm:
+      return "unit_norm";
+    case BlockKind::kContinuity:
+      return "control_continuity";
+    case BlockKind::kEarthAltitude:
+      return "earth_altitude";
+    case BlockKind::kMoonAltitude:
+      return "moon_altitude";
+    case BlockKind::kRotationRate:
+      return "rotation_rate";
+    case BlockKind::kPoint:
+      return "point";
+    case BlockKind::kPhaseLink:
+      return "phase_link";
   }
   return "unknown";
 }
@@ -114,8 +130,8 @@ void Transcription::BuildLayout() {
       if (i > 0 && !(ph.t[i] > ph.t[i - 1])) {
         std::ostringstream os;
         os.precision(17);
-        os << who << ": node times must increase strictly; t[" << i << "] = " << ph.t[i]
-           << " <= t[" << i - 1 << "] = " << ph.t[i - 1];
+        os << who << ": node times must increase strictly; t[" << i << "] = " << ph.t[i] << " <= t["
+           << i - 1 << "] = " << ph.t[i - 1];
         throw std::invalid_argument(os.str());
       }
     }
@@ -154,8 +170,10 @@ void Transcription::BuildLayout() {
           const double tk = ph.t[i] + g.tau[k] * dt;
           const Vec3d u = ph.fixed_control(tk);
           if (!u.allFinite() || u.norm() == 0)
-            throw std::invalid_argument(who + ": fixed_control is not a finite non-zero "
-                                        "vector at t = " + std::to_string(tk));
+            throw std::invalid_argument(who +
+                                        ": fixed_control is not a finite non-zero "
+                                        "vector at t = " +
+                                        std::to_string(tk));
           L.fixed_u[i][k] = Normalized(u);
         }
       }
@@ -436,8 +454,9 @@ void Transcription::EvalDefect(const BlockInfo& b, const T* in, T* out,
     return Vec3<T>::Zero();
   };
   // f at point k. The node times are constants, so the Sun-sail frame is evaluated in double
-  // once per mesh and model (UpdateFrames) and the sail term of Eq. 10, a0 (n_x)^2 R n, is added here (the same
-  // expression as lib's SailAcceleration); this avoids complex cos/sin in the complex step.
+  // once per mesh and model (UpdateFrames) and the sail term of Eq. 10, a0 (n_x)^2 R n, is added
+  // here (the same expression as lib's SailAcceleration); this avoids complex cos/sin in the
+  // complex step.
   const std::array<Mat3d, 7>* frame = sail ? &L.frames[seg] : nullptr;
   auto dynamics = [&](int k, const State<T>& x) -> State<T> {
     State<T> f = SailDynamics<T>(spec_.model, T(t0 + g.tau[k] * dt), x, Vec3<T>::Zero(), false);
@@ -451,8 +470,7 @@ void Transcription::EvalDefect(const BlockInfo& b, const T* in, T* out,
   // Dynamics at the state points, then the states and defects at the defect points.
   std::array<State<T>, 4> fs;
   for (int j = 0; j < 4; ++j)
-    fs[j] = (reuse && j != changed) ? (*reuse)[j]
-                                    : dynamics(GaussLobatto7::kStatePoint[j], xs[j]);
+    fs[j] = (reuse && j != changed) ? (*reuse)[j] : dynamics(GaussLobatto7::kStatePoint[j], xs[j]);
   if (fs_out) *fs_out = fs;
   for (int d = 0; d < 3; ++d) {
     const int k = GaussLobatto7::kDefectPoint[d];
@@ -496,14 +514,14 @@ void Transcription::EvalBlock(const BlockInfo& b, const T* in, T* out) const {
     }
     case BlockKind::kEarthAltitude: {  // Eq. 43
       const Vec3<T> r(in[0], in[1], in[2]);
-      out[0] = T(KmToDu(kEarthRadiusKm + ph.path.min_earth_altitude_km)) -
-               EarthDistance<T>(mu, r) + in[3] * in[3];
+      out[0] = T(KmToDu(kEarthRadiusKm + ph.path.min_earth_altitude_km)) - EarthDistance<T>(mu, r) +
+               in[3] * in[3];
       return;
     }
     case BlockKind::kMoonAltitude: {  // Eq. 44
       const Vec3<T> r(in[0], in[1], in[2]);
-      out[0] = T(KmToDu(kMoonRadiusKm + ph.path.min_moon_altitude_km)) -
-               MoonDistance<T>(mu, r) + in[3] * in[3];
+      out[0] = T(KmToDu(kMoonRadiusKm + ph.path.min_moon_altitude_km)) - MoonDistance<T>(mu, r) +
+               in[3] * in[3];
       return;
     }
     case BlockKind::kRotationRate: {  // Eq. 45
@@ -517,8 +535,10 @@ void Transcription::EvalBlock(const BlockInfo& b, const T* in, T* out) const {
       State<T> x;
       for (int c = 0; c < 6; ++c) x(c) = in[c];
       Vec3<T> u;
-      if (pc.UsesControl()) u << in[6], in[7], in[8];
-      else u = NodeControlConstant(b.phase, b.index).template cast<T>();
+      if (pc.UsesControl())
+        u << in[6], in[7], in[8];
+      else
+        u = NodeControlConstant(b.phase, b.index).template cast<T>();
       pc.Evaluate(spec_.model, ph.t[b.index], x, u, out);
       return;
     }
@@ -529,8 +549,7 @@ void Transcription::EvalBlock(const BlockInfo& b, const T* in, T* out) const {
   }
 }
 
-bool Transcription::EvaluateResidual(const Eigen::VectorXd& x,
-                                     Eigen::VectorXd* residual) const {
+bool Transcription::EvaluateResidual(const Eigen::VectorXd& x, Eigen::VectorXd* residual) const {
   residual->resize(num_constraints_);
   std::vector<double> in, out;
   for (const BlockInfo& b : blocks_) {
@@ -639,8 +658,8 @@ void Transcription::SegmentData(const Eigen::VectorXd& X, int phase, int segment
                              X.segment<3>(ControlRateIndex(phase, segment)), g.tau[k] * dt);
     else if (ph.control == ControlMode::kFixed)
       u = L.fixed_u[segment][k];
-    (*slopes)[j] = dt * SailDynamics<double>(spec_.model, t0 + g.tau[k] * dt, (*values)[j], u,
-                                             ph.sail_on());
+    (*slopes)[j] =
+        dt * SailDynamics<double>(spec_.model, t0 + g.tau[k] * dt, (*values)[j], u, ph.sail_on());
   }
 }
 
@@ -715,16 +734,18 @@ Eigen::VectorXd Transcription::Pack(const std::vector<PhaseValues>& values) cons
     need("x_internal", v.x_internal.size(), n - 1);
     for (int i = 0; i < n; ++i)
       if (std::abs(v.t[i] - time(p, i)) > 1e-12 * std::max(1.0, std::abs(time(p, i))))
-        throw std::invalid_argument(who + ": t[" + std::to_string(i) + "] = " +
-                                    std::to_string(v.t[i]) + " differs from the mesh");
+        throw std::invalid_argument(who + ": t[" + std::to_string(i) +
+                                    "] = " + std::to_string(v.t[i]) + " differs from the mesh");
     if (layout_[p].free) {
       need("u", v.u.size(), n);
       need("udot", v.udot.size(), n - 1);
     }
     const int ns = layout_[p].num_slacks;
     const bool slacks_given = !v.slack.empty();
-    if (slacks_given) need("slack", v.slack.size(), n - 1);
-    else if (ns > 0) need_slacks = true;
+    if (slacks_given)
+      need("slack", v.slack.size(), n - 1);
+    else if (ns > 0)
+      need_slacks = true;
     for (int i = 0; i < n; ++i) {
       X.segment<6>(StateIndex(p, i)) = v.x[i];
       if (layout_[p].free) X.segment<3>(ControlIndex(p, i)) = v.u[i];
@@ -735,8 +756,8 @@ Eigen::VectorXd Transcription::Pack(const std::vector<PhaseValues>& values) cons
       if (slacks_given) {
         if (v.slack[i].size() != ns)
           throw std::invalid_argument(who + ": slack[" + std::to_string(i) + "] has " +
-                                      std::to_string(v.slack[i].size()) +
-                                      " entries, expected " + std::to_string(ns));
+                                      std::to_string(v.slack[i].size()) + " entries, expected " +
+                                      std::to_string(ns));
         if (ns > 0) X.segment(SlackIndex(p, i), ns) = v.slack[i];
       }
     }
@@ -787,16 +808,14 @@ void Transcription::ComputeSlacks(Eigen::VectorXd* X) const {
       auto root = [](double margin) { return std::sqrt(std::max(0.0, margin)); };
       if (L.slack_cone >= 0) (*X)[s0 + L.slack_cone] = root((*X)[ControlIndex(p, i)]);
       if (L.slack_earth >= 0)
-        (*X)[s0 + L.slack_earth] =
-            root(EarthDistance<double>(mu, r) -
-                 KmToDu(kEarthRadiusKm + path.min_earth_altitude_km));
+        (*X)[s0 + L.slack_earth] = root(EarthDistance<double>(mu, r) -
+                                        KmToDu(kEarthRadiusKm + path.min_earth_altitude_km));
       if (L.slack_moon >= 0)
         (*X)[s0 + L.slack_moon] =
             root(MoonDistance<double>(mu, r) - KmToDu(kMoonRadiusKm + path.min_moon_altitude_km));
       if (L.slack_rate >= 0)
-        (*X)[s0 + L.slack_rate] =
-            root(DegPerDayToRadPerTu(path.max_rotation_rate_deg_per_day) -
-                 X->segment<3>(ControlRateIndex(p, i)).norm());
+        (*X)[s0 + L.slack_rate] = root(DegPerDayToRadPerTu(path.max_rotation_rate_deg_per_day) -
+                                       X->segment<3>(ControlRateIndex(p, i)).norm());
     }
   }
 }

@@ -38,11 +38,11 @@ struct PathConstraintOptions {
   bool control_continuity = true;  // Eqs. 40-42: u_i + udot_i Delta_t_i - u_i+1 = 0
   bool earth_altitude = true;      // Eq. 43: R_E + h_min - r13 + eta2^2 = 0
   double min_earth_altitude_km = kMinEarthAltitudeKm;  // h_31,min [km]
-  bool moon_altitude = true;       // Eq. 44: R_M + h_min - r23 + eta3^2 = 0
+  bool moon_altitude = true;                           // Eq. 44: R_M + h_min - r23 + eta3^2 = 0
   double min_moon_altitude_km = kMinMoonAltitudeKm;    // h_32,min [km]
-  bool rotation_rate = true;       // Eq. 45: scale (udot_max - |udot_i| - eta4^2) = 0
+  bool rotation_rate = true;  // Eq. 45: scale (udot_max - |udot_i| - eta4^2) = 0
   double max_rotation_rate_deg_per_day = kMaxSailRateDegPerDay;  // udot_max [deg/day]
-  double rotation_rate_scale = 0.01;  // the factor of Eq. 45 [-]
+  double rotation_rate_scale = 0.01;                             // the factor of Eq. 45 [-]
   // All constraints off (a pure initial-value or boundary-value problem).
   static PathConstraintOptions None();
   // Empty when valid, else a message naming the field and its value.
@@ -80,26 +80,26 @@ struct TranscriptionSpec {
 struct PhaseValues {
   std::string name;
   ControlMode control = ControlMode::kNone;
-  std::vector<double> t;                            // n node times [TU]
-  std::vector<State6d> x;                           // n node states
-  std::vector<Vec3d> u;                             // n SSF normals (zeros when kNone)
-  std::vector<Vec3d> udot;                          // n-1 control rates [1/TU]
-  std::vector<std::array<State6d, 2>> x_internal;   // n-1 x (x_i2, x_i3)
-  std::vector<Eigen::VectorXd> slack;               // n-1 slack vectors (NumSlacks each)
+  std::vector<double> t;                           // n node times [TU]
+  std::vector<State6d> x;                          // n node states
+  std::vector<Vec3d> u;                            // n SSF normals (zeros when kNone)
+  std::vector<Vec3d> udot;                         // n-1 control rates [1/TU]
+  std::vector<std::array<State6d, 2>> x_internal;  // n-1 x (x_i2, x_i3)
+  std::vector<Eigen::VectorXd> slack;              // n-1 slack vectors (NumSlacks each)
   bool sail_on() const { return control != ControlMode::kNone; }
 };
 
 // Kinds of constraint blocks (one per row range).
 enum class BlockKind {
-  kDefect,       // 18 rows: zeta_i1, zeta_ic, zeta_i4 (Eqs. 35-37)
-  kCone,         // Eq. 38
-  kUnitNorm,     // Eq. 39
-  kContinuity,   // Eqs. 40-42 (3 rows)
+  kDefect,         // 18 rows: zeta_i1, zeta_ic, zeta_i4 (Eqs. 35-37)
+  kCone,           // Eq. 38
+  kUnitNorm,       // Eq. 39
+  kContinuity,     // Eqs. 40-42 (3 rows)
   kEarthAltitude,  // Eq. 43
   kMoonAltitude,   // Eq. 44
   kRotationRate,   // Eq. 45
-  kPoint,        // a PointConstraint
-  kPhaseLink,    // x_last(p) - x_first(p+1) (6 rows), + u_last(p) - u_first(p+1) when both free
+  kPoint,          // a PointConstraint
+  kPhaseLink,      // x_last(p) - x_first(p+1) (6 rows), + u_last(p) - u_first(p+1) when both free
 };
 std::string ToString(BlockKind kind);
 
@@ -155,8 +155,8 @@ class Transcription final : public NonlinearSystem {
 
   // Offsets into the decision vector (-1 when absent).
   int StateIndex(int phase, int node) const;
-  int ControlIndex(int phase, int node) const;       // u_i (free phases)
-  int ControlRateIndex(int phase, int segment) const;  // udot_i (free phases)
+  int ControlIndex(int phase, int node) const;                  // u_i (free phases)
+  int ControlRateIndex(int phase, int segment) const;           // udot_i (free phases)
   int InternalStateIndex(int phase, int segment, int k) const;  // k = 0: x_i2, 1: x_i3
   int SlackIndex(int phase, int segment) const;
 
@@ -170,8 +170,8 @@ class Transcription final : public NonlinearSystem {
   Eigen::VectorXd slack(const Eigen::VectorXd& X, int phase, int segment) const;
 
   // Hermite data of a segment: values at tau = 0, tau_i2, tau_i3, 1 and x' = Delta_t f.
-  void SegmentData(const Eigen::VectorXd& X, int phase, int segment,
-                   std::array<State6d, 4>* values, std::array<State6d, 4>* slopes) const;
+  void SegmentData(const Eigen::VectorXd& X, int phase, int segment, std::array<State6d, 4>* values,
+                   std::array<State6d, 4>* slopes) const;
   // The segment polynomials (Eq. 28) at any t of the phase [TU].
   State6d InterpolateState(const Eigen::VectorXd& X, int phase, double t) const;
   // The control the dynamics use at t (Eq. 31 in free phases; unit vector or zeros).
@@ -198,8 +198,8 @@ class Transcription final : public NonlinearSystem {
 
  private:
   struct PhaseLayout {
-    int offset = 0;         // first variable of the phase
-    int per_segment = 0;    // variables per segment
+    int offset = 0;       // first variable of the phase
+    int per_segment = 0;  // variables per segment
     int num_slacks = 0;
     int slack_cone = -1, slack_earth = -1, slack_moon = -1, slack_rate = -1;  // in slacks
     bool free = false;

@@ -162,8 +162,9 @@ PeerResult SolveWithCeres(const NonlinearSystem& system, const Eigen::VectorXd& 
     const SystemCache* cache;
     double tol;
     ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
-      return cache->residual().lpNorm<Eigen::Infinity>() <= tol ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
-                                                               : ceres::SOLVER_CONTINUE;
+      return cache->residual().lpNorm<Eigen::Infinity>() <= tol
+                 ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+                 : ceres::SOLVER_CONTINUE;
     }
   } stop;
   stop.cache = cache.get();
@@ -179,7 +180,8 @@ PeerResult SolveWithCeres(const NonlinearSystem& system, const Eigen::VectorXd& 
   Eigen::VectorXd F(m);
   result.x = x;
   result.max_constraint = system.EvaluateResidual(x, &F) ? F.lpNorm<Eigen::Infinity>() : -1;
-  result.success = result.max_constraint >= 0 && result.max_constraint <= options.constraint_tolerance;
+  result.success =
+      result.max_constraint >= 0 && result.max_constraint <= options.constraint_tolerance;
   return result;
 }
 

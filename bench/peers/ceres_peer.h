@@ -14,9 +14,9 @@ namespace sailtraj::peers {
 
 struct CeresPeerOptions {
   std::string linear_solver = "SPARSE_NORMAL_CHOLESKY";  // or "SPARSE_QR", "DENSE_QR"
-  double constraint_tolerance = 1e-10;  // success when max|F| <= this
-  int max_iterations = 200;             // Ceres max_num_iterations
-  double max_solver_time_s = 1e6;       // Ceres max_solver_time_in_seconds [s]
+  double constraint_tolerance = 1e-10;                   // success when max|F| <= this
+  int max_iterations = 200;                              // Ceres max_num_iterations
+  double max_solver_time_s = 1e6;                        // Ceres max_solver_time_in_seconds [s]
 };
 
 PeerResult SolveWithCeres(const NonlinearSystem& system, const Eigen::VectorXd& x0,

@@ -3,7 +3,6 @@
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
-
 #include <chrono>
 #include <cstring>
 
@@ -20,8 +19,8 @@ class FeasibilityNlp : public Ipopt::TNLP {
       : system_(system), x0_(x0), jac_(system.JacobianPattern()) {}
 
   // Exact-Hessian mode with H = 0 (no entries): see ipopt_peer.h.
-  bool eval_h(Index, const Number*, bool, Number, Index, const Number*, bool, Index,
-              Index*, Index*, Number*) override {
+  bool eval_h(Index, const Number*, bool, Number, Index, const Number*, bool, Index, Index*, Index*,
+              Number*) override {
     return true;
   }
 
@@ -40,8 +39,8 @@ class FeasibilityNlp : public Ipopt::TNLP {
     for (Index j = 0; j < m; ++j) g_l[j] = 0.0, g_u[j] = 0.0;
     return true;
   }
-  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index,
-                          bool, Number*) override {
+  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool,
+                          Number*) override {
     if (init_x) std::memcpy(x, x0_.data(), sizeof(double) * n);
     return true;
   }
@@ -71,8 +70,7 @@ class FeasibilityNlp : public Ipopt::TNLP {
       return true;
     }
     Eigen::VectorXd F(m);
-    if (!system_.EvaluateJacobian(Eigen::Map<const Eigen::VectorXd>(x, n), &F, &jac_))
-      return false;
+    if (!system_.EvaluateJacobian(Eigen::Map<const Eigen::VectorXd>(x, n), &F, &jac_)) return false;
     std::memcpy(values, jac_.valuePtr(), sizeof(double) * jac_.nonZeros());
     return true;
   }
@@ -124,8 +122,7 @@ PeerResult SolveWithIpopt(const NonlinearSystem& system, const Eigen::VectorXd& 
   result.message = "IPOPT return status " + std::to_string(static_cast<int>(status));
   result.x = nlp->x_final_.size() ? nlp->x_final_ : x0;
   Eigen::VectorXd F(system.NumConstraints());
-  result.max_constraint =
-      system.EvaluateResidual(result.x, &F) ? F.lpNorm<Eigen::Infinity>() : -1;
+  result.max_constraint = system.EvaluateResidual(result.x, &F) ? F.lpNorm<Eigen::Infinity>() : -1;
   result.success =
       result.max_constraint >= 0 && result.max_constraint <= options.constraint_tolerance;
   return result;

@@ -14,10 +14,10 @@
 namespace sailtraj::peers {
 
 struct IpoptPeerOptions {
-  double constraint_tolerance = 1e-10;  // IPOPT constr_viol_tol; success when max|F| <= this
-  int max_iterations = 500;             // IPOPT max_iter
-  int print_level = 0;                  // IPOPT print_level (0 = silent)
-  double max_cpu_time_s = 1e6;          // IPOPT max_cpu_time [s]; hitting it is a failure
+  double constraint_tolerance = 1e-10;     // IPOPT constr_viol_tol; success when max|F| <= this
+  int max_iterations = 500;                // IPOPT max_iter
+  int print_level = 0;                     // IPOPT print_level (0 = silent)
+  double max_cpu_time_s = 1e6;             // IPOPT max_cpu_time [s]; hitting it is a failure
   std::string hessian = "limited-memory";  // "limited-memory" (L-BFGS) or "zero" (exact, H = 0)
 };
 

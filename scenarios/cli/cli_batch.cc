@@ -10,13 +10,13 @@
 #include <sstream>
 
 #include "sailtraj/mesh/solution_io.h"
-#include "sailtraj/scenarios/design/batch_runner.h"
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
-#include "sailtraj/scenarios/orbits/orbit_io.h"
+#include "sailtraj/scenarios/design/batch_runner.h"
 #include "sailtraj/scenarios/design/spacecraft2.h"
 #include "sailtraj/scenarios/design/transfer_pipeline.h"
 #include "sailtraj/scenarios/design/verify.h"
+#include "sailtraj/scenarios/orbits/orbit_io.h"
 
 namespace sailtraj::cli {
 namespace {
@@ -197,8 +197,8 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
     bopt.resume = *resume;
     auto progress = [&](const BatchProgress& p) {
       std::lock_guard<std::mutex> lock(log_mu);
-      std::cerr << "[" << p.done << "/" << p.total << "] guess " << p.id << " done ("
-                << p.elapsed_s << " s elapsed, " << p.skipped << " skipped)\n";
+      std::cerr << "[" << p.done << "/" << p.total << "] guess " << p.id << " done (" << p.elapsed_s
+                << " s elapsed, " << p.skipped << " skipped)\n";
     };
     std::cerr << "sailtraj batch: " << ids.size() << " guesses on " << *jobs << " jobs -> "
               << results << "\n";
@@ -239,8 +239,8 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
               << "  with spacecraft 2  " << pair << "        8\n"
               << "  (of " << n << " guesses recorded; " << errors << " raised errors)\n";
     if (quickest_id >= 0)
-      std::cout << "quickest perigee-feasible transfer: guess " << quickest_id << ", "
-                << quickest << " days (paper: 39.6 days)\n";
+      std::cout << "quickest perigee-feasible transfer: guess " << quickest_id << ", " << quickest
+                << " days (paper: 39.6 days)\n";
     if (best_id >= 0)
       std::cout << "quickest pair: guess " << best_id << ", spacecraft 1 " << best_sc1
                 << " days, spacecraft 2 " << best_sc2 << " days (paper: 53.1 / 67.9 days)\n";

@@ -26,8 +26,8 @@ struct CollocateArgs {
 int ParseCount(const std::string& flag, const std::string& text, int lo, int hi) {
   const double v = ParseNumber(flag, text);
   if (v != std::floor(v) || v < lo || v > hi)
-    throw InputError(flag + ": value '" + text + "' must be an integer in [" +
-                     std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    throw InputError(flag + ": value '" + text + "' must be an integer in [" + std::to_string(lo) +
+                     ", " + std::to_string(hi) + "]");
   return static_cast<int>(v);
 }
 
@@ -78,8 +78,8 @@ int RunCollocate(const CollocateArgs& a) {
   std::cout.precision(16);
   std::cout << "segments: " << r.transcription->NumSegments(0)
             << ", max segment error estimate (Eq. 56): " << r.max_segment_error << "\n"
-            << "final state at t = " << o.tf << " TU: " << xf(0) << "," << xf(1) << ","
-            << xf(2) << "," << xf(3) << "," << xf(4) << "," << xf(5) << "\n"
+            << "final state at t = " << o.tf << " TU: " << xf(0) << "," << xf(1) << "," << xf(2)
+            << "," << xf(3) << "," << xf(4) << "," << xf(5) << "\n"
             << "solution written to " << a.out << "\n";
   return kExitOk;
 }
@@ -113,8 +113,7 @@ void RegisterCollocateCommand(CLI::App& app, int* exit_code) {
                   "off (sail not deployed) or cone-clock:ALPHA_DEG,DELTA_DEG (fixed SSF "
                   "normal); default off")
       ->capture_default_str();
-  sub->add_option("--segments", args->segments, "number of equal collocation segments")
-      ->required();
+  sub->add_option("--segments", args->segments, "number of equal collocation segments")->required();
   sub->add_option("--refine", args->refine,
                   "mesh refinements (each followed by a re-solve); default 0")
       ->capture_default_str();

@@ -1,8 +1,8 @@
 // sailtraj elements: osculating Earth-centred Keplerian elements of a synodic state,
 // through SYN -> ECL -> ECI (paper Eqs. 14-18, lib/frames.h) and lib/kepler_elements.h,
 // printed as one JSON object.
-#include <cmath>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -32,7 +32,8 @@ int RunElements(const ElementsArgs& a) {
     throw InputError("--state: '" + a.state + "' is at the Earth's centre (x = -mu)");
   const CartesianKm eci = SynodicToEci(kMuEarthMoon, t, phi20_deg * kDegToRad, x);
   if (eci.r_km.cross(eci.v_kms).norm() == 0.0)
-    throw InputError("--state: '" + a.state + "' has a rectilinear Earth-relative motion "
+    throw InputError("--state: '" + a.state +
+                     "' has a rectilinear Earth-relative motion "
                      "(zero angular momentum): elements undefined");
   const KeplerElements k = CartesianToElements(eci);
   nlohmann::json j;

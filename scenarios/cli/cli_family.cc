@@ -51,8 +51,8 @@ int RunFamily(const FamilyArgs& args) {
   std::string message;
   if (sail) {
     if (point != CollinearPoint::kL2)
-      throw InputError("--a0-max: the sail family is available at L2 only (--point " +
-                       args.point + ")");
+      throw InputError("--a0-max: the sail family is available at L2 only (--point " + args.point +
+                       ")");
     last = ParseNumber("--a0-max", args.a0_max);
     if (!(last > 0.0)) throw InputError("--a0-max: '" + args.a0_max + "' must be > 0");
     const double alpha = ParseNumberIn("--alpha-deg", args.alpha_deg, -90.0, 90.0);
@@ -105,9 +105,9 @@ int RunFamily(const FamilyArgs& args) {
 
   const auto t_start = std::chrono::steady_clock::now();
   const std::string name = ToString(parameter);
-  std::cout << "sailtraj family: " << (sail ? "sail-displaced" : "natural") << " "
-            << args.point << " vertical Lyapunov family, " << name << " from " << first
-            << " to " << last << " in " << steps << " intervals\n";
+  std::cout << "sailtraj family: " << (sail ? "sail-displaced" : "natural") << " " << args.point
+            << " vertical Lyapunov family, " << name << " from " << first << " to " << last
+            << " in " << steps << " intervals\n";
   std::ostream& csv = out.stream();
   csv << "param_" << name
       << ",a0,cone,theta_s0,period,x0,y0,z0,vx0,vy0,vz0,nu1,nu2,nu3,iterations\n";
@@ -146,8 +146,8 @@ int RunFamily(const FamilyArgs& args) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   std::cout << "wrote " << args.out << " (" << steps + 1 << " members; " << accepted
-            << " accepted / " << rejected << " rejected continuation steps, "
-            << total_iterations << " Gauss-Newton iterations) in " << seconds << " s\n";
+            << " accepted / " << rejected << " rejected continuation steps, " << total_iterations
+            << " Gauss-Newton iterations) in " << seconds << " s\n";
   return kExitOk;
 }
 

@@ -1,5 +1,7 @@
 // sailtraj losl-map: the map of backward LOSL transfers from a target orbit (paper Sec. 8,
 // Fig. 11; scenarios/losl_map.h), written as two CSV files.
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -7,7 +9,6 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
-#include <unistd.h>
 
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
@@ -42,8 +43,8 @@ std::string Ranges(const std::vector<PhaseRange>& ranges) {
   std::ostringstream os;
   os << std::fixed << std::setprecision(4);
   for (size_t i = 0; i < ranges.size(); ++i)
-    os << (i ? ", " : "") << ranges[i].first << "-" << ranges[i].last << " ("
-       << ranges[i].count << ")";
+    os << (i ? ", " : "") << ranges[i].first << "-" << ranges[i].last << " (" << ranges[i].count
+       << ")";
   return os.str();
 }
 
@@ -59,8 +60,8 @@ int RunLoslMap(const LoslMapArgs& a) {
       throw InputError("--transfer-a0: value " + a.transfer_a0 + " must be >= 0");
   }
   const double tol = ParseNumber("--tolerance", a.tolerance);
-  if (!(tol > 0 && tol < 1e-3)) throw InputError("--tolerance: value " + a.tolerance +
-                                                 " must be in (0, 1e-3)");
+  if (!(tol > 0 && tol < 1e-3))
+    throw InputError("--tolerance: value " + a.tolerance + " must be in (0, 1e-3)");
   opt.propagator.rtol = opt.propagator.atol = tol;
 
   OrbitTable orbit;
@@ -71,15 +72,15 @@ int RunLoslMap(const LoslMapArgs& a) {
   }
   // Fail on unwritable outputs before the long computation.
   AtomicOutputFile map_file("--out", a.out);
-  const std::string dist_path = a.distance_out.empty() ? DefaultDistancePath(a.out)
-                                                       : a.distance_out;
+  const std::string dist_path =
+      a.distance_out.empty() ? DefaultDistancePath(a.out) : a.distance_out;
   AtomicOutputFile dist_file("--distance-out", dist_path);
 
   if (!a.quiet)
     std::cerr << "losl-map: " << opt.samples << " arrival phases on " << a.sso << " (a0 "
               << orbit.model.a0 << ", period " << orbit.period << " TU), transfer a0 "
-              << (opt.transfer_a0 >= 0 ? opt.transfer_a0 : orbit.model.a0) << ", "
-              << opt.max_days << " days backward, " << opt.jobs << " jobs\n";
+              << (opt.transfer_a0 >= 0 ? opt.transfer_a0 : orbit.model.a0) << ", " << opt.max_days
+              << " days backward, " << opt.jobs << " jobs\n";
   const auto start = std::chrono::steady_clock::now();
   // A terminal gets one self-overwriting line per percent; a log gets a line per 10%.
   const bool tty = ::isatty(STDERR_FILENO) != 0;
@@ -105,16 +106,16 @@ int RunLoslMap(const LoslMapArgs& a) {
 
   const LoslMapSummary s = SummarizeLoslMap(map);
   std::cout << "LOSL map: " << map.samples.size() << " arrival phases, " << opt.max_days
-            << " days, " << std::fixed << std::setprecision(1) << map.wall_seconds << " s on " << opt.jobs
-            << " jobs\n"
+            << " days, " << std::fixed << std::setprecision(1) << map.wall_seconds << " s on "
+            << opt.jobs << " jobs\n"
             << std::setprecision(4);
   for (LoslStop st : {LoslStop::kEarthAltitude, LoslStop::kEarthDistance, LoslStop::kMoonImpact,
                       LoslStop::kTimeLimit, LoslStop::kFailed})
     std::cout << "  " << std::left << std::setw(15) << ToString(st) << std::right
               << s.counts[static_cast<int>(st)] << "\n";
   if (s.quickest_altitude_index >= 0)
-    std::cout << "  quickest 250-km transfer: arrival phase " << s.quickest_altitude_phase
-              << " P, " << std::setprecision(2) << s.quickest_altitude_days << " days\n"
+    std::cout << "  quickest 250-km transfer: arrival phase " << s.quickest_altitude_phase << " P, "
+              << std::setprecision(2) << s.quickest_altitude_days << " days\n"
               << std::setprecision(4);
   std::cout << "  escape (2 DU) phases: " << Ranges(s.escape_ranges) << "\n"
             << "  Moon impact phases:   " << Ranges(s.moon_impact_ranges) << "\n"

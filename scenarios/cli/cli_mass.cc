@@ -21,7 +21,7 @@ namespace {
 
 struct MassArgs {
   std::string sol, a0, apogee_km, launcher, per_launch = "2", mass_kg, cubesat_kg = "10",
-                                      tolerance_km = "1000", sigma_star, sail_loading;
+                                            tolerance_km = "1000", sigma_star, sail_loading;
 };
 
 std::string Fixed(double v, int digits) {
@@ -51,8 +51,8 @@ SolutionDeparture ReadDeparture(const std::string& path) {
       SynodicToEcliptic(sol.model.mu, d.t, sol.phi20_deg * kDegToRad, sol.phases[0].x[0]);
   const KeplerElements k = CartesianToElements(ecl);
   if (!(k.e < 1))
-    throw InputError("--sol: the departure orbit of '" + path + "' is not elliptic (e = " +
-                     std::to_string(k.e) + "): no apogee");
+    throw InputError("--sol: the departure orbit of '" + path +
+                     "' is not elliptic (e = " + std::to_string(k.e) + "): no apogee");
   d.apogee_km = k.ApogeeRadiusKm() - kEarthRadiusKm;
   d.perigee_km = k.PerigeeRadiusKm() - kEarthRadiusKm;
   return d;
@@ -90,7 +90,7 @@ int RunMass(const MassArgs& a) {
     RequireFinite("--mass-kg", mass, true);
     source << "spacecraft mass " << Fixed(mass, 2) << " kg given by --mass-kg";
   } else {
-    const double apogee = from_sol             ? dep.apogee_km
+    const double apogee = from_sol              ? dep.apogee_km
                           : a.apogee_km.empty() ? 335200.0
                                                 : ParseNumber("--apogee-km", a.apogee_km);
     RequireFinite("--apogee-km", apogee, true);
@@ -98,8 +98,7 @@ int RunMass(const MassArgs& a) {
     if (tol < 0) throw InputError("--apogee-tolerance-km: value " + a.tolerance_km + " < 0");
     const double per = ParseNumber("--spacecraft-per-launch", a.per_launch);
     if (!(per >= 1 && per == static_cast<int>(per)))
-      throw InputError("--spacecraft-per-launch: '" + a.per_launch +
-                       "' is not a positive integer");
+      throw InputError("--spacecraft-per-launch: '" + a.per_launch + "' is not a positive integer");
     std::unique_ptr<LauncherPerformance> table;
     try {
       table = std::make_unique<LauncherPerformance>(
@@ -112,17 +111,16 @@ int RunMass(const MassArgs& a) {
     try {
       per_launch_kg = table->MassPerLaunchKg(apogee, tol);
     } catch (const std::invalid_argument& e) {
-      throw InputError(std::string(from_sol ? "--sol: departure " : "--apogee-km: ") +
-                       e.what());
+      throw InputError(std::string(from_sol ? "--sol: departure " : "--apogee-km: ") + e.what());
     }
     if (from_sol)
       source << "solution " << a.sol << ": a0 = " << a0 << ", departure at t = " << dep.t
              << " TU on an osculating orbit of perigee altitude " << Fixed(dep.perigee_km, 1)
              << " km, apogee altitude " << Fixed(dep.apogee_km, 1) << " km\n  ";
     mass = per_launch_kg / per;
-    source << "launcher table " << table->source() << " ("
-           << table->apogee_km().size() << (table->apogee_km().size() == 1 ? " point" : " points")
-           << ")\n  HEO apogee altitude " << Fixed(apogee, 1) << " km"
+    source << "launcher table " << table->source() << " (" << table->apogee_km().size()
+           << (table->apogee_km().size() == 1 ? " point" : " points") << ")\n  HEO apogee altitude "
+           << Fixed(apogee, 1) << " km"
            << (a.apogee_km.empty() && !from_sol ? " (paper, Sec. 9.3)" : "") << " -> "
            << Fixed(per_launch_kg, 2) << " kg per launch / " << static_cast<int>(per)
            << " spacecraft = " << Fixed(mass, 2) << " kg each";
@@ -139,26 +137,25 @@ int RunMass(const MassArgs& a) {
 
   std::cout << "Spacecraft mass budget (paper Sec. 7.5, Eqs. 63-64, Tables 4-5)\n"
             << "  a0 = " << a0 << " (" << Fixed(big.a0_mm_s2, 4) << " mm/s^2)"
-            << (a.a0.empty() && !from_sol ? " (default)" : "") << ", lightness number beta0 = "
-            << Fixed(big.beta0, 6) << "\n"
+            << (a.a0.empty() && !from_sol ? " (default)" : "")
+            << ", lightness number beta0 = " << Fixed(big.beta0, 6) << "\n"
             << "  sigma* = " << opt.critical_loading_g_m2 << " g/m^2, sail loading "
             << opt.sail_loading_g_m2 << " g/m^2\n"
             << "  " << source.str() << "\n\n";
   const int w = 16;
   std::cout << std::left << std::setw(22) << "[kg]" << std::right << std::setw(w) << "CubeSat"
-            << std::setw(w) << "Spacecraft" << "\n";
+            << std::setw(w) << "Spacecraft"
+            << "\n";
   for (size_t i = 0; i < big.rows.size(); ++i)
     std::cout << std::left << std::setw(22) << big.rows[i].name << std::right << std::setw(w)
-              << Fixed(small.rows[i].mass_kg, 2) << std::setw(w)
-              << Fixed(big.rows[i].mass_kg, 2) << "\n";
+              << Fixed(small.rows[i].mass_kg, 2) << std::setw(w) << Fixed(big.rows[i].mass_kg, 2)
+              << "\n";
   std::cout << std::left << std::setw(22) << "Total" << std::right << std::setw(w)
             << Fixed(small.total_kg, 2) << std::setw(w) << Fixed(big.total_kg, 2) << "\n\n"
             << std::left << std::setw(22) << "Sail area [m^2]" << std::right << std::setw(w)
-            << Fixed(small.sail_area_m2, 2) << std::setw(w) << Fixed(big.sail_area_m2, 2)
-            << "\n"
-            << std::left << std::setw(22) << "Square sail side [m]" << std::right
-            << std::setw(w) << Fixed(small.sail_side_m, 2) << std::setw(w)
-            << Fixed(big.sail_side_m, 2) << "\n";
+            << Fixed(small.sail_area_m2, 2) << std::setw(w) << Fixed(big.sail_area_m2, 2) << "\n"
+            << std::left << std::setw(22) << "Square sail side [m]" << std::right << std::setw(w)
+            << Fixed(small.sail_side_m, 2) << std::setw(w) << Fixed(big.sail_side_m, 2) << "\n";
   for (const MassBudget* b : {&small, &big})
     if (!b->feasible) {
       std::cerr << "sailtraj mass: infeasible: " << b->message << "\n";
@@ -177,7 +174,8 @@ void RegisterMassCommand(CLI::App& app, int* exit_code) {
       "a0, sail area from the critical loading sigma* = 1.53 g/m^2, sail mass at 10 g/m^2, "
       "other subsystems from the normalised fractions of Table 4. Prints a CubeSat column "
       "(--cubesat-kg) and a column for the spacecraft mass a launcher delivers to the HEO "
-      "with the given apogee altitude, or a0 and apogee from a solution file (--sol) (table: data/soyuz_heo_performance.csv format, "
+      "with the given apogee altitude, or a0 and apogee from a solution file (--sol) (table: "
+      "data/soyuz_heo_performance.csv format, "
       "'apogee_altitude_km,mass_per_launch_kg'; the built-in default is the paper's single "
       "point 335,200 km -> 2 x 1160 kg). With no flags it reproduces the paper's Table 5.");
   sub->add_option("--sol", args->sol,
@@ -194,8 +192,7 @@ void RegisterMassCommand(CLI::App& app, int* exit_code) {
                   "apogees this far outside the table use its nearest end [km] (default 1000)");
   sub->add_option("--spacecraft-per-launch", args->per_launch,
                   "spacecraft sharing one launch (default 2)");
-  sub->add_option("--mass-kg", args->mass_kg,
-                  "spacecraft mass [kg] instead of the launcher table");
+  sub->add_option("--mass-kg", args->mass_kg, "spacecraft mass [kg] instead of the launcher table");
   sub->add_option("--cubesat-kg", args->cubesat_kg, "CubeSat column mass [kg] (default 10)");
   sub->add_option("--sigma-star", args->sigma_star,
                   "critical sail loading sigma* [g/m^2] (default 1.53)");

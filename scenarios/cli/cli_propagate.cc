@@ -100,11 +100,9 @@ int RunPropagate(const PropagateArgs& a) {
   if (tr.status == PropagationStatus::kEvent)
     std::cout << "stopped by: " << event_names[tr.event_index] << "\n";
   std::cout << "final time: " << t_end << " TU (" << TuToDays(t_end) << " days)\n"
-            << "steps: " << tr.accepted_steps << " accepted, " << tr.rejected_steps
-            << " rejected\n"
+            << "steps: " << tr.accepted_steps << " accepted, " << tr.rejected_steps << " rejected\n"
             << "rows written: " << tr.t.size() << " to " << a.out << "\n";
-  if (tr.status == PropagationStatus::kReachedFinalTime ||
-      tr.status == PropagationStatus::kEvent)
+  if (tr.status == PropagationStatus::kReachedFinalTime || tr.status == PropagationStatus::kEvent)
     return kExitOk;
   std::cerr << "sailtraj propagate: the integration failed (" << ToString(tr.status)
             << ") at t = " << t_end << " TU; " << a.out
@@ -131,8 +129,7 @@ void RegisterPropagateCommand(CLI::App& app, int* exit_code) {
                   "numbers (barycentric; Earth at x = -mu, Moon at 1 - mu)")
       ->required();
   sub->add_option("--t0", args->t0, "initial time T0 [TU]")->required();
-  sub->add_option("--tf", args->tf, "final time TF [TU]; TF < T0 propagates backward")
-      ->required();
+  sub->add_option("--tf", args->tf, "final time TF [TU]; TF < T0 propagates backward")->required();
   sub->add_option("--a0", args->a0,
                   "characteristic sail acceleration [DU/TU^2] (0.1 = 0.2698 mm/s^2); "
                   "default 0")

@@ -38,16 +38,15 @@ int RunSso(const SsoArgs& args) {
   AtomicOutputFile out("--out", args.out);  // fails now on an unwritable path
 
   const auto t_start = std::chrono::steady_clock::now();
-  std::cout << "sailtraj sso: a0 = " << opt.a0 << ", pitch = " << alpha << " deg, period = "
-            << opt.synodic_periods << " synodic periods, theta_s0 = " << opt.theta_s0
-            << " rad\n";
+  std::cout << "sailtraj sso: a0 = " << opt.a0 << ", pitch = " << alpha
+            << " deg, period = " << opt.synodic_periods
+            << " synodic periods, theta_s0 = " << opt.theta_s0 << " rad\n";
   std::cout << "continuation in a0 at fixed period (symmetric multiple shooting, "
             << opt.shooting.arcs_per_revolution << " arcs per revolution):\n";
   const SsoResult r = GenerateSso(opt, [](const ContinuationAttempt& a) {
     std::cout << "  a0 = " << std::setw(8) << a.parameter << "  step " << std::setw(8) << a.step
-              << "  iterations " << a.iterations << "  max|F| " << a.residual
-              << "  node change " << a.node_change << (a.accepted ? "" : "  REJECTED: ")
-              << a.note << "\n";
+              << "  iterations " << a.iterations << "  max|F| " << a.residual << "  node change "
+              << a.node_change << (a.accepted ? "" : "  REJECTED: ") << a.note << "\n";
   });
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
@@ -68,8 +67,8 @@ int RunSso(const SsoArgs& args) {
             << ", 0]\n"
             << std::setprecision(6);
   std::cout << "periodicity error (one full-period propagation from the tip): "
-            << an.periodicity_error << "; arc continuity over the period: "
-            << an.continuity_error << "\n";
+            << an.periodicity_error << "; arc continuity over the period: " << an.continuity_error
+            << "\n";
   std::cout << "minimum Moon distance: " << an.min_moon_distance * kLengthUnitKm << " km ("
             << an.min_moon_distance * kLengthUnitKm - kMoonRadiusKm << " km altitude)\n";
   std::cout << "monodromy eigenvalues:";

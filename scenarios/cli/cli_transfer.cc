@@ -7,9 +7,9 @@
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
-#include "sailtraj/scenarios/orbits/orbit_io.h"
 #include "sailtraj/scenarios/design/spacecraft2.h"
 #include "sailtraj/scenarios/design/transfer_pipeline.h"
+#include "sailtraj/scenarios/orbits/orbit_io.h"
 
 namespace sailtraj::cli {
 namespace {
@@ -60,12 +60,11 @@ void RegisterTransferCommand(CLI::App& app, int* exit_code) {
     opt.stop_after_perigee = *stop_perigee;
     const double phase = (*guess % 40) / 40.0;
     const int window = *guess / 40;
-    std::cerr << "sailtraj transfer: guess " << *guess << " (arrival phase " << phase
-              << ", window " << (3 + window) << " pi TU), rate limit "
-              << (opt.rate_limit ? "on" : "off") << "\n";
+    std::cerr << "sailtraj transfer: guess " << *guess << " (arrival phase " << phase << ", window "
+              << (3 + window) << " pi TU), rate limit " << (opt.rate_limit ? "on" : "off") << "\n";
     const TransferResult r = DesignTransfer(target, phase, window, opt, PrintStep);
-    const Solution* best = *stop_perigee ? (r.perigee ? &*r.perigee : nullptr)
-                                         : (r.heo ? &*r.heo : nullptr);
+    const Solution* best =
+        *stop_perigee ? (r.perigee ? &*r.perigee : nullptr) : (r.heo ? &*r.heo : nullptr);
     std::cout << "stage reached: " << ToString(r.stage) << " (" << r.reason << ")\n";
     if (!best) {
       std::cout << "no solution written: the design did not reach the "
@@ -133,8 +132,8 @@ void RegisterPairCommand(CLI::App& app, int* exit_code) {
       return;
     }
     std::cout.precision(6);
-    std::cout << "spacecraft 1 " << TransferDays(first) << " days, spacecraft 2 "
-              << r.transfer_days << " days (departure: " << ToString(opt.departure) << ")\n";
+    std::cout << "spacecraft 1 " << TransferDays(first) << " days, spacecraft 2 " << r.transfer_days
+              << " days (departure: " << ToString(opt.departure) << ")\n";
     auto line = [](const char* who, const KeplerElements& e) {
       std::cout << "  " << who << " departure: perigee " << e.PerigeeRadiusKm() - kEarthRadiusKm
                 << " km, apogee " << e.ApogeeRadiusKm() - kEarthRadiusKm << " km, i "

@@ -1,13 +1,14 @@
 #include "sailtraj/scenarios/cli/cli_util.h"
 
-#include "sailtraj/scenarios/orbits/orbit_io.h"
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
 #include <sstream>
-#include <unistd.h>
+
+#include "sailtraj/scenarios/orbits/orbit_io.h"
 
 namespace sailtraj::cli {
 
@@ -24,8 +25,7 @@ double ParseNumber(const std::string& flag, const std::string& text) {
   return v;
 }
 
-std::vector<double> ParseNumberList(const std::string& flag, const std::string& text,
-                                    int count) {
+std::vector<double> ParseNumberList(const std::string& flag, const std::string& text, int count) {
   std::vector<double> out;
   std::stringstream ss(text);
   std::string item;
@@ -75,8 +75,7 @@ double ParseSymmetricSunPhase(const std::string& flag, const std::string& text) 
                      "' must be 0 or pi (3.141592653589793) rad: the symmetric formulation "
                      "needs the Sun on the x-axis at the northern tip");
   // Snap to exactly 0 or pi so that the model is exactly symmetric.
-  return std::abs(std::remainder(theta, 2.0 * std::numbers::pi)) < 1.0 ? 0.0
-                                                                       : std::numbers::pi;
+  return std::abs(std::remainder(theta, 2.0 * std::numbers::pi)) < 1.0 ? 0.0 : std::numbers::pi;
 }
 
 OrbitTable ReadOrbitFlag(const std::string& flag, const std::string& path) {
@@ -92,8 +91,7 @@ AtomicOutputFile::AtomicOutputFile(std::string flag, std::string path)
   if (path_.empty()) throw InputError(flag_ + ": empty output path");
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (fs::is_directory(path_, ec))
-    throw InputError(flag_ + ": '" + path_ + "' is a directory");
+  if (fs::is_directory(path_, ec)) throw InputError(flag_ + ": '" + path_ + "' is a directory");
   tmp_path_ = path_ + ".tmp." + std::to_string(::getpid());
   out_.open(tmp_path_, std::ios::out | std::ios::trunc);
   if (!out_) throw InputError(flag_ + ": cannot write '" + path_ + "'");

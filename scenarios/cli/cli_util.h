@@ -23,8 +23,7 @@ class InputError : public std::runtime_error {
 };
 
 // "1,2,3" -> {1, 2, 3}; exactly `count` finite numbers or InputError naming `flag`.
-std::vector<double> ParseNumberList(const std::string& flag, const std::string& text,
-                                    int count);
+std::vector<double> ParseNumberList(const std::string& flag, const std::string& text, int count);
 // One finite number or InputError naming `flag`.
 double ParseNumber(const std::string& flag, const std::string& text);
 // Throws InputError unless value is finite (and > 0 when positive is set).

@@ -13,8 +13,8 @@
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
-#include "sailtraj/scenarios/orbits/orbit_io.h"
 #include "sailtraj/scenarios/design/verify.h"
+#include "sailtraj/scenarios/orbits/orbit_io.h"
 
 namespace sailtraj::cli {
 namespace {
@@ -65,9 +65,14 @@ int RunVerify(const VerifyArgs& a) {
     j["failure"] = r.failure;
     nlohmann::json checks = nlohmann::json::array();
     for (const VerifyCheck& c : r.checks)
-      checks.push_back({{"name", c.name}, {"value", Num(c.value)}, {"relation", c.relation},
-                        {"bound", Num(c.bound)}, {"tolerance", Num(c.tolerance)},
-                        {"unit", c.unit}, {"pass", c.pass}, {"detail", c.detail}});
+      checks.push_back({{"name", c.name},
+                        {"value", Num(c.value)},
+                        {"relation", c.relation},
+                        {"bound", Num(c.bound)},
+                        {"tolerance", Num(c.tolerance)},
+                        {"unit", c.unit},
+                        {"pass", c.pass},
+                        {"detail", c.detail}});
     j["checks"] = checks;
     j["figures"] = {{"transfer_days", Num(r.transfer_days)},
                     {"max_mismatch", Num(r.max_mismatch_du)},
@@ -92,19 +97,22 @@ int RunVerify(const VerifyArgs& a) {
               << " segments re-propagated, DOP853 rtol 1e-12)\n";
     std::cout << std::left << std::setw(22) << "check" << std::right << std::setw(15) << "value"
               << std::setw(4) << "" << std::left << std::setw(24) << "bound" << std::setw(12)
-              << "unit" << std::setw(6) << "pass" << "detail\n";
+              << "unit" << std::setw(6) << "pass"
+              << "detail\n";
     for (const VerifyCheck& c : r.checks) {
       std::string bound = "-";
       if (c.relation == "=")
         bound = "= " + Short(c.bound) + " +- " + Short(c.tolerance);
       else if (c.relation != "info")
         bound = c.relation + " " + Short(c.bound) +
-                (c.tolerance > 0 ? (c.relation == "<=" ? " + " : " - ") + Short(c.tolerance)
-                                 : "");
+                (c.tolerance > 0 ? (c.relation == "<=" ? " + " : " - ") + Short(c.tolerance) : "");
       std::cout << std::left << std::setw(22) << c.name << std::right << std::setw(15)
                 << Short(c.value) << std::setw(4) << "" << std::left << std::setw(24) << bound
                 << std::setw(12) << c.unit << std::setw(6)
-                << (c.relation == "info" ? "" : c.pass ? "ok" : "FAIL") << c.detail << "\n";
+                << (c.relation == "info" ? ""
+                    : c.pass             ? "ok"
+                                         : "FAIL")
+                << c.detail << "\n";
     }
     if (!r.failure.empty()) std::cout << "propagation failure: " << r.failure << "\n";
     std::cout << (r.passed() ? "PASSED" : "FAILED") << "\n";

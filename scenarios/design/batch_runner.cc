@@ -88,9 +88,8 @@ BatchSummary RunBatch(const std::vector<int>& ids, const BatchJob& job,
   if (fd < 0) throw std::invalid_argument("out: cannot append to '" + results_path + "'");
 
   BatchSummary summary;
-  summary.skipped = static_cast<int>(todo.size() < static_cast<size_t>(count)
-                                         ? count - static_cast<int>(todo.size())
-                                         : 0);
+  summary.skipped = static_cast<int>(
+      todo.size() < static_cast<size_t>(count) ? count - static_cast<int>(todo.size()) : 0);
   std::atomic<size_t> next{0};
   std::mutex mu;
   int finished = 0;
@@ -126,7 +125,8 @@ BatchSummary RunBatch(const std::vector<int>& ids, const BatchJob& job,
         p.done = finished;
         p.total = static_cast<int>(todo.size());
         p.skipped = summary.skipped;
-        p.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        p.elapsed_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         progress(p);
       }
     }

@@ -13,8 +13,8 @@
 namespace sailtraj {
 
 struct BatchOptions {
-  int jobs = 2;          // worker threads (>= 1)
-  bool resume = false;   // keep and skip the ids already in the results file
+  int jobs = 2;         // worker threads (>= 1)
+  bool resume = false;  // keep and skip the ids already in the results file
 };
 
 struct BatchProgress {

@@ -38,11 +38,15 @@ LoslArc PropagateLoslArc(const OrbitTable& orbit, double arrival_phase,
                                  arc.t_arrival - options.max_transfer_time, events, prop);
   static const char* kEventNames[] = {"earth-altitude", "earth-distance", "moon-impact"};
   switch (arc.trajectory.status) {
-    case PropagationStatus::kReachedFinalTime: arc.stop_reason = "time-limit"; break;
+    case PropagationStatus::kReachedFinalTime:
+      arc.stop_reason = "time-limit";
+      break;
     case PropagationStatus::kEvent:
       arc.stop_reason = kEventNames[arc.trajectory.event_index];
       break;
-    default: arc.stop_reason = ToString(arc.trajectory.status); return arc;
+    default:
+      arc.stop_reason = ToString(arc.trajectory.status);
+      return arc;
   }
   arc.ok = true;
   return arc;
@@ -65,9 +69,7 @@ Cutoff FindCutoff(const LoslArc& arc, double window_tu, double geo_radius_km) {
   // In the backward arc (t decreasing) this is a sign change of r.v from + to - between
   // consecutive recorded points; the minimum inside a step is located on the dense output by
   // bisection on r.v.
-  auto rdotv = [&](const State6d& x) {
-    return (x(0) + m.mu) * x(3) + x(1) * x(4) + x(2) * x(5);
-  };
+  auto rdotv = [&](const State6d& x) { return (x(0) + m.mu) * x(3) + x(1) * x(4) + x(2) * x(5); };
   double best_miss = 1e300;
   const auto& tr = arc.trajectory;
   for (size_t k = 0; k + 1 < tr.t.size(); ++k) {

@@ -20,17 +20,17 @@ double TransferWindow(int window_index);  // window 0..3 -> (3 + index) pi [TU]
 
 struct LoslArcOptions {
   double max_transfer_time = 6.0 * 3.14159265358979323846;  // backward span [TU]
-  double stop_earth_altitude_km = 250.0;   // stop below this altitude (paper Sec. 8)
-  double max_earth_distance_du = 2.0;      // stop beyond two Earth-Moon distances
-  double stop_moon_altitude_km = 0.0;      // stop at Moon impact
-  PropagatorOptions propagator;            // rtol/atol (1e-12 default)
+  double stop_earth_altitude_km = 250.0;  // stop below this altitude (paper Sec. 8)
+  double max_earth_distance_du = 2.0;     // stop beyond two Earth-Moon distances
+  double stop_moon_altitude_km = 0.0;     // stop at Moon impact
+  PropagatorOptions propagator;           // rtol/atol (1e-12 default)
 };
 
 // A backward LOSL arc from the arrival state at t_arrival = phase * period.
 struct LoslArc {
-  SailModel model;            // the orbit's model (the transfer flies the same one)
-  double arrival_phase = 0;   // fraction of the orbit period [-]
-  double t_arrival = 0;       // [TU]
+  SailModel model;           // the orbit's model (the transfer flies the same one)
+  double arrival_phase = 0;  // fraction of the orbit period [-]
+  double t_arrival = 0;      // [TU]
   State6d x_arrival = State6d::Zero();
   SailTrajectory trajectory;  // t decreasing from t_arrival; dense output recorded
   std::string stop_reason;    // "time-limit", "earth-altitude", "earth-distance", "moon-impact",
@@ -45,9 +45,9 @@ LoslArc PropagateLoslArc(const OrbitTable& orbit, double arrival_phase,
 // flyby in the window, the point of the window closest to the GEO radius.
 struct Cutoff {
   bool found = false;
-  double t = 0;               // departure time [TU] (< t_arrival)
+  double t = 0;  // departure time [TU] (< t_arrival)
   double earth_distance_km = 0;
-  bool at_flyby = false;      // a local minimum of the distance (else the fallback point)
+  bool at_flyby = false;  // a local minimum of the distance (else the fallback point)
 };
 Cutoff FindCutoff(const LoslArc& arc, double window_tu, double geo_radius_km = kGeoRadiusKm);
 

@@ -14,17 +14,22 @@ namespace sailtraj {
 std::string IvpCollocationOptions::Validate() const {
   std::ostringstream os;
   os.precision(17);
-  if (!x0.allFinite()) os << "x0 is not finite";
-  else if (!std::isfinite(t0)) os << "t0 = " << t0 << " is not finite";
+  if (!x0.allFinite())
+    os << "x0 is not finite";
+  else if (!std::isfinite(t0))
+    os << "t0 = " << t0 << " is not finite";
   else if (!std::isfinite(tf) || !(tf > t0))
     os << "tf = " << tf << " must be finite and greater than t0 = " << t0;
   else if (!(model.a0 >= 0) || !std::isfinite(model.a0))
     os << "model.a0 = " << model.a0 << " must be finite and >= 0";
-  else if (!std::isfinite(model.theta_s0)) os << "model.theta_s0 = " << model.theta_s0
-                                              << " is not finite";
-  else if (segments < 1) os << "segments = " << segments << " must be >= 1";
-  else if (refine < 0) os << "refine = " << refine << " must be >= 0";
-  else if (!(guess_rtol > 0)) os << "guess_rtol = " << guess_rtol << " must be positive";
+  else if (!std::isfinite(model.theta_s0))
+    os << "model.theta_s0 = " << model.theta_s0 << " is not finite";
+  else if (segments < 1)
+    os << "segments = " << segments << " must be >= 1";
+  else if (refine < 0)
+    os << "refine = " << refine << " must be >= 0";
+  else if (!(guess_rtol > 0))
+    os << "guess_rtol = " << guess_rtol << " must be positive";
   else {
     std::string why;
     if (!solver.Validate(&why)) os << "solver: " << why;
@@ -83,9 +88,9 @@ IvpCollocationResult CollocateIvp(const IvpCollocationOptions& o) {
     }
     r.solves.push_back(solver.Solve(*r.transcription, &r.X));
     if (!r.solves.back().converged()) {
-      r.message = (pass == 0 ? std::string("solve") : "solve after refinement " +
-                                                          std::to_string(pass)) +
-                  " did not converge: " + r.solves.back().message;
+      r.message =
+          (pass == 0 ? std::string("solve") : "solve after refinement " + std::to_string(pass)) +
+          " did not converge: " + r.solves.back().message;
       break;
     }
   }

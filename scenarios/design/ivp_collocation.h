@@ -16,29 +16,29 @@
 namespace sailtraj {
 
 struct IvpCollocationOptions {
-  SailModel model;             // mu, a0, omega_s, theta_s0
+  SailModel model;               // mu, a0, omega_s, theta_s0
   State6d x0 = State6d::Zero();  // initial synodic state [DU, DU/TU]
-  double t0 = 0.0;             // initial time [TU]
-  double tf = 0.0;             // final time [TU], > t0
+  double t0 = 0.0;               // initial time [TU]
+  double tf = 0.0;               // final time [TU], > t0
   // "off" (ballistic) or "cone-clock:ALPHA_DEG,DELTA_DEG" (fixed SSF normal); LOSL depends on
   // the state and so cannot be a fixed control.
   std::string steering = "off";
-  int segments = 40;           // equal segments of the first mesh (>= 1)
-  int refine = 0;              // refinement passes (equidistribution, same segment count)
-  double guess_rtol = 1e-6;    // DOP853 tolerance of the initial-guess propagation
-  GaussNewtonOptions solver;   // every solve uses these
+  int segments = 40;          // equal segments of the first mesh (>= 1)
+  int refine = 0;             // refinement passes (equidistribution, same segment count)
+  double guess_rtol = 1e-6;   // DOP853 tolerance of the initial-guess propagation
+  GaussNewtonOptions solver;  // every solve uses these
   // Empty when valid, else a message naming the field and its value.
   std::string Validate() const;
 };
 
 struct IvpCollocationResult {
-  bool converged = false;      // every solve converged
-  std::string message;         // why not, when !converged
+  bool converged = false;                        // every solve converged
+  std::string message;                           // why not, when !converged
   std::unique_ptr<Transcription> transcription;  // the last mesh
-  Eigen::VectorXd X;           // its solution (last iterate when !converged)
-  std::vector<GaussNewtonSummary> solves;  // first solve, then one per refinement
-  double max_segment_error = -1;  // Eq. 56 estimate on the last mesh
-  Solution solution;           // ready to write (summary: totals over the solves)
+  Eigen::VectorXd X;                             // its solution (last iterate when !converged)
+  std::vector<GaussNewtonSummary> solves;        // first solve, then one per refinement
+  double max_segment_error = -1;                 // Eq. 56 estimate on the last mesh
+  Solution solution;                             // ready to write (summary: totals over the solves)
   State6d FinalState() const;
 };
 

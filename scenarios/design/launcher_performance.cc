@@ -36,21 +36,19 @@ bool ParseDouble(const std::string& text, double* v) {
 
 }  // namespace
 
-LauncherPerformance::LauncherPerformance(std::vector<double> apogee_km,
-                                         std::vector<double> mass_kg, std::string source)
-    : apogee_km_(std::move(apogee_km)), mass_kg_(std::move(mass_kg)),
-      source_(std::move(source)) {
+LauncherPerformance::LauncherPerformance(std::vector<double> apogee_km, std::vector<double> mass_kg,
+                                         std::string source)
+    : apogee_km_(std::move(apogee_km)), mass_kg_(std::move(mass_kg)), source_(std::move(source)) {
   if (apogee_km_.empty() || apogee_km_.size() != mass_kg_.size())
     throw std::invalid_argument("launcher table '" + source_ + "': needs >= 1 point and as " +
                                 "many masses as apogees");
   for (size_t i = 0; i < apogee_km_.size(); ++i) {
     if (!(std::isfinite(apogee_km_[i]) && apogee_km_[i] > 0))
-      throw std::invalid_argument("launcher table '" + source_ + "': apogee " +
-                                  Str(apogee_km_[i]) + " km must be positive");
-    if (!(std::isfinite(mass_kg_[i]) && mass_kg_[i] > 0))
-      throw std::invalid_argument("launcher table '" + source_ + "': mass " +
-                                  Str(mass_kg_[i]) + " kg at apogee " + Str(apogee_km_[i]) +
+      throw std::invalid_argument("launcher table '" + source_ + "': apogee " + Str(apogee_km_[i]) +
                                   " km must be positive");
+    if (!(std::isfinite(mass_kg_[i]) && mass_kg_[i] > 0))
+      throw std::invalid_argument("launcher table '" + source_ + "': mass " + Str(mass_kg_[i]) +
+                                  " kg at apogee " + Str(apogee_km_[i]) + " km must be positive");
     if (i > 0 && !(apogee_km_[i] > apogee_km_[i - 1]))
       throw std::invalid_argument("launcher table '" + source_ + "': apogees must increase " +
                                   "strictly (" + Str(apogee_km_[i - 1]) + " then " +
@@ -75,23 +73,21 @@ LauncherPerformance LauncherPerformance::FromCsvText(const std::string& text,
       throw std::invalid_argument(where + ": expected two comma-separated columns, got '" + t +
                                   "'");
     double a = 0, m = 0;
-    const bool numeric = ParseDouble(t.substr(0, comma), &a) &&
-                         ParseDouble(t.substr(comma + 1), &m);
+    const bool numeric =
+        ParseDouble(t.substr(0, comma), &a) && ParseDouble(t.substr(comma + 1), &m);
     if (!header_seen) {
       header_seen = true;
       if (!numeric) {
         if (Trim(t.substr(0, comma)) != "apogee_altitude_km" ||
             Trim(t.substr(comma + 1)) != "mass_per_launch_kg")
           throw std::invalid_argument(where + ": expected the header " +
-                                      "'apogee_altitude_km,mass_per_launch_kg', got '" + t +
-                                      "'");
+                                      "'apogee_altitude_km,mass_per_launch_kg', got '" + t + "'");
         continue;
       }
       throw std::invalid_argument(where + ": missing the header line " +
                                   "'apogee_altitude_km,mass_per_launch_kg'");
     }
-    if (!numeric)
-      throw std::invalid_argument(where + ": '" + t + "' is not two numbers");
+    if (!numeric) throw std::invalid_argument(where + ": '" + t + "' is not two numbers");
     apo.push_back(a);
     mass.push_back(m);
   }
@@ -112,18 +108,15 @@ const char* LauncherPerformance::SoyuzPaperPointCsv() {
 }
 
 LauncherPerformance LauncherPerformance::SoyuzPaperPoint() {
-  return FromCsvText(SoyuzPaperPointCsv(),
-                     "built-in Soyuz point (data/soyuz_heo_performance.csv)");
+  return FromCsvText(SoyuzPaperPointCsv(), "built-in Soyuz point (data/soyuz_heo_performance.csv)");
 }
 
 double LauncherPerformance::MassPerLaunchKg(double apogee_km, double tolerance_km) const {
   const double lo = apogee_km_.front(), hi = apogee_km_.back();
-  if (!std::isfinite(apogee_km) || apogee_km < lo - tolerance_km ||
-      apogee_km > hi + tolerance_km)
+  if (!std::isfinite(apogee_km) || apogee_km < lo - tolerance_km || apogee_km > hi + tolerance_km)
     throw std::invalid_argument("apogee altitude " + Str(apogee_km) +
-                                " km is outside the launcher table '" + source_ + "' (" +
-                                Str(lo) + " to " + Str(hi) + " km, tolerance " +
-                                Str(tolerance_km) + " km)");
+                                " km is outside the launcher table '" + source_ + "' (" + Str(lo) +
+                                " to " + Str(hi) + " km, tolerance " + Str(tolerance_km) + " km)");
   if (apogee_km <= lo) return mass_kg_.front();
   if (apogee_km >= hi) return mass_kg_.back();
   size_t k = 1;

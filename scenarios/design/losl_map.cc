@@ -89,17 +89,23 @@ std::string LoslMapOptions::Validate() const {
                  "must be > 0");
   if (!(std::isfinite(distance_interval_days) && distance_interval_days > 0))
     return bad("distance_interval_days", distance_interval_days, "must be > 0");
-  if (const std::string p = propagator.Validate(); !p.empty()) return "LoslMapOptions.propagator: " + p;
+  if (const std::string p = propagator.Validate(); !p.empty())
+    return "LoslMapOptions.propagator: " + p;
   return "";
 }
 
 std::string ToString(LoslStop stop) {
   switch (stop) {
-    case LoslStop::kEarthAltitude: return "earth-altitude";
-    case LoslStop::kEarthDistance: return "earth-distance";
-    case LoslStop::kMoonImpact: return "moon-impact";
-    case LoslStop::kTimeLimit: return "time-limit";
-    case LoslStop::kFailed: return "failed";
+    case LoslStop::kEarthAltitude:
+      return "earth-altitude";
+    case LoslStop::kEarthDistance:
+      return "earth-distance";
+    case LoslStop::kMoonImpact:
+      return "moon-impact";
+    case LoslStop::kTimeLimit:
+      return "time-limit";
+    case LoslStop::kFailed:
+      return "failed";
   }
   return "failed";
 }
@@ -148,7 +154,9 @@ LoslMapSample ComputeLoslMapSample(const OrbitTable& orbit, int index,
   s.x_stop = tr.x.back();
   s.stop_days = TuToDays(s.t_arrival - s.t_stop);
   switch (tr.status) {
-    case PropagationStatus::kReachedFinalTime: s.stop = LoslStop::kTimeLimit; break;
+    case PropagationStatus::kReachedFinalTime:
+      s.stop = LoslStop::kTimeLimit;
+      break;
     case PropagationStatus::kEvent: {
       static const LoslStop kByEvent[] = {LoslStop::kEarthAltitude, LoslStop::kEarthDistance,
                                           LoslStop::kMoonImpact};
@@ -289,14 +297,13 @@ void WriteLoslMapCsv(const LoslMapResult& map, std::ostream& out) {
          "min_altitude_days,steps";
   for (double w : map.options.cutoff_windows_tu) {
     const std::string l = WindowLabel(w);
-    out << ",cutoff_" << l << "_days,cutoff_" << l << "_earth_distance_km,cutoff_" << l
-        << "_flyby";
+    out << ",cutoff_" << l << "_days,cutoff_" << l << "_earth_distance_km,cutoff_" << l << "_flyby";
   }
   out << "\n";
   for (const LoslMapSample& s : map.samples) {
-    out << s.index << "," << s.arrival_phase << "," << s.t_arrival << "," << ToString(s.stop)
-        << "," << s.stop_days << "," << s.min_earth_altitude_km << "," << s.min_altitude_days
-        << "," << s.steps;
+    out << s.index << "," << s.arrival_phase << "," << s.t_arrival << "," << ToString(s.stop) << ","
+        << s.stop_days << "," << s.min_earth_altitude_km << "," << s.min_altitude_days << ","
+        << s.steps;
     for (const LoslCutoffPoint& c : s.cutoffs) {
       if (c.found)
         out << "," << c.transfer_days << "," << c.earth_distance_km << "," << (c.at_flyby ? 1 : 0);

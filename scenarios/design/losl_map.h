@@ -17,9 +17,9 @@
 namespace sailtraj {
 
 struct LoslMapOptions {
-  int samples = 2000;                  // arrival phases k / samples, k = 0 .. samples - 1
-  double max_days = 365.0;             // backward propagation limit [days]
-  int jobs = 2;                        // worker threads (>= 1)
+  int samples = 2000;       // arrival phases k / samples, k = 0 .. samples - 1
+  double max_days = 365.0;  // backward propagation limit [days]
+  int jobs = 2;             // worker threads (>= 1)
   double stop_earth_altitude_km = kHeoPerigeeAltitudeKm;  // stop below 250 km altitude
   double max_earth_distance_du = 2.0;  // stop beyond this distance from Earth [DU]
   double stop_moon_altitude_km = 0.0;  // stop at this Moon altitude (0 = impact) [km]
@@ -51,23 +51,23 @@ struct LoslCutoffPoint {
 
 struct LoslMapSample {
   int index = 0;
-  double arrival_phase = 0;           // k / samples, fraction of the orbit period [-]
-  double t_arrival = 0;               // [TU]
+  double arrival_phase = 0;  // k / samples, fraction of the orbit period [-]
+  double t_arrival = 0;      // [TU]
   LoslStop stop = LoslStop::kFailed;
-  std::string failure;                // what failed when stop == kFailed
-  double t_stop = 0;                  // [TU] (< t_arrival)
-  double stop_days = 0;               // transfer time at the stop, t_arrival - t_stop [days]
-  State6d x_stop = State6d::Zero();   // state at the stop
-  double min_earth_altitude_km = 0;   // over the whole arc (minima refined on dense output)
-  double min_altitude_days = 0;       // transfer time at that minimum [days]
+  std::string failure;                    // what failed when stop == kFailed
+  double t_stop = 0;                      // [TU] (< t_arrival)
+  double stop_days = 0;                   // transfer time at the stop, t_arrival - t_stop [days]
+  State6d x_stop = State6d::Zero();       // state at the stop
+  double min_earth_altitude_km = 0;       // over the whole arc (minima refined on dense output)
+  double min_altitude_days = 0;           // transfer time at that minimum [days]
   std::vector<double> earth_distance_km;  // at transfer times 0, 1, 2, ... days <= stop_days
   std::vector<LoslCutoffPoint> cutoffs;   // one per option window, same order
-  int steps = 0;                      // accepted integration steps
+  int steps = 0;                          // accepted integration steps
 };
 
 struct LoslMapResult {
-  LoslMapOptions options;             // as used (transfer_a0 resolved)
-  std::vector<LoslMapSample> samples; // in index order whatever the thread count
+  LoslMapOptions options;              // as used (transfer_a0 resolved)
+  std::vector<LoslMapSample> samples;  // in index order whatever the thread count
   double wall_seconds = 0;
 };
 
@@ -87,8 +87,8 @@ struct PhaseRange {
   int count = 0;
 };
 struct LoslMapSummary {
-  int counts[5] = {0, 0, 0, 0, 0};    // samples per LoslStop value
-  int quickest_altitude_index = -1;   // quickest earth-altitude stop (-1: none)
+  int counts[5] = {0, 0, 0, 0, 0};   // samples per LoslStop value
+  int quickest_altitude_index = -1;  // quickest earth-altitude stop (-1: none)
   double quickest_altitude_phase = 0, quickest_altitude_days = 0;
   std::vector<PhaseRange> escape_ranges;       // runs of earth-distance stops
   std::vector<PhaseRange> moon_impact_ranges;  // runs of moon-impact stops

@@ -33,7 +33,7 @@ std::string MassBudgetOptions::Validate() const {
 const std::vector<SubsystemFraction>& CommunicationSatelliteFractions() {
   // Paper Table 4, "Fractions" column (communication satellites, Ref. [31]).
   static const std::vector<SubsystemFraction> kTable4 = {
-      {"Payload", 0.274}, {"Structure", 0.213}, {"Thermal", 0.036}, {"Power", 0.319},
+      {"Payload", 0.274}, {"Structure", 0.213}, {"Thermal", 0.036},   {"Power", 0.319},
       {"TT&C", 0.048},    {"ADCS", 0.069},      {"Propulsion", 0.038}};
   return kTable4;
 }
@@ -91,10 +91,11 @@ MassBudget ComputeMassBudget(double a0, double spacecraft_mass_kg,
   const double non_sail = spacecraft_mass_kg - b.sail_mass_kg;
   b.feasible = non_sail > 0;
   if (!b.feasible) {
-    b.message = "the sail alone (" + Str(b.sail_mass_kg) + " kg) is not lighter than the " +
-                Str(spacecraft_mass_kg) + " kg spacecraft: a0 = " + Str(a0) +
-                " needs sail loading below sigma*/beta0 = " +
-                Str(options.critical_loading_g_m2 / b.beta0) + " g/m^2";
+    b.message =
+        "the sail alone (" + Str(b.sail_mass_kg) + " kg) is not lighter than the " +
+        Str(spacecraft_mass_kg) + " kg spacecraft: a0 = " + Str(a0) +
+        " needs sail loading below sigma*/beta0 = " + Str(options.critical_loading_g_m2 / b.beta0) +
+        " g/m^2";
   }
   b.rows = SplitNonSailMass(b.feasible ? non_sail : 0.0);
   b.rows.push_back({"Sail", 0.0, b.sail_mass_kg});

@@ -53,11 +53,11 @@ struct MassBudget {
   double sail_mass_kg = 0;        // m_s = A_s sigma_s (Eq. 64) [kg]
   // Table 5 rows: Payload, Structure, Thermal, Power, TT&C, ADCS, Sail.
   std::vector<SubsystemMass> rows;
-  double total_kg = 0;            // sum of the rows (= m_3 when feasible) [kg]
+  double total_kg = 0;  // sum of the rows (= m_3 when feasible) [kg]
   // False when the sail alone would weigh as much as the spacecraft
   // (beta0 sigma_s / sigma* >= 1); then the rows other than the sail are zero.
   bool feasible = false;
-  std::string message;            // why not feasible
+  std::string message;  // why not feasible
 };
 
 // Splits a non-sail mass [kg] over the normalised fractions (the first six Table 5 rows).

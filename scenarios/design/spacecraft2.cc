@@ -176,8 +176,8 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
     if (!s.converged()) {
       if (++halvings > o.max_step_halvings)
         return finish("pair: departure continuation step " + std::to_string(k) +
-                      " did not converge: " + ToString(s.termination) + ", max|F| = " +
-                      std::to_string(s.final_max_abs_residual) + " (after " +
+                      " did not converge: " + ToString(s.termination) +
+                      ", max|F| = " + std::to_string(s.final_max_abs_residual) + " (after " +
                       std::to_string(halvings - 1) + " step halvings)");
       tr = std::make_unique<Transcription>(*saved_tr);
       X = saved_X;

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "sailtraj/mesh/solution_io.h"
-#include "sailtraj/scenarios/orbits/orbit_table.h"
 #include "sailtraj/scenarios/design/transfer_pipeline.h"
+#include "sailtraj/scenarios/orbits/orbit_table.h"
 
 namespace sailtraj {
 
@@ -29,19 +29,19 @@ enum class PairDeparture {
 std::string ToString(PairDeparture departure);  // "same-heo", "same-state"
 
 struct PairOptions {
-  int turn_nodes = 50;               // nodes of the appended phase (paper: 50)
+  int turn_nodes = 50;  // nodes of the appended phase (paper: 50)
   PairDeparture departure = PairDeparture::kSameHeo;
-  int departure_steps = 10;          // departure targets: mirrored -> spacecraft 1's, in steps
-  TransferOptions transfer;          // path constraints, solver, refinement, altitude back-off
-                                     // as for spacecraft 1
+  int departure_steps = 10;  // departure targets: mirrored -> spacecraft 1's, in steps
+  TransferOptions transfer;  // path constraints, solver, refinement, altitude back-off
+                             // as for spacecraft 1
 };
 
 struct PairResult {
   bool converged = false;
-  std::string reason;                // "completed" or why it failed
+  std::string reason;  // "completed" or why it failed
   std::vector<TransferStepRecord> steps;
-  Solution solution;                 // valid when converged (3 phases)
-  double transfer_days = 0;          // spacecraft 2, departure to the end of the turn phase
+  Solution solution;         // valid when converged (3 phases)
+  double transfer_days = 0;  // spacecraft 2, departure to the end of the turn phase
   // Osculating departure elements (ECI, spacecraft 1's phi_2,0) of both spacecraft; with
   // kSameHeo they share perigee, inclination and argument of perigee, not apogee or RAAN.
   KeplerElements sc1_departure, sc2_departure;

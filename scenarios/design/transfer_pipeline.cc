@@ -77,12 +77,18 @@ KeplerElements ElementsAt(const SailModel& m, double t, const State6d& x, double
 
 std::string ToString(TransferStage stage) {
   switch (stage) {
-    case TransferStage::kNone: return "none";
-    case TransferStage::kGuess: return "guess";
-    case TransferStage::kGeo: return "geo";
-    case TransferStage::kPerigee: return "perigee";
-    case TransferStage::kHeo: return "heo";
-    case TransferStage::kPair: return "pair";
+    case TransferStage::kNone:
+      return "none";
+    case TransferStage::kGuess:
+      return "guess";
+    case TransferStage::kGeo:
+      return "geo";
+    case TransferStage::kPerigee:
+      return "perigee";
+    case TransferStage::kHeo:
+      return "heo";
+    case TransferStage::kPair:
+      return "pair";
   }
   return "unknown";
 }
@@ -96,8 +102,10 @@ std::string TransferOptions::Validate() const {
   if (geo_steps < 1) return bad("geo_steps", geo_steps);
   if (rate_steps < 0) return bad("rate_steps", rate_steps);
   if (perigee_steps < 1) return bad("perigee_steps", perigee_steps);
-  if (!(perigee_altitude_km > -kEarthRadiusKm)) return bad("perigee_altitude_km", perigee_altitude_km);
-  if (!(inclination_deg >= 0 && inclination_deg <= 180)) return bad("inclination_deg", inclination_deg);
+  if (!(perigee_altitude_km > -kEarthRadiusKm))
+    return bad("perigee_altitude_km", perigee_altitude_km);
+  if (!(inclination_deg >= 0 && inclination_deg <= 180))
+    return bad("inclination_deg", inclination_deg);
   if (!std::isfinite(argp_deg)) return bad("argp_deg", argp_deg);
   if (!(phi20_grid_step_deg > 0 && phi20_grid_step_deg <= 90))
     return bad("phi20_grid_step_deg", phi20_grid_step_deg);
@@ -152,11 +160,10 @@ RefinedMesh RefineSameSize(const Transcription& transcription, const Eigen::Vect
   return RefineMesh(transcription, X, ro);
 }
 
-bool BackOffAltitudes(const OrbitTable& sso, const TransferOptions& o,
-                      double target_time_offset, double phi20_deg, Transcription* tr,
-                      Eigen::VectorXd* X, GaussNewtonSummary* summary, const std::string& stage,
-                      int* step, std::vector<TransferStepRecord>* records,
-                      const TransferProgress& progress) {
+bool BackOffAltitudes(const OrbitTable& sso, const TransferOptions& o, double target_time_offset,
+                      double phi20_deg, Transcription* tr, Eigen::VectorXd* X,
+                      GaussNewtonSummary* summary, const std::string& stage, int* step,
+                      std::vector<TransferStepRecord>* records, const TransferProgress& progress) {
   VerifyOptions vo;
   vo.rate_limit = false;  // only the altitudes are used
   vo.min_earth_altitude_km = o.min_earth_altitude_km;
@@ -177,8 +184,8 @@ bool BackOffAltitudes(const OrbitTable& sso, const TransferOptions& o,
       tr->SetPathBounds(p, earth_km, moon_km,
                         tr->spec().phases[p].path.max_rotation_rate_deg_per_day);
     Eigen::VectorXd X_try = *X;
-    const GaussNewtonSummary s = SolveTransferStep(o.solver, *tr, &X_try, stage, ++*step,
-                                                   raised, records, progress);
+    const GaussNewtonSummary s =
+        SolveTransferStep(o.solver, *tr, &X_try, stage, ++*step, raised, records, progress);
     if (!s.converged()) return false;
     *X = std::move(X_try);
     *summary = s;
@@ -324,8 +331,8 @@ class Designer {
   // `shown` maps the continuation parameter to the target recorded per step (identity when
   // empty).
   bool Continue(const std::string& stage, double from, double to, int nsteps,
-                const std::function<void(double)>& set_target, bool trim,
-                GaussNewtonSummary* s, const std::function<double(double)>& shown = {}) {
+                const std::function<void(double)>& set_target, bool trim, GaussNewtonSummary* s,
+                const std::function<double(double)>& shown = {}) {
     auto recorded = [&](double v) { return shown ? shown(v) : v; };
     const double nominal = (to - from) / nsteps;
     double step = nominal, done = from;
@@ -370,7 +377,8 @@ class Designer {
 
   double DepartureMissKm() const {
     return std::abs(EarthDistance<double>(pb_.spec.model.mu, DepartureState().head<3>()) *
-                        kLengthUnitKm - kGeoRadiusKm);
+                        kLengthUnitKm -
+                    kGeoRadiusKm);
   }
 
   // Largest sail rotation rate |udot_i| of the sail phase [deg/day].
@@ -453,9 +461,7 @@ class Designer {
   double OutboundGeoCrossing(const SailTrajectory& tr) const {
     const double mu = pb_.spec.model.mu, r_geo = KmToDu(kGeoRadiusKm);
     auto f = [&](const State6d& x) { return EarthDistance<double>(mu, x.head<3>()) - r_geo; };
-    auto rdot = [&](const State6d& x) {
-      return (x(0) + mu) * x(3) + x(1) * x(4) + x(2) * x(5);
-    };
+    auto rdot = [&](const State6d& x) { return (x(0) + mu) * x(3) + x(1) * x(4) + x(2) * x(5); };
     for (size_t k = 0; k + 1 < tr.t.size(); ++k) {
       const double fa = f(tr.x[k]), fb = f(tr.x[k + 1]);
       if ((fa > 0) == (fb > 0)) continue;
@@ -490,8 +496,8 @@ class Designer {
     const bool backward = rdot > 0 && r0_km > kGeoRadiusKm;
     PropagatorOptions po;
     po.rtol = po.atol = 1e-12;
-    const SailTrajectory search = PropagateSail(m, SailOffSteering(), t0, x0,
-                                                backward ? t0 - span : t0 + 0.9 * span, {}, po);
+    const SailTrajectory search =
+        PropagateSail(m, SailOffSteering(), t0, x0, backward ? t0 - span : t0 + 0.9 * span, {}, po);
     const double t_new = OutboundGeoCrossing(search);
     if (!std::isfinite(t_new))
       return Fail("trim: no outbound GEO crossing within the ballistic phase (departure at " +
@@ -532,8 +538,8 @@ class Designer {
 
   bool PerigeeStage() {
     const SailModel& m = pb_.spec.model;
-    const double h0 = ElementsAt(m, DepartureTime(), DepartureState(), 0.0).PerigeeRadiusKm() -
-                      kEarthRadiusKm;
+    const double h0 =
+        ElementsAt(m, DepartureTime(), DepartureState(), 0.0).PerigeeRadiusKm() - kEarthRadiusKm;
     perigee_ = std::make_shared<PerigeeAltitudeConstraint>(h0, 0.0);
     SetDepartureConstraints({perigee_});
     GaussNewtonSummary s;

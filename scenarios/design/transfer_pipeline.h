@@ -30,7 +30,7 @@ std::string ToString(TransferStage stage);  // "none", "guess", "geo", "perigee"
 struct TransferStepRecord;
 
 struct TransferOptions {
-  bool rate_limit = true;                   // Eq. 45 on (false: --no-rate-limit)
+  bool rate_limit = true;  // Eq. 45 on (false: --no-rate-limit)
   double max_rotation_rate_deg_per_day = kMaxSailRateDegPerDay;  // [deg/day]
   double min_earth_altitude_km = kMinEarthAltitudeKm;            // Eq. 43 [km]
   double min_moon_altitude_km = kMinMoonAltitudeKm;              // Eq. 44 [km]
@@ -38,23 +38,23 @@ struct TransferOptions {
   // rate down to max_rotation_rate_deg_per_day in this many steps (geometric), at the guess's
   // departure distance, before the GEO stage. 0: enforce the limit at once.
   int rate_steps = 10;
-  int geo_steps = 10;                       // departure radius -> GEO in this many steps
-  int perigee_steps = 20;                   // perigee altitude -> target in this many steps
-  int heo_steps = 1;                        // (i, argp) -> HEO values in this many steps
+  int geo_steps = 10;      // departure radius -> GEO in this many steps
+  int perigee_steps = 20;  // perigee altitude -> target in this many steps
+  int heo_steps = 1;       // (i, argp) -> HEO values in this many steps
   double perigee_altitude_km = kHeoPerigeeAltitudeKm;  // [km]
   double inclination_deg = kHeoInclinationDeg;         // ECI inclination of the HEO [deg]
   double argp_deg = kHeoArgPerigeeDeg;                 // ECI argument of perigee [deg]
-  double phi20_grid_step_deg = 0.25;        // grid of the phi_2,0 search [deg]
+  double phi20_grid_step_deg = 0.25;                   // grid of the phi_2,0 search [deg]
   // HEO stage attempts: phi_2,0 candidates from the grid search tried in turn until one
   // converges (local minima of the (i, argp) miss, then of the inclination miss alone).
   int phi20_candidates = 3;
-  double ballistic_days = 1.0;              // sail deployment after departure [days]
+  double ballistic_days = 1.0;  // sail deployment after departure [days]
   double node_spacing = 2.0 * 3.14159265358979323846 / 100.0;  // guess grid [TU]
-  double trim_tolerance_km = 1.0;           // trim the start when |r_dep - r_GEO| exceeds it
-  bool refine_mesh = true;                  // equidistribute the mesh after every step
-  int max_segments = 1500;                  // refinement never exceeds this per phase
-  bool stop_after_perigee = false;          // skip the HEO stage
-  int max_step_halvings = 6;                // failed continuation steps retried per stage
+  double trim_tolerance_km = 1.0;   // trim the start when |r_dep - r_GEO| exceeds it
+  bool refine_mesh = true;          // equidistribute the mesh after every step
+  int max_segments = 1500;          // refinement never exceeds this per phase
+  bool stop_after_perigee = false;  // skip the HEO stage
+  int max_step_halvings = 6;        // failed continuation steps retried per stage
   // The altitude bounds hold at the nodes only. When the re-propagated arcs of a converged
   // stage dip below a bound by more than `verify`'s 1 km tolerance (a close flyby between
   // nodes), that body's node bound is raised by the dip plus this margin [km] and the stage
@@ -68,7 +68,7 @@ struct TransferOptions {
   std::function<void(const Transcription& problem, const Eigen::VectorXd& x_start,
                      const Eigen::VectorXd& x_end, const TransferStepRecord& record)>
       on_solve;
-  LoslArcOptions arc;                       // the backward LOSL propagation
+  LoslArcOptions arc;  // the backward LOSL propagation
   // Empty when valid, else a message naming the field and its value.
   std::string Validate() const;
   // Gauss-Newton defaults for the transfer: 100 iterations (large min-norm steps near flybys
@@ -82,11 +82,11 @@ struct TransferOptions {
 
 // One continuation step's solve.
 struct TransferStepRecord {
-  std::string stage;          // "rate", "geo", "perigee", "heo", "trim", "refine"
-  int step = 0;               // 1-based within the stage
-  double target = 0;          // the stage's target value at this step ([km] or [deg])
+  std::string stage;  // "rate", "geo", "perigee", "heo", "trim", "refine"
+  int step = 0;       // 1-based within the stage
+  double target = 0;  // the stage's target value at this step ([km] or [deg])
   bool converged = false;
-  std::string termination;    // Gauss-Newton termination
+  std::string termination;  // Gauss-Newton termination
   int iterations = 0;
   double max_constraint = 0;  // max|F| at the end of the solve
   int segments = 0;           // total segments of the mesh solved on
@@ -100,9 +100,9 @@ KeplerElements DepartureElements(const Solution& solution);
 
 struct TransferResult {
   TransferStage stage = TransferStage::kNone;  // the last stage completed
-  std::string reason;          // why the design stopped ("completed" on success)
-  double arrival_phase = 0;    // [fraction of the orbit period]
-  int window = 0;              // 0..3 -> maximum transfer time (3 + window) pi
+  std::string reason;                          // why the design stopped ("completed" on success)
+  double arrival_phase = 0;                    // [fraction of the orbit period]
+  int window = 0;                              // 0..3 -> maximum transfer time (3 + window) pi
   double cutoff_distance_km = 0;
   std::vector<TransferStepRecord> steps;
   std::optional<Solution> geo, perigee, heo;  // converged solution of each stage reached
@@ -111,9 +111,7 @@ struct TransferResult {
   double transfer_days = 0;
   double apogee_altitude_km = 0;
   double wall_s = 0;
-  const Solution* best() const {
-    return heo ? &*heo : perigee ? &*perigee : geo ? &*geo : nullptr;
-  }
+  const Solution* best() const { return heo ? &*heo : perigee ? &*perigee : geo ? &*geo : nullptr; }
 };
 
 using TransferProgress = std::function<void(const TransferStepRecord&)>;
@@ -142,7 +140,7 @@ struct TransferGuess {
   std::string error;
   double cutoff_distance_km = 0;  // Earth distance of the cut-off point [km]
   TranscriptionSpec spec;
-  Eigen::VectorXd X;              // LOSL states and controls, slacks filled in
+  Eigen::VectorXd X;  // LOSL states and controls, slacks filled in
   std::shared_ptr<EarthDistanceConstraint> departure_distance;
   std::shared_ptr<TargetStateControlConstraint> arrival;
   bool ok() const { return error.empty(); }
@@ -165,6 +163,5 @@ bool BackOffAltitudes(const OrbitTable& sso, const TransferOptions& options,
 TransferResult DesignTransfer(const OrbitTable& sso, double arrival_phase, int window,
                               const TransferOptions& options,
                               const TransferProgress& progress = {});
-
 
 }  // namespace sailtraj

@@ -62,9 +62,8 @@ void MinOverStep(const DenseStep& step, const G& g, double* best, double* t_best
   if (v_best < *best) *best = v_best, *t_best = t_min;
 }
 
-void Add(VerificationReport* r, std::string name, double value, std::string relation,
-         double bound, double tolerance, std::string unit, std::string detail = "",
-         bool angle = false) {
+void Add(VerificationReport* r, std::string name, double value, std::string relation, double bound,
+         double tolerance, std::string unit, std::string detail = "", bool angle = false) {
   VerifyCheck c;
   c.name = std::move(name);
   c.value = value;
@@ -82,8 +81,8 @@ void Add(VerificationReport* r, std::string name, double value, std::string rela
   } else if (c.relation == ">=") {
     c.pass = value >= bound - tolerance;
   } else {  // "="
-    const double diff = angle ? std::abs(WrapPi((value - bound) * kDegToRad)) * kRadToDeg
-                              : std::abs(value - bound);
+    const double diff =
+        angle ? std::abs(WrapPi((value - bound) * kDegToRad)) * kRadToDeg : std::abs(value - bound);
     c.pass = diff <= tolerance;
   }
   r->checks.push_back(std::move(c));
@@ -208,8 +207,7 @@ VerificationReport VerifyTransfer(const Solution& sol, const OrbitTable& target,
         const Vec3d u_end = ph.u[i] + dt * ph.udot[i];
         // Mean turn rate of the normalised normal over the segment [rad/TU]: the angle it
         // sweeps, which |udot_i| approximates for short segments (paper Sec. 5.3.3).
-        const double turn =
-            std::atan2(ph.u[i].cross(u_end).norm(), ph.u[i].dot(u_end)) / dt;
+        const double turn = std::atan2(ph.u[i].cross(u_end).norm(), ph.u[i].dot(u_end)) / dt;
         max_turn = std::max(max_turn, turn);
         // n_x is linear in t on the segment (Eq. 31 before normalising): its extremes, and so
         // the largest cone angle, are at the segment's ends.
@@ -281,10 +279,12 @@ VerificationReport VerifyTransfer(const Solution& sol, const OrbitTable& target,
     const OrbitStateResult on = OrbitStateAt(target, tf + o.target_time_offset);
     double es = kInf;
     std::ostringstream det;
-    det << "t_f = " << tf << " TU, orbit time " << on.t_mod << " TU ("
-        << on.t_mod / target.period << " of the period)";
-    if (on.ok()) es = (last.x.back() - on.x).cwiseAbs().maxCoeff();
-    else det << "; orbit propagation failed";
+    det << "t_f = " << tf << " TU, orbit time " << on.t_mod << " TU (" << on.t_mod / target.period
+        << " of the period)";
+    if (on.ok())
+      es = (last.x.back() - on.x).cwiseAbs().maxCoeff();
+    else
+      det << "; orbit propagation failed";
     const Vec3d u_target = ConeClockToSsf(target.cone, target.clock);
     const double ec = (last.u.back() - u_target).cwiseAbs().maxCoeff();
     r.arrival_state_error = es;

@@ -24,25 +24,25 @@ struct VerifyOptions {
   // The path constraints hold only at the nodes; between them the dense arc may dip this far
   // below the bound [km].
   double altitude_tolerance_km = 1.0;
-  bool rate_limit = true;                               // check Eq. 45
+  bool rate_limit = true;                                        // check Eq. 45
   double max_rotation_rate_deg_per_day = kMaxSailRateDegPerDay;  // Eq. 45 bound [deg/day]
-  double rate_tolerance_deg_per_day = 1e-6;             // slack on Eq. 45 [deg/day]
-  double cone_tolerance_deg = 1e-6;                     // cone <= 90 deg + this [deg]
-  double unit_norm_tolerance = 1e-8;                    // | |u_i| - 1 | (Eq. 39) [-]
-  double control_continuity_tolerance = 1e-8;           // |u_i + dt udot_i - u_i+1| (Eq. 40-42)
-  double continuity_tolerance = 1e-10;  // phase boundaries: max |x_last - x_first|, |dt|
+  double rate_tolerance_deg_per_day = 1e-6;                      // slack on Eq. 45 [deg/day]
+  double cone_tolerance_deg = 1e-6;                              // cone <= 90 deg + this [deg]
+  double unit_norm_tolerance = 1e-8;                             // | |u_i| - 1 | (Eq. 39) [-]
+  double control_continuity_tolerance = 1e-8;  // |u_i + dt udot_i - u_i+1| (Eq. 40-42)
+  double continuity_tolerance = 1e-10;         // phase boundaries: max |x_last - x_first|, |dt|
   // Arrival (Eq. 46): max |x_f - x_SSO(t_f + offset)| [DU, DU/TU] and max |u_f - u_SSO|.
   double arrival_state_tolerance = 1e-8;
   double arrival_control_tolerance = 1e-8;
   double target_time_offset = 0.0;  // the target orbit is sampled at t_f + this [TU]
   // Departure (Eq. 47 and Sec. 7.3).
-  double geo_altitude_km = kGeoAltitudeKm;              // departure altitude [km]
+  double geo_altitude_km = kGeoAltitudeKm;  // departure altitude [km]
   double departure_altitude_tolerance_km = 1.0;
   bool expect_heo = true;  // also check the Soyuz HEO elements (HEO-stage solutions)
-  double perigee_altitude_km = kHeoPerigeeAltitudeKm;   // [km]
+  double perigee_altitude_km = kHeoPerigeeAltitudeKm;  // [km]
   double perigee_tolerance_km = 1.0;
-  double inclination_deg = kHeoInclinationDeg;          // ECI [deg]
-  double argp_deg = kHeoArgPerigeeDeg;                  // ECI [deg]
+  double inclination_deg = kHeoInclinationDeg;  // ECI [deg]
+  double argp_deg = kHeoArgPerigeeDeg;          // ECI [deg]
   double angle_tolerance_deg = 0.01;
   // Empty when valid, else a message naming the field and its value.
   std::string Validate() const;
@@ -66,20 +66,20 @@ struct VerificationReport {
   std::vector<VerifyCheck> checks;
   // Figures (also in checks where bounded).
   double transfer_days = 0;
-  double max_mismatch_du = 0;        // worst max-abs component at a next node [DU, DU/TU]
+  double max_mismatch_du = 0;  // worst max-abs component at a next node [DU, DU/TU]
   double max_position_mismatch_km = 0;
   double max_velocity_mismatch_m_s = 0;
   double min_earth_altitude_km = 0;  // along the dense re-propagated arcs
   double min_moon_altitude_km = 0;
-  double max_rate_deg_per_day = 0;   // max |udot_i| over free segments (Eq. 45)
+  double max_rate_deg_per_day = 0;  // max |udot_i| over free segments (Eq. 45)
   double max_cone_deg = 0;
   double arrival_state_error = 0;    // max-abs [DU, DU/TU]
   double arrival_control_error = 0;  // max-abs [-]
   KeplerElements departure;          // ECI osculating elements at the first node
   double departure_altitude_km = 0;
   double perigee_altitude_km = 0, apogee_altitude_km = 0;
-  int segments = 0;                  // segments re-propagated
-  std::string failure;               // a propagation failure (empty when none)
+  int segments = 0;     // segments re-propagated
+  std::string failure;  // a propagation failure (empty when none)
   bool passed() const;
   const VerifyCheck* Find(const std::string& name) const;  // nullptr when absent
 };

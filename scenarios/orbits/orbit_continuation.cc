@@ -41,18 +41,22 @@ void RefreshNodeTimes(PeriodicOrbit* o) {
 
 std::string ToString(ContinuationParameter p) {
   switch (p) {
-    case ContinuationParameter::kA0: return "a0";
-    case ContinuationParameter::kOmegaSun: return "omega-s";
-    case ContinuationParameter::kCone: return "cone";
-    case ContinuationParameter::kTipHeight: return "z0";
+    case ContinuationParameter::kA0:
+      return "a0";
+    case ContinuationParameter::kOmegaSun:
+      return "omega-s";
+    case ContinuationParameter::kCone:
+      return "cone";
+    case ContinuationParameter::kTipHeight:
+      return "z0";
   }
   return "unknown";
 }
 
 bool FromString(std::string_view text, ContinuationParameter* p) {
   for (ContinuationParameter c :
-       {ContinuationParameter::kA0, ContinuationParameter::kOmegaSun,
-        ContinuationParameter::kCone, ContinuationParameter::kTipHeight}) {
+       {ContinuationParameter::kA0, ContinuationParameter::kOmegaSun, ContinuationParameter::kCone,
+        ContinuationParameter::kTipHeight}) {
     if (text == ToString(c)) {
       *p = c;
       return true;
@@ -63,11 +67,16 @@ bool FromString(std::string_view text, ContinuationParameter* p) {
 
 std::string ToString(ContinuationStatus s) {
   switch (s) {
-    case ContinuationStatus::kReachedTarget: return "reached-target";
-    case ContinuationStatus::kStepTooSmall: return "step-too-small";
-    case ContinuationStatus::kStartFailed: return "start-failed";
-    case ContinuationStatus::kMaxAttempts: return "max-attempts";
-    case ContinuationStatus::kInvalidInput: return "invalid-input";
+    case ContinuationStatus::kReachedTarget:
+      return "reached-target";
+    case ContinuationStatus::kStepTooSmall:
+      return "step-too-small";
+    case ContinuationStatus::kStartFailed:
+      return "start-failed";
+    case ContinuationStatus::kMaxAttempts:
+      return "max-attempts";
+    case ContinuationStatus::kInvalidInput:
+      return "invalid-input";
   }
   return "unknown";
 }
@@ -106,17 +115,23 @@ std::string ContinuationResult::BriefReport() const {
 
 double GetParameter(const PeriodicOrbit& orbit, ContinuationParameter p) {
   switch (p) {
-    case ContinuationParameter::kA0: return orbit.problem.model.a0;
-    case ContinuationParameter::kOmegaSun: return orbit.problem.model.omega_s;
-    case ContinuationParameter::kCone: return orbit.problem.cone;
-    case ContinuationParameter::kTipHeight: return orbit.nodes.front()(2);
+    case ContinuationParameter::kA0:
+      return orbit.problem.model.a0;
+    case ContinuationParameter::kOmegaSun:
+      return orbit.problem.model.omega_s;
+    case ContinuationParameter::kCone:
+      return orbit.problem.cone;
+    case ContinuationParameter::kTipHeight:
+      return orbit.nodes.front()(2);
   }
   return 0.0;
 }
 
 void SetParameter(ContinuationParameter p, double value, PeriodicOrbit* orbit) {
   switch (p) {
-    case ContinuationParameter::kA0: orbit->problem.model.a0 = value; break;
+    case ContinuationParameter::kA0:
+      orbit->problem.model.a0 = value;
+      break;
     case ContinuationParameter::kOmegaSun: {
       const double cycles =
           orbit->problem.model.omega_s * orbit->problem.period / (2.0 * std::numbers::pi);
@@ -125,8 +140,12 @@ void SetParameter(ContinuationParameter p, double value, PeriodicOrbit* orbit) {
       RefreshNodeTimes(orbit);
       break;
     }
-    case ContinuationParameter::kCone: orbit->problem.cone = value; break;
-    case ContinuationParameter::kTipHeight: orbit->nodes.front()(2) = value; break;
+    case ContinuationParameter::kCone:
+      orbit->problem.cone = value;
+      break;
+    case ContinuationParameter::kTipHeight:
+      orbit->nodes.front()(2) = value;
+      break;
   }
 }
 
@@ -138,11 +157,9 @@ ContinuationResult ContinueOrbit(const PeriodicOrbit& start, ContinuationParamet
   std::string err = options.Validate();
   if (err.empty()) err = shooting.Validate();
   if (err.empty() && !std::isfinite(target)) err = "target is not finite";
-  if (err.empty() && parameter == ContinuationParameter::kTipHeight &&
-      !start.problem.free_period)
+  if (err.empty() && parameter == ContinuationParameter::kTipHeight && !start.problem.free_period)
     err = "z0 continuation needs a free-period problem (a0 = 0)";
-  if (err.empty() && parameter != ContinuationParameter::kTipHeight &&
-      start.problem.free_period)
+  if (err.empty() && parameter != ContinuationParameter::kTipHeight && start.problem.free_period)
     err = "continuation in " + ToString(parameter) + " needs a fixed-period problem";
   if (!err.empty()) {
     res.status = ContinuationStatus::kInvalidInput;
@@ -209,9 +226,8 @@ ContinuationResult ContinueOrbit(const PeriodicOrbit& start, ContinuationParamet
                      options.max_period_change * current.problem.period) {
         accept = false;
         std::ostringstream os;
-        os << "period changed from " << current.problem.period << " to "
-           << trial.problem.period << " (relative change > max_period_change "
-           << options.max_period_change << ")";
+        os << "period changed from " << current.problem.period << " to " << trial.problem.period
+           << " (relative change > max_period_change " << options.max_period_change << ")";
         at.note = os.str();
       }
     }

@@ -28,35 +28,35 @@ std::string ToString(ContinuationParameter p);
 bool FromString(std::string_view text, ContinuationParameter* p);
 
 struct ContinuationOptions {
-  double initial_step = 0.01;     // first |step| in the parameter's unit
-  double max_step = 0.01;         // |step| <= max_step
-  double min_step = 1e-5;         // stop (kStepTooSmall) when |step| would fall below this
-  double shrink = 0.5;            // step factor after a failed or rejected step, in (0, 1)
-  double grow = 1.5;              // step factor after a step that took <= fast_iterations
-  int fast_iterations = 3;        // Gauss-Newton iterations that count as an easy step
-  double max_node_change = 0.05;  // reject a step when any shooting-node component changes
-                                  // by more than this [DU, DU/TU] (family-jump guard)
+  double initial_step = 0.01;       // first |step| in the parameter's unit
+  double max_step = 0.01;           // |step| <= max_step
+  double min_step = 1e-5;           // stop (kStepTooSmall) when |step| would fall below this
+  double shrink = 0.5;              // step factor after a failed or rejected step, in (0, 1)
+  double grow = 1.5;                // step factor after a step that took <= fast_iterations
+  int fast_iterations = 3;          // Gauss-Newton iterations that count as an easy step
+  double max_node_change = 0.05;    // reject a step when any shooting-node component changes
+                                    // by more than this [DU, DU/TU] (family-jump guard)
   double max_period_change = 0.05;  // free period only: reject when |dT| / T exceeds this
-  int max_attempts = 2000;        // accepted + rejected steps before kMaxAttempts
-  bool secant_predictor = true;   // predict from the last two members (else the last one)
+  int max_attempts = 2000;          // accepted + rejected steps before kMaxAttempts
+  bool secant_predictor = true;     // predict from the last two members (else the last one)
   std::string Validate() const;
 };
 
 // One attempted step.
 struct ContinuationAttempt {
-  double parameter = 0;      // value tried
-  double step = 0;           // signed step from the last accepted member
-  int iterations = -1;       // Gauss-Newton iterations (-1 when not run)
-  double residual = -1;      // final max|F|
-  double node_change = -1;   // max change of a shooting-node component from the last member
+  double parameter = 0;     // value tried
+  double step = 0;          // signed step from the last accepted member
+  int iterations = -1;      // Gauss-Newton iterations (-1 when not run)
+  double residual = -1;     // final max|F|
+  double node_change = -1;  // max change of a shooting-node component from the last member
   bool accepted = false;
-  std::string note;          // why it was rejected
+  std::string note;  // why it was rejected
 };
 
 enum class ContinuationStatus {
   kReachedTarget,
-  kStepTooSmall,   // an impossible step: the message says at which parameter value and why
-  kStartFailed,    // the start orbit could not be corrected
+  kStepTooSmall,  // an impossible step: the message says at which parameter value and why
+  kStartFailed,   // the start orbit could not be corrected
   kMaxAttempts,
   kInvalidInput,
 };

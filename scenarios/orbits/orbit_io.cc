@@ -1,12 +1,13 @@
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <unistd.h>
 
 namespace sailtraj {
 namespace {
@@ -83,11 +84,13 @@ void ValidateOrbitTable(const OrbitTable& o, const std::string& source) {
   if (o.revolutions < 1)
     Fail(source, "revolutions", "value " + std::to_string(o.revolutions) + " must be >= 1");
   if (n < static_cast<size_t>(kMinOrbitSamples))
-    Fail(source, "t", std::to_string(n) + " samples; at least " +
-                          std::to_string(kMinOrbitSamples) + " are required");
+    Fail(source, "t",
+         std::to_string(n) + " samples; at least " + std::to_string(kMinOrbitSamples) +
+             " are required");
   if (o.x.size() != n)
-    Fail(source, "x", std::to_string(o.x.size()) + " states for " + std::to_string(n) +
-                          " times in 't' (one state per time required)");
+    Fail(source, "x",
+         std::to_string(o.x.size()) + " states for " + std::to_string(n) +
+             " times in 't' (one state per time required)");
   for (size_t i = 0; i < n; ++i) {
     RequireFiniteField(source, Indexed("t", i), o.t[i]);
     for (int c = 0; c < 6; ++c) RequireFiniteField(source, Indexed(Indexed("x", i), c), o.x[i](c));
@@ -96,8 +99,8 @@ void ValidateOrbitTable(const OrbitTable& o, const std::string& source) {
   for (size_t i = 1; i < n; ++i)
     if (!(o.t[i] > o.t[i - 1]))
       Fail(source, Indexed("t", i),
-           "times must increase strictly: t[" + std::to_string(i - 1) + "] = " +
-               Num(o.t[i - 1]) + ", t[" + std::to_string(i) + "] = " + Num(o.t[i]));
+           "times must increase strictly: t[" + std::to_string(i - 1) + "] = " + Num(o.t[i - 1]) +
+               ", t[" + std::to_string(i) + "] = " + Num(o.t[i]));
   // The last time is the period, up to the rounding of whoever summed the steps.
   if (std::abs(o.t[n - 1] - o.period) > 1e-9 * o.period)
     Fail(source, Indexed("t", n - 1),
@@ -164,8 +167,7 @@ OrbitTable OrbitFromJson(const std::string& text, const std::string& source) {
   o.model.theta_s0 = NumberMember(source, model, "theta_s0", "model.theta_s0");
 
   const json& steering = Member(source, j, "steering", "steering");
-  if (!steering.is_object())
-    Fail(source, "steering", "expected an object, got " + steering.dump());
+  if (!steering.is_object()) Fail(source, "steering", "expected an object, got " + steering.dump());
   const json& type = Member(source, steering, "type", "steering.type");
   if (!type.is_string() || type.get<std::string>() != "cone-clock")
     Fail(source, "steering.type", "expected \"cone-clock\", got " + type.dump());
@@ -184,8 +186,7 @@ OrbitTable OrbitFromJson(const std::string& text, const std::string& source) {
     for (size_t k = 0; k < it->size(); ++k) {
       const json& e = (*it)[k];
       const std::string f = Indexed("stability", k);
-      if (!e.is_array() || e.size() != 2)
-        Fail(source, f, "expected [re, im], got " + e.dump());
+      if (!e.is_array() || e.size() != 2) Fail(source, f, "expected [re, im], got " + e.dump());
       o.monodromy_eigenvalues.emplace_back(NumberField(source, e[0], f + "[0]"),
                                            NumberField(source, e[1], f + "[1]"));
     }
@@ -203,9 +204,9 @@ OrbitTable OrbitFromJson(const std::string& text, const std::string& source) {
     const json& row = x[i];
     const std::string f = Indexed("x", i);
     if (!row.is_array() || row.size() != 6)
-      Fail(source, f, "expected 6 numbers [x, y, z, vx, vy, vz], got " +
-                          (row.is_array() ? std::to_string(row.size()) + " entries"
-                                          : row.dump()));
+      Fail(source, f,
+           "expected 6 numbers [x, y, z, vx, vy, vz], got " +
+               (row.is_array() ? std::to_string(row.size()) + " entries" : row.dump()));
     State6d s;
     for (int c = 0; c < 6; ++c) s(c) = NumberField(source, row[c], Indexed(f, c));
     o.x.push_back(s);

@@ -44,8 +44,8 @@ OrbitTable ReadOrbitFile(const std::string& path);
 // periodic orbit when the period is a whole number of synodic Sun cycles (the SSO) or a0 = 0.
 struct OrbitStateResult {
   PropagationStatus status = PropagationStatus::kMaxSteps;  // kReachedFinalTime on success
-  double t_mod = 0.0;        // t reduced to [0, period) [TU]
-  State6d x = State6d::Zero();  // state at t_mod [DU, DU/TU]
+  double t_mod = 0.0;                                       // t reduced to [0, period) [TU]
+  State6d x = State6d::Zero();                              // state at t_mod [DU, DU/TU]
   int propagated_from = -1;  // index of the tabulated state propagated from
   bool ok() const { return status == PropagationStatus::kReachedFinalTime; }
 };

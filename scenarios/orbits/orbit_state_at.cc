@@ -8,8 +8,7 @@
 
 namespace sailtraj {
 
-OrbitStateResult OrbitStateAt(const OrbitTable& orbit, double t,
-                              const PropagatorOptions& options) {
+OrbitStateResult OrbitStateAt(const OrbitTable& orbit, double t, const PropagatorOptions& options) {
   OrbitStateResult r;
   if (orbit.t.empty() || orbit.x.size() != orbit.t.size() || !(orbit.period > 0) ||
       !std::isfinite(t)) {
@@ -34,9 +33,9 @@ OrbitStateResult OrbitStateAt(const OrbitTable& orbit, double t,
   if (dt <= 1e-12) {
     // Too short for an adaptive step (t + 2T - 2T lands an ulp off a table time): one Euler
     // step, whose error dt^2 |f'| / 2 <= 1e-24 is far below the table's own accuracy.
-    r.x = orbit.x[k] + dt * SailDynamics<double>(orbit.model, orbit.t[k], orbit.x[k],
-                                                 steering.NormalSsf(orbit.model, orbit.t[k],
-                                                                    orbit.x[k]));
+    r.x = orbit.x[k] +
+          dt * SailDynamics<double>(orbit.model, orbit.t[k], orbit.x[k],
+                                    steering.NormalSsf(orbit.model, orbit.t[k], orbit.x[k]));
     r.status = PropagationStatus::kReachedFinalTime;
     return r;
   }

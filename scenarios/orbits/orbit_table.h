@@ -12,13 +12,13 @@
 namespace sailtraj {
 
 struct OrbitTable {
-  SailModel model;              // mu, a0, omega_s, theta_s0
-  double cone = 0.0;            // steering: n_SSF = ConeClockToSsf(cone, clock) [rad]
-  double clock = 0.0;           // [rad]
-  double period = 0.0;          // [TU]
-  int revolutions = 1;          // revolutions about L2 per period
-  std::vector<double> t;        // from 0 to period inclusive [TU]
-  std::vector<State6d> x;       // states at t [DU, DU/TU]
+  SailModel model;         // mu, a0, omega_s, theta_s0
+  double cone = 0.0;       // steering: n_SSF = ConeClockToSsf(cone, clock) [rad]
+  double clock = 0.0;      // [rad]
+  double period = 0.0;     // [TU]
+  int revolutions = 1;     // revolutions about L2 per period
+  std::vector<double> t;   // from 0 to period inclusive [TU]
+  std::vector<State6d> x;  // states at t [DU, DU/TU]
   std::vector<std::complex<double>> monodromy_eigenvalues;  // optional (empty = unknown)
 };
 

@@ -99,8 +99,7 @@ State6d MirrorState(const State6d& x) {
 }
 
 bool OrbitGuessFromTip(const SymmetricOrbitProblem& problem, const State6d& tip,
-                       const ShootingOptions& options, PeriodicOrbit* orbit,
-                       std::string* message) {
+                       const ShootingOptions& options, PeriodicOrbit* orbit, std::string* message) {
   const int n = HalfPeriodArcs(problem, options);
   const ConeClockSteering steering = ProblemSteering(problem);
   orbit->problem = problem;
@@ -111,8 +110,8 @@ bool OrbitGuessFromTip(const SymmetricOrbitProblem& problem, const State6d& tip,
     const double t0 = (k - 1) * problem.period / (2.0 * n);
     const double t1 = k * problem.period / (2.0 * n);
     orbit->node_times[k] = t1;
-    const SailTrajectory arc = PropagateSail(problem.model, steering, t0, orbit->nodes[k - 1],
-                                             t1, {}, options.propagator);
+    const SailTrajectory arc =
+        PropagateSail(problem.model, steering, t0, orbit->nodes[k - 1], t1, {}, options.propagator);
     if (arc.status != PropagationStatus::kReachedFinalTime) {
       if (message) *message = "initial guess: propagation failed: " + arc.StopDescription();
       return false;
@@ -217,14 +216,14 @@ bool SymmetricShootingSystem::Evaluate(const Eigen::VectorXd& v, Eigen::VectorXd
     State6d x1;
     Eigen::Matrix<double, 6, 6> phi;
     if (jac) {
-      const StmResult r = PropagateWithStm(problem_.model, steering, t0, x0, t1,
-                                           options_.propagator);
+      const StmResult r =
+          PropagateWithStm(problem_.model, steering, t0, x0, t1, options_.propagator);
       if (r.status != PropagationStatus::kReachedFinalTime) return false;
       x1 = r.x_final;
       phi = r.stm;
     } else {
-      const SailTrajectory r = PropagateSail(problem_.model, steering, t0, x0, t1, {},
-                                             options_.propagator);
+      const SailTrajectory r =
+          PropagateSail(problem_.model, steering, t0, x0, t1, {}, options_.propagator);
       if (r.status != PropagationStatus::kReachedFinalTime) return false;
       x1 = r.x.back();
     }
@@ -273,8 +272,7 @@ bool SymmetricShootingSystem::EvaluateResidual(const Eigen::VectorXd& x,
   return Evaluate(x, residual, nullptr);
 }
 
-bool SymmetricShootingSystem::EvaluateJacobian(const Eigen::VectorXd& x,
-                                               Eigen::VectorXd* residual,
+bool SymmetricShootingSystem::EvaluateJacobian(const Eigen::VectorXd& x, Eigen::VectorXd* residual,
                                                SparseMatrixd* jacobian) const {
   Eigen::MatrixXd dense;
   if (!Evaluate(x, residual, &dense)) return false;
@@ -287,10 +285,14 @@ bool SymmetricShootingSystem::EvaluateJacobian(const Eigen::VectorXd& x,
 
 std::string ToString(CorrectionStatus s) {
   switch (s) {
-    case CorrectionStatus::kConverged: return "converged";
-    case CorrectionStatus::kNotConverged: return "not-converged";
-    case CorrectionStatus::kEvaluationFailed: return "evaluation-failed";
-    case CorrectionStatus::kInvalidInput: return "invalid-input";
+    case CorrectionStatus::kConverged:
+      return "converged";
+    case CorrectionStatus::kNotConverged:
+      return "not-converged";
+    case CorrectionStatus::kEvaluationFailed:
+      return "evaluation-failed";
+    case CorrectionStatus::kInvalidInput:
+      return "invalid-input";
   }
   return "unknown";
 }
@@ -346,9 +348,8 @@ CorrectionSummary CorrectSymmetricOrbit(const ShootingOptions& options, Periodic
 
 // --- Full-period analysis --------------------------------------------------------------------
 
-OrbitAnalysis AnalyzeOrbit(const PeriodicOrbit& orbit, const ShootingOptions& options,
-                           int samples, std::vector<double>* t_out,
-                           std::vector<State6d>* x_out) {
+OrbitAnalysis AnalyzeOrbit(const PeriodicOrbit& orbit, const ShootingOptions& options, int samples,
+                           std::vector<double>* t_out, std::vector<State6d>* x_out) {
   OrbitAnalysis a;
   const SymmetricOrbitProblem& p = orbit.problem;
   const double period = p.period;
@@ -364,8 +365,8 @@ OrbitAnalysis AnalyzeOrbit(const PeriodicOrbit& orbit, const ShootingOptions& op
   }
   // The state at T/2 from the last arc, mirrored onto itself: keep the propagated value.
   {
-    const SailTrajectory r = PropagateSail(p.model, steering, tn.back(), xn.back(), period / 2,
-                                           {}, options.propagator);
+    const SailTrajectory r =
+        PropagateSail(p.model, steering, tn.back(), xn.back(), period / 2, {}, options.propagator);
     if (r.status != PropagationStatus::kReachedFinalTime) {
       a.message = "propagation to T/2 failed: " + r.StopDescription();
       return a;
@@ -393,8 +394,8 @@ OrbitAnalysis AnalyzeOrbit(const PeriodicOrbit& orbit, const ShootingOptions& op
   a.monodromy.setIdentity();
   a.continuity_error = 0.0;
   for (int k = 0; k < arcs; ++k) {
-    const StmResult r = PropagateWithStm(p.model, steering, tn[k], xn[k], tn[k + 1],
-                                         options.propagator);
+    const StmResult r =
+        PropagateWithStm(p.model, steering, tn[k], xn[k], tn[k + 1], options.propagator);
     if (r.status != PropagationStatus::kReachedFinalTime) {
       a.message = "STM propagation failed on arc " + std::to_string(k);
       return a;
@@ -423,8 +424,8 @@ OrbitAnalysis AnalyzeOrbit(const PeriodicOrbit& orbit, const ShootingOptions& op
 
   // One full-period propagation from the tip (limited by the instability, ~1e-9).
   {
-    const SailTrajectory r = PropagateSail(p.model, steering, 0.0, orbit.nodes[0], period, {},
-                                           options.propagator);
+    const SailTrajectory r =
+        PropagateSail(p.model, steering, 0.0, orbit.nodes[0], period, {}, options.propagator);
     if (r.status != PropagationStatus::kReachedFinalTime) {
       a.message = "full-period propagation failed: " + r.StopDescription();
       return a;
@@ -448,8 +449,8 @@ OrbitAnalysis AnalyzeOrbit(const PeriodicOrbit& orbit, const ShootingOptions& op
     } else if (std::abs(tj - tn[node]) <= tiny) {
       x[j] = xn[node];
     } else {
-      const SailTrajectory r = PropagateSail(p.model, steering, tn[node], xn[node], tj, {},
-                                             options.propagator);
+      const SailTrajectory r =
+          PropagateSail(p.model, steering, tn[node], xn[node], tj, {}, options.propagator);
       if (r.status != PropagationStatus::kReachedFinalTime) {
         a.message = "tabulation failed at t = " + std::to_string(tj);
         return a;

@@ -23,12 +23,12 @@ namespace sailtraj {
 
 // What orbit is sought.
 struct SymmetricOrbitProblem {
-  SailModel model;            // mu, a0 [DU/TU^2], omega_s [rad/TU], theta_s0 (0 or pi if a0 > 0)
-  double cone = 0.0;          // steering n_SSF = ConeClockToSsf(cone, clock) [rad]
-  double clock = 0.0;         // [rad]; sin(cone) sin(clock) must vanish (n_y,SSF = 0)
-  double period = 0.0;        // full period T [TU]; the initial guess when free_period is set
-  int revolutions = 1;        // revolutions about L2 per period (sets the number of arcs)
-  bool free_period = false;   // a0 = 0 only: T is an unknown and the tip height z0 is fixed
+  SailModel model;           // mu, a0 [DU/TU^2], omega_s [rad/TU], theta_s0 (0 or pi if a0 > 0)
+  double cone = 0.0;         // steering n_SSF = ConeClockToSsf(cone, clock) [rad]
+  double clock = 0.0;        // [rad]; sin(cone) sin(clock) must vanish (n_y,SSF = 0)
+  double period = 0.0;       // full period T [TU]; the initial guess when free_period is set
+  int revolutions = 1;       // revolutions about L2 per period (sets the number of arcs)
+  bool free_period = false;  // a0 = 0 only: T is an unknown and the tip height z0 is fixed
   // Empty when valid, else a message naming the field and its value. With a0 > 0 the period
   // must be a whole number of synodic Sun periods 2 pi / omega_s (else no symmetric orbit).
   std::string Validate() const;
@@ -36,17 +36,17 @@ struct SymmetricOrbitProblem {
 
 // How the shooting problem is discretised and solved.
 struct ShootingOptions {
-  int arcs_per_revolution = 8;      // shooting arcs per revolution; half a period gets
-                                    // max(2, ceil(arcs_per_revolution * revolutions / 2))
-  double tolerance = 1e-11;         // converged when max|F| <= tolerance [DU, DU/TU]
-  int max_iterations = 25;          // Gauss-Newton iterations per correction
+  int arcs_per_revolution = 8;  // shooting arcs per revolution; half a period gets
+                                // max(2, ceil(arcs_per_revolution * revolutions / 2))
+  double tolerance = 1e-11;     // converged when max|F| <= tolerance [DU, DU/TU]
+  int max_iterations = 25;      // Gauss-Newton iterations per correction
   PropagatorOptions propagator = [] {
     PropagatorOptions p;
     p.rtol = 1e-13;
     p.atol = 1e-13;
     p.record_steps = false;
     return p;
-  }();                              // arcs and STMs are integrated with these settings
+  }();  // arcs and STMs are integrated with these settings
   std::string Validate() const;
 };
 
@@ -70,8 +70,7 @@ State6d MirrorState(const State6d& x);
 // Propagates the tip state over [0, T/2] and samples the shooting nodes (initial guess).
 // Returns false (with *message) if the propagation fails.
 bool OrbitGuessFromTip(const SymmetricOrbitProblem& problem, const State6d& tip,
-                       const ShootingOptions& options, PeriodicOrbit* orbit,
-                       std::string* message);
+                       const ShootingOptions& options, PeriodicOrbit* orbit, std::string* message);
 
 // Linear start of a natural (a0 = 0) vertical Lyapunov family at a collinear point: tip
 // [x_L, 0, z0, 0, 0, 0] and the free period 2 pi / omega_z, omega_z^2 = (1 - mu)/r1^3 + mu/r2^3
@@ -112,9 +111,9 @@ std::string ToString(CorrectionStatus s);
 struct CorrectionSummary {
   CorrectionStatus status = CorrectionStatus::kNotConverged;
   std::string message;
-  int iterations = -1;            // Gauss-Newton iterations taken
-  double initial_residual = -1;   // max|F| of the guess
-  double final_residual = -1;     // max|F| at the returned orbit
+  int iterations = -1;           // Gauss-Newton iterations taken
+  double initial_residual = -1;  // max|F| of the guess
+  double final_residual = -1;    // max|F| at the returned orbit
   bool converged() const { return status == CorrectionStatus::kConverged; }
 };
 
@@ -125,8 +124,8 @@ CorrectionSummary CorrectSymmetricOrbit(const ShootingOptions& options, Periodic
 struct OrbitAnalysis {
   bool ok = false;
   std::string message;
-  Eigen::Matrix<double, 6, 6> monodromy;              // Phi(T, 0)
-  std::vector<std::complex<double>> eigenvalues;      // sorted by decreasing modulus
+  Eigen::Matrix<double, 6, 6> monodromy;          // Phi(T, 0)
+  std::vector<std::complex<double>> eigenvalues;  // sorted by decreasing modulus
   // Stability indices nu_k = (lambda_k + lambda_{7-k}) / 2, pairing the k-th largest with the
   // k-th smallest eigenvalue (reciprocal pairs of the symplectic monodromy).
   std::vector<double> stability_indices;
@@ -137,7 +136,7 @@ struct OrbitAnalysis {
 };
 // Tabulates the orbit over [0, T] with `samples` + 1 states (re-starting from the mirrored
 // shooting nodes so that every state is accurate) and analyses it. t and x receive the table.
-OrbitAnalysis AnalyzeOrbit(const PeriodicOrbit& orbit, const ShootingOptions& options,
-                           int samples, std::vector<double>* t, std::vector<State6d>* x);
+OrbitAnalysis AnalyzeOrbit(const PeriodicOrbit& orbit, const ShootingOptions& options, int samples,
+                           std::vector<double>* t, std::vector<State6d>* x);
 
 }  // namespace sailtraj

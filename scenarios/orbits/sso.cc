@@ -24,8 +24,7 @@ bool NaturalTipForPeriod(double period, const ShootingOptions& shooting, State6d
     return true;
   }
   PeriodicOrbit orbit;
-  if (!VerticalLyapunovGuess(kMuEarthMoon, CollinearPoint::kL2, 0.02, shooting, &orbit,
-                             message))
+  if (!VerticalLyapunovGuess(kMuEarthMoon, CollinearPoint::kL2, 0.02, shooting, &orbit, message))
     return false;
   ContinuationOptions co;
   co.initial_step = 0.01;
@@ -61,8 +60,8 @@ bool NaturalTipForPeriod(double period, const ShootingOptions& shooting, State6d
     return false;
   }
   // Interpolate the tip linearly in the period between the bracketing members.
-  const double w = (period - previous.problem.period) /
-                   (orbit.problem.period - previous.problem.period);
+  const double w =
+      (period - previous.problem.period) / (orbit.problem.period - previous.problem.period);
   const State6d guess = previous.tip() + w * (orbit.tip() - previous.tip());
   SymmetricOrbitProblem fixed = orbit.problem;
   fixed.free_period = false;

@@ -18,38 +18,37 @@ namespace sailtraj {
 State6d SsoNaturalTip();
 
 struct SsoOptions {
-  double a0 = kDefaultA0;                  // final characteristic acceleration [DU/TU^2]
-  double pitch = kSsoPitchDeg * kDegToRad; // cone angle a of n_SSF = [cos a, 0, sin a] [rad]
-  int synodic_periods = 2;                 // period = synodic_periods * 2 pi / omega_s
-  int revolutions = 3;                     // revolutions per period of the natural start
-  double theta_s0 = std::numbers::pi;      // Sun angle at the northern tip, 0 or pi [rad]
-                                           // (docs/DECISIONS.md: "SSO default Sun phase")
-  int samples = 400;                       // table intervals over one period (n = samples + 1)
-  ShootingOptions shooting;                // multiple-shooting discretisation and tolerance
+  double a0 = kDefaultA0;                   // final characteristic acceleration [DU/TU^2]
+  double pitch = kSsoPitchDeg * kDegToRad;  // cone angle a of n_SSF = [cos a, 0, sin a] [rad]
+  int synodic_periods = 2;                  // period = synodic_periods * 2 pi / omega_s
+  int revolutions = 3;                      // revolutions per period of the natural start
+  double theta_s0 = std::numbers::pi;       // Sun angle at the northern tip, 0 or pi [rad]
+                                            // (docs/DECISIONS.md: "SSO default Sun phase")
+  int samples = 400;                        // table intervals over one period (n = samples + 1)
+  ShootingOptions shooting;                 // multiple-shooting discretisation and tolerance
   ContinuationOptions continuation = [] {
     ContinuationOptions c;
     c.initial_step = 0.01;
     c.max_step = 0.01;
     c.min_step = 1e-4;
     return c;
-  }();                                     // a0 steps (the paper: 0.005-0.01)
-  std::string Validate() const;            // empty or names the field and value
+  }();                           // a0 steps (the paper: 0.005-0.01)
+  std::string Validate() const;  // empty or names the field and value
 };
 
 struct SsoResult {
   bool ok = false;
-  std::string message;                 // what failed, or "ok"
-  CorrectionSummary natural;           // correction of the natural three-revolution start
-  ContinuationResult continuation;     // a0 from 0 to the target
-  PeriodicOrbit orbit;                 // converged shooting solution at the final a0
-  OrbitAnalysis analysis;              // monodromy, periodicity, Moon distance
-  OrbitTable table;                    // ready for WriteOrbitFile
+  std::string message;              // what failed, or "ok"
+  CorrectionSummary natural;        // correction of the natural three-revolution start
+  ContinuationResult continuation;  // a0 from 0 to the target
+  PeriodicOrbit orbit;              // converged shooting solution at the final a0
+  OrbitAnalysis analysis;           // monodromy, periodicity, Moon distance
+  OrbitTable table;                 // ready for WriteOrbitFile
 };
 
 // Runs the construction. Numerical failure (an impossible continuation step) gives ok = false
 // and a message; bad options throw std::invalid_argument naming the field.
-SsoResult GenerateSso(const SsoOptions& options,
-                      const ContinuationCallback& callback = nullptr);
+SsoResult GenerateSso(const SsoOptions& options, const ContinuationCallback& callback = nullptr);
 
 // An OrbitTable from a converged orbit and its tabulation.
 OrbitTable MakeOrbitTable(const PeriodicOrbit& orbit, const OrbitAnalysis& analysis,

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -33,13 +32,11 @@ TEST(Frames, RoundTripsSynEciSyn) {
     // Orthogonal rotations and one add/subtract each: rounding ~1e-15 relative to the
     // state's size (|x| ~ 1).
     EXPECT_LT((back - x).norm(), 1e-12 * x.norm());
-    const State6d back_ecl =
-        EclipticToSynodic(kMu, t, phi20, SynodicToEcliptic(kMu, t, phi20, x));
+    const State6d back_ecl = EclipticToSynodic(kMu, t, phi20, SynodicToEcliptic(kMu, t, phi20, x));
     EXPECT_LT((back_ecl - x).norm(), 1e-12 * x.norm());
     // And ECI -> SYN -> ECI.
     const CartesianKm eci = SynodicToEci(kMu, t, phi20, x);
-    EXPECT_LT(RelErr(SynodicToEci(kMu, t, phi20, EciToSynodic(kMu, t, phi20, eci)), eci),
-              1e-12);
+    EXPECT_LT(RelErr(SynodicToEci(kMu, t, phi20, EciToSynodic(kMu, t, phi20, eci)), eci), 1e-12);
   }
 }
 
@@ -51,12 +48,11 @@ TEST(Frames, MoonAtEclipticLongitudePhi20PlusT) {
       const CartesianKm ecl = SynodicToEcliptic(kMu, t, phi20, moon);
       EXPECT_NEAR(ecl.r_km.norm(), kLengthUnitKm, 1e-9);
       EXPECT_NEAR(ecl.r_km(2), 0.0, 1e-9);
-      EXPECT_NEAR(std::remainder(std::atan2(ecl.r_km(1), ecl.r_km(0)) - (phi20 + t), 2 * kPi),
-                  0.0, 1e-14);
+      EXPECT_NEAR(std::remainder(std::atan2(ecl.r_km(1), ecl.r_km(0)) - (phi20 + t), 2 * kPi), 0.0,
+                  1e-14);
       // Circular, prograde motion at 1 DU/TU: v = DU/TU along +longitude.
       EXPECT_NEAR(ecl.v_kms.norm(), kVelocityUnitKmS, 1e-12);
-      EXPECT_NEAR(ecl.r_km.cross(ecl.v_kms)(2) / (ecl.r_km.norm() * ecl.v_kms.norm()), 1.0,
-                  1e-14);
+      EXPECT_NEAR(ecl.r_km.cross(ecl.v_kms)(2) / (ecl.r_km.norm() * ecl.v_kms.norm()), 1.0, 1e-14);
     }
   }
   // The Earth sits at the ECL/ECI origin at rest.

@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
-
 #include <cmath>
 #include <numbers>
 
@@ -174,7 +173,10 @@ TEST(Dop853, EventMatchesClosedFormAndBisection) {
     const double ga = d.Evaluate(a)(0);
     for (int it = 0; it < 200; ++it) {
       const double m = 0.5 * (a + b);
-      if ((d.Evaluate(m)(0) > 0) == (ga > 0)) a = m; else b = m;
+      if ((d.Evaluate(m)(0) > 0) == (ga > 0))
+        a = m;
+      else
+        b = m;
     }
     EXPECT_NEAR(r.t_final, 0.5 * (a + b), 1e-12);
   }
@@ -310,10 +312,12 @@ TEST(PropagateSail, JacobiConstantConservedOnBallisticArc) {
   SailModel m;
   const State6d x0 = LyapunovState(kLyapunov[1]);
   const double c0 = JacobiConstant<double>(m.mu, x0);
-  const SailTrajectory tr = PropagateSail(m, SailOffSteering(), 0.0, x0, 10.0, {}, PropagatorOptions{});
+  const SailTrajectory tr =
+      PropagateSail(m, SailOffSteering(), 0.0, x0, 10.0, {}, PropagatorOptions{});
   ASSERT_EQ(tr.status, PropagationStatus::kReachedFinalTime);
   double worst = 0;
-  for (const State6d& x : tr.x) worst = std::max(worst, std::abs(JacobiConstant<double>(m.mu, x) - c0));
+  for (const State6d& x : tr.x)
+    worst = std::max(worst, std::abs(JacobiConstant<double>(m.mu, x) - c0));
   // rtol 1e-12 on states of size ~1: C ~ 3 drifts by ~1e-12 over 10 TU.
   EXPECT_LT(worst, 1e-11);
 }
@@ -357,7 +361,10 @@ double BisectDense(const DenseStep& d, const std::function<double(const Eigen::V
   const bool sa = g(d.Evaluate(a)) > 0;
   for (int it = 0; it < 200; ++it) {
     const double m = 0.5 * (a + b);
-    if ((g(d.Evaluate(m)) > 0) == sa) a = m; else b = m;
+    if ((g(d.Evaluate(m)) > 0) == sa)
+      a = m;
+    else
+      b = m;
   }
   return 0.5 * (a + b);
 }
@@ -375,7 +382,9 @@ TEST(PropagateSail, StopEvents) {
     ASSERT_EQ(tr.status, PropagationStatus::kEvent);
     EXPECT_EQ(tr.event_index, 1);
     const double limit = KmToDu(kEarthRadiusKm + 250.0);
-    auto g = [&](const Eigen::VectorXd& x) { return EarthDistance<double>(m.mu, x.head<3>()) - limit; };
+    auto g = [&](const Eigen::VectorXd& x) {
+      return EarthDistance<double>(m.mu, x.head<3>()) - limit;
+    };
     // |dg/dt| ~ 1.3 DU/TU here, so the 1e-12 TU time tolerance means |g| < ~2e-12 DU.
     EXPECT_NEAR(g(tr.x.back()), 0.0, 5e-12);
     EXPECT_NEAR(tr.t.back(), BisectDense(tr.dense.back(), g), 1e-12);
@@ -385,11 +394,14 @@ TEST(PropagateSail, StopEvents) {
   // the distance 60,000 km is crossed (upwards: events fire in either direction).
   {
     const State6d x0 = LyapunovState(kLyapunov[1]);
-    const std::vector<StopEvent> ev = {{StopEventKind::kMoonAltitudeBelow, 60000.0 - kMoonRadiusKm}};
+    const std::vector<StopEvent> ev = {
+        {StopEventKind::kMoonAltitudeBelow, 60000.0 - kMoonRadiusKm}};
     const SailTrajectory tr = PropagateSail(m, SailOffSteering(), 0.0, x0, 10.0, ev, o);
     ASSERT_EQ(tr.status, PropagationStatus::kEvent);
     const double limit = KmToDu(60000.0);
-    auto g = [&](const Eigen::VectorXd& x) { return MoonDistance<double>(m.mu, x.head<3>()) - limit; };
+    auto g = [&](const Eigen::VectorXd& x) {
+      return MoonDistance<double>(m.mu, x.head<3>()) - limit;
+    };
     EXPECT_NEAR(g(tr.x.back()), 0.0, 5e-12);
     EXPECT_NEAR(tr.t.back(), BisectDense(tr.dense.back(), g), 1e-12);
   }
@@ -460,7 +472,8 @@ TEST(PropagateWithStm, MatchesFiniteDifferences) {
     xp(j) += h;
     xm(j) -= h;
     fd.col(j) = (PropagateSail(m, steer, t0, xp, tf, {}, o).x.back() -
-                 PropagateSail(m, steer, t0, xm, tf, {}, o).x.back()) / (2 * h);
+                 PropagateSail(m, steer, t0, xm, tf, {}, o).x.back()) /
+                (2 * h);
   }
   // Central differences: truncation ~1e-10 * |Phi|, integration noise rtol / h ~ 1e-7;
   // 1e-6 relative to the largest entry bounds both.
@@ -473,9 +486,11 @@ TEST(PropagateWithStm, MatchesFiniteDifferences) {
   mp.a0 += h;
   mm.a0 -= h;
   const State6d fda = (PropagateSail(mp, steer, t0, x0, tf, {}, o).x.back() -
-                       PropagateSail(mm, steer, t0, x0, tf, {}, o).x.back()) / (2 * h);
-  EXPECT_LT((s.dx_da0 - fda).norm(), 1e-6 * std::max(1.0, fda.norm())) << s.dx_da0.transpose()
-                                                                        << "\n" << fda.transpose();
+                       PropagateSail(mm, steer, t0, x0, tf, {}, o).x.back()) /
+                      (2 * h);
+  EXPECT_LT((s.dx_da0 - fda).norm(), 1e-6 * std::max(1.0, fda.norm()))
+      << s.dx_da0.transpose() << "\n"
+      << fda.transpose();
   EXPECT_GT(fda.norm(), 1e-3);  // the sensitivity is not trivially zero
 }
 

@@ -7,7 +7,6 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
-
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -138,8 +137,8 @@ TEST(SailDynamicsDerivatives, NormalAndTimeDerivatives) {
     EXPECT_EQ(cs.head<3>().norm(), 0.0);  // the normal only enters the acceleration
   }
   const State6d cs = SailDynamics<Cd>(m, Cd(t, kCs), x.cast<Cd>(), n.cast<Cd>()).imag() / kCs;
-  const State6d fd = (SailDynamics<double>(m, t + kFd, x, n) -
-                      SailDynamics<double>(m, t - kFd, x, n)) / (2 * kFd);
+  const State6d fd =
+      (SailDynamics<double>(m, t + kFd, x, n) - SailDynamics<double>(m, t - kFd, x, n)) / (2 * kFd);
   EXPECT_LT((cs - fd).norm(), kRel * std::max(m.a0, fd.norm()));
   // |d a / dt| = a0 cos^2(cone) Omega_S: the SSF rotates with the Sun.
   EXPECT_NEAR(cs.norm(), m.a0 * std::pow(std::cos(0.6), 2) * m.omega_s * std::hypot(n(0), n(1)),

@@ -28,8 +28,8 @@ std::vector<double> Linspace(double a, double b, int n) {
   return t;
 }
 
-SailTrajectory Propagate(const SailModel& m, const SteeringLaw& law, double t0,
-                         const State6d& x0, double tf, double rtol) {
+SailTrajectory Propagate(const SailModel& m, const SteeringLaw& law, double t0, const State6d& x0,
+                         double tf, double rtol) {
   PropagatorOptions o;
   o.rtol = o.atol = rtol;
   return PropagateSail(m, law, t0, x0, tf, {}, o);
@@ -211,7 +211,6 @@ TEST(CollocationSolve, SailOffThenSailOnPhases) {
   EXPECT_GT((g.x.back() - b.x.back()).cwiseAbs().maxCoeff(), 1e-3);
 }
 
-
 TEST(CollocationSolve, FreeControlWithPathConstraintsReproducesItsOwnControl) {
   // Underdetermined (minimum-norm Gauss-Newton) problem: free control with all path
   // constraints, initial state fixed and the final state moved 1e-4 DU away from where the
@@ -239,9 +238,8 @@ TEST(CollocationSolve, FreeControlWithPathConstraintsReproducesItsOwnControl) {
   Transcription tr(spec);
   ASSERT_EQ(tr.NumSlacks(0), 4);
   // A slowly turning guess control (udot != 0 keeps |udot| differentiable).
-  Eigen::VectorXd X = tr.InitialGuess(DenseStateFunction(g), [&](double t) {
-    return Vec3d(n0 + Vec3d(0.0, 0.01 * t, 0.0));
-  });
+  Eigen::VectorXd X = tr.InitialGuess(
+      DenseStateFunction(g), [&](double t) { return Vec3d(n0 + Vec3d(0.0, 0.01 * t, 0.0)); });
   GaussNewtonOptions opt;
   opt.constraint_tolerance = 1e-12;
   const GaussNewtonSummary s = Solve(tr, opt, &X);
@@ -252,7 +250,7 @@ TEST(CollocationSolve, FreeControlWithPathConstraintsReproducesItsOwnControl) {
   for (int i = 0; i < tr.NumNodes(0); ++i) {
     t.push_back(tr.time(0, i));
     u.push_back(tr.control(X, 0, i));
-    if (i + 1 == tr.NumNodes(0)) break;  // u_n has no path constraints (Eq. 50 count)
+    if (i + 1 == tr.NumNodes(0)) break;        // u_n has no path constraints (Eq. 50 count)
     EXPECT_NEAR(u.back().norm(), 1.0, 1e-12);  // Eq. 39 holds (tolerance 1e-12)
     EXPECT_GE(u.back()(0), -1e-12);            // Eq. 38 through its slack
     udot.push_back(tr.control_rate(X, 0, i));
@@ -264,10 +262,10 @@ TEST(CollocationSolve, FreeControlWithPathConstraintsReproducesItsOwnControl) {
     flown = Propagate(m, table, t[i], flown, t[i + 1], 1e-13).x.back();
   // Measured discretisation error of the flown control: 1.9e-6 with 12 segments, 1.3e-9
   // with 24 (ratio 2^10.5), below 1e-11 with 48; the defects are met to 1e-12.
-  RecordProperty("flown_error", std::to_string((flown - target).cwiseAbs().maxCoeff() * 1e12) +
-                                    "e-12");
-  EXPECT_LT((flown - target).cwiseAbs().maxCoeff(), 1e-10)
-      << (flown - target).transpose() << "\n" << s.BriefReport();
+  RecordProperty("flown_error",
+                 std::to_string((flown - target).cwiseAbs().maxCoeff() * 1e12) + "e-12");
+  EXPECT_LT((flown - target).cwiseAbs().maxCoeff(), 1e-10) << (flown - target).transpose() << "\n"
+                                                           << s.BriefReport();
 }
 
 }  // namespace

@@ -49,8 +49,7 @@ TranscriptionSpec BallisticSpec(const std::vector<std::vector<double>>& phase_ti
     ph.path = PathConstraintOptions::None();
     spec.phases.push_back(ph);
   }
-  spec.point_constraints.push_back(
-      {{0, 0}, std::make_shared<FixedStateConstraint>(EarthArcX0())});
+  spec.point_constraints.push_back({{0, 0}, std::make_shared<FixedStateConstraint>(EarthArcX0())});
   return spec;
 }
 
@@ -120,10 +119,8 @@ TEST(MeshRefiner, EquidistributesAndReducesTheError) {
   const double true_after = (rm.transcription->state(X2, 0, n) - ref).cwiseAbs().maxCoeff();
   const auto est_after = EstimateSegmentErrors(*rm.transcription, X2)[0];
 
-  const auto [emin0, emax0] = std::minmax_element(est_before.error.begin(),
-                                                  est_before.error.end());
-  const auto [emin1, emax1] = std::minmax_element(est_after.error.begin(),
-                                                  est_after.error.end());
+  const auto [emin0, emax0] = std::minmax_element(est_before.error.begin(), est_before.error.end());
+  const auto [emin1, emax1] = std::minmax_element(est_after.error.begin(), est_after.error.end());
   char buf[256];
   std::snprintf(buf, sizeof buf,
                 "uniform: e in [%.2e, %.2e], true %.2e; refined: e in [%.2e, %.2e], "
@@ -183,8 +180,9 @@ TEST(MeshRefiner, PhaseBoundariesStayNodes) {
   EXPECT_NEAR(rm.segments_per_phase[0] + rm.segments_per_phase[1], 60, 1);
   // Continuity at the boundary holds in the re-interpolated guess (both sides evaluate the
   // same old polynomials at the same time), and the new mesh solves.
-  EXPECT_LT((nt.state(rm.guess, 0, nt.NumNodes(0) - 1) - nt.state(rm.guess, 1, 0))
-                .cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT(
+      (nt.state(rm.guess, 0, nt.NumNodes(0) - 1) - nt.state(rm.guess, 1, 0)).cwiseAbs().maxCoeff(),
+      1e-12);
   Eigen::VectorXd X2 = rm.guess;
   EXPECT_TRUE(SolveTight(nt, &X2).converged());
 }

@@ -36,8 +36,9 @@ TEST(Transcription, PaperLayoutFiftyNodes) {
   spec.point_constraints.push_back({{0, 0}, std::make_shared<EarthDistanceConstraint>()});
   spec.point_constraints.push_back(
       {{0, 0}, std::make_shared<InclinationConstraint>(6 * kDegToRad, 0.0)});
-  spec.point_constraints.push_back({{0, 0}, std::make_shared<ArgPerigeeConstraint>(
-                                                178 * kDegToRad, 0.0, ArgPerigeeForm::kAtan2)});
+  spec.point_constraints.push_back(
+      {{0, 0},
+       std::make_shared<ArgPerigeeConstraint>(178 * kDegToRad, 0.0, ArgPerigeeForm::kAtan2)});
   spec.point_constraints.push_back(
       {{0, -1}, std::make_shared<TargetStateControlConstraint>(State6d::Zero(), Vec3d::UnitX())});
   Transcription tr(spec);
@@ -85,11 +86,11 @@ AllBlocksProblem MakeAllBlocks(ArgPerigeeForm form) {
   spec.point_constraints.push_back(
       {{0, 0}, std::make_shared<PerigeeAltitudeConstraint>(250.0, phi20)});
   spec.point_constraints.push_back(
-      {{0, 1}, std::make_shared<FixedStateConstraint>(State6d::Constant(0.1),
-                                                      std::vector<int>{1, 3, 5})});
-  spec.point_constraints.push_back(
-      {{1, -1}, std::make_shared<TargetStateControlConstraint>(State6d::Constant(0.2),
-                                                               Vec3d(0.8, 0.1, 0.5))});
+      {{0, 1},
+       std::make_shared<FixedStateConstraint>(State6d::Constant(0.1), std::vector<int>{1, 3, 5})});
+  spec.point_constraints.push_back({{1, -1},
+                                    std::make_shared<TargetStateControlConstraint>(
+                                        State6d::Constant(0.2), Vec3d(0.8, 0.1, 0.5))});
   AllBlocksProblem out;
   out.tr = std::make_unique<Transcription>(spec);
   // An eccentric, inclined Earth orbit-like curve (not a solution: the check needs none).
@@ -126,10 +127,14 @@ TEST(Transcription, EveryBlockKindPassesTheJacobianChecker) {
         << pb.tr->RowLabel(res.worst_row) << " col " << res.worst_col << ": " << res.analytic
         << " vs " << res.finite_difference;
     EXPECT_FALSE(res.worst_outside_pattern);
-    RecordProperty(form == ArgPerigeeForm::kSinCos ? "worst_scaled_error_sincos"
-                                                   : "worst_scaled_error_atan2",
-                   [&] { char b[32]; std::snprintf(b, sizeof b, "%.3g", res.worst_scaled_error); return std::string(b); }() + " at " +
-                       pb.tr->RowLabel(res.worst_row));
+    RecordProperty(
+        form == ArgPerigeeForm::kSinCos ? "worst_scaled_error_sincos" : "worst_scaled_error_atan2",
+        [&] {
+          char b[32];
+          std::snprintf(b, sizeof b, "%.3g", res.worst_scaled_error);
+          return std::string(b);
+        }() +
+            " at " + pb.tr->RowLabel(res.worst_row));
   }
 }
 
@@ -235,7 +240,6 @@ TEST(Transcription, RejectsBadSpecs) {
   EXPECT_THROW(Transcription{spec}, std::invalid_argument);
 }
 
-
 TEST(Transcription, RetargetingKeepsThePattern) {
   // Continuation steps change targets and bounds between solves: residuals follow, the
   // Jacobian pattern object stays the same.
@@ -269,7 +273,6 @@ TEST(Transcription, RetargetingKeepsThePattern) {
     ASSERT_EQ(after.innerIndexPtr()[k], pattern.innerIndexPtr()[k]);
   EXPECT_THROW(tr.SetPathBounds(0, 1000.0, 5000.0, -1.0), std::invalid_argument);
 }
-
 
 TEST(Transcription, ControlModeStringsRoundTrip) {
   for (ControlMode m : {ControlMode::kNone, ControlMode::kFixed, ControlMode::kFree}) {

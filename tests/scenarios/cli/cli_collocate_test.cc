@@ -24,8 +24,7 @@ std::string TempPath(const std::string& name) {
 
 // REFERENCE.md: L2 vertical Lyapunov orbit with vz0 = 0.10.
 const char kStateFlag[] = "1.153069440014226,0,0,0,-0.005976575784901,0.10";
-const State6d kX0 =
-    (State6d() << 1.153069440014226, 0, 0, 0, -0.005976575784901, 0.10).finished();
+const State6d kX0 = (State6d() << 1.153069440014226, 0, 0, 0, -0.005976575784901, 0.10).finished();
 constexpr double kPeriod = 3.532526939851;
 
 State6d Reference(const SailModel& m, const SteeringLaw& law, double tf) {
@@ -72,7 +71,7 @@ TEST(CliCollocate, LyapunovPeriodWritesSolution) {
   const std::string path = TempPath("lyapunov.json");
   std::filesystem::remove(path);
   const CliRun r = Sailtraj(std::string("collocate --state ") + kStateFlag +
-                         " --t0 0 --tf 3.532526939851 --segments 40 --out " + path);
+                            " --t0 0 --tf 3.532526939851 --segments 40 --out " + path);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("converged"), std::string::npos) << r.output;
   const Solution s = ReadSolutionFile(path);
@@ -91,8 +90,9 @@ TEST(CliCollocate, LyapunovPeriodWritesSolution) {
 TEST(CliCollocate, VerboseRefineAndSail) {
   const std::string path = TempPath("sail.json");
   const CliRun r = Sailtraj(std::string("collocate --state ") + kStateFlag +
-                         " --t0 0 --tf 2 --a0 0.1 --theta-s0 0.5 --steering cone-clock:35.26,90"
-                         " --segments 30 --refine 1 --verbose --out " + path);
+                            " --t0 0 --tf 2 --a0 0.1 --theta-s0 0.5 --steering cone-clock:35.26,90"
+                            " --segments 30 --refine 1 --verbose --out " +
+                            path);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("solve after refinement 1"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("iter"), std::string::npos) << r.output;  // the per-iteration table

@@ -19,9 +19,7 @@ using namespace sailtraj;
 using cli_test::CliRun;
 using cli_test::CliStderr;
 
-CliRun Sailtraj(const std::string& args) {
-  return cli_test::Sailtraj(args, CliStderr::kSeparate);
-}
+CliRun Sailtraj(const std::string& args) { return cli_test::Sailtraj(args, CliStderr::kSeparate); }
 
 std::string StateText(const State6d& x) {
   std::ostringstream os;
@@ -82,13 +80,13 @@ TEST(CliElements, BadInputExitsTwo) {
   struct Case {
     std::string args, must_name;
   };
-  for (const Case& c : std::initializer_list<Case>{
-           {"elements --state 0.1,0,0,0,2.9", "--state"},
-           {"elements --state 0.1,0,0,0,2.9,nan", "nan"},
-           {"elements --state 0.1,0,0,0,2.9,0 --t abc", "abc"},
-           {"elements --state 0.1,0,0,0,2.9,0 --phi20 inf", "--phi20"},
-           {"elements --state -0.01215,0,0,0,1,0", "Earth's centre"},
-           {"elements --t 0", "--state"}}) {
+  for (const Case& c :
+       std::initializer_list<Case>{{"elements --state 0.1,0,0,0,2.9", "--state"},
+                                   {"elements --state 0.1,0,0,0,2.9,nan", "nan"},
+                                   {"elements --state 0.1,0,0,0,2.9,0 --t abc", "abc"},
+                                   {"elements --state 0.1,0,0,0,2.9,0 --phi20 inf", "--phi20"},
+                                   {"elements --state -0.01215,0,0,0,1,0", "Earth's centre"},
+                                   {"elements --t 0", "--state"}}) {
     const CliRun r = Sailtraj(c.args);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.must_name), std::string::npos) << c.args << "\n" << r.err;

@@ -22,8 +22,8 @@ TEST(CliMass, DefaultsReproduceTable5) {
   const CliRun r = Sailtraj("mass");
   ASSERT_EQ(r.status, 0) << r.output;
   // Paper Table 5 / Sec. 9.3 figures, as printed (2 decimals).
-  for (const char* v : {"232.89", "181.04", "30.60", "58.65", "1160.00", "185.71", "2.01",
-                        "1.56", "0.26", "2.34", "0.35", "0.51", "2.97", "10.00", "17.24"})
+  for (const char* v : {"232.89", "181.04", "30.60", "58.65", "1160.00", "185.71", "2.01", "1.56",
+                        "0.26", "2.34", "0.35", "0.51", "2.97", "10.00", "17.24"})
     EXPECT_TRUE(Has(r.output, v)) << "missing " << v << " in\n" << r.output;
   // The output says where the spacecraft mass came from.
   EXPECT_TRUE(Has(r.output, "335200.0 km")) << r.output;
@@ -51,12 +51,12 @@ TEST(CliMass, BadInputExitsTwoNamingFlagAndValue) {
   struct Case {
     std::string args, flag, value;
   };
-  for (const Case& c : {Case{"--a0 abc", "--a0", "abc"}, Case{"--a0 -0.1", "--a0", "-0.1"},
-                        Case{"--apogee-km 5e5", "--apogee-km", "500000"},
-                        Case{"--mass-kg 0", "--mass-kg", "0"},
-                        Case{"--spacecraft-per-launch 1.5", "--spacecraft-per-launch", "1.5"},
-                        Case{"--launcher /nonexistent.csv", "--launcher", "/nonexistent.csv"},
-                        Case{"--cubesat-kg nan", "--cubesat-kg", "nan"}}) {
+  for (const Case& c :
+       {Case{"--a0 abc", "--a0", "abc"}, Case{"--a0 -0.1", "--a0", "-0.1"},
+        Case{"--apogee-km 5e5", "--apogee-km", "500000"}, Case{"--mass-kg 0", "--mass-kg", "0"},
+        Case{"--spacecraft-per-launch 1.5", "--spacecraft-per-launch", "1.5"},
+        Case{"--launcher /nonexistent.csv", "--launcher", "/nonexistent.csv"},
+        Case{"--cubesat-kg nan", "--cubesat-kg", "nan"}}) {
     const CliRun r = Sailtraj("mass " + c.args);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
     EXPECT_TRUE(Has(r.output, c.flag)) << c.args << "\n" << r.output;
@@ -85,8 +85,7 @@ TEST(CliMass, ReadsA0AndApogeeFromASolutionFile) {
   k.argp = 178.0 * kDegToRad;
   k.ta = 0.2;
   const double t0 = 1.25, phi20 = 135.4;
-  const State6d x0 = EclipticToSynodic(kMuEarthMoon, t0, phi20 * kDegToRad,
-                                       ElementsToCartesian(k));
+  const State6d x0 = EclipticToSynodic(kMuEarthMoon, t0, phi20 * kDegToRad, ElementsToCartesian(k));
   Solution sol;
   sol.model.a0 = 0.1;
   sol.phi20_deg = phi20;

@@ -23,9 +23,7 @@ using cli_test::Sailtraj;
 
 class CliPropagate : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = cli_test::FreshTestDir("cli_propagate_test");
-  }
+  void SetUp() override { dir_ = cli_test::FreshTestDir("cli_propagate_test"); }
   void TearDown() override { fs::remove_all(dir_); }
   std::string Out(const std::string& name = "traj.csv") const { return (dir_ / name).string(); }
   bool DirEmpty() const { return fs::is_empty(dir_); }
@@ -58,8 +56,8 @@ constexpr const char* kLyapunovState = "1.132718797987354,0,0,0,-0.0636557472705
 constexpr const char* kLyapunovPeriod = "3.724990786036";
 
 TEST_F(CliPropagate, PeriodicOrbitClosesAndLastRowIsAtTf) {
-  const CliRun r = Sailtraj(std::string("propagate --state ") + kLyapunovState +
-                            " --t0 0 --tf " + kLyapunovPeriod + " --rtol 1e-13 --out " + Out());
+  const CliRun r = Sailtraj(std::string("propagate --state ") + kLyapunovState + " --t0 0 --tf " +
+                            kLyapunovPeriod + " --rtol 1e-13 --out " + Out());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(Has(r.output, "reached-final-time")) << r.output;
   EXPECT_TRUE(Has(r.output, "days")) << r.output;
@@ -86,7 +84,8 @@ TEST_F(CliPropagate, PeriodicOrbitClosesAndLastRowIsAtTf) {
 TEST_F(CliPropagate, BackwardSailPropagation) {
   const CliRun r = Sailtraj(std::string("propagate --state ") + kLyapunovState +
                             " --t0 1 --tf -2.5 --a0 0.1 --theta-s0 0.5 "
-                            "--steering cone-clock:-35.26,0 --out " + Out());
+                            "--steering cone-clock:-35.26,0 --out " +
+                            Out());
   ASSERT_EQ(r.status, 0) << r.output;
   const Csv c = ReadCsv(Out());
   EXPECT_EQ(c.rows.front()[0], 1.0);
@@ -108,7 +107,8 @@ TEST_F(CliPropagate, BackwardSailPropagation) {
   for (int i = 1; i <= 6; ++i) st << (i > 1 ? "," : "") << b.rows.back()[i];
   const CliRun f = Sailtraj("propagate --state " + st.str() +
                             " --t0 -2.5 --tf 1 --a0 0.1 --theta-s0 0.5 "
-                            "--steering cone-clock:-35.26,0 --out " + Out("fwd.csv"));
+                            "--steering cone-clock:-35.26,0 --out " +
+                            Out("fwd.csv"));
   ASSERT_EQ(f.status, 0) << f.output;
   const Csv fc = ReadCsv(Out("fwd.csv"));
   const std::vector<double> x0 = {1.132718797987354, 0, 0, 0, -0.063655747270531, 0.30};
@@ -120,8 +120,10 @@ TEST_F(CliPropagate, BackwardSailPropagation) {
 
 TEST_F(CliPropagate, StopsAtEarthAltitudeEvent) {
   // Radial fall from 0.05 DU above the Earth's centre (x = -mu + 0.05).
-  const CliRun r = Sailtraj("propagate --state -0.01215,0,0.05,0,0,0 --t0 0 --tf 5 "
-                            "--stop-earth-altitude 250 --max-earth-distance 2 --out " + Out());
+  const CliRun r = Sailtraj(
+      "propagate --state -0.01215,0,0.05,0,0,0 --t0 0 --tf 5 "
+      "--stop-earth-altitude 250 --max-earth-distance 2 --out " +
+      Out());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(Has(r.output, "status: event")) << r.output;
   EXPECT_TRUE(Has(r.output, "Earth altitude below 250 km")) << r.output;
@@ -138,8 +140,8 @@ TEST_F(CliPropagate, StopsAtEarthAltitudeEvent) {
 
 TEST_F(CliPropagate, StopsAtMoonAltitudeEvent) {
   // Start 20,000 km above the Moon at rest in the synodic frame: it falls in.
-  const double x = 1 - sailtraj::kMuEarthMoon + (sailtraj::kMoonRadiusKm + 20000.0) /
-                                                    sailtraj::kLengthUnitKm;
+  const double x =
+      1 - sailtraj::kMuEarthMoon + (sailtraj::kMoonRadiusKm + 20000.0) / sailtraj::kLengthUnitKm;
   std::ostringstream st;
   st.precision(17);
   st << x << ",0,0,0,0,0";
@@ -150,8 +152,8 @@ TEST_F(CliPropagate, StopsAtMoonAltitudeEvent) {
   const auto csv = ReadCsv(Out());  // a named copy: rows.back() of a temporary would dangle
   const auto& last = csv.rows.back();
   const double dx = last[1] - (1 - sailtraj::kMuEarthMoon);
-  EXPECT_NEAR(std::sqrt(dx * dx + last[2] * last[2] + last[3] * last[3]) *
-                      sailtraj::kLengthUnitKm - sailtraj::kMoonRadiusKm,
+  EXPECT_NEAR(std::sqrt(dx * dx + last[2] * last[2] + last[3] * last[3]) * sailtraj::kLengthUnitKm -
+                  sailtraj::kMoonRadiusKm,
               100.0, 1e-5);
 }
 
@@ -213,10 +215,10 @@ TEST_F(CliPropagate, BadInputExitsTwoAndWritesNothing) {
 TEST_F(CliPropagate, HelpExplainsFlagsWithUnits) {
   const CliRun r = Sailtraj("propagate --help");
   EXPECT_EQ(r.status, 0);
-  for (const char* s : {"--state", "[DU, DU/TU]", "--t0", "[TU]", "--a0", "[DU/TU^2]",
-                        "--theta-s0", "[rad]", "--steering", "cone-clock:ALPHA_DEG,DELTA_DEG",
-                        "--stop-earth-altitude", "[km]", "--stop-moon-altitude",
-                        "--max-earth-distance", "[DU]", "--rtol", "--out"})
+  for (const char* s :
+       {"--state", "[DU, DU/TU]", "--t0", "[TU]", "--a0", "[DU/TU^2]", "--theta-s0", "[rad]",
+        "--steering", "cone-clock:ALPHA_DEG,DELTA_DEG", "--stop-earth-altitude", "[km]",
+        "--stop-moon-altitude", "--max-earth-distance", "[DU]", "--rtol", "--out"})
     EXPECT_TRUE(Has(r.output, s)) << s;
 }
 

@@ -19,10 +19,7 @@ using cli_test::CliRun;
 using cli_test::Has;
 using cli_test::Sailtraj;
 
-std::string TempPath(const std::string& name) {
-  return cli_test::TempPath("cli_sso_test", name);
-}
-
+std::string TempPath(const std::string& name) { return cli_test::TempPath("cli_sso_test", name); }
 
 TEST(CliSso, DefaultWritesThePapersOrbit) {
   const std::string path = TempPath("sso.json");
@@ -96,8 +93,10 @@ std::vector<std::string> Lines(const std::string& path) {
 
 TEST(CliFamily, NaturalFamilyOneRowPerMember) {
   const std::string path = TempPath("fam.csv");
-  const CliRun r = Sailtraj("family --kind vertical-lyapunov --point L2 --z0-min 0.05 "
-                            "--z0-max 0.25 --steps 4 --out " + path);
+  const CliRun r = Sailtraj(
+      "family --kind vertical-lyapunov --point L2 --z0-min 0.05 "
+      "--z0-max 0.25 --steps 4 --out " +
+      path);
   ASSERT_EQ(r.status, 0) << r.output;
   const auto lines = Lines(path);
   ASSERT_EQ(lines.size(), 6u);  // header + 5 members
@@ -140,8 +139,8 @@ TEST(CliFamily, ImpossibleStepExits1) {
 
 TEST(CliFamily, BadInputExits2) {
   const std::string path = TempPath("famb.csv");
-  for (const char* args : {"--kind halo", "--point L7", "--steps 0", "--a0-max -1",
-                           "--z0-min 0.3 --z0-max 0.2"}) {
+  for (const char* args :
+       {"--kind halo", "--point L7", "--steps 0", "--a0-max -1", "--z0-min 0.3 --z0-max 0.2"}) {
     const CliRun r = Sailtraj(std::string("family ") + args + " --out " + path);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
     EXPECT_FALSE(std::filesystem::exists(path)) << args;

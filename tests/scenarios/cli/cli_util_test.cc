@@ -1,11 +1,11 @@
 // Tests of the shared flag parsers in scenarios/cli_util.h used by `sailtraj sso` and
 // `sailtraj family`: whole counts, bounded numbers and the symmetric Sun phase "0|pi".
+#include "sailtraj/scenarios/cli/cli_util.h"
+
 #include <gtest/gtest.h>
 
 #include <numbers>
 #include <string>
-
-#include "sailtraj/scenarios/cli/cli_util.h"
 
 namespace sailtraj::cli {
 namespace {

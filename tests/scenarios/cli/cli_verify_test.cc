@@ -15,18 +15,15 @@ namespace {
 
 namespace cli_test = sailtraj::cli_test;
 using cli_test::CliRun;
+using cli_test::CliStderr;
 using cli_test::Has;
 using cli_test::Sailtraj;
-using cli_test::CliStderr;
-
 
 const std::string kData = std::string(SAILTRAJ_SOURCE_DIR) + "/tests/data/";
 const std::string kSol = kData + "verify_heo_0125_w1.json";
 const std::string kSso = kData + "verify_sso_theta0.json";
 
-std::string TempPath(const std::string& stem) {
-  return cli_test::TempPath(stem, "in.json");
-}
+std::string TempPath(const std::string& stem) { return cli_test::TempPath(stem, "in.json"); }
 
 // The reference transfer was designed without the rate limit (max |udot| = 276 deg/day), so
 // it passes with --no-rate-limit and fails the rate check (exit 1) without it.
@@ -43,7 +40,7 @@ TEST(CliVerify, ProvidedTransferPasses) {
 
 TEST(CliVerify, JsonIsOneObjectWithEveryCheck) {
   const CliRun r = Sailtraj("verify " + kSol + " --sso " + kSso + " --json --no-rate-limit",
-                           CliStderr::kDiscard);
+                            CliStderr::kDiscard);
   ASSERT_EQ(r.status, 0) << r.output;
   const nlohmann::json j = nlohmann::json::parse(r.output);
   EXPECT_EQ(j.at("format"), "sailtraj.verify.v1");
@@ -73,8 +70,8 @@ TEST(CliVerify, CorruptedCopyExitsOneNamingTheCheck) {
   EXPECT_TRUE(Has(r.output, "FAIL")) << r.output;
   // Only the propagation check fails (the table marks one row).
   EXPECT_TRUE(Has(r.output, "propagation_mismatch")) << r.output;
-  const CliRun j = Sailtraj("verify " + bad + " --sso " + kSso + " --json --no-rate-limit",
-                           CliStderr::kDiscard);
+  const CliRun j =
+      Sailtraj("verify " + bad + " --sso " + kSso + " --json --no-rate-limit", CliStderr::kDiscard);
   EXPECT_EQ(j.status, 1);
   const nlohmann::json parsed = nlohmann::json::parse(j.output);
   for (const auto& c : parsed.at("checks")) {

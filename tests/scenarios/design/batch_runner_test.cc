@@ -18,7 +18,8 @@ namespace {
 
 std::string TempPath(const std::string& name) {
   return (std::filesystem::temp_directory_path() /
-          (name + "." + std::to_string(::getpid()) + ".jsonl")).string();
+          (name + "." + std::to_string(::getpid()) + ".jsonl"))
+      .string();
 }
 
 std::map<int, int> CountIds(const std::string& path) {
@@ -33,8 +34,12 @@ TEST(BatchRunner, RecordsEveryJobOnceWithItsResult) {
   const std::string path = TempPath("batch_all");
   BatchOptions opt;
   opt.jobs = 2;
-  const BatchSummary s =
-      RunBatch(25, [](int id) { return nlohmann::json{{"square", id * id}}; }, path, opt);
+  const BatchSummary s = RunBatch(
+      25,
+      [](int id) {
+        return nlohmann::json{{"square", id * id}};
+      },
+      path, opt);
   EXPECT_EQ(s.ran, 25);
   EXPECT_EQ(s.skipped, 0);
   const auto count = CountIds(path);
@@ -92,13 +97,22 @@ TEST(BatchRunner, TornLastLineIsDiscardedAndRerun) {
   const std::string path = TempPath("batch_torn");
   {
     std::ofstream out(path);
-    out << R"({"id":0,"value":1})" << "\n" << R"({"id":1,"value":2})" << "\n" << R"({"id":2,"va)";
+    out << R"({"id":0,"value":1})"
+        << "\n"
+        << R"({"id":1,"value":2})"
+        << "\n"
+        << R"({"id":2,"va)";
   }
   EXPECT_EQ(RecordedIds(path), (std::set<int>{0, 1}));
   BatchOptions opt;
   opt.jobs = 1;
   opt.resume = true;
-  const BatchSummary s = RunBatch(4, [](int) { return nlohmann::json{{"value", 0}}; }, path, opt);
+  const BatchSummary s = RunBatch(
+      4,
+      [](int) {
+        return nlohmann::json{{"value", 0}};
+      },
+      path, opt);
   EXPECT_EQ(s.skipped, 2);
   EXPECT_EQ(s.ran, 2);
   const auto count = CountIds(path);  // parses every line: throws if a torn one were left
@@ -136,7 +150,8 @@ TEST(BatchRunner, InvalidJobCountIsRejectedByName) {
   BatchOptions opt;
   opt.jobs = 0;
   try {
-    RunBatch(1, [](int) { return nlohmann::json::object(); }, TempPath("x"), opt);
+    RunBatch(
+        1, [](int) { return nlohmann::json::object(); }, TempPath("x"), opt);
     FAIL() << "expected invalid_argument";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("jobs"), std::string::npos);

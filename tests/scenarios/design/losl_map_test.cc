@@ -4,15 +4,14 @@
 #include "sailtraj/scenarios/design/losl_map.h"
 
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <cmath>
 #include <sstream>
 
 #include "sailtraj/lib/losl_steering.h"
@@ -102,7 +101,8 @@ TEST(LoslMap, StopsAreWhereTheySay) {
         EXPECT_NEAR(s.stop_days, 365.0, 1e-9);
         EXPECT_GT(s.min_earth_altitude_km, 250.0);
         break;
-      case LoslStop::kFailed: break;
+      case LoslStop::kFailed:
+        break;
     }
   }
   EXPECT_GE(altitude_stops, 4);  // most arrivals reach 250 km (paper Sec. 8)
@@ -157,8 +157,8 @@ TEST(LoslMap, CutoffsAreTheFlybyClosestToGeoWithinEachWindow) {
   size_t k = 0;
   for (double t = s.t_arrival; t >= s.t_stop; t -= 1e-4) {
     while (k + 1 < tr.dense.size() && tr.t[k + 1] > t) ++k;
-    pts.emplace_back(t, EarthDistance<double>(kMuEarthMoon, tr.dense[k].Evaluate(t).head<3>()) *
-                            kLengthUnitKm);
+    pts.emplace_back(
+        t, EarthDistance<double>(kMuEarthMoon, tr.dense[k].Evaluate(t).head<3>()) * kLengthUnitKm);
   }
   for (int w = 0; w < 4; ++w) {
     const double window = (3 + w) * std::numbers::pi;
@@ -351,16 +351,15 @@ TEST(LoslMapCli, WritesBothFilesAndRejectsBadInput) {
   struct Case {
     std::string args, what;
   };
-  for (const Case& c :
-       {Case{"--samples 0", "--samples"}, Case{"--samples 2.5", "2.5"},
-        Case{"--days -3", "--days"}, Case{"--jobs x", "'x'"}, Case{"--transfer-a0 -1", "-1"},
-        Case{"--tolerance 0", "--tolerance"}}) {
+  for (const Case& c : {Case{"--samples 0", "--samples"}, Case{"--samples 2.5", "2.5"},
+                        Case{"--days -3", "--days"}, Case{"--jobs x", "'x'"},
+                        Case{"--transfer-a0 -1", "-1"}, Case{"--tolerance 0", "--tolerance"}}) {
     const CliRun r = Sailtraj("losl-map --sso " + orbit + " --out " + out + " " + c.args);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
     EXPECT_NE(r.output.find(c.what), std::string::npos) << c.args << "\n" << r.output;
   }
-  const CliRun missing = Sailtraj("losl-map --sso " + (dir / "none.json").string() +
-                                  " --out " + out);
+  const CliRun missing =
+      Sailtraj("losl-map --sso " + (dir / "none.json").string() + " --out " + out);
   EXPECT_EQ(missing.status, 2) << missing.output;
   EXPECT_NE(missing.output.find("--sso"), std::string::npos) << missing.output;
   const CliRun unwritable = Sailtraj("losl-map --sso " + orbit + " --out /nonexistent/dir/m.csv");

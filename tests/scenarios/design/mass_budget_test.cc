@@ -113,8 +113,7 @@ TEST(MassBudget, SailAreaScalesWithMassAndInfeasibleSailIsReported) {
     ComputeMassBudget(0.1, 100.0, bad);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("sail_loading_g_m2 = -1"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("sail_loading_g_m2 = -1"), std::string::npos) << e.what();
   }
 }
 
@@ -159,8 +158,7 @@ TEST(LauncherPerformance, LinearInterpolationAndErrorsNameTheApogee) {
   EXPECT_NE(error_of("100,2\n").find("header"), std::string::npos);
   EXPECT_NE(error_of("apogee_altitude_km,mass_per_launch_kg\n2,2\n1,3\n").find("increase"),
             std::string::npos);
-  EXPECT_NE(error_of("apogee_altitude_km,mass_per_launch_kg\n").find("no data"),
-            std::string::npos);
+  EXPECT_NE(error_of("apogee_altitude_km,mass_per_launch_kg\n").find("no data"), std::string::npos);
   EXPECT_NE(error_of("apogee_altitude_km,mass_per_launch_kg\n1,-2\n").find("mass -2"),
             std::string::npos);
 }

@@ -11,8 +11,8 @@
 #include "sailtraj/mesh/point_constraints.h"
 #include "sailtraj/scenarios/design/initial_guess.h"
 #include "sailtraj/scenarios/design/spacecraft2.h"
-#include "sailtraj/scenarios/orbits/sso.h"
 #include "sailtraj/scenarios/design/verify.h"
+#include "sailtraj/scenarios/orbits/sso.h"
 
 namespace sailtraj {
 namespace {
@@ -117,8 +117,8 @@ TEST(TransferPipeline, AltitudeBackOffLiftsTheArcsAboveTheBound) {
     PhaseSpec ph;
     ph.t = pv.t;
     ph.control = pv.control;
-    ph.path = pv.control == ControlMode::kFree ? PathConstraintOptions()
-                                               : PathConstraintOptions::None();
+    ph.path =
+        pv.control == ControlMode::kFree ? PathConstraintOptions() : PathConstraintOptions::None();
     ph.path.earth_altitude = ph.path.moon_altitude = true;
     ph.path.rotation_rate = false;
     ph.path.min_earth_altitude_km = o.min_earth_altitude_km;
@@ -126,8 +126,9 @@ TEST(TransferPipeline, AltitudeBackOffLiftsTheArcsAboveTheBound) {
   }
   spec.point_constraints = {
       {{0, 0}, std::make_shared<FixedStateConstraint>(sol.phases.front().x.front())},
-      {{1, -1}, std::make_shared<TargetStateControlConstraint>(sol.phases.back().x.back(),
-                                                               sol.phases.back().u.back())}};
+      {{1, -1},
+       std::make_shared<TargetStateControlConstraint>(sol.phases.back().x.back(),
+                                                      sol.phases.back().u.back())}};
   Transcription tr(spec);
   std::vector<PhaseValues> vals = sol.phases;
   for (size_t p = 0; p < vals.size(); ++p)  // slacks sized for this spec, filled below

@@ -94,11 +94,11 @@ TEST_F(VerifyTest, DenseMinimumAltitudeIsBelowEveryNodeAltitude) {
   for (const PhaseValues& ph : sol_->phases)
     for (const State6d& x : ph.x) {
       node_min_earth = std::min(
-          node_min_earth, EarthDistance<double>(kMuEarthMoon, x.head<3>()) * kLengthUnitKm -
-                              kEarthRadiusKm);
-      node_min_moon = std::min(
-          node_min_moon,
-          MoonDistance<double>(kMuEarthMoon, x.head<3>()) * kLengthUnitKm - kMoonRadiusKm);
+          node_min_earth,
+          EarthDistance<double>(kMuEarthMoon, x.head<3>()) * kLengthUnitKm - kEarthRadiusKm);
+      node_min_moon =
+          std::min(node_min_moon,
+                   MoonDistance<double>(kMuEarthMoon, x.head<3>()) * kLengthUnitKm - kMoonRadiusKm);
     }
   EXPECT_LE(r.min_earth_altitude_km, node_min_earth + 1e-5);
   EXPECT_LE(r.min_moon_altitude_km, node_min_moon + 1e-5);
@@ -115,8 +115,10 @@ TEST_F(VerifyTest, DenseMinimumAgreesWithBruteForceSampling) {
   double brute = 1e300;
   for (const PhaseValues& ph : sol_->phases) {
     std::unique_ptr<SteeringLaw> law;
-    if (ph.sail_on()) law = std::make_unique<TabulatedSteering>(ph.t, ph.u, ph.udot);
-    else law = std::make_unique<SailOffSteering>();
+    if (ph.sail_on())
+      law = std::make_unique<TabulatedSteering>(ph.t, ph.u, ph.udot);
+    else
+      law = std::make_unique<SailOffSteering>();
     for (size_t i = 0; i + 1 < ph.t.size(); ++i) {
       const SailTrajectory tr =
           PropagateSail(sol_->model, *law, ph.t[i], ph.x[i], ph.t[i + 1], {}, po);
@@ -124,8 +126,8 @@ TEST_F(VerifyTest, DenseMinimumAgreesWithBruteForceSampling) {
       for (const DenseStep& st : tr.dense)
         for (int k = 0; k <= 400; ++k) {
           const Eigen::VectorXd x = st.Evaluate(st.t_begin + (st.t_end - st.t_begin) * k / 400);
-          brute = std::min(brute, EarthDistance<double>(kMuEarthMoon, x.head<3>()) *
-                                          kLengthUnitKm - kEarthRadiusKm);
+          brute = std::min(brute, EarthDistance<double>(kMuEarthMoon, x.head<3>()) * kLengthUnitKm -
+                                      kEarthRadiusKm);
         }
     }
   }
@@ -190,7 +192,7 @@ TEST_F(VerifyTest, PerturbedControlFailsTheControlChecks) {
     bad.phases[1].udot[30] = Vec3d(0, DegPerDayToRadPerTu(1000.0), 0);
     const VerificationReport r = VerifyTransfer(bad, *sso_, lim);
     EXPECT_FALSE(Passes(r, "max_rotation_rate"));
-    EXPECT_NEAR(r.max_rate_deg_per_day, 1000.0, 1e-9);  // conversion round trip
+    EXPECT_NEAR(r.max_rate_deg_per_day, 1000.0, 1e-9);                 // conversion round trip
     const VerificationReport r2 = VerifyTransfer(bad, *sso_, Opts());  // reported, not checked
     EXPECT_TRUE(Passes(r2, "max_rotation_rate"));
     EXPECT_EQ(r2.Find("max_rotation_rate")->relation, "info");

@@ -3,14 +3,14 @@
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
-#include <functional>
-#include <numbers>
-#include <unistd.h>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <random>
 
 namespace sailtraj {
@@ -32,8 +32,10 @@ OrbitTable SyntheticOrbit(int n = 250) {
   o.clock = 1.0 / 3.0;
   o.period = 4.0 * std::numbers::pi / kOmegaSun;
   o.revolutions = 3;
-  o.monodromy_eigenvalues = {{1234.5678901234567, 0.0}, {0.3, -0.95393920141694566},
-                             {0.3, 0.95393920141694566}, {1.0 / 1234.5678901234567, 0.0}};
+  o.monodromy_eigenvalues = {{1234.5678901234567, 0.0},
+                             {0.3, -0.95393920141694566},
+                             {0.3, 0.95393920141694566},
+                             {1.0 / 1234.5678901234567, 0.0}};
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int i = 0; i < n; ++i) {
@@ -80,9 +82,9 @@ TEST(OrbitIo, StringRoundTripIsBitExact) {
 
 TEST(OrbitIo, FileRoundTripIsBitExact) {
   const OrbitTable o = SyntheticOrbit(200);  // the minimum size is accepted
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("orbit_io_test_" + std::to_string(::getpid()) +
-                                                 ".json")).string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("orbit_io_test_" + std::to_string(::getpid()) + ".json"))
+                               .string();
   WriteOrbitFile(o, path);
   const OrbitTable back = ReadOrbitFile(path);
   std::filesystem::remove(path);
@@ -110,10 +112,11 @@ TEST(OrbitIo, AnglesRoundTripThroughDegrees) {
       ASSERT_TRUE(SameBits(cone, o.cone)) << o.cone;
       ASSERT_TRUE(SameBits(clock, o.clock)) << o.clock;
     } else {
-      ASSERT_LE(std::abs(cone - o.cone), std::nextafter(std::abs(o.cone), 1e9) -
-                                             std::abs(o.cone)) << o.cone;  // 1 ulp
-      ASSERT_LE(std::abs(clock - o.clock), std::nextafter(std::abs(o.clock), 1e9) -
-                                               std::abs(o.clock)) << o.clock;
+      ASSERT_LE(std::abs(cone - o.cone), std::nextafter(std::abs(o.cone), 1e9) - std::abs(o.cone))
+          << o.cone;  // 1 ulp
+      ASSERT_LE(std::abs(clock - o.clock),
+                std::nextafter(std::abs(o.clock), 1e9) - std::abs(o.clock))
+          << o.clock;
       inexact += (cone != o.cone) + (clock != o.clock);
     }
   }
@@ -161,8 +164,8 @@ std::string ErrorOf(const std::function<void(json&)>& mutate) {
 }
 
 void ExpectMentions(const std::string& message, const std::string& what) {
-  EXPECT_NE(message.find(what), std::string::npos) << "message: '" << message
-                                                   << "' should mention '" << what << "'";
+  EXPECT_NE(message.find(what), std::string::npos)
+      << "message: '" << message << "' should mention '" << what << "'";
   EXPECT_NE(message.find("bad.json"), std::string::npos) << message;
 }
 

@@ -35,8 +35,8 @@ TEST(OrbitStateAt, MatchesDirectPropagationAnywhereOnTheOrbit) {
     // the tip's closure error (4e-13) amplified by at most one revolution (~1e3), plus
     // tolerances of 1e-13: 1e-9 is a safe bound.
     const double tau = std::fmod(r.t_mod, kNaturalRevolutionPeriod);
-    const SailTrajectory ref = PropagateSail(o.model, SailOffSteering(), 0.0, NaturalTipState(),
-                                             tau, {}, opt);
+    const SailTrajectory ref =
+        PropagateSail(o.model, SailOffSteering(), 0.0, NaturalTipState(), tau, {}, opt);
     ASSERT_EQ(ref.status, PropagationStatus::kReachedFinalTime);
     EXPECT_LT((r.x - ref.x.back()).cwiseAbs().maxCoeff(), 1e-9) << "t = " << t;
   }

@@ -2,6 +2,8 @@
 // (scenarios/periodic_orbit.h, scenarios/orbit_continuation.h) against REFERENCE.md's
 // independently measured natural L2 vertical Lyapunov members, finite differences and the
 // continuation's failure reporting.
+#include "sailtraj/scenarios/orbits/periodic_orbit.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 #include "sailtraj/lib/libration_points.h"
 #include "sailtraj/lib/propagator.h"
 #include "sailtraj/scenarios/orbits/orbit_continuation.h"
-#include "sailtraj/scenarios/orbits/periodic_orbit.h"
 #include "sailtraj/scenarios/orbits/sso.h"
 #include "sailtraj/solver/jacobian_check.h"
 
@@ -130,8 +131,7 @@ TEST(PeriodicOrbit, ShootingJacobianMatchesFiniteDifferences) {
     // Central differences with h ~ 6e-6: truncation h^2 |x'''| ~ 1e-10 times the arc growth,
     // rounding eps / h ~ 1e-11 times |F| ~ 1: a scaled error below 1e-6 means a correct
     // Jacobian (a wrong entry would show an O(1) error).
-    EXPECT_LT(jr.worst_scaled_error, 1e-6)
-        << "free_period " << free_period << ": " << jr.message;
+    EXPECT_LT(jr.worst_scaled_error, 1e-6) << "free_period " << free_period << ": " << jr.message;
     EXPECT_FALSE(jr.worst_outside_pattern);
   }
 }
@@ -204,7 +204,7 @@ TEST(Continuation, ImpossibleStepIsReported) {
   EXPECT_NE(r.message.find("cannot continue a0 from 0"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("max_node_change"), std::string::npos) << r.message;
   EXPECT_EQ(r.accepted_steps, 0);
-  EXPECT_GE(r.rejected_steps, 3);  // 0.01, 0.005, 0.0025 (then 0.00125 ... < 1e-3 stops)
+  EXPECT_GE(r.rejected_steps, 3);   // 0.01, 0.005, 0.0025 (then 0.00125 ... < 1e-3 stops)
   ASSERT_EQ(r.members.size(), 1u);  // only the corrected start
 }
 
@@ -249,12 +249,11 @@ TEST(Continuation, PitchAndSunRateContinuationStayPeriodic) {
   // Independent check with the propagator: half a period from the tip lands on the symmetry
   // plane (y = vx = vz = 0); the residual 1e-11 times the half-period growth ~1e4 < 1e-6.
   const ConeClockSteering steer(end.problem.cone, end.problem.clock);
-  const SailTrajectory half = PropagateSail(end.problem.model, steer, 0.0, end.tip(),
-                                            end.problem.period / 2, {}, Tight());
+  const SailTrajectory half =
+      PropagateSail(end.problem.model, steer, 0.0, end.tip(), end.problem.period / 2, {}, Tight());
   ASSERT_EQ(half.status, PropagationStatus::kReachedFinalTime);
   const State6d xh = half.x.back();
-  EXPECT_LT(std::max({std::abs(xh(1)), std::abs(xh(3)), std::abs(xh(5))}), 1e-6)
-      << xh.transpose();
+  EXPECT_LT(std::max({std::abs(xh(1)), std::abs(xh(3)), std::abs(xh(5))}), 1e-6) << xh.transpose();
 }
 
 }  // namespace

@@ -1,10 +1,11 @@
 // Tests of the SSO (scenarios/sso.h) checked with the propagator, not with the shooting code:
 // every tabulated state propagates onto the next one, the orbit is periodic for both Sun
 // phases, displaced south, around L2, reproducible, with a symplectic monodromy.
+#include "sailtraj/scenarios/orbits/sso.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
-
 #include <cmath>
 #include <numbers>
 
@@ -12,7 +13,6 @@
 #include "sailtraj/lib/propagator.h"
 #include "sailtraj/scenarios/design/losl_map.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
-#include "sailtraj/scenarios/orbits/sso.h"
 
 namespace sailtraj {
 namespace {
@@ -130,8 +130,7 @@ TEST_P(SsoPhaseTest, MonodromyIsSymplectic) {
   EXPECT_NEAR(std::abs(ev[1] * ev[4]), 1.0, 1e-6);
 }
 
-INSTANTIATE_TEST_SUITE_P(BothSunPhases, SsoPhaseTest,
-                         ::testing::Values(0.0, std::numbers::pi));
+INSTANTIATE_TEST_SUITE_P(BothSunPhases, SsoPhaseTest, ::testing::Values(0.0, std::numbers::pi));
 
 TEST(Sso, IdenticalFromRunToRun) {
   SsoOptions o;
@@ -149,8 +148,8 @@ TEST(Sso, IdenticalFromRunToRun) {
 TEST(Sso, TheTwoSunPhasesGiveDistinctOrbits) {
   ASSERT_TRUE(Sso(0.0).ok);
   ASSERT_TRUE(Sso(std::numbers::pi).ok);
-  const double d = (Sso(0.0).orbit.tip() - Sso(std::numbers::pi).orbit.tip())
-                       .lpNorm<Eigen::Infinity>();
+  const double d =
+      (Sso(0.0).orbit.tip() - Sso(std::numbers::pi).orbit.tip()).lpNorm<Eigen::Infinity>();
   EXPECT_GT(d, 0.01);  // REFERENCE.md: two distinct solutions at a0 = 0.1
 }
 

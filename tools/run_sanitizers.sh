@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# The sanitizer runs of the test suite (part of the README's test command and of CI):
+# - build-asan/: AddressSanitizer + UndefinedBehaviorSanitizer (a UBSan report aborts the
+#   test: -fno-sanitize-recover=undefined), the whole GoogleTest suite except the benchmark
+#   harness's peers (Ceres, IPOPT are not built there);
+# - build-tsan/: ThreadSanitizer, the tests that run code in parallel (the batch runner's and
+#   the LOSL map's thread pools, in the library and through the CLI).
+# Each prints ctest's own closing line with its test count.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=${SAILTRAJ_JOBS:-2}
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:allocator_may_return_null=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}
+
+echo "== ASan+UBSan: the test suite (build-asan/)"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Asan -DSAILTRAJ_BUILD_TESTS=ON \
+  -DSAILTRAJ_BUILD_BENCH=OFF -DSAILTRAJ_BUILD_PYTHON=OFF -DSAILTRAJ_INSTALL=OFF >/dev/null
+cmake --build build-asan -j"$jobs"
+ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1500
+
+echo "== ThreadSanitizer: the tests that run in parallel (build-tsan/)"
+tsan_tests=(batch_runner_test losl_map_test)
+cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Tsan -DSAILTRAJ_BUILD_TESTS=ON \
+  -DSAILTRAJ_BUILD_BENCH=OFF -DSAILTRAJ_BUILD_PYTHON=OFF -DSAILTRAJ_INSTALL=OFF >/dev/null
+cmake --build build-tsan -j"$jobs" --target sailtraj_app "${tsan_tests[@]}"
+# Only the subset is built, so ctest finds only its tests (gtest discovery runs at build time).
+ctest --test-dir build-tsan -j"$jobs" --output-on-failure --timeout 1500

@@ -15,12 +15,12 @@ if(PROJECT_IS_TOP_LEVEL)
   # Sanitizer build types: -DCMAKE_BUILD_TYPE=Asan (ASan + UBSan, a UBSan report aborts) and
   # -DCMAKE_BUILD_TYPE=Tsan (ThreadSanitizer). tools/run_sanitizers.sh runs both.
   set(CMAKE_CXX_FLAGS_ASAN
-      "-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+      "-O1 -g1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
       CACHE STRING "Flags for the ASan+UBSan build")
   set(CMAKE_EXE_LINKER_FLAGS_ASAN "-fsanitize=address,undefined" CACHE STRING "")
   set(CMAKE_SHARED_LINKER_FLAGS_ASAN "-fsanitize=address,undefined" CACHE STRING "")
   set(CMAKE_MODULE_LINKER_FLAGS_ASAN "-fsanitize=address,undefined" CACHE STRING "")
-  set(CMAKE_CXX_FLAGS_TSAN "-O1 -g -fsanitize=thread -fno-omit-frame-pointer"
+  set(CMAKE_CXX_FLAGS_TSAN "-O1 -g1 -fsanitize=thread -fno-omit-frame-pointer"
       CACHE STRING "Flags for the ThreadSanitizer build")
   set(CMAKE_EXE_LINKER_FLAGS_TSAN "-fsanitize=thread" CACHE STRING "")
   set(CMAKE_SHARED_LINKER_FLAGS_TSAN "-fsanitize=thread" CACHE STRING "")
@@ -30,6 +30,7 @@ endif()
 option(SAILTRAJ_BUILD_CLI "Build the sailtraj command-line tool" ON)
 option(SAILTRAJ_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(SAILTRAJ_BUILD_BENCH "Build the benchmark harnesses (needs Ceres, IPOPT, Google Benchmark)" OFF)
+option(SAILTRAJ_BUILD_PYTHON "Build the Python module (pybind11)" ${PROJECT_IS_TOP_LEVEL})
 option(SAILTRAJ_INSTALL "Install the libraries, headers, CLI and CMake package" ${PROJECT_IS_TOP_LEVEL})
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
@@ -53,6 +54,12 @@ add_library(sailtraj::sailtraj ALIAS sailtraj_sailtraj)
 
 if(SAILTRAJ_BUILD_CLI OR SAILTRAJ_BUILD_TESTS)
   add_subdirectory(scenarios/cli)
+endif()
+if(SAILTRAJ_BUILD_TESTS)
+  enable_testing()
+endif()
+if(SAILTRAJ_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(SAILTRAJ_BUILD_BENCH)
   add_subdirectory(bench)

@@ -32,6 +32,7 @@
 #include "peers/ceres_peer.h"
 #include "peers/ipopt_peer.h"
 #include "sailtraj/lib/constants.h"
+#include "sailtraj/lib/text_file.h"
 #include "sailtraj/solver/gauss_newton.h"
 #include "sailtraj/solver/sparse_linear_solver.h"
 #include "transfer_problems.h"
@@ -703,15 +704,12 @@ void CheckWritable(const std::string& flag, const std::string& path) {
   std::filesystem::remove(probe);
 }
 
-// Written beside the target and renamed onto it: a reader never sees half a file.
 void WriteFile(const std::string& flag, const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out.flush()) throw InputError(flag + ": cannot write '" + path + "'");
+  try {
+    WriteTextFileAtomically(path, text);
+  } catch (const std::runtime_error& e) {
+    throw InputError(flag + ": " + e.what());
   }
-  std::filesystem::rename(tmp, path);
 }
 
 int Run(const Options& o) {

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "sailtraj/lib/text_file.h"
+
 namespace sailtraj {
 namespace {
 
@@ -239,11 +241,12 @@ Solution SolutionFromText(const std::string& text, const std::string& source) {
 }
 
 Solution ReadSolutionFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open solution file '" + path + "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return SolutionFromText(ss.str(), path);
+  return SolutionFromText(ReadTextFile(path), path);
+}
+
+void WriteSolutionFile(const Solution& solution, const std::string& path) {
+  ValidateSolution(solution, path);
+  WriteTextFileAtomically(path, SolutionToText(solution));
 }
 
 }  // namespace sailtraj

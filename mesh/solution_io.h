@@ -53,5 +53,8 @@ Solution SolutionFromJson(const nlohmann::json& json, const std::string& source 
 Solution SolutionFromText(const std::string& text, const std::string& source = "<string>");
 // Reads a file (std::runtime_error if it cannot be opened).
 Solution ReadSolutionFile(const std::string& path);
+// Validates, then writes atomically (lib/text_file.h): SolutionFormatError for an invalid
+// solution, std::runtime_error when the file cannot be written; `path` is untouched on error.
+void WriteSolutionFile(const Solution& solution, const std::string& path);
 
 }  // namespace sailtraj

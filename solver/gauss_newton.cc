@@ -109,6 +109,8 @@ std::string ToString(GaussNewtonTermination termination) {
       return "linear_solver_failure";
     case GaussNewtonTermination::kInvalidOptions:
       return "invalid_options";
+    case GaussNewtonTermination::kAborted:
+      return "aborted";
   }
   return "unknown";
 }
@@ -121,7 +123,8 @@ bool FromString(std::string_view text, GaussNewtonTermination* termination) {
        {GaussNewtonTermination::kNotRun, GaussNewtonTermination::kConverged,
         GaussNewtonTermination::kIterationLimit, GaussNewtonTermination::kStalled,
         GaussNewtonTermination::kSingular, GaussNewtonTermination::kNonFinite,
-        GaussNewtonTermination::kLinearSolverFailure, GaussNewtonTermination::kInvalidOptions}) {
+        GaussNewtonTermination::kLinearSolverFailure, GaussNewtonTermination::kInvalidOptions,
+        GaussNewtonTermination::kAborted}) {
     if (lower == ToString(candidate)) {
       *termination = candidate;
       return true;
@@ -294,6 +297,8 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
                   "max|F| " + Format("%.3e", max_abs) + " <= constraint_tolerance " +
                       Format("%.3e", options_.constraint_tolerance));
     }
+    if (options_.should_abort && options_.should_abort())
+      return done(GaussNewtonTermination::kAborted, "stopped by the caller (should_abort)");
     if (options_.stall_iterations > 0 && since_best >= options_.stall_iterations) {
       return done(GaussNewtonTermination::kStalled,
                   "||F||_2 has not fallen below (1 - " +

@@ -25,6 +25,7 @@ enum class GaussNewtonTermination {
   kNonFinite,            // F or J not finite at an iterate (or every trial point of a step)
   kLinearSolverFailure,  // backend error other than singularity (out of memory, ...)
   kInvalidOptions,       // options failed Validate, or x / system dimensions inconsistent
+  kAborted,              // should_abort returned true (the caller stopped the solve)
 };
 std::string ToString(GaussNewtonTermination termination);
 bool FromString(std::string_view text, GaussNewtonTermination* termination);
@@ -80,6 +81,9 @@ struct GaussNewtonOptions {
   JacobianCheckOptions jacobian_check_options;
   // Called after every step (the library never prints). May be empty.
   std::function<void(const IterationRecord&)> progress_callback;
+  // Polled before every step: true stops the solve with kAborted, X at the last iterate (a
+  // host program's cancel button, Ctrl-C in Python). May be empty.
+  std::function<bool()> should_abort;
 
   // Returns false and names the field and value in *message when a field is out of range.
   bool Validate(std::string* message) const;

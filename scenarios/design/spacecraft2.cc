@@ -174,6 +174,8 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
     set_departure(next);
     s = solve(++k, next);
     if (!s.converged()) {
+      if (s.termination == GaussNewtonTermination::kAborted)
+        return finish("pair: stopped by the caller at step " + std::to_string(k));
       if (++halvings > o.max_step_halvings)
         return finish("pair: departure continuation step " + std::to_string(k) +
                       " did not converge: " + ToString(s.termination) +

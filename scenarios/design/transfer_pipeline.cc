@@ -342,6 +342,8 @@ class Designer {
       const double next = std::abs(to - done) <= std::abs(step) * (1 + 1e-12) ? to : done + step;
       set_target(next);
       if (!Solve(stage, ++k, recorded(next), s)) {
+        if (s->termination == GaussNewtonTermination::kAborted)
+          return Fail(stage + ": stopped by the caller at step " + std::to_string(k));
         if (++halvings > o_.max_step_halvings)
           return Fail(StepFailure(stage, k, nsteps, *s) + " (after " +
                       std::to_string(halvings - 1) + " step halvings)");

@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "sailtraj/lib/text_file.h"
+
 namespace sailtraj {
 namespace {
 
@@ -216,33 +218,11 @@ OrbitTable OrbitFromJson(const std::string& text, const std::string& source) {
 }
 
 void WriteOrbitFile(const OrbitTable& orbit, const std::string& path) {
-  const std::string text = OrbitToJson(orbit);
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::out | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write orbit file '" + path + "'");
-    out << text;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw std::runtime_error("writing orbit file '" + path + "' failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename onto orbit file '" + path + "': " + ec.message());
-  }
+  WriteTextFileAtomically(path, OrbitToJson(orbit));
 }
 
 OrbitTable ReadOrbitFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open orbit file '" + path + "'");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return OrbitFromJson(ss.str(), path);
+  return OrbitFromJson(ReadTextFile(path), path);
 }
 
 }  // namespace sailtraj

@@ -339,7 +339,8 @@ TEST(GaussNewtonTest, TerminationRoundTrips) {
        {GaussNewtonTermination::kNotRun, GaussNewtonTermination::kConverged,
         GaussNewtonTermination::kIterationLimit, GaussNewtonTermination::kStalled,
         GaussNewtonTermination::kSingular, GaussNewtonTermination::kNonFinite,
-        GaussNewtonTermination::kLinearSolverFailure, GaussNewtonTermination::kInvalidOptions}) {
+        GaussNewtonTermination::kLinearSolverFailure, GaussNewtonTermination::kInvalidOptions,
+        GaussNewtonTermination::kAborted}) {
     GaussNewtonTermination parsed = GaussNewtonTermination::kNotRun;
     ASSERT_TRUE(FromString(ToString(t), &parsed)) << ToString(t);
     EXPECT_EQ(parsed, t);
@@ -388,6 +389,31 @@ TEST(GaussNewtonTest, RecordsCallbackAndJacobianCheck) {
   EXPECT_GE(summary.time_total, 0.0);
   EXPECT_GE(summary.time_numeric, 0.0);
   EXPECT_NE(summary.FullReport().find("iter"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sailtraj
+
+namespace sailtraj {
+namespace {
+
+TEST(GaussNewtonTest, ShouldAbortStopsAtTheNextStepWithTheLastIterate) {
+  // Rosenbrock from (-1.2, 1) needs more than one step; the caller stops it after one.
+  const FunctionSystem system = MakeRosenbrockSystem();
+  GaussNewtonOptions options;
+  int polls = 0;
+  options.should_abort = [&polls] { return ++polls > 1; };
+  Eigen::VectorXd x = Eigen::Vector2d(-1.2, 1.0);
+  const GaussNewtonSummary summary = Solve(system, options, &x);
+  EXPECT_EQ(summary.termination, GaussNewtonTermination::kAborted) << summary.message;
+  EXPECT_EQ(summary.num_iterations, 1);
+  EXPECT_EQ(polls, 2);
+  EXPECT_FALSE(summary.converged());
+  EXPECT_NE(x, Eigen::VectorXd(Eigen::Vector2d(-1.2, 1.0)));  // the steps taken are kept
+  // Never asked to stop: the same solve converges.
+  options.should_abort = [] { return false; };
+  x = Eigen::Vector2d(-1.2, 1.0);
+  EXPECT_TRUE(Solve(system, options, &x).converged());
 }
 
 }  // namespace

@@ -1,0 +1,46 @@
+"""sailtraj: solar-sail trajectory design in the Earth-Moon system.
+
+The Earth-Moon circular restricted three-body problem with an ideal solar sail, the
+12th-order Gauss-Lobatto transcription solved by minimum-norm Gauss-Newton, and the transfer
+design process of van den Oever & Heiligers (2018). Units are the paper's dimensionless ones
+unless a name carries a unit: 1 DU = 384,400 km, 1 TU = 377,500 s = 4.369 days.
+
+Typical use::
+
+    import sailtraj
+    sso = sailtraj.sso()                                  # the paper's target orbit
+    r = sailtraj.design_transfer(sso, guess=52)           # one transfer, a dict
+    report = sailtraj.verify(r["solution"], sso)          # re-propagation checks
+    r["solution"].save("transfer_52.json")
+
+Bad input raises ValueError naming the option and its value; a design that does not converge
+is a result (its "stage" and "reason" say how far it got), not an exception.
+"""
+
+from ._sailtraj import (  # noqa: F401
+    Orbit,
+    Solution,
+    constants,
+    design_pair,
+    design_transfer,
+    elements,
+    losl_map,
+    mass_budget,
+    propagate,
+    sso,
+    verify,
+)
+
+__all__ = [
+    "Orbit",
+    "Solution",
+    "constants",
+    "design_pair",
+    "design_transfer",
+    "elements",
+    "losl_map",
+    "mass_budget",
+    "propagate",
+    "sso",
+    "verify",
+]

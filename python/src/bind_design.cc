@@ -1,0 +1,373 @@
+// The design process: solutions, design_transfer / design_pair, verify, the LOSL map and the
+// mass budget. Long calls release the GIL; Ctrl-C and a progress callback can stop them.
+#include "bindings.h"
+#include "sailtraj/lib/constants.h"
+#include "sailtraj/mesh/solution_io.h"
+#include "sailtraj/scenarios/design/losl_map.h"
+#include "sailtraj/scenarios/design/mass_budget.h"
+#include "sailtraj/scenarios/design/spacecraft2.h"
+#include "sailtraj/scenarios/design/transfer_pipeline.h"
+#include "sailtraj/scenarios/design/verify.h"
+
+namespace sailtraj::python {
+namespace {
+
+py::dict PhaseDict(const PhaseValues& p) {
+  py::dict d;
+  d["name"] = p.name;
+  d["control"] = ToString(p.control);
+  d["sail_on"] = p.sail_on();
+  d["t"] = VectorToArray(p.t);
+  d["x"] = RowsToArray(p.x, 6);
+  d["u"] = RowsToArray(p.u, 3);
+  d["udot"] = RowsToArray(p.udot, 3);
+  return d;
+}
+
+py::dict StepDict(const TransferStepRecord& s) {
+  py::dict d;
+  d["stage"] = s.stage;
+  d["step"] = s.step;
+  d["target"] = s.target;
+  d["converged"] = s.converged;
+  d["termination"] = s.termination;
+  d["iterations"] = s.iterations;
+  d["max_constraint"] = s.max_constraint;
+  d["segments"] = s.segments;
+  d["wall_s"] = s.wall_s;
+  return d;
+}
+
+py::dict ElementsDict(const KeplerElements& k) {
+  py::dict d;
+  d["a_km"] = k.a_km;
+  d["e"] = k.e;
+  d["i_deg"] = k.i * kRadToDeg;
+  d["raan_deg"] = k.raan * kRadToDeg;
+  d["argp_deg"] = k.argp * kRadToDeg;
+  d["ta_deg"] = k.ta * kRadToDeg;
+  d["perigee_altitude_km"] = k.PerigeeRadiusKm() - kEarthRadiusKm;
+  d["apogee_altitude_km"] = k.ApogeeRadiusKm() - kEarthRadiusKm;
+  return d;
+}
+
+// Transfer options from keyword arguments (docs/design-process.md names every one).
+TransferOptions TransferOptionsFrom(Kwargs& k) {
+  TransferOptions o;
+  k.Set("rate_limit", &o.rate_limit);
+  k.Set("max_rotation_rate_deg_per_day", &o.max_rotation_rate_deg_per_day);
+  k.Set("min_earth_altitude_km", &o.min_earth_altitude_km);
+  k.Set("min_moon_altitude_km", &o.min_moon_altitude_km);
+  k.Set("rate_steps", &o.rate_steps);
+  k.Set("geo_steps", &o.geo_steps);
+  k.Set("perigee_steps", &o.perigee_steps);
+  k.Set("heo_steps", &o.heo_steps);
+  k.Set("perigee_altitude_km", &o.perigee_altitude_km);
+  k.Set("inclination_deg", &o.inclination_deg);
+  k.Set("argp_deg", &o.argp_deg);
+  k.Set("ballistic_days", &o.ballistic_days);
+  k.Set("refine_mesh", &o.refine_mesh);
+  k.Set("max_segments", &o.max_segments);
+  k.Set("stop_after_perigee", &o.stop_after_perigee);
+  k.Set("max_step_halvings", &o.max_step_halvings);
+  k.Set("max_iterations", &o.solver.max_iterations);
+  return o;
+}
+
+// Guess K of the paper's grid or (arrival_phase, window).
+std::pair<double, int> GuessOf(const py::object& guess, const py::object& phase,
+                               const py::object& window) {
+  if (!guess.is_none()) {
+    if (!phase.is_none() || !window.is_none())
+      throw py::value_error("give either guess or arrival_phase and window, not both");
+    const int g = guess.cast<int>();
+    if (g < 0 || g >= 40 * kNumTransferWindows)
+      throw py::value_error("guess: value " + std::to_string(g) + " is outside 0..159");
+    return {(g % 40) / 40.0, g / 40};
+  }
+  if (phase.is_none() || window.is_none())
+    throw py::value_error("give guess, or arrival_phase and window");
+  const double p = phase.cast<double>();
+  const int w = window.cast<int>();
+  if (!(p >= 0 && p < 1))
+    throw py::value_error("arrival_phase: value " + std::to_string(p) + " is outside [0, 1)");
+  if (w < 0 || w >= kNumTransferWindows)
+    throw py::value_error("window: value " + std::to_string(w) + " is outside 0..3");
+  return {p, w};
+}
+
+// Runs `run` without the GIL; the options' solver polls Ctrl-C and the progress callback.
+template <typename Result, typename Run>
+Result RunInterruptibly(TransferOptions* o, const py::object& progress, Run run,
+                        bool* stopped_by_callback) {
+  InterruptibleCall call;
+  o->solver.should_abort = [&call] { return call.ShouldAbort(); };
+  const TransferProgress report = [&call, &progress](const TransferStepRecord& s) {
+    py::gil_scoped_acquire gil;
+    call.Report(progress, StepDict(s));
+  };
+  Result r;
+  {
+    py::gil_scoped_release release;
+    r = run(report);
+  }
+  o->solver.should_abort = nullptr;
+  call.Rethrow();
+  *stopped_by_callback = call.stopped_by_callback();
+  return r;
+}
+
+py::dict TransferDict(TransferResult r, bool stopped) {
+  py::dict d;
+  d["stage"] = ToString(r.stage);
+  d["reason"] = r.reason;
+  d["completed"] = r.stage == TransferStage::kHeo || (r.reason == "completed");
+  d["stopped_by_callback"] = stopped;
+  d["arrival_phase"] = r.arrival_phase;
+  d["window"] = r.window;
+  d["transfer_days"] = r.transfer_days;
+  d["apogee_altitude_km"] = r.apogee_altitude_km;
+  d["departure"] = ElementsDict(r.departure);
+  py::list steps;
+  for (const auto& s : r.steps) steps.append(StepDict(s));
+  d["steps"] = steps;
+  d["wall_s"] = r.wall_s;
+  d["geo"] = r.geo ? py::cast(*r.geo) : py::none();
+  d["perigee"] = r.perigee ? py::cast(*r.perigee) : py::none();
+  d["heo"] = r.heo ? py::cast(*r.heo) : py::none();
+  d["solution"] = r.best() ? py::cast(*r.best()) : py::none();
+  return d;
+}
+
+py::dict DesignTransferPy(const OrbitTable& sso, const py::object& guess,
+                          const py::object& arrival_phase, const py::object& window,
+                          const py::object& progress, const py::kwargs& kwargs) {
+  const auto [phase, w] = GuessOf(guess, arrival_phase, window);
+  Kwargs k(kwargs, "design_transfer");
+  TransferOptions o = TransferOptionsFrom(k);
+  k.RejectUnknown();
+  if (const std::string e = o.Validate(); !e.empty())
+    throw py::value_error("design_transfer: " + e);
+  bool stopped = false;
+  TransferResult r = RunInterruptibly<TransferResult>(
+      &o, progress,
+      [&, phase = phase, w = w](const TransferProgress& report) {
+        return DesignTransfer(sso, phase, w, o, report);
+      },
+      &stopped);
+  return TransferDict(std::move(r), stopped);
+}
+
+py::dict DesignPairPy(const OrbitTable& sso, const Solution& sc1, const std::string& departure,
+                      const py::object& progress, const py::kwargs& kwargs) {
+  PairOptions po;
+  if (departure == "same-heo")
+    po.departure = PairDeparture::kSameHeo;
+  else if (departure == "same-state")
+    po.departure = PairDeparture::kSameState;
+  else
+    throw py::value_error("departure: '" + departure + "' is not one of same-heo, same-state");
+  Kwargs k(kwargs, "design_pair");
+  po.transfer = TransferOptionsFrom(k);
+  k.Set("turn_nodes", &po.turn_nodes);
+  k.Set("departure_steps", &po.departure_steps);
+  k.RejectUnknown();
+  if (const std::string e = po.transfer.Validate(); !e.empty())
+    throw py::value_error("design_pair: " + e);
+  ValidateSolution(sc1, "sc1");
+  bool stopped = false;
+  PairResult r = RunInterruptibly<PairResult>(
+      &po.transfer, progress,
+      [&](const TransferProgress& report) { return DesignPair(sso, sc1, po, report); }, &stopped);
+  py::dict d;
+  d["converged"] = r.converged;
+  d["reason"] = r.reason;
+  d["stopped_by_callback"] = stopped;
+  d["transfer_days"] = r.transfer_days;
+  d["sc1_departure"] = ElementsDict(r.sc1_departure);
+  d["sc2_departure"] = ElementsDict(r.sc2_departure);
+  py::list steps;
+  for (const auto& s : r.steps) steps.append(StepDict(s));
+  d["steps"] = steps;
+  d["wall_s"] = r.wall_s;
+  d["solution"] = r.converged ? py::cast(r.solution) : py::none();
+  d["target_time_offset"] = 0.5 * sso.period;
+  return d;
+}
+
+py::dict VerifyPy(const Solution& s, const OrbitTable& target, const py::kwargs& kwargs) {
+  VerifyOptions o;
+  Kwargs k(kwargs, "verify");
+  k.Set("target_time_offset", &o.target_time_offset);
+  k.Set("expect_heo", &o.expect_heo);
+  k.Set("rate_limit", &o.rate_limit);
+  k.Set("propagation_tolerance", &o.propagation_tolerance);
+  k.Set("min_earth_altitude_km", &o.min_earth_altitude_km);
+  k.Set("min_moon_altitude_km", &o.min_moon_altitude_km);
+  k.Set("max_rotation_rate_deg_per_day", &o.max_rotation_rate_deg_per_day);
+  k.RejectUnknown();
+  if (const std::string e = o.Validate(); !e.empty()) throw py::value_error("verify: " + e);
+  VerificationReport r;
+  {
+    py::gil_scoped_release release;
+    r = VerifyTransfer(s, target, o);
+  }
+  py::dict d;
+  d["passed"] = r.passed();
+  py::list checks;
+  for (const VerifyCheck& c : r.checks) {
+    py::dict cd;
+    cd["name"] = c.name;
+    cd["value"] = c.value;
+    cd["bound"] = c.bound;
+    cd["tolerance"] = c.tolerance;
+    cd["relation"] = c.relation;
+    cd["unit"] = c.unit;
+    cd["pass"] = c.pass;
+    cd["detail"] = c.detail;
+    checks.append(cd);
+  }
+  d["checks"] = checks;
+  d["transfer_days"] = r.transfer_days;
+  d["max_mismatch_du"] = r.max_mismatch_du;
+  d["max_position_mismatch_km"] = r.max_position_mismatch_km;
+  d["min_earth_altitude_km"] = r.min_earth_altitude_km;
+  d["min_moon_altitude_km"] = r.min_moon_altitude_km;
+  d["max_rate_deg_per_day"] = r.max_rate_deg_per_day;
+  d["perigee_altitude_km"] = r.perigee_altitude_km;
+  d["apogee_altitude_km"] = r.apogee_altitude_km;
+  d["departure"] = ElementsDict(r.departure);
+  d["failure"] = r.failure;
+  return d;
+}
+
+py::dict LoslMapPy(const OrbitTable& orbit, const py::kwargs& kwargs) {
+  LoslMapOptions o;
+  Kwargs k(kwargs, "losl_map");
+  k.Set("samples", &o.samples);
+  k.Set("max_days", &o.max_days);
+  k.Set("jobs", &o.jobs);
+  k.Set("stop_earth_altitude_km", &o.stop_earth_altitude_km);
+  k.Set("max_earth_distance_du", &o.max_earth_distance_du);
+  k.RejectUnknown();
+  if (const std::string e = o.Validate(); !e.empty()) throw py::value_error("losl_map: " + e);
+  LoslMapResult r;
+  {
+    py::gil_scoped_release release;
+    r = ComputeLoslMap(orbit, o);
+  }
+  const LoslMapSummary s = SummarizeLoslMap(r);
+  const size_t n = r.samples.size();
+  std::vector<double> phase(n), stop_days(n), min_alt(n);
+  py::list stop;
+  for (size_t i = 0; i < n; ++i) {
+    phase[i] = r.samples[i].arrival_phase;
+    stop_days[i] = r.samples[i].stop_days;
+    min_alt[i] = r.samples[i].min_earth_altitude_km;
+    stop.append(ToString(r.samples[i].stop));
+  }
+  py::dict d;
+  d["arrival_phase"] = VectorToArray(phase);
+  d["stop_days"] = VectorToArray(stop_days);
+  d["min_earth_altitude_km"] = VectorToArray(min_alt);
+  d["stop"] = stop;
+  d["quickest_phase"] =
+      s.quickest_altitude_index >= 0 ? py::cast(s.quickest_altitude_phase) : py::none();
+  d["quickest_days"] =
+      s.quickest_altitude_index >= 0 ? py::cast(s.quickest_altitude_days) : py::none();
+  d["wall_s"] = r.wall_seconds;
+  return d;
+}
+
+py::dict MassBudgetPy(double a0, double mass_kg) {
+  const MassBudget b = ComputeMassBudget(a0, mass_kg);
+  py::dict d;
+  d["a0"] = b.a0;
+  d["a0_mm_s2"] = b.a0_mm_s2;
+  d["beta0"] = b.beta0;
+  d["spacecraft_mass_kg"] = b.spacecraft_mass_kg;
+  d["sail_area_m2"] = b.sail_area_m2;
+  d["sail_side_m"] = b.sail_side_m;
+  d["sail_mass_kg"] = b.sail_mass_kg;
+  py::dict rows;
+  for (const SubsystemMass& r : b.rows) rows[py::str(r.name)] = r.mass_kg;
+  d["rows_kg"] = rows;
+  d["feasible"] = b.feasible;
+  d["message"] = b.message;
+  return d;
+}
+
+}  // namespace
+
+void BindDesign(py::module_& m) {
+  using namespace py::literals;
+  py::class_<Solution>(m, "Solution",
+                       "A collocated trajectory (sailtraj.solution.v1, docs/solution-format.md):\n"
+                       "phases of node times t [TU], states x [DU, DU/TU], SSF sail normals u and\n"
+                       "rates udot [1/TU], with the model and the solver summary.")
+      .def_property_readonly("phases",
+                             [](const Solution& s) {
+                               py::list l;
+                               for (const auto& p : s.phases) l.append(PhaseDict(p));
+                               return l;
+                             })
+      .def_property_readonly("phi20_deg", [](const Solution& s) { return s.phi20_deg; })
+      .def_property_readonly("a0", [](const Solution& s) { return s.model.a0; })
+      .def_property_readonly("theta_s0", [](const Solution& s) { return s.model.theta_s0; })
+      .def_property_readonly("transfer_days", [](const Solution& s) { return TransferDays(s); })
+      .def_property_readonly("departure",
+                             [](const Solution& s) { return ElementsDict(DepartureElements(s)); })
+      .def_property_readonly("converged", [](const Solution& s) { return s.summary.converged; })
+      .def("save", &WriteSolutionFile, "Writes a sailtraj.solution.v1 file (atomically).", "path"_a)
+      .def_static("load", &ReadSolutionFile,
+                  "Reads a sailtraj.solution.v1 file; ValueError naming the field when "
+                  "malformed.",
+                  "path"_a)
+      .def("to_json", &SolutionToText)
+      .def_static(
+          "from_json", [](const std::string& text) { return SolutionFromText(text, "<string>"); },
+          "text"_a)
+      .def("__repr__", [](const Solution& s) {
+        return "<sailtraj.Solution " + std::to_string(s.phases.size()) + " phases, " +
+               std::to_string(TransferDays(s)) + " days>";
+      });
+
+  m.def("design_transfer", &DesignTransferPy,
+        "Designs one transfer (paper Secs. 7.1-7.3): the LOSL guess for `guess` K (0..159:\n"
+        "arrival phase (K mod 40)/40, window K div 40) or for arrival_phase in [0, 1) and\n"
+        "window 0..3, then the rate, GEO, perigee and HEO stages. Keyword options are the\n"
+        "TransferOptions fields (rate_limit, max_rotation_rate_deg_per_day, perigee_altitude_km,\n"
+        "inclination_deg, argp_deg, min_earth_altitude_km, min_moon_altitude_km, *_steps, ...).\n"
+        "progress(step: dict) is called after every continuation step; returning False stops\n"
+        "the design. Ctrl-C stops it and raises KeyboardInterrupt. A design that fails is a\n"
+        "result: dict with stage (last completed), reason, the solutions of the stages reached\n"
+        "(geo, perigee, heo, solution = the last one), transfer_days, departure, steps.",
+        "sso"_a, py::kw_only(), "guess"_a = py::none(), "arrival_phase"_a = py::none(),
+        "window"_a = py::none(), "progress"_a = py::none());
+  m.def("design_pair", &DesignPairPy,
+        "Designs spacecraft 2 for spacecraft 1's solution `sc1` (paper Sec. 7.4): the same\n"
+        "launch ('same-heo': spacecraft 1's HEO constraints; 'same-state': its six states),\n"
+        "arriving half an orbit period later. Same options, progress and Ctrl-C as\n"
+        "design_transfer, plus turn_nodes and departure_steps. Returns a dict with converged,\n"
+        "reason, solution, transfer_days, both departures and target_time_offset (P/2 [TU]).",
+        "sso"_a, "sc1"_a, py::kw_only(), "departure"_a = "same-heo", "progress"_a = py::none());
+  m.def("verify", &VerifyPy,
+        "Verifies a solution by re-propagation against the target orbit: dynamics, path\n"
+        "constraints, arrival (at t_f + target_time_offset [TU]) and departure. Keywords:\n"
+        "target_time_offset, expect_heo, rate_limit, propagation_tolerance [DU], ... Returns the\n"
+        "report as a dict: passed, checks (name, value, bound, tolerance, relation, unit, pass).",
+        "solution"_a, "target"_a);
+  m.def("losl_map", &LoslMapPy,
+        "The LOSL map (paper Fig. 11): backward LOSL arcs from `samples` arrival phases of the\n"
+        "orbit, up to max_days. Keywords: samples = 2000, max_days = 365, jobs = 2,\n"
+        "stop_earth_altitude_km = 250, max_earth_distance_du = 2. Returns arrays per sample and\n"
+        "the quickest transfer reaching the altitude (quickest_phase [P], quickest_days).",
+        "orbit"_a);
+  m.def("mass_budget", &MassBudgetPy,
+        "The mass budget of paper Tables 4-5 for a spacecraft of mass_kg [kg] with\n"
+        "characteristic acceleration a0 [DU/TU^2]: beta0, sail area [m^2] and side [m], sail\n"
+        "mass and the subsystem masses [kg].",
+        "a0"_a = kDefaultA0, "mass_kg"_a = 1160.0);
+}
+
+}  // namespace sailtraj::python

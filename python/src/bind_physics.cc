@@ -1,0 +1,119 @@
+// Propagation under a steering law and osculating elements.
+#include "bindings.h"
+#include "sailtraj/lib/constants.h"
+#include "sailtraj/lib/frames.h"
+#include "sailtraj/lib/kepler_elements.h"
+#include "sailtraj/lib/propagator.h"
+#include "sailtraj/lib/steering_law.h"
+
+namespace sailtraj::python {
+namespace {
+
+SailModel ModelFrom(double a0, double theta_s0, double mu) {
+  if (!std::isfinite(a0) || a0 < 0)
+    throw py::value_error("a0: " + std::to_string(a0) + " must be >= 0");
+  if (!std::isfinite(theta_s0)) throw py::value_error("theta_s0 is not finite");
+  SailModel m;
+  m.a0 = a0;
+  m.theta_s0 = theta_s0;
+  m.mu = mu;
+  return m;
+}
+
+std::unique_ptr<SteeringLaw> SteeringFrom(const std::string& steering, const py::object& table) {
+  if (steering == "table") {
+    if (table.is_none()) throw py::value_error("steering 'table' needs table=(t, u, udot) arrays");
+    const auto tup = table.cast<py::tuple>();
+    if (tup.size() != 3) throw py::value_error("table: expected (t, u, udot)");
+    const std::vector<double> t = ArrayToVector(tup[0].cast<Array>(), "table t");
+    const Array u = tup[1].cast<Array>(), ud = tup[2].cast<Array>();
+    if (u.ndim() != 2 || u.shape(1) != 3 || static_cast<size_t>(u.shape(0)) != t.size())
+      throw py::value_error("table u: expected shape (len(t), 3)");
+    if (ud.ndim() != 2 || ud.shape(1) != 3 || static_cast<size_t>(ud.shape(0)) != t.size())
+      throw py::value_error("table udot: expected shape (len(t), 3)");
+    std::vector<Vec3d> uu(t.size()), uud(t.size());
+    for (size_t i = 0; i < t.size(); ++i)
+      for (int j = 0; j < 3; ++j) uu[i](j) = u.at(i, j), uud[i](j) = ud.at(i, j);
+    return std::make_unique<TabulatedSteering>(t, uu, uud);
+  }
+  return ParseSteeringLaw(steering);  // ValueError (std::invalid_argument) on a bad text
+}
+
+py::dict Propagate(const Array& state, double t0, double tf, double a0, double theta_s0,
+                   const std::string& steering, const py::object& table,
+                   double stop_earth_altitude_km, double stop_moon_altitude_km,
+                   double max_earth_distance, double rtol, double atol) {
+  const State6d x0 = StateFromArray(state, "state");
+  if (!std::isfinite(t0) || !std::isfinite(tf)) throw py::value_error("t0, tf must be finite");
+  const SailModel model = ModelFrom(a0, theta_s0, kMuEarthMoon);
+  const std::unique_ptr<SteeringLaw> law = SteeringFrom(steering, table);
+  std::vector<StopEvent> events;
+  if (stop_earth_altitude_km >= 0)
+    events.push_back({StopEventKind::kEarthAltitudeBelow, stop_earth_altitude_km});
+  if (stop_moon_altitude_km >= 0)
+    events.push_back({StopEventKind::kMoonAltitudeBelow, stop_moon_altitude_km});
+  if (max_earth_distance > 0)
+    events.push_back({StopEventKind::kEarthDistanceAbove, max_earth_distance});
+  PropagatorOptions po;
+  po.rtol = rtol;
+  po.atol = atol;
+  if (const std::string e = po.Validate(); !e.empty()) throw py::value_error(e);
+  SailTrajectory r;
+  {
+    py::gil_scoped_release release;
+    r = PropagateSail(model, *law, t0, x0, tf, events, po);
+  }
+  py::dict d;
+  d["t"] = VectorToArray(r.t);
+  d["x"] = RowsToArray(r.x, 6);
+  d["n_syn"] = RowsToArray(r.n_syn, 3);
+  d["status"] = ToString(r.status);
+  d["stop"] = r.StopDescription();
+  d["accepted_steps"] = r.accepted_steps;
+  return d;
+}
+
+py::dict Elements(const Array& state, double t, double phi20_deg, bool standard_gm) {
+  const State6d x = StateFromArray(state, "state");
+  const CartesianKm eci = SynodicToEci(kMuEarthMoon, t, phi20_deg * kDegToRad, x);
+  const double gm = standard_gm ? kMuEarthStandardKm3S2 : kMuEarthCr3bpKm3S2;
+  const KeplerElements k = CartesianToElements(eci, gm);
+  py::dict d;
+  d["a_km"] = k.a_km;
+  d["e"] = k.e;
+  d["i_deg"] = k.i * kRadToDeg;
+  d["raan_deg"] = k.raan * kRadToDeg;
+  d["argp_deg"] = k.argp * kRadToDeg;
+  d["ta_deg"] = k.ta * kRadToDeg;
+  d["perigee_altitude_km"] = k.PerigeeRadiusKm() - kEarthRadiusKm;
+  d["apogee_altitude_km"] = k.ApogeeRadiusKm() - kEarthRadiusKm;
+  d["r_eci_km"] = VectorToArray({eci.r_km(0), eci.r_km(1), eci.r_km(2)});
+  d["v_eci_km_s"] = VectorToArray({eci.v_kms(0), eci.v_kms(1), eci.v_kms(2)});
+  d["mu_km3_s2"] = gm;
+  return d;
+}
+
+}  // namespace
+
+void BindPhysics(py::module_& m) {
+  using namespace py::literals;
+  m.def("propagate", &Propagate,
+        "Propagates a synodic state [DU, DU/TU] from t0 to tf [TU] (tf < t0: backward) with\n"
+        "DOP853 under a steering law: 'off', 'losl', 'cone-clock:ALPHA_DEG,DELTA_DEG' or\n"
+        "'table' (table=(t, u_ssf (n,3), udot (n,3)), Eq. 31). Optional stop events: Earth\n"
+        "or Moon altitude below a value [km] (negative = off), Earth distance above a value\n"
+        "[DU] (0 = off). a0 [DU/TU^2], theta_s0 [rad]. Returns a dict with t (n,), x (n,6),\n"
+        "n_syn (n,3) the sail normal in the synodic frame, status and stop (a sentence).",
+        "state"_a, "t0"_a, "tf"_a, py::kw_only(), "a0"_a = kDefaultA0, "theta_s0"_a = 0.0,
+        "steering"_a = "losl", "table"_a = py::none(), "stop_earth_altitude_km"_a = -1.0,
+        "stop_moon_altitude_km"_a = -1.0, "max_earth_distance"_a = 0.0, "rtol"_a = 1e-12,
+        "atol"_a = 1e-12);
+  m.def("elements", &Elements,
+        "Osculating Earth-centred Keplerian elements (ECI, Earth-equatorial) of a synodic\n"
+        "state at time t [TU], with the Moon at ecliptic longitude phi20_deg at t = 0 (Eq. 16).\n"
+        "standard_gm=True uses 398,600.4418 km^3/s^2; the default is the CR3BP-consistent GM.\n"
+        "Angles in degrees, distances in km.",
+        "state"_a, py::kw_only(), "t"_a = 0.0, "phi20_deg"_a = 0.0, "standard_gm"_a = false);
+}
+
+}  // namespace sailtraj::python

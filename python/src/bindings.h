@@ -1,0 +1,82 @@
+// Shared pieces of the Python bindings: numpy conversions, keyword-argument options that
+// name the field in their ValueError, and the guard that runs a long call without the GIL
+// while Ctrl-C and a Python progress callback can still stop it.
+#pragma once
+
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sailtraj/lib/sail_model.h"
+
+namespace sailtraj::python {
+
+namespace py = pybind11;
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// Rows of fixed-size vectors <-> an (n, k) array.
+template <typename Vec>
+Array RowsToArray(const std::vector<Vec>& rows, int k) {
+  Array a({static_cast<py::ssize_t>(rows.size()), static_cast<py::ssize_t>(k)});
+  auto m = a.mutable_unchecked<2>();
+  for (size_t i = 0; i < rows.size(); ++i)
+    for (int j = 0; j < k; ++j) m(i, j) = rows[i](j);
+  return a;
+}
+Array VectorToArray(const std::vector<double>& v);
+// A (6,) state; ValueError naming `name` otherwise.
+State6d StateFromArray(const Array& a, const std::string& name);
+std::vector<double> ArrayToVector(const Array& a, const std::string& name);
+
+// Keyword arguments applied to an options struct: each known key sets its field, an unknown
+// key raises ValueError naming it and listing the known ones.
+class Kwargs {
+ public:
+  Kwargs(const py::kwargs& kwargs, std::string what) : kwargs_(kwargs), what_(std::move(what)) {}
+  template <typename T>
+  void Set(const char* key, T* field) {
+    known_.push_back(key);
+    if (!kwargs_.contains(key)) return;
+    try {
+      *field = kwargs_[key].cast<T>();
+    } catch (const py::cast_error&) {
+      throw py::value_error(what_ + ": " + key + " = " + std::string(py::repr(kwargs_[key])) +
+                            " has the wrong type");
+    }
+  }
+  // Raises ValueError for any key that no Set call named.
+  void RejectUnknown() const;
+
+ private:
+  const py::kwargs& kwargs_;
+  std::string what_;
+  std::vector<std::string> known_;
+};
+
+// Runs a long library call with the GIL released. The library polls ShouldAbort() (from its
+// own thread): it takes the GIL, checks for Ctrl-C (PyErr_CheckSignals) and reports whether
+// the user's callback asked to stop. Afterwards Rethrow() raises what Python raised
+// (KeyboardInterrupt, an exception of the callback), if anything.
+class InterruptibleCall {
+ public:
+  bool ShouldAbort();
+  // Calls `callback(arg)`; the caller holds the GIL. False (or an exception) requests a stop.
+  void Report(const py::object& callback, const py::object& arg);
+  bool stopped_by_callback() const { return stopped_by_callback_; }
+  void Rethrow();
+
+ private:
+  bool abort_ = false, stopped_by_callback_ = false;
+  std::optional<py::error_already_set> error_;
+};
+
+void BindPhysics(py::module_& m);
+void BindOrbits(py::module_& m);
+void BindDesign(py::module_& m);
+
+}  // namespace sailtraj::python

@@ -1,0 +1,193 @@
+"""The design process through Python: guess 52 end to end, spacecraft 2, verification,
+cancellation (a callback and Ctrl-C), bad input, the LOSL map and the mass budget."""
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import sailtraj
+
+
+@pytest.fixture(scope="module")
+def transfer52(sso):
+    steps = []
+    r = sailtraj.design_transfer(sso, guess=52, progress=steps.append)
+    return r, steps
+
+
+def test_guess_52_reaches_the_heo_and_verifies(sso, transfer52):
+    r, steps = transfer52
+    assert r["stage"] == "heo", r["reason"]
+    # The CLI's figure for this transfer (README: about 53 days; 52.70 days measured).
+    assert r["transfer_days"] == pytest.approx(52.70, abs=0.01)
+    assert r["departure"]["perigee_altitude_km"] == pytest.approx(250.0, abs=1.0)
+    assert r["departure"]["i_deg"] == pytest.approx(6.0, abs=0.01)
+    assert {"rate", "geo", "perigee", "heo"} <= {s["stage"] for s in steps}
+    report = sailtraj.verify(r["solution"], sso)
+    assert report["passed"], [c for c in report["checks"] if not c["pass"]]
+    assert report["transfer_days"] == pytest.approx(r["transfer_days"], abs=1e-9)
+
+
+def _cli_transfer_days(binary, orbit, out, env=None):
+    subprocess.run([binary, "transfer", "--sso", str(orbit), "--guess", "52", "--out", str(out)],
+                   check=True, capture_output=True, env=env)
+    return sailtraj.Solution.load(str(out)).transfer_days
+
+
+def test_the_python_design_matches_the_cli(sso, transfer52, tmp_path):
+    """The same guess through `sailtraj transfer` gives the same transfer time. With the
+    machine's ATLAS BLAS the last digits depend on the heap layout (docs/DECISIONS.md, D51):
+    ~3e-7 days between runs of the same process, so 1e-5 days (0.9 s) here."""
+    binary = os.environ.get("SAILTRAJ_BIN")
+    if not binary:
+        pytest.skip("SAILTRAJ_BIN not set (ctest sets it)")
+    orbit = tmp_path / "sso.json"
+    sso.save(str(orbit))
+    cli = _cli_transfer_days(binary, orbit, tmp_path / "t52.json")
+    assert abs(cli - transfer52[0]["transfer_days"]) < 1e-5
+
+
+REFERENCE_BLAS = "/usr/lib/x86_64-linux-gnu/blas/libblas.so.3"
+
+
+@pytest.mark.skipif(not os.path.exists(REFERENCE_BLAS), reason="no reference BLAS")
+def test_with_a_deterministic_blas_python_and_cli_agree_to_1e_9_days(sso, tmp_path):
+    """Both run with Debian's reference BLAS (no alignment-dependent kernels): the Python
+    design, run after other work in its process, equals the CLI's to 1e-9 days."""
+    binary = os.environ.get("SAILTRAJ_BIN")
+    if not binary:
+        pytest.skip("SAILTRAJ_BIN not set (ctest sets it)")
+    orbit = tmp_path / "sso.json"
+    sso.save(str(orbit))
+    env = dict(os.environ, LD_PRELOAD=REFERENCE_BLAS)
+    cli = _cli_transfer_days(binary, orbit, tmp_path / "t52.json", env)
+    code = ("import sailtraj, sys; s = sailtraj.sso(); sailtraj.losl_map(s, samples=8, "
+            "max_days=60); print(repr(sailtraj.design_transfer(s, guess=52)['transfer_days']))")
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
+                         text=True, env=env).stdout
+    assert abs(float(out.strip()) - cli) < 1e-9
+
+
+def test_solution_files_round_trip(transfer52, tmp_path):
+    s = transfer52[0]["solution"]
+    path = tmp_path / "s.json"
+    s.save(str(path))
+    back = sailtraj.Solution.load(str(path))
+    for a, b in zip(s.phases, back.phases):
+        assert np.array_equal(a["x"], b["x"]) and np.array_equal(a["u"], b["u"])
+        assert a["name"] == b["name"] and a["sail_on"] == b["sail_on"]
+    assert back.transfer_days == s.transfer_days
+
+
+def test_spacecraft_2_arrives_half_a_period_later_and_verifies(sso, transfer52):
+    p = sailtraj.design_pair(sso, transfer52[0]["solution"])
+    assert p["converged"], p["reason"]
+    assert p["transfer_days"] == pytest.approx(67.54, abs=0.05)  # CLI's figure (paper 67.9)
+    report = sailtraj.verify(p["solution"], sso, target_time_offset=p["target_time_offset"])
+    assert report["passed"], [c for c in report["checks"] if not c["pass"]]
+
+
+def test_a_progress_callback_that_returns_false_stops_the_design(sso):
+    seen = []
+
+    def stop_after_two(step):
+        seen.append(step)
+        return len(seen) < 2
+
+    r = sailtraj.design_transfer(sso, guess=52, progress=stop_after_two)
+    assert r["stopped_by_callback"]
+    assert len(seen) == 2
+    assert r["stage"] != "heo"
+    assert "stopped by the caller" in r["reason"]
+
+
+def test_an_exception_in_the_callback_propagates(sso):
+    def boom(step):
+        raise RuntimeError("boom from the callback")
+
+    with pytest.raises(RuntimeError, match="boom from the callback"):
+        sailtraj.design_transfer(sso, guess=52, progress=boom)
+
+
+def test_ctrl_c_stops_a_running_design_within_a_second(sso):
+    """SIGINT arrives while the design runs without the GIL; KeyboardInterrupt is raised."""
+    started = threading.Event()
+    t_signal = []
+
+    def fire():
+        started.wait()
+        time.sleep(1.0)
+        t_signal.append(time.monotonic())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Thread(target=fire, daemon=True).start()
+    with pytest.raises(KeyboardInterrupt):
+        sailtraj.design_transfer(sso, guess=52, progress=lambda s: started.set())
+    elapsed = time.monotonic() - t_signal[0]
+    assert elapsed < 1.0, f"stopped {elapsed:.2f} s after SIGINT"
+
+
+def test_the_gil_is_released_during_a_design(sso):
+    ticks = []
+    done = threading.Event()
+
+    def ticker():
+        while not done.is_set():
+            ticks.append(time.monotonic())
+            time.sleep(0.01)
+
+    th = threading.Thread(target=ticker)
+    th.start()
+    sailtraj.design_transfer(sso, guess=52, stop_after_perigee=True, perigee_steps=2,
+                             geo_steps=2, rate_limit=False, progress=lambda s: False)
+    sailtraj.losl_map(sso, samples=8, max_days=60, jobs=1)
+    done.set()
+    th.join()
+    assert len(ticks) > 5
+
+
+@pytest.mark.parametrize("kwargs, text", [
+    (dict(guess=160), "guess: value 160"),
+    (dict(guess=-1), "guess"),
+    (dict(arrival_phase=1.5, window=0), "arrival_phase"),
+    (dict(arrival_phase=0.3, window=7), "window"),
+    (dict(arrival_phase=0.3), "give guess, or arrival_phase and window"),
+    (dict(guess=3, arrival_phase=0.3, window=1), "not both"),
+    (dict(guess=52, perigee_steps=0), "perigee_steps"),
+    (dict(guess=52, perigee_altitude_kms=250), "unknown option 'perigee_altitude_kms'"),
+    (dict(guess=52, rate_limit="yes"), "rate_limit"),
+])
+def test_bad_design_input_raises_value_error_naming_it(sso, kwargs, text):
+    with pytest.raises(ValueError, match=text):
+        sailtraj.design_transfer(sso, **kwargs)
+
+
+def test_a_failed_design_is_a_result(sso):
+    # Window 0 (3 pi TU) at phase 0.5: the LOSL arc escapes (paper Fig. 11), no guess exists.
+    r = sailtraj.design_transfer(sso, arrival_phase=0.5, window=0)
+    assert r["stage"] in ("none", "guess", "geo", "perigee")
+    assert r["reason"] and r["reason"] != "completed"
+
+
+def test_losl_map_finds_the_quickest_transfer(sso):
+    m = sailtraj.losl_map(sso, samples=40, max_days=120)
+    assert m["arrival_phase"].shape == (40,)
+    assert set(m["stop"]) <= {"earth-altitude", "earth-distance", "moon-impact", "time-limit",
+                              "failed"}
+    assert m["quickest_days"] is not None and 30 < m["quickest_days"] < 120
+
+
+def test_mass_budget_reproduces_table_5():
+    b = sailtraj.mass_budget(0.1, 1160.0)
+    assert b["beta0"] == pytest.approx(0.0455, abs=5e-5)
+    assert b["sail_side_m"] == pytest.approx(185.71, abs=0.01)
+    # 344.88 kg from the paper's stated constants; it prints 344.90 (docs/DECISIONS.md).
+    assert b["sail_mass_kg"] == pytest.approx(344.90, abs=0.025)
+    assert b["rows_kg"]["Payload"] == pytest.approx(232.89, abs=0.01)
+    with pytest.raises(ValueError):
+        sailtraj.mass_budget(0.1, -5.0)

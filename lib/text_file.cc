@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -42,6 +43,19 @@ void WriteTextFileAtomically(const std::string& path, const std::string& text) {
     std::remove(tmp.c_str());
     throw std::runtime_error("cannot rename onto '" + path + "': " + ec.message());
   }
+}
+
+double ConvertedThatRoundTrips(double value, double to_units, double from_units) {
+  const double q = value * to_units;
+  if (q * from_units == value) return q;
+  double up = q, down = q;
+  for (int k = 0; k < 64; ++k) {
+    up = std::nextafter(up, HUGE_VAL);
+    down = std::nextafter(down, -HUGE_VAL);
+    if (up * from_units == value) return up;
+    if (down * from_units == value) return down;
+  }
+  return q;
 }
 
 }  // namespace sailtraj

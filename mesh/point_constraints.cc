@@ -27,10 +27,10 @@ FixedStateConstraint::FixedStateConstraint(const State6d& target, std::vector<in
 
 template <typename T>
 void NodeEciElements(const SailModel& m, double t, double phi20, const State<T>& x, T* incl,
-                     T* cos_argp, T* sin_argp, T* perigee_km) {
+                     T* cos_argp, T* sin_argp, T* perigee_km, double gm_km3s2) {
   Vec3<T> r_km, v_kms;
   SynodicToEci<T>(m.mu, T(t), phi20, x, &r_km, &v_kms);  // Eqs. 14-18
-  InclinationArgpPerigee<T>(r_km, v_kms, kMuEarthCr3bpKm3S2, incl, cos_argp, sin_argp, perigee_km);
+  InclinationArgpPerigee<T>(r_km, v_kms, gm_km3s2, incl, cos_argp, sin_argp, perigee_km);
 }
 
 template <typename T>
@@ -45,7 +45,7 @@ template <typename T>
 void ArgPerigeeConstraint::Eval(const SailModel& m, double t, const State<T>& x, const Vec3<T>&,
                                 T* c) const {
   T incl, ca, sa, rp;
-  NodeEciElements<T>(m, t, phi20_, x, &incl, &ca, &sa, &rp);
+  NodeEciElements<T>(m, t, phi20_, x, &incl, &ca, &sa, &rp, gm_);
   if (form_ == ArgPerigeeForm::kSinCos) {
     c[0] = ca - T(std::cos(target_));
     c[1] = sa - T(std::sin(target_));
@@ -62,13 +62,13 @@ template <typename T>
 void PerigeeAltitudeConstraint::Eval(const SailModel& m, double t, const State<T>& x,
                                      const Vec3<T>&, T* c) const {
   T incl, ca, sa, rp;
-  NodeEciElements<T>(m, t, phi20_, x, &incl, &ca, &sa, &rp);
+  NodeEciElements<T>(m, t, phi20_, x, &incl, &ca, &sa, &rp, gm_);
   c[0] = (rp - T(kEarthRadiusKm + target_km_)) / T(kLengthUnitKm);
 }
 
 #define SAILTRAJ_INSTANTIATE(T)                                                                   \
   template void NodeEciElements<T>(const SailModel&, double, double, const State<T>&, T*, T*, T*, \
-                                   T*);                                                           \
+                                   T*, double);                                                   \
   template void InclinationConstraint::Eval<T>(const SailModel&, double, const State<T>&,         \
                                                const Vec3<T>&, T*) const;                         \
   template void ArgPerigeeConstraint::Eval<T>(const SailModel&, double, const State<T>&,          \

@@ -106,10 +106,10 @@ class EarthDistanceConstraint final : public PointConstraintT<EarthDistanceConst
 };
 
 // Osculating ECI elements of the node state (Eqs. 14-18 with phi20, then the two-body
-// elements with the CR3BP-consistent Earth GM of constants.h).
+// elements with Earth GM gm_km3s2 [km^3/s^2], by default the CR3BP-consistent one).
 template <typename T>
 void NodeEciElements(const SailModel& m, double t, double phi20, const State<T>& x, T* incl,
-                     T* cos_argp, T* sin_argp, T* perigee_km);
+                     T* cos_argp, T* sin_argp, T* perigee_km, double gm_km3s2 = kMuEarthCr3bpKm3S2);
 
 // Eq. 47, second row: i_ECI - i_target [rad]. phi20 [rad]: Moon's ecliptic longitude at t=0.
 class InclinationConstraint final : public PointConstraintT<InclinationConstraint> {
@@ -132,9 +132,11 @@ class InclinationConstraint final : public PointConstraintT<InclinationConstrain
 enum class ArgPerigeeForm { kSinCos, kAtan2 };
 class ArgPerigeeConstraint final : public PointConstraintT<ArgPerigeeConstraint> {
  public:
+  // earth_gm_km3_s2: the GM of the osculating elements [km^3/s^2].
   ArgPerigeeConstraint(double argp_rad, double phi20_rad,
-                       ArgPerigeeForm form = ArgPerigeeForm::kSinCos)
-      : target_(argp_rad), phi20_(phi20_rad), form_(form) {}
+                       ArgPerigeeForm form = ArgPerigeeForm::kSinCos,
+                       double earth_gm_km3_s2 = kMuEarthCr3bpKm3S2)
+      : target_(argp_rad), phi20_(phi20_rad), form_(form), gm_(earth_gm_km3_s2) {}
   int Size() const override { return form_ == ArgPerigeeForm::kSinCos ? 2 : 1; }
   std::string Name() const override { return "arg_perigee"; }
   void set_target(double argp_rad) { target_ = argp_rad; }
@@ -145,13 +147,15 @@ class ArgPerigeeConstraint final : public PointConstraintT<ArgPerigeeConstraint>
  private:
   double target_, phi20_;
   ArgPerigeeForm form_;
+  double gm_;
 };
 
 // Perigee altitude of the osculating orbit: (r_p - R_E - h_target) / DU [DU].
 class PerigeeAltitudeConstraint final : public PointConstraintT<PerigeeAltitudeConstraint> {
  public:
-  PerigeeAltitudeConstraint(double altitude_km, double phi20_rad)
-      : target_km_(altitude_km), phi20_(phi20_rad) {}
+  PerigeeAltitudeConstraint(double altitude_km, double phi20_rad,
+                            double earth_gm_km3_s2 = kMuEarthCr3bpKm3S2)
+      : target_km_(altitude_km), phi20_(phi20_rad), gm_(earth_gm_km3_s2) {}
   int Size() const override { return 1; }
   std::string Name() const override { return "perigee_altitude"; }
   void set_target_km(double altitude_km) { target_km_ = altitude_km; }
@@ -161,7 +165,7 @@ class PerigeeAltitudeConstraint final : public PointConstraintT<PerigeeAltitudeC
   void Eval(const SailModel& m, double t, const State<T>& x, const Vec3<T>&, T* c) const;
 
  private:
-  double target_km_, phi20_;
+  double target_km_, phi20_, gm_;
 };
 
 }  // namespace sailtraj

@@ -17,7 +17,12 @@ echo "== ASan+UBSan: the test suite (build-asan/)"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Asan -DSAILTRAJ_BUILD_TESTS=ON \
   -DSAILTRAJ_BUILD_BENCH=OFF -DSAILTRAJ_BUILD_PYTHON=OFF -DSAILTRAJ_INSTALL=OFF >/dev/null
 cmake --build build-asan -j"$jobs"
-ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1500
+# The five full designs (a complete transfer, spacecraft 2, the perigee-stage CLI designs:
+# 10-30 s each in Release, 4-10 min under ASan+UBSan) are left out; the same library code is
+# reached by the cheaper pipeline tests (a failing guess, the caller's stop, a starved
+# spacecraft-2 solve) and the CLI tests. README.md lists them.
+slow='^(TransferPipeline\.(OneGuessReachesTheHeo|RateStageTightens|AltitudeBackOffLifts)|Spacecraft2\.PairWithTheSameHeo|CliMission\.ThePaperMissionFileGives)'
+ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1500 -E "$slow"
 
 echo "== ThreadSanitizer: the tests that run in parallel (build-tsan/)"
 tsan_tests=(batch_runner_test losl_map_test)

@@ -18,6 +18,7 @@ is a result (its "stage" and "reason" say how far it got), not an exception.
 """
 
 from ._sailtraj import (  # noqa: F401
+    Mission,
     Orbit,
     Solution,
     constants,
@@ -32,6 +33,7 @@ from ._sailtraj import (  # noqa: F401
 )
 
 __all__ = [
+    "Mission",
     "Orbit",
     "Solution",
     "constants",

@@ -5,6 +5,7 @@
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/design/losl_map.h"
 #include "sailtraj/scenarios/design/mass_budget.h"
+#include "sailtraj/scenarios/design/mission.h"
 #include "sailtraj/scenarios/design/spacecraft2.h"
 #include "sailtraj/scenarios/design/transfer_pipeline.h"
 #include "sailtraj/scenarios/design/verify.h"
@@ -51,9 +52,10 @@ py::dict ElementsDict(const KeplerElements& k) {
   return d;
 }
 
-// Transfer options from keyword arguments (docs/design-process.md names every one).
-TransferOptions TransferOptionsFrom(Kwargs& k) {
-  TransferOptions o;
+// Transfer options: the mission's (the paper's when none), then keyword arguments
+// (docs/design-process.md names every one).
+TransferOptions TransferOptionsFrom(Kwargs& k, const Mission* mission) {
+  TransferOptions o = mission ? mission->transfer : TransferOptions();
   k.Set("rate_limit", &o.rate_limit);
   k.Set("max_rotation_rate_deg_per_day", &o.max_rotation_rate_deg_per_day);
   k.Set("min_earth_altitude_km", &o.min_earth_altitude_km);
@@ -74,16 +76,13 @@ TransferOptions TransferOptionsFrom(Kwargs& k) {
   return o;
 }
 
-// Guess K of the paper's grid or (arrival_phase, window).
-std::pair<double, int> GuessOf(const py::object& guess, const py::object& phase,
-                               const py::object& window) {
+// Guess K of the options' grid or (arrival_phase, window).
+std::pair<double, int> GuessOf(const TransferOptions& o, const py::object& guess,
+                               const py::object& phase, const py::object& window) {
   if (!guess.is_none()) {
     if (!phase.is_none() || !window.is_none())
       throw py::value_error("give either guess or arrival_phase and window, not both");
-    const int g = guess.cast<int>();
-    if (g < 0 || g >= 40 * kNumTransferWindows)
-      throw py::value_error("guess: value " + std::to_string(g) + " is outside 0..159");
-    return {(g % 40) / 40.0, g / 40};
+    return o.Guess(guess.cast<int>());  // ValueError naming the guess when outside the grid
   }
   if (phase.is_none() || window.is_none())
     throw py::value_error("give guess, or arrival_phase and window");
@@ -91,9 +90,26 @@ std::pair<double, int> GuessOf(const py::object& guess, const py::object& phase,
   const int w = window.cast<int>();
   if (!(p >= 0 && p < 1))
     throw py::value_error("arrival_phase: value " + std::to_string(p) + " is outside [0, 1)");
-  if (w < 0 || w >= kNumTransferWindows)
-    throw py::value_error("window: value " + std::to_string(w) + " is outside 0..3");
+  o.WindowTu(w);  // ValueError naming the window when outside the grid
   return {p, w};
+}
+
+// A Mission, a mission file path, or None.
+const Mission* MissionOf(const py::object& mission, std::optional<Mission>* storage) {
+  if (mission.is_none()) return nullptr;
+  if (py::isinstance<py::str>(mission)) {
+    storage->emplace(ReadMissionFile(mission.cast<std::string>()));
+    return &**storage;
+  }
+  return &mission.cast<const Mission&>();
+}
+
+// The target orbit: `sso` when given, else the mission's (read or generated).
+OrbitTable TargetOf(const py::object& sso, const Mission* mission) {
+  if (!sso.is_none()) return sso.cast<OrbitTable>();
+  if (!mission) throw py::value_error("give the target orbit (sso) or a mission");
+  py::gil_scoped_release release;
+  return LoadTargetOrbit(*mission);
 }
 
 // Runs `run` without the GIL; the options' solver polls Ctrl-C and the progress callback.
@@ -139,15 +155,19 @@ py::dict TransferDict(TransferResult r, bool stopped) {
   return d;
 }
 
-py::dict DesignTransferPy(const OrbitTable& sso, const py::object& guess,
-                          const py::object& arrival_phase, const py::object& window,
-                          const py::object& progress, const py::kwargs& kwargs) {
-  const auto [phase, w] = GuessOf(guess, arrival_phase, window);
+py::dict DesignTransferPy(const py::object& sso_arg, const py::object& mission_arg,
+                          const py::object& guess, const py::object& arrival_phase,
+                          const py::object& window, const py::object& progress,
+                          const py::kwargs& kwargs) {
+  std::optional<Mission> storage;
+  const Mission* mission = MissionOf(mission_arg, &storage);
   Kwargs k(kwargs, "design_transfer");
-  TransferOptions o = TransferOptionsFrom(k);
+  TransferOptions o = TransferOptionsFrom(k, mission);
   k.RejectUnknown();
   if (const std::string e = o.Validate(); !e.empty())
     throw py::value_error("design_transfer: " + e);
+  const auto [phase, w] = GuessOf(o, guess, arrival_phase, window);
+  const OrbitTable sso = TargetOf(sso_arg, mission);
   bool stopped = false;
   TransferResult r = RunInterruptibly<TransferResult>(
       &o, progress,
@@ -158,23 +178,30 @@ py::dict DesignTransferPy(const OrbitTable& sso, const py::object& guess,
   return TransferDict(std::move(r), stopped);
 }
 
-py::dict DesignPairPy(const OrbitTable& sso, const Solution& sc1, const std::string& departure,
-                      const py::object& progress, const py::kwargs& kwargs) {
-  PairOptions po;
-  if (departure == "same-heo")
+py::dict DesignPairPy(const py::object& sso_arg, const Solution& sc1, const py::object& mission_arg,
+                      const std::string& departure, const py::object& progress,
+                      const py::kwargs& kwargs) {
+  std::optional<Mission> storage;
+  const Mission* mission = MissionOf(mission_arg, &storage);
+  PairOptions po = mission ? mission->PairOptionsOf() : PairOptions();
+  if (departure.empty()) {
+    // the mission's choice
+  } else if (departure == "same-heo") {
     po.departure = PairDeparture::kSameHeo;
-  else if (departure == "same-state")
+  } else if (departure == "same-state") {
     po.departure = PairDeparture::kSameState;
-  else
+  } else {
     throw py::value_error("departure: '" + departure + "' is not one of same-heo, same-state");
+  }
   Kwargs k(kwargs, "design_pair");
-  po.transfer = TransferOptionsFrom(k);
+  po.transfer = TransferOptionsFrom(k, mission);
   k.Set("turn_nodes", &po.turn_nodes);
   k.Set("departure_steps", &po.departure_steps);
   k.RejectUnknown();
   if (const std::string e = po.transfer.Validate(); !e.empty())
     throw py::value_error("design_pair: " + e);
   ValidateSolution(sc1, "sc1");
+  const OrbitTable sso = TargetOf(sso_arg, mission);
   bool stopped = false;
   PairResult r = RunInterruptibly<PairResult>(
       &po.transfer, progress,
@@ -195,8 +222,11 @@ py::dict DesignPairPy(const OrbitTable& sso, const Solution& sc1, const std::str
   return d;
 }
 
-py::dict VerifyPy(const Solution& s, const OrbitTable& target, const py::kwargs& kwargs) {
-  VerifyOptions o;
+py::dict VerifyPy(const Solution& s, const OrbitTable& target, const py::object& mission_arg,
+                  const py::kwargs& kwargs) {
+  std::optional<Mission> storage;
+  const Mission* mission = MissionOf(mission_arg, &storage);
+  VerifyOptions o = mission ? mission->VerifyOptionsOf() : VerifyOptions();
   Kwargs k(kwargs, "verify");
   k.Set("target_time_offset", &o.target_time_offset);
   k.Set("expect_heo", &o.expect_heo);
@@ -332,6 +362,29 @@ void BindDesign(py::module_& m) {
                std::to_string(TransferDays(s)) + " days>";
       });
 
+  py::class_<Mission>(m, "Mission",
+                      "A mission (sailtraj.mission.v1, docs/mission-format.md): every choice the\n"
+                      "paper fixes, with the paper's values as defaults.")
+      .def(py::init<>(), "The paper's mission.")
+      .def_static("load", &ReadMissionFile,
+                  "Reads a mission file; ValueError naming the field when it is invalid.", "path"_a)
+      .def_static(
+          "from_json", [](const std::string& text) { return MissionFromJson(text, "<string>"); },
+          "text"_a)
+      .def("to_json", &MissionToJson, "Every field, defaults included.")
+      .def_property_readonly("name", [](const Mission& x) { return x.name; })
+      .def_property_readonly("num_guesses",
+                             [](const Mission& x) { return x.transfer.NumGuesses(); })
+      .def_property_readonly("rate_limit", [](const Mission& x) { return x.transfer.rate_limit; })
+      .def(
+          "target_orbit",
+          [](const Mission& x) {
+            py::gil_scoped_release release;
+            return LoadTargetOrbit(x);
+          },
+          "The mission's target orbit: read from its file or generated (a few seconds).")
+      .def("__repr__", [](const Mission& x) { return "<sailtraj.Mission '" + x.name + "'>"; });
+
   m.def("design_transfer", &DesignTransferPy,
         "Designs one transfer (paper Secs. 7.1-7.3): the LOSL guess for `guess` K (0..159:\n"
         "arrival phase (K mod 40)/40, window K div 40) or for arrival_phase in [0, 1) and\n"
@@ -341,22 +394,25 @@ void BindDesign(py::module_& m) {
         "progress(step: dict) is called after every continuation step; returning False stops\n"
         "the design. Ctrl-C stops it and raises KeyboardInterrupt. A design that fails is a\n"
         "result: dict with stage (last completed), reason, the solutions of the stages reached\n"
-        "(geo, perigee, heo, solution = the last one), transfer_days, departure, steps.",
-        "sso"_a, py::kw_only(), "guess"_a = py::none(), "arrival_phase"_a = py::none(),
-        "window"_a = py::none(), "progress"_a = py::none());
+        "(geo, perigee, heo, solution = the last one), transfer_days, departure, steps.\n"
+        "mission (a Mission or a mission file path) sets every option and the guess grid\n"
+        "first; sso may then be None (the mission's target orbit is used).",
+        "sso"_a = py::none(), py::kw_only(), "mission"_a = py::none(), "guess"_a = py::none(),
+        "arrival_phase"_a = py::none(), "window"_a = py::none(), "progress"_a = py::none());
   m.def("design_pair", &DesignPairPy,
         "Designs spacecraft 2 for spacecraft 1's solution `sc1` (paper Sec. 7.4): the same\n"
         "launch ('same-heo': spacecraft 1's HEO constraints; 'same-state': its six states),\n"
         "arriving half an orbit period later. Same options, progress and Ctrl-C as\n"
         "design_transfer, plus turn_nodes and departure_steps. Returns a dict with converged,\n"
         "reason, solution, transfer_days, both departures and target_time_offset (P/2 [TU]).",
-        "sso"_a, "sc1"_a, py::kw_only(), "departure"_a = "same-heo", "progress"_a = py::none());
+        "sso"_a, "sc1"_a, py::kw_only(), "mission"_a = py::none(), "departure"_a = "",
+        "progress"_a = py::none());
   m.def("verify", &VerifyPy,
         "Verifies a solution by re-propagation against the target orbit: dynamics, path\n"
         "constraints, arrival (at t_f + target_time_offset [TU]) and departure. Keywords:\n"
         "target_time_offset, expect_heo, rate_limit, propagation_tolerance [DU], ... Returns the\n"
         "report as a dict: passed, checks (name, value, bound, tolerance, relation, unit, pass).",
-        "solution"_a, "target"_a);
+        "solution"_a, "target"_a, py::kw_only(), "mission"_a = py::none());
   m.def("losl_map", &LoslMapPy,
         "The LOSL map (paper Fig. 11): backward LOSL arcs from `samples` arrival phases of the\n"
         "orbit, up to max_days. Keywords: samples = 2000, max_days = 365, jobs = 2,\n"

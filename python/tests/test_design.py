@@ -33,44 +33,19 @@ def test_guess_52_reaches_the_heo_and_verifies(sso, transfer52):
     assert report["transfer_days"] == pytest.approx(r["transfer_days"], abs=1e-9)
 
 
-def _cli_transfer_days(binary, orbit, out, env=None):
+def test_the_python_design_matches_the_cli_to_1e_9_days(sso, transfer52, tmp_path):
+    """`sailtraj transfer --guess 52` in its own process gives the transfer time of the design
+    made here, after other work in this process (docs/DECISIONS.md D51, D53)."""
+    binary = os.environ.get("SAILTRAJ_BIN")
+    if not binary:
+        pytest.skip("SAILTRAJ_BIN not set (ctest sets it)")
+    orbit = tmp_path / "sso.json"
+    sso.save(str(orbit))
+    out = tmp_path / "t52.json"
     subprocess.run([binary, "transfer", "--sso", str(orbit), "--guess", "52", "--out", str(out)],
-                   check=True, capture_output=True, env=env)
-    return sailtraj.Solution.load(str(out)).transfer_days
-
-
-def test_the_python_design_matches_the_cli(sso, transfer52, tmp_path):
-    """The same guess through `sailtraj transfer` gives the same transfer time. With the
-    machine's ATLAS BLAS the last digits depend on the heap layout (docs/DECISIONS.md, D51):
-    ~3e-7 days between runs of the same process, so 1e-5 days (0.9 s) here."""
-    binary = os.environ.get("SAILTRAJ_BIN")
-    if not binary:
-        pytest.skip("SAILTRAJ_BIN not set (ctest sets it)")
-    orbit = tmp_path / "sso.json"
-    sso.save(str(orbit))
-    cli = _cli_transfer_days(binary, orbit, tmp_path / "t52.json")
-    assert abs(cli - transfer52[0]["transfer_days"]) < 1e-5
-
-
-REFERENCE_BLAS = "/usr/lib/x86_64-linux-gnu/blas/libblas.so.3"
-
-
-@pytest.mark.skipif(not os.path.exists(REFERENCE_BLAS), reason="no reference BLAS")
-def test_with_a_deterministic_blas_python_and_cli_agree_to_1e_9_days(sso, tmp_path):
-    """Both run with Debian's reference BLAS (no alignment-dependent kernels): the Python
-    design, run after other work in its process, equals the CLI's to 1e-9 days."""
-    binary = os.environ.get("SAILTRAJ_BIN")
-    if not binary:
-        pytest.skip("SAILTRAJ_BIN not set (ctest sets it)")
-    orbit = tmp_path / "sso.json"
-    sso.save(str(orbit))
-    env = dict(os.environ, LD_PRELOAD=REFERENCE_BLAS)
-    cli = _cli_transfer_days(binary, orbit, tmp_path / "t52.json", env)
-    code = ("import sailtraj, sys; s = sailtraj.sso(); sailtraj.losl_map(s, samples=8, "
-            "max_days=60); print(repr(sailtraj.design_transfer(s, guess=52)['transfer_days']))")
-    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
-                         text=True, env=env).stdout
-    assert abs(float(out.strip()) - cli) < 1e-9
+                   check=True, capture_output=True)
+    cli = sailtraj.Solution.load(str(out)).transfer_days
+    assert abs(cli - transfer52[0]["transfer_days"]) < 1e-9
 
 
 def test_solution_files_round_trip(transfer52, tmp_path):

@@ -21,8 +21,6 @@
 namespace sailtraj::cli {
 namespace {
 
-constexpr int kPhases = 40;
-constexpr int kGuesses = kPhases * kNumTransferWindows;
 const char* kStageOrder[] = {"none", "guess", "geo", "perigee", "heo", "pair"};
 
 int StageRank(const std::string& s) {
@@ -31,8 +29,8 @@ int StageRank(const std::string& s) {
   return -1;
 }
 
-// "0-3,10,20-22" -> ids; InputError naming --guesses otherwise.
-std::vector<int> ParseGuessList(const std::string& text) {
+// "0-3,10,20-22" -> ids within 0..count-1; InputError naming --guesses otherwise.
+std::vector<int> ParseGuessList(const std::string& text, int count) {
   std::vector<int> ids;
   std::stringstream ss(text);
   std::string item;
@@ -42,10 +40,11 @@ std::vector<int> ParseGuessList(const std::string& text) {
       size_t used = 0;
       const int a = std::stoi(item.substr(0, dash), &used);
       const int b = dash == std::string::npos ? a : std::stoi(item.substr(dash + 1));
-      if (a < 0 || b >= kGuesses || b < a) throw std::out_of_range(item);
+      if (a < 0 || b >= count || b < a) throw std::out_of_range(item);
       for (int k = a; k <= b; ++k) ids.push_back(k);
     } catch (const std::exception&) {
-      throw InputError("--guesses: '" + item + "' is not a guess or range within 0..159");
+      throw InputError("--guesses: '" + item + "' is not a guess or range within 0.." +
+                       std::to_string(count - 1));
     }
   }
   std::sort(ids.begin(), ids.end());
@@ -92,42 +91,52 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
       "DIR/guess_K_<stage>.json, and prints the counts per stage next to the paper's 36/24/8. "
       "Progress on stderr.");
   auto sso = std::make_shared<std::string>();
+  auto mission = std::make_shared<std::string>();
   auto dir = std::make_shared<std::string>();
   auto jobs = std::make_shared<int>(2);
   auto no_rate = std::make_shared<bool>(false);
   auto resume = std::make_shared<bool>(false);
   auto no_pair = std::make_shared<bool>(false);
-  auto guesses = std::make_shared<std::string>("0-159");
-  sub->add_option("--sso", *sso, "target orbit file (sailtraj.orbit.v1)")->required();
+  auto guesses = std::make_shared<std::string>();
+  sub->add_option("--sso", *sso, "target orbit file (sailtraj.orbit.v1); default: the mission's");
+  sub->add_option("--mission", *mission,
+                  "mission file (sailtraj.mission.v1): constraints, parking orbit, guess grid, "
+                  "solver; default: the paper's mission");
   sub->add_option("--jobs", *jobs, "worker threads (default 2)");
   sub->add_flag("--no-rate-limit", *no_rate, "drop the 20 deg/day rotation-rate constraint");
   sub->add_flag("--resume", *resume, "keep DIR/results.jsonl and skip the guesses it records");
   sub->add_flag("--no-pair", *no_pair, "skip spacecraft 2");
-  sub->add_option("--guesses", *guesses, "guesses to run, e.g. '0-159' (default) or '5,45-47'");
+  sub->add_option("--guesses", *guesses,
+                  "guesses to run, e.g. '5,45-47' (default: all of the mission's grid, 0-159)");
   sub->add_option("--out", *dir, "output folder (created)")->required();
   sub->callback([=] {
     if (*jobs < 1) throw InputError("--jobs: value " + std::to_string(*jobs) + " must be >= 1");
-    const std::vector<int> ids = ParseGuessList(*guesses);
-    const OrbitTable target = ReadOrbitFlag("--sso", *sso);
+    if (sso->empty() && mission->empty())
+      throw InputError("--sso or --mission: give the target orbit file or a mission file");
+    const Mission m = ReadMissionFlag("--mission", *mission);
+    TransferOptions topt = m.transfer;
+    if (*no_rate) topt.rate_limit = false;
+    const std::vector<int> ids =
+        ParseGuessList(guesses->empty() ? "0-" + std::to_string(topt.NumGuesses() - 1) : *guesses,
+                       topt.NumGuesses());
+    // Every input is checked (the target orbit read or generated) before the folder appears.
+    const OrbitTable target = DesignTarget(m, *sso);
     namespace fs = std::filesystem;
     std::error_code ec;
     fs::create_directories(*dir, ec);
     if (!fs::is_directory(*dir)) throw InputError("--out: cannot create folder '" + *dir + "'");
     const fs::path root(*dir);
     const std::string results = (root / "results.jsonl").string();
-    TransferOptions topt;
-    topt.rate_limit = !*no_rate;
-    VerifyOptions vopt;
+    VerifyOptions vopt = m.VerifyOptionsOf();
     vopt.rate_limit = topt.rate_limit;
     std::mutex log_mu;
 
     auto job = [&](int id) -> nlohmann::json {
-      const double phase = (id % kPhases) / static_cast<double>(kPhases);
-      const int window = id / kPhases;
+      const auto [phase, window] = topt.Guess(id);
       const TransferResult r = DesignTransfer(target, phase, window, topt);
       nlohmann::json rec = {{"arrival_phase", phase},
                             {"window", window},
-                            {"window_tu", TransferWindow(window)},
+                            {"window_tu", topt.WindowTu(window)},
                             {"reason", r.reason},
                             {"cutoff_distance_km", r.cutoff_distance_km}};
       std::map<std::string, int> iterations;
@@ -169,7 +178,7 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
         }
       }
       if (stage == "heo" && !*no_pair) {
-        PairOptions popt;
+        PairOptions popt = m.PairOptionsOf();
         popt.transfer = topt;
         const PairResult p = DesignPair(target, *r.heo, popt);
         for (const auto& s : p.steps) iterations["pair"] += s.iterations;
@@ -233,17 +242,26 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
     std::cout << "batch: " << summary.ran << " run, " << summary.skipped << " skipped, "
               << summary.wall_s << " s wall on " << *jobs << " jobs, rate limit "
               << (topt.rate_limit ? "on" : "off") << "\n";
-    std::cout << "stage reached        count   paper (160 guesses)\n"
-              << "  perigee-feasible   " << perigee << "       36\n"
-              << "  HEO-feasible       " << heo << "       24   (verified by re-propagation)\n"
-              << "  with spacecraft 2  " << pair << "        8\n"
-              << "  (of " << n << " guesses recorded; " << errors << " raised errors)\n";
+    // The paper's counts are its study without the rate limit (Fig. 13, Sec. 9.1); Fig. 16
+    // (rate limit on) gives none. They are printed only beside the study they belong to.
+    const bool paper_study = !topt.rate_limit && topt.NumGuesses() == 160;
+    auto paper = [&](const char* v) { return paper_study ? std::string("       ") + v : ""; };
+    std::cout << "stage reached        count" << (paper_study ? "   paper (Fig. 13)" : "") << "\n"
+              << "  perigee-feasible   " << perigee << paper("36") << "\n"
+              << "  HEO-feasible       " << heo << paper("24")
+              << "   (verified by re-propagation)\n";
+    if (!*no_pair) std::cout << "  with spacecraft 2  " << pair << paper(" 8") << "\n";
+    std::cout << "  (of " << n << " guesses recorded; " << errors << " raised errors)\n";
+    if (!paper_study && topt.NumGuesses() == 160)
+      std::cout << "  (the paper gives counts only without the rate limit: --no-rate-limit)\n";
     if (quickest_id >= 0)
       std::cout << "quickest perigee-feasible transfer: guess " << quickest_id << ", " << quickest
                 << " days (paper: 39.6 days)\n";
     if (best_id >= 0)
       std::cout << "quickest pair: guess " << best_id << ", spacecraft 1 " << best_sc1
-                << " days, spacecraft 2 " << best_sc2 << " days (paper: 53.1 / 67.9 days)\n";
+                << " days, spacecraft 2 " << best_sc2
+                << " days (paper: " << (topt.rate_limit ? "53.1 / 67.9" : "53.0 / 67.8")
+                << " days)\n";
     *exit_code = kExitOk;
   });
 }

@@ -2,7 +2,9 @@
 // second spacecraft for it (Sec. 7.4).
 #include <fstream>
 #include <iostream>
+#include <numbers>
 #include <sstream>
+#include <tuple>
 
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/cli/cli_commands.h"
@@ -36,33 +38,65 @@ void RegisterTransferCommand(CLI::App& app, int* exit_code) {
       "the HEO-stage solution (sailtraj.solution.v1); exit 1 (no file) when the design stops "
       "earlier.");
   auto sso = std::make_shared<std::string>();
+  auto mission = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto guess = std::make_shared<int>(-1);
+  auto phase = std::make_shared<double>(-1.0);
+  auto window = std::make_shared<int>(-1);
   auto no_rate = std::make_shared<bool>(false);
   auto stop_perigee = std::make_shared<bool>(false);
-  sub->add_option("--sso", *sso, "target orbit file (sailtraj.orbit.v1, from 'sailtraj sso')")
-      ->required();
-  sub->add_option("--guess", *guess,
-                  "initial guess K in 0..159: arrival phase (K mod 40)/40 of the orbit period, "
-                  "maximum transfer time (3 + K div 40) pi TU")
-      ->required();
+  sub->add_option("--sso", *sso,
+                  "target orbit file (sailtraj.orbit.v1, from 'sailtraj sso'); default: the "
+                  "mission's");
+  sub->add_option("--mission", *mission,
+                  "mission file (sailtraj.mission.v1, docs/mission-format.md); default: the "
+                  "paper's mission");
+  auto* g = sub->add_option("--guess", *guess,
+                            "initial guess K of the mission's grid (paper: 0..159): arrival phase "
+                            "(K mod 40)/40 of the orbit period, maximum transfer time "
+                            "(3 + K div 40) pi TU");
+  auto* p = sub->add_option("--arrival-phase", *phase,
+                            "arrival phase on the target orbit [fraction of its period, 0..1), "
+                            "instead of --guess (with --window)");
+  auto* w = sub->add_option("--window", *window,
+                            "transfer window index of the mission's grid (paper: 0..3 -> 3..6 pi "
+                            "TU), with --arrival-phase");
+  g->excludes(p)->excludes(w);
+  p->needs(w);
+  w->needs(p);
   sub->add_flag("--no-rate-limit", *no_rate, "drop the 20 deg/day sail rotation-rate constraint");
   sub->add_flag("--stop-after-perigee", *stop_perigee,
                 "stop after the perigee stage and write that solution");
   sub->add_option("--out", *out, "solution file to write (JSON)")->required();
   sub->callback([=] {
-    if (*guess < 0 || *guess >= 40 * kNumTransferWindows)
-      throw InputError("--guess: value " + std::to_string(*guess) + " is outside 0..159");
-    const OrbitTable target = ReadOrbitFlag("--sso", *sso);
-    AtomicOutputFile file("--out", *out);
-    TransferOptions opt;
-    opt.rate_limit = !*no_rate;
+    if (sso->empty() && mission->empty())
+      throw InputError("--sso or --mission: give the target orbit file or a mission file");
+    const Mission m = ReadMissionFlag("--mission", *mission);
+    TransferOptions opt = m.transfer;
+    if (*no_rate) opt.rate_limit = false;
     opt.stop_after_perigee = *stop_perigee;
-    const double phase = (*guess % 40) / 40.0;
-    const int window = *guess / 40;
-    std::cerr << "sailtraj transfer: guess " << *guess << " (arrival phase " << phase << ", window "
-              << (3 + window) << " pi TU), rate limit " << (opt.rate_limit ? "on" : "off") << "\n";
-    const TransferResult r = DesignTransfer(target, phase, window, opt, PrintStep);
+    double arrival = *phase;
+    int win = *window;
+    if (*guess >= 0 || *phase < 0) {
+      if (*guess < 0) throw InputError("--guess or --arrival-phase/--window: give the guess");
+      if (*guess >= opt.NumGuesses())
+        throw InputError("--guess: value " + std::to_string(*guess) + " is outside 0.." +
+                         std::to_string(opt.NumGuesses() - 1));
+      std::tie(arrival, win) = opt.Guess(*guess);
+    } else {
+      if (!(arrival >= 0 && arrival < 1))
+        throw InputError("--arrival-phase: value " + std::to_string(arrival) +
+                         " is outside [0, 1)");
+      if (win < 0 || win >= static_cast<int>(opt.windows_tu.size()))
+        throw InputError("--window: value " + std::to_string(win) + " is outside 0.." +
+                         std::to_string(opt.windows_tu.size() - 1));
+    }
+    AtomicOutputFile file("--out", *out);
+    const OrbitTable target = DesignTarget(m, *sso);
+    std::cerr << "sailtraj transfer: arrival phase " << arrival << ", window " << win << " ("
+              << opt.WindowTu(win) / std::numbers::pi << " pi TU), rate limit "
+              << (opt.rate_limit ? "on" : "off") << ", mission '" << m.name << "'\n";
+    const TransferResult r = DesignTransfer(target, arrival, win, opt, PrintStep);
     const Solution* best =
         *stop_perigee ? (r.perigee ? &*r.perigee : nullptr) : (r.heo ? &*r.heo : nullptr);
     std::cout << "stage reached: " << ToString(r.stage) << " (" << r.reason << ")\n";
@@ -95,20 +129,28 @@ void RegisterPairCommand(CLI::App& app, int* exit_code) {
       "phi_2,0; apogee and RAAN free and reported), or its six departure states with "
       "--departure same-state. Exit 1 (no file) when it does not converge.");
   auto sso = std::make_shared<std::string>();
+  auto mission = std::make_shared<std::string>();
   auto sc1 = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   auto no_rate = std::make_shared<bool>(false);
-  auto departure = std::make_shared<std::string>("same-heo");
-  sub->add_option("--sso", *sso, "target orbit file (sailtraj.orbit.v1)")->required();
+  auto departure = std::make_shared<std::string>();
+  sub->add_option("--sso", *sso, "target orbit file (sailtraj.orbit.v1); default: the mission's");
+  sub->add_option("--mission", *mission,
+                  "mission file (sailtraj.mission.v1); default: the paper's mission");
   sub->add_option("--departure", *departure,
-                  "same-heo (spacecraft 1's HEO constraints) or same-state (its six states)")
-      ->capture_default_str();
+                  "same-heo (spacecraft 1's HEO constraints) or same-state (its six states); "
+                  "default: the mission's (paper: same-heo)");
   sub->add_option("--sc1", *sc1, "spacecraft-1 solution (from 'sailtraj transfer')")->required();
   sub->add_flag("--no-rate-limit", *no_rate, "drop the 20 deg/day rotation-rate constraint");
   sub->add_option("--out", *out, "spacecraft-2 solution file to write (JSON)")->required();
   sub->callback([=] {
-    PairOptions opt;
-    if (*departure == "same-heo") {
+    if (sso->empty() && mission->empty())
+      throw InputError("--sso or --mission: give the target orbit file or a mission file");
+    const Mission m = ReadMissionFlag("--mission", *mission);
+    PairOptions opt = m.PairOptionsOf();
+    if (departure->empty()) {
+      // the mission's choice
+    } else if (*departure == "same-heo") {
       opt.departure = PairDeparture::kSameHeo;
     } else if (*departure == "same-state") {
       opt.departure = PairDeparture::kSameState;
@@ -116,7 +158,6 @@ void RegisterPairCommand(CLI::App& app, int* exit_code) {
       throw InputError("--departure: value '" + *departure +
                        "' is not one of same-heo, same-state");
     }
-    const OrbitTable target = ReadOrbitFlag("--sso", *sso);
     Solution first;
     try {
       first = ReadSolutionFile(*sc1);
@@ -124,7 +165,8 @@ void RegisterPairCommand(CLI::App& app, int* exit_code) {
       throw InputError(std::string("--sc1: ") + e.what());
     }
     AtomicOutputFile file("--out", *out);
-    opt.transfer.rate_limit = !*no_rate;
+    if (*no_rate) opt.transfer.rate_limit = false;
+    const OrbitTable target = DesignTarget(m, *sso);
     const PairResult r = DesignPair(target, first, opt, PrintStep);
     std::cout << "spacecraft 2: " << r.reason << " (" << r.wall_s << " s)\n";
     if (!r.converged) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <numbers>
 #include <sstream>
 
@@ -83,6 +84,33 @@ OrbitTable ReadOrbitFlag(const std::string& flag, const std::string& path) {
     return ReadOrbitFile(path);
   } catch (const std::exception& e) {
     throw InputError(flag + ": " + e.what());
+  }
+}
+
+Mission ReadMissionFlag(const std::string& flag, const std::string& path) {
+  if (path.empty()) return Mission();
+  try {
+    return ReadMissionFile(path);
+  } catch (const std::exception& e) {
+    throw InputError(flag + ": " + e.what());
+  }
+}
+
+OrbitTable DesignTarget(const Mission& mission, const std::string& sso_path) {
+  if (!sso_path.empty()) {
+    const OrbitTable o = ReadOrbitFlag("--sso", sso_path);
+    if (mission.a0_given && o.model.a0 != mission.a0)
+      throw InputError("--sso: the orbit's a0 " + std::to_string(o.model.a0) +
+                       " differs from the mission's a0 " + std::to_string(mission.a0));
+    return o;
+  }
+  if (mission.target_orbit_file.empty())
+    std::cerr << "sailtraj: generating the mission's target orbit (a0 = " << mission.sso.a0
+              << "; give --sso FILE to reuse one)\n";
+  try {
+    return LoadTargetOrbit(mission);
+  } catch (const MissionFormatError& e) {
+    throw InputError(std::string("--mission: ") + e.what());
   }
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sailtraj/scenarios/design/mission.h"
 #include "sailtraj/scenarios/orbits/orbit_table.h"
 
 namespace sailtraj::cli {
@@ -59,5 +60,13 @@ class AtomicOutputFile {
 
 // Reads an orbit file named by `flag`; InputError naming the flag and the problem otherwise.
 OrbitTable ReadOrbitFlag(const std::string& flag, const std::string& path);
+
+// A mission file named by `flag` (InputError naming the flag and the field otherwise); the
+// paper's mission when `path` is empty.
+Mission ReadMissionFlag(const std::string& flag, const std::string& path);
+// The target orbit of a design command: the --sso file when given, else the mission's (read,
+// or generated when the mission names no file, with a line on stderr). InputError when
+// the file cannot be read.
+OrbitTable DesignTarget(const Mission& mission, const std::string& sso_path);
 
 }  // namespace sailtraj::cli

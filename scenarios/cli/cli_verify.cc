@@ -20,7 +20,7 @@ namespace sailtraj::cli {
 namespace {
 
 struct VerifyArgs {
-  std::string sol, sso, target_offset;
+  std::string sol, sso, target_offset, mission;
   bool no_rate_limit = false, no_heo = false, json = false;
 };
 
@@ -48,11 +48,13 @@ int RunVerify(const VerifyArgs& a) {
   } catch (const std::exception& e) {
     throw InputError("--sso '" + a.sso + "': " + e.what());
   }
-  VerifyOptions o;
-  o.rate_limit = !a.no_rate_limit;
+  VerifyOptions o = ReadMissionFlag("--mission", a.mission).VerifyOptionsOf();
+  if (a.no_rate_limit) o.rate_limit = false;
   o.expect_heo = !a.no_heo;
   if (!a.target_offset.empty())
-    o.target_time_offset = ParseNumber("--target-offset", a.target_offset);
+    o.target_time_offset = a.target_offset == "P/2"
+                               ? 0.5 * sso.period
+                               : ParseNumber("--target-offset", a.target_offset);
   const VerificationReport r = VerifyTransfer(sol, sso, o);
 
   if (a.json) {
@@ -139,7 +141,11 @@ void RegisterVerifyCommand(CLI::App& app, int* exit_code) {
                 "skip the HEO checks (perigee 250 km, i 6 deg, argp 178 deg): GEO/perigee-stage "
                 "solutions");
   sub->add_option("--target-offset", args->target_offset,
-                  "compare the arrival with the orbit at t_f + this [TU] (default 0)");
+                  "compare the arrival with the orbit at t_f + this [TU], or P/2 (half the "
+                  "orbit period: spacecraft 2); default 0");
+  sub->add_option("--mission", args->mission,
+                  "mission file (sailtraj.mission.v1): its altitude limits, rate limit, parking "
+                  "orbit and Earth GM are checked (default: the paper's)");
   sub->add_flag("--json", args->json, "print one JSON object instead of the table");
   sub->callback([args, exit_code] { *exit_code = RunVerify(*args); });
 }

@@ -100,9 +100,10 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
   // to the ecliptic is far from a small violation.
   const State6d x_dep = sc1.phases[0].x.front(), x_dep_mirror = MirrorInEarthMoonPlane(x_dep);
   const double t_dep = sc1.phases[0].t.front(), phi20 = sc1.phi20_deg * kDegToRad;
-  result.sc1_departure = DepartureElements(sc1);
+  const double gm = options.transfer.earth_gm_km3_s2;
+  result.sc1_departure = DepartureElements(sc1, gm);
   auto elements = [&](const State6d& x) {
-    return CartesianToElements(SynodicToEci(sc1.model.mu, t_dep, phi20, x));
+    return CartesianToElements(SynodicToEci(sc1.model.mu, t_dep, phi20, x), gm);
   };
   const KeplerElements e1 = result.sc1_departure, em = elements(x_dep_mirror);
   std::function<void(double)> set_departure;
@@ -121,9 +122,9 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
     const double hpm = em.PerigeeRadiusKm() - kEarthRadiusKm;
     const double dw = std::remainder(e1.argp - em.argp, 2.0 * std::numbers::pi);
     auto radius = std::make_shared<EarthDistanceConstraint>(rm);
-    auto perigee = std::make_shared<PerigeeAltitudeConstraint>(hpm, phi20);
+    auto perigee = std::make_shared<PerigeeAltitudeConstraint>(hpm, phi20, gm);
     auto incl = std::make_shared<InclinationConstraint>(em.i, phi20);
-    auto argp = std::make_shared<ArgPerigeeConstraint>(em.argp, phi20, ArgPerigeeForm::kAtan2);
+    auto argp = std::make_shared<ArgPerigeeConstraint>(em.argp, phi20, ArgPerigeeForm::kAtan2, gm);
     departure_rows = {{{0, 0}, radius}, {{0, 0}, incl}, {{0, 0}, argp}, {{0, 0}, perigee}};
     set_departure = [=](double f) {
       radius->set_distance(rm + f * (r1 - rm));
@@ -232,7 +233,7 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
   result.solution.summary = MakeSolutionSummary(s);
   result.converged = true;
   result.transfer_days = TransferDays(result.solution);
-  result.sc2_departure = DepartureElements(result.solution);
+  result.sc2_departure = DepartureElements(result.solution, gm);
   return finish("completed" + note);
 }
 

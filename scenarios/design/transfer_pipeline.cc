@@ -69,8 +69,9 @@ Solution Snapshot(const Problem& pb, double phi20, const GaussNewtonSummary& s) 
 }
 
 // Osculating elements of the first node at phi20.
-KeplerElements ElementsAt(const SailModel& m, double t, const State6d& x, double phi20) {
-  return CartesianToElements(SynodicToEci(m.mu, t, phi20, x));
+KeplerElements ElementsAt(const SailModel& m, double t, const State6d& x, double phi20,
+                          double earth_gm_km3_s2) {
+  return CartesianToElements(SynodicToEci(m.mu, t, phi20, x), earth_gm_km3_s2);
 }
 
 }  // namespace
@@ -121,9 +122,32 @@ std::string TransferOptions::Validate() const {
   if (!(altitude_backoff_margin_km >= 0))
     return bad("altitude_backoff_margin_km", altitude_backoff_margin_km);
   if (altitude_backoff_rounds < 0) return bad("altitude_backoff_rounds", altitude_backoff_rounds);
+  if (arrival_phases < 1 || arrival_phases > 100000) return bad("arrival_phases", arrival_phases);
+  if (windows_tu.empty()) return "windows_tu: empty list";
+  for (size_t k = 0; k < windows_tu.size(); ++k)
+    if (!(windows_tu[k] > 0 && windows_tu[k] < 1e3)) {
+      os << "windows_tu[" << k << "]: invalid value " << windows_tu[k] << " (0 < window < 1000 TU)";
+      return os.str();
+    }
+  if (!(earth_gm_km3_s2 > 0 && std::isfinite(earth_gm_km3_s2)))
+    return bad("earth_gm_km3_s2", earth_gm_km3_s2);
   std::string msg;
   if (!solver.Validate(&msg)) return "solver." + msg;
   return "";
+}
+
+std::pair<double, int> TransferOptions::Guess(int id) const {
+  if (id < 0 || id >= NumGuesses())
+    throw std::invalid_argument("guess: value " + std::to_string(id) + " is outside 0.." +
+                                std::to_string(NumGuesses() - 1));
+  return {static_cast<double>(id % arrival_phases) / arrival_phases, id / arrival_phases};
+}
+
+double TransferOptions::WindowTu(int window) const {
+  if (window < 0 || window >= static_cast<int>(windows_tu.size()))
+    throw std::invalid_argument("window: value " + std::to_string(window) + " is outside 0.." +
+                                std::to_string(static_cast<int>(windows_tu.size()) - 1));
+  return windows_tu[window];
 }
 
 GaussNewtonSummary SolveTransferStep(const GaussNewtonOptions& options,
@@ -170,6 +194,7 @@ bool BackOffAltitudes(const OrbitTable& sso, const TransferOptions& o, double ta
   vo.min_moon_altitude_km = o.min_moon_altitude_km;
   vo.target_time_offset = target_time_offset;
   vo.expect_heo = false;
+  vo.earth_gm_km3_s2 = o.earth_gm_km3_s2;
   const double tol = vo.altitude_tolerance_km;
   double earth_km = o.min_earth_altitude_km, moon_km = o.min_moon_altitude_km;
   for (int round = 0; round < o.altitude_backoff_rounds; ++round) {
@@ -193,9 +218,9 @@ bool BackOffAltitudes(const OrbitTable& sso, const TransferOptions& o, double ta
   return true;
 }
 
-KeplerElements DepartureElements(const Solution& s) {
+KeplerElements DepartureElements(const Solution& s, double earth_gm_km3_s2) {
   return ElementsAt(s.model, s.phases.front().t.front(), s.phases.front().x.front(),
-                    s.phi20_deg * kDegToRad);
+                    s.phi20_deg * kDegToRad, earth_gm_km3_s2);
 }
 
 double TransferDays(const Solution& s) {
@@ -206,13 +231,14 @@ TransferGuess BuildTransferGuess(const OrbitTable& sso, double arrival_phase, in
                                  const TransferOptions& o) {
   TransferGuess g;
   LoslArcOptions arc_opt = o.arc;
-  arc_opt.max_transfer_time = std::max(arc_opt.max_transfer_time, TransferWindow(window));
+  const double window_tu = o.WindowTu(window);
+  arc_opt.max_transfer_time = std::max(arc_opt.max_transfer_time, window_tu);
   const LoslArc arc = PropagateLoslArc(sso, arrival_phase, arc_opt);
   if (!arc.ok) {
     g.error = "initial guess: backward LOSL propagation failed (" + arc.stop_reason + ")";
     return g;
   }
-  const Cutoff cut = FindCutoff(arc, TransferWindow(window));
+  const Cutoff cut = FindCutoff(arc, window_tu);
   if (!cut.found) {
     g.error = "initial guess: no cut-off point within the window";
     return g;
@@ -540,9 +566,10 @@ class Designer {
 
   bool PerigeeStage() {
     const SailModel& m = pb_.spec.model;
-    const double h0 =
-        ElementsAt(m, DepartureTime(), DepartureState(), 0.0).PerigeeRadiusKm() - kEarthRadiusKm;
-    perigee_ = std::make_shared<PerigeeAltitudeConstraint>(h0, 0.0);
+    const double h0 = ElementsAt(m, DepartureTime(), DepartureState(), 0.0, o_.earth_gm_km3_s2)
+                          .PerigeeRadiusKm() -
+                      kEarthRadiusKm;
+    perigee_ = std::make_shared<PerigeeAltitudeConstraint>(h0, 0.0, o_.earth_gm_km3_s2);
     SetDepartureConstraints({perigee_});
     GaussNewtonSummary s;
     auto set = [this](double h_km) { perigee_->set_target_km(h_km); };
@@ -565,7 +592,8 @@ class Designer {
     const int n = static_cast<int>(std::ceil(360.0 / o_.phi20_grid_step_deg));
     std::vector<double> both(n), incl(n);
     for (int k = 0; k < n; ++k) {
-      const KeplerElements e = ElementsAt(m, DepartureTime(), DepartureState(), Phi(k, n));
+      const KeplerElements e =
+          ElementsAt(m, DepartureTime(), DepartureState(), Phi(k, n), o_.earth_gm_km3_s2);
       incl[k] = std::pow(e.i - i_t, 2);
       both[k] = incl[k] + std::pow(WrapPi(e.argp - w_t), 2);
     }
@@ -611,13 +639,15 @@ class Designer {
   }
 
   bool HeoAttempt(double phi20) {
-    const KeplerElements e0 = ElementsAt(pb_.spec.model, DepartureTime(), DepartureState(), phi20);
+    const KeplerElements e0 =
+        ElementsAt(pb_.spec.model, DepartureTime(), DepartureState(), phi20, o_.earth_gm_km3_s2);
     const double i_t = o_.inclination_deg * kDegToRad, w_t = o_.argp_deg * kDegToRad;
     auto radius = std::make_shared<EarthDistanceConstraint>(KmToDu(kGeoRadiusKm));
     auto incl = std::make_shared<InclinationConstraint>(e0.i, phi20);
     // One row (atan2 form): the sin/cos pair is rank one in a single angle, so J J^T would
     // be singular.
-    auto argp = std::make_shared<ArgPerigeeConstraint>(e0.argp, phi20, ArgPerigeeForm::kAtan2);
+    auto argp = std::make_shared<ArgPerigeeConstraint>(e0.argp, phi20, ArgPerigeeForm::kAtan2,
+                                                       o_.earth_gm_km3_s2);
     perigee_->set_phi20(phi20);
     perigee_->set_target_km(o_.perigee_altitude_km);
     SetDepartureConstraints({radius, incl, argp, perigee_});
@@ -644,7 +674,7 @@ class Designer {
   }
 
   void Summarise(const Solution& sol) {
-    r_.departure = DepartureElements(sol);
+    r_.departure = DepartureElements(sol, o_.earth_gm_km3_s2);
     r_.transfer_days = TransferDays(sol);
     r_.apogee_altitude_km = r_.departure.ApogeeRadiusKm() - kEarthRadiusKm;
   }
@@ -665,7 +695,7 @@ TransferResult DesignTransfer(const OrbitTable& sso, double arrival_phase, int w
                               const TransferOptions& options, const TransferProgress& progress) {
   const std::string invalid = options.Validate();
   if (!invalid.empty()) throw std::invalid_argument(invalid);
-  TransferWindow(window);  // validates the index
+  options.WindowTu(window);  // validates the index
   const auto t0 = Clock::now();
   TransferResult result;
   result.arrival_phase = arrival_phase;

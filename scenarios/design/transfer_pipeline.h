@@ -69,6 +69,22 @@ struct TransferOptions {
                      const Eigen::VectorXd& x_end, const TransferStepRecord& record)>
       on_solve;
   LoslArcOptions arc;  // the backward LOSL propagation
+  // The guess grid (paper Sec. 9.1): guess K arrives at arrival phase (K mod arrival_phases) /
+  // arrival_phases of the target orbit's period, within the maximum transfer time
+  // windows_tu[K div arrival_phases]; DesignTransfer's `window` indexes windows_tu.
+  int arrival_phases = 40;
+  std::vector<double> windows_tu = {TransferWindow(0), TransferWindow(1), TransferWindow(2),
+                                    TransferWindow(3)};  // 3 pi .. 6 pi [TU]
+  // Earth's gravitational parameter of the osculating departure elements (perigee altitude,
+  // argument of perigee, apogee) [km^3/s^2]: the CR3BP-consistent value by default
+  // (docs/DECISIONS.md D3), kMuEarthStandardKm3S2 on request.
+  double earth_gm_km3_s2 = kMuEarthCr3bpKm3S2;
+  int NumGuesses() const { return arrival_phases * static_cast<int>(windows_tu.size()); }
+  // Guess id -> (arrival phase [-], window index); std::invalid_argument naming the id when it
+  // is outside 0..NumGuesses()-1.
+  std::pair<double, int> Guess(int id) const;
+  // windows_tu[window] [TU]; std::invalid_argument naming the index when out of range.
+  double WindowTu(int window) const;
   // Empty when valid, else a message naming the field and its value.
   std::string Validate() const;
   // Gauss-Newton defaults for the transfer: 100 iterations (large min-norm steps near flybys
@@ -96,7 +112,8 @@ struct TransferStepRecord {
 // Transfer time [days] and departure elements (first node of the first phase; ECI with the
 // solution's phi20, CR3BP-consistent Earth GM) of a solution.
 double TransferDays(const Solution& solution);
-KeplerElements DepartureElements(const Solution& solution);
+KeplerElements DepartureElements(const Solution& solution,
+                                 double earth_gm_km3_s2 = kMuEarthCr3bpKm3S2);
 
 struct TransferResult {
   TransferStage stage = TransferStage::kNone;  // the last stage completed

@@ -114,7 +114,8 @@ std::string VerifyOptions::Validate() const {
       !nonneg("arrival_control_tolerance", arrival_control_tolerance) ||
       !nonneg("departure_altitude_tolerance_km", departure_altitude_tolerance_km) ||
       !nonneg("perigee_tolerance_km", perigee_tolerance_km) ||
-      !nonneg("angle_tolerance_deg", angle_tolerance_deg))
+      !nonneg("angle_tolerance_deg", angle_tolerance_deg) ||
+      !positive("earth_gm_km3_s2", earth_gm_km3_s2))
     return os.str();
   if (!std::isfinite(target_time_offset))
     return "target_time_offset: invalid value " + std::to_string(target_time_offset);
@@ -299,7 +300,7 @@ VerificationReport VerifyTransfer(const Solution& sol, const OrbitTable& target,
     const PhaseValues& first = sol.phases.front();
     const double t0 = first.t.front();
     const CartesianKm eci = SynodicToEci(mu, t0, sol.phi20_deg * kDegToRad, first.x.front());
-    r.departure = CartesianToElements(eci);
+    r.departure = CartesianToElements(eci, o.earth_gm_km3_s2);
     r.departure_altitude_km = eci.r_km.norm() - kEarthRadiusKm;
     r.perigee_altitude_km = r.departure.PerigeeRadiusKm() - kEarthRadiusKm;
     r.apogee_altitude_km = r.departure.e < 1 ? r.departure.ApogeeRadiusKm() - kEarthRadiusKm : kInf;

@@ -44,6 +44,8 @@ struct VerifyOptions {
   double inclination_deg = kHeoInclinationDeg;  // ECI [deg]
   double argp_deg = kHeoArgPerigeeDeg;          // ECI [deg]
   double angle_tolerance_deg = 0.01;
+  // Earth GM of the departure's osculating elements [km^3/s^2] (TransferOptions's).
+  double earth_gm_km3_s2 = kMuEarthCr3bpKm3S2;
   // Empty when valid, else a message naming the field and its value.
   std::string Validate() const;
 };

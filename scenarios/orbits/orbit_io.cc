@@ -26,21 +26,6 @@ std::string Num(double v) {
   throw OrbitFormatError(source + ": field '" + field + "': " + what);
 }
 
-// Degrees whose conversion back to radians (deg * kDegToRad, as the reader does) gives
-// exactly `rad`: the plain product usually does; otherwise a neighbour a few ulps away.
-double RoundTripDegrees(double rad) {
-  const double d0 = rad * kRadToDeg;
-  if (d0 * kDegToRad == rad) return d0;
-  double up = d0, down = d0;
-  for (int k = 0; k < 64; ++k) {
-    up = std::nextafter(up, HUGE_VAL);
-    down = std::nextafter(down, -HUGE_VAL);
-    if (up * kDegToRad == rad) return up;
-    if (down * kDegToRad == rad) return down;
-  }
-  return d0;
-}
-
 void RequireFiniteField(const std::string& source, const std::string& field, double v) {
   if (!std::isfinite(v)) Fail(source, field, "value " + std::to_string(v) + " is not finite");
 }
@@ -122,7 +107,8 @@ std::string OrbitToJson(const OrbitTable& o) {
      << ", \"omega_s\": " << Num(o.model.omega_s) << ", \"theta_s0\": " << Num(o.model.theta_s0)
      << "},\n";
   os << "  \"steering\": {\"type\": \"cone-clock\", \"alpha_deg\": "
-     << Num(RoundTripDegrees(o.cone)) << ", \"delta_deg\": " << Num(RoundTripDegrees(o.clock))
+     << Num(ConvertedThatRoundTrips(o.cone, kRadToDeg, kDegToRad))
+     << ", \"delta_deg\": " << Num(ConvertedThatRoundTrips(o.clock, kRadToDeg, kDegToRad))
      << "},\n";
   os << "  \"period\": " << Num(o.period) << ",\n";
   os << "  \"revolutions\": " << o.revolutions << ",\n";

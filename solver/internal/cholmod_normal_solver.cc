@@ -1,11 +1,13 @@
 #include "sailtraj/solver/internal/cholmod_normal_solver.h"
 
 #include "sailtraj/solver/internal/backend_status.h"
+#include "sailtraj/solver/internal/suitesparse_memory.h"
 
 namespace sailtraj {
 
 CholmodNormalSolver::CholmodNormalSolver(const LinearSolverOptions& options)
     : MinNormSolverBase(options) {
+  internal::UseAlignedSuiteSparseMemory();
   cholmod_start(&common_);
   common_.print = 0;  // the library never prints
   common_.supernodal = CHOLMOD_SUPERNODAL;

@@ -1,11 +1,13 @@
 #include "sailtraj/solver/internal/spqr_min_norm_solver.h"
 
 #include "sailtraj/solver/internal/backend_status.h"
+#include "sailtraj/solver/internal/suitesparse_memory.h"
 
 namespace sailtraj {
 
 SpqrMinNormSolver::SpqrMinNormSolver(const LinearSolverOptions& options)
     : MinNormSolverBase(options) {
+  internal::UseAlignedSuiteSparseMemory();
   cholmod_l_start(&common_);
   common_.print = 0;  // the library never prints
 }

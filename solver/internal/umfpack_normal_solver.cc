@@ -1,11 +1,13 @@
 #include "sailtraj/solver/internal/umfpack_normal_solver.h"
 
 #include "sailtraj/solver/internal/backend_status.h"
+#include "sailtraj/solver/internal/suitesparse_memory.h"
 
 namespace sailtraj {
 
 UmfpackNormalSolver::UmfpackNormalSolver(const LinearSolverOptions& options)
     : MinNormSolverBase(options) {
+  internal::UseAlignedSuiteSparseMemory();
   umfpack_di_defaults(control_);
   control_[UMFPACK_PRL] = 0;  // the library never prints
   if (options_.umfpack_symmetric_strategy) {

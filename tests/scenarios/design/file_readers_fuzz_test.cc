@@ -1,7 +1,7 @@
 // Mutation fuzzing of every reader of a file a user hands to sailtraj: solution files, orbit
-// files, launcher tables (CSV) and batch results (JSON lines, read on --resume). Each reader
-// gets thousands of mutated copies of a real file: truncations, deleted, inserted and flipped
-// bytes, numbers replaced by huge, tiny, NaN and infinite values, values of the wrong type,
+// files, mission files, launcher tables (CSV) and batch results (JSON lines, read on --resume).
+// Each reader gets thousands of mutated copies of a real file: truncations, deleted, inserted and
+// flipped bytes, numbers replaced by huge, tiny, NaN and infinite values, values of the wrong type,
 // duplicated slices and deep nesting. Every input must end in a clean exception
 // (std::exception) or a result that passes the format's own validation; a crash, a hang
 // (ctest's timeout) or a sanitizer report fails the test. CI runs this under ASan+UBSan.
@@ -23,6 +23,7 @@
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/design/batch_runner.h"
 #include "sailtraj/scenarios/design/launcher_performance.h"
+#include "sailtraj/scenarios/design/mission.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 
 namespace sailtraj {
@@ -219,6 +220,17 @@ TEST(FileReadersFuzz, OrbitFilesEndInAValidOrbitOrAnError) {
     const OrbitTable o = OrbitFromJson(text, "fuzz");
     ValidateOrbitTable(o, "fuzz");
     (void)OrbitToJson(o);
+  }));
+}
+
+TEST(FileReadersFuzz, MissionFilesEndInAValidMissionOrAnError) {
+  const std::string seed = ReadText(std::string(SAILTRAJ_SOURCE_DIR) + "/data/paper-mission.json");
+  ASSERT_NO_THROW(MissionFromJson(seed, "seed"));
+  ExpectBothOutcomes(Fuzz("mission", seed, 5, [](const std::string& text) {
+    const Mission m = MissionFromJson(text, "fuzz");
+    // An accepted mission is a valid one and writes back to itself.
+    ASSERT_EQ(m.transfer.Validate(), "");
+    ASSERT_EQ(MissionToJson(MissionFromJson(MissionToJson(m), "again")), MissionToJson(m));
   }));
 }
 

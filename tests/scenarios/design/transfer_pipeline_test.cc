@@ -9,9 +9,11 @@
 #include <numbers>
 
 #include "sailtraj/mesh/point_constraints.h"
+#include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/design/initial_guess.h"
 #include "sailtraj/scenarios/design/spacecraft2.h"
 #include "sailtraj/scenarios/design/verify.h"
+#include "sailtraj/scenarios/orbits/orbit_io.h"
 #include "sailtraj/scenarios/orbits/sso.h"
 
 namespace sailtraj {
@@ -225,6 +227,58 @@ TEST(Spacecraft2, PairWithTheSameHeoPassesIndependentVerification) {
   const VerificationReport report = VerifyTransfer(p.solution, Target(), v);
   for (const auto& c : report.checks) EXPECT_TRUE(c.pass) << c.name << " = " << c.value;
   EXPECT_TRUE(report.passed());
+}
+
+// The cheap failure paths (these also run under the sanitizers, where the full designs above
+// are too slow): spacecraft 2 from the committed reference HEO solution with a starved solver,
+// and a caller's stop, each end with a reason and no solution.
+const Solution& ReferenceHeoFile() {
+  static const Solution s =
+      ReadSolutionFile(std::string(SAILTRAJ_SOURCE_DIR) + "/tests/data/verify_heo_0125_w1.json");
+  return s;
+}
+const OrbitTable& ReferenceOrbitFile() {
+  static const OrbitTable o =
+      ReadOrbitFile(std::string(SAILTRAJ_SOURCE_DIR) + "/tests/data/verify_sso_theta0.json");
+  return o;
+}
+
+TEST(Spacecraft2, AStarvedSolverEndsWithAReasonAndNoSolution) {
+  PairOptions opt;
+  opt.transfer.rate_limit = false;
+  opt.transfer.refine_mesh = false;
+  opt.transfer.max_step_halvings = 0;
+  opt.transfer.solver.max_iterations = 1;
+  opt.departure_steps = 1;
+  const PairResult p = DesignPair(ReferenceOrbitFile(), ReferenceHeoFile(), opt);
+  EXPECT_FALSE(p.converged);
+  EXPECT_NE(p.reason.find("did not converge"), std::string::npos) << p.reason;
+  EXPECT_TRUE(p.solution.phases.empty());  // never a point returned as a solution
+  ASSERT_FALSE(p.steps.empty());
+  EXPECT_FALSE(p.steps.back().converged);
+  EXPECT_EQ(p.steps.back().iterations, 1);
+}
+
+TEST(Spacecraft2, ACallersStopEndsThePairAtOnce) {
+  PairOptions opt;
+  opt.transfer.rate_limit = false;
+  int polls = 0;
+  opt.transfer.solver.should_abort = [&polls] { return ++polls > 2; };
+  const PairResult p = DesignPair(ReferenceOrbitFile(), ReferenceHeoFile(), opt);
+  EXPECT_FALSE(p.converged);
+  EXPECT_NE(p.reason.find("stopped by the caller"), std::string::npos) << p.reason;
+  EXPECT_EQ(polls, 3);  // no retries after the stop
+}
+
+TEST(TransferPipeline, ACallersStopEndsTheDesignAtOnceWithItsStage) {
+  TransferOptions opt;
+  int polls = 0;
+  opt.solver.should_abort = [&polls] { return ++polls > 3; };
+  const TransferResult r = DesignTransfer(ReferenceOrbitFile(), 0.125, 1, opt);
+  EXPECT_EQ(r.stage, TransferStage::kGuess);
+  EXPECT_NE(r.reason.find("stopped by the caller"), std::string::npos) << r.reason;
+  EXPECT_FALSE(r.geo || r.perigee || r.heo);
+  EXPECT_EQ(polls, 4);
 }
 
 TEST(Spacecraft2, MirrorIsAnInvolutionAndFlipsTheOutOfPlaneParts) {

@@ -1,0 +1,156 @@
+// Mission files (scenarios/design/mission.h): the paper's defaults, the shipped
+// data/paper-mission.json, round trips, and every kind of bad field named in the error.
+#include "sailtraj/scenarios/design/mission.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "sailtraj/lib/text_file.h"
+#include "sailtraj/scenarios/orbits/orbit_io.h"
+
+namespace sailtraj {
+namespace {
+
+const std::string kMinimal = R"({"format": "sailtraj.mission.v1"})";
+
+TEST(Mission, AnEmptyMissionIsThePapersAndSoIsTheShippedFile) {
+  const Mission m = MissionFromJson(kMinimal);
+  const TransferOptions paper;
+  EXPECT_EQ(m.transfer.perigee_altitude_km, paper.perigee_altitude_km);
+  EXPECT_EQ(m.transfer.inclination_deg, 6.0);
+  EXPECT_EQ(m.transfer.argp_deg, 178.0);
+  EXPECT_EQ(m.transfer.min_moon_altitude_km, 6952.0);
+  EXPECT_TRUE(m.transfer.rate_limit);
+  EXPECT_EQ(m.transfer.windows_tu, paper.windows_tu);
+  EXPECT_EQ(m.transfer.earth_gm_km3_s2, kMuEarthCr3bpKm3S2);
+  EXPECT_TRUE(m.target_orbit_file.empty());
+  EXPECT_EQ(m.sso.theta_s0, std::numbers::pi);
+  // data/paper-mission.json spells out every default: the same options, bit for bit.
+  const Mission shipped =
+      ReadMissionFile(std::string(SAILTRAJ_SOURCE_DIR) + "/data/paper-mission.json");
+  EXPECT_EQ(MissionToJson(shipped), MissionToJson(m));
+  EXPECT_EQ(shipped.transfer.windows_tu, paper.windows_tu);  // 3 pi .. 6 pi exactly
+  EXPECT_EQ(shipped.sso.pitch, SsoOptions().pitch);
+}
+
+TEST(Mission, WrittenMissionsReadBackTheSame) {
+  Mission m = MissionFromJson(R"({"format": "sailtraj.mission.v1", "name": "steep",
+    "parking_orbit": {"inclination_deg": 28.5, "perigee_altitude_km": 400},
+    "path_constraints": {"rate_limit": false}, "earth_gm": "standard",
+    "guess_grid": {"arrival_phases": 20, "windows_pi": [4, 5.5]},
+    "target_orbit": {"sso": {"a0": 0.08, "theta_s0": 0}}})");
+  EXPECT_EQ(m.transfer.inclination_deg, 28.5);
+  EXPECT_EQ(m.transfer.earth_gm_km3_s2, kMuEarthStandardKm3S2);
+  EXPECT_EQ(m.sso.a0, 0.08);
+  EXPECT_EQ(m.sso.theta_s0, 0.0);
+  EXPECT_EQ(m.transfer.NumGuesses(), 40);
+  const auto [phase, window] = m.transfer.Guess(25);
+  EXPECT_EQ(phase, 5.0 / 20.0);
+  EXPECT_EQ(window, 1);
+  EXPECT_EQ(m.transfer.WindowTu(1), 5.5 * std::numbers::pi);
+  EXPECT_THROW(m.transfer.Guess(40), std::invalid_argument);
+  const std::string text = MissionToJson(m);
+  EXPECT_EQ(MissionToJson(MissionFromJson(text)), text);
+}
+
+TEST(Mission, BadFieldsAreNamedWithTheirValue) {
+  struct Case {
+    std::string json, expect;
+  };
+  const std::vector<Case> cases = {
+      {R"({"format": "sailtraj.mission.v2"})", "field 'format'"},
+      {R"({})", "field 'format'"},
+      {R"({"format": "sailtraj.mission.v1", "parking": {}})", "field 'parking': unknown field"},
+      {R"({"format": "sailtraj.mission.v1", "parking_orbit": {"inclination": 6}})",
+       "parking_orbit.inclination"},
+      {R"({"format": "sailtraj.mission.v1", "parking_orbit": {"inclination_deg": "6"}})",
+       "parking_orbit.inclination_deg': expected a number, got \"6\""},
+      {R"({"format": "sailtraj.mission.v1", "parking_orbit": {"inclination_deg": 200}})",
+       "parking_orbit.inclination_deg': value 200 is outside [0, 180]"},
+      {R"({"format": "sailtraj.mission.v1", "continuation": {"perigee_steps": 0}})",
+       "continuation.perigee_steps': value 0"},
+      {R"({"format": "sailtraj.mission.v1", "continuation": {"geo_steps": 2.5}})",
+       "continuation.geo_steps': expected an integer"},
+      {R"({"format": "sailtraj.mission.v1", "path_constraints": {"rate_limit": 1}})",
+       "path_constraints.rate_limit': expected true or false"},
+      {R"({"format": "sailtraj.mission.v1", "guess_grid": {"windows_pi": []}})",
+       "guess_grid.windows_pi"},
+      {R"({"format": "sailtraj.mission.v1", "guess_grid": {"windows_pi": [3, -1]}})",
+       "guess_grid.windows_pi[1]"},
+      {R"({"format": "sailtraj.mission.v1", "earth_gm": "wgs84"})",
+       "field 'earth_gm': value \"wgs84\" is not one of cr3bp, standard"},
+      {R"({"format": "sailtraj.mission.v1", "solver": {"linear_solver": "mumps"}})",
+       "solver.linear_solver"},
+      {R"({"format": "sailtraj.mission.v1", "target_orbit": {"sso": {"theta_s0": 1.0}}})",
+       "target_orbit.sso.theta_s0': value 1.0 must be 0 or \"pi\""},
+      {R"({"format": "sailtraj.mission.v1", "target_orbit": {"file": "a.json", "sso": {}}})",
+       "not both"},
+      {R"({"format": "sailtraj.mission.v1", "a0": 0.1, "target_orbit": {"sso": {"a0": 0.09}}})",
+       "target_orbit.sso.a0"},
+      {R"({"format": "sailtraj.mission.v1", "ballistic_days": null})", "ballistic_days"},
+      {R"([1, 2])", "expected an object"},
+      {R"({"format": "sailtraj.mission.v1",)", "not valid JSON"},
+  };
+  for (const Case& c : cases) {
+    try {
+      MissionFromJson(c.json, "m.json");
+      ADD_FAILURE() << "accepted: " << c.json;
+    } catch (const MissionFormatError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.expect), std::string::npos)
+          << c.json << "\n -> " << e.what();
+      EXPECT_EQ(std::string(e.what()).rfind("m.json", 0), 0u) << e.what();
+    }
+  }
+}
+
+TEST(Mission, TargetOrbitFileIsResolvedBesideTheMissionAndItsA0Checked) {
+  const auto dir = std::filesystem::temp_directory_path() / "sailtraj_mission_test";
+  std::filesystem::create_directories(dir);
+  const std::string orbit_src =
+      std::string(SAILTRAJ_SOURCE_DIR) + "/tests/data/verify_sso_theta0.json";
+  std::filesystem::copy_file(orbit_src, dir / "orbit.json",
+                             std::filesystem::copy_options::overwrite_existing);
+  WriteTextFileAtomically((dir / "m.json").string(),
+                          R"({"format": "sailtraj.mission.v1", "a0": 0.1,
+                              "target_orbit": {"file": "orbit.json"}})");
+  const Mission m = ReadMissionFile((dir / "m.json").string());
+  EXPECT_TRUE(std::filesystem::path(m.target_orbit_file).is_absolute());
+  const OrbitTable o = LoadTargetOrbit(m);
+  EXPECT_EQ(o.t.size(), ReadOrbitFile(orbit_src).t.size());
+  WriteTextFileAtomically((dir / "m2.json").string(),
+                          R"({"format": "sailtraj.mission.v1", "a0": 0.08,
+                              "target_orbit": {"file": "orbit.json"}})");
+  try {
+    LoadTargetOrbit(ReadMissionFile((dir / "m2.json").string()));
+    ADD_FAILURE() << "an orbit of another a0 was accepted";
+  } catch (const MissionFormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("differs from the mission's a0"), std::string::npos);
+  }
+  WriteTextFileAtomically(
+      (dir / "m3.json").string(),
+      R"({"format": "sailtraj.mission.v1", "target_orbit": {"file": "none.json"}})");
+  EXPECT_THROW(LoadTargetOrbit(ReadMissionFile((dir / "m3.json").string())), MissionFormatError);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Mission, VerifyAndPairOptionsCarryTheMissionsConstraints) {
+  const Mission m = MissionFromJson(R"({"format": "sailtraj.mission.v1",
+    "parking_orbit": {"inclination_deg": 28.5}, "earth_gm": "standard",
+    "path_constraints": {"min_moon_altitude_km": 8000, "max_rotation_rate_deg_per_day": 15},
+    "spacecraft2": {"departure": "same-state", "turn_nodes": 40}})");
+  const VerifyOptions v = m.VerifyOptionsOf();
+  EXPECT_EQ(v.inclination_deg, 28.5);
+  EXPECT_EQ(v.min_moon_altitude_km, 8000.0);
+  EXPECT_EQ(v.max_rotation_rate_deg_per_day, 15.0);
+  EXPECT_EQ(v.earth_gm_km3_s2, kMuEarthStandardKm3S2);
+  const PairOptions p = m.PairOptionsOf();
+  EXPECT_EQ(p.departure, PairDeparture::kSameState);
+  EXPECT_EQ(p.turn_nodes, 40);
+  EXPECT_EQ(p.transfer.inclination_deg, 28.5);
+}
+
+}  // namespace
+}  // namespace sailtraj

@@ -146,6 +146,7 @@ json SolutionToJson(const Solution& s) {
                   {"iterations", s.summary.iterations},
                   {"max_constraint", s.summary.max_constraint},
                   {"wall_s", s.summary.wall_s}};
+  if (!s.design.empty()) j["design"] = s.design;
   return j;
 }
 
@@ -230,6 +231,11 @@ Solution SolutionFromJson(const json& j, const std::string& source) {
   s.summary.max_constraint =
       Number(Member(sm, "max_constraint", source, "summary"), source, "summary.max_constraint");
   s.summary.wall_s = Number(Member(sm, "wall_s", source, "summary"), source, "summary.wall_s");
+  if (const auto d = j.find("design"); d != j.end()) {
+    if (!d->is_object())
+      Fail(source, "design", std::string("expected an object, got ") + d->type_name());
+    s.design = *d;
+  }
   ValidateSolution(s, source);
   return s;
 }

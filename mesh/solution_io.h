@@ -35,6 +35,10 @@ struct Solution {
   double phi20_deg = 0.0;  // Moon's ecliptic longitude at t = 0 (Eq. 16) [deg]
   std::vector<PhaseValues> phases;
   SolutionSummary summary;
+  // How the solution was made (written by the design process, docs/solution-format.md:
+  // guess, stage, mission, target orbit, target-time offset, ...). An object; empty = none,
+  // and then not written, so files without it read and write as before.
+  nlohmann::json design = nlohmann::json::object();
 };
 
 // From a transcription and its decision vector (summary fields left at their defaults).

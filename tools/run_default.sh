@@ -17,15 +17,14 @@ step "2. LOSL map: 200 arrival phases, backward 365 days (paper Fig. 11 uses 200
 $S losl-map --sso out/sso.json --samples 200 --days 365 --jobs 2 --out out/losl_map.csv
 
 step "3. One transfer: guess 52 (arrival phase 0.3, window 4 pi TU), rate limit 20 deg/day"
-$S transfer --sso out/sso.json --guess 52 --out out/transfer_52.json
+$S transfer --sso out/sso.json --mission data/paper-mission.json --guess 52 --out out/transfer_52.json
 
 step "4. Independent verification by re-propagation"
 $S verify out/transfer_52.json --sso out/sso.json
 
 step "5. Spacecraft 2: same launch (spacecraft 1's HEO), arrival half an orbit period later"
 $S pair --sso out/sso.json --sc1 out/transfer_52.json --out out/transfer_52_sc2.json
-half=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["period"] / 2)' out/sso.json)
-$S verify out/transfer_52_sc2.json --sso out/sso.json --target-offset "$half"
+$S verify out/transfer_52_sc2.json --sso out/sso.json --target-offset P/2
 
 step "6. Mass budget (paper Table 5; the launcher table holds only the paper's 335,200 km point)"
 $S mass

@@ -21,7 +21,7 @@ cmake --build build-asan -j"$jobs"
 # 10-30 s each in Release, 4-10 min under ASan+UBSan) are left out; the same library code is
 # reached by the cheaper pipeline tests (a failing guess, the caller's stop, a starved
 # spacecraft-2 solve) and the CLI tests. README.md lists them.
-slow='^(TransferPipeline\.(OneGuessReachesTheHeo|RateStageTightens|AltitudeBackOffLifts)|Spacecraft2\.PairWithTheSameHeo|CliMission\.ThePaperMissionFileGives)'
+slow='^(TransferPipeline\.(OneGuessReachesTheHeo|RateStageTightens|AltitudeBackOffLifts)|Spacecraft2\.PairWithTheSameHeo|CliMission\.ThePaperMissionFileGives|CliDesignBlock\.)'
 ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1500 -E "$slow"
 
 echo "== ThreadSanitizer: the tests that run in parallel (build-tsan/)"

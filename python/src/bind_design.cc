@@ -3,6 +3,7 @@
 #include "bindings.h"
 #include "sailtraj/lib/constants.h"
 #include "sailtraj/mesh/solution_io.h"
+#include "sailtraj/scenarios/design/design_record.h"
 #include "sailtraj/scenarios/design/losl_map.h"
 #include "sailtraj/scenarios/design/mass_budget.h"
 #include "sailtraj/scenarios/design/mission.h"
@@ -25,6 +26,13 @@ py::dict PhaseDict(const PhaseValues& p) {
   return d;
 }
 
+py::dict StepDict(const TransferStepRecord& s);
+py::list StepList(const std::vector<TransferStepRecord>& steps) {
+  py::list l;
+  for (const auto& s : steps) l.append(StepDict(s));
+  return l;
+}
+
 py::dict StepDict(const TransferStepRecord& s) {
   py::dict d;
   d["stage"] = s.stage;
@@ -36,19 +44,6 @@ py::dict StepDict(const TransferStepRecord& s) {
   d["max_constraint"] = s.max_constraint;
   d["segments"] = s.segments;
   d["wall_s"] = s.wall_s;
-  return d;
-}
-
-py::dict ElementsDict(const KeplerElements& k) {
-  py::dict d;
-  d["a_km"] = k.a_km;
-  d["e"] = k.e;
-  d["i_deg"] = k.i * kRadToDeg;
-  d["raan_deg"] = k.raan * kRadToDeg;
-  d["argp_deg"] = k.argp * kRadToDeg;
-  d["ta_deg"] = k.ta * kRadToDeg;
-  d["perigee_altitude_km"] = k.PerigeeRadiusKm() - kEarthRadiusKm;
-  d["apogee_altitude_km"] = k.ApogeeRadiusKm() - kEarthRadiusKm;
   return d;
 }
 
@@ -133,6 +128,13 @@ Result RunInterruptibly(TransferOptions* o, const py::object& progress, Run run,
   return r;
 }
 
+// Each stage's solution carries its design block, as the CLI's files do (no orbit file).
+void AttachDesignRecords(TransferResult* r, const Mission& used, int guess) {
+  for (auto [sol, stage] :
+       {std::pair{&r->geo, "geo"}, std::pair{&r->perigee, "perigee"}, std::pair{&r->heo, "heo"}})
+    if (*sol) (*sol)->design = DesignRecordToJson(MakeTransferRecord(*r, used, stage, guess, ""));
+}
+
 py::dict TransferDict(TransferResult r, bool stopped) {
   py::dict d;
   d["stage"] = ToString(r.stage);
@@ -144,9 +146,7 @@ py::dict TransferDict(TransferResult r, bool stopped) {
   d["transfer_days"] = r.transfer_days;
   d["apogee_altitude_km"] = r.apogee_altitude_km;
   d["departure"] = ElementsDict(r.departure);
-  py::list steps;
-  for (const auto& s : r.steps) steps.append(StepDict(s));
-  d["steps"] = steps;
+  d["steps"] = StepList(r.steps);
   d["wall_s"] = r.wall_s;
   d["geo"] = r.geo ? py::cast(*r.geo) : py::none();
   d["perigee"] = r.perigee ? py::cast(*r.perigee) : py::none();
@@ -175,6 +175,9 @@ py::dict DesignTransferPy(const py::object& sso_arg, const py::object& mission_a
         return DesignTransfer(sso, phase, w, o, report);
       },
       &stopped);
+  Mission used = mission ? *mission : Mission();
+  used.transfer = o;
+  AttachDesignRecords(&r, used, guess.is_none() ? -1 : guess.cast<int>());
   return TransferDict(std::move(r), stopped);
 }
 
@@ -213,9 +216,7 @@ py::dict DesignPairPy(const py::object& sso_arg, const Solution& sc1, const py::
   d["transfer_days"] = r.transfer_days;
   d["sc1_departure"] = ElementsDict(r.sc1_departure);
   d["sc2_departure"] = ElementsDict(r.sc2_departure);
-  py::list steps;
-  for (const auto& s : r.steps) steps.append(StepDict(s));
-  d["steps"] = steps;
+  d["steps"] = StepList(r.steps);
   d["wall_s"] = r.wall_s;
   d["solution"] = r.converged ? py::cast(r.solution) : py::none();
   d["target_time_offset"] = 0.5 * sso.period;
@@ -348,6 +349,12 @@ void BindDesign(py::module_& m) {
       .def_property_readonly("departure",
                              [](const Solution& s) { return ElementsDict(DepartureElements(s)); })
       .def_property_readonly("converged", [](const Solution& s) { return s.summary.converged; })
+      .def_property_readonly(
+          "design",
+          [](const Solution& s) {
+            return py::module_::import("json").attr("loads")(s.design.dump());
+          },
+          "The file's design block as a dict (docs/solution-format.md); {} when it has none.")
       .def("save", &WriteSolutionFile, "Writes a sailtraj.solution.v1 file (atomically).", "path"_a)
       .def_static("load", &ReadSolutionFile,
                   "Reads a sailtraj.solution.v1 file; ValueError naming the field when "

@@ -1,6 +1,7 @@
 // Target orbits: the Orbit class (a sailtraj.orbit.v1 table), the paper's SSO generator.
 #include "bindings.h"
 #include "sailtraj/lib/constants.h"
+#include "sailtraj/scenarios/orbits/orbit_family.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 #include "sailtraj/scenarios/orbits/orbit_table.h"
 #include "sailtraj/scenarios/orbits/sso.h"
@@ -28,6 +29,58 @@ OrbitTable GenerateSsoPy(const py::kwargs& kwargs) {
   }
   if (!r.ok) throw std::runtime_error("sso: the target orbit did not converge: " + r.message);
   return r.table;
+}
+
+py::dict FamilyPy(const py::kwargs& kwargs) {
+  FamilyOptions o;
+  std::string point = "L2";
+  int samples = 400;
+  Kwargs k(kwargs, "family");
+  k.Set("point", &point);
+  k.Set("a0_max", &o.a0_max);
+  k.Set("z0_min", &o.z0_min);
+  k.Set("z0_max", &o.z0_max);
+  k.Set("alpha_deg", &o.alpha_deg);
+  k.Set("theta_s0", &o.theta_s0);
+  k.Set("steps", &o.steps);
+  k.Set("max_step", &o.max_step);
+  k.Set("min_step", &o.min_step);
+  k.Set("samples", &samples);
+  k.RejectUnknown();
+  if (point == "L1")
+    o.point = CollinearPoint::kL1;
+  else if (point != "L2")
+    throw py::value_error("family: point = '" + point + "' must be L1 or L2");
+  if (const std::string e = o.Validate(); !e.empty()) throw py::value_error("family: " + e);
+  if (samples < kMinOrbitSamples)
+    throw py::value_error("family: samples = " + std::to_string(samples) + " must be at least " +
+                          std::to_string(kMinOrbitSamples));
+  FamilyResult r;
+  std::vector<OrbitTable> tables;
+  {
+    py::gil_scoped_release release;
+    r = ContinueFamily(o);
+    for (const FamilyMember& mem : r.members) tables.push_back(FamilyMemberTable(mem, samples));
+  }
+  py::list members;
+  for (size_t i = 0; i < r.members.size(); ++i) {
+    const FamilyMember& mem = r.members[i];
+    py::dict d;
+    d["parameter"] = mem.parameter;
+    d["a0"] = mem.orbit.problem.model.a0;
+    d["period"] = mem.orbit.problem.period;
+    const State6d& tip = mem.orbit.tip();
+    d["tip"] = VectorToArray(std::vector<double>(tip.data(), tip.data() + 6));
+    d["stability_indices"] = mem.analysis.stability_indices;
+    d["orbit"] = tables[i];
+    members.append(d);
+  }
+  py::dict d;
+  d["ok"] = r.ok;
+  d["message"] = r.message;
+  d["parameter"] = ToString(r.parameter);
+  d["members"] = members;
+  return d;
 }
 
 }  // namespace
@@ -82,6 +135,12 @@ void BindOrbits(py::module_& m) {
                " period=" + std::to_string(o.period) + " TU, " + std::to_string(o.t.size()) +
                " states>";
       });
+  m.def("family", &FamilyPy,
+        "Continues a vertical Lyapunov family (paper Sec. 3.1, Fig. 4). Natural (a0 = 0):\n"
+        "point 'L2' or 'L1', tip height z0_min .. z0_max [DU]; sail-displaced (the SSO's):\n"
+        "a0_max > 0 [DU/TU^2] with alpha_deg (pitch) and theta_s0 (0 or pi). steps intervals\n"
+        "between members. Returns a dict: ok, message, parameter, members (each parameter, a0,\n"
+        "period [TU], tip state, stability_indices and its Orbit, tabulated at `samples`).");
   m.def("sso", &GenerateSsoPy,
         "Generates the paper's target orbit (Sec. 3.1): the two-synodic-period sail-displaced\n"
         "L2 vertical Lyapunov orbit, continued in a0 from the natural three-revolution orbit.\n"

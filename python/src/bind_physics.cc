@@ -77,16 +77,7 @@ py::dict Elements(const Array& state, double t, double phi20_deg, bool standard_
   const State6d x = StateFromArray(state, "state");
   const CartesianKm eci = SynodicToEci(kMuEarthMoon, t, phi20_deg * kDegToRad, x);
   const double gm = standard_gm ? kMuEarthStandardKm3S2 : kMuEarthCr3bpKm3S2;
-  const KeplerElements k = CartesianToElements(eci, gm);
-  py::dict d;
-  d["a_km"] = k.a_km;
-  d["e"] = k.e;
-  d["i_deg"] = k.i * kRadToDeg;
-  d["raan_deg"] = k.raan * kRadToDeg;
-  d["argp_deg"] = k.argp * kRadToDeg;
-  d["ta_deg"] = k.ta * kRadToDeg;
-  d["perigee_altitude_km"] = k.PerigeeRadiusKm() - kEarthRadiusKm;
-  d["apogee_altitude_km"] = k.ApogeeRadiusKm() - kEarthRadiusKm;
+  py::dict d = ElementsDict(CartesianToElements(eci, gm));
   d["r_eci_km"] = VectorToArray({eci.r_km(0), eci.r_km(1), eci.r_km(2)});
   d["v_eci_km_s"] = VectorToArray({eci.v_kms(0), eci.v_kms(1), eci.v_kms(2)});
   d["mu_km3_s2"] = gm;

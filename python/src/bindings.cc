@@ -1,5 +1,7 @@
 #include "bindings.h"
 
+#include "sailtraj/lib/constants.h"
+
 namespace sailtraj::python {
 
 Array VectorToArray(const std::vector<double>& v) {
@@ -29,6 +31,19 @@ std::vector<double> ArrayToVector(const Array& a, const std::string& name) {
     if (!std::isfinite(v[i]))
       throw py::value_error(name + "[" + std::to_string(i) + "] is not finite");
   return v;
+}
+
+py::dict ElementsDict(const KeplerElements& k) {
+  py::dict d;
+  d["a_km"] = k.a_km;
+  d["e"] = k.e;
+  d["i_deg"] = k.i * kRadToDeg;
+  d["raan_deg"] = k.raan * kRadToDeg;
+  d["argp_deg"] = k.argp * kRadToDeg;
+  d["ta_deg"] = k.ta * kRadToDeg;
+  d["perigee_altitude_km"] = k.PerigeeRadiusKm() - kEarthRadiusKm;
+  d["apogee_altitude_km"] = k.ApogeeRadiusKm() - kEarthRadiusKm;
+  return d;
 }
 
 void Kwargs::RejectUnknown() const {

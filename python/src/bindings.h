@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "sailtraj/lib/kepler_elements.h"
 #include "sailtraj/lib/sail_model.h"
 
 namespace sailtraj::python {
@@ -32,6 +33,9 @@ Array VectorToArray(const std::vector<double>& v);
 // A (6,) state; ValueError naming `name` otherwise.
 State6d StateFromArray(const Array& a, const std::string& name);
 std::vector<double> ArrayToVector(const Array& a, const std::string& name);
+// Osculating elements as a dict: a_km, e, i/raan/argp/ta in degrees, perigee and apogee
+// altitudes [km].
+py::dict ElementsDict(const KeplerElements& k);
 
 // Keyword arguments applied to an options struct: each known key sets its field, an unknown
 // key raises ValueError naming it and listing the known ones.

@@ -50,6 +50,9 @@ def test_the_python_design_matches_the_cli_to_1e_9_days(sso, transfer52, tmp_pat
 
 def test_solution_files_round_trip(transfer52, tmp_path):
     s = transfer52[0]["solution"]
+    # The design block says what made it, and survives the file.
+    assert s.design["stage"] == "heo" and s.design["guess"] == 52
+    assert s.design["mission"]["parking_orbit"]["inclination_deg"] == 6.0
     path = tmp_path / "s.json"
     s.save(str(path))
     back = sailtraj.Solution.load(str(path))
@@ -57,6 +60,7 @@ def test_solution_files_round_trip(transfer52, tmp_path):
         assert np.array_equal(a["x"], b["x"]) and np.array_equal(a["u"], b["u"])
         assert a["name"] == b["name"] and a["sail_on"] == b["sail_on"]
     assert back.transfer_days == s.transfer_days
+    assert back.design == s.design
 
 
 def test_spacecraft_2_arrives_half_a_period_later_and_verifies(sso, transfer52):
@@ -166,3 +170,14 @@ def test_mass_budget_reproduces_table_5():
     assert b["rows_kg"]["Payload"] == pytest.approx(232.89, abs=0.01)
     with pytest.raises(ValueError):
         sailtraj.mass_budget(0.1, -5.0)
+
+
+def test_the_example_script_designs_verifies_and_plots(source_dir, tmp_path):
+    script = source_dir / "examples" / "python" / "design_one.py"
+    out = tmp_path / "t52"
+    r = subprocess.run([sys.executable, str(script), "--guess", "52", "--out", str(out)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "verification PASSED" in r.stdout
+    assert sailtraj.Solution.load(str(out) + ".json").transfer_days == pytest.approx(52.70, abs=0.01)
+    assert (tmp_path / "t52.png").stat().st_size > 10000

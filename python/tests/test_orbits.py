@@ -43,3 +43,18 @@ def test_bad_sso_options_raise_value_error():
         sailtraj.sso(a_0=0.1)
     with pytest.raises(ValueError, match="a0"):
         sailtraj.sso(a0="fast")
+
+
+def test_a_sail_family_member_is_an_orbit_that_saves(tmp_path):
+    f = sailtraj.family(a0_max=0.02, steps=2, samples=200)
+    assert f["ok"], f["message"]
+    assert [m["parameter"] for m in f["members"]] == [0.0, 0.01, 0.02]
+    last = f["members"][-1]["orbit"]
+    assert last.a0 == 0.02 and len(last.t) == 201
+    assert np.max(np.abs(last.x[-1] - last.x[0])) < 1e-8
+    last.save(str(tmp_path / "member.json"))
+    assert sailtraj.Orbit.load(str(tmp_path / "member.json")).period == last.period
+    with pytest.raises(ValueError, match="z0_max"):
+        sailtraj.family(z0_min=0.3, z0_max=0.1)
+    with pytest.raises(ValueError, match="point"):
+        sailtraj.family(point="L3")

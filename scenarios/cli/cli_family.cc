@@ -11,6 +11,7 @@
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
 #include "sailtraj/scenarios/orbits/orbit_continuation.h"
+#include "sailtraj/scenarios/orbits/orbit_family.h"
 #include "sailtraj/scenarios/orbits/sso.h"
 
 namespace sailtraj::cli {
@@ -33,121 +34,79 @@ struct FamilyArgs {
 int RunFamily(const FamilyArgs& args) {
   if (args.kind != "vertical-lyapunov")
     throw InputError("--kind: '" + args.kind + "' is not supported (only vertical-lyapunov)");
-  CollinearPoint point;
+  FamilyOptions o;
   if (args.point == "L1" || args.point == "l1") {
-    point = CollinearPoint::kL1;
+    o.point = CollinearPoint::kL1;
   } else if (args.point == "L2" || args.point == "l2") {
-    point = CollinearPoint::kL2;
+    o.point = CollinearPoint::kL2;
   } else {
     throw InputError("--point: '" + args.point + "' must be L1 or L2");
   }
   const bool sail = !args.a0_max.empty();
-  const int steps = args.steps.empty() ? (sail ? 10 : 20) : ParseCount("--steps", args.steps, 1);
-  ShootingOptions shooting;
-  ContinuationOptions co;
-  double first = 0.0, last = 0.0;
-  PeriodicOrbit start;
-  ContinuationParameter parameter;
-  std::string message;
+  if (!args.steps.empty()) o.steps = ParseCount("--steps", args.steps, 1);
   if (sail) {
-    if (point != CollinearPoint::kL2)
+    if (o.point != CollinearPoint::kL2)
       throw InputError("--a0-max: the sail family is available at L2 only (--point " + args.point +
                        ")");
-    last = ParseNumber("--a0-max", args.a0_max);
-    if (!(last > 0.0)) throw InputError("--a0-max: '" + args.a0_max + "' must be > 0");
-    const double alpha = ParseNumberIn("--alpha-deg", args.alpha_deg, -90.0, 90.0);
-    SymmetricOrbitProblem p;
-    p.model.theta_s0 = ParseSymmetricSunPhase("--theta-s0", args.theta_s0);
-    p.cone = alpha * kDegToRad;
-    p.period = 2.0 * kSynodicPeriodTu;
-    p.revolutions = 3;
-    parameter = ContinuationParameter::kA0;
-    first = 0.0;
-    co.initial_step = co.max_step = 0.01;
-    co.min_step = 1e-4;
-    if (!OrbitGuessFromTip(p, SsoNaturalTip(), shooting, &start, &message)) {
-      std::cerr << "sailtraj family: failed: " << message << "\n";
-      return kExitFailure;
-    }
+    o.a0_max = ParseNumber("--a0-max", args.a0_max);
+    if (!(o.a0_max > 0.0)) throw InputError("--a0-max: '" + args.a0_max + "' must be > 0");
+    o.alpha_deg = ParseNumberIn("--alpha-deg", args.alpha_deg, -90.0, 90.0);
+    o.theta_s0 = ParseSymmetricSunPhase("--theta-s0", args.theta_s0);
   } else {
-    first = ParseNumber("--z0-min", args.z0_min);
-    last = ParseNumber("--z0-max", args.z0_max);
-    if (!(first > 0.0)) throw InputError("--z0-min: '" + args.z0_min + "' must be > 0");
-    if (!(last > first))
+    o.z0_min = ParseNumber("--z0-min", args.z0_min);
+    o.z0_max = ParseNumber("--z0-max", args.z0_max);
+    if (!(o.z0_min > 0.0)) throw InputError("--z0-min: '" + args.z0_min + "' must be > 0");
+    if (!(o.z0_max > o.z0_min))
       throw InputError("--z0-max: '" + args.z0_max + "' must exceed --z0-min " + args.z0_min);
-    parameter = ContinuationParameter::kTipHeight;
-    co.initial_step = 0.01;
-    co.max_step = 0.02;
-    // The linear guess is good only for small tips (at z0 = 0.05 it already converges onto
-    // another family): start at z0 <= 0.02 and continue from there to --z0-min.
-    if (!VerticalLyapunovGuess(kMuEarthMoon, point, std::min(first, 0.02), shooting, &start,
-                               &message)) {
-      std::cerr << "sailtraj family: failed: " << message << "\n";
-      return kExitFailure;
-    }
   }
   if (!args.max_step.empty()) {
-    co.max_step = ParseNumber("--max-step", args.max_step);
-    if (!(co.max_step > 0.0)) throw InputError("--max-step: '" + args.max_step + "' must be > 0");
-    co.initial_step = std::min(co.initial_step, co.max_step);
+    o.max_step = ParseNumber("--max-step", args.max_step);
+    if (!(o.max_step > 0.0)) throw InputError("--max-step: '" + args.max_step + "' must be > 0");
   }
   if (!args.min_step.empty()) {
-    co.min_step = ParseNumber("--min-step", args.min_step);
-    if (!(co.min_step > 0.0)) throw InputError("--min-step: '" + args.min_step + "' must be > 0");
-    co.initial_step = std::max(co.initial_step, co.min_step);
-    co.max_step = std::max(co.max_step, co.initial_step);
-  }
-  {
-    const std::string e = co.Validate();
-    if (!e.empty()) throw InputError("--max-step/--min-step: " + e);
+    o.min_step = ParseNumber("--min-step", args.min_step);
+    if (!(o.min_step > 0.0)) throw InputError("--min-step: '" + args.min_step + "' must be > 0");
   }
   AtomicOutputFile out("--out", args.out);
 
   const auto t_start = std::chrono::steady_clock::now();
-  const std::string name = ToString(parameter);
+  const std::string name =
+      ToString(sail ? ContinuationParameter::kA0 : ContinuationParameter::kTipHeight);
+  const int steps = o.steps > 0 ? o.steps : (sail ? 10 : 20);
   std::cout << "sailtraj family: " << (sail ? "sail-displaced" : "natural") << " " << args.point
-            << " vertical Lyapunov family, " << name << " from " << first << " to " << last
-            << " in " << steps << " intervals\n";
+            << " vertical Lyapunov family, " << name << " from " << (sail ? 0.0 : o.z0_min)
+            << " to " << (sail ? o.a0_max : o.z0_max) << " in " << steps << " intervals\n";
   std::ostream& csv = out.stream();
   csv << "param_" << name
       << ",a0,cone,theta_s0,period,x0,y0,z0,vx0,vy0,vz0,nu1,nu2,nu3,iterations\n";
-  PeriodicOrbit current = start;
-  int total_iterations = 0, accepted = 0, rejected = 0;
-  for (int i = 0; i <= steps; ++i) {
-    const double target = first + (last - first) * i / steps;
-    const ContinuationResult r = ContinueOrbit(current, parameter, target, co, shooting);
-    total_iterations += r.total_iterations;
-    accepted += r.accepted_steps;
-    rejected += r.rejected_steps;
-    if (!r.ok()) {
-      std::cerr << "sailtraj family: failed at member " << i << " (" << name << " = " << target
-                << "): " << r.message << "\n";
-      return kExitFailure;
-    }
-    current = r.members.back();
-    const OrbitAnalysis an = AnalyzeOrbit(current, shooting, 1, nullptr, nullptr);
-    if (!an.ok) {
-      std::cerr << "sailtraj family: failed: member " << i << ": " << an.message << "\n";
-      return kExitFailure;
-    }
-    const State6d& x = current.tip();
-    csv << target << "," << current.problem.model.a0 << "," << current.problem.cone << ","
-        << current.problem.model.theta_s0 << "," << current.problem.period;
-    for (int j = 0; j < 6; ++j) csv << "," << x(j);
-    for (double nu : an.stability_indices) csv << "," << nu;
-    csv << "," << r.iterations.back() << "\n";
-    std::cout << "  " << name << " = " << std::setw(8) << target << "  period "
-              << std::setprecision(10) << current.problem.period << std::setprecision(6)
-              << "  tip x " << x(0) << " z " << x(2) << " vy " << x(4) << "  nu1 "
-              << an.stability_indices[0] << "  (" << r.accepted_steps << " steps, "
-              << r.total_iterations << " iterations)\n";
+  FamilyResult r;
+  try {
+    r = ContinueFamily(o, [&](const FamilyMember& m) {
+      const PeriodicOrbit& orbit = m.orbit;
+      const State6d& x = orbit.tip();
+      csv << m.parameter << "," << orbit.problem.model.a0 << "," << orbit.problem.cone << ","
+          << orbit.problem.model.theta_s0 << "," << orbit.problem.period;
+      for (int j = 0; j < 6; ++j) csv << "," << x(j);
+      for (double nu : m.analysis.stability_indices) csv << "," << nu;
+      csv << "," << m.iterations << "\n";
+      std::cout << "  " << name << " = " << std::setw(8) << m.parameter << "  period "
+                << std::setprecision(10) << orbit.problem.period << std::setprecision(6)
+                << "  tip x " << x(0) << " z " << x(2) << " vy " << x(4) << "  nu1 "
+                << m.analysis.stability_indices[0] << "\n";
+    });
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--max-step/--min-step: ") + e.what());
+  }
+  if (!r.ok) {
+    std::cerr << "sailtraj family: failed at " << r.message << "\n";
+    return kExitFailure;
   }
   out.Commit();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  std::cout << "wrote " << args.out << " (" << steps + 1 << " members; " << accepted
-            << " accepted / " << rejected << " rejected continuation steps, " << total_iterations
-            << " Gauss-Newton iterations) in " << seconds << " s\n";
+  std::cout << "wrote " << args.out << " (" << r.members.size() << " members; " << r.accepted_steps
+            << " accepted / " << r.rejected_steps << " rejected continuation steps, "
+            << r.total_iterations << " Gauss-Newton iterations) in " << seconds << " s\n";
   return kExitOk;
 }
 

@@ -9,12 +9,43 @@
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
+#include "sailtraj/scenarios/design/design_record.h"
 #include "sailtraj/scenarios/design/spacecraft2.h"
 #include "sailtraj/scenarios/design/transfer_pipeline.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 
 namespace sailtraj::cli {
 namespace {
+
+// OUT.json -> OUT.partial.json: where a design that stopped early leaves its last stage.
+std::string PartialPath(const std::string& out) {
+  const std::string ext = ".json";
+  const bool json =
+      out.size() > ext.size() && out.compare(out.size() - ext.size(), ext.size(), ext) == 0;
+  return (json ? out.substr(0, out.size() - ext.size()) : out) + ".partial.json";
+}
+
+// How far the stage after the last completed one got: its last converged step's target.
+std::string HowClose(const TransferResult& r, const TransferOptions& o) {
+  const std::string next = r.stage == TransferStage::kGuess     ? "geo"
+                           : r.stage == TransferStage::kGeo     ? "perigee"
+                           : r.stage == TransferStage::kPerigee ? "heo"
+                                                                : "";
+  std::ostringstream os;
+  os.precision(6);
+  for (auto it = r.steps.rbegin(); it != r.steps.rend(); ++it) {
+    if (it->stage != next || !it->converged) continue;
+    if (next == "perigee")
+      os << "perigee altitude reached " << it->target << " km of " << o.perigee_altitude_km
+         << " km";
+    else if (next == "geo")
+      os << "departure distance reached " << it->target << " km of " << kGeoRadiusKm << " km";
+    else
+      os << "HEO continuation reached " << it->target << " of 1";
+    return os.str();
+  }
+  return "no step of the " + (next.empty() ? std::string("next") : next) + " stage converged";
+}
 
 void PrintStep(const TransferStepRecord& s) {
   std::ostringstream os;
@@ -100,9 +131,24 @@ void RegisterTransferCommand(CLI::App& app, int* exit_code) {
     const Solution* best =
         *stop_perigee ? (r.perigee ? &*r.perigee : nullptr) : (r.heo ? &*r.heo : nullptr);
     std::cout << "stage reached: " << ToString(r.stage) << " (" << r.reason << ")\n";
+    const std::string orbit_file = sso->empty() ? m.target_orbit_file : *sso;
+    Mission used = m;  // what the design used, flags included, for the file's design block
+    used.transfer = opt;
     if (!best) {
-      std::cout << "no solution written: the design did not reach the "
-                << (*stop_perigee ? "perigee" : "HEO") << " stage\n";
+      std::cout << "the design did not reach the " << (*stop_perigee ? "perigee" : "HEO")
+                << " stage: " << HowClose(r, opt) << "\n";
+      if (const Solution* last = r.best()) {
+        // The last converged stage, in a file of its own marked partial (design.partial).
+        Solution partial = *last;
+        partial.design =
+            DesignRecordToJson(MakeTransferRecord(r, used, ToString(r.stage), *guess, orbit_file));
+        const std::string path = PartialPath(*out);
+        WriteSolutionFile(partial, path);
+        std::cout << "partial result: the " << ToString(r.stage) << "-stage solution written to "
+                  << path << " (not " << *out << ")\n";
+      } else {
+        std::cout << "no solution written: no stage converged\n";
+      }
       *exit_code = kExitFailure;
       return;
     }
@@ -112,7 +158,10 @@ void RegisterTransferCommand(CLI::App& app, int* exit_code) {
               << r.apogee_altitude_km << " km, i " << r.departure.i * kRadToDeg << " deg, argp "
               << r.departure.argp * kRadToDeg << " deg, phi20 " << best->phi20_deg
               << " deg, max|F| " << best->summary.max_constraint << ", " << r.wall_s << " s\n";
-    file.stream() << SolutionToText(*best);
+    Solution written = *best;
+    written.design = DesignRecordToJson(
+        MakeTransferRecord(r, used, *stop_perigee ? "perigee" : "heo", *guess, orbit_file));
+    file.stream() << SolutionToText(written);
     file.Commit();
     std::cout << "wrote " << *out << "\n";
   });
@@ -184,7 +233,30 @@ void RegisterPairCommand(CLI::App& app, int* exit_code) {
     };
     line("spacecraft 1", r.sc1_departure);
     line("spacecraft 2", r.sc2_departure);
-    file.stream() << SolutionToText(r.solution);
+    Solution written = r.solution;
+    DesignRecord rec;
+    rec.command = "pair";
+    rec.stage = "pair";
+    rec.reason = r.reason;
+    rec.target_orbit_file = sso->empty() ? m.target_orbit_file : *sso;
+    rec.target_time_offset = 0.5 * target.period;  // spacecraft 2 arrives half a period later
+    rec.sc1_solution = *sc1;
+    rec.departure = r.sc2_departure;
+    rec.transfer_days = r.transfer_days;
+    for (const TransferStepRecord& s : r.steps) rec.iterations += s.iterations;
+    rec.wall_s = r.wall_s;
+    Mission used = m;
+    used.transfer = opt.transfer;
+    used.pair = opt;
+    rec.mission = used;
+    if (const auto sc1_rec = DesignRecordOf(first)) {
+      rec.guess = sc1_rec->guess;
+      rec.arrival_phase = sc1_rec->arrival_phase;
+      rec.window = sc1_rec->window;
+      rec.window_tu = sc1_rec->window_tu;
+    }
+    written.design = DesignRecordToJson(rec);
+    file.stream() << SolutionToText(written);
     file.Commit();
     std::cout << "wrote " << *out << "\n";
   });

@@ -13,6 +13,7 @@
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
+#include "sailtraj/scenarios/design/design_record.h"
 #include "sailtraj/scenarios/design/verify.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 
@@ -41,27 +42,46 @@ int RunVerify(const VerifyArgs& a) {
   } catch (const std::exception& e) {
     throw InputError("SOL '" + a.sol + "': " + e.what());
   }
-  if (a.sso.empty()) throw InputError("--sso: the target orbit file is required");
+  // Defaults from the file's design block (what made it); flags override them.
+  std::optional<DesignRecord> rec;
+  try {
+    rec = DesignRecordOf(sol);
+  } catch (const std::exception& e) {
+    throw InputError("SOL '" + a.sol + "': " + e.what());
+  }
+  std::string sso_path = a.sso;
+  if (sso_path.empty() && rec) sso_path = rec->target_orbit_file;
+  if (sso_path.empty())
+    throw InputError("--sso: the target orbit file is required (the solution names none)");
   OrbitTable sso;
   try {
-    sso = ReadOrbitFile(a.sso);
+    sso = ReadOrbitFile(sso_path);
   } catch (const std::exception& e) {
-    throw InputError("--sso '" + a.sso + "': " + e.what());
+    throw InputError("--sso '" + sso_path + "': " + e.what());
   }
-  VerifyOptions o = ReadMissionFlag("--mission", a.mission).VerifyOptionsOf();
+  VerifyOptions o = !a.mission.empty() || !rec || !rec->mission
+                        ? ReadMissionFlag("--mission", a.mission).VerifyOptionsOf()
+                        : rec->mission->VerifyOptionsOf();
   if (a.no_rate_limit) o.rate_limit = false;
   o.expect_heo = !a.no_heo;
+  if (rec && !a.no_heo) o.expect_heo = rec->stage == "heo" || rec->stage == "pair";
+  if (rec) o.target_time_offset = rec->target_time_offset;
   if (!a.target_offset.empty())
     o.target_time_offset = a.target_offset == "P/2"
                                ? 0.5 * sso.period
                                : ParseNumber("--target-offset", a.target_offset);
+  if (rec)
+    std::cerr << "from the solution's design block: " << rec->command << " " << rec->stage
+              << (rec->partial ? " (partial)" : "") << ", target orbit " << sso_path
+              << ", target offset " << o.target_time_offset << " TU"
+              << (o.expect_heo ? "" : ", no HEO checks") << "\n";
   const VerificationReport r = VerifyTransfer(sol, sso, o);
 
   if (a.json) {
     nlohmann::json j;
     j["format"] = "sailtraj.verify.v1";
     j["solution"] = a.sol;
-    j["sso"] = a.sso;
+    j["sso"] = sso_path;
     j["passed"] = r.passed();
     j["segments"] = r.segments;
     j["failure"] = r.failure;
@@ -134,7 +154,9 @@ void RegisterVerifyCommand(CLI::App& app, int* exit_code) {
       "cone angle (Eq. 38), arrival on the target orbit (Eq. 46) and the departure HEO "
       "(Eq. 47, Sec. 7.3). Exit 0 all checks pass, 1 a check fails, 2 bad input.");
   sub->add_option("SOL", args->sol, "solution file (sailtraj.solution.v1)")->required();
-  sub->add_option("--sso", args->sso, "target orbit file (sailtraj.orbit.v1)")->required();
+  sub->add_option("--sso", args->sso,
+                  "target orbit file (sailtraj.orbit.v1); default: the one the solution's "
+                  "design block names");
   sub->add_flag("--no-rate-limit", args->no_rate_limit,
                 "report the rotation rate without checking it against 20 deg/day");
   sub->add_flag("--no-heo", args->no_heo,

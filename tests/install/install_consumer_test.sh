@@ -28,6 +28,15 @@ for f in flags.make link.txt; do
     exit 1
   fi
 done
+# The Python package, when built, imports from the prefix (not from the build tree).
+pydir=$prefix/lib/python3/dist-packages
+if [ -d "$pydir/sailtraj" ]; then
+  PYTHONPATH=$pydir /usr/bin/python3 -c "
+import sailtraj, sys
+assert sailtraj.__file__.startswith('$pydir'), sailtraj.__file__
+print('installed Python module:', sailtraj.__file__, file=sys.stderr)
+assert sailtraj.mass_budget(0.1, 1160.0)['sail_side_m'] > 185"
+fi
 "$prefix/bin/sailtraj" sso --out "$work/sso.json" >/dev/null
 "$work/example/embed_transfer" "$work/sso.json" 52 2>/dev/null | tee "$work/out.txt"
 grep -q "verification PASSED" "$work/out.txt"

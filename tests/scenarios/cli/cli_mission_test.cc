@@ -48,10 +48,11 @@ TEST_F(CliMission, ThePaperMissionFileGivesTheSameSolutionBitForBit) {
                            " --guess 52 --stop-after-perigee --out " + b);
   ASSERT_EQ(rb.status, 0) << rb.output;
   EXPECT_TRUE(Has(rb.output, "mission 'paper'")) << rb.output;
-  // Every number the same bit for bit; only the solve's wall time differs between runs.
+  // Every number the same bit for bit, the design block included; only wall times differ.
   auto solution = [](const std::string& path) {
     nlohmann::json j = nlohmann::json::parse(Slurp(path));
     j["summary"].erase("wall_s");
+    j["design"].erase("wall_s");
     return j;
   };
   EXPECT_EQ(solution(a), solution(b));

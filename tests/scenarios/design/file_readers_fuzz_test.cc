@@ -244,7 +244,9 @@ TEST(FileReadersFuzz, LauncherTablesEndInAValidTableOrAnError) {
     ASSERT_EQ(l.apogee_km().size(), l.mass_kg().size());
     for (size_t i = 0; i < l.mass_kg().size(); ++i) {
       ASSERT_TRUE(std::isfinite(l.apogee_km()[i]) && l.mass_kg()[i] > 0);
-      if (i > 0) ASSERT_GT(l.apogee_km()[i], l.apogee_km()[i - 1]);
+      if (i > 0) {
+        ASSERT_GT(l.apogee_km()[i], l.apogee_km()[i - 1]);
+      }
     }
     // Interpolation inside the table is finite and between the end values.
     const double mid = 0.5 * (l.apogee_km().front() + l.apogee_km().back());

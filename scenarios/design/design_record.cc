@@ -1,0 +1,100 @@
+#include "sailtraj/scenarios/design/design_record.h"
+
+#include "sailtraj/lib/constants.h"
+
+namespace sailtraj {
+namespace {
+
+using nlohmann::json;
+
+json ElementsJson(const KeplerElements& e) {
+  return {{"a_km", e.a_km},
+          {"e", e.e},
+          {"i_deg", e.i * kRadToDeg},
+          {"raan_deg", e.raan * kRadToDeg},
+          {"argp_deg", e.argp * kRadToDeg},
+          {"ta_deg", e.ta * kRadToDeg},
+          {"perigee_altitude_km", e.PerigeeRadiusKm() - kEarthRadiusKm},
+          {"apogee_altitude_km", e.ApogeeRadiusKm() - kEarthRadiusKm}};
+}
+
+template <typename T>
+void Read(const json& d, const char* key, T* out) {
+  const auto it = d.find(key);
+  if (it == d.end() || it->is_null()) return;
+  try {
+    *out = it->get<T>();
+  } catch (const json::exception&) {
+    throw MissionFormatError(std::string("design.") + key + ": wrong type (" + it->type_name() +
+                             ")");
+  }
+}
+
+}  // namespace
+
+DesignRecord MakeTransferRecord(const TransferResult& r, const Mission& mission,
+                                const std::string& stage, int guess,
+                                const std::string& target_orbit_file) {
+  DesignRecord d;
+  d.command = "transfer";
+  d.stage = stage;
+  d.partial = stage != ToString(mission.transfer.stop_after_perigee ? TransferStage::kPerigee
+                                                                    : TransferStage::kHeo);
+  d.reason = r.reason;
+  d.guess = guess;
+  d.arrival_phase = r.arrival_phase;
+  d.window = r.window;
+  d.window_tu = mission.transfer.WindowTu(r.window);
+  d.target_orbit_file = target_orbit_file;
+  d.departure = r.departure;
+  d.transfer_days = r.transfer_days;
+  for (const TransferStepRecord& s : r.steps) d.iterations += s.iterations;
+  d.wall_s = r.wall_s;
+  d.mission = mission;
+  return d;
+}
+
+json DesignRecordToJson(const DesignRecord& d) {
+  json j = {{"command", d.command},
+            {"stage", d.stage},
+            {"partial", d.partial},
+            {"reason", d.reason},
+            {"arrival_phase", d.arrival_phase},
+            {"window", d.window},
+            {"window_tu", d.window_tu},
+            {"target_time_offset", d.target_time_offset},
+            {"departure", ElementsJson(d.departure)},
+            {"transfer_days", d.transfer_days},
+            {"iterations", d.iterations},
+            {"wall_s", d.wall_s}};
+  if (d.guess >= 0) j["guess"] = d.guess;
+  if (!d.target_orbit_file.empty()) j["target_orbit_file"] = d.target_orbit_file;
+  if (!d.sc1_solution.empty()) j["sc1_solution"] = d.sc1_solution;
+  if (d.mission) j["mission"] = json::parse(MissionToJson(*d.mission));
+  return j;
+}
+
+std::optional<DesignRecord> DesignRecordOf(const Solution& s) {
+  if (s.design.empty()) return std::nullopt;
+  const json& j = s.design;
+  DesignRecord d;
+  Read(j, "command", &d.command);
+  Read(j, "stage", &d.stage);
+  Read(j, "partial", &d.partial);
+  Read(j, "reason", &d.reason);
+  Read(j, "guess", &d.guess);
+  Read(j, "arrival_phase", &d.arrival_phase);
+  Read(j, "window", &d.window);
+  Read(j, "window_tu", &d.window_tu);
+  Read(j, "target_orbit_file", &d.target_orbit_file);
+  Read(j, "target_time_offset", &d.target_time_offset);
+  Read(j, "sc1_solution", &d.sc1_solution);
+  Read(j, "transfer_days", &d.transfer_days);
+  Read(j, "iterations", &d.iterations);
+  Read(j, "wall_s", &d.wall_s);
+  if (const auto m = j.find("mission"); m != j.end())
+    d.mission = MissionFromJson(m->dump(), "design.mission");
+  return d;
+}
+
+}  // namespace sailtraj

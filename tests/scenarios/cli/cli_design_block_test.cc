@@ -1,0 +1,94 @@
+// The design block end to end: `transfer` and `pair` write it, `verify` takes its defaults
+// from it (no --sso, no --target-offset, no --no-heo needed), and a design that stops early
+// writes its last converged stage to OUT.partial.json with how close it got.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "support/cli_test_util.h"
+
+namespace sailtraj {
+namespace {
+
+using cli_test::FreshTestDir;
+using cli_test::Has;
+using cli_test::Sailtraj;
+
+nlohmann::json ReadJson(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+TEST(CliDesignBlock, TransferAndPairRecordTheirDesignAndVerifyNeedsNoFlags) {
+  const auto dir = FreshTestDir("sailtraj_cli_design");
+  const std::string sso = (dir / "sso.json").string();
+  ASSERT_EQ(Sailtraj("sso --out " + sso).status, 0);
+  const std::string sc1 = (dir / "t52.json").string(), sc2 = (dir / "t52_sc2.json").string();
+  const auto t = Sailtraj("transfer --sso " + sso + " --guess 52 --out " + sc1);
+  ASSERT_EQ(t.status, 0) << t.output;
+  const nlohmann::json d1 = ReadJson(sc1)["design"];
+  EXPECT_EQ(d1["command"], "transfer");
+  EXPECT_EQ(d1["stage"], "heo");
+  EXPECT_EQ(d1["partial"], false);
+  EXPECT_EQ(d1["guess"], 52);
+  EXPECT_EQ(d1["window"], 1);
+  EXPECT_EQ(d1["target_orbit_file"], sso);
+  EXPECT_EQ(d1["target_time_offset"], 0.0);
+  EXPECT_EQ(d1["mission"]["path_constraints"]["rate_limit"], true);
+  // Iterations and wall time of the whole design, not the last solve's.
+  EXPECT_GT(d1["iterations"].get<int>(), 100);
+  EXPECT_GT(d1["wall_s"].get<double>(), ReadJson(sc1)["summary"]["wall_s"].get<double>());
+  const auto v1 = Sailtraj("verify " + sc1);
+  EXPECT_EQ(v1.status, 0) << v1.output;
+  EXPECT_TRUE(Has(v1.output, "PASSED")) << v1.output;
+
+  const auto p = Sailtraj("pair --sso " + sso + " --sc1 " + sc1 + " --out " + sc2);
+  ASSERT_EQ(p.status, 0) << p.output;
+  const nlohmann::json d2 = ReadJson(sc2)["design"];
+  EXPECT_EQ(d2["command"], "pair");
+  EXPECT_EQ(d2["guess"], 52);
+  EXPECT_EQ(d2["sc1_solution"], sc1);
+  // Half the orbit period [TU], from the orbit file's period.
+  EXPECT_DOUBLE_EQ(d2["target_time_offset"].get<double>(),
+                   0.5 * ReadJson(sso)["period"].get<double>());
+  const auto v2 = Sailtraj("verify " + sc2);  // no --sso, no --target-offset
+  EXPECT_EQ(v2.status, 0) << v2.output;
+  EXPECT_TRUE(Has(v2.output, "PASSED")) << v2.output;
+  // Flags still override the block: at offset 0 spacecraft 2's arrival is wrong.
+  const auto v3 = Sailtraj("verify " + sc2 + " --target-offset 0");
+  EXPECT_EQ(v3.status, 1) << v3.output;
+}
+
+TEST(CliDesignBlock, ADesignThatStopsEarlyLeavesItsLastStageMarkedPartial) {
+  const auto dir = FreshTestDir("sailtraj_cli_design");
+  const std::string sso = (dir / "sso.json").string();
+  ASSERT_EQ(Sailtraj("sso --out " + sso).status, 0);
+  // The perigee in one step with no retries cannot converge; the GEO stage does.
+  const std::filesystem::path m = dir / "hasty.json";
+  std::ofstream(m) << R"({"format": "sailtraj.mission.v1",
+    "path_constraints": {"rate_limit": false},
+    "continuation": {"perigee_steps": 1, "max_step_halvings": 0}})";
+  const std::string out = (dir / "t52.json").string();
+  const auto r =
+      Sailtraj("transfer --sso " + sso + " --mission " + m.string() + " --guess 52 --out " + out);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const std::filesystem::path partial = dir / "t52.partial.json";
+  ASSERT_TRUE(std::filesystem::exists(partial)) << r.output;
+  EXPECT_TRUE(Has(r.output, "partial result: the geo-stage solution written to")) << r.output;
+  EXPECT_TRUE(Has(r.output, "of 250 km") || Has(r.output, "no step of the perigee stage"))
+      << r.output;
+  const nlohmann::json d = ReadJson(partial)["design"];
+  EXPECT_EQ(d["stage"], "geo");
+  EXPECT_EQ(d["partial"], true);
+  EXPECT_NE(d["reason"].get<std::string>().find("perigee"), std::string::npos) << d["reason"];
+  // The partial file is a valid solution: it verifies without the HEO checks by itself.
+  const auto v = Sailtraj("verify " + partial.string());
+  EXPECT_TRUE(Has(v.output, "no HEO checks")) << v.output;
+}
+
+}  // namespace
+}  // namespace sailtraj

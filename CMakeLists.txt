@@ -27,7 +27,7 @@ if(PROJECT_IS_TOP_LEVEL)
   set(CMAKE_MODULE_LINKER_FLAGS_TSAN "-fsanitize=thread" CACHE STRING "")
 endif()
 
-option(SAILTRAJ_BUILD_CLI "Build the sailtraj command-line tool" ON)
+option(SAILTRAJ_BUILD_CLI "Build the sailtraj command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(SAILTRAJ_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(SAILTRAJ_BUILD_BENCH "Build the benchmark harnesses (needs Ceres, IPOPT, Google Benchmark)" OFF)
 option(SAILTRAJ_BUILD_PYTHON "Build the Python module (pybind11)" ${PROJECT_IS_TOP_LEVEL})

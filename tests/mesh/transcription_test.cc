@@ -217,8 +217,9 @@ TEST(Transcription, SlacksSatisfySatisfiableInequalities) {
   for (const BlockInfo& b : pb.tr->blocks()) {
     if (b.kind == BlockKind::kCone || b.kind == BlockKind::kEarthAltitude ||
         b.kind == BlockKind::kMoonAltitude || b.kind == BlockKind::kRotationRate ||
-        b.kind == BlockKind::kContinuity)
+        b.kind == BlockKind::kContinuity) {
       EXPECT_NEAR(f[b.row0], 0.0, 1e-15) << pb.tr->RowLabel(b.row0);
+    }
   }
 }
 

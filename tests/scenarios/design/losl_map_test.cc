@@ -255,8 +255,11 @@ TEST(LoslMap, SummaryAndEnums) {
   int total = 0;
   for (int c : s.counts) total += c;
   EXPECT_EQ(total, 16);
-  for (const auto& x : Map().samples)
-    if (x.stop == LoslStop::kEarthAltitude) EXPECT_GE(x.stop_days, s.quickest_altitude_days);
+  for (const auto& x : Map().samples) {
+    if (x.stop == LoslStop::kEarthAltitude) {
+      EXPECT_GE(x.stop_days, s.quickest_altitude_days);
+    }
+  }
   int escapes = 0;
   for (const auto& r : s.escape_ranges) escapes += r.count;
   EXPECT_EQ(escapes, s.counts[static_cast<int>(LoslStop::kEarthDistance)]);

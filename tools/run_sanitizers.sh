@@ -29,5 +29,7 @@ tsan_tests=(batch_runner_test losl_map_test)
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Tsan -DSAILTRAJ_BUILD_TESTS=ON \
   -DSAILTRAJ_BUILD_BENCH=OFF -DSAILTRAJ_BUILD_PYTHON=OFF -DSAILTRAJ_INSTALL=OFF >/dev/null
 cmake --build build-tsan -j"$jobs" --target sailtraj_app "${tsan_tests[@]}"
-# Only the subset is built, so ctest finds only its tests (gtest discovery runs at build time).
-ctest --test-dir build-tsan -j"$jobs" --output-on-failure --timeout 1500
+# Only the subset is built; its tests are selected by their executable's label (the others
+# are placeholders "<name>_NOT_BUILT").
+ctest --test-dir build-tsan -j"$jobs" --output-on-failure --timeout 1500 \
+  -L "^($(IFS='|'; echo "${tsan_tests[*]}"))\$"

@@ -11,7 +11,10 @@ Draws transfer time [days] against apogee altitude [1e3 km], coloured by arrival
 one marker per stage (paper: circle = perigee-feasible, triangle = HEO-feasible, star = with a
 spacecraft-2 partner; here also square = GEO only, plus = guess only). Records below
 --min-stage (default "perigee", as in the paper) are left out; the counts per stage are
-printed and put in the legend. Run with Debian's /usr/bin/python3 (python3-matplotlib).
+printed and put in the legend. Each point is labelled with its guess id (`sailtraj transfer
+--guess ID`; --no-ids to leave them out) and the quickest transfer shown is ringed and
+annotated (days, apogee, arrival phase). Run with Debian's /usr/bin/python3
+(python3-matplotlib).
 """
 import argparse
 import json
@@ -31,19 +34,32 @@ LABELS = {"guess": "guess only", "geo": "GEO departure", "perigee": "perigee 250
 
 def read_records(path):
     recs = []
+    bad = 0
     try:
         f = open(path)
     except OSError as e:
         sys.exit(f"plot_batch.py: cannot read {path}: {e}")
     with f:
-        for n, line in enumerate(f, 1):
-            line = line.strip()
-            if not line:
-                continue
-            try:
-                recs.append(json.loads(line))
-            except ValueError:
-                print(f"plot_batch.py: {path}:{n}: skipping a malformed line", file=sys.stderr)
+        try:
+            for n, line in enumerate(f, 1):
+                line = line.strip()
+                if not line:
+                    continue
+                try:
+                    rec = json.loads(line)
+                except ValueError:
+                    rec = None
+                if not isinstance(rec, dict):
+                    bad += 1
+                    print(f"plot_batch.py: {path}:{n}: skipping a malformed line",
+                          file=sys.stderr)
+                    continue
+                recs.append(rec)
+        except UnicodeDecodeError as e:
+            sys.exit(f"plot_batch.py: cannot read {path}: {e}")
+    if not recs:
+        sys.exit(f"plot_batch.py: {path}: no batch records" +
+                 (f" ({bad} malformed lines)" if bad else ""))
     return recs
 
 
@@ -62,6 +78,7 @@ def main(argv=None):
     p.add_argument("--title", default="Feasible transfer trajectories")
     p.add_argument("--min-stage", default="perigee", choices=STAGES,
                    help="leave out records that did not reach this stage (default perigee)")
+    p.add_argument("--no-ids", action="store_true", help="do not label the points with ids")
     a = p.parse_args(argv)
     recs = read_records(a.results)
     counts = {s: 0 for s in STAGES}
@@ -76,32 +93,54 @@ def main(argv=None):
     fig, ax = plt.subplots(figsize=(8, 5.5))
     sc = None
     best = None
+    labelled = []
     for s in STAGES[lo:]:
         pts = [(number(r, "transfer_days"), number(r, "apogee_km", "apogee_altitude_km"),
-                number(r, "arrival_phase")) for r in recs if r.get("stage") == s]
-        pts = [q for q in pts if None not in q]
+                number(r, "arrival_phase"), r.get("id")) for r in recs if r.get("stage") == s]
+        pts = [q for q in pts if None not in q[:3]]
         if not pts:
             continue
-        x, y, c = zip(*pts)
+        x, y, c, ids = zip(*pts)
         sc = ax.scatter(x, [v / 1e3 for v in y], c=c, cmap="viridis", vmin=0, vmax=1,
                         marker=MARKERS[s], s=90 if s == "pair" else 45,
                         edgecolors="k" if s != "guess" else None, linewidths=0.5,
                         label=f"{LABELS[s]} ({counts[s]})")
-        q = min(pts)
-        best = q if best is None or q < best else best
+        labelled.extend(pts)
+        q = min(pts, key=lambda t: t[0])
+        best = q if best is None or q[0] < best[0] else best
     if sc is None:
         sys.exit(f"plot_batch.py: {a.results}: no records at or beyond stage {a.min_stage}")
+    ax.margins(0.08)
     cb = fig.colorbar(sc, ax=ax)
-    cb.set_label("arrival phase on the SSO [fraction of the period]")
+    cb.set_label("arrival phase [periods of the SSO, P]")
     ax.set_xlabel("transfer time [days]")
     ax.set_ylabel("HEO apogee altitude [10$^3$ km]")
     ax.set_title(a.title)
     ax.grid(True, lw=0.3)
     leg = ax.legend(fontsize=8, loc="best")
     for h in leg.legend_handles if hasattr(leg, "legend_handles") else leg.legendHandles:
+        h.set_array(None)  # grey markers in the legend, not the first point's colour
         h.set_facecolor("0.6")
+    if not a.no_ids:  # guess ids (the quickest has its own annotation)
+        for q in labelled:
+            if q[3] is not None and q is not best:
+                ax.annotate(str(q[3]), (q[0], q[1] / 1e3), xytext=(5, 4),
+                            textcoords="offset points", fontsize=7, color="0.2")
     if best:
-        print(f"quickest shown: {best[0]:.2f} days, apogee {best[1]:.0f} km, "
+        gid = f"guess {best[3]}: " if best[3] is not None else ""
+        ax.scatter([best[0]], [best[1] / 1e3], s=420, facecolors="none", edgecolors="tab:red",
+                   linewidths=1.8, zorder=5)
+        # Text towards the middle of the axes from the point, so it stays inside.
+        ax.get_xlim(), ax.get_ylim()  # brings the view limits up to date
+        fx, fy = ax.transLimits.transform((best[0], best[1] / 1e3))
+        ax.annotate(f"quickest: {gid}{best[0]:.2f} days\napogee {best[1] / 1e3:.0f}e3 km, "
+                    f"arrival phase {best[2]:.4f} P", (best[0], best[1] / 1e3),
+                    xytext=(40 if fx < 0.6 else -40, -40 if fy > 0.5 else 30),
+                    ha="left" if fx < 0.6 else "right", va="center",
+                    textcoords="offset points", fontsize=8, color="tab:red",
+                    arrowprops=dict(arrowstyle="->", color="tab:red"),
+                    bbox=dict(boxstyle="round", fc="w", ec="tab:red", alpha=0.9))
+        print(f"quickest shown: {gid}{best[0]:.2f} days, apogee {best[1]:.0f} km, "
               f"arrival phase {best[2]:.4f}")
     fig.tight_layout()
     fig.savefig(a.out, dpi=110)

@@ -24,7 +24,7 @@ $S verify out/transfer_52.json --sso out/sso.json
 
 step "5. Spacecraft 2: same launch (spacecraft 1's HEO), arrival half an orbit period later"
 $S pair --sso out/sso.json --sc1 out/transfer_52.json --out out/transfer_52_sc2.json
-$S verify out/transfer_52_sc2.json --sso out/sso.json --target-offset P/2
+$S verify out/transfer_52_sc2.json  # target orbit and P/2 offset from its design block
 
 step "6. Mass budget (paper Table 5; the launcher table holds only the paper's 335,200 km point)"
 $S mass

@@ -1,7 +1,10 @@
 // The design process: solutions, design_transfer / design_pair, verify, the LOSL map and the
 // mass budget. Long calls release the GIL; Ctrl-C and a progress callback can stop them.
+#include <cmath>
+
 #include "bindings.h"
 #include "sailtraj/lib/constants.h"
+#include "sailtraj/mesh/solution_export.h"
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/design/design_record.h"
 #include "sailtraj/scenarios/design/losl_map.h"
@@ -23,6 +26,69 @@ py::dict PhaseDict(const PhaseValues& p) {
   d["x"] = RowsToArray(p.x, 6);
   d["u"] = RowsToArray(p.u, 3);
   d["udot"] = RowsToArray(p.udot, 3);
+  return d;
+}
+
+// Solution.export: the rows of SampleSolution (docs/solution-format.md, "Export") as arrays.
+py::dict ExportPy(const Solution& s, const std::string& frame, const py::object& step_days) {
+  ExportOptions o;
+  if (!FromString(frame, &o.frame))
+    throw py::value_error("frame: '" + frame + "' must be 'synodic' or 'eci'");
+  if (!step_days.is_none()) {
+    double d = 0;
+    try {
+      d = step_days.cast<double>();
+    } catch (const py::cast_error&) {
+      throw py::value_error("step_days: " + std::string(py::repr(step_days)) + " is not a number");
+    }
+    if (!(d > 0) || !std::isfinite(d))
+      throw py::value_error("step_days: " + std::to_string(d) + " must be > 0 (None = the nodes)");
+    o.step_tu = DaysToTu(d);
+  }
+  std::vector<ExportRow> rows;
+  try {
+    rows = SampleSolution(s, o);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(std::string(step_days.is_none() ? "solution: " : "step_days: ") +
+                          e.what());
+  }
+  const size_t n = rows.size();
+  std::vector<double> t(n), t_days(n), re(n), rm(n), cone(n), clock(n);
+  std::vector<Vec3d> r(n), v(n), normal(n);
+  std::vector<State6d> x(n);
+  py::array_t<int> phase(static_cast<py::ssize_t>(n));
+  py::array_t<bool> sail_on(static_cast<py::ssize_t>(n));
+  auto ph = phase.mutable_unchecked<1>();
+  auto on = sail_on.mutable_unchecked<1>();
+  for (size_t k = 0; k < n; ++k) {
+    const ExportRow& w = rows[k];
+    t[k] = w.t;
+    t_days[k] = TuToDays(w.t);
+    re[k] = w.earth_altitude_km;
+    rm[k] = w.moon_altitude_km;
+    cone[k] = w.cone_deg;
+    clock[k] = w.clock_deg;
+    r[k] = w.r_km;
+    v[k] = w.v_kms;
+    normal[k] = w.normal;
+    x[k] = w.x_syn;
+    ph(k) = w.phase;
+    on(k) = w.sail_on;
+  }
+  py::dict d;
+  d["frame"] = ToString(o.frame);
+  d["t"] = VectorToArray(t);
+  d["t_days"] = VectorToArray(t_days);
+  d["phase"] = phase;
+  d["sail_on"] = sail_on;
+  d["r_km"] = RowsToArray(r, 3);
+  d["v_kms"] = RowsToArray(v, 3);
+  d["x_syn"] = RowsToArray(x, 6);
+  d["earth_alt_km"] = VectorToArray(re);
+  d["moon_alt_km"] = VectorToArray(rm);
+  d["cone_deg"] = VectorToArray(cone);
+  d["clock_deg"] = VectorToArray(clock);
+  d["normal"] = RowsToArray(normal, 3);
   return d;
 }
 
@@ -355,6 +421,15 @@ void BindDesign(py::module_& m) {
             return py::module_::import("json").attr("loads")(s.design.dump());
           },
           "The file's design block as a dict (docs/solution-format.md); {} when it has none.")
+      .def("export", &ExportPy,
+           "The solution sampled on its collocation polynomials, as `sailtraj export` writes it\n"
+           "(docs/solution-format.md, \"Export\"): a dict of arrays t [TU], t_days, phase,\n"
+           "sail_on, r_km (n, 3), v_kms (n, 3) in the frame ('synodic': barycentric rotating\n"
+           "axes; 'eci': Earth-centred equatorial inertial), x_syn (n, 6) [DU, DU/TU],\n"
+           "earth_alt_km, moon_alt_km, cone_deg, clock_deg and the unit normal (n, 3) in the\n"
+           "frame (NaN on sail-off rows). step_days None: one row per node (a boundary node\n"
+           "once); else every step_days days plus every phase's end points.",
+           "frame"_a = "synodic", "step_days"_a = py::none())
       .def("save", &WriteSolutionFile, "Writes a sailtraj.solution.v1 file (atomically).", "path"_a)
       .def_static("load", &ReadSolutionFile,
                   "Reads a sailtraj.solution.v1 file; ValueError naming the field when "

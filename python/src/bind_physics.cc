@@ -1,4 +1,6 @@
 // Propagation under a steering law and osculating elements.
+#include <numbers>
+
 #include "bindings.h"
 #include "sailtraj/lib/constants.h"
 #include "sailtraj/lib/frames.h"
@@ -93,12 +95,13 @@ void BindPhysics(py::module_& m) {
         "DOP853 under a steering law: 'off', 'losl', 'cone-clock:ALPHA_DEG,DELTA_DEG' or\n"
         "'table' (table=(t, u_ssf (n,3), udot (n,3)), Eq. 31). Optional stop events: Earth\n"
         "or Moon altitude below a value [km] (negative = off), Earth distance above a value\n"
-        "[DU] (0 = off). a0 [DU/TU^2], theta_s0 [rad]. Returns a dict with t (n,), x (n,6),\n"
+        "[DU] (0 = off). a0 [DU/TU^2], theta_s0 [rad] (default pi, as every sailtraj command\n"
+        "and the SSO). Returns a dict with t (n,), x (n,6),\n"
         "n_syn (n,3) the sail normal in the synodic frame, status and stop (a sentence).",
-        "state"_a, "t0"_a, "tf"_a, py::kw_only(), "a0"_a = kDefaultA0, "theta_s0"_a = 0.0,
-        "steering"_a = "losl", "table"_a = py::none(), "stop_earth_altitude_km"_a = -1.0,
-        "stop_moon_altitude_km"_a = -1.0, "max_earth_distance"_a = 0.0, "rtol"_a = 1e-12,
-        "atol"_a = 1e-12);
+        "state"_a, "t0"_a, "tf"_a, py::kw_only(), "a0"_a = kDefaultA0,
+        "theta_s0"_a = std::numbers::pi, "steering"_a = "losl", "table"_a = py::none(),
+        "stop_earth_altitude_km"_a = -1.0, "stop_moon_altitude_km"_a = -1.0,
+        "max_earth_distance"_a = 0.0, "rtol"_a = 1e-12, "atol"_a = 1e-12);
   m.def("elements", &Elements,
         "Osculating Earth-centred Keplerian elements (ECI, Earth-equatorial) of a synodic\n"
         "state at time t [TU], with the Moon at ecliptic longitude phi20_deg at t = 0 (Eq. 16).\n"

@@ -181,3 +181,38 @@ def test_the_example_script_designs_verifies_and_plots(source_dir, tmp_path):
     assert "verification PASSED" in r.stdout
     assert sailtraj.Solution.load(str(out) + ".json").transfer_days == pytest.approx(52.70, abs=0.01)
     assert (tmp_path / "t52.png").stat().st_size > 10000
+
+
+def test_solution_export_gives_the_cli_rows_as_arrays(source_dir):
+    """Solution.export: the node rows (a phase-boundary node once), NaN controls on the
+    sail-off rows, the ECI frame, uniform sampling and bad input (docs/solution-format.md,
+    "Export")."""
+    s = sailtraj.Solution.load(str(source_dir / "tests/data/verify_heo_0125_w1.json"))
+    phases = s.phases
+    e = s.export()
+    n = len(phases[0]["t"]) + len(phases[1]["t"]) - 1
+    assert e["frame"] == "synodic"
+    assert e["r_km"].shape == (n, 3) and e["normal"].shape == (n, 3) and e["x_syn"].shape == (n, 6)
+    assert np.all(np.diff(e["t"]) > 0)
+    assert np.array_equal(e["t"][:len(phases[0]["t"]) - 1], phases[0]["t"][:-1])
+    # Synodic: the node states scaled to km (barycentric axes).
+    assert np.allclose(e["r_km"][0], phases[0]["x"][0][:3] * 384400.0, rtol=0, atol=1e-9)
+    off = ~e["sail_on"]
+    assert off.sum() == len(phases[0]["t"]) - 1
+    assert np.all(e["phase"][off] == 0) and np.all(e["phase"][~off] == 1)
+    assert np.all(np.isnan(e["cone_deg"][off])) and np.all(np.isnan(e["normal"][off]))
+    assert np.allclose(np.linalg.norm(e["normal"][~off], axis=1), 1.0, atol=1e-14)
+    assert np.all(e["cone_deg"][~off] <= 90.0 + 1e-6)
+    # ECI: the same states, Earth-centred inertial; the altitudes do not depend on the frame.
+    eci = s.export(frame="eci")
+    assert np.allclose(np.linalg.norm(eci["r_km"], axis=1) - 6378.137, eci["earth_alt_km"],
+                       rtol=0, atol=1e-8)
+    assert np.array_equal(eci["earth_alt_km"], e["earth_alt_km"])
+    u = s.export(step_days=0.5)
+    assert np.all(np.diff(u["t_days"]) <= 0.5 + 1e-12) and np.all(np.diff(u["t_days"]) > 0)
+    assert u["t"][0] == phases[0]["t"][0] and u["t"][-1] == phases[1]["t"][-1]
+    assert np.count_nonzero(u["t"] == phases[1]["t"][0]) == 1
+    for kwargs, what in [({"frame": "ecliptic"}, "frame"), ({"step_days": 0}, "step_days"),
+                         ({"step_days": "x"}, "step_days"), ({"step_days": 1e-13}, "step_days")]:
+        with pytest.raises(ValueError, match=what):
+            s.export(**kwargs)

@@ -44,6 +44,16 @@ def test_backward_losl_propagation_stops_at_the_altitude_event():
     assert np.allclose(np.linalg.norm(r["n_syn"], axis=1), 1.0, atol=1e-12)
 
 
+def test_the_default_sun_phase_is_pi_as_on_the_command_line():
+    x0 = [1.15, 0, 0.1, 0, -0.01, 0]
+    default = sailtraj.propagate(x0, 0.0, 1.0, steering="cone-clock:30,0")
+    at_pi = sailtraj.propagate(x0, 0.0, 1.0, steering="cone-clock:30,0", theta_s0=math.pi)
+    at_0 = sailtraj.propagate(x0, 0.0, 1.0, steering="cone-clock:30,0", theta_s0=0.0)
+    assert np.array_equal(default["x"][-1], at_pi["x"][-1])
+    # A sail at 30 deg cone accelerates by ~0.1 DU/TU^2 * cos^2: the Sun's side matters.
+    assert np.max(np.abs(default["x"][-1] - at_0["x"][-1])) > 1e-3
+
+
 def test_cone_clock_and_table_steering_agree_for_a_constant_normal():
     x0 = np.array([1.15, 0.0, 0.1, 0.0, -0.01, 0.0])
     a = sailtraj.propagate(x0, 0.0, 1.0, steering="cone-clock:30,0")

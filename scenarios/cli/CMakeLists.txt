@@ -8,6 +8,8 @@ target_link_libraries(sailtraj_cli PUBLIC sailtraj_scenarios)
 sailtraj_warnings(sailtraj_cli)
 add_executable(sailtraj_app sailtraj_main.cc)
 target_link_libraries(sailtraj_app PRIVATE sailtraj_cli)
+# `sailtraj --version` prints the project version.
+target_compile_definitions(sailtraj_app PRIVATE SAILTRAJ_VERSION="${PROJECT_VERSION}")
 sailtraj_warnings(sailtraj_app)
 # The CLI lands at build/sailtraj, where README.md says it is.
 set_target_properties(sailtraj_app PROPERTIES OUTPUT_NAME sailtraj

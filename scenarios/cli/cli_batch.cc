@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -13,6 +14,7 @@
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
 #include "sailtraj/scenarios/design/batch_runner.h"
+#include "sailtraj/scenarios/design/elements_json.h"
 #include "sailtraj/scenarios/design/spacecraft2.h"
 #include "sailtraj/scenarios/design/transfer_pipeline.h"
 #include "sailtraj/scenarios/design/verify.h"
@@ -53,15 +55,32 @@ std::vector<int> ParseGuessList(const std::string& text, int count) {
   return ids;
 }
 
-nlohmann::json ElementsJson(const KeplerElements& e) {
-  return {{"a_km", e.a_km},
-          {"e", e.e},
-          {"i_deg", e.i * kRadToDeg},
-          {"raan_deg", e.raan * kRadToDeg},
-          {"argp_deg", e.argp * kRadToDeg},
-          {"ta_deg", e.ta * kRadToDeg},
-          {"perigee_alt_km", e.PerigeeRadiusKm() - kEarthRadiusKm},
-          {"apogee_alt_km", e.ApogeeRadiusKm() - kEarthRadiusKm}};
+// The stage a guess reached and how, for its progress line: "heo stage, 52.70 days" or
+// "failed at perigee stage (perigee altitude reached 1804 km of 250 km)".
+std::string GuessOutcome(const TransferResult& r, const nlohmann::json& rec,
+                         const TransferOptions& o) {
+  const std::string stage = rec.value("stage", std::string("none"));
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(2);
+  const std::string failed = FailedStage(r);
+  if (!failed.empty()) {
+    os << "failed at " << failed << " stage (" << HowClose(r, o) << ")";
+    // What stopped it, when its continuation got all the way (a trim of the start, a solve
+    // after the last step): the design's own words.
+    if (HowCloseReachedTarget(r, o)) os << ": " << r.reason;
+    if (StageRank(stage) >= 3) os << "; " << stage << " stage, " << r.transfer_days << " days";
+    return os.str();
+  }
+  os << stage << " stage";
+  if (StageRank(stage) >= 3) os << ", " << r.transfer_days << " days";
+  if (rec.value("reason", std::string()) != r.reason)
+    os << " (" << rec["reason"].get<std::string>() << ")";
+  if (rec.contains("sc2_transfer_days"))
+    os << ", spacecraft 2 " << rec["sc2_transfer_days"].get<double>() << " days"
+       << (rec.value("sc2_verified", false) ? "" : " (failed verification)");
+  else if (rec.contains("pair_reason"))
+    os << "; spacecraft 2 failed: " << rec["pair_reason"].get<std::string>();
+  return os.str();
 }
 
 void WriteSolution(const Solution& s, const std::filesystem::path& path) {
@@ -89,7 +108,8 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
       "spacecraft 2 pair_reason, sc2_verified, sc2_transfer_days, sc2_departure, "
       "sc2_apogee_km), the solutions "
       "DIR/guess_K_<stage>.json, and prints the counts per stage next to the paper's 36/24/8. "
-      "Progress on stderr.");
+      "Progress on stderr: one line per guess with the stage it reached and its transfer time "
+      "[days], or the stage it failed at and how close it got.");
   auto sso = std::make_shared<std::string>();
   auto mission = std::make_shared<std::string>();
   auto dir = std::make_shared<std::string>();
@@ -98,17 +118,20 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
   auto resume = std::make_shared<bool>(false);
   auto no_pair = std::make_shared<bool>(false);
   auto guesses = std::make_shared<std::string>();
-  sub->add_option("--sso", *sso, "target orbit file (sailtraj.orbit.v1); default: the mission's");
+  sub->add_option("--sso", *sso, "target orbit file (sailtraj.orbit.v1); default: the mission's")
+      ->type_name("FILE");
   sub->add_option("--mission", *mission,
                   "mission file (sailtraj.mission.v1): constraints, parking orbit, guess grid, "
-                  "solver; default: the paper's mission");
-  sub->add_option("--jobs", *jobs, "worker threads (default 2)");
+                  "solver; default: the paper's mission")
+      ->type_name("FILE");
+  sub->add_option("--jobs", *jobs, "worker threads (default 2)")->type_name("N");
   sub->add_flag("--no-rate-limit", *no_rate, "drop the 20 deg/day rotation-rate constraint");
   sub->add_flag("--resume", *resume, "keep DIR/results.jsonl and skip the guesses it records");
   sub->add_flag("--no-pair", *no_pair, "skip spacecraft 2");
   sub->add_option("--guesses", *guesses,
-                  "guesses to run, e.g. '5,45-47' (default: all of the mission's grid, 0-159)");
-  sub->add_option("--out", *dir, "output folder (created)")->required();
+                  "guesses to run, e.g. '5,45-47' (default: all of the mission's grid, 0-159)")
+      ->type_name("LIST");
+  sub->add_option("--out", *dir, "output folder (created)")->required()->type_name("DIR");
   sub->callback([=] {
     if (*jobs < 1) throw InputError("--jobs: value " + std::to_string(*jobs) + " must be >= 1");
     if (sso->empty() && mission->empty())
@@ -130,6 +153,7 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
     VerifyOptions vopt = m.VerifyOptionsOf();
     vopt.rate_limit = topt.rate_limit;
     std::mutex log_mu;
+    std::map<int, std::string> outcomes;  // id -> how far the guess got, for the progress line
 
     auto job = [&](int id) -> nlohmann::json {
       const auto [phase, window] = topt.Guess(id);
@@ -153,7 +177,7 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
       if (const Solution* best = r.best()) {
         rec["transfer_days"] = r.transfer_days;
         rec["apogee_km"] = r.apogee_altitude_km;
-        rec["departure"] = ElementsJson(r.departure);
+        rec["departure"] = ElementsToJson(r.departure);
         rec["phi20_deg"] = best->phi20_deg;
         rec["max_constraint"] = best->summary.max_constraint;
       }
@@ -191,13 +215,18 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
           const std::optional<Solution> sc2 = p.solution;
           save(sc2, "sc2");
           rec["sc2_transfer_days"] = p.transfer_days;
-          rec["sc2_departure"] = ElementsJson(p.sc2_departure);
+          rec["sc2_departure"] = ElementsToJson(p.sc2_departure);
           rec["sc2_apogee_km"] = p.sc2_departure.ApogeeRadiusKm() - kEarthRadiusKm;
           if (v.passed()) stage = "pair";
         }
       }
       rec["stage"] = stage;
       rec["iterations"] = iterations;
+      {
+        const std::string line = GuessOutcome(r, rec, topt);
+        std::lock_guard<std::mutex> lock(log_mu);
+        outcomes[id] = line;
+      }
       return rec;
     };
 
@@ -206,7 +235,10 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
     bopt.resume = *resume;
     auto progress = [&](const BatchProgress& p) {
       std::lock_guard<std::mutex> lock(log_mu);
-      std::cerr << "[" << p.done << "/" << p.total << "] guess " << p.id << " done (" << p.elapsed_s
+      const auto it = outcomes.find(p.id);
+      std::cerr << "[" << p.done << "/" << p.total << "] guess " << p.id << ": "
+                << (it != outcomes.end() ? it->second : "error (see results.jsonl)") << " ("
+                << std::fixed << std::setprecision(1) << p.elapsed_s << std::defaultfloat
                 << " s elapsed, " << p.skipped << " skipped)\n";
     };
     std::cerr << "sailtraj batch: " << ids.size() << " guesses on " << *jobs << " jobs -> "

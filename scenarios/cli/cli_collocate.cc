@@ -17,7 +17,7 @@ namespace sailtraj::cli {
 namespace {
 
 struct CollocateArgs {
-  std::string state, t0, tf, a0 = "0", theta_s0 = "0", steering = "off";
+  std::string state, t0, tf, a0 = "0", theta_s0 = kDefaultSunPhase, steering = "off";
   std::string segments, refine = "0", tolerance = "1e-12", out;
   std::string linear_solver = ToString(GaussNewtonOptions().linear_solver_type);
   bool verbose = false;
@@ -42,7 +42,7 @@ int RunCollocate(const CollocateArgs& a) {
     throw InputError("--tf: value '" + a.tf + "' must be greater than --t0 '" + a.t0 + "'");
   o.model.a0 = ParseNumber("--a0", a.a0);
   if (!(o.model.a0 >= 0)) throw InputError("--a0: value '" + a.a0 + "' must be non-negative");
-  o.model.theta_s0 = ParseNumber("--theta-s0", a.theta_s0);
+  o.model.theta_s0 = ParseSunPhase("--theta-s0", a.theta_s0);
   try {
     const auto law = ParseSteeringLaw(a.steering);
     if (!law->StateIndependent())
@@ -102,32 +102,42 @@ void RegisterCollocateCommand(CLI::App& app, int* exit_code) {
   sub->add_option("--state", args->state,
                   "initial synodic state x,y,z,vx,vy,vz [DU, DU/TU], six comma-separated "
                   "numbers (barycentric)")
-      ->required();
-  sub->add_option("--t0", args->t0, "initial time T0 [TU]")->required();
-  sub->add_option("--tf", args->tf, "final time TF [TU], > T0")->required();
+      ->required()
+      ->type_name("X,Y,Z,VX,VY,VZ");
+  sub->add_option("--t0", args->t0, "initial time T0 [TU]")->required()->type_name("TU");
+  sub->add_option("--tf", args->tf, "final time TF [TU], > T0")->required()->type_name("TU");
   sub->add_option("--a0", args->a0, "characteristic sail acceleration [DU/TU^2]; default 0")
-      ->capture_default_str();
-  sub->add_option("--theta-s0", args->theta_s0, "Sun angle at t = 0 [rad]; default 0")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->type_name("DU/TU^2");
+  sub->add_option("--theta-s0", args->theta_s0,
+                  "Sun angle at t = 0 [rad], a number or 'pi'; default pi (the SSO's)")
+      ->capture_default_str()
+      ->type_name("RAD|pi");
   sub->add_option("--steering", args->steering,
                   "off (sail not deployed) or cone-clock:ALPHA_DEG,DELTA_DEG (fixed SSF "
                   "normal); default off")
-      ->capture_default_str();
-  sub->add_option("--segments", args->segments, "number of equal collocation segments")->required();
+      ->capture_default_str()
+      ->type_name("off|cone-clock:A,D");
+  sub->add_option("--segments", args->segments, "number of equal collocation segments")
+      ->required()
+      ->type_name("N");
   sub->add_option("--refine", args->refine,
                   "mesh refinements (each followed by a re-solve); default 0")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->type_name("N");
   sub->add_option("--linear-solver", args->linear_solver,
                   "backend of the Gauss-Newton step: umfpack, cholmod, spqr, dense; default "
                   "the solver's")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->type_name("umfpack|cholmod|spqr|dense");
   sub->add_option("--tolerance", args->tolerance,
                   "converged when max|F| <= this (defects in state units); default 1e-12, "
                   "tighter than the paper's 1e-10 because unstable orbits amplify the defect "
                   "tolerance (~1e3 per Lyapunov period) into the final state")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->type_name("TOL");
   sub->add_flag("--verbose", args->verbose, "print the per-iteration table of every solve");
-  sub->add_option("--out", args->out, "output solution file (JSON)")->required();
+  sub->add_option("--out", args->out, "output solution file (JSON)")->required()->type_name("FILE");
   sub->callback([args, exit_code] { *exit_code = RunCollocate(*args); });
 }
 

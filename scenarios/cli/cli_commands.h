@@ -22,5 +22,6 @@ void RegisterTransferCommand(CLI::App& app, int* exit_code);
 void RegisterPairCommand(CLI::App& app, int* exit_code);
 void RegisterBatchCommand(CLI::App& app, int* exit_code);
 void RegisterVerifyCommand(CLI::App& app, int* exit_code);
+void RegisterExportCommand(CLI::App& app, int* exit_code);
 
 }  // namespace sailtraj::cli

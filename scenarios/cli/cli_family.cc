@@ -7,11 +7,14 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <memory>
+#include <optional>
 
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
 #include "sailtraj/scenarios/orbits/orbit_continuation.h"
 #include "sailtraj/scenarios/orbits/orbit_family.h"
+#include "sailtraj/scenarios/orbits/orbit_io.h"
 #include "sailtraj/scenarios/orbits/sso.h"
 
 namespace sailtraj::cli {
@@ -25,10 +28,11 @@ struct FamilyArgs {
   std::string z0_min = "0.02";
   std::string z0_max = "0.7";
   std::string alpha_deg = "-35.26";
-  std::string theta_s0 = "pi";
+  std::string theta_s0 = kDefaultSunPhase;
   std::string max_step;
   std::string min_step;
   std::string out;
+  std::string member, orbit_out;  // --member K --orbit-out FILE
 };
 
 int RunFamily(const FamilyArgs& args) {
@@ -67,7 +71,23 @@ int RunFamily(const FamilyArgs& args) {
     o.min_step = ParseNumber("--min-step", args.min_step);
     if (!(o.min_step > 0.0)) throw InputError("--min-step: '" + args.min_step + "' must be > 0");
   }
+  // --member K --orbit-out FILE: member K (0 = the first CSV row) also as an orbit file.
+  int member = -1;
+  if (args.member.empty() != args.orbit_out.empty())
+    throw InputError("--member, --orbit-out: give both or neither (--member '" + args.member +
+                     "', --orbit-out '" + args.orbit_out + "')");
+  if (!args.member.empty()) {
+    member = ParseCount("--member", args.member, 0);
+    const int members = (o.steps > 0 ? o.steps : (sail ? 10 : 20)) + 1;
+    if (member >= members)
+      throw InputError("--member: '" + args.member + "' must be below the number of members " +
+                       std::to_string(members) + " (--steps + 1; 0 = the first row)");
+  }
   AtomicOutputFile out("--out", args.out);
+  std::unique_ptr<AtomicOutputFile> orbit_out;
+  if (member >= 0) orbit_out = std::make_unique<AtomicOutputFile>("--orbit-out", args.orbit_out);
+  std::optional<FamilyMember> chosen;
+  int written = 0;
 
   const auto t_start = std::chrono::steady_clock::now();
   const std::string name =
@@ -78,14 +98,15 @@ int RunFamily(const FamilyArgs& args) {
             << " to " << (sail ? o.a0_max : o.z0_max) << " in " << steps << " intervals\n";
   std::ostream& csv = out.stream();
   csv << "param_" << name
-      << ",a0,cone,theta_s0,period,x0,y0,z0,vx0,vy0,vz0,nu1,nu2,nu3,iterations\n";
+      << ",a0,cone_deg,theta_s0,period,x0,y0,z0,vx0,vy0,vz0,nu1,nu2,nu3,iterations\n";
   FamilyResult r;
   try {
     r = ContinueFamily(o, [&](const FamilyMember& m) {
+      if (written++ == member) chosen = m;
       const PeriodicOrbit& orbit = m.orbit;
       const State6d& x = orbit.tip();
-      csv << m.parameter << "," << orbit.problem.model.a0 << "," << orbit.problem.cone << ","
-          << orbit.problem.model.theta_s0 << "," << orbit.problem.period;
+      csv << m.parameter << "," << orbit.problem.model.a0 << "," << orbit.problem.cone * kRadToDeg
+          << "," << orbit.problem.model.theta_s0 << "," << orbit.problem.period;
       for (int j = 0; j < 6; ++j) csv << "," << x(j);
       for (double nu : m.analysis.stability_indices) csv << "," << nu;
       csv << "," << m.iterations << "\n";
@@ -100,6 +121,19 @@ int RunFamily(const FamilyArgs& args) {
   if (!r.ok) {
     std::cerr << "sailtraj family: failed at " << r.message << "\n";
     return kExitFailure;
+  }
+  if (orbit_out) {  // before the CSV: a failure here leaves neither file
+    if (!chosen) {
+      std::cerr << "sailtraj family: member " << member << " was not produced (" << written
+                << " members)\n";
+      return kExitFailure;
+    }
+    const OrbitTable table = FamilyMemberTable(*chosen);
+    orbit_out->stream() << OrbitToJson(table);
+    orbit_out->Commit();
+    std::cout << "wrote member " << member << " (" << name << " = " << chosen->parameter
+              << ", period " << std::setprecision(17) << table.period << std::setprecision(6)
+              << " TU, " << table.t.size() << " states) to " << args.orbit_out << "\n";
   }
   out.Commit();
   const double seconds =
@@ -119,23 +153,45 @@ void RegisterFamilyCommand(CLI::App& app, int* exit_code) {
       "Continue the vertical Lyapunov family: natural (a0 = 0) members labelled by the tip "
       "height z0, or with --a0-max the sail-displaced family of the SSO (period two synodic "
       "periods, pitched Sun-tracking law) as a function of a0. Writes one CSV row per member: "
-      "parameter, a0, cone [rad], theta_s0 [rad], period [TU], tip state [DU, DU/TU], stability "
-      "indices, iterations.");
-  sub->add_option("--kind", args->kind, "orbit family (vertical-lyapunov)");
-  sub->add_option("--point", args->point, "libration point: L2 (default) or L1");
+      "parameter, a0, cone_deg [deg], theta_s0 [rad], period [TU], tip state [DU, DU/TU], "
+      "stability indices, iterations.");
+  sub->add_option("--kind", args->kind, "orbit family (vertical-lyapunov)")
+      ->type_name("vertical-lyapunov");
+  sub->add_option("--point", args->point, "libration point: L2 (default) or L1")
+      ->type_name("L1|L2");
   sub->add_option("--a0-max", args->a0_max,
-                  "continue the SSO family in a0 from 0 to this [DU/TU^2]");
+                  "continue the SSO family in a0 from 0 to this [DU/TU^2]")
+      ->type_name("DU/TU^2");
   sub->add_option("--steps", args->steps,
-                  "intervals between written members (default 20 natural, 10 sail)");
-  sub->add_option("--z0-min", args->z0_min, "natural family: first tip height [DU] (0.02)");
-  sub->add_option("--z0-max", args->z0_max, "natural family: last tip height [DU] (0.7)");
-  sub->add_option("--alpha-deg", args->alpha_deg, "sail family: pitch angle [deg] (-35.26)");
+                  "intervals between written members (default 20 natural, 10 sail)")
+      ->type_name("N");
+  sub->add_option("--z0-min", args->z0_min, "natural family: first tip height [DU] (0.02)")
+      ->type_name("DU");
+  sub->add_option("--z0-max", args->z0_max, "natural family: last tip height [DU] (0.7)")
+      ->type_name("DU");
+  sub->add_option("--alpha-deg", args->alpha_deg, "sail family: pitch angle [deg] (-35.26)")
+      ->type_name("DEG");
   sub->add_option("--theta-s0", args->theta_s0,
-                  "sail family: Sun angle at the tip [rad], pi (default) or 0");
-  sub->add_option("--max-step", args->max_step, "largest continuation step");
+                  "sail family: Sun angle at the tip (t = 0) [rad], pi (default) or 0, as a "
+                  "number or the text 'pi'")
+      ->type_name("RAD|pi");
+  sub->add_option("--max-step", args->max_step,
+                  "largest continuation step, in the continued parameter: a0 [DU/TU^2] "
+                  "with --a0-max, else z0 [DU]")
+      ->type_name("STEP");
   sub->add_option("--min-step", args->min_step,
-                  "smallest continuation step before giving up (exit 1)");
-  sub->add_option("--out", args->out, "output CSV file")->required();
+                  "smallest continuation step before giving up (exit 1) [DU/TU^2 or DU, as "
+                  "--max-step]")
+      ->type_name("STEP");
+  sub->add_option("--member", args->member,
+                  "with --orbit-out: the member to write, 0 = the first CSV row, up to --steps")
+      ->type_name("K");
+  sub->add_option("--orbit-out", args->orbit_out,
+                  "write member --member as an orbit file (sailtraj.orbit.v1, 400 intervals over "
+                  "one period, first state the tip of the CSV row), e.g. for --from-orbit or "
+                  "--sso")
+      ->type_name("FILE");
+  sub->add_option("--out", args->out, "output CSV file")->required()->type_name("FILE");
   sub->callback([args, exit_code] { *exit_code = RunFamily(*args); });
 }
 

@@ -152,18 +152,27 @@ void RegisterLoslMapCommand(CLI::App& app, int* exit_code) {
       "Writes --distance-out (default: --out with _distance.csv), long format: sample, day, "
       "earth_distance_km, the Earth distance once a day from day 0 (arrival) to the stop.\n"
       "Progress on stderr; a summary on stdout. docs/losl-map.md has the details.");
-  sub->add_option("--sso", args->sso, "target orbit file (sailtraj.orbit.v1)")->required();
-  sub->add_option("--out", args->out, "map CSV, one row per arrival phase")->required();
+  sub->add_option("--sso", args->sso, "target orbit file (sailtraj.orbit.v1)")
+      ->required()
+      ->type_name("FILE");
+  sub->add_option("--out", args->out, "map CSV, one row per arrival phase")
+      ->required()
+      ->type_name("FILE");
   sub->add_option("--distance-out", args->distance_out,
-                  "daily Earth-distance CSV (default: MAP_distance.csv beside --out)");
-  sub->add_option("--samples", args->samples, "number of arrival phases (default 2000)");
-  sub->add_option("--days", args->days, "backward propagation limit [days] (default 365)");
-  sub->add_option("--jobs", args->jobs, "worker threads (default 2)");
+                  "daily Earth-distance CSV (default: MAP_distance.csv beside --out)")
+      ->type_name("FILE");
+  sub->add_option("--samples", args->samples, "number of arrival phases (default 2000)")
+      ->type_name("N");
+  sub->add_option("--days", args->days, "backward propagation limit [days] (default 365)")
+      ->type_name("DAYS");
+  sub->add_option("--jobs", args->jobs, "worker threads (default 2)")->type_name("N");
   sub->add_option("--transfer-a0", args->transfer_a0,
                   "a0 of the transfer [DU/TU^2] (default: the orbit's; set 0.1 to map "
-                  "onto a natural a0 = 0 orbit)");
+                  "onto a natural a0 = 0 orbit)")
+      ->type_name("DU/TU^2");
   sub->add_option("--tolerance", args->tolerance,
-                  "DOP853 relative and absolute tolerance (default 1e-12)");
+                  "DOP853 relative and absolute tolerance (default 1e-12)")
+      ->type_name("TOL");
   sub->add_flag("--quiet", args->quiet, "no progress on stderr");
   sub->callback([args, exit_code] { *exit_code = RunLoslMap(*args); });
 }

@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -13,6 +14,7 @@
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
+#include "sailtraj/scenarios/design/design_record.h"
 #include "sailtraj/scenarios/design/launcher_performance.h"
 #include "sailtraj/scenarios/design/mass_budget.h"
 
@@ -32,8 +34,11 @@ std::string Fixed(double v, int digits) {
 
 // a0 and the departure orbit's apogee altitude of a solution file: the osculating Earth
 // orbit (two-body, the CR3BP's own mu_Earth) of the first node of the first phase.
+// When the file has a design block (scenarios/design/design_record.h), its departure elements
+// are used: they are read with the mission's Earth GM, which may be the standard one.
 struct SolutionDeparture {
   double a0 = 0, apogee_km = 0, perigee_km = 0, t = 0;
+  std::string elements_source;  // where the elements came from, for the printout
 };
 SolutionDeparture ReadDeparture(const std::string& path) {
   Solution sol;
@@ -47,6 +52,19 @@ SolutionDeparture ReadDeparture(const std::string& path) {
   SolutionDeparture d;
   d.a0 = sol.model.a0;
   d.t = sol.phases[0].t[0];
+  std::optional<DesignRecord> record;
+  try {
+    record = DesignRecordOf(sol);
+  } catch (const std::exception& e) {
+    throw InputError(std::string("--sol: ") + e.what());
+  }
+  if (record && record->departure.e < 1 && record->departure.a_km > 0) {
+    d.apogee_km = record->departure.ApogeeRadiusKm() - kEarthRadiusKm;
+    d.perigee_km = record->departure.PerigeeRadiusKm() - kEarthRadiusKm;
+    d.elements_source = "the file's design block";
+    return d;
+  }
+  d.elements_source = "two-body elements of the first node, CR3BP Earth GM";
   const CartesianKm ecl =
       SynodicToEcliptic(sol.model.mu, d.t, sol.phi20_deg * kDegToRad, sol.phases[0].x[0]);
   const KeplerElements k = CartesianToElements(ecl);
@@ -71,8 +89,10 @@ int RunMass(const MassArgs& a) {
   SolutionDeparture dep;
   const bool from_sol = !a.sol.empty();
   if (from_sol) {
-    if (!a.a0.empty() || !a.apogee_km.empty() || !a.mass_kg.empty())
-      throw InputError("--sol: give either --sol or --a0/--apogee-km/--mass-kg, not both");
+    if (!a.a0.empty() || !a.apogee_km.empty())
+      throw InputError(std::string("--sol: the solution gives a0 and the departure apogee; ") +
+                       "drop " + (!a.a0.empty() ? "--a0" : "--apogee-km") +
+                       " (--mass-kg or --launcher may be given with --sol)");
     dep = ReadDeparture(a.sol);
   }
   const double a0 = from_sol ? dep.a0 : a.a0.empty() ? kDefaultA0 : ParseNumber("--a0", a.a0);
@@ -84,10 +104,14 @@ int RunMass(const MassArgs& a) {
   std::ostringstream source;
   double mass = 0;
   if (!a.mass_kg.empty()) {
-    if (!a.launcher.empty() || !a.apogee_km.empty())
+    if (!a.launcher.empty() || (!from_sol && !a.apogee_km.empty()))
       throw InputError("--mass-kg: give either --mass-kg or --apogee-km/--launcher, not both");
     mass = ParseNumber("--mass-kg", a.mass_kg);
     RequireFinite("--mass-kg", mass, true);
+    if (from_sol)
+      source << "solution " << a.sol << ": a0 = " << a0 << " (departure perigee altitude "
+             << Fixed(dep.perigee_km, 1) << " km, apogee altitude " << Fixed(dep.apogee_km, 1)
+             << " km)\n  ";
     source << "spacecraft mass " << Fixed(mass, 2) << " kg given by --mass-kg";
   } else {
     const double apogee = from_sol              ? dep.apogee_km
@@ -111,12 +135,24 @@ int RunMass(const MassArgs& a) {
     try {
       per_launch_kg = table->MassPerLaunchKg(apogee, tol);
     } catch (const std::invalid_argument& e) {
-      throw InputError(std::string(from_sol ? "--sol: departure " : "--apogee-km: ") + e.what());
+      if (!from_sol) throw InputError(std::string("--apogee-km: ") + e.what());
+      // The launcher table cannot give this departure's mass: say what is missing.
+      throw InputError(
+          "--sol: the departure orbit of '" + a.sol + "' has apogee altitude " +
+          Fixed(dep.apogee_km, 1) + " km (" + dep.elements_source + "), outside the " +
+          (a.launcher.empty() ? "built-in launcher table, which holds only the paper's point "
+                                "(335,200 km -> 2 x 1160 kg)"
+                              : "launcher table " + a.launcher) +
+          " by more than --apogee-tolerance-km " + Fixed(tol, 1) +
+          " km. Give the spacecraft mass with --mass-kg KG, or a launcher curve covering this "
+          "apogee with --launcher CSV (" +
+          e.what() + ")");
     }
     if (from_sol)
       source << "solution " << a.sol << ": a0 = " << a0 << ", departure at t = " << dep.t
              << " TU on an osculating orbit of perigee altitude " << Fixed(dep.perigee_km, 1)
-             << " km, apogee altitude " << Fixed(dep.apogee_km, 1) << " km\n  ";
+             << " km, apogee altitude " << Fixed(dep.apogee_km, 1) << " km (" << dep.elements_source
+             << ")\n  ";
     mass = per_launch_kg / per;
     source << "launcher table " << table->source() << " (" << table->apogee_km().size()
            << (table->apogee_km().size() == 1 ? " point" : " points") << ")\n  HEO apogee altitude "
@@ -179,25 +215,37 @@ void RegisterMassCommand(CLI::App& app, int* exit_code) {
       "'apogee_altitude_km,mass_per_launch_kg'; the built-in default is the paper's single "
       "point 335,200 km -> 2 x 1160 kg). With no flags it reproduces the paper's Table 5.");
   sub->add_option("--sol", args->sol,
-                  "solution file (sailtraj.solution.v1): a0 from model.a0, the apogee from the "
-                  "osculating Earth orbit at the first node (the departure)");
+                  "solution file (sailtraj.solution.v1): a0 from model.a0, the departure "
+                  "apogee from its design block (else the osculating orbit of the first "
+                  "node); combine with --mass-kg or --launcher when the built-in table "
+                  "does not cover that apogee")
+      ->type_name("FILE");
   sub->add_option("--a0", args->a0,
-                  "characteristic acceleration, dimensionless [DU/TU^2] (default 0.1)");
+                  "characteristic acceleration, dimensionless [DU/TU^2] (default 0.1)")
+      ->type_name("DU/TU^2");
   sub->add_option("--apogee-km", args->apogee_km,
-                  "HEO apogee altitude of the departure orbit [km] (default 335200)");
+                  "HEO apogee altitude of the departure orbit [km] (default 335200)")
+      ->type_name("KM");
   sub->add_option("--launcher", args->launcher,
                   "launcher performance CSV: apogee_altitude_km,mass_per_launch_kg "
-                  "(default: the built-in paper point)");
+                  "(default: the built-in paper point)")
+      ->type_name("FILE");
   sub->add_option("--apogee-tolerance-km", args->tolerance_km,
-                  "apogees this far outside the table use its nearest end [km] (default 1000)");
+                  "apogees this far outside the table use its nearest end [km] (default 1000)")
+      ->type_name("KM");
   sub->add_option("--spacecraft-per-launch", args->per_launch,
-                  "spacecraft sharing one launch (default 2)");
-  sub->add_option("--mass-kg", args->mass_kg, "spacecraft mass [kg] instead of the launcher table");
-  sub->add_option("--cubesat-kg", args->cubesat_kg, "CubeSat column mass [kg] (default 10)");
+                  "spacecraft sharing one launch (default 2)")
+      ->type_name("N");
+  sub->add_option("--mass-kg", args->mass_kg, "spacecraft mass [kg] instead of the launcher table")
+      ->type_name("KG");
+  sub->add_option("--cubesat-kg", args->cubesat_kg, "CubeSat column mass [kg] (default 10)")
+      ->type_name("KG");
   sub->add_option("--sigma-star", args->sigma_star,
-                  "critical sail loading sigma* [g/m^2] (default 1.53)");
+                  "critical sail loading sigma* [g/m^2] (default 1.53)")
+      ->type_name("G/M^2");
   sub->add_option("--sail-loading", args->sail_loading,
-                  "sail areal density sigma_s [g/m^2] (default 10)");
+                  "sail areal density sigma_s [g/m^2] (default 10)")
+      ->type_name("G/M^2");
   sub->callback([args, exit_code] { *exit_code = RunMass(*args); });
 }
 

@@ -13,15 +13,20 @@
 #include "sailtraj/lib/propagator.h"
 #include "sailtraj/lib/steering_law.h"
 #include "sailtraj/scenarios/cli/cli_commands.h"
+#include "sailtraj/scenarios/cli/cli_orbit_start.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
 
 namespace sailtraj::cli {
 namespace {
 
 struct PropagateArgs {
-  std::string state, t0, tf, a0 = "0", theta_s0 = "0", steering = "off";
+  std::string state, t0, tf, a0 = "0", theta_s0 = kDefaultSunPhase, steering = "off";
   std::string stop_earth_altitude, stop_moon_altitude, max_earth_distance;
   std::string rtol = "1e-12", max_steps = "1000000", out;
+  // --from-orbit FILE --phase F instead of --state; which model flags were given (an orbit
+  // start takes the others from the orbit file).
+  std::string from_orbit, phase;
+  bool t0_given = false, a0_given = false, theta_s0_given = false, steering_given = false;
 };
 
 // Parses an optional non-negative (or positive) number flag; empty = not given.
@@ -38,19 +43,30 @@ std::optional<double> OptionalNumber(const std::string& flag, const std::string&
 
 int RunPropagate(const PropagateArgs& a) {
   // --- Validate everything before any work, and open the output first. ---------------
-  const std::vector<double> s = ParseNumberList("--state", a.state, 6);
-  const double t0 = ParseNumber("--t0", a.t0);
+  const std::optional<OrbitStart> start = ReadOrbitStart(a.state, a.from_orbit, a.phase);
+  const std::vector<double> s = start ? std::vector<double>(start->x.data(), start->x.data() + 6)
+                                      : ParseNumberList("--state", a.state, 6);
+  if (!start && !a.t0_given) throw InputError("--t0: required with --state");
+  const double t0 = start && !a.t0_given ? start->t : ParseNumber("--t0", a.t0);
   const double tf = ParseNumber("--tf", a.tf);
   if (tf == t0) throw InputError("--tf: value '" + a.tf + "' equals --t0 (nothing to propagate)");
   SailModel model;
   model.a0 = ParseNumber("--a0", a.a0);
   if (!(model.a0 >= 0)) throw InputError("--a0: value '" + a.a0 + "' must be non-negative");
-  model.theta_s0 = ParseNumber("--theta-s0", a.theta_s0);
+  model.theta_s0 = ParseSunPhase("--theta-s0", a.theta_s0);
   std::unique_ptr<SteeringLaw> steering;
   try {
     steering = ParseSteeringLaw(a.steering);
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("--steering: ") + e.what());
+  }
+  if (start) {  // the orbit's model and steering unless a flag says otherwise
+    model.mu = start->orbit.model.mu;
+    model.omega_s = start->orbit.model.omega_s;
+    if (!a.a0_given) model.a0 = start->orbit.model.a0;
+    if (!a.theta_s0_given) model.theta_s0 = start->orbit.model.theta_s0;
+    if (!a.steering_given)
+      steering = std::make_unique<ConeClockSteering>(start->orbit.cone, start->orbit.clock);
   }
   PropagatorOptions options;
   options.rtol = ParseNumber("--rtol", a.rtol);
@@ -126,42 +142,73 @@ void RegisterPropagateCommand(CLI::App& app, int* exit_code) {
       "failure), 2 on bad input (no file written).");
   sub->add_option("--state", args->state,
                   "initial synodic state x,y,z,vx,vy,vz [DU, DU/TU], six comma-separated "
-                  "numbers (barycentric; Earth at x = -mu, Moon at 1 - mu)")
-      ->required();
-  sub->add_option("--t0", args->t0, "initial time T0 [TU]")->required();
-  sub->add_option("--tf", args->tf, "final time TF [TU]; TF < T0 propagates backward")->required();
+                  "numbers (barycentric; Earth at x = -mu, Moon at 1 - mu); or --from-orbit")
+      ->type_name("X,Y,Z,VX,VY,VZ");
+  sub->add_option("--t0", args->t0,
+                  "initial time T0 [TU]; required with --state, default PHASE * period with "
+                  "--from-orbit")
+      ->type_name("TU");
+  sub->add_option("--tf", args->tf, "final time TF [TU]; TF < T0 propagates backward")
+      ->required()
+      ->type_name("TU");
   sub->add_option("--a0", args->a0,
                   "characteristic sail acceleration [DU/TU^2] (0.1 = 0.2698 mm/s^2); "
                   "default 0")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->type_name("DU/TU^2");
   sub->add_option("--theta-s0", args->theta_s0,
-                  "Sun angle at t = 0 [rad]: Sun direction [cos(0.9252 t + theta_s0), "
-                  "-sin(0.9252 t + theta_s0), 0]; default 0")
-      ->capture_default_str();
+                  "Sun angle at t = 0 [rad], a number or 'pi': Sun direction "
+                  "[cos(0.9252 t + theta_s0), -sin(0.9252 t + theta_s0), 0]; default pi, the "
+                  "SSO's (a state of an 'sso' orbit file then follows the orbit)")
+      ->capture_default_str()
+      ->type_name("RAD|pi");
   sub->add_option("--steering", args->steering,
                   "steering law: off (sail not deployed), losl (locally optimal: maximises "
                   "the rate of inertial energy), or cone-clock:ALPHA_DEG,DELTA_DEG (fixed cone "
                   "ALPHA in [-90, 90] deg and clock DELTA [deg] in the Sun-sail frame); "
                   "default off")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->type_name("off|losl|cone-clock:A,D");
   sub->add_option("--stop-earth-altitude", args->stop_earth_altitude,
                   "stop when the altitude above the Earth (radius 6378.137 km) crosses this "
-                  "value [km]");
+                  "value [km]")
+      ->type_name("KM");
   sub->add_option("--stop-moon-altitude", args->stop_moon_altitude,
                   "stop when the altitude above the Moon (radius 1738 km) crosses this "
-                  "value [km]");
+                  "value [km]")
+      ->type_name("KM");
   sub->add_option("--max-earth-distance", args->max_earth_distance,
-                  "stop when the distance from the Earth's centre crosses this value [DU]");
+                  "stop when the distance from the Earth's centre crosses this value [DU]")
+      ->type_name("DU");
   sub->add_option("--rtol", args->rtol,
                   "relative integration tolerance (> 0); the absolute tolerance equals it; "
                   "default 1e-12")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->type_name("TOL");
   sub->add_option("--max-steps", args->max_steps,
                   "give up (exit 1) after this many accepted + rejected steps; default "
                   "1000000 (a 365-day arc normally needs a few thousand)")
-      ->capture_default_str();
-  sub->add_option("--out", args->out, "output CSV file")->required();
-  sub->callback([args, exit_code] { *exit_code = RunPropagate(*args); });
+      ->capture_default_str()
+      ->type_name("N");
+  sub->add_option("--out", args->out, "output CSV file")->required()->type_name("FILE");
+  sub->add_option("--from-orbit", args->from_orbit,
+                  "start on a periodic orbit file (sailtraj.orbit.v1) instead of --state: its "
+                  "state at --phase; --t0 then defaults to PHASE * period (the orbit's clock; "
+                  "another --t0 keeps the state but not the orbit's Sun geometry) and --a0, "
+                  "--theta-s0 and --steering to the orbit's model and cone-clock law (a flag "
+                  "given overrides; mu and the Sun rate are the orbit's)")
+      ->type_name("FILE");
+  sub->add_option("--phase", args->phase,
+                  "with --from-orbit: the start as a fraction of the orbit period, in [0, 1); "
+                  "default 0 (the orbit file's first state)")
+      ->type_name("FRACTION");
+  sub->callback([args, exit_code, sub] {
+    args->t0_given = sub->count("--t0") > 0;
+    args->a0_given = sub->count("--a0") > 0;
+    args->theta_s0_given = sub->count("--theta-s0") > 0;
+    args->steering_given = sub->count("--steering") > 0;
+    *exit_code = RunPropagate(*args);
+  });
 }
 
 }  // namespace sailtraj::cli

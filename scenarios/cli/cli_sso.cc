@@ -18,7 +18,7 @@ struct SsoArgs {
   std::string alpha_deg = "-35.26";
   std::string periods = "2";
   std::string revolutions = "0";
-  std::string theta_s0 = "pi";
+  std::string theta_s0 = kDefaultSunPhase;
   std::string samples = "400";
   std::string arcs = "8";
   std::string out;
@@ -93,20 +93,27 @@ void RegisterSsoCommand(CLI::App& app, int* exit_code) {
       "Generate the paper's target orbit (SSO): a solar-sail displaced L2 vertical Lyapunov "
       "orbit, continued in a0 from the natural orbit at fixed period (a whole number of "
       "synodic periods), t = 0 at the northern tip. Writes sailtraj.orbit.v1 JSON.");
-  sub->add_option("--a0", args->a0, "characteristic acceleration [DU/TU^2] (default 0.1)");
+  sub->add_option("--a0", args->a0, "characteristic acceleration [DU/TU^2] (default 0.1)")
+      ->type_name("DU/TU^2");
   sub->add_option("--alpha-deg", args->alpha_deg,
                   "pitch of the Sun-tracking law n_SSF = [cos a, 0, sin a] [deg] "
-                  "(default -35.26)");
+                  "(default -35.26)")
+      ->type_name("DEG");
   sub->add_option("--periods", args->periods,
-                  "period in synodic periods 2 pi / Omega_S (integer, default 2)");
+                  "period in synodic periods 2 pi / Omega_S (integer, default 2)")
+      ->type_name("N");
   sub->add_option("--revolutions", args->revolutions,
-                  "revolutions per period (0 = fewest that exist; 3 for 2 periods)");
+                  "revolutions per period (0 = fewest that exist; 3 for 2 periods)")
+      ->type_name("N");
   sub->add_option("--theta-s0", args->theta_s0,
-                  "Sun angle at the northern tip [rad]: pi (default; the phase whose LOSL "
-                  "map matches the paper's Fig. 11) or 0; 'pi' is accepted as text");
-  sub->add_option("--samples", args->samples, "table intervals over one period (default 400)");
-  sub->add_option("--arcs-per-rev", args->arcs, "shooting arcs per revolution (default 8)");
-  sub->add_option("--out", args->out, "output orbit file (JSON)")->required();
+                  "Sun angle at the northern tip (t = 0) [rad]: pi (default; the phase whose "
+                  "LOSL map matches the paper's Fig. 11) or 0, as a number or the text 'pi'")
+      ->type_name("RAD|pi");
+  sub->add_option("--samples", args->samples, "table intervals over one period (default 400)")
+      ->type_name("N");
+  sub->add_option("--arcs-per-rev", args->arcs, "shooting arcs per revolution (default 8)")
+      ->type_name("N");
+  sub->add_option("--out", args->out, "output orbit file (JSON)")->required()->type_name("FILE");
   sub->callback([args, exit_code] { *exit_code = RunSso(*args); });
 }
 

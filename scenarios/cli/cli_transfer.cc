@@ -1,6 +1,7 @@
 // sailtraj transfer / pair: one guess of the design process (paper Secs. 7.1-7.3) and the
 // second spacecraft for it (Sec. 7.4).
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <numbers>
 #include <sstream>
@@ -25,35 +26,40 @@ std::string PartialPath(const std::string& out) {
   return (json ? out.substr(0, out.size() - ext.size()) : out) + ".partial.json";
 }
 
-// How far the stage after the last completed one got: its last converged step's target.
-std::string HowClose(const TransferResult& r, const TransferOptions& o) {
-  const std::string next = r.stage == TransferStage::kGuess     ? "geo"
-                           : r.stage == TransferStage::kGeo     ? "perigee"
-                           : r.stage == TransferStage::kPerigee ? "heo"
-                                                                : "";
+// The unit of a step record's target, by stage (TransferStepRecord::target).
+const char* TargetUnit(const std::string& stage) {
+  if (stage == "rate") return "deg/day";  // the bound of Eq. 45
+  if (stage == "geo" || stage == "perigee" || stage == "altitude") return "km";  // altitudes
+  if (stage == "trim") return "days";  // shift of the departure time
+  return "-";                          // heo, pair: fraction of the way (0..1); refine: none
+}
+
+// One line per continuation step on stderr, under the header PrintStepHeader prints; a trim
+// (the start moved along the ballistic arc, no solve) has its shift as the target.
+void PrintStepHeader() {
   std::ostringstream os;
-  os.precision(6);
-  for (auto it = r.steps.rbegin(); it != r.steps.rend(); ++it) {
-    if (it->stage != next || !it->converged) continue;
-    if (next == "perigee")
-      os << "perigee altitude reached " << it->target << " km of " << o.perigee_altitude_km
-         << " km";
-    else if (next == "geo")
-      os << "departure distance reached " << it->target << " km of " << kGeoRadiusKm << " km";
-    else
-      os << "HEO continuation reached " << it->target << " of 1";
-    return os.str();
-  }
-  return "no step of the " + (next.empty() ? std::string("next") : next) + " stage converged";
+  os << "  " << std::left << std::setw(9) << "stage" << std::right << std::setw(4) << "step"
+     << std::setw(13) << "target"
+     << "  " << std::left << std::setw(8) << "unit" << std::setw(22) << "termination" << std::right
+     << std::setw(10) << "iterations" << std::setw(11) << "max|F|" << std::setw(9) << "segments"
+     << std::setw(10) << "time [s]"
+     << "\n";
+  std::cerr << os.str();
 }
 
 void PrintStep(const TransferStepRecord& s) {
+  const bool trim = s.stage == "trim";
   std::ostringstream os;
   os.precision(6);
-  os << "  " << s.stage << " step " << s.step << "  target " << s.target << "  "
-     << (s.stage == "trim" ? "shift [days]" : s.termination) << "  iterations " << s.iterations
-     << "  max|F| " << s.max_constraint << "  segments " << s.segments << "  " << s.wall_s
-     << " s\n";
+  os << "  " << std::left << std::setw(9) << s.stage << std::right << std::setw(4) << s.step
+     << std::setw(13) << s.target << "  " << std::left << std::setw(8) << TargetUnit(s.stage)
+     << std::setw(22) << (trim ? "(start moved)" : s.termination) << std::right << std::setw(10);
+  if (trim)
+    os << "-" << std::setw(11) << "-";
+  else
+    os << s.iterations << std::setw(11) << std::setprecision(3) << s.max_constraint;
+  os << std::setw(9) << s.segments << std::setw(10) << std::fixed << std::setprecision(2)
+     << s.wall_s << "\n";
   std::cerr << os.str();
 }
 
@@ -65,9 +71,10 @@ void RegisterTransferCommand(CLI::App& app, int* exit_code) {
       "Design one transfer from a Soyuz HEO to the target orbit (paper Secs. 7.1-7.3): backward "
       "LOSL initial guess, departure radius to GEO (10 steps), perigee to 250 km (20 steps), then "
       "inclination 6 deg and argument of perigee 178 deg with phi_2,0 from a grid search. Each "
-      "step is a Gauss-Newton solve followed by mesh refinement; progress goes to stderr. Writes "
-      "the HEO-stage solution (sailtraj.solution.v1); exit 1 (no file) when the design stops "
-      "earlier.");
+      "step is a Gauss-Newton solve followed by mesh refinement; progress goes to stderr, one "
+      "line per step under a header (the target's unit per line: deg/day, km, days, - for a "
+      "fraction). Writes the HEO-stage solution (sailtraj.solution.v1); exit 1 (no file) when "
+      "the design stops earlier.");
   auto sso = std::make_shared<std::string>();
   auto mission = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
@@ -78,27 +85,32 @@ void RegisterTransferCommand(CLI::App& app, int* exit_code) {
   auto stop_perigee = std::make_shared<bool>(false);
   sub->add_option("--sso", *sso,
                   "target orbit file (sailtraj.orbit.v1, from 'sailtraj sso'); default: the "
-                  "mission's");
+                  "mission's")
+      ->type_name("FILE");
   sub->add_option("--mission", *mission,
                   "mission file (sailtraj.mission.v1, docs/mission-format.md); default: the "
-                  "paper's mission");
+                  "paper's mission")
+      ->type_name("FILE");
   auto* g = sub->add_option("--guess", *guess,
                             "initial guess K of the mission's grid (paper: 0..159): arrival phase "
                             "(K mod 40)/40 of the orbit period, maximum transfer time "
-                            "(3 + K div 40) pi TU");
+                            "(3 + K div 40) pi TU")
+                ->type_name("N");
   auto* p = sub->add_option("--arrival-phase", *phase,
                             "arrival phase on the target orbit [fraction of its period, 0..1), "
-                            "instead of --guess (with --window)");
+                            "instead of --guess (with --window)")
+                ->type_name("FRACTION");
   auto* w = sub->add_option("--window", *window,
                             "transfer window index of the mission's grid (paper: 0..3 -> 3..6 pi "
-                            "TU), with --arrival-phase");
+                            "TU), with --arrival-phase")
+                ->type_name("N");
   g->excludes(p)->excludes(w);
   p->needs(w);
   w->needs(p);
   sub->add_flag("--no-rate-limit", *no_rate, "drop the 20 deg/day sail rotation-rate constraint");
   sub->add_flag("--stop-after-perigee", *stop_perigee,
                 "stop after the perigee stage and write that solution");
-  sub->add_option("--out", *out, "solution file to write (JSON)")->required();
+  sub->add_option("--out", *out, "solution file to write (JSON)")->required()->type_name("FILE");
   sub->callback([=] {
     if (sso->empty() && mission->empty())
       throw InputError("--sso or --mission: give the target orbit file or a mission file");
@@ -127,6 +139,7 @@ void RegisterTransferCommand(CLI::App& app, int* exit_code) {
     std::cerr << "sailtraj transfer: arrival phase " << arrival << ", window " << win << " ("
               << opt.WindowTu(win) / std::numbers::pi << " pi TU), rate limit "
               << (opt.rate_limit ? "on" : "off") << ", mission '" << m.name << "'\n";
+    PrintStepHeader();
     const TransferResult r = DesignTransfer(target, arrival, win, opt, PrintStep);
     const Solution* best =
         *stop_perigee ? (r.perigee ? &*r.perigee : nullptr) : (r.heo ? &*r.heo : nullptr);
@@ -136,7 +149,8 @@ void RegisterTransferCommand(CLI::App& app, int* exit_code) {
     used.transfer = opt;
     if (!best) {
       std::cout << "the design did not reach the " << (*stop_perigee ? "perigee" : "HEO")
-                << " stage: " << HowClose(r, opt) << "\n";
+                << " stage: " << HowClose(r, opt)
+                << (HowCloseReachedTarget(r, opt) ? " (then: " + r.reason + ")" : "") << "\n";
       if (const Solution* last = r.best()) {
         // The last converged stage, in a file of its own marked partial (design.partial).
         Solution partial = *last;
@@ -183,15 +197,22 @@ void RegisterPairCommand(CLI::App& app, int* exit_code) {
   auto out = std::make_shared<std::string>();
   auto no_rate = std::make_shared<bool>(false);
   auto departure = std::make_shared<std::string>();
-  sub->add_option("--sso", *sso, "target orbit file (sailtraj.orbit.v1); default: the mission's");
+  sub->add_option("--sso", *sso, "target orbit file (sailtraj.orbit.v1); default: the mission's")
+      ->type_name("FILE");
   sub->add_option("--mission", *mission,
-                  "mission file (sailtraj.mission.v1); default: the paper's mission");
+                  "mission file (sailtraj.mission.v1); default: the paper's mission")
+      ->type_name("FILE");
   sub->add_option("--departure", *departure,
                   "same-heo (spacecraft 1's HEO constraints) or same-state (its six states); "
-                  "default: the mission's (paper: same-heo)");
-  sub->add_option("--sc1", *sc1, "spacecraft-1 solution (from 'sailtraj transfer')")->required();
+                  "default: the mission's (paper: same-heo)")
+      ->type_name("same-heo|same-state");
+  sub->add_option("--sc1", *sc1, "spacecraft-1 solution (from 'sailtraj transfer')")
+      ->required()
+      ->type_name("FILE");
   sub->add_flag("--no-rate-limit", *no_rate, "drop the 20 deg/day rotation-rate constraint");
-  sub->add_option("--out", *out, "spacecraft-2 solution file to write (JSON)")->required();
+  sub->add_option("--out", *out, "spacecraft-2 solution file to write (JSON)")
+      ->required()
+      ->type_name("FILE");
   sub->callback([=] {
     if (sso->empty() && mission->empty())
       throw InputError("--sso or --mission: give the target orbit file or a mission file");
@@ -216,6 +237,7 @@ void RegisterPairCommand(CLI::App& app, int* exit_code) {
     AtomicOutputFile file("--out", *out);
     if (*no_rate) opt.transfer.rate_limit = false;
     const OrbitTable target = DesignTarget(m, *sso);
+    PrintStepHeader();
     const PairResult r = DesignPair(target, first, opt, PrintStep);
     std::cout << "spacecraft 2: " << r.reason << " (" << r.wall_s << " s)\n";
     if (!r.converged) {

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -69,6 +70,15 @@ double ParseNumberIn(const std::string& flag, const std::string& text, double lo
   return v;
 }
 
+double ParseSunPhase(const std::string& flag, const std::string& text) {
+  if (text == "pi") return std::numbers::pi;
+  try {
+    return ParseNumber(flag, text);
+  } catch (const InputError&) {
+    throw InputError(flag + ": '" + text + "' is not an angle in rad (a number, or pi)");
+  }
+}
+
 double ParseSymmetricSunPhase(const std::string& flag, const std::string& text) {
   const double theta = text == "pi" ? std::numbers::pi : ParseNumber(flag, text);
   if (std::abs(std::remainder(theta, std::numbers::pi)) > 1e-6)
@@ -77,6 +87,56 @@ double ParseSymmetricSunPhase(const std::string& flag, const std::string& text) 
                      "needs the Sun on the x-axis at the northern tip");
   // Snap to exactly 0 or pi so that the model is exactly symmetric.
   return std::abs(std::remainder(theta, 2.0 * std::numbers::pi)) < 1.0 ? 0.0 : std::numbers::pi;
+}
+
+std::string FailedStage(const TransferResult& r) {
+  switch (r.stage) {
+    case TransferStage::kNone:
+      return "guess";
+    case TransferStage::kGuess:
+      // The rate stage, when it runs, comes first and ends a failing guess at kGuess.
+      return !r.steps.empty() && r.steps.back().stage == "rate" ? "rate" : "geo";
+    case TransferStage::kGeo:
+      return "perigee";
+    case TransferStage::kPerigee:
+      return "heo";
+    default:
+      return "";
+  }
+}
+
+std::string HowClose(const TransferResult& r, const TransferOptions& o) {
+  const std::string next = FailedStage(r);
+  std::ostringstream os;
+  os.precision(6);
+  for (auto it = r.steps.rbegin(); it != r.steps.rend(); ++it) {
+    if (it->stage != next || !it->converged) continue;
+    if (next == "perigee")
+      os << "perigee altitude reached " << it->target << " km of " << o.perigee_altitude_km
+         << " km";
+    else if (next == "geo")
+      os << "departure altitude reached " << it->target << " km of " << kGeoAltitudeKm << " km";
+    else if (next == "rate")
+      os << "rotation-rate bound reached " << it->target << " deg/day of "
+         << o.max_rotation_rate_deg_per_day << " deg/day";
+    else
+      os << "HEO continuation reached " << it->target << " of 1";
+    return os.str();
+  }
+  return "no step of the " + (next.empty() ? std::string("next") : next) + " stage converged";
+}
+
+bool HowCloseReachedTarget(const TransferResult& r, const TransferOptions& o) {
+  const std::string next = FailedStage(r);
+  for (auto it = r.steps.rbegin(); it != r.steps.rend(); ++it) {
+    if (it->stage != next || !it->converged) continue;
+    const double final_target = next == "perigee" ? o.perigee_altitude_km
+                                : next == "geo"   ? kGeoAltitudeKm
+                                : next == "rate"  ? o.max_rotation_rate_deg_per_day
+                                                  : 1.0;
+    return std::abs(it->target - final_target) <= 1e-9 * std::max(1.0, std::abs(final_target));
+  }
+  return false;
 }
 
 OrbitTable ReadOrbitFlag(const std::string& flag, const std::string& path) {

@@ -33,10 +33,26 @@ void RequireFinite(const std::string& flag, double value, bool positive = false)
 int ParseCount(const std::string& flag, const std::string& text, int min_value);
 // One finite number in [lo, hi] or InputError naming `flag` and the text.
 double ParseNumberIn(const std::string& flag, const std::string& text, double lo, double hi);
+// The default of every --theta-s0 flag (the Sun angle at t = 0 [rad]): pi, the phase of the
+// paper's SSO (docs/DECISIONS.md D15, D19), so a state of an SSO file propagates along the orbit.
+inline constexpr const char* kDefaultSunPhase = "pi";
+// A Sun phase theta_S0 [rad]: "pi" (the text) or any finite number; InputError naming `flag`.
+double ParseSunPhase(const std::string& flag, const std::string& text);
 // A Sun phase theta_S0 that the symmetric orbit formulation allows: "pi" (the text) or a
 // number within 1e-6 of a multiple of pi [rad]; returned snapped to exactly 0 or pi.
 // InputError naming `flag` and the text otherwise.
 double ParseSymmetricSunPhase(const std::string& flag, const std::string& text);
+
+// The stage a design stopped in: the stage of its last step when that step failed (rate, geo,
+// perigee, heo), else the stage after the last one completed; "" when it completed.
+std::string FailedStage(const TransferResult& r);
+// How far the failed stage got: its last converged step's target ("perigee altitude reached
+// 1804 km of 250 km"), or "no step of the perigee stage converged".
+std::string HowClose(const TransferResult& r, const TransferOptions& o);
+// True when the failed stage's last converged step reached the stage's final target (the
+// design then stopped for another reason, in TransferResult::reason: a trim of the start, a
+// solve after the last step), so that "reached 35786 km of 35786 km" is not the whole story.
+bool HowCloseReachedTarget(const TransferResult& r, const TransferOptions& o);
 
 // An output file written atomically: Open() checks at once that the target's folder is
 // writable (InputError naming `flag` otherwise) so that bad paths fail before any work;

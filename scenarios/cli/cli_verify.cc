@@ -153,10 +153,13 @@ void RegisterVerifyCommand(CLI::App& app, int* exit_code) {
       "Earth/Moon altitudes along the arcs (Eqs. 43-44), the sail rotation rate (Eq. 45), the "
       "cone angle (Eq. 38), arrival on the target orbit (Eq. 46) and the departure HEO "
       "(Eq. 47, Sec. 7.3). Exit 0 all checks pass, 1 a check fails, 2 bad input.");
-  sub->add_option("SOL", args->sol, "solution file (sailtraj.solution.v1)")->required();
+  sub->add_option("SOL", args->sol, "solution file (sailtraj.solution.v1)")
+      ->required()
+      ->type_name("FILE");
   sub->add_option("--sso", args->sso,
                   "target orbit file (sailtraj.orbit.v1); default: the one the solution's "
-                  "design block names");
+                  "design block names")
+      ->type_name("FILE");
   sub->add_flag("--no-rate-limit", args->no_rate_limit,
                 "report the rotation rate without checking it against 20 deg/day");
   sub->add_flag("--no-heo", args->no_heo,
@@ -164,10 +167,12 @@ void RegisterVerifyCommand(CLI::App& app, int* exit_code) {
                 "solutions");
   sub->add_option("--target-offset", args->target_offset,
                   "compare the arrival with the orbit at t_f + this [TU], or P/2 (half the "
-                  "orbit period: spacecraft 2); default 0");
+                  "orbit period: spacecraft 2); default 0")
+      ->type_name("TU|P/2");
   sub->add_option("--mission", args->mission,
                   "mission file (sailtraj.mission.v1): its altitude limits, rate limit, parking "
-                  "orbit and Earth GM are checked (default: the paper's)");
+                  "orbit and Earth GM are checked (default: the paper's)")
+      ->type_name("FILE");
   sub->add_flag("--json", args->json, "print one JSON object instead of the table");
   sub->callback([args, exit_code] { *exit_code = RunVerify(*args); });
 }

@@ -1,8 +1,11 @@
 // sailtraj: command-line entry point. Subcommands are registered from scenarios/cli_*.cc.
 #include <exception>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "sailtraj/scenarios/cli/cli_commands.h"
+#include "sailtraj/scenarios/cli/cli_parse_hint.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
 
 int main(int argc, char** argv) {
@@ -11,6 +14,9 @@ int main(int argc, char** argv) {
       "three-body problem with an ideal solar sail).\nUnits are the paper's dimensionless "
       "ones unless a flag says otherwise: 1 DU = 384,400 km, 1 TU = 377,500 s = 4.369 days."};
   app.require_subcommand(1);
+  // SAILTRAJ_VERSION is the project(VERSION) of the top-level CMakeLists.txt.
+  app.set_version_flag("--version", std::string("sailtraj ") + SAILTRAJ_VERSION,
+                       "print the version (sailtraj X.Y.Z) and exit");
   int exit_code = 0;
   sailtraj::cli::RegisterPropagateCommand(app, &exit_code);
   sailtraj::cli::RegisterElementsCommand(app, &exit_code);
@@ -23,15 +29,19 @@ int main(int argc, char** argv) {
   sailtraj::cli::RegisterPairCommand(app, &exit_code);
   sailtraj::cli::RegisterBatchCommand(app, &exit_code);
   sailtraj::cli::RegisterVerifyCommand(app, &exit_code);
+  sailtraj::cli::RegisterExportCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "sailtraj: error: " << e.what() << "\n(run 'sailtraj --help' or "
-              << "'sailtraj <command> --help')\n";
+    std::cerr << "sailtraj: error: " << e.what() << "\n"
+              << sailtraj::cli::ParseErrorHint(app,
+                                               std::vector<std::string>(argv + 1, argv + argc));
     return sailtraj::cli::kExitBadInput;
   } catch (const sailtraj::cli::InputError& e) {
     std::cerr << "sailtraj: error: " << e.what() << "\n";

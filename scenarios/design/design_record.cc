@@ -1,22 +1,12 @@
 #include "sailtraj/scenarios/design/design_record.h"
 
 #include "sailtraj/lib/constants.h"
+#include "sailtraj/scenarios/design/elements_json.h"
 
 namespace sailtraj {
 namespace {
 
 using nlohmann::json;
-
-json ElementsJson(const KeplerElements& e) {
-  return {{"a_km", e.a_km},
-          {"e", e.e},
-          {"i_deg", e.i * kRadToDeg},
-          {"raan_deg", e.raan * kRadToDeg},
-          {"argp_deg", e.argp * kRadToDeg},
-          {"ta_deg", e.ta * kRadToDeg},
-          {"perigee_altitude_km", e.PerigeeRadiusKm() - kEarthRadiusKm},
-          {"apogee_altitude_km", e.ApogeeRadiusKm() - kEarthRadiusKm}};
-}
 
 template <typename T>
 void Read(const json& d, const char* key, T* out) {
@@ -63,7 +53,7 @@ json DesignRecordToJson(const DesignRecord& d) {
             {"window", d.window},
             {"window_tu", d.window_tu},
             {"target_time_offset", d.target_time_offset},
-            {"departure", ElementsJson(d.departure)},
+            {"departure", ElementsToJson(d.departure)},
             {"transfer_days", d.transfer_days},
             {"iterations", d.iterations},
             {"wall_s", d.wall_s}};
@@ -89,6 +79,8 @@ std::optional<DesignRecord> DesignRecordOf(const Solution& s) {
   Read(j, "target_orbit_file", &d.target_orbit_file);
   Read(j, "target_time_offset", &d.target_time_offset);
   Read(j, "sc1_solution", &d.sc1_solution);
+  if (const auto e = j.find("departure"); e != j.end() && !e->is_null())
+    d.departure = ElementsFromJson(*e, "design.departure");
   Read(j, "transfer_days", &d.transfer_days);
   Read(j, "iterations", &d.iterations);
   Read(j, "wall_s", &d.wall_s);

@@ -11,7 +11,10 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace sailtraj::cli_test {
 
@@ -35,6 +38,18 @@ inline std::string ReadAll(FILE* f) {
   size_t n;
   while ((n = std::fread(buf.data(), 1, buf.size(), f)) > 0) text.append(buf.data(), n);
   return text;
+}
+
+// The numbers of the last line of a CSV file (e.g. the final state a `propagate` run wrote);
+// empty if the file cannot be read.
+inline std::vector<double> LastCsvRow(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line)) last = line;
+  std::stringstream ss(last);
+  std::vector<double> v;
+  for (std::string item; std::getline(ss, item, ',');) v.push_back(std::stod(item));
+  return v;
 }
 
 // Runs `sailtraj <args>` (args go through the shell unquoted).

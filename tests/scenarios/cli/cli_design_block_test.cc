@@ -29,6 +29,13 @@ TEST(CliDesignBlock, TransferAndPairRecordTheirDesignAndVerifyNeedsNoFlags) {
   const std::string sc1 = (dir / "t52.json").string(), sc2 = (dir / "t52_sc2.json").string();
   const auto t = Sailtraj("transfer --sso " + sso + " --guess 52 --out " + sc1);
   ASSERT_EQ(t.status, 0) << t.output;
+  // The progress has one header naming the columns with units; every step line gives the unit
+  // of its target, and a trim (no solve) its shift in days under the same columns.
+  EXPECT_TRUE(Has(t.output, "  stage    step       target  unit    termination")) << t.output;
+  EXPECT_TRUE(Has(t.output, "iterations     max|F| segments  time [s]\n")) << t.output;
+  for (const char* line : {"deg/day converged", "km      converged", "days    (start moved)"})
+    EXPECT_TRUE(Has(t.output, line)) << line << "\n" << t.output;
+  EXPECT_FALSE(Has(t.output, "shift [days]")) << t.output;
   const nlohmann::json d1 = ReadJson(sc1)["design"];
   EXPECT_EQ(d1["command"], "transfer");
   EXPECT_EQ(d1["stage"], "heo");
@@ -88,6 +95,26 @@ TEST(CliDesignBlock, ADesignThatStopsEarlyLeavesItsLastStageMarkedPartial) {
   // The partial file is a valid solution: it verifies without the HEO checks by itself.
   const auto v = Sailtraj("verify " + partial.string());
   EXPECT_TRUE(Has(v.output, "no HEO checks")) << v.output;
+  // A batch of the same mission names the stage each guess failed at and how close it got:
+  // guess 50 (phase 0.25, the arc never nears the Earth) in the GEO stage, 52 in the perigee.
+  const auto b = Sailtraj("batch --sso " + sso + " --mission " + m.string() +
+                          " --guesses 50,52 --no-pair --out " + (dir / "batch").string());
+  EXPECT_EQ(b.status, 0) << b.output;
+  EXPECT_TRUE(Has(b.output, "guess 50: failed at geo stage (departure altitude reached"))
+      << b.output;
+  EXPECT_TRUE(Has(b.output, "km of 35786 km)")) << b.output;
+  EXPECT_TRUE(Has(b.output, "guess 52: failed at perigee stage (")) << b.output;
+  EXPECT_TRUE(Has(b.output, " s elapsed, 0 skipped)")) << b.output;
+  // A stage whose continuation reached its target and then stopped for another reason says
+  // which: guess 107 of the paper's mission without the rate limit reaches GEO altitude, then
+  // finds no outbound GEO crossing to trim the start to (measured in the 160-guess study).
+  const auto g = Sailtraj("batch --sso " + sso + " --no-rate-limit --guesses 107 --no-pair --out " +
+                          (dir / "batch107").string());
+  EXPECT_EQ(g.status, 0) << g.output;
+  EXPECT_TRUE(Has(g.output,
+                  "guess 107: failed at geo stage (departure altitude reached 35786 km "
+                  "of 35786 km): trim: no outbound GEO crossing"))
+      << g.output;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "sailtraj/lib/frames.h"
 #include "sailtraj/lib/kepler_elements.h"
 #include "sailtraj/mesh/solution_io.h"
+#include "sailtraj/scenarios/design/design_record.h"
 #include "support/cli_test_util.h"
 
 namespace {
@@ -71,13 +72,12 @@ TEST(CliMass, InfeasibleSailExitsOne) {
   EXPECT_TRUE(Has(r.output, "infeasible")) << r.output;
 }
 
-// A solution file whose first node lies on the paper's HEO (perigee 250 km, apogee
-// 335,200 km altitude, i = 6 deg, argp = 178 deg): `mass --sol` must find that apogee and
-// hence the 1160-kg spacecraft.
-TEST(CliMass, ReadsA0AndApogeeFromASolutionFile) {
+// A one-phase solution file whose first node lies on the orbit of perigee altitude 250 km and
+// apogee altitude `apogee_km` (i = 6 deg, argp = 178 deg), written to `path`.
+sailtraj::Solution HeoSolution(double apogee_km) {
   using namespace sailtraj;
   KeplerElements k;
-  const double rp = kEarthRadiusKm + 250.0, ra = kEarthRadiusKm + 335200.0;
+  const double rp = kEarthRadiusKm + 250.0, ra = kEarthRadiusKm + apogee_km;
   k.a_km = (rp + ra) / 2;
   k.e = (ra - rp) / (ra + rp);
   k.i = 6.0 * kDegToRad;
@@ -99,11 +99,78 @@ TEST(CliMass, ReadsA0AndApogeeFromASolutionFile) {
   ph.x_internal = {{x0, x0}};
   ph.slack = {Eigen::VectorXd()};
   sol.phases.push_back(ph);
-  const std::string path = cli_test::TempPath("cli_mass_sol", "sol.json");
+  return sol;
+}
+
+void Write(const sailtraj::Solution& sol, const std::string& path) {
+  std::ofstream out(path);
+  out << sailtraj::SolutionToText(sol);
+}
+
+// The default transfer departs from an apogee (375,168 km) that the built-in one-point
+// launcher table does not cover: `mass --sol` says what is missing, and takes --mass-kg (or a
+// launcher curve) alongside --sol.
+TEST(CliMass, SolutionOutsideTheLauncherTableTakesAMassOrACurve) {
+  const std::string path = cli_test::TempPath("cli_mass_outside", "sol.json");
+  Write(HeoSolution(375168.0), path);
+  const CliRun r = Sailtraj("mass --sol " + path);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_TRUE(Has(r.output, "apogee altitude 375168.0 km")) << r.output;
+  EXPECT_TRUE(Has(r.output, "--mass-kg")) << r.output;
+  EXPECT_TRUE(Has(r.output, "--launcher")) << r.output;
+
+  const CliRun given = Sailtraj("mass --sol " + path + " --mass-kg 1000");
+  EXPECT_EQ(given.status, 0) << given.output;
+  EXPECT_TRUE(Has(given.output, "spacecraft mass 1000.00 kg given by --mass-kg")) << given.output;
+  EXPECT_TRUE(Has(given.output, "apogee altitude 375168.0 km")) << given.output;
+  EXPECT_TRUE(Has(given.output, "a0 = 0.1")) << given.output;
+
+  const std::string csv = cli_test::TempPath("cli_mass_outside", "curve.csv");
   {
-    std::ofstream out(path);
-    out << SolutionToText(sol);
+    std::ofstream out(csv);
+    out << "apogee_altitude_km,mass_per_launch_kg\n300000,3000\n400000,2000\n";
   }
+  const CliRun curve = Sailtraj("mass --sol " + path + " --launcher " + csv);
+  EXPECT_EQ(curve.status, 0) << curve.output;
+  // Linear between the two points: 3000 - 1000 * 75168 / 100000 = 2248.32 kg per launch.
+  EXPECT_TRUE(Has(curve.output, "2248.32 kg per launch / 2 spacecraft = 1124.16 kg each"))
+      << curve.output;
+  std::filesystem::remove(path);
+  std::filesystem::remove(csv);
+}
+
+// A design block's departure elements win over the first node's two-body elements: they were
+// read with the mission's Earth GM, which the file's model does not record.
+TEST(CliMass, DepartureComesFromTheDesignBlock) {
+  using namespace sailtraj;
+  Solution sol = HeoSolution(375168.0);
+  KeplerElements paper;
+  const double rp = kEarthRadiusKm + 250.0, ra = kEarthRadiusKm + 335200.0;
+  paper.a_km = (rp + ra) / 2;
+  paper.e = (ra - rp) / (ra + rp);
+  paper.i = 6.0 * kDegToRad;
+  paper.argp = 178.0 * kDegToRad;
+  DesignRecord record;
+  record.command = "transfer";
+  record.stage = "heo";
+  record.departure = paper;
+  sol.design = DesignRecordToJson(record);
+  const std::string path = cli_test::TempPath("cli_mass_block", "sol.json");
+  Write(sol, path);
+  const CliRun r = Sailtraj("mass --sol " + path);
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(Has(r.output, "apogee altitude 335200.0 km")) << r.output;
+  EXPECT_TRUE(Has(r.output, "design block")) << r.output;
+  EXPECT_TRUE(Has(r.output, "1160.00 kg each")) << r.output;
+  std::filesystem::remove(path);
+}
+
+// A solution file whose first node lies on the paper's HEO (perigee 250 km, apogee
+// 335,200 km altitude, i = 6 deg, argp = 178 deg): `mass --sol` must find that apogee and
+// hence the 1160-kg spacecraft.
+TEST(CliMass, ReadsA0AndApogeeFromASolutionFile) {
+  const std::string path = cli_test::TempPath("cli_mass_sol", "sol.json");
+  Write(HeoSolution(335200.0), path);
   const CliRun r = Sailtraj("mass --sol " + path);
   EXPECT_EQ(r.status, 0) << r.output;
   // Elements -> state -> elements round trip to ~1e-9 relative: the apogee prints as
@@ -112,10 +179,14 @@ TEST(CliMass, ReadsA0AndApogeeFromASolutionFile) {
   EXPECT_TRUE(Has(r.output, "perigee altitude 250.0 km")) << r.output;
   EXPECT_TRUE(Has(r.output, "1160.00 kg each")) << r.output;
   EXPECT_TRUE(Has(r.output, "232.89")) << r.output;
-  // --sol excludes the direct flags.
+  // --sol gives a0 and the apogee: the flags for them are refused, naming them.
   const CliRun both = Sailtraj("mass --sol " + path + " --a0 0.1");
   EXPECT_EQ(both.status, 2) << both.output;
   EXPECT_TRUE(Has(both.output, "--sol")) << both.output;
+  EXPECT_TRUE(Has(both.output, "--a0")) << both.output;
+  const CliRun apogee = Sailtraj("mass --sol " + path + " --apogee-km 300000");
+  EXPECT_EQ(apogee.status, 2) << apogee.output;
+  EXPECT_TRUE(Has(apogee.output, "--apogee-km")) << apogee.output;
   std::filesystem::remove(path);
   const CliRun missing = Sailtraj("mass --sol /nonexistent/sol.json");
   EXPECT_EQ(missing.status, 2) << missing.output;

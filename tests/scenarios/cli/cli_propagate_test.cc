@@ -3,14 +3,17 @@
 // failure exits 1 and keeps the file; every kind of bad input exits 2 and leaves no file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "sailtraj/lib/constants.h"
+#include "sailtraj/scenarios/orbits/orbit_io.h"
 #include "support/cli_test_util.h"
 
 namespace {
@@ -210,6 +213,83 @@ TEST_F(CliPropagate, BadInputExitsTwoAndWritesNothing) {
   EXPECT_TRUE(DirEmpty());
   // Missing --out.
   EXPECT_EQ(Sailtraj("propagate " + good).status, 2);
+}
+
+// --from-orbit: the SSO file of tests/data (theta_s0 = 0, 400 intervals over two synodic
+// periods). Its model and cone-clock law are the defaults, so one period from phase 0 closes.
+const std::string kSsoFile =
+    std::string(SAILTRAJ_SOURCE_DIR) + "/tests/data/verify_sso_theta0.json";
+
+TEST_F(CliPropagate, FromOrbitPhaseZeroClosesAfterOnePeriod) {
+  const sailtraj::OrbitTable orbit = sailtraj::ReadOrbitFile(kSsoFile);
+  std::ostringstream tf;
+  tf.precision(17);
+  tf << orbit.period;
+  const CliRun r = Sailtraj("propagate --from-orbit " + kSsoFile + " --phase 0 --tf " + tf.str() +
+                            " --rtol 1e-13 --out " + Out());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Csv c = ReadCsv(Out());
+  ASSERT_GT(c.rows.size(), 10u);
+  EXPECT_EQ(c.rows.front()[0], 0.0);  // --t0 defaults to phase * period
+  EXPECT_EQ(c.rows.back()[0], orbit.period);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(c.rows.front()[1 + i], orbit.x[0](i)) << i;
+  // The orbit's steering is on: the synodic normal of the pitched law is not zero.
+  EXPECT_NEAR(std::hypot(c.rows.front()[7], c.rows.front()[8], c.rows.front()[9]), 1.0, 1e-12);
+  // Closure to the orbit's accuracy: the monodromy eigenvalue of this file is 3.2e6, so the
+  // integration error (rtol 1e-13) grows to measured 8.6e-9 DU over the period (1.4e-7 at
+  // rtol 1e-12); bound 1e-7.
+  double err = 0;
+  for (int i = 0; i < 6; ++i) err = std::max(err, std::abs(c.rows.back()[1 + i] - orbit.x[0](i)));
+  std::cout << "SSO from phase 0 after one period: max |x(P) - x(0)| = " << err << " DU\n";
+  EXPECT_LT(err, 1e-7);
+}
+
+TEST_F(CliPropagate, FromOrbitHalfPhaseStartsAtTheTablesHalfPeriodState) {
+  const sailtraj::OrbitTable orbit = sailtraj::ReadOrbitFile(kSsoFile);
+  const size_t half = (orbit.t.size() - 1) / 2;  // 400 intervals: t[200] = P/2 (to rounding)
+  ASSERT_NEAR(orbit.t[half], 0.5 * orbit.period, 1e-12);
+  const CliRun r =
+      Sailtraj("propagate --from-orbit " + kSsoFile + " --phase 0.5 --tf 7 --out " + Out());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Csv c = ReadCsv(Out());
+  ASSERT_GE(c.rows.size(), 2u);
+  EXPECT_EQ(c.rows.front()[0], 0.5 * orbit.period);
+  // Within an ulp of t[200] OrbitStateAt takes one Euler step (orbit_state_at.cc): 1e-15.
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(c.rows.front()[1 + i], orbit.x[half](i), 1e-12) << i;
+  // Flags override the orbit's model: --a0 0 --steering off is ballistic from the same state.
+  const CliRun off =
+      Sailtraj("propagate --from-orbit " + kSsoFile +
+               " --phase 0.5 --t0 0 --tf 0.5 --a0 0 --steering off --out " + Out("off.csv"));
+  ASSERT_EQ(off.status, 0) << off.output;
+  const Csv o = ReadCsv(Out("off.csv"));
+  EXPECT_EQ(o.rows.front()[0], 0.0);  // --t0 given: the start time
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(o.rows.front()[1 + i], orbit.x[half](i), 1e-12) << i;
+  EXPECT_EQ(o.rows.front()[7], 0.0);
+}
+
+TEST_F(CliPropagate, FromOrbitBadInputExitsTwoNamingTheFlags) {
+  const std::string orbit = " --from-orbit " + kSsoFile + " --tf 1";
+  struct Case {
+    std::string args, must_name;
+  };
+  const std::vector<Case> cases = {
+      {std::string("--state ") + kLyapunovState + " --t0 0" + orbit, "--state, --from-orbit"},
+      {"--t0 0 --tf 1", "--state, --from-orbit"},
+      {orbit + " --phase 1", "--phase: '1'"},
+      {orbit + " --phase -0.1", "--phase: '-0.1'"},
+      {orbit + " --phase half", "--phase: 'half'"},
+      {std::string("--state ") + kLyapunovState + " --t0 0 --tf 1 --phase 0.5", "--phase"},
+      {" --from-orbit " + Out("missing.json") + " --tf 1", "--from-orbit"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = Sailtraj("propagate " + c.args + " --out " + Out());
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_TRUE(Has(r.output, c.must_name)) << c.args << "\n" << r.output;
+    EXPECT_TRUE(DirEmpty()) << c.args;
+  }
+  const CliRun help = Sailtraj("propagate --help");
+  for (const char* s : {"--from-orbit", "sailtraj.orbit.v1", "--phase", "[0, 1)", "PHASE * period"})
+    EXPECT_TRUE(Has(help.output, s)) << s;
 }
 
 TEST_F(CliPropagate, HelpExplainsFlagsWithUnits) {

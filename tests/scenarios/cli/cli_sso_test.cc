@@ -101,13 +101,13 @@ TEST(CliFamily, NaturalFamilyOneRowPerMember) {
   const auto lines = Lines(path);
   ASSERT_EQ(lines.size(), 6u);  // header + 5 members
   EXPECT_EQ(lines[0],
-            "param_z0,a0,cone,theta_s0,period,x0,y0,z0,vx0,vy0,vz0,nu1,nu2,nu3,iterations");
+            "param_z0,a0,cone_deg,theta_s0,period,x0,y0,z0,vx0,vy0,vz0,nu1,nu2,nu3,iterations");
   // Periods rise with z0 (REFERENCE.md).
   double last_period = 0.0;
   for (size_t i = 1; i < lines.size(); ++i) {
     std::stringstream ss(lines[i]);
     std::string field, period;
-    for (int k = 0; k < 4; ++k) std::getline(ss, field, ',');  // z0, a0, cone, theta_s0
+    for (int k = 0; k < 4; ++k) std::getline(ss, field, ',');  // z0, a0, cone_deg, theta_s0
     std::getline(ss, period, ',');
     EXPECT_GT(std::stod(period), last_period) << lines[i];
     last_period = std::stod(period);
@@ -121,7 +121,7 @@ TEST(CliFamily, SailFamilyInA0) {
   ASSERT_EQ(r.status, 0) << r.output;
   const auto lines = Lines(path);
   ASSERT_EQ(lines.size(), 4u);
-  EXPECT_EQ(lines[0].rfind("param_a0,a0,cone,theta_s0,period,", 0), 0u) << lines[0];
+  EXPECT_EQ(lines[0].rfind("param_a0,a0,cone_deg,theta_s0,period,", 0), 0u) << lines[0];
   std::filesystem::remove(path);
 }
 

@@ -84,8 +84,8 @@ py::dict ExportPy(const Solution& s, const std::string& frame, const py::object&
   d["r_km"] = RowsToArray(r, 3);
   d["v_kms"] = RowsToArray(v, 3);
   d["x_syn"] = RowsToArray(x, 6);
-  d["earth_alt_km"] = VectorToArray(re);
-  d["moon_alt_km"] = VectorToArray(rm);
+  d["earth_altitude_km"] = VectorToArray(re);
+  d["moon_altitude_km"] = VectorToArray(rm);
   d["cone_deg"] = VectorToArray(cone);
   d["clock_deg"] = VectorToArray(clock);
   d["normal"] = RowsToArray(normal, 3);
@@ -421,15 +421,16 @@ void BindDesign(py::module_& m) {
             return py::module_::import("json").attr("loads")(s.design.dump());
           },
           "The file's design block as a dict (docs/solution-format.md); {} when it has none.")
-      .def("export", &ExportPy,
-           "The solution sampled on its collocation polynomials, as `sailtraj export` writes it\n"
-           "(docs/solution-format.md, \"Export\"): a dict of arrays t [TU], t_days, phase,\n"
-           "sail_on, r_km (n, 3), v_kms (n, 3) in the frame ('synodic': barycentric rotating\n"
-           "axes; 'eci': Earth-centred equatorial inertial), x_syn (n, 6) [DU, DU/TU],\n"
-           "earth_alt_km, moon_alt_km, cone_deg, clock_deg and the unit normal (n, 3) in the\n"
-           "frame (NaN on sail-off rows). step_days None: one row per node (a boundary node\n"
-           "once); else every step_days days plus every phase's end points.",
-           "frame"_a = "synodic", "step_days"_a = py::none())
+      .def(
+          "export", &ExportPy,
+          "The solution sampled on its collocation polynomials, as `sailtraj export` writes it\n"
+          "(docs/solution-format.md, \"Export\"): a dict of arrays t [TU], t_days, phase,\n"
+          "sail_on, r_km (n, 3), v_kms (n, 3) in the frame ('synodic': barycentric rotating\n"
+          "axes; 'eci': Earth-centred equatorial inertial), x_syn (n, 6) [DU, DU/TU],\n"
+          "earth_altitude_km, moon_altitude_km, cone_deg, clock_deg and the unit normal (n, 3)\n"
+          "in the frame (NaN on sail-off rows). step_days None: one row per node (a boundary node\n"
+          "once); else every step_days days plus every phase's end points.",
+          "frame"_a = "synodic", "step_days"_a = py::none())
       .def("save", &WriteSolutionFile, "Writes a sailtraj.solution.v1 file (atomically).", "path"_a)
       .def_static("load", &ReadSolutionFile,
                   "Reads a sailtraj.solution.v1 file; ValueError naming the field when "

@@ -205,9 +205,9 @@ def test_solution_export_gives_the_cli_rows_as_arrays(source_dir):
     assert np.all(e["cone_deg"][~off] <= 90.0 + 1e-6)
     # ECI: the same states, Earth-centred inertial; the altitudes do not depend on the frame.
     eci = s.export(frame="eci")
-    assert np.allclose(np.linalg.norm(eci["r_km"], axis=1) - 6378.137, eci["earth_alt_km"],
+    assert np.allclose(np.linalg.norm(eci["r_km"], axis=1) - 6378.137, eci["earth_altitude_km"],
                        rtol=0, atol=1e-8)
-    assert np.array_equal(eci["earth_alt_km"], e["earth_alt_km"])
+    assert np.array_equal(eci["earth_altitude_km"], e["earth_altitude_km"])
     u = s.export(step_days=0.5)
     assert np.all(np.diff(u["t_days"]) <= 0.5 + 1e-12) and np.all(np.diff(u["t_days"]) > 0)
     assert u["t"][0] == phases[0]["t"][0] and u["t"][-1] == phases[1]["t"][-1]

@@ -55,7 +55,7 @@ int RunExport(const ExportArgs& a) {
   const std::string f = o.frame == ExportFrame::kEci ? "eci" : "syn";
   std::ostream& csv = out.stream();
   csv << "t_days,phase,sail_on,x_" << f << "_km,y_" << f << "_km,z_" << f << "_km,vx_" << f
-      << "_kms,vy_" << f << "_kms,vz_" << f << "_kms,earth_alt_km,moon_alt_km,cone_deg,"
+      << "_kms,vy_" << f << "_kms,vz_" << f << "_kms,earth_altitude_km,moon_altitude_km,cone_deg,"
       << "clock_deg,nx_" << f << ",ny_" << f << ",nz_" << f << "\n";
   int sail_off = 0;
   for (const ExportRow& r : rows) {
@@ -91,13 +91,13 @@ void RegisterExportCommand(CLI::App& app, int* exit_code) {
       "export",
       "Sample a solution on its own collocation polynomials (Eq. 28 state, Eq. 31 control) and "
       "write a CSV for plotting, header t_days,phase,sail_on,x_F_km,y_F_km,z_F_km,vx_F_kms,"
-      "vy_F_kms,vz_F_kms,earth_alt_km,moon_alt_km,cone_deg,clock_deg,nx_F,ny_F,nz_F (F = syn or "
-      "eci): time on the solution's clock [days], position [km] and velocity [km/s] in the "
-      "frame, altitudes above the Earth (6378.137 km) and the Moon (1738 km), cone and clock "
-      "angles of the sail normal in the Sun-sail frame [deg] and the unit normal in the frame; "
-      "sail-off rows (sail_on 0) leave the last five fields empty. A phase-boundary node is "
-      "written once, in the phase that starts there. Exit 0 written, 2 bad input (nothing "
-      "written). docs/solution-format.md, \"Export\".");
+      "vy_F_kms,vz_F_kms,earth_altitude_km,moon_altitude_km,cone_deg,clock_deg,nx_F,ny_F,nz_F "
+      "(F = syn or eci): time on the solution's clock [days], position [km] and velocity "
+      "[km/s] in the frame, altitudes above the Earth (6378.137 km) and the Moon (1738 km), "
+      "cone and clock angles of the sail normal in the Sun-sail frame [deg] and the unit "
+      "normal in the frame; sail-off rows (sail_on 0) leave the last five fields empty. A "
+      "phase-boundary node is written once, in the phase that starts there. Exit 0 written, 2 "
+      "bad input (nothing written). docs/solution-format.md, \"Export\".");
   sub->add_option("SOL", args->sol, "solution file (sailtraj.solution.v1)")
       ->type_name("FILE")
       ->required();

@@ -90,7 +90,7 @@ class CliExport : public ::testing::Test {
 
 constexpr const char* kSynHeader =
     "t_days,phase,sail_on,x_syn_km,y_syn_km,z_syn_km,vx_syn_kms,vy_syn_kms,vz_syn_kms,"
-    "earth_alt_km,moon_alt_km,cone_deg,clock_deg,nx_syn,ny_syn,nz_syn";
+    "earth_altitude_km,moon_altitude_km,cone_deg,clock_deg,nx_syn,ny_syn,nz_syn";
 
 TEST_F(CliExport, NodesAreWrittenOnceWithTheirStatesAndControls) {
   const CliRun r = Sailtraj("export " + kSol + " --out " + Out());

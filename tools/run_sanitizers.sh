@@ -21,7 +21,11 @@ cmake --build build-asan -j"$jobs"
 # 10-30 s each in Release, 4-10 min under ASan+UBSan) are left out; the same library code is
 # reached by the cheaper pipeline tests (a failing guess, the caller's stop, a starved
 # spacecraft-2 solve) and the CLI tests. README.md lists them.
-slow='^(TransferPipeline\.(OneGuessReachesTheHeo|RateStageTightens|AltitudeBackOffLifts)|Spacecraft2\.PairWithTheSameHeo|CliMission\.ThePaperMissionFileGives|CliDesignBlock\.)'
+# Five LOSL-map tests that only check other properties of the same 16-sample map (20-60 s each
+# under the sanitizers: each test process computes the map again) are left out too; the map's
+# code runs under ASan through StopsAreWhereTheySay, CsvLayout, the thread-count test, the
+# paper-figures test and the CLI test.
+slow='^(TransferPipeline\.(OneGuessReachesTheHeo|RateStageTightens|AltitudeBackOffLifts)|Spacecraft2\.PairWithTheSameHeo|CliMission\.ThePaperMissionFileGives|CliDesignBlock\.|LoslMap\.(A250KmStop|MirrorSymmetry|CutoffsAreTheFlyby|DailyDistances|SummaryAndEnums))'
 ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1500 -E "$slow"
 
 echo "== ThreadSanitizer: the tests that run in parallel (build-tsan/)"
@@ -31,5 +35,10 @@ cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Tsan -DSAILTRAJ_BUILD_TESTS=ON \
 cmake --build build-tsan -j"$jobs" --target sailtraj_app "${tsan_tests[@]}"
 # Only the subset is built; its tests are selected by their executable's label (the others
 # are placeholders "<name>_NOT_BUILT").
+# Of the LOSL map's tests, those that run its pool differently (2 workers, 1 against 3, the
+# CLI's --jobs 2) and the paper-figures map; the others check other properties of the same
+# 2-worker map.
 ctest --test-dir build-tsan -j"$jobs" --output-on-failure --timeout 1500 \
-  -L "^($(IFS='|'; echo "${tsan_tests[*]}"))\$"
+  -L "^($(IFS='|'; echo "${tsan_tests[*]}"))\$" \
+  -E '^LoslMap\.(A250KmStop|MirrorSymmetry|CutoffsAreTheFlyby|DailyDistances|SummaryAndEnums|CsvLayout)'
+

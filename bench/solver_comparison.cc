@@ -77,6 +77,8 @@ const std::vector<std::string> kAllSolvers = {"gn-umfpack",
                                               "gn-spqr",
                                               "gn-spqr-full-step",
                                               "ceres-sparse-normal-cholesky",
+                                              "ceres-lm-identity",
+                                              "ceres-dogleg-identity",
                                               "ipopt",
                                               "ipopt-zero-hessian"};
 const std::vector<std::string> kKnownSolvers = {"gn-umfpack",
@@ -84,8 +86,12 @@ const std::vector<std::string> kKnownSolvers = {"gn-umfpack",
                                                 "gn-spqr",
                                                 "gn-spqr-full-step",
                                                 "gn-spqr-armijo",
+                                                "gn-spqr-dogleg",
+                                                "gn-spqr-semi-normal",
                                                 "ceres-sparse-normal-cholesky",
                                                 "ceres-sparse-normal-cholesky-row-scaled",
+                                                "ceres-lm-identity",
+                                                "ceres-dogleg-identity",
                                                 "ceres-dense-qr",
                                                 "ipopt",
                                                 "ipopt-lbfgs",
@@ -239,7 +245,9 @@ Options ParseOptions(int argc, char** argv) {
                    "[--commit TEXT] [--cache-dir DIR] [--ipopt-max-cpu-s S]\n"
                    "  problems: transfer-<nodes>, batch-<id>, transfer, batch, all (default)\n"
                    "  solvers: gn-umfpack, gn-cholmod, gn-spqr, gn-spqr-full-step, gn-spqr-armijo, "
-                   "ceres-sparse-normal-cholesky, ceres-dense-qr, ipopt, ipopt-lbfgs, "
+                   "gn-spqr-dogleg, gn-spqr-semi-normal, "
+                   "ceres-sparse-normal-cholesky, ceres-lm-identity, ceres-dogleg-identity, "
+                   "ceres-dense-qr, ipopt, ipopt-lbfgs, "
                    "ipopt-zero-hessian, all (default)\n";
       std::exit(0);
     } else {
@@ -306,7 +314,13 @@ bool FullStep(const std::string& s) { return s.find("-full-step") != std::string
 // Diagnostic variant: the line search of Eq. 55 only when the full step does not decrease
 // ||F||_2 (full_step_acceptance 0.9999 instead of 0.5).
 bool Armijo(const std::string& s) { return s.find("-armijo") != std::string::npos; }
-bool Variant(const std::string& s) { return FullStep(s) || Armijo(s); }
+// Variants of gn-spqr: the dogleg trust region (D61) instead of Eq. 55's line search, and
+// the step from R alone by corrected semi-normal equations instead of applying Q.
+bool Dogleg(const std::string& s) { return s.find("-dogleg") != std::string::npos; }
+bool SemiNormal(const std::string& s) { return s.find("-semi-normal") != std::string::npos; }
+bool Variant(const std::string& s) {
+  return FullStep(s) || Armijo(s) || Dogleg(s) || SemiNormal(s);
+}
 
 // F scaled row by row with the fixed weights 1 / ||row of J(X0)||_2: the same zero set, but the
 // least-squares cost of Ceres no longer weighs the constraints by their units (sailtraj's
@@ -360,6 +374,8 @@ Outcome RunOnce(const std::string& solver, const Transcription& tr, const Eigen:
     // Diagnostic variant: plain Gauss-Newton, alpha = 1 (no line search of Eq. 55).
     if (FullStep(solver)) g.use_line_search = false;
     if (Armijo(solver)) g.full_step_acceptance = 0.9999;
+    if (Dogleg(solver)) g.globalization = Globalization::kDogleg;
+    if (SemiNormal(solver)) g.linear_solver_options.spqr_semi_normal = true;
     GaussNewtonSolver gn(g);
     out.x = x0;
     const GaussNewtonSummary s = gn.Solve(tr, &out.x);
@@ -385,6 +401,11 @@ Outcome RunOnce(const std::string& solver, const Transcription& tr, const Eigen:
     if (solver.rfind("ceres-", 0) == 0) {
       peers::CeresPeerOptions c;
       c.linear_solver = solver == "ceres-dense-qr" ? "DENSE_QR" : "SPARSE_NORMAL_CHOLESKY";
+      // Ceres' defaults (LM, D = sqrt(diag(J^T J)), Jacobi scaling) keep the names
+      // ceres-sparse-normal-cholesky / -row-scaled / ceres-dense-qr; the expert's setting
+      // for these wide systems is D = I, with LM or DOGLEG.
+      c.identity_metric = solver.find("-identity") != std::string::npos;
+      c.strategy = solver == "ceres-dogleg-identity" ? "DOGLEG" : "LEVENBERG_MARQUARDT";
       c.constraint_tolerance = kTolerance;
       c.max_iterations = o.ceres_max_iterations;
       c.max_solver_time_s = o.ceres_max_s;
@@ -609,7 +630,8 @@ std::string Markdown(const Json& doc) {
   md << "\n## Speed-up of gn-spqr (peer median / gn-spqr median)\n\n"
         "Only where both succeeded; `(fail)` marks a peer that missed the tolerance (its time "
         "is a lower bound of what it would need).\n\n| problem | gn-spqr [s] | gn-umfpack [s] | "
-        "gn-cholmod [s] | ceres / gn-spqr | ipopt / gn-spqr |\n|---|---|---|---|---|---|\n";
+        "gn-cholmod [s] | best Ceres (D = I) | best Ceres / gn-spqr | Ceres defaults / gn-spqr | "
+        "ipopt / gn-spqr |\n|---|---|---|---|---|---|---|---|\n";
   std::map<std::string, std::map<std::string, const Json*>> by;
   std::vector<std::string> order;
   for (const Json& r : doc["runs"]) {
@@ -631,9 +653,21 @@ std::string Markdown(const Json& doc) {
     auto& m = by[p];
     auto get = [&](const std::string& s) { return m.count(s) ? m[s] : nullptr; };
     const Json* ceres = get("ceres-sparse-normal-cholesky");
+    // The best D = I configuration: a successful one before a failed one, then the faster.
+    const Json* best = nullptr;
+    for (const char* name : {"ceres-lm-identity", "ceres-dogleg-identity"}) {
+      const Json* r = get(name);
+      if (!r) continue;
+      auto key = [](const Json* q) {
+        return std::make_pair(!(*q)["success"].get<bool>(), (*q)["median_s"].get<double>());
+      };
+      if (!best || key(r) < key(best)) best = r;
+    }
     const Json* ipopt = get("ipopt") ? get("ipopt") : get("ipopt-lbfgs");
     md << "| " << p << " | " << cell(get("gn-spqr")) << " | " << cell(get("gn-umfpack")) << " | "
-       << cell(get("gn-cholmod")) << " | " << ratio(ceres, get("gn-spqr")) << " | "
+       << cell(get("gn-cholmod")) << " | "
+       << (best ? (*best)["solver"].get<std::string>() : std::string("-")) << " | "
+       << ratio(best, get("gn-spqr")) << " | " << ratio(ceres, get("gn-spqr")) << " | "
        << ratio(ipopt, get("gn-spqr")) << " |\n";
   }
   if (doc.contains("floor") && !doc["floor"].empty()) {

@@ -89,6 +89,76 @@ class LineSearch {
   int evaluations_ = 0;
 };
 
+// One dogleg iteration: trials on the path from the Cauchy step of 0.5 ||F + J p||^2,
+// -t J^T F, to the minimum-norm step dx, within *radius, until one has a ratio of actual to
+// predicted decrease of ||F||^2 above trust_accept_ratio (at most
+// line_search_max_evaluations trials); *radius is updated after each. Returns the accepted
+// trial, or else the trial of smallest ||F|| (norm2 = inf when none was finite).
+struct DoglegResult {
+  Eigen::VectorXd step, f;
+  double norm2 = kInf;
+  int evaluations = 0;
+};
+DoglegResult DoglegStep(const NonlinearSystem& system, const SparseMatrixd& jacobian,
+                        const Eigen::VectorXd& x, const Eigen::VectorXd& f,
+                        const Eigen::VectorXd& dx, const GaussNewtonOptions& o, double* radius) {
+  const int n = static_cast<int>(x.size()), m = static_cast<int>(f.size());
+  const Eigen::VectorXd g = jacobian.transpose() * f;  // gradient of 0.5 ||F||^2
+  const Eigen::VectorXd jg = jacobian * g;
+  const Eigen::VectorXd jdx = jacobian * dx;
+  const double gg = g.squaredNorm(), jgjg = jg.squaredNorm();
+  const double cauchy = jgjg > 0 ? gg / jgjg : 0.0;  // Cauchy step -cauchy g
+  const double sd_norm = cauchy * std::sqrt(gg), gn_norm = dx.norm();
+  const double f2 = f.squaredNorm();
+  if (*radius <= 0.0) *radius = gn_norm;
+  DoglegResult best;
+  Eigen::VectorXd p(n), jp(m), f_trial(m);
+  while (best.evaluations < o.line_search_max_evaluations) {
+    if (gn_norm <= *radius) {
+      p = dx;
+      jp = jdx;
+    } else if (!(cauchy > 0)) {
+      p = (*radius / gn_norm) * dx;
+      jp = (*radius / gn_norm) * jdx;
+    } else if (sd_norm >= *radius) {
+      const double scale = *radius / sd_norm * cauchy;
+      p = -scale * g;
+      jp = -scale * jg;
+    } else {
+      // p = sd + tau (dx - sd) with ||p|| = radius, tau in (0, 1).
+      const Eigen::VectorXd sd = -cauchy * g;
+      const Eigen::VectorXd d = dx - sd;
+      const double a = d.squaredNorm(), b = 2.0 * sd.dot(d),
+                   c = sd.squaredNorm() - *radius * *radius;
+      const double tau = (-b + std::sqrt(std::max(0.0, b * b - 4.0 * a * c))) / (2.0 * a);
+      p = sd + tau * d;
+      jp = -cauchy * jg + tau * (jdx + cauchy * jg);
+    }
+    const double p_norm = p.norm();
+    const double predicted = f2 - (f + jp).squaredNorm();
+    ++best.evaluations;
+    const bool ok = system.EvaluateResidual(x + p, &f_trial) && f_trial.allFinite();
+    const double new2 = ok ? f_trial.squaredNorm() : kInf;
+    const double rho = predicted > 0 && std::isfinite(new2) ? (f2 - new2) / predicted : -kInf;
+    if (new2 < best.norm2) {
+      best.norm2 = new2;
+      best.step = p;
+      best.f = f_trial;
+    }
+    if (rho < o.trust_shrink_below) {
+      *radius = o.trust_shrink_factor * p_norm;
+    } else if (rho > o.trust_grow_above && p_norm >= 0.99 * *radius) {
+      *radius = std::min(2.0 * *radius, o.max_trust_radius);
+    }
+    if (rho > o.trust_accept_ratio) {
+      best.norm2 = new2;
+      best.step = p;
+      best.f = f_trial;
+      break;
+    }
+  }
+  return best;
+}
 }  // namespace
 
 std::string ToString(GaussNewtonTermination termination) {
@@ -133,6 +203,21 @@ bool FromString(std::string_view text, GaussNewtonTermination* termination) {
   return false;
 }
 
+std::string ToString(Globalization globalization) {
+  return globalization == Globalization::kDogleg ? "dogleg" : "line-search";
+}
+
+bool FromString(std::string_view text, Globalization* globalization) {
+  if (text == "dogleg") {
+    *globalization = Globalization::kDogleg;
+  } else if (text == "line-search") {
+    *globalization = Globalization::kLineSearch;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 bool GaussNewtonOptions::Validate(std::string* message) const {
   const double kMaxAlpha = 1.0;
   if (OutOfRange("constraint_tolerance", constraint_tolerance,
@@ -151,7 +236,19 @@ bool GaussNewtonOptions::Validate(std::string* message) const {
                  !(stall_min_relative_decrease >= 0.0 && stall_min_relative_decrease < 1.0),
                  message) ||
       OutOfRange("max_linear_relative_residual", max_linear_relative_residual,
-                 !(max_linear_relative_residual > 0.0), message)) {
+                 !(max_linear_relative_residual > 0.0), message) ||
+      OutOfRange("initial_trust_radius", initial_trust_radius,
+                 !(initial_trust_radius >= 0.0 && std::isfinite(initial_trust_radius)), message) ||
+      OutOfRange("max_trust_radius", max_trust_radius,
+                 !(max_trust_radius > 0.0 && max_trust_radius >= initial_trust_radius), message) ||
+      OutOfRange("trust_accept_ratio", trust_accept_ratio,
+                 !(trust_accept_ratio >= 0.0 && trust_accept_ratio < trust_shrink_below),
+                 message) ||
+      OutOfRange("trust_shrink_below", trust_shrink_below,
+                 !(trust_shrink_below > 0.0 && trust_shrink_below < trust_grow_above), message) ||
+      OutOfRange("trust_grow_above", trust_grow_above, !(trust_grow_above < 1.0), message) ||
+      OutOfRange("trust_shrink_factor", trust_shrink_factor,
+                 !(trust_shrink_factor > 0.0 && trust_shrink_factor < 1.0), message)) {
     return false;
   }
   std::string inner;
@@ -166,7 +263,10 @@ bool GaussNewtonOptions::Validate(std::string* message) const {
 std::string GaussNewtonSummary::BriefReport() const {
   std::ostringstream text;
   text << "Gauss-Newton (" << ToString(linear_solver_type)
-       << (line_search_used ? ", line search" : ", full steps") << "): " << ToString(termination);
+       << (!line_search_used                         ? ", full steps"
+           : globalization == Globalization::kDogleg ? ", dogleg"
+                                                     : ", line search")
+       << "): " << ToString(termination);
   if (num_iterations >= 0) {
     text << " after " << num_iterations << " iterations, max|F| "
          << Format("%.3e", initial_max_abs_residual) << " -> "
@@ -214,6 +314,7 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
   GaussNewtonSummary s;
   s.linear_solver_type = options_.linear_solver_type;
   s.line_search_used = options_.use_line_search;
+  s.globalization = options_.globalization;
   auto finish = [&](GaussNewtonTermination termination, const std::string& message) {
     s.termination = termination;
     s.message = message;
@@ -284,6 +385,7 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
     s.time_jacobian_check = WallTimeSeconds() - t;
   }
 
+  radius_ = options_.initial_trust_radius;
   SparseMatrixd jacobian = pattern;
   Eigen::VectorXd f_jacobian(m);
   Eigen::VectorXd dx(n);
@@ -339,75 +441,91 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
                       " (J J^T too ill-conditioned)");
     }
 
-    // Line search (Eq. 55).
-    t = WallTimeSeconds();
-    LineSearch search(system, *x, dx);
-    bool small_step = false;
-    if (!options_.use_line_search) {
-      search.Evaluate(options_.alpha_max);
-    } else {
-      const double phi_full = search.Evaluate(options_.alpha_max);
-      if (!(phi_full <= options_.full_step_acceptance * norm) &&
-          options_.alpha_min < options_.alpha_max) {
-        // Golden-section search on [alpha_min, alpha_max] for the smallest
-        // ||F||_2.
-        const double kRatio = 0.5 * (std::sqrt(5.0) - 1.0);
-        double a = options_.alpha_min;
-        double b = options_.alpha_max;
-        double c = b - kRatio * (b - a);
-        double d = a + kRatio * (b - a);
-        double phi_c = kInf;
-        double phi_d = kInf;
-        if (search.evaluations() < options_.line_search_max_evaluations) phi_c = search.Evaluate(c);
-        if (search.evaluations() < options_.line_search_max_evaluations) phi_d = search.Evaluate(d);
-        while (search.evaluations() < options_.line_search_max_evaluations) {
-          if (phi_c <= phi_d) {
-            b = d;
-            d = c;
-            phi_d = phi_c;
-            c = b - kRatio * (b - a);
-            phi_c = search.Evaluate(c);
-          } else {
-            a = c;
-            c = d;
-            phi_c = phi_d;
-            d = a + kRatio * (b - a);
-            phi_d = search.Evaluate(d);
-          }
-        }
-        // Golden section never reaches the bracket's end: try alpha_min itself
-        // before giving up on a decrease.
-        if (!(search.best_phi() < norm)) search.Evaluate(options_.alpha_min);
-      }
-      if (!(search.best_phi() < norm)) {
-        // No trial point in [alpha_min, alpha_max] decreases ||F||: the paper's
-        // small step.
-        search.Reset();
-        search.Evaluate(options_.small_step_factor);
-        small_step = true;
-        ++s.num_small_steps;
-      }
-    }
-    s.time_line_search += WallTimeSeconds() - t;
-    s.num_residual_evaluations += search.evaluations();
-    if (!std::isfinite(search.best_phi())) {
-      return done(GaussNewtonTermination::kNonFinite,
-                  "iteration " + std::to_string(k) +
-                      ": the residual is not finite at any trial point of the "
-                      "line search");
-    }
-
     IterationRecord record;
     record.iteration = k;
     record.max_abs_residual = max_abs;
     record.residual_norm = norm;
     record.step_norm = dx.norm();
-    record.alpha = search.best_alpha();
-    record.small_step = small_step;
-    record.line_search_evaluations = search.evaluations();
     record.linear_relative_residual = linear_residual;
-    *x += record.alpha * dx;
-    f = search.best_f();
+    t = WallTimeSeconds();
+    if (options_.globalization == Globalization::kDogleg && options_.use_line_search) {
+      const DoglegResult d = DoglegStep(system, jacobian, *x, f, dx, options_, &radius_);
+      s.time_line_search += WallTimeSeconds() - t;
+      s.num_residual_evaluations += d.evaluations;
+      if (!(d.norm2 < norm * norm)) {
+        return done(std::isfinite(d.norm2) ? GaussNewtonTermination::kStalled
+                                           : GaussNewtonTermination::kNonFinite,
+                    "iteration " + std::to_string(k) + ": no dogleg trial of " +
+                        std::to_string(d.evaluations) + " decreased ||F||_2 (trust radius " +
+                        Format("%.3e", radius_) + ")");
+      }
+      record.alpha = record.step_norm > 0 ? d.step.norm() / record.step_norm : 0.0;
+      record.trust_radius = radius_;
+      record.line_search_evaluations = d.evaluations;
+      *x += d.step;
+      f = d.f;
+    } else {
+      // Line search (Eq. 55).
+      LineSearch search(system, *x, dx);
+      bool small_step = false;
+      if (!options_.use_line_search) {
+        search.Evaluate(options_.alpha_max);
+      } else {
+        const double phi_full = search.Evaluate(options_.alpha_max);
+        if (!(phi_full <= options_.full_step_acceptance * norm) &&
+            options_.alpha_min < options_.alpha_max) {
+          // Golden-section search on [alpha_min, alpha_max] for the smallest ||F||_2.
+          const double kRatio = 0.5 * (std::sqrt(5.0) - 1.0);
+          double a = options_.alpha_min;
+          double b = options_.alpha_max;
+          double c = b - kRatio * (b - a);
+          double d = a + kRatio * (b - a);
+          double phi_c = kInf;
+          double phi_d = kInf;
+          if (search.evaluations() < options_.line_search_max_evaluations)
+            phi_c = search.Evaluate(c);
+          if (search.evaluations() < options_.line_search_max_evaluations)
+            phi_d = search.Evaluate(d);
+          while (search.evaluations() < options_.line_search_max_evaluations) {
+            if (phi_c <= phi_d) {
+              b = d;
+              d = c;
+              phi_d = phi_c;
+              c = b - kRatio * (b - a);
+              phi_c = search.Evaluate(c);
+            } else {
+              a = c;
+              c = d;
+              phi_c = phi_d;
+              d = a + kRatio * (b - a);
+              phi_d = search.Evaluate(d);
+            }
+          }
+          // Golden section never reaches the bracket's end: try alpha_min itself before
+          // giving up on a decrease.
+          if (!(search.best_phi() < norm)) search.Evaluate(options_.alpha_min);
+        }
+        if (!(search.best_phi() < norm)) {
+          // No trial point in [alpha_min, alpha_max] decreases ||F||: the paper's small step.
+          search.Reset();
+          search.Evaluate(options_.small_step_factor);
+          small_step = true;
+          ++s.num_small_steps;
+        }
+      }
+      s.time_line_search += WallTimeSeconds() - t;
+      s.num_residual_evaluations += search.evaluations();
+      if (!std::isfinite(search.best_phi())) {
+        return done(GaussNewtonTermination::kNonFinite,
+                    "iteration " + std::to_string(k) +
+                        ": the residual is not finite at any trial point of the line search");
+      }
+      record.alpha = search.best_alpha();
+      record.small_step = small_step;
+      record.line_search_evaluations = search.evaluations();
+      *x += record.alpha * dx;
+      f = search.best_f();
+    }
     norm = f.norm();
     record.new_residual_norm = norm;
     record.new_max_abs_residual = MaxAbs(f);

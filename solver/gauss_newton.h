@@ -1,6 +1,8 @@
-// Minimum-norm Gauss-Newton with a line search for F(X) = 0, rows <= columns (paper
-// Sec. 5.5): DX = -J^T (J J^T)^{-1} F (Eq. 54), X_new = X + alpha DX with alpha in
-// [alpha_min, alpha_max] minimising ||F||_2 (Eq. 55), until max|F| <= 1e-10.
+// Minimum-norm Gauss-Newton for F(X) = 0, rows <= columns (paper Sec. 5.5): DX = -J^T (J
+// J^T)^{-1} F (Eq. 54), globalised either by the paper's line search, X_new = X + alpha DX
+// with alpha in [alpha_min, alpha_max] minimising ||F||_2 (Eq. 55), or by a dogleg trust
+// region between DX and the Cauchy step -t J^T F; both steps lie in the row space of J, so
+// the step keeps the minimum-norm character. Iterates until max|F| <= 1e-10.
 #pragma once
 
 #include <Eigen/Core>
@@ -36,7 +38,9 @@ struct IterationRecord {
   double max_abs_residual = 0.0;    // max|F(X_k)|
   double residual_norm = 0.0;       // ||F(X_k)||_2
   double step_norm = 0.0;           // ||DX||_2 (full step, before alpha)
-  double alpha = 0.0;               // step length taken, X_{k+1} = X_k + alpha DX
+  double alpha = 0.0;               // step length taken, X_{k+1} = X_k + alpha DX (dogleg:
+                                    // ||step|| / ||DX||)
+  double trust_radius = 0.0;        // dogleg: radius after the step (0 for the line search)
   bool small_step = false;          // alpha = small_step_factor: no trial point decreased ||F||
   int line_search_evaluations = 0;  // residual evaluations of this step's line search
   double linear_relative_residual = 0.0;  // ||J DX + F||_2 / ||F||_2
@@ -44,6 +48,14 @@ struct IterationRecord {
   double new_max_abs_residual = 0.0;      // max|F(X_{k+1})|
   double cumulative_time = 0.0;           // wall time since Solve started [s]
 };
+
+// How a step is shortened when the full minimum-norm step does not decrease ||F||.
+enum class Globalization {
+  kLineSearch,  // paper Eq. 55: golden section on alpha in [alpha_min, alpha_max], small step
+  kDogleg,      // trust region (radius on ||step||_2) on the dogleg path Cauchy step -> DX
+};
+std::string ToString(Globalization globalization);  // "line-search", "dogleg"
+bool FromString(std::string_view text, Globalization* globalization);
 
 struct GaussNewtonOptions {
   // Converged (kConverged) when max|F| <= constraint_tolerance (paper: O(1e-10)).
@@ -53,8 +65,21 @@ struct GaussNewtonOptions {
   // Backend of the minimum-norm step (see sparse_linear_solver.h).
   LinearSolverType linear_solver_type = LinearSolverType::kSpqr;
   LinearSolverOptions linear_solver_options;
-  // false: always take alpha = alpha_max (plain Gauss-Newton).
+  // false: always take alpha = alpha_max (plain Gauss-Newton; either globalization).
   bool use_line_search = true;
+  Globalization globalization = Globalization::kLineSearch;
+  // Dogleg: the first radius (0: the first full step's length, so it is tried first), the
+  // ratio actual / predicted decrease of ||F||^2 that accepts a trial (rho > accept), below
+  // shrink_below the radius becomes shrink_factor x the trial's length, above grow_above
+  // (and at the radius) it doubles, up to max_trust_radius. At most
+  // line_search_max_evaluations trials per iteration; when none is accepted the best one
+  // that decreased ||F||, if any, is taken, else the solve ends kStalled.
+  double initial_trust_radius = 0.0;
+  double max_trust_radius = 1e6;
+  double trust_accept_ratio = 1e-4;
+  double trust_shrink_below = 0.25;
+  double trust_grow_above = 0.75;
+  double trust_shrink_factor = 0.25;
   // Smallest and largest step length the line search tries (paper Eq. 55: 0.1 and 1).
   double alpha_min = 0.1;
   double alpha_max = 1.0;
@@ -94,7 +119,8 @@ struct GaussNewtonSummary {
   std::string message = "not run";
   // What was used.
   LinearSolverType linear_solver_type = LinearSolverType::kSpqr;
-  bool line_search_used = false;
+  bool line_search_used = false;  // false: full steps
+  Globalization globalization = Globalization::kLineSearch;
   int num_variables = -1;
   int num_constraints = -1;
   int jacobian_nonzeros = -1;
@@ -146,6 +172,7 @@ class GaussNewtonSolver {
  private:
   GaussNewtonOptions options_;
   std::unique_ptr<MinNormLinearSolver> linear_solver_;
+  double radius_ = 0.0;  // dogleg trust radius of the current solve
 };
 
 // One-shot form of GaussNewtonSolver::Solve.

@@ -47,6 +47,9 @@ struct LinearSolverOptions {
   bool equilibrate_rows = true;
   // UMFPACK only: force UMFPACK_STRATEGY_SYMMETRIC (false = UMFPACK_STRATEGY_AUTO).
   bool umfpack_symmetric_strategy = false;
+  // SPQR only: the step from R alone, DX = -J^T E R^-1 R^-T E^T F plus one step of iterative
+  // refinement (corrected semi-normal equations), instead of applying Q (DX = -Q R^-T E^T F).
+  bool spqr_semi_normal = false;
   // Returns false and names the field and value in *message when a field is out of range.
   bool Validate(std::string* message) const;
 };

@@ -142,7 +142,16 @@ PeerResult SolveWithCeres(const NonlinearSystem& system, const Eigen::VectorXd& 
 
   ceres::Solver::Options sopts;
   sopts.minimizer_type = ceres::TRUST_REGION;
-  sopts.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  if (!ceres::StringToTrustRegionStrategyType(options.strategy,
+                                              &sopts.trust_region_strategy_type)) {
+    result.message = "unknown Ceres trust-region strategy '" + options.strategy + "'";
+    return result;
+  }
+  if (options.identity_metric) {
+    sopts.min_lm_diagonal = 1.0;
+    sopts.max_lm_diagonal = 1.0;
+    sopts.jacobi_scaling = false;
+  }
   if (!ceres::StringToLinearSolverType(options.linear_solver, &sopts.linear_solver_type)) {
     result.message = "unknown Ceres linear solver '" + options.linear_solver + "'";
     return result;
@@ -157,17 +166,28 @@ PeerResult SolveWithCeres(const NonlinearSystem& system, const Eigen::VectorXd& 
   sopts.logging_type = ceres::SILENT;
   sopts.num_threads = 1;
   sopts.update_state_every_iteration = true;
-  // Ceres 2.1 has no residual-norm stop; a callback ends the solve when max|F| is small.
+  // Ceres 2.1 has no residual-norm stop; a callback ends the solve when max|F| is small at
+  // the accepted point. The cache may hold a rejected trial point, so the test is on the
+  // iterate itself (x is current: update_state_every_iteration), and only for a successful
+  // step whose cost allows it (max|F| <= tol needs ||F||^2 <= m tol^2).
   struct ResidualStop : ceres::IterationCallback {
-    const SystemCache* cache;
+    const NonlinearSystem* system;
+    const Eigen::VectorXd* x;
     double tol;
-    ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
-      return cache->residual().lpNorm<Eigen::Infinity>() <= tol
+    int m;
+    Eigen::VectorXd f;
+    ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+      if (!(it.iteration == 0 || it.step_is_successful)) return ceres::SOLVER_CONTINUE;
+      if (!(2.0 * it.cost <= m * tol * tol)) return ceres::SOLVER_CONTINUE;
+      f.resize(m);
+      return system->EvaluateResidual(*x, &f) && f.lpNorm<Eigen::Infinity>() <= tol
                  ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
                  : ceres::SOLVER_CONTINUE;
     }
   } stop;
-  stop.cache = cache.get();
+  stop.system = &system;
+  stop.x = &x;
+  stop.m = m;
   stop.tol = options.constraint_tolerance;
   sopts.callbacks.push_back(&stop);
 

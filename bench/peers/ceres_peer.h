@@ -17,6 +17,11 @@ struct CeresPeerOptions {
   double constraint_tolerance = 1e-10;                   // success when max|F| <= this
   int max_iterations = 200;                              // Ceres max_num_iterations
   double max_solver_time_s = 1e6;                        // Ceres max_solver_time_in_seconds [s]
+  std::string strategy = "LEVENBERG_MARQUARDT";          // or "DOGLEG" (trust_region_strategy_type)
+  // true: the trust-region metric D = I (min_lm_diagonal = max_lm_diagonal = 1 and no Jacobi
+  // column scaling), what an expert sets for these wide systems; false: Ceres' defaults,
+  // D = sqrt(diag(J^T J)) clamped to [1e-6, 1e32] with Jacobi scaling.
+  bool identity_metric = false;
 };
 
 PeerResult SolveWithCeres(const NonlinearSystem& system, const Eigen::VectorXd& x0,

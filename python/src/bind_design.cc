@@ -110,6 +110,10 @@ py::dict StepDict(const TransferStepRecord& s) {
   d["max_constraint"] = s.max_constraint;
   d["segments"] = s.segments;
   d["wall_s"] = s.wall_s;
+  d["jacobian_s"] = s.jacobian_s;
+  d["factorization_s"] = s.factorization_s;
+  d["solve_s"] = s.solve_s;
+  d["line_search_s"] = s.line_search_s;
   return d;
 }
 
@@ -134,6 +138,13 @@ TransferOptions TransferOptionsFrom(Kwargs& k, const Mission* mission) {
   k.Set("stop_after_perigee", &o.stop_after_perigee);
   k.Set("max_step_halvings", &o.max_step_halvings);
   k.Set("max_iterations", &o.solver.max_iterations);
+  k.Set("fast_step_iterations", &o.fast_step_iterations);
+  k.Set("slow_step_iterations", &o.slow_step_iterations);
+  std::string globalization = ToString(o.solver.globalization);
+  k.Set("globalization", &globalization);
+  if (!FromString(globalization, &o.solver.globalization))
+    throw py::value_error("globalization: value '" + globalization +
+                          "' is not 'line-search' or 'dogleg'");
   return o;
 }
 
@@ -473,7 +484,9 @@ void BindDesign(py::module_& m) {
         "arrival phase (K mod 40)/40, window K div 40) or for arrival_phase in [0, 1) and\n"
         "window 0..3, then the rate, GEO, perigee and HEO stages. Keyword options are the\n"
         "TransferOptions fields (rate_limit, max_rotation_rate_deg_per_day, perigee_altitude_km,\n"
-        "inclination_deg, argp_deg, min_earth_altitude_km, min_moon_altitude_km, *_steps, ...).\n"
+        "inclination_deg, argp_deg, min_earth_altitude_km, min_moon_altitude_km, *_steps,\n"
+        "max_iterations, globalization = 'line-search' (Eq. 55) or 'dogleg', fast/slow_step_\n"
+        "iterations, ...). Each step dict has the solve's time split (jacobian_s, ...) [s].\n"
         "progress(step: dict) is called after every continuation step; returning False stops\n"
         "the design. Ctrl-C stops it and raises KeyboardInterrupt. A design that fails is a\n"
         "result: dict with stage (last completed), reason, the solutions of the stages reached\n"

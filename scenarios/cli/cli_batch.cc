@@ -2,6 +2,7 @@
 // spacecraft 2 for every verified HEO-feasible transfer. One JSON record per guess is
 // appended to DIR/results.jsonl as it finishes; --resume skips the guesses already recorded.
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -14,6 +15,7 @@
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
 #include "sailtraj/scenarios/design/batch_runner.h"
+#include "sailtraj/scenarios/design/design_record.h"
 #include "sailtraj/scenarios/design/elements_json.h"
 #include "sailtraj/scenarios/design/spacecraft2.h"
 #include "sailtraj/scenarios/design/transfer_pipeline.h"
@@ -103,9 +105,11 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
       "transfer design process, verified by re-propagation, then spacecraft 2 for every "
       "verified HEO-feasible transfer. Writes DIR/results.jsonl (one JSON record per guess: id, "
       "arrival_phase, window, stage, reason, transfer_days, apogee_km, departure, "
-      "max_constraint, iterations per stage, wall_s, solution file names, perigee_verified, "
-      "heo_verified; for "
-      "spacecraft 2 pair_reason, sc2_verified, sc2_transfer_days, sc2_departure, "
+      "max_constraint, iterations per stage, wall_s, time_s (guess, jacobian, factorization, "
+      "linear_solve, line_search, refine, trim, altitude_check, converged_solves, failed_solves, "
+      "verify, pair, design [s]), stage_s (solve time per stage [s]), solution file names, "
+      "perigee_verified, heo_verified; for spacecraft 2 pair_reason, sc2_verified, "
+      "sc2_transfer_days, sc2_departure, "
       "sc2_apogee_km), the solutions "
       "DIR/guess_K_<stage>.json, and prints the counts per stage next to the paper's 36/24/8. "
       "Progress on stderr: one line per guess with the stage it reached and its transfer time "
@@ -165,15 +169,60 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
                             {"cutoff_distance_km", r.cutoff_distance_km}};
       std::map<std::string, int> iterations;
       for (const auto& s : r.steps) iterations[s.stage] += s.iterations;
-      std::string stage = ToString(r.stage);
-      auto save = [&](const std::optional<Solution>& s, const std::string& name) {
-        if (!s) return;
-        const std::string file = "guess_" + std::to_string(id) + "_" + name + ".json";
-        WriteSolution(*s, root / file);
-        rec[name + "_solution"] = file;
+      // Where the time went [s] (bench/study_throughput.py sums these over a study).
+      std::map<std::string, double> times = {{"guess", r.timings.guess_s},
+                                             {"refine", r.timings.refine_s},
+                                             {"trim", r.timings.trim_s},
+                                             {"altitude_check", r.timings.altitude_check_s},
+                                             {"design", r.wall_s}};
+      std::map<std::string, double> stage_s;
+      auto add_solves = [&](const std::vector<TransferStepRecord>& steps) {
+        double wall = 0;
+        for (const auto& s : steps) {
+          if (s.stage == "trim") continue;
+          times["jacobian"] += s.jacobian_s;
+          times["factorization"] += s.factorization_s;
+          times["linear_solve"] += s.solve_s;
+          times["line_search"] += s.line_search_s;
+          times[s.converged ? "converged_solves" : "failed_solves"] += s.wall_s;
+          stage_s[s.stage] += s.wall_s;
+          wall += s.wall_s;
+        }
+        return wall;
       };
-      save(r.perigee, "perigee");
-      save(r.heo, "heo");
+      add_solves(r.steps);
+      const auto verify_t0 = std::chrono::steady_clock::now();
+      auto verify_elapsed = [&]() {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - verify_t0).count();
+      };
+      std::string stage = ToString(r.stage);
+      // Every file carries its design block (docs/solution-format.md), so `verify FILE`,
+      // `pair FILE` and `mass --sol FILE` take their defaults from it as for `transfer`.
+      Mission used = m;
+      used.transfer = topt;
+      const std::string orbit_file = sso->empty() ? m.target_orbit_file : *sso;
+      auto file_of = [&](const std::string& name) {
+        return "guess_" + std::to_string(id) + "_" + name + ".json";
+      };
+      auto save = [&](const std::optional<Solution>& s, const std::string& name,
+                      const DesignRecord& d) {
+        if (!s) return;
+        Solution written = *s;
+        written.design = DesignRecordToJson(d);
+        WriteSolution(written, root / file_of(name));
+        rec[name + "_solution"] = file_of(name);
+      };
+      auto sc1_record = [&](const std::optional<Solution>& s, const std::string& name) {
+        DesignRecord d = MakeTransferRecord(r, used, name, id, orbit_file);
+        if (s) {  // this stage's departure and time, not the last stage's
+          d.departure = DepartureElements(*s, topt.earth_gm_km3_s2);
+          d.transfer_days = TransferDays(*s);
+        }
+        d.partial = name == ToString(r.stage) && r.stage != TransferStage::kHeo;
+        return d;
+      };
+      save(r.perigee, "perigee", sc1_record(r.perigee, "perigee"));
+      save(r.heo, "heo", sc1_record(r.heo, "heo"));
       if (const Solution* best = r.best()) {
         rec["transfer_days"] = r.transfer_days;
         rec["apogee_km"] = r.apogee_altitude_km;
@@ -201,7 +250,9 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
           rec["reason"] = "HEO solution failed verification";
         }
       }
+      times["verify"] = verify_elapsed();
       if (stage == "heo" && !*no_pair) {
+        const auto pair_t0 = std::chrono::steady_clock::now();
         PairOptions popt = m.PairOptionsOf();
         popt.transfer = topt;
         const PairResult p = DesignPair(target, *r.heo, popt);
@@ -212,16 +263,40 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
           v2.target_time_offset = 0.5 * target.period;
           const VerificationReport v = VerifyTransfer(p.solution, target, v2);
           rec["sc2_verified"] = v.passed();
-          const std::optional<Solution> sc2 = p.solution;
-          save(sc2, "sc2");
+          DesignRecord d;
+          d.command = "pair";
+          d.stage = "pair";
+          d.reason = p.reason;
+          d.guess = id;
+          d.arrival_phase = phase;
+          d.window = window;
+          d.window_tu = topt.WindowTu(window);
+          d.target_orbit_file = orbit_file;
+          d.target_time_offset = v2.target_time_offset;
+          d.sc1_solution = file_of("heo");
+          d.departure = p.sc2_departure;
+          d.transfer_days = p.transfer_days;
+          for (const TransferStepRecord& st : p.steps) d.iterations += st.iterations;
+          d.wall_s = p.wall_s;
+          used.pair = popt;
+          d.mission = used;
+          save(std::optional<Solution>(p.solution), "sc2", d);
           rec["sc2_transfer_days"] = p.transfer_days;
           rec["sc2_departure"] = ElementsToJson(p.sc2_departure);
           rec["sc2_apogee_km"] = p.sc2_departure.ApogeeRadiusKm() - kEarthRadiusKm;
           if (v.passed()) stage = "pair";
         }
+        // "pair": spacecraft 2's time outside its solves (guess, refinement, verification);
+        // its solves are in the solver components and under stage_s "pair".
+        const double pair_solves = add_solves(p.steps);
+        times["pair"] =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - pair_t0).count() -
+            pair_solves;
       }
       rec["stage"] = stage;
       rec["iterations"] = iterations;
+      rec["time_s"] = times;
+      rec["stage_s"] = stage_s;
       {
         const std::string line = GuessOutcome(r, rec, topt);
         std::lock_guard<std::mutex> lock(log_mu);

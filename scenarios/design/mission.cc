@@ -223,6 +223,8 @@ Mission MissionFromJson(const std::string& text, const std::string& source,
     f->Integer("perigee_steps", &t.perigee_steps, 1, 1000);
     f->Integer("heo_steps", &t.heo_steps, 1, 1000);
     f->Integer("max_step_halvings", &t.max_step_halvings, 0, 50);
+    f->Integer("fast_step_iterations", &t.fast_step_iterations, 0, 100000);
+    f->Integer("slow_step_iterations", &t.slow_step_iterations, 0, 100000);
     f->Integer("phi20_candidates", &t.phi20_candidates, 1, 100);
     f->Integer("max_segments", &t.max_segments, 10, 100000);
     f->Bool("refine_mesh", &t.refine_mesh);
@@ -251,6 +253,9 @@ Mission MissionFromJson(const std::string& text, const std::string& source,
     std::string ls = ToString(t.solver.linear_solver_type);
     f->Choice("linear_solver", &ls, {"spqr", "cholmod", "umfpack", "dense"});
     FromString(ls, &t.solver.linear_solver_type);
+    std::string gl = ToString(t.solver.globalization);
+    f->Choice("globalization", &gl, {"line-search", "dogleg"});
+    FromString(gl, &t.solver.globalization);
     f->Done();
   }
   top.Choice("earth_gm", &m.earth_gm, {"cr3bp", "standard"});
@@ -310,6 +315,8 @@ std::string MissionToJson(const Mission& m) {
                        {"perigee_steps", t.perigee_steps},
                        {"heo_steps", t.heo_steps},
                        {"max_step_halvings", t.max_step_halvings},
+                       {"fast_step_iterations", t.fast_step_iterations},
+                       {"slow_step_iterations", t.slow_step_iterations},
                        {"phi20_candidates", t.phi20_candidates},
                        {"max_segments", t.max_segments},
                        {"refine_mesh", t.refine_mesh}};
@@ -319,7 +326,8 @@ std::string MissionToJson(const Mission& m) {
   j["guess_grid"] = {{"arrival_phases", t.arrival_phases}, {"windows_pi", windows}};
   j["solver"] = {{"max_iterations", t.solver.max_iterations},
                  {"constraint_tolerance", t.solver.constraint_tolerance},
-                 {"linear_solver", ToString(t.solver.linear_solver_type)}};
+                 {"linear_solver", ToString(t.solver.linear_solver_type)},
+                 {"globalization", ToString(t.solver.globalization)}};
   j["earth_gm"] = m.earth_gm;
   j["spacecraft2"] = {{"departure", ToString(m.pair.departure)},
                       {"turn_nodes", m.pair.turn_nodes},

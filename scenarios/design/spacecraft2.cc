@@ -7,6 +7,7 @@
 
 #include "sailtraj/lib/frames.h"
 #include "sailtraj/mesh/point_constraints.h"
+#include "sailtraj/scenarios/design/continuation_step.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 
 namespace sailtraj {
@@ -166,28 +167,32 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
     return SolveTransferStep(o.solver, *tr, &X, "pair", step, fraction, &result.steps, progress);
   };
   GaussNewtonSummary s;
-  double done = 0.0, step = 1.0 / options.departure_steps;
-  int k = 0, halvings = 0;
+  // The step grows back after successes, as in spacecraft 1's stages (before D63 it only
+  // halved: one hard step early left 200 steps of 1/640 for the rest of the way).
+  ContinuationStep control(1.0 / options.departure_steps, o.max_step_halvings,
+                           o.fast_step_iterations, o.slow_step_iterations);
+  double done = 0.0;
+  int k = 0;
   std::unique_ptr<Transcription> saved_tr = std::make_unique<Transcription>(*tr);
   Eigen::VectorXd saved_X = X;
   while (done < 1.0) {
-    const double next = done + step >= 1.0 - 1e-12 ? 1.0 : done + step;
+    const double next = control.Next(done, 1.0);
     set_departure(next);
     s = solve(++k, next);
     if (!s.converged()) {
       if (s.termination == GaussNewtonTermination::kAborted)
         return finish("pair: stopped by the caller at step " + std::to_string(k));
-      if (++halvings > o.max_step_halvings)
+      if (!control.OnFailure())
         return finish("pair: departure continuation step " + std::to_string(k) +
                       " did not converge: " + ToString(s.termination) +
                       ", max|F| = " + std::to_string(s.final_max_abs_residual) + " (after " +
-                      std::to_string(halvings - 1) + " step halvings)");
+                      std::to_string(control.halvings() - 1) + " step halvings)");
       tr = std::make_unique<Transcription>(*saved_tr);
       X = saved_X;
-      step *= 0.5;
       continue;
     }
     done = next;
+    control.OnSuccess(s.num_iterations);
     saved_tr = std::make_unique<Transcription>(*tr);
     saved_X = X;
     // As in spacecraft 1's stages, the next step starts on a mesh equidistributed for this

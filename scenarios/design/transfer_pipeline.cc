@@ -11,6 +11,7 @@
 #include "sailtraj/mesh/mesh_refiner.h"
 #include "sailtraj/mesh/point_constraints.h"
 #include "sailtraj/mesh/trajectory_guess.h"
+#include "sailtraj/scenarios/design/continuation_step.h"
 #include "sailtraj/scenarios/design/verify.h"
 
 namespace sailtraj {
@@ -119,6 +120,10 @@ std::string TransferOptions::Validate() const {
   if (heo_steps < 1) return bad("heo_steps", heo_steps);
   if (phi20_candidates < 1) return bad("phi20_candidates", phi20_candidates);
   if (max_step_halvings < 0) return bad("max_step_halvings", max_step_halvings);
+  if (fast_step_iterations < 0) return bad("fast_step_iterations", fast_step_iterations);
+  if (slow_step_iterations < 0 ||
+      (slow_step_iterations > 0 && slow_step_iterations <= fast_step_iterations))
+    return bad("slow_step_iterations", slow_step_iterations);
   if (!(altitude_backoff_margin_km >= 0))
     return bad("altitude_backoff_margin_km", altitude_backoff_margin_km);
   if (altitude_backoff_rounds < 0) return bad("altitude_backoff_rounds", altitude_backoff_rounds);
@@ -168,6 +173,10 @@ GaussNewtonSummary SolveTransferStep(const GaussNewtonOptions& options,
   rec.max_constraint = s.final_max_abs_residual;
   for (int p = 0; p < transcription.NumPhases(); ++p) rec.segments += transcription.NumSegments(p);
   rec.wall_s = Seconds(t0);
+  rec.jacobian_s = s.time_jacobian;
+  rec.factorization_s = s.time_normal_matrix + s.time_symbolic + s.time_numeric;
+  rec.solve_s = s.time_solve;
+  rec.line_search_s = s.time_line_search;
   records->push_back(rec);
   if (progress) progress(rec);
   return s;
@@ -187,7 +196,8 @@ RefinedMesh RefineSameSize(const Transcription& transcription, const Eigen::Vect
 bool BackOffAltitudes(const OrbitTable& sso, const TransferOptions& o, double target_time_offset,
                       double phi20_deg, Transcription* tr, Eigen::VectorXd* X,
                       GaussNewtonSummary* summary, const std::string& stage, int* step,
-                      std::vector<TransferStepRecord>* records, const TransferProgress& progress) {
+                      std::vector<TransferStepRecord>* records, const TransferProgress& progress,
+                      double* check_s) {
   VerifyOptions vo;
   vo.rate_limit = false;  // only the altitudes are used
   vo.min_earth_altitude_km = o.min_earth_altitude_km;
@@ -198,7 +208,9 @@ bool BackOffAltitudes(const OrbitTable& sso, const TransferOptions& o, double ta
   const double tol = vo.altitude_tolerance_km;
   double earth_km = o.min_earth_altitude_km, moon_km = o.min_moon_altitude_km;
   for (int round = 0; round < o.altitude_backoff_rounds; ++round) {
+    const auto t_check = Clock::now();
     const VerificationReport v = VerifyTransfer(MakeSolution(*tr, *X, phi20_deg), sso, vo);
+    if (check_s != nullptr) *check_s += Seconds(t_check);
     const double earth_dip = o.min_earth_altitude_km - v.min_earth_altitude_km;
     const double moon_dip = o.min_moon_altitude_km - v.min_moon_altitude_km;
     if (!(earth_dip > tol || moon_dip > tol)) return true;
@@ -323,7 +335,9 @@ class Designer {
   }
 
   bool BuildGuess(double arrival_phase, int window) {
+    const auto t0 = Clock::now();
     TransferGuess g = BuildTransferGuess(sso_, arrival_phase, window, o_);
+    r_.timings.guess_s += Seconds(t0);
     if (!g.ok()) return Fail(g.error);
     r_.cutoff_distance_km = g.cutoff_distance_km;
     pb_.spec = std::move(g.spec);
@@ -337,6 +351,12 @@ class Designer {
   // Equidistributes the error over the same number of segments (paper Sec. 6, 7.2): the
   // refined transcription keeps the blocks and the shared point constraints.
   bool Refine() {
+    const auto t0 = Clock::now();
+    struct Timer {
+      Clock::time_point t0;
+      double* into;
+      ~Timer() { *into += Seconds(t0); }
+    } timer{t0, &r_.timings.refine_s};
     try {
       RefinedMesh rm = RefineSameSize(*pb_.tr, pb_.X, o_.max_segments);
       pb_.tr = std::move(rm.transcription);
@@ -360,30 +380,26 @@ class Designer {
                 const std::function<void(double)>& set_target, bool trim, GaussNewtonSummary* s,
                 const std::function<double(double)>& shown = {}) {
     auto recorded = [&](double v) { return shown ? shown(v) : v; };
-    const double nominal = (to - from) / nsteps;
-    double step = nominal, done = from;
-    int k = 0, halvings = 0, streak = 0;
+    ContinuationStep control((to - from) / nsteps, o_.max_step_halvings, o_.fast_step_iterations,
+                             o_.slow_step_iterations);
+    double done = from;
+    int k = 0;
     Problem saved = pb_.Copy();
     while (done != to) {
-      const double next = std::abs(to - done) <= std::abs(step) * (1 + 1e-12) ? to : done + step;
+      const double next = control.Next(done, to);
       set_target(next);
       if (!Solve(stage, ++k, recorded(next), s)) {
         if (s->termination == GaussNewtonTermination::kAborted)
           return Fail(stage + ": stopped by the caller at step " + std::to_string(k));
-        if (++halvings > o_.max_step_halvings)
+        if (!control.OnFailure())
           return Fail(StepFailure(stage, k, nsteps, *s) + " (after " +
-                      std::to_string(halvings - 1) + " step halvings)");
+                      std::to_string(control.halvings() - 1) + " step halvings)");
         pb_ = saved.Copy();
-        step *= 0.5;
-        streak = 0;
         continue;
       }
       done = next;
       saved = pb_.Copy();
-      if (++streak >= 2 && std::abs(step) < std::abs(nominal)) {
-        step *= 2;
-        streak = 0;
-      }
+      control.OnSuccess(s->num_iterations);
       if (trim && !TrimToGeo(k)) return false;
       if (o_.refine_mesh && !Refine()) return false;
     }
@@ -393,7 +409,8 @@ class Designer {
     for (int round = 0; round < 3; ++round) {
       if (!Solve(stage, k, recorded(to), s)) return Fail(StepFailure(stage, k, nsteps, *s));
       if (!trim || (DepartureMissKm() <= o_.trim_tolerance_km && DepartureOutbound())) return true;
-      if (!TrimToGeo(k)) return false;
+      // This solve is the stage's last: the trim keeps the refined spacing (D62).
+      if (!TrimToGeo(k, /*keep_spacing=*/true)) return false;
     }
     return Fail(stage + ": the departure does not stay at GEO altitude after trimming");
   }
@@ -512,7 +529,13 @@ class Designer {
   // 3,000 km minimum altitude would block the perigee reduction). Outbound above GEO: the
   // crossing is in the past; otherwise it is ahead, possibly beyond the perigee. Phase 0 is
   // rebuilt on the new interval from the ballistic arc; phase 1 keeps its values.
-  bool TrimToGeo(int step) {
+  bool TrimToGeo(int step, bool keep_spacing = false) {
+    const auto t0 = Clock::now();
+    const bool ok = TrimToGeoTimed(step, keep_spacing);
+    r_.timings.trim_s += Seconds(t0);
+    return ok;
+  }
+  bool TrimToGeoTimed(int step, bool keep_spacing) {
     const SailModel& m = pb_.spec.model;
     const State6d x0 = DepartureState();
     const double t0 = DepartureTime();
@@ -542,9 +565,17 @@ class Designer {
       return fwd_state(t);
     };
     auto control = [&](double t) -> Vec3d { return old.InterpolateControl(X_old, 1, t); };
+    // Phase 0 on equal segments (the paper's continuation path; a refinement follows), or,
+    // for the stage's last solve, the old nodes mapped affinely onto [t_new, t_deploy]: the
+    // shift is a small part of the phase, so the refined spacing carries over. Equal
+    // segments there left up to 2e-7 DU of collocation error in the first segment (D62).
     const int n0 = old.NumNodes(0);
+    const std::vector<double>& t_old = old.spec().phases[0].t;
     std::vector<double> t_ball(n0);
-    for (int i = 0; i < n0; ++i) t_ball[i] = t_new + (t_deploy - t_new) * i / (n0 - 1);
+    for (int i = 0; i < n0; ++i)
+      t_ball[i] = keep_spacing ? t_new + (t_deploy - t_new) * (t_old[i] - t0) / (t_deploy - t0)
+                               : t_new + (t_deploy - t_new) * i / (n0 - 1);
+    t_ball.front() = t_new;
     t_ball.back() = t_deploy;
     pb_.spec.phases[0].t = t_ball;
     pb_.Rebuild();
@@ -669,7 +700,7 @@ class Designer {
   void BackOff(double phi20, GaussNewtonSummary* s) {
     int k = 0;
     BackOffAltitudes(sso_, o_, 0.0, phi20 * kRadToDeg, pb_.tr.get(), &pb_.X, s, "altitude", &k,
-                     &r_.steps, progress_);
+                     &r_.steps, progress_, &r_.timings.altitude_check_s);
     pb_.spec = pb_.tr->spec();
   }
 

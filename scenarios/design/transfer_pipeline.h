@@ -55,6 +55,11 @@ struct TransferOptions {
   int max_segments = 1500;          // refinement never exceeds this per phase
   bool stop_after_perigee = false;  // skip the HEO stage
   int max_step_halvings = 6;        // failed continuation steps retried per stage
+  // Step-length control of the continuation (0: off, the paper's fixed schedule with
+  // halving on failure). A step converged in at most fast_step_iterations doubles the next
+  // one (beyond the nominal step); one that took more than slow_step_iterations halves it.
+  int fast_step_iterations = 0;
+  int slow_step_iterations = 0;
   // The altitude bounds hold at the nodes only. When the re-propagated arcs of a converged
   // stage dip below a bound by more than `verify`'s 1 km tolerance (a close flyby between
   // nodes), that body's node bound is raised by the dip plus this margin [km] and the stage
@@ -107,6 +112,17 @@ struct TransferStepRecord {
   double max_constraint = 0;  // max|F| at the end of the solve
   int segments = 0;           // total segments of the mesh solved on
   double wall_s = 0;
+  // The solve's time split (GaussNewtonSummary) [s]: Jacobian evaluations; J J^T (or J^T)
+  // values, symbolic analysis and numeric factorization; triangular solves and the step
+  // check; line search or trust-region trials.
+  double jacobian_s = 0, factorization_s = 0, solve_s = 0, line_search_s = 0;
+};
+
+// Where a design's wall time went [s], besides its solves (TransferStepRecord): the initial
+// guess (backward LOSL arc and the collocation problem), mesh refinement, the trims to GEO
+// and the re-propagations of the altitude back-off.
+struct TransferTimings {
+  double guess_s = 0, refine_s = 0, trim_s = 0, altitude_check_s = 0;
 };
 
 // Transfer time [days] and departure elements (first node of the first phase; ECI with the
@@ -122,6 +138,7 @@ struct TransferResult {
   int window = 0;                              // 0..3 -> maximum transfer time (3 + window) pi
   double cutoff_distance_km = 0;
   std::vector<TransferStepRecord> steps;
+  TransferTimings timings;
   std::optional<Solution> geo, perigee, heo;  // converged solution of each stage reached
   // Departure of the last solution reached (ECI osculating elements, CR3BP Earth GM).
   KeplerElements departure;
@@ -169,11 +186,12 @@ TransferGuess BuildTransferGuess(const OrbitTable& sso, double arrival_phase, in
 // arcs re-propagated as `verify` does (target orbit sampled at t_f + target_time_offset), the
 // node bounds raised and the problem re-solved while they dip. *X and *summary change only on a
 // converged re-solve. False when a re-solve did not converge.
+// `check_s` (may be null) accumulates the time of the re-propagations [s].
 bool BackOffAltitudes(const OrbitTable& sso, const TransferOptions& options,
                       double target_time_offset, double phi20_deg, Transcription* transcription,
                       Eigen::VectorXd* X, GaussNewtonSummary* summary, const std::string& stage,
                       int* step, std::vector<TransferStepRecord>* records,
-                      const TransferProgress& progress);
+                      const TransferProgress& progress, double* check_s = nullptr);
 
 // Runs the design process for the guess (arrival_phase, window). Never throws for numerical
 // failure (the result says where it stopped); throws std::invalid_argument on invalid options.

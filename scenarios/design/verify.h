@@ -15,10 +15,10 @@ namespace sailtraj {
 
 struct VerifyOptions {
   double rtol = 1e-12;  // re-propagation relative (and absolute) tolerance
-  // Max |x_prop - x_next| per component at the end of every segment [DU, DU/TU]. The mesh is
-  // refined to a local error of 1e-12 (mesh_refiner.h) and solved to ~1e-12, so a converged
-  // solution sits far below; 1e-6 (384 m, 0.88 mm/s) still flags any real defect.
-  double propagation_tolerance = 1e-6;
+  // Max |x_prop - x_next| per component at the end of every segment [DU, DU/TU]: 1e-8 DU
+  // (3.8 m, 8.8 um/s). The design's solutions, every stage's, sit at 1e-12..1e-10 (D62; the
+  // perigee-stage files reached 2e-7 before the trim kept the refined mesh).
+  double propagation_tolerance = 1e-8;
   double min_earth_altitude_km = kMinEarthAltitudeKm;  // Eq. 43 bound [km]
   double min_moon_altitude_km = kMinMoonAltitudeKm;    // Eq. 44 bound [km]
   // The path constraints hold only at the nodes; between them the dense arc may dip this far

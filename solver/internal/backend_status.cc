@@ -86,4 +86,9 @@ LinearSolverStatus CheckReciprocalCondition(double rcond, double min_rcond, cons
   return Fail(LinearSolverStatus::kSingular, what, text.str(), message);
 }
 
+LinearSolverStatus NullResultStatus(int status, const char* what, std::string* message) {
+  const LinearSolverStatus translated = TranslateCholmodStatus(status, what, message);
+  return translated == LinearSolverStatus::kSuccess ? LinearSolverStatus::kFailure : translated;
+}
+
 }  // namespace sailtraj

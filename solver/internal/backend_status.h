@@ -17,6 +17,9 @@ LinearSolverStatus TranslateUmfpackStatus(int status, const char* what, std::str
 LinearSolverStatus TranslateCholmodStatus(int status, const char* what, std::string* message);
 LinearSolverStatus TranslateEigenStatus(Eigen::ComputationInfo info, const char* what,
                                         std::string* message);
+// A CHOLMOD or SuiteSparseQR call that returned no result: its translated status, or
+// kFailure when the status says success.
+LinearSolverStatus NullResultStatus(int status, const char* what, std::string* message);
 // kSingular when rcond is below the threshold or not a number, else kSuccess.
 LinearSolverStatus CheckReciprocalCondition(double rcond, double min_rcond, const char* what,
                                             std::string* message);

@@ -1,6 +1,7 @@
 #include "sailtraj/solver/internal/cholmod_normal_solver.h"
 
 #include "sailtraj/solver/internal/backend_status.h"
+#include "sailtraj/solver/internal/cholmod_dense_view.h"
 #include "sailtraj/solver/internal/suitesparse_memory.h"
 
 namespace sailtraj {
@@ -74,14 +75,7 @@ LinearSolverStatus CholmodNormalSolver::DoFactorize(std::string* message) {
 LinearSolverStatus CholmodNormalSolver::DoSolve(const Eigen::VectorXd& f, Eigen::VectorXd* dx,
                                                 std::string* message) {
   rhs_ = f;
-  cholmod_dense b{};
-  b.nrow = f.size();
-  b.ncol = 1;
-  b.nzmax = f.size();
-  b.d = f.size();
-  b.x = rhs_.data();
-  b.xtype = CHOLMOD_REAL;
-  b.dtype = CHOLMOD_DOUBLE;
+  cholmod_dense b = DenseColumnView(&rhs_);
   const int ok = cholmod_solve2(CHOLMOD_A, factor_, &b, nullptr, &solution_, nullptr, &work_y_,
                                 &work_e_, &common_);
   if (!ok || solution_ == nullptr) {

@@ -1,6 +1,7 @@
 #include "sailtraj/solver/internal/spqr_min_norm_solver.h"
 
 #include "sailtraj/solver/internal/backend_status.h"
+#include "sailtraj/solver/internal/cholmod_dense_view.h"
 #include "sailtraj/solver/internal/suitesparse_memory.h"
 
 namespace sailtraj {
@@ -44,11 +45,8 @@ LinearSolverStatus SpqrMinNormSolver::DoAnalyze(std::string* message) {
   // allow_tol = 1: the numeric factorization detects rank with SPQR's default
   // tolerance.
   factorization_ = SuiteSparseQR_symbolic<double>(SPQR_ORDERING_DEFAULT, 1, &at, &common_);
-  if (factorization_ == nullptr) {
-    const LinearSolverStatus status =
-        TranslateCholmodStatus(common_.status, "SuiteSparseQR_symbolic", message);
-    return status == LinearSolverStatus::kSuccess ? LinearSolverStatus::kFailure : status;
-  }
+  if (factorization_ == nullptr)
+    return NullResultStatus(common_.status, "SuiteSparseQR_symbolic", message);
   return LinearSolverStatus::kSuccess;
 }
 
@@ -77,32 +75,47 @@ LinearSolverStatus SpqrMinNormSolver::DoFactorize(std::string* message) {
   return LinearSolverStatus::kSuccess;
 }
 
+LinearSolverStatus SpqrMinNormSolver::SolveNormal(const Eigen::VectorXd& b, Eigen::VectorXd* y,
+                                                  std::string* message) {
+  // J J^T = E R^T R E^T: R^T w = E^T b, then R E^T y = w.
+  rhs_ = b;
+  cholmod_dense in = DenseColumnView(&rhs_);
+  cholmod_dense* w =
+      SuiteSparseQR_solve<double>(SPQR_RTX_EQUALS_ETB, factorization_, &in, &common_);
+  if (w == nullptr) return NullResultStatus(common_.status, "SuiteSparseQR_solve", message);
+  cholmod_dense* out = SuiteSparseQR_solve<double>(SPQR_RETX_EQUALS_B, factorization_, w, &common_);
+  cholmod_l_free_dense(&w, &common_);
+  if (out == nullptr) return NullResultStatus(common_.status, "SuiteSparseQR_solve", message);
+  *y = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(out->x), row_order_.rows);
+  cholmod_l_free_dense(&out, &common_);
+  return LinearSolverStatus::kSuccess;
+}
+
 LinearSolverStatus SpqrMinNormSolver::DoSolve(const Eigen::VectorXd& f, Eigen::VectorXd* dx,
                                               std::string* message) {
+  if (options_.spqr_semi_normal) {
+    // dx = -J^T (J J^T)^-1 f, then once more on the residual f + J dx (the semi-normal
+    // equations lose cond(J)^2 eps; one refinement step brings back QR's accuracy).
+    Eigen::VectorXd y, correction;
+    LinearSolverStatus status = SolveNormal(f, &y, message);
+    if (status != LinearSolverStatus::kSuccess) return status;
+    ApplyMinusTranspose(y, dx);
+    const Eigen::VectorXd r = f + jacobian_ * *dx;
+    status = SolveNormal(r, &y, message);
+    if (status != LinearSolverStatus::kSuccess) return status;
+    ApplyMinusTranspose(y, &correction);
+    *dx += correction;
+    return LinearSolverStatus::kSuccess;
+  }
   rhs_ = -f;  // J dx = -f
-  cholmod_dense b{};
-  b.nrow = f.size();
-  b.ncol = 1;
-  b.nzmax = f.size();
-  b.d = f.size();
-  b.x = rhs_.data();
-  b.xtype = CHOLMOD_REAL;
-  b.dtype = CHOLMOD_DOUBLE;
+  cholmod_dense b = DenseColumnView(&rhs_);
   // J x = b with J^T E = Q R:  R^T (Q^T x) = E^T b, then x = Q [z; 0] (minimum
   // norm).
   cholmod_dense* z = SuiteSparseQR_solve<double>(SPQR_RTX_EQUALS_ETB, factorization_, &b, &common_);
-  if (z == nullptr) {
-    const LinearSolverStatus status =
-        TranslateCholmodStatus(common_.status, "SuiteSparseQR_solve", message);
-    return status == LinearSolverStatus::kSuccess ? LinearSolverStatus::kFailure : status;
-  }
+  if (z == nullptr) return NullResultStatus(common_.status, "SuiteSparseQR_solve", message);
   cholmod_dense* x = SuiteSparseQR_qmult<double>(SPQR_QX, factorization_, z, &common_);
   cholmod_l_free_dense(&z, &common_);
-  if (x == nullptr) {
-    const LinearSolverStatus status =
-        TranslateCholmodStatus(common_.status, "SuiteSparseQR_qmult", message);
-    return status == LinearSolverStatus::kSuccess ? LinearSolverStatus::kFailure : status;
-  }
+  if (x == nullptr) return NullResultStatus(common_.status, "SuiteSparseQR_qmult", message);
   *dx = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(x->x), row_order_.cols);
   cholmod_l_free_dense(&x, &common_);
   return LinearSolverStatus::kSuccess;

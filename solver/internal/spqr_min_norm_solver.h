@@ -25,6 +25,9 @@ class SpqrMinNormSolver final : public MinNormSolverBase {
   LinearSolverStatus DoSolve(const Eigen::VectorXd& f, Eigen::VectorXd* dx,
                              std::string* message) override;
   cholmod_sparse TransposeView();
+  // y = (J J^T)^-1 b from R alone (spqr_semi_normal).
+  LinearSolverStatus SolveNormal(const Eigen::VectorXd& b, Eigen::VectorXd* y,
+                                 std::string* message);
 
   RowOrderMap row_order_;  // J's entries in row order = J^T in compressed columns
   std::vector<SuiteSparse_long> transpose_col_ptr_;

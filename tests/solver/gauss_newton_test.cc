@@ -36,6 +36,22 @@ Eigen::MatrixXd RandomSparseMatrix(int rows, int cols, double fill, unsigned see
   return a;
 }
 
+// A full-row-rank 12 x 20 linear system A x = b, a start x0 and the minimum-norm correction
+// x0 + pinv(A) (b - A x0) that one Gauss-Newton step reaches (Eq. 54).
+struct LinearCase {
+  Eigen::MatrixXd a;
+  Eigen::VectorXd b, x0, expected;
+};
+LinearCase MakeLinearCase(unsigned seed, double b_first, double b_last, double x_first,
+                          double x_last) {
+  LinearCase c;
+  c.a = RandomSparseMatrix(12, 20, 0.3, seed);
+  c.b = Eigen::VectorXd::LinSpaced(12, b_first, b_last);
+  c.x0 = Eigen::VectorXd::LinSpaced(20, x_first, x_last);
+  c.expected = c.x0 + c.a.completeOrthogonalDecomposition().solve(c.b - c.a * c.x0);
+  return c;
+}
+
 // Three spheres |x - c_k|^2 = r_k^2 through the point (1, 2, 3): a square system whose
 // Jacobian 2 (x - c_k)^T is regular at the root.
 FunctionSystem MakeSpheresSystem() {
@@ -81,6 +97,17 @@ FunctionSystem MakeAtanSystem() {
       [](const Eigen::VectorXd& x, Eigen::MatrixXd* j) { (*j)(0, 0) = 1.0 / (1.0 + x[0] * x[0]); });
 }
 
+// F = x^2 + 1 >= 1: no root; the least-squares minimum is x = 0 with |F| = 1.
+FunctionSystem MakeNoRootSystem() {
+  return FunctionSystem(
+      DensePattern(1, 1),
+      [](const Eigen::VectorXd& x, Eigen::VectorXd* f) {
+        (*f)[0] = x[0] * x[0] + 1.0;
+        return true;
+      },
+      [](const Eigen::VectorXd& x, Eigen::MatrixXd* j) { (*j)(0, 0) = 2.0 * x[0]; });
+}
+
 class GaussNewtonBackendTest : public ::testing::TestWithParam<LinearSolverType> {
  protected:
   GaussNewtonOptions Options() const {
@@ -91,21 +118,23 @@ class GaussNewtonBackendTest : public ::testing::TestWithParam<LinearSolverType>
 };
 
 TEST_P(GaussNewtonBackendTest, LinearUnderdeterminedStepIsPseudoInverse) {
-  const Eigen::MatrixXd a = RandomSparseMatrix(12, 20, 0.3, 1);
-  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(12, -1.0, 2.0);
-  const FunctionSystem system = MakeLinearSystem(a, b);
-  const Eigen::VectorXd x0 = Eigen::VectorXd::LinSpaced(20, 0.5, -0.5);
-  Eigen::VectorXd x = x0;
-  GaussNewtonOptions options = Options();
-  options.constraint_tolerance = 1e-12;
-  const GaussNewtonSummary summary = Solve(system, options, &x);
-  ASSERT_TRUE(summary.converged()) << summary.FullReport();
-  EXPECT_EQ(summary.num_iterations, 1);  // linear: one full step solves it
-  EXPECT_EQ(summary.iterations[0].alpha, 1.0);
-  // X1 = X0 + pinv(A) (b - A X0): the minimum-norm correction (Eq. 54).
-  const Eigen::VectorXd expected = x0 + a.completeOrthogonalDecomposition().solve(b - a * x0);
-  // cond(A) ~ 10 here: cond^2 eps ~ 1e-14 relative to ||x|| ~ 1.
-  EXPECT_LE((x - expected).norm(), 1e-12);
+  const LinearCase c = MakeLinearCase(1, -1.0, 2.0, 0.5, -0.5);
+  const FunctionSystem system = MakeLinearSystem(c.a, c.b);
+  // Both globalizations take the full minimum-norm step first (the dogleg's first radius is
+  // its length): one trial, alpha = 1.
+  for (Globalization g : {Globalization::kLineSearch, Globalization::kDogleg}) {
+    Eigen::VectorXd x = c.x0;
+    GaussNewtonOptions options = Options();
+    options.globalization = g;
+    options.constraint_tolerance = 1e-12;
+    const GaussNewtonSummary summary = Solve(system, options, &x);
+    ASSERT_TRUE(summary.converged()) << summary.FullReport();
+    EXPECT_EQ(summary.num_iterations, 1);  // linear: one full step solves it
+    EXPECT_EQ(summary.iterations[0].alpha, 1.0);
+    EXPECT_EQ(summary.iterations[0].line_search_evaluations, 1) << ToString(g);
+    // cond(A) ~ 10 here: cond^2 eps ~ 1e-14 relative to ||x|| ~ 1.
+    EXPECT_LE((x - c.expected).norm(), 1e-12) << ToString(g);
+  }
 }
 
 TEST_P(GaussNewtonBackendTest, ChainConvergesToSamePointForEveryBackend) {
@@ -189,13 +218,7 @@ TEST(GaussNewtonTest, SmallStepEscapesWhenNoTrialPointDecreases) {
 
 TEST(GaussNewtonTest, NoSolutionStallsInsteadOfConverging) {
   // F = x^2 + 1 >= 1: GN walks towards x = 0 where |F| = 1 and stops improving.
-  const FunctionSystem system(
-      DensePattern(1, 1),
-      [](const Eigen::VectorXd& x, Eigen::VectorXd* f) {
-        (*f)[0] = x[0] * x[0] + 1.0;
-        return true;
-      },
-      [](const Eigen::VectorXd& x, Eigen::MatrixXd* j) { (*j)(0, 0) = 2.0 * x[0]; });
+  const FunctionSystem system = MakeNoRootSystem();
   Eigen::VectorXd x(1);
   x << 2.0;
   GaussNewtonOptions options;
@@ -414,6 +437,101 @@ TEST(GaussNewtonTest, ShouldAbortStopsAtTheNextStepWithTheLastIterate) {
   options.should_abort = [] { return false; };
   x = Eigen::Vector2d(-1.2, 1.0);
   EXPECT_TRUE(Solve(system, options, &x).converged());
+}
+
+GaussNewtonOptions DoglegOptions() {
+  GaussNewtonOptions options;
+  options.globalization = Globalization::kDogleg;
+  return options;
+}
+
+TEST(GaussNewtonDoglegTest, ShortStepsStayInTheRowSpace) {
+  // A radius of 1 % of the full step forces many Cauchy and dogleg steps. Each lies in the
+  // row space of A, and A x = b then fixes the point: it is the minimum-norm correction
+  // x0 + pinv(A) (b - A x0), the point one full Gauss-Newton step reaches.
+  const LinearCase c = MakeLinearCase(2, 1.0, -2.0, -0.5, 0.5);
+  const FunctionSystem system = MakeLinearSystem(c.a, c.b);
+  Eigen::VectorXd x = c.x0;
+  GaussNewtonOptions options = DoglegOptions();
+  options.constraint_tolerance = 1e-12;
+  options.initial_trust_radius = 0.01 * (c.expected - c.x0).norm();
+  options.stall_iterations = 0;
+  const GaussNewtonSummary summary = Solve(system, options, &x);
+  ASSERT_TRUE(summary.converged()) << summary.FullReport();
+  EXPECT_GE(summary.num_iterations, 5);  // the radius doubles from 1 %: at least 5 steps
+  EXPECT_LT(summary.iterations[0].alpha, 0.011);
+  EXPECT_LE((x - c.expected).norm(), 1e-10);
+}
+
+TEST(GaussNewtonDoglegTest, ConvergesWhereNoLineSearchStepDecreases) {
+  // atan from x = 100: the line search needs the paper's small steps (a small one: with 0.02
+  // it diverges); the trust region shrinks to where atan is near-linear and grows back, in
+  // fewer iterations.
+  const FunctionSystem system = MakeAtanSystem();
+  Eigen::VectorXd x_ls(1), x_dl(1);
+  x_ls << 100.0;
+  x_dl << 100.0;
+  GaussNewtonOptions ls;
+  ls.small_step_factor = 0.005;  // 0.02 overshoots from x = 100 (see the small-step test)
+  ls.max_iterations = 200;
+  ls.stall_iterations = 0;
+  GaussNewtonOptions dl = DoglegOptions();
+  dl.max_iterations = 200;
+  const GaussNewtonSummary a = Solve(system, ls, &x_ls);
+  const GaussNewtonSummary b = Solve(system, dl, &x_dl);
+  ASSERT_TRUE(a.converged()) << a.FullReport();
+  ASSERT_TRUE(b.converged()) << b.FullReport();
+  EXPECT_LE(std::abs(x_dl[0]), 1e-10);
+  EXPECT_LT(b.num_iterations, a.num_iterations);
+  EXPECT_EQ(b.num_small_steps, 0);
+  EXPECT_EQ(b.globalization, Globalization::kDogleg);
+}
+
+TEST(GaussNewtonDoglegTest, RosenbrockAndTheChain) {
+  const FunctionSystem rosenbrock = MakeRosenbrockSystem();
+  Eigen::VectorXd x(2);
+  x << -1.2, 1.0;
+  const GaussNewtonSummary r = Solve(rosenbrock, DoglegOptions(), &x);
+  ASSERT_TRUE(r.converged()) << r.FullReport();
+  EXPECT_LE((x - Eigen::Vector2d(1, 1)).norm(), 1e-10);
+  const int m = 60;
+  const FunctionSystem chain = MakeChainSystem(m, Eigen::VectorXd::LinSpaced(m, 1.0, 2.0));
+  Eigen::VectorXd y = Eigen::VectorXd::Constant(m + 2, 0.8);
+  const GaussNewtonSummary c = Solve(chain, DoglegOptions(), &y);
+  ASSERT_TRUE(c.converged()) << c.FullReport();
+  EXPECT_LE(c.final_max_abs_residual, 1e-10);
+}
+
+TEST(GaussNewtonDoglegTest, NoSolutionIsNotConverged) {
+  const FunctionSystem system = MakeNoRootSystem();
+  Eigen::VectorXd x(1);
+  x << 2.0;
+  GaussNewtonOptions options = DoglegOptions();
+  options.max_iterations = 200;
+  const GaussNewtonSummary summary = Solve(system, options, &x);
+  EXPECT_FALSE(summary.converged());
+  EXPECT_NE(summary.termination, GaussNewtonTermination::kIterationLimit) << summary.FullReport();
+  EXPECT_GE(summary.final_max_abs_residual, 1.0);
+}
+
+TEST(GaussNewtonDoglegTest, OptionsAndNames) {
+  Globalization g = Globalization::kLineSearch;
+  ASSERT_TRUE(FromString("dogleg", &g));
+  EXPECT_EQ(g, Globalization::kDogleg);
+  EXPECT_EQ(ToString(g), "dogleg");
+  ASSERT_TRUE(FromString(ToString(Globalization::kLineSearch), &g));
+  EXPECT_EQ(g, Globalization::kLineSearch);
+  EXPECT_FALSE(FromString("trust", &g));
+  std::string message;
+  GaussNewtonOptions o;
+  o.trust_shrink_factor = 1.5;
+  EXPECT_FALSE(o.Validate(&message));
+  EXPECT_NE(message.find("trust_shrink_factor"), std::string::npos) << message;
+  EXPECT_NE(message.find("1.5"), std::string::npos) << message;
+  o = GaussNewtonOptions();
+  o.initial_trust_radius = -1;
+  EXPECT_FALSE(o.Validate(&message));
+  EXPECT_NE(message.find("initial_trust_radius"), std::string::npos) << message;
 }
 
 }  // namespace

@@ -231,6 +231,42 @@ INSTANTIATE_TEST_SUITE_P(AllBackends, BackendTest,
                            return ToString(info.param);
                          });
 
+// SPQR's semi-normal step (R only, one refinement step) gives the QR step: on the synthetic
+// transcription shape and on a row-scaled copy with cond(J) ~ 1e5, where the plain
+// semi-normal equations (cond^2 eps ~ 2e-6) would not, both steps agree with the
+// pseudo-inverse to 100 cond eps.
+TEST(SpqrSemiNormalTest, RefinedSemiNormalStepMatchesTheQrStep) {
+  SparseMatrixd j = MakeSyntheticTranscriptionJacobian(6, 0.57, 5);
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1) {
+      // Columns scaled over five decades: J's conditioning without a dependent row.
+      for (int c = 0; c < j.cols(); ++c)
+        for (SparseMatrixd::InnerIterator it(j, c); it; ++it)
+          it.valueRef() *= std::pow(10.0, -5.0 * c / (j.cols() - 1));
+    }
+    const Eigen::VectorXd f = RandomVector(static_cast<int>(j.rows()), 8);
+    const Eigen::VectorXd expected = PseudoInverseStep(j, f);
+    const double cond = Condition(j);
+    LinearSolverOptions options;
+    options.equilibrate_rows = false;  // keep the conditioning the test built
+    options.spqr_semi_normal = true;
+    auto csne = CreateMinNormLinearSolver(LinearSolverType::kSpqr, options);
+    options.spqr_semi_normal = false;
+    auto qr = CreateMinNormLinearSolver(LinearSolverType::kSpqr, options);
+    std::string message;
+    Eigen::VectorXd dx_csne, dx_qr;
+    ASSERT_EQ(csne->Factorize(j, &message), LinearSolverStatus::kSuccess) << message;
+    ASSERT_EQ(csne->Solve(f, &dx_csne, &message), LinearSolverStatus::kSuccess) << message;
+    ASSERT_EQ(qr->Factorize(j, &message), LinearSolverStatus::kSuccess) << message;
+    ASSERT_EQ(qr->Solve(f, &dx_qr, &message), LinearSolverStatus::kSuccess) << message;
+    const double tolerance = 100.0 * cond * kEps;
+    EXPECT_LE((dx_qr - expected).norm() / expected.norm(), tolerance) << "cond " << cond;
+    EXPECT_LE((dx_csne - expected).norm() / expected.norm(), tolerance) << "cond " << cond;
+    EXPECT_LE((j * dx_csne + f).norm() / f.norm(), tolerance) << "cond " << cond;
+    if (pass == 1) EXPECT_GT(cond, 1e4);  // the hard case is hard
+  }
+}
+
 TEST(LinearSolverEnumTest, RoundTrip) {
   for (LinearSolverType type : {LinearSolverType::kUmfpack, LinearSolverType::kCholmod,
                                 LinearSolverType::kSpqr, LinearSolverType::kDense}) {

@@ -1,6 +1,6 @@
-// The design block end to end: `transfer` and `pair` write it, `verify` takes its defaults
-// from it (no --sso, no --target-offset, no --no-heo needed), and a design that stops early
-// writes its last converged stage to OUT.partial.json with how close it got.
+// The design block end to end: `transfer`, `pair` and `batch` write it, `verify` takes its
+// defaults from it (no --sso, no --target-offset, no --no-heo needed), and a design that stops
+// early writes its last converged stage to OUT.partial.json with how close it got.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -105,6 +105,31 @@ TEST(CliDesignBlock, ADesignThatStopsEarlyLeavesItsLastStageMarkedPartial) {
   EXPECT_TRUE(Has(b.output, "km of 35786 km)")) << b.output;
   EXPECT_TRUE(Has(b.output, "guess 52: failed at perigee stage (")) << b.output;
   EXPECT_TRUE(Has(b.output, " s elapsed, 0 skipped)")) << b.output;
+  // Each record says where its time went (bench/study_throughput.py sums these): the solver's
+  // split lies within the solves, the solves (per outcome and per stage) within the design.
+  std::ifstream results(dir / "batch" / "results.jsonl");
+  int records = 0;
+  for (std::string line; std::getline(results, line);) {
+    const nlohmann::json rec = nlohmann::json::parse(line);
+    ++records;
+    const nlohmann::json& t = rec["time_s"];
+    for (const char* key :
+         {"guess", "jacobian", "factorization", "linear_solve", "line_search", "refine", "trim",
+          "converged_solves", "failed_solves", "verify", "design"})
+      EXPECT_GE(t.value(key, -1.0), 0.0) << key << " in " << line;
+    const double solves = t["converged_solves"].get<double>() + t["failed_solves"].get<double>();
+    EXPECT_GT(t["jacobian"].get<double>(), 0.0) << line;
+    EXPECT_LE(t["jacobian"].get<double>() + t["factorization"].get<double>() +
+                  t["linear_solve"].get<double>() + t["line_search"].get<double>(),
+              solves + 1e-9)
+        << line;
+    EXPECT_LE(solves, t["design"].get<double>()) << line;
+    EXPECT_LE(t["design"].get<double>(), rec["wall_s"].get<double>()) << line;
+    double per_stage = 0;
+    for (const auto& [stage, s] : rec["stage_s"].items()) per_stage += s.get<double>();
+    EXPECT_NEAR(per_stage, solves, 1e-9 * (1 + solves)) << line;
+  }
+  EXPECT_EQ(records, 2);
   // A stage whose continuation reached its target and then stopped for another reason says
   // which: guess 107 of the paper's mission without the rate limit reaches GEO altitude, then
   // finds no outbound GEO crossing to trim the start to (measured in the 160-guess study).
@@ -115,6 +140,40 @@ TEST(CliDesignBlock, ADesignThatStopsEarlyLeavesItsLastStageMarkedPartial) {
                   "guess 107: failed at geo stage (departure altitude reached 35786 km "
                   "of 35786 km): trim: no outbound GEO crossing"))
       << g.output;
+}
+
+// The batch's files are self-describing too: each stage's file says its stage, its own
+// departure and time, and spacecraft 2's the half-period offset and spacecraft 1's file, so
+// `verify FILE` passes every one of them with no flags, to 1e-9 DU (D62).
+TEST(CliDesignBlock, BatchFilesVerifyWithNoFlags) {
+  const auto dir = FreshTestDir("sailtraj_cli_design_batch");
+  const std::string sso = (dir / "sso.json").string();
+  ASSERT_EQ(Sailtraj("sso --out " + sso).status, 0);
+  const auto b = Sailtraj("batch --sso " + sso + " --guesses 52 --out " + (dir / "b").string());
+  ASSERT_EQ(b.status, 0) << b.output;
+  ASSERT_TRUE(Has(b.output, "guess 52: pair stage")) << b.output;
+  const nlohmann::json perigee = ReadJson(dir / "b" / "guess_52_perigee.json")["design"];
+  const nlohmann::json heo = ReadJson(dir / "b" / "guess_52_heo.json")["design"];
+  const nlohmann::json sc2 = ReadJson(dir / "b" / "guess_52_sc2.json")["design"];
+  EXPECT_EQ(perigee["stage"], "perigee");
+  EXPECT_EQ(perigee["partial"], false);  // the design went on to the HEO
+  EXPECT_EQ(heo["stage"], "heo");
+  EXPECT_EQ(heo["guess"], 52);
+  EXPECT_EQ(sc2["command"], "pair");
+  EXPECT_EQ(sc2["sc1_solution"], "guess_52_heo.json");
+  EXPECT_GT(sc2["target_time_offset"].get<double>(), 6.0);  // half of the 13.58 TU period
+  // The perigee stage's own departure: perigee 250 km (the HEO's elements come later).
+  EXPECT_NEAR(perigee["departure"]["perigee_altitude_km"].get<double>(), 250.0, 1e-3);
+  EXPECT_LT(perigee["transfer_days"].get<double>(), heo["transfer_days"].get<double>() + 1.0);
+  for (const char* f : {"guess_52_perigee.json", "guess_52_heo.json", "guess_52_sc2.json"}) {
+    const auto v =
+        Sailtraj("verify " + (dir / "b" / f).string() + " --json", cli_test::CliStderr::kDiscard);
+    EXPECT_EQ(v.status, 0) << f << "\n" << v.output;
+    const nlohmann::json report = nlohmann::json::parse(v.output);
+    EXPECT_TRUE(report["passed"].get<bool>()) << f << "\n" << v.output;
+    for (const auto& c : report["checks"])
+      if (c["name"] == "propagation_mismatch") EXPECT_LE(c["value"].get<double>(), 1e-9) << f;
+  }
 }
 
 }  // namespace

@@ -62,6 +62,11 @@ TEST(Mission, BadFieldsAreNamedWithTheirValue) {
   };
   const std::vector<Case> cases = {
       {R"({"format": "sailtraj.mission.v2"})", "field 'format'"},
+      {R"({"format": "sailtraj.mission.v1", "solver": {"globalization": "newton"}})",
+       "solver.globalization"},
+      {R"({"format": "sailtraj.mission.v1",
+           "continuation": {"fast_step_iterations": 5, "slow_step_iterations": 3}})",
+       "slow_step_iterations: invalid value 3"},
       {R"({})", "field 'format'"},
       {R"({"format": "sailtraj.mission.v1", "parking": {}})", "field 'parking': unknown field"},
       {R"({"format": "sailtraj.mission.v1", "parking_orbit": {"inclination": 6}})",

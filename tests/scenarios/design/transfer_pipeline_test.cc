@@ -69,6 +69,28 @@ TEST(TransferPipeline, OneGuessReachesTheHeoAndPassesIndependentVerification) {
   const VerificationReport report = VerifyTransfer(s, Target(), v);
   for (const auto& c : report.checks) EXPECT_TRUE(c.pass) << c.name << " = " << c.value;
   EXPECT_TRUE(report.passed());
+  // Every stage's file matches its re-propagation to 1e-9 DU at every node: the perigee
+  // stage ends on a trim of the departure, which must keep the refined spacing (D62).
+  VerifyOptions tight = v;
+  tight.propagation_tolerance = 1e-9;
+  tight.expect_heo = false;
+  for (const Solution* stage : {&*r.perigee, &*r.heo}) {
+    const VerificationReport t = VerifyTransfer(*stage, Target(), tight);
+    for (const auto& c : t.checks)
+      if (c.name == "propagation_mismatch") EXPECT_TRUE(c.pass) << c.value;
+  }
+  // Where the time went: every part measured, the solves within the design's wall time.
+  EXPECT_GT(r.timings.guess_s, 0.0);
+  EXPECT_GT(r.timings.refine_s, 0.0);
+  EXPECT_GT(r.timings.trim_s, 0.0);
+  double solves = 0, split = 0;
+  for (const TransferStepRecord& step : r.steps) {
+    solves += step.wall_s;
+    split += step.jacobian_s + step.factorization_s + step.solve_s + step.line_search_s;
+  }
+  EXPECT_GT(split, 0.5 * solves);  // the solver's split covers most of each solve
+  EXPECT_LE(split, solves);
+  EXPECT_LE(solves + r.timings.guess_s + r.timings.refine_s + r.timings.trim_s, r.wall_s);
 }
 
 // The README's default case (theta_s0 = pi SSO, guess 52: arrival phase 0.3, 4 pi window) with

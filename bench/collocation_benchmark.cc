@@ -1,8 +1,8 @@
 // Cost of one Gauss-Newton iteration on the transfer-sized collocation problem (paper
 // Sec. 5.5: free control, all 8 path constraints, 28 variables per segment, 3 departure and
-// 9 arrival point constraints), split into the Jacobian (complex step per block), the
-// symbolic analysis, the numeric factorization (with forming J J^T reported separately) and
-// the solve, for 50-400 segments and each linear backend.
+// 9 arrival point constraints), split into the Jacobian (closed-form defects, and the
+// all-complex-step reference), the symbolic analysis, the numeric factorization (with forming J J^T
+// reported separately) and the solve, for 50-400 segments and each linear backend.
 //
 // The guess is a LOSL propagation of the sail problem backward from the L2 vertical Lyapunov
 // orbit (REFERENCE.md, vz0 = 0.10), as the paper builds its initial guesses (Sec. 7.1).
@@ -90,6 +90,18 @@ void BM_Jacobian(benchmark::State& state) {
   SetCounters(state, p);
 }
 
+// The reference form of D67: every block, the defects too, by complex step.
+void BM_JacobianComplexStep(benchmark::State& state) {
+  const Problem& p = TransferProblem(static_cast<int>(state.range(0)));
+  SparseMatrixd J = p.jacobian;
+  Eigen::VectorXd f;
+  for (auto _ : state) {
+    p.tr->EvaluateJacobianByComplexStep(p.x, &f, &J);
+    benchmark::DoNotOptimize(J.valuePtr());
+  }
+  SetCounters(state, p);
+}
+
 void BM_Residual(benchmark::State& state) {
   const Problem& p = TransferProblem(static_cast<int>(state.range(0)));
   Eigen::VectorXd f;
@@ -165,6 +177,7 @@ void SizesAndBackends(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(BM_Jacobian)->Apply(Sizes);
+BENCHMARK(BM_JacobianComplexStep)->Apply(Sizes);
 BENCHMARK(BM_Residual)->Apply(Sizes);
 BENCHMARK(BM_Symbolic)->Apply(SizesAndBackends);
 BENCHMARK(BM_Numeric)->Apply(SizesAndBackends);

@@ -87,7 +87,7 @@ const std::vector<std::string> kKnownSolvers = {"gn-umfpack",
                                                 "gn-spqr-full-step",
                                                 "gn-spqr-armijo",
                                                 "gn-spqr-dogleg",
-                                                "gn-spqr-semi-normal",
+                                                "gn-spqr-apply-q",
                                                 "ceres-sparse-normal-cholesky",
                                                 "ceres-sparse-normal-cholesky-row-scaled",
                                                 "ceres-lm-identity",
@@ -245,7 +245,7 @@ Options ParseOptions(int argc, char** argv) {
                    "[--commit TEXT] [--cache-dir DIR] [--ipopt-max-cpu-s S]\n"
                    "  problems: transfer-<nodes>, batch-<id>, transfer, batch, all (default)\n"
                    "  solvers: gn-umfpack, gn-cholmod, gn-spqr, gn-spqr-full-step, gn-spqr-armijo, "
-                   "gn-spqr-dogleg, gn-spqr-semi-normal, "
+                   "gn-spqr-dogleg, gn-spqr-apply-q, "
                    "ceres-sparse-normal-cholesky, ceres-lm-identity, ceres-dogleg-identity, "
                    "ceres-dense-qr, ipopt, ipopt-lbfgs, "
                    "ipopt-zero-hessian, all (default)\n";
@@ -315,12 +315,10 @@ bool FullStep(const std::string& s) { return s.find("-full-step") != std::string
 // ||F||_2 (full_step_acceptance 0.9999 instead of 0.5).
 bool Armijo(const std::string& s) { return s.find("-armijo") != std::string::npos; }
 // Variants of gn-spqr: the dogleg trust region (D61) instead of Eq. 55's line search, and
-// the step from R alone by corrected semi-normal equations instead of applying Q.
+// the step by applying SPQR's Q (the default before D68) instead of from R alone.
 bool Dogleg(const std::string& s) { return s.find("-dogleg") != std::string::npos; }
-bool SemiNormal(const std::string& s) { return s.find("-semi-normal") != std::string::npos; }
-bool Variant(const std::string& s) {
-  return FullStep(s) || Armijo(s) || Dogleg(s) || SemiNormal(s);
-}
+bool ApplyQ(const std::string& s) { return s.find("-apply-q") != std::string::npos; }
+bool Variant(const std::string& s) { return FullStep(s) || Armijo(s) || Dogleg(s) || ApplyQ(s); }
 
 // F scaled row by row with the fixed weights 1 / ||row of J(X0)||_2: the same zero set, but the
 // least-squares cost of Ceres no longer weighs the constraints by their units (sailtraj's
@@ -375,7 +373,7 @@ Outcome RunOnce(const std::string& solver, const Transcription& tr, const Eigen:
     if (FullStep(solver)) g.use_line_search = false;
     if (Armijo(solver)) g.full_step_acceptance = 0.9999;
     if (Dogleg(solver)) g.globalization = Globalization::kDogleg;
-    if (SemiNormal(solver)) g.linear_solver_options.spqr_semi_normal = true;
+    if (ApplyQ(solver)) g.linear_solver_options.spqr_semi_normal = false;
     GaussNewtonSolver gn(g);
     out.x = x0;
     const GaussNewtonSummary s = gn.Solve(tr, &out.x);

@@ -25,6 +25,8 @@ import subprocess
 import sys
 import time
 
+# Column headings of the component table ("guess" is the LOSL guess propagation, not an id).
+COMPONENT_HEADINGS = {"guess": "initial guess"}
 COMPONENTS = ["guess", "jacobian", "factorization", "linear_solve", "line_search", "refine",
               "trim", "altitude_check", "verify", "pair"]
 
@@ -108,7 +110,8 @@ def markdown(doc):
         if "by_component_s" not in s:
             continue
         lines += ["", f"## {s['mode']}: time per component and per final stage [s]", "",
-                  "| " + " | ".join(s["by_component_s"]) + " |",
+                  "| " + " | ".join(COMPONENT_HEADINGS.get(k, k) for k in s["by_component_s"])
+                  + " |",
                   "|" + "---|" * len(s["by_component_s"]),
                   "| " + " | ".join(f"{v:.0f}" for v in s["by_component_s"].values()) + " |", "",
                   "| final stage | guesses | design time [s] |", "|---|---|---|"]

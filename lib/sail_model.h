@@ -116,6 +116,34 @@ State<T> SailDynamics(const SailModel& m, const T& t, const State<T>& x, const V
   return f;
 }
 
+// d f / d x of Eqs. 2-5 in closed form, the sail term left out (it does not depend on x):
+//   [[0, I], [G, W]], G = diag(1, 1, 0) - sum_i m_i (I / r_i^3 - 3 d_i d_i^T / r_i^5)
+// (m_1 = 1 - mu at -mu, m_2 = mu at 1 - mu, d_i = r - p_i) and W the Coriolis block
+// [[0, 2, 0], [-2, 0, 0], [0, 0, 0]]. The collocation's defect Jacobian uses it
+// (tests/lib compare it with complex-step derivatives of SailDynamics).
+template <typename T>
+Eigen::Matrix<T, 6, 6> BallisticStateJacobian(const SailModel& m, const State<T>& x) {
+  Eigen::Matrix<T, 6, 6> A = Eigen::Matrix<T, 6, 6>::Zero();
+  A(0, 3) = A(1, 4) = A(2, 5) = T(1);
+  A(3, 4) = T(2);
+  A(4, 3) = T(-2);
+  A(3, 0) = A(4, 1) = T(1);
+  const double masses[2] = {1.0 - m.mu, m.mu};
+  const double xs[2] = {-m.mu, 1.0 - m.mu};
+  for (int i = 0; i < 2; ++i) {
+    const Vec3<T> d(x(0) - T(xs[i]), x(1), x(2));
+    const T r2 = d(0) * d(0) + d(1) * d(1) + d(2) * d(2);
+    const T r = internal::Sqrt(r2);
+    const T k3 = T(masses[i]) / (r2 * r);
+    const T k5 = T(3) * k3 / r2;
+    for (int a = 0; a < 3; ++a) {
+      A(3 + a, a) -= k3;
+      for (int b = 0; b < 3; ++b) A(3 + a, b) += k5 * d(a) * d(b);
+    }
+  }
+  return A;
+}
+
 // Effective potential U of Eq. 3 (gravity plus centrifugal), and the Jacobi constant
 // C = -2U - v^2, conserved on ballistic arcs.
 template <typename T>

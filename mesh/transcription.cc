@@ -564,9 +564,20 @@ bool Transcription::EvaluateResidual(const Eigen::VectorXd& x, Eigen::VectorXd* 
 
 bool Transcription::EvaluateJacobian(const Eigen::VectorXd& x, Eigen::VectorXd* residual,
                                      SparseMatrixd* jacobian) const {
+  return FillJacobian(x, true, residual, jacobian);
+}
+
+bool Transcription::EvaluateJacobianByComplexStep(const Eigen::VectorXd& x,
+                                                  Eigen::VectorXd* residual,
+                                                  SparseMatrixd* jacobian) const {
+  return FillJacobian(x, false, residual, jacobian);
+}
+
+bool Transcription::FillJacobian(const Eigen::VectorXd& x, bool closed_form_defects,
+                                 Eigen::VectorXd* residual, SparseMatrixd* jacobian) const {
   residual->resize(num_constraints_);
   double* values = jacobian->valuePtr();
-  std::vector<double> in, out;
+  std::vector<double> in, out, dense;
   std::vector<Complex> inc, outc;
   const double h = kComplexStep;
   bool finite = true;
@@ -574,9 +585,21 @@ bool Transcription::EvaluateJacobian(const Eigen::VectorXd& x, Eigen::VectorXd* 
     const int nc = static_cast<int>(b.cols.size());
     in.resize(nc);
     out.resize(b.rows);
+    for (int c = 0; c < nc; ++c) in[c] = x[b.cols[c]];
+    if (closed_form_defects && b.kind == BlockKind::kDefect) {
+      dense.resize(b.rows * nc);
+      DefectJacobian(b, in.data(), out.data(), dense.data());
+      for (int r = 0; r < b.rows; ++r) (*residual)[b.row0 + r] = out[r];
+      for (int e = 0; e < b.rows * nc; ++e) {
+        const int slot = b.slots[e];
+        if (slot < 0) continue;
+        values[slot] = dense[e];
+        if (!std::isfinite(dense[e])) finite = false;
+      }
+      continue;
+    }
     inc.resize(nc);
     outc.resize(b.rows);
-    for (int c = 0; c < nc; ++c) in[c] = x[b.cols[c]];
     EvalBlock<double>(b, in.data(), out.data());
     for (int r = 0; r < b.rows; ++r) (*residual)[b.row0 + r] = out[r];
     for (int c = 0; c < nc; ++c) inc[c] = Complex(in[c], 0.0);

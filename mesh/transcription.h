@@ -2,7 +2,8 @@
 // Secs. 5.1-5.5): decision vector laid out as Eqs. 48/50 per phase, constraints as Eqs. 49/51
 // (defects Eqs. 32-37, path constraints with slacks Eqs. 38-45, point constraints Eqs. 46-47),
 // implementing solver/nonlinear_system.h. The Jacobian pattern is declared once per mesh by
-// blocks; values are refilled by complex-step differentiation of each block.
+// blocks; values are refilled per block: the defects in closed form (D67), the others by
+// complex-step differentiation.
 #pragma once
 
 #include <Eigen/Core>
@@ -124,8 +125,13 @@ class Transcription final : public NonlinearSystem {
   int NumConstraints() const override { return num_constraints_; }
   const SparseMatrixd& JacobianPattern() const override { return pattern_; }
   bool EvaluateResidual(const Eigen::VectorXd& x, Eigen::VectorXd* residual) const override;
+  // The defect blocks in closed form (mesh/defect_jacobian.cc), the others by complex step.
   bool EvaluateJacobian(const Eigen::VectorXd& x, Eigen::VectorXd* residual,
                         SparseMatrixd* jacobian) const override;
+  // Every block by complex step: the reference the closed-form defects are tested against
+  // (same pattern and values to rounding), about 3x slower on a sail phase.
+  bool EvaluateJacobianByComplexStep(const Eigen::VectorXd& x, Eigen::VectorXd* residual,
+                                     SparseMatrixd* jacobian) const;
 
   const TranscriptionSpec& spec() const { return spec_; }
   const SailModel& model() const { return spec_.model; }
@@ -221,6 +227,11 @@ class Transcription final : public NonlinearSystem {
   void EvalDefect(const BlockInfo& b, const T* in, T* out,
                   const std::array<State<T>, 4>* reuse = nullptr, int changed = -1,
                   std::array<State<T>, 4>* fs_out = nullptr) const;
+  // Closed-form defect block: residual (18) into out, d residual / d inputs into jac
+  // (18 x cols, row-major, structural zeros included).
+  void DefectJacobian(const BlockInfo& b, const double* in, double* out, double* jac) const;
+  bool FillJacobian(const Eigen::VectorXd& x, bool closed_form_defects, Eigen::VectorXd* residual,
+                    SparseMatrixd* jacobian) const;
   Vec3d NodeControlConstant(int phase, int node) const;
 
   TranscriptionSpec spec_;

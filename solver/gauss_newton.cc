@@ -385,7 +385,7 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
     s.time_jacobian_check = WallTimeSeconds() - t;
   }
 
-  radius_ = options_.initial_trust_radius;
+  double radius = options_.initial_trust_radius;  // dogleg only
   SparseMatrixd jacobian = pattern;
   Eigen::VectorXd f_jacobian(m);
   Eigen::VectorXd dx(n);
@@ -449,7 +449,7 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
     record.linear_relative_residual = linear_residual;
     t = WallTimeSeconds();
     if (options_.globalization == Globalization::kDogleg && options_.use_line_search) {
-      const DoglegResult d = DoglegStep(system, jacobian, *x, f, dx, options_, &radius_);
+      const DoglegResult d = DoglegStep(system, jacobian, *x, f, dx, options_, &radius);
       s.time_line_search += WallTimeSeconds() - t;
       s.num_residual_evaluations += d.evaluations;
       if (!(d.norm2 < norm * norm)) {
@@ -457,10 +457,10 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
                                            : GaussNewtonTermination::kNonFinite,
                     "iteration " + std::to_string(k) + ": no dogleg trial of " +
                         std::to_string(d.evaluations) + " decreased ||F||_2 (trust radius " +
-                        Format("%.3e", radius_) + ")");
+                        Format("%.3e", radius) + ")");
       }
       record.alpha = record.step_norm > 0 ? d.step.norm() / record.step_norm : 0.0;
-      record.trust_radius = radius_;
+      record.trust_radius = radius;
       record.line_search_evaluations = d.evaluations;
       *x += d.step;
       f = d.f;

@@ -172,7 +172,6 @@ class GaussNewtonSolver {
  private:
   GaussNewtonOptions options_;
   std::unique_ptr<MinNormLinearSolver> linear_solver_;
-  double radius_ = 0.0;  // dogleg trust radius of the current solve
 };
 
 // One-shot form of GaussNewtonSolver::Solve.

@@ -49,7 +49,9 @@ struct LinearSolverOptions {
   bool umfpack_symmetric_strategy = false;
   // SPQR only: the step from R alone, DX = -J^T E R^-1 R^-T E^T F plus one step of iterative
   // refinement (corrected semi-normal equations), instead of applying Q (DX = -Q R^-T E^T F).
-  bool spqr_semi_normal = false;
+  // The default since D68: 0.73x the time of applying Q on the benchmark problems, the same
+  // iterations on 15 of 16; false applies Q (the step of sailtraj before D68).
+  bool spqr_semi_normal = true;
   // Returns false and names the field and value in *message when a field is out of range.
   bool Validate(std::string* message) const;
 };

@@ -13,7 +13,7 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:allocator_ma
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}
 
-echo "== ASan+UBSan: the test suite (build-asan/)"
+echo "== ASan+UBSan: the test suite (build-asan/; $SECONDS s into the sanitizer runs)"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Asan -DSAILTRAJ_BUILD_TESTS=ON \
   -DSAILTRAJ_BUILD_BENCH=OFF -DSAILTRAJ_BUILD_PYTHON=OFF -DSAILTRAJ_INSTALL=OFF >/dev/null
 cmake --build build-asan -j"$jobs"
@@ -28,7 +28,7 @@ cmake --build build-asan -j"$jobs"
 slow='^(TransferPipeline\.(OneGuessReachesTheHeo|RateStageTightens|AltitudeBackOffLifts)|Spacecraft2\.PairWithTheSameHeo|CliMission\.ThePaperMissionFileGives|CliDesignBlock\.|LoslMap\.(A250KmStop|MirrorSymmetry|CutoffsAreTheFlyby|DailyDistances|SummaryAndEnums))'
 ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1500 -E "$slow"
 
-echo "== ThreadSanitizer: the tests that run in parallel (build-tsan/)"
+echo "== ThreadSanitizer: the tests that run in parallel (build-tsan/; $SECONDS s into the sanitizer runs)"
 tsan_tests=(batch_runner_test losl_map_test)
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Tsan -DSAILTRAJ_BUILD_TESTS=ON \
   -DSAILTRAJ_BUILD_BENCH=OFF -DSAILTRAJ_BUILD_PYTHON=OFF -DSAILTRAJ_INSTALL=OFF >/dev/null
@@ -42,3 +42,4 @@ ctest --test-dir build-tsan -j"$jobs" --output-on-failure --timeout 1500 \
   -L "^($(IFS='|'; echo "${tsan_tests[*]}"))\$" \
   -E '^LoslMap\.(A250KmStop|MirrorSymmetry|CutoffsAreTheFlyby|DailyDistances|SummaryAndEnums|CsvLayout)'
 
+echo "== sanitizer runs done ($SECONDS s)"

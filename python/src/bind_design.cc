@@ -145,6 +145,12 @@ TransferOptions TransferOptionsFrom(Kwargs& k, const Mission* mission) {
   if (!FromString(globalization, &o.solver.globalization))
     throw py::value_error("globalization: value '" + globalization +
                           "' is not 'line-search' or 'dogleg'");
+  std::string spqr_step =
+      o.solver.linear_solver_options.spqr_semi_normal ? "semi-normal" : "apply-q";
+  k.Set("spqr_step", &spqr_step);
+  if (spqr_step != "semi-normal" && spqr_step != "apply-q")
+    throw py::value_error("spqr_step: value '" + spqr_step + "' is not 'semi-normal' or 'apply-q'");
+  o.solver.linear_solver_options.spqr_semi_normal = spqr_step == "semi-normal";
   return o;
 }
 
@@ -485,8 +491,9 @@ void BindDesign(py::module_& m) {
         "window 0..3, then the rate, GEO, perigee and HEO stages. Keyword options are the\n"
         "TransferOptions fields (rate_limit, max_rotation_rate_deg_per_day, perigee_altitude_km,\n"
         "inclination_deg, argp_deg, min_earth_altitude_km, min_moon_altitude_km, *_steps,\n"
-        "max_iterations, globalization = 'line-search' (Eq. 55) or 'dogleg', fast/slow_step_\n"
-        "iterations, ...). Each step dict has the solve's time split (jacobian_s, ...) [s].\n"
+        "max_iterations, globalization = 'line-search' (Eq. 55) or 'dogleg', spqr_step =\n"
+        "'semi-normal' (default) or 'apply-q', fast/slow_step_iterations, ...). Each step dict has "
+        "the solve's time split (jacobian_s, ...) [s].\n"
         "progress(step: dict) is called after every continuation step; returning False stops\n"
         "the design. Ctrl-C stops it and raises KeyboardInterrupt. A design that fails is a\n"
         "result: dict with stage (last completed), reason, the solutions of the stages reached\n"

@@ -141,6 +141,7 @@ def test_the_gil_is_released_during_a_design(sso):
     (dict(guess=52, perigee_altitude_kms=250), "unknown option 'perigee_altitude_kms'"),
     (dict(guess=52, rate_limit="yes"), "rate_limit"),
     (dict(guess=52, globalization="newton"), "globalization: value 'newton'"),
+    (dict(guess=52, spqr_step="qr"), "spqr_step: value 'qr'"),
     (dict(guess=52, fast_step_iterations=9, slow_step_iterations=4), "slow_step_iterations"),
 ])
 def test_bad_design_input_raises_value_error_naming_it(sso, kwargs, text):

@@ -213,13 +213,7 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
         rec[name + "_solution"] = file_of(name);
       };
       auto sc1_record = [&](const std::optional<Solution>& s, const std::string& name) {
-        DesignRecord d = MakeTransferRecord(r, used, name, id, orbit_file);
-        if (s) {  // this stage's departure and time, not the last stage's
-          d.departure = DepartureElements(*s, topt.earth_gm_km3_s2);
-          d.transfer_days = TransferDays(*s);
-        }
-        d.partial = name == ToString(r.stage) && r.stage != TransferStage::kHeo;
-        return d;
+        return MakeTransferRecord(r, used, name, id, orbit_file, s ? &*s : nullptr);
       };
       save(r.perigee, "perigee", sc1_record(r.perigee, "perigee"));
       save(r.heo, "heo", sc1_record(r.heo, "heo"));
@@ -263,24 +257,11 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
           v2.target_time_offset = 0.5 * target.period;
           const VerificationReport v = VerifyTransfer(p.solution, target, v2);
           rec["sc2_verified"] = v.passed();
-          DesignRecord d;
-          d.command = "pair";
-          d.stage = "pair";
-          d.reason = p.reason;
-          d.guess = id;
-          d.arrival_phase = phase;
-          d.window = window;
-          d.window_tu = topt.WindowTu(window);
-          d.target_orbit_file = orbit_file;
-          d.target_time_offset = v2.target_time_offset;
-          d.sc1_solution = file_of("heo");
-          d.departure = p.sc2_departure;
-          d.transfer_days = p.transfer_days;
-          for (const TransferStepRecord& st : p.steps) d.iterations += st.iterations;
-          d.wall_s = p.wall_s;
           used.pair = popt;
-          d.mission = used;
-          save(std::optional<Solution>(p.solution), "sc2", d);
+          const DesignRecord heo_record = sc1_record(r.heo, "heo");
+          save(std::optional<Solution>(p.solution), "sc2",
+               MakePairRecord(p, used, orbit_file, v2.target_time_offset, file_of("heo"),
+                              &heo_record));
           rec["sc2_transfer_days"] = p.transfer_days;
           rec["sc2_departure"] = ElementsToJson(p.sc2_departure);
           rec["sc2_apogee_km"] = p.sc2_departure.ApogeeRadiusKm() - kEarthRadiusKm;

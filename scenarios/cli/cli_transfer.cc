@@ -256,28 +256,14 @@ void RegisterPairCommand(CLI::App& app, int* exit_code) {
     line("spacecraft 1", r.sc1_departure);
     line("spacecraft 2", r.sc2_departure);
     Solution written = r.solution;
-    DesignRecord rec;
-    rec.command = "pair";
-    rec.stage = "pair";
-    rec.reason = r.reason;
-    rec.target_orbit_file = sso->empty() ? m.target_orbit_file : *sso;
-    rec.target_time_offset = 0.5 * target.period;  // spacecraft 2 arrives half a period later
-    rec.sc1_solution = *sc1;
-    rec.departure = r.sc2_departure;
-    rec.transfer_days = r.transfer_days;
-    for (const TransferStepRecord& s : r.steps) rec.iterations += s.iterations;
-    rec.wall_s = r.wall_s;
     Mission used = m;
     used.transfer = opt.transfer;
     used.pair = opt;
-    rec.mission = used;
-    if (const auto sc1_rec = DesignRecordOf(first)) {
-      rec.guess = sc1_rec->guess;
-      rec.arrival_phase = sc1_rec->arrival_phase;
-      rec.window = sc1_rec->window;
-      rec.window_tu = sc1_rec->window_tu;
-    }
-    written.design = DesignRecordToJson(rec);
+    const std::optional<DesignRecord> sc1_rec = DesignRecordOf(first);
+    // Spacecraft 2 arrives half a period after spacecraft 1.
+    written.design = DesignRecordToJson(
+        MakePairRecord(r, used, sso->empty() ? m.target_orbit_file : *sso, 0.5 * target.period,
+                       *sc1, sc1_rec ? &*sc1_rec : nullptr));
     file.stream() << SolutionToText(written);
     file.Commit();
     std::cout << "wrote " << *out << "\n";

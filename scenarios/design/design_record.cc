@@ -24,11 +24,13 @@ void Read(const json& d, const char* key, T* out) {
 
 DesignRecord MakeTransferRecord(const TransferResult& r, const Mission& mission,
                                 const std::string& stage, int guess,
-                                const std::string& target_orbit_file) {
+                                const std::string& target_orbit_file,
+                                const Solution* stage_solution) {
   DesignRecord d;
   d.command = "transfer";
   d.stage = stage;
-  d.partial = stage != ToString(mission.transfer.stop_after_perigee ? TransferStage::kPerigee
+  d.partial = stage == ToString(r.stage) &&
+              stage != ToString(mission.transfer.stop_after_perigee ? TransferStage::kPerigee
                                                                     : TransferStage::kHeo);
   d.reason = r.reason;
   d.guess = guess;
@@ -38,8 +40,36 @@ DesignRecord MakeTransferRecord(const TransferResult& r, const Mission& mission,
   d.target_orbit_file = target_orbit_file;
   d.departure = r.departure;
   d.transfer_days = r.transfer_days;
+  if (stage_solution != nullptr) {
+    d.departure = DepartureElements(*stage_solution, mission.transfer.earth_gm_km3_s2);
+    d.transfer_days = TransferDays(*stage_solution);
+  }
   for (const TransferStepRecord& s : r.steps) d.iterations += s.iterations;
   d.wall_s = r.wall_s;
+  d.mission = mission;
+  return d;
+}
+
+DesignRecord MakePairRecord(const PairResult& p, const Mission& mission,
+                            const std::string& target_orbit_file, double target_time_offset,
+                            const std::string& sc1_solution, const DesignRecord* sc1) {
+  DesignRecord d;
+  d.command = "pair";
+  d.stage = "pair";
+  d.reason = p.reason;
+  if (sc1 != nullptr) {
+    d.guess = sc1->guess;
+    d.arrival_phase = sc1->arrival_phase;
+    d.window = sc1->window;
+    d.window_tu = sc1->window_tu;
+  }
+  d.target_orbit_file = target_orbit_file;
+  d.target_time_offset = target_time_offset;
+  d.sc1_solution = sc1_solution;
+  d.departure = p.sc2_departure;
+  d.transfer_days = p.transfer_days;
+  for (const TransferStepRecord& s : p.steps) d.iterations += s.iterations;
+  d.wall_s = p.wall_s;
   d.mission = mission;
   return d;
 }

@@ -11,6 +11,7 @@
 #include "sailtraj/lib/kepler_elements.h"
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/design/mission.h"
+#include "sailtraj/scenarios/design/spacecraft2.h"
 #include "sailtraj/scenarios/design/transfer_pipeline.h"
 
 namespace sailtraj {
@@ -35,10 +36,21 @@ struct DesignRecord {
   std::optional<Mission> mission;  // every option the design used
 };
 
-// The record of one spacecraft-1 design for the solution of `stage`.
+// The record of one spacecraft-1 design for the solution of `stage`. With stage_solution
+// (that stage's file, when it is not the design's last), departure and transfer time are
+// that solution's, not the last stage's. partial: `stage` is where the design stopped and
+// it is not the mission's last stage.
 DesignRecord MakeTransferRecord(const TransferResult& result, const Mission& mission,
                                 const std::string& stage, int guess,
-                                const std::string& target_orbit_file);
+                                const std::string& target_orbit_file,
+                                const Solution* stage_solution = nullptr);
+
+// The record of a spacecraft-2 design: `mission` with the pair options used, the arrival
+// `target_time_offset` [TU] after spacecraft 1's on the target orbit, and spacecraft 1's file;
+// guess, arrival phase and window are spacecraft 1's (from sc1 when given).
+DesignRecord MakePairRecord(const PairResult& result, const Mission& mission,
+                            const std::string& target_orbit_file, double target_time_offset,
+                            const std::string& sc1_solution, const DesignRecord* sc1 = nullptr);
 
 nlohmann::json DesignRecordToJson(const DesignRecord& record);
 // The record of a solution file; nullopt when it has none. MissionFormatError (a ValueError)

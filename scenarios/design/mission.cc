@@ -256,6 +256,9 @@ Mission MissionFromJson(const std::string& text, const std::string& source,
     std::string gl = ToString(t.solver.globalization);
     f->Choice("globalization", &gl, {"line-search", "dogleg"});
     FromString(gl, &t.solver.globalization);
+    std::string qr = t.solver.linear_solver_options.spqr_semi_normal ? "semi-normal" : "apply-q";
+    f->Choice("spqr_step", &qr, {"semi-normal", "apply-q"});
+    t.solver.linear_solver_options.spqr_semi_normal = qr == "semi-normal";
     f->Done();
   }
   top.Choice("earth_gm", &m.earth_gm, {"cr3bp", "standard"});
@@ -324,10 +327,12 @@ std::string MissionToJson(const Mission& m) {
   for (double w : t.windows_tu)
     windows.push_back(ConvertedThatRoundTrips(w, 1.0 / std::numbers::pi, std::numbers::pi));
   j["guess_grid"] = {{"arrival_phases", t.arrival_phases}, {"windows_pi", windows}};
-  j["solver"] = {{"max_iterations", t.solver.max_iterations},
-                 {"constraint_tolerance", t.solver.constraint_tolerance},
-                 {"linear_solver", ToString(t.solver.linear_solver_type)},
-                 {"globalization", ToString(t.solver.globalization)}};
+  j["solver"] = {
+      {"max_iterations", t.solver.max_iterations},
+      {"constraint_tolerance", t.solver.constraint_tolerance},
+      {"linear_solver", ToString(t.solver.linear_solver_type)},
+      {"globalization", ToString(t.solver.globalization)},
+      {"spqr_step", t.solver.linear_solver_options.spqr_semi_normal ? "semi-normal" : "apply-q"}};
   j["earth_gm"] = m.earth_gm;
   j["spacecraft2"] = {{"departure", ToString(m.pair.departure)},
                       {"turn_nodes", m.pair.turn_nodes},

@@ -145,6 +145,29 @@ TEST(SailDynamicsDerivatives, NormalAndTimeDerivatives) {
               1e-14);
 }
 
+// The closed-form d f / d x against complex-step columns of SailDynamics (exact to
+// rounding, so 1e-13 relative), near the Earth (GEO radius), near the Moon (6,000 km) and
+// at the test state; the sail term does not depend on x, so a sail-on model must agree too.
+// The position block is the Hessian of -U: symmetric.
+TEST(SailDynamicsDerivatives, ClosedFormStateJacobianMatchesComplexStep) {
+  const SailModel m = SailOn();
+  const Vec3d n = TestNormal();
+  State6d near_earth, near_moon;
+  near_earth << -m.mu + KmToDu(kGeoRadiusKm), 0.01, 0.02, 0.1, 2.6, 0.3;
+  near_moon << 1.0 - m.mu + KmToDu(6000.0), -0.01, 0.005, 0.2, -0.4, 0.1;
+  for (const State6d& x : {TestState(), near_earth, near_moon}) {
+    const Eigen::Matrix<double, 6, 6> A = BallisticStateJacobian<double>(m, x);
+    for (int j = 0; j < 6; ++j) {
+      State<Cd> xc = x.cast<Cd>();
+      xc(j) += Cd(0, kCs);
+      const State6d cs = SailDynamics<Cd>(m, Cd(0.3), xc, n.cast<Cd>()).imag() / kCs;
+      EXPECT_LT((A.col(j) - cs).norm(), 1e-13 * std::max(1.0, cs.norm())) << "column " << j;
+    }
+    const Eigen::Matrix3d G = A.block<3, 3>(3, 0);
+    EXPECT_LT((G - G.transpose()).norm(), 1e-13 * G.norm());
+  }
+}
+
 TEST(JacobiConstant, GradientMatchesDynamics) {
   // dC/dt along a ballistic trajectory is 0: grad C . f = 0. The gradient by complex step
   // (needs a complex-safe JacobiConstant) against central differences.

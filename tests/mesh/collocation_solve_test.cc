@@ -146,8 +146,9 @@ TEST(CollocationSolve, QuadraticConvergence) {
     if (it[k].new_max_abs_residual < 1e-13) continue;
     EXPECT_EQ(it[k].alpha, 1.0);  // full Newton steps
     EXPECT_LE(it[k].new_max_abs_residual / (it[k].step_norm * it[k].step_norm), 1.0) << table;
-    if (k + 1 < it.size())
+    if (k + 1 < it.size()) {
       EXPECT_LE(it[k + 1].step_norm / (it[k].step_norm * it[k].step_norm), 300.0) << table;
+    }
     ++checked;
   }
   EXPECT_GE(checked, 2) << table;

@@ -147,6 +147,43 @@ TEST(Transcription, JacobianResidualMatchesResidual) {
   EXPECT_EQ((f1 - f2).cwiseAbs().maxCoeff(), 0.0);  // same code path in double
 }
 
+// The closed-form defect blocks (mesh/defect_jacobian.cc) against the complex-step form of
+// every block, which is exact to rounding: each entry to 1e-12 of its row's largest entry
+// (the rows mix terms of size up to ~1e3 near the Earth, so rounding of the chain rule's
+// products is ~1e-13 of that), on a free, a fixed and a ballistic phase with a sail model and
+// with a0 = 0.
+TEST(Transcription, ClosedFormDefectsMatchComplexStep) {
+  for (double a0 : {kDefaultA0, 0.0}) {
+    AllBlocksProblem pb = MakeAllBlocks(ArgPerigeeForm::kAtan2);
+    SailModel m = pb.tr->model();
+    m.a0 = a0;
+    pb.tr->set_model(m);
+    SparseMatrixd J = pb.tr->JacobianPattern(), Jcs = pb.tr->JacobianPattern();
+    Eigen::VectorXd f, fcs;
+    ASSERT_TRUE(pb.tr->EvaluateJacobian(pb.x, &f, &J));
+    ASSERT_TRUE(pb.tr->EvaluateJacobianByComplexStep(pb.x, &fcs, &Jcs));
+    EXPECT_EQ((f - fcs).cwiseAbs().maxCoeff(), 0.0);
+    const Eigen::MatrixXd D = Eigen::MatrixXd(J), Dcs = Eigen::MatrixXd(Jcs);
+    int defect_rows = 0;
+    for (const BlockInfo& b : pb.tr->blocks()) {
+      if (b.kind != BlockKind::kDefect) continue;
+      for (int r = b.row0; r < b.row0 + b.rows; ++r) {
+        ++defect_rows;
+        const double scale = Dcs.row(r).cwiseAbs().maxCoeff();
+        ASSERT_GT(scale, 0.0);
+        EXPECT_LT((D.row(r) - Dcs.row(r)).cwiseAbs().maxCoeff(), 1e-12 * scale)
+            << "a0 " << a0 << " " << pb.tr->RowLabel(r);
+      }
+    }
+    EXPECT_EQ(defect_rows, 18 * (2 + 4 + 2));
+    // The other blocks take the same complex-step code in both.
+    for (const BlockInfo& b : pb.tr->blocks())
+      if (b.kind != BlockKind::kDefect)
+        for (int r = b.row0; r < b.row0 + b.rows; ++r)
+          EXPECT_EQ((D.row(r) - Dcs.row(r)).cwiseAbs().maxCoeff(), 0.0) << pb.tr->RowLabel(r);
+  }
+}
+
 // Between two free-control phases the sail normal is continuous: the link block has 3 more
 // rows, u_last(p) - u_first(p+1), on top of the 6 state rows; other boundaries keep 6.
 TEST(Transcription, FreeToFreeBoundaryLinksTheControl) {

@@ -97,7 +97,7 @@ TEST(CliConventions, EveryThetaS0TakesPiAndNumbersWithOneDefault) {
   ASSERT_EQ(Sailtraj(ivp + " --theta-s0 0").status, 0);
   EXPECT_EQ(ReadSolutionFile(sol).model.theta_s0, 0.0);
   // Bad values exit 2 naming the flag, on every command that takes it.
-  for (const std::string cmd :
+  for (const std::string& cmd :
        {"propagate --state 1.12,0,0.1,0,0.2,0 --t0 0 --tf 1 --out " + (dir / "p.csv").string(), ivp,
         "sso --out " + (dir / "s.json").string(),
         "family --a0-max 0.02 --out " + (dir / "f.csv").string()}) {

@@ -41,8 +41,11 @@ TEST(Mission, WrittenMissionsReadBackTheSame) {
     "parking_orbit": {"inclination_deg": 28.5, "perigee_altitude_km": 400},
     "path_constraints": {"rate_limit": false}, "earth_gm": "standard",
     "guess_grid": {"arrival_phases": 20, "windows_pi": [4, 5.5]},
-    "target_orbit": {"sso": {"a0": 0.08, "theta_s0": 0}}})");
+    "target_orbit": {"sso": {"a0": 0.08, "theta_s0": 0}},
+    "solver": {"spqr_step": "apply-q"}})");
   EXPECT_EQ(m.transfer.inclination_deg, 28.5);
+  EXPECT_FALSE(m.transfer.solver.linear_solver_options.spqr_semi_normal);
+  EXPECT_TRUE(MissionFromJson(kMinimal).transfer.solver.linear_solver_options.spqr_semi_normal);
   EXPECT_EQ(m.transfer.earth_gm_km3_s2, kMuEarthStandardKm3S2);
   EXPECT_EQ(m.sso.a0, 0.08);
   EXPECT_EQ(m.sso.theta_s0, 0.0);
@@ -64,6 +67,7 @@ TEST(Mission, BadFieldsAreNamedWithTheirValue) {
       {R"({"format": "sailtraj.mission.v2"})", "field 'format'"},
       {R"({"format": "sailtraj.mission.v1", "solver": {"globalization": "newton"}})",
        "solver.globalization"},
+      {R"({"format": "sailtraj.mission.v1", "solver": {"spqr_step": "q"}})", "solver.spqr_step"},
       {R"({"format": "sailtraj.mission.v1",
            "continuation": {"fast_step_iterations": 5, "slow_step_iterations": 3}})",
        "slow_step_iterations: invalid value 3"},

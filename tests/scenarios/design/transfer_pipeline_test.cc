@@ -76,8 +76,11 @@ TEST(TransferPipeline, OneGuessReachesTheHeoAndPassesIndependentVerification) {
   tight.expect_heo = false;
   for (const Solution* stage : {&*r.perigee, &*r.heo}) {
     const VerificationReport t = VerifyTransfer(*stage, Target(), tight);
-    for (const auto& c : t.checks)
-      if (c.name == "propagation_mismatch") EXPECT_TRUE(c.pass) << c.value;
+    for (const auto& c : t.checks) {
+      if (c.name == "propagation_mismatch") {
+        EXPECT_TRUE(c.pass) << c.value;
+      }
+    }
   }
   // Where the time went: every part measured, the solves within the design's wall time.
   EXPECT_GT(r.timings.guess_s, 0.0);

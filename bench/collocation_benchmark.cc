@@ -79,28 +79,24 @@ void SetCounters(benchmark::State& state, const Problem& p) {
   state.counters["nnz"] = p.jacobian.nonZeros();
 }
 
-void BM_Jacobian(benchmark::State& state) {
+// The Jacobian as the solver sees it (closed-form defects, D67) or its all-complex-step
+// reference.
+void RunJacobian(benchmark::State& state, bool complex_step_reference) {
   const Problem& p = TransferProblem(static_cast<int>(state.range(0)));
   SparseMatrixd J = p.jacobian;
   Eigen::VectorXd f;
   for (auto _ : state) {
-    p.tr->EvaluateJacobian(p.x, &f, &J);
+    if (complex_step_reference)
+      p.tr->EvaluateJacobianByComplexStep(p.x, &f, &J);
+    else
+      p.tr->EvaluateJacobian(p.x, &f, &J);
     benchmark::DoNotOptimize(J.valuePtr());
   }
   SetCounters(state, p);
 }
 
-// The reference form of D67: every block, the defects too, by complex step.
-void BM_JacobianComplexStep(benchmark::State& state) {
-  const Problem& p = TransferProblem(static_cast<int>(state.range(0)));
-  SparseMatrixd J = p.jacobian;
-  Eigen::VectorXd f;
-  for (auto _ : state) {
-    p.tr->EvaluateJacobianByComplexStep(p.x, &f, &J);
-    benchmark::DoNotOptimize(J.valuePtr());
-  }
-  SetCounters(state, p);
-}
+void BM_Jacobian(benchmark::State& state) { RunJacobian(state, false); }
+void BM_JacobianComplexStep(benchmark::State& state) { RunJacobian(state, true); }
 
 void BM_Residual(benchmark::State& state) {
   const Problem& p = TransferProblem(static_cast<int>(state.range(0)));

@@ -58,6 +58,9 @@ function(sailtraj_add_tests lib)
     target_compile_definitions(${stem} PRIVATE SAILTRAJ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                SAILTRAJ_BINARY_DIR="${PROJECT_BINARY_DIR}")
     sailtraj_warnings(${stem})
+    if(TARGET sailtraj_test_pch)
+      target_precompile_headers(${stem} REUSE_FROM sailtraj_test_pch)
+    endif()
     # Labelled by executable, so that a run of a subset (the ThreadSanitizer tree builds only
     # some) selects its tests with -L and skips the placeholders of the executables not built.
     gtest_discover_tests(${stem} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${stem})

@@ -129,7 +129,7 @@ class Transcription final : public NonlinearSystem {
   bool EvaluateJacobian(const Eigen::VectorXd& x, Eigen::VectorXd* residual,
                         SparseMatrixd* jacobian) const override;
   // Every block by complex step: the reference the closed-form defects are tested against
-  // (same pattern and values to rounding), about 3x slower on a sail phase.
+  // (same pattern and values to rounding), 6-9x slower (D67).
   bool EvaluateJacobianByComplexStep(const Eigen::VectorXd& x, Eigen::VectorXd* residual,
                                      SparseMatrixd* jacobian) const;
 

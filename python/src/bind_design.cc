@@ -211,11 +211,14 @@ Result RunInterruptibly(TransferOptions* o, const py::object& progress, Run run,
   return r;
 }
 
-// Each stage's solution carries its design block, as the CLI's files do (no orbit file).
+// Each stage's solution carries its design block, as the batch's files do (no orbit file):
+// that stage's departure and transfer time; partial only on the stage where the design stopped
+// short of its last.
 void AttachDesignRecords(TransferResult* r, const Mission& used, int guess) {
   for (auto [sol, stage] :
        {std::pair{&r->geo, "geo"}, std::pair{&r->perigee, "perigee"}, std::pair{&r->heo, "heo"}})
-    if (*sol) (*sol)->design = DesignRecordToJson(MakeTransferRecord(*r, used, stage, guess, ""));
+    if (*sol)
+      (*sol)->design = DesignRecordToJson(MakeTransferRecord(*r, used, stage, guess, "", &**sol));
 }
 
 py::dict TransferDict(TransferResult r, bool stopped) {

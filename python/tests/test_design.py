@@ -48,6 +48,16 @@ def test_the_python_design_matches_the_cli_to_1e_9_days(sso, transfer52, tmp_pat
     assert abs(cli - transfer52[0]["transfer_days"]) < 1e-9
 
 
+def test_every_stage_record_is_its_own_stage(transfer52):
+    # A design that reached the HEO: no stage is partial, and each record gives its own
+    # solution's transfer time (the GEO stage's trim ends it at another time).
+    r = transfer52[0]
+    for stage in ("geo", "perigee", "heo"):
+        s = r[stage]
+        assert s.design["stage"] == stage and s.design["partial"] is False
+        assert s.design["transfer_days"] == pytest.approx(s.transfer_days, abs=1e-12)
+
+
 def test_solution_files_round_trip(transfer52, tmp_path):
     s = transfer52[0]["solution"]
     # The design block says what made it, and survives the file.

@@ -14,3 +14,7 @@ sailtraj_warnings(sailtraj_app)
 # The CLI lands at build/sailtraj, where README.md says it is.
 set_target_properties(sailtraj_app PROPERTIES OUTPUT_NAME sailtraj
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# The subcommands are glue (options, files, tables) around the optimised libraries, and CLI11
+# is header-only: at -O1 a subcommand compiles in 0.6-0.7x the time of -O3 (D70).
+target_compile_options(sailtraj_cli PRIVATE $<$<CONFIG:Release>:-O1>)
+target_compile_options(sailtraj_app PRIVATE $<$<CONFIG:Release>:-O1>)

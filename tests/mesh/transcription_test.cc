@@ -144,7 +144,8 @@ TEST(Transcription, JacobianResidualMatchesResidual) {
   SparseMatrixd J = pb.tr->JacobianPattern();
   ASSERT_TRUE(pb.tr->EvaluateResidual(pb.x, &f1));
   ASSERT_TRUE(pb.tr->EvaluateJacobian(pb.x, &f2, &J));
-  EXPECT_EQ((f1 - f2).cwiseAbs().maxCoeff(), 0.0);  // same code path in double
+  // Bit for bit: the closed-form defects sum in EvalDefect's order (D67).
+  EXPECT_EQ((f1 - f2).cwiseAbs().maxCoeff(), 0.0);
 }
 
 // The closed-form defect blocks (mesh/defect_jacobian.cc) against the complex-step form of
@@ -176,11 +177,14 @@ TEST(Transcription, ClosedFormDefectsMatchComplexStep) {
       }
     }
     EXPECT_EQ(defect_rows, 18 * (2 + 4 + 2));
-    // The other blocks take the same complex-step code in both.
-    for (const BlockInfo& b : pb.tr->blocks())
-      if (b.kind != BlockKind::kDefect)
-        for (int r = b.row0; r < b.row0 + b.rows; ++r)
-          EXPECT_EQ((D.row(r) - Dcs.row(r)).cwiseAbs().maxCoeff(), 0.0) << pb.tr->RowLabel(r);
+    // The other blocks take the same complex-step code in both: equal unless the defects'
+    // scatter wrote into their slots.
+    for (const BlockInfo& b : pb.tr->blocks()) {
+      if (b.kind == BlockKind::kDefect) continue;
+      for (int r = b.row0; r < b.row0 + b.rows; ++r) {
+        EXPECT_EQ((D.row(r) - Dcs.row(r)).cwiseAbs().maxCoeff(), 0.0) << pb.tr->RowLabel(r);
+      }
+    }
   }
 }
 

@@ -263,7 +263,9 @@ TEST(SpqrSemiNormalTest, RefinedSemiNormalStepMatchesTheQrStep) {
     EXPECT_LE((dx_qr - expected).norm() / expected.norm(), tolerance) << "cond " << cond;
     EXPECT_LE((dx_csne - expected).norm() / expected.norm(), tolerance) << "cond " << cond;
     EXPECT_LE((j * dx_csne + f).norm() / f.norm(), tolerance) << "cond " << cond;
-    if (pass == 1) EXPECT_GT(cond, 1e4);  // the hard case is hard
+    if (pass == 1) {
+      EXPECT_GT(cond, 1e4);  // the hard case is hard
+    }
   }
 }
 

@@ -171,8 +171,11 @@ TEST(CliDesignBlock, BatchFilesVerifyWithNoFlags) {
     EXPECT_EQ(v.status, 0) << f << "\n" << v.output;
     const nlohmann::json report = nlohmann::json::parse(v.output);
     EXPECT_TRUE(report["passed"].get<bool>()) << f << "\n" << v.output;
-    for (const auto& c : report["checks"])
-      if (c["name"] == "propagation_mismatch") EXPECT_LE(c["value"].get<double>(), 1e-9) << f;
+    for (const auto& c : report["checks"]) {
+      if (c["name"] == "propagation_mismatch") {
+        EXPECT_LE(c["value"].get<double>(), 1e-9) << f;
+      }
+    }
   }
 }
 

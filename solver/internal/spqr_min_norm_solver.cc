@@ -75,19 +75,25 @@ LinearSolverStatus SpqrMinNormSolver::DoFactorize(std::string* message) {
   return LinearSolverStatus::kSuccess;
 }
 
-LinearSolverStatus SpqrMinNormSolver::SolveNormal(const Eigen::VectorXd& b, Eigen::VectorXd* y,
-                                                  std::string* message) {
-  // J J^T = E R^T R E^T: R^T w = E^T b, then R E^T y = w.
+LinearSolverStatus SpqrMinNormSolver::SolveThroughR(const Eigen::VectorXd& b, bool apply_q,
+                                                    Eigen::VectorXd* out, std::string* message) {
+  // J^T E = Q R. First R^T w = E^T b; then either x = Q [w; 0] (J x = b at minimum norm) or
+  // R E^T y = w (y = (J J^T)^-1 b).
   rhs_ = b;
   cholmod_dense in = DenseColumnView(&rhs_);
   cholmod_dense* w =
       SuiteSparseQR_solve<double>(SPQR_RTX_EQUALS_ETB, factorization_, &in, &common_);
   if (w == nullptr) return NullResultStatus(common_.status, "SuiteSparseQR_solve", message);
-  cholmod_dense* out = SuiteSparseQR_solve<double>(SPQR_RETX_EQUALS_B, factorization_, w, &common_);
+  cholmod_dense* x =
+      apply_q ? SuiteSparseQR_qmult<double>(SPQR_QX, factorization_, w, &common_)
+              : SuiteSparseQR_solve<double>(SPQR_RETX_EQUALS_B, factorization_, w, &common_);
   cholmod_l_free_dense(&w, &common_);
-  if (out == nullptr) return NullResultStatus(common_.status, "SuiteSparseQR_solve", message);
-  *y = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(out->x), row_order_.rows);
-  cholmod_l_free_dense(&out, &common_);
+  if (x == nullptr)
+    return NullResultStatus(common_.status, apply_q ? "SuiteSparseQR_qmult" : "SuiteSparseQR_solve",
+                            message);
+  *out = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(x->x),
+                                           apply_q ? row_order_.cols : row_order_.rows);
+  cholmod_l_free_dense(&x, &common_);
   return LinearSolverStatus::kSuccess;
 }
 
@@ -97,28 +103,17 @@ LinearSolverStatus SpqrMinNormSolver::DoSolve(const Eigen::VectorXd& f, Eigen::V
     // dx = -J^T (J J^T)^-1 f, then once more on the residual f + J dx (the semi-normal
     // equations lose cond(J)^2 eps; one refinement step brings back QR's accuracy).
     Eigen::VectorXd y, correction;
-    LinearSolverStatus status = SolveNormal(f, &y, message);
+    LinearSolverStatus status = SolveThroughR(f, false, &y, message);
     if (status != LinearSolverStatus::kSuccess) return status;
     ApplyMinusTranspose(y, dx);
     const Eigen::VectorXd r = f + jacobian_ * *dx;
-    status = SolveNormal(r, &y, message);
+    status = SolveThroughR(r, false, &y, message);
     if (status != LinearSolverStatus::kSuccess) return status;
     ApplyMinusTranspose(y, &correction);
     *dx += correction;
     return LinearSolverStatus::kSuccess;
   }
-  rhs_ = -f;  // J dx = -f
-  cholmod_dense b = DenseColumnView(&rhs_);
-  // J x = b with J^T E = Q R:  R^T (Q^T x) = E^T b, then x = Q [z; 0] (minimum
-  // norm).
-  cholmod_dense* z = SuiteSparseQR_solve<double>(SPQR_RTX_EQUALS_ETB, factorization_, &b, &common_);
-  if (z == nullptr) return NullResultStatus(common_.status, "SuiteSparseQR_solve", message);
-  cholmod_dense* x = SuiteSparseQR_qmult<double>(SPQR_QX, factorization_, z, &common_);
-  cholmod_l_free_dense(&z, &common_);
-  if (x == nullptr) return NullResultStatus(common_.status, "SuiteSparseQR_qmult", message);
-  *dx = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(x->x), row_order_.cols);
-  cholmod_l_free_dense(&x, &common_);
-  return LinearSolverStatus::kSuccess;
+  return SolveThroughR(-f, true, dx, message);  // J dx = -f at minimum norm
 }
 
 }  // namespace sailtraj

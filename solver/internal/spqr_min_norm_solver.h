@@ -25,9 +25,10 @@ class SpqrMinNormSolver final : public MinNormSolverBase {
   LinearSolverStatus DoSolve(const Eigen::VectorXd& f, Eigen::VectorXd* dx,
                              std::string* message) override;
   cholmod_sparse TransposeView();
-  // y = (J J^T)^-1 b from R alone (spqr_semi_normal).
-  LinearSolverStatus SolveNormal(const Eigen::VectorXd& b, Eigen::VectorXd* y,
-                                 std::string* message);
+  // apply_q: the minimum-norm x of J x = b (length cols); else y = (J J^T)^-1 b from R alone
+  // (length rows, spqr_semi_normal).
+  LinearSolverStatus SolveThroughR(const Eigen::VectorXd& b, bool apply_q, Eigen::VectorXd* out,
+                                   std::string* message);
 
   RowOrderMap row_order_;  // J's entries in row order = J^T in compressed columns
   std::vector<SuiteSparse_long> transpose_col_ptr_;

@@ -55,6 +55,27 @@ inline constexpr double kHeoPerigeeAltitudeKm = 250.0;  // Sec. 3.2
 inline constexpr double kHeoArgPerigeeDeg = 178.0;
 inline constexpr double kHeoInclinationDeg = 6.0;
 
+// --- Sun-Earth CR3BP of the hybrid pole-sitter (Ceriotti & McInnes 2011) ----------------
+// The paper prints mu, Isp, g0 and the obliquity; its unit of length is the Sun-Earth distance
+// and its unit of time 1/omega (omega = 1, one year = 2 pi), without values. sailtraj takes
+// 1 LU = 1 AU and omega = sqrt((GM_sun + GM_E + GM_M) / AU^3) (docs/DECISIONS.md D76).
+inline constexpr double kMuSunEarth = 3.0404e-6;     // paper Sec. I, m_EMB / (m_S + m_EMB)
+inline constexpr double kAuKm = 149597870.7;         // 1 LU = 1 AU (IAU 2012) [km]
+inline constexpr double kMuMoonKm3S2 = 4902.800066;  // GM of the Moon (DE430) [km^3/s^2]
+inline constexpr double kMuEarthMoonBarycentreKm3S2 = kMuEarthStandardKm3S2 + kMuMoonKm3S2;
+// omega = sqrt((kMuSunKm3S2 + kMuEarthMoonBarycentreKm3S2) / kAuKm^3) [rad/s]; its value
+// (std::sqrt is not constexpr; tests/lib/hybrid_dynamics_test.cc checks it): 1 TU = 58.13 d.
+inline constexpr double kSunEarthOmegaRadS = 1.9909834006873727e-07;
+inline constexpr double kSunEarthTimeUnitS = 1.0 / kSunEarthOmegaRadS;  // 1 TU [s]
+inline constexpr double kSunEarthYearDays =                             // 2 pi TU = 365.257 d
+    2.0 * std::numbers::pi * kSunEarthTimeUnitS / kSecondsPerDay;
+inline constexpr double kSunEarthVelocityUnitMS = kAuKm * 1e3 * kSunEarthOmegaRadS;  // 29.78 km/s
+inline constexpr double kSunEarthAccelerationUnitMS2 =  // 1 LU/TU^2 = 5.930 mm/s^2
+    kAuKm * 1e3 * kSunEarthOmegaRadS * kSunEarthOmegaRadS;
+inline constexpr double kPoleSitterStandardGravityMS2 = 9.81;  // g0 of the paper's nomenclature
+inline constexpr double kPoleSitterIspS = 3200.0;              // SEP specific impulse (Sec. I.B)
+inline constexpr double kPoleSitterObliquityDeg = 23.5;        // delta_eq (Sec. II; not 23.44)
+
 inline constexpr double kDegToRad = std::numbers::pi / 180.0;
 inline constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 

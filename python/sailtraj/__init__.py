@@ -16,6 +16,9 @@ Typical use::
 
 Bad input raises ValueError naming the option and its value; a design that does not converge
 is a result (its "stage" and "reason" say how far it got), not an exception.
+
+Studies of many designs (parameter sweeps on Dask distributed): ``sailtraj.study`` and
+``python3 -m sailtraj.study --help``; imported on first use, as it loads Dask.
 """
 
 from ._sailtraj import (  # noqa: F401
@@ -31,6 +34,7 @@ from ._sailtraj import (  # noqa: F401
     mass_budget,
     optimize,
     propagate,
+    run_guess_task,
     sso,
     verify,
 )
@@ -48,6 +52,16 @@ __all__ = [
     "mass_budget",
     "optimize",
     "propagate",
+    "run_guess_task",
     "sso",
     "verify",
 ]
+
+
+def __getattr__(name):
+    # sailtraj.study on first use (not at import: it is the only part that needs Dask).
+    if name == "study":
+        import importlib
+
+        return importlib.import_module(".study", __name__)
+    raise AttributeError(f"module 'sailtraj' has no attribute '{name}'")

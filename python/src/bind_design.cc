@@ -457,6 +457,8 @@ void BindDesign(py::module_& m) {
                   "malformed.",
                   "path"_a)
       .def("to_json", &SolutionToText)
+      .def(py::pickle([](const Solution& s) { return SolutionToText(s); },
+                      [](const std::string& text) { return SolutionFromText(text, "<pickle>"); }))
       .def_static(
           "from_json", [](const std::string& text) { return SolutionFromText(text, "<string>"); },
           "text"_a)
@@ -472,9 +474,16 @@ void BindDesign(py::module_& m) {
       .def_static("load", &ReadMissionFile,
                   "Reads a mission file; ValueError naming the field when it is invalid.", "path"_a)
       .def_static(
-          "from_json", [](const std::string& text) { return MissionFromJson(text, "<string>"); },
-          "text"_a)
+          "from_json",
+          [](const std::string& text, const std::string& base_dir) {
+            return MissionFromJson(text, "<string>", base_dir);
+          },
+          "Parses a mission's JSON text; a relative target_orbit.file is resolved against\n"
+          "base_dir (\"\": as given). ValueError naming the field when it is invalid.",
+          "text"_a, "base_dir"_a = "")
       .def("to_json", &MissionToJson, "Every field, defaults included.")
+      .def(py::pickle([](const Mission& x) { return MissionToJson(x); },
+                      [](const std::string& text) { return MissionFromJson(text, "<pickle>"); }))
       .def_property_readonly("name", [](const Mission& x) { return x.name; })
       .def_property_readonly("num_guesses",
                              [](const Mission& x) { return x.transfer.NumGuesses(); })

@@ -127,6 +127,8 @@ void BindOrbits(py::module_& m) {
                   "Reads a sailtraj.orbit.v1 file; ValueError naming the field when malformed.",
                   "path"_a)
       .def("to_json", &OrbitToJson)
+      .def(py::pickle([](const OrbitTable& o) { return OrbitToJson(o); },
+                      [](const std::string& text) { return OrbitFromJson(text, "<pickle>"); }))
       .def_static(
           "from_json", [](const std::string& text) { return OrbitFromJson(text, "<string>"); },
           "text"_a)

@@ -91,5 +91,6 @@ void BindPhysics(py::module_& m);
 void BindOrbits(py::module_& m);
 void BindDesign(py::module_& m);
 void BindOptimize(py::module_& m);
+void BindStudy(py::module_& m);
 
 }  // namespace sailtraj::python

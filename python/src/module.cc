@@ -33,4 +33,5 @@ PYBIND11_MODULE(_sailtraj, m) {
   python::BindOrbits(m);
   python::BindDesign(m);
   python::BindOptimize(m);
+  python::BindStudy(m);
 }

@@ -2,7 +2,6 @@
 // spacecraft 2 for every verified HEO-feasible transfer. One JSON record per guess is
 // appended to DIR/results.jsonl as it finishes; --resume skips the guesses already recorded.
 #include <algorithm>
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -15,11 +14,8 @@
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
 #include "sailtraj/scenarios/design/batch_runner.h"
-#include "sailtraj/scenarios/design/design_record.h"
-#include "sailtraj/scenarios/design/elements_json.h"
-#include "sailtraj/scenarios/design/spacecraft2.h"
+#include "sailtraj/scenarios/design/guess_task.h"
 #include "sailtraj/scenarios/design/transfer_pipeline.h"
-#include "sailtraj/scenarios/design/verify.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 
 namespace sailtraj::cli {
@@ -55,34 +51,6 @@ std::vector<int> ParseGuessList(const std::string& text, int count) {
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
   if (ids.empty()) throw InputError("--guesses: '" + text + "' selects no guess");
   return ids;
-}
-
-// The stage a guess reached and how, for its progress line: "heo stage, 52.70 days" or
-// "failed at perigee stage (perigee altitude reached 1804 km of 250 km)".
-std::string GuessOutcome(const TransferResult& r, const nlohmann::json& rec,
-                         const TransferOptions& o) {
-  const std::string stage = rec.value("stage", std::string("none"));
-  std::ostringstream os;
-  os << std::fixed << std::setprecision(2);
-  const std::string failed = FailedStage(r);
-  if (!failed.empty()) {
-    os << "failed at " << failed << " stage (" << HowClose(r, o) << ")";
-    // What stopped it, when its continuation got all the way (a trim of the start, a solve
-    // after the last step): the design's own words.
-    if (HowCloseReachedTarget(r, o)) os << ": " << r.reason;
-    if (StageRank(stage) >= 3) os << "; " << stage << " stage, " << r.transfer_days << " days";
-    return os.str();
-  }
-  os << stage << " stage";
-  if (StageRank(stage) >= 3) os << ", " << r.transfer_days << " days";
-  if (rec.value("reason", std::string()) != r.reason)
-    os << " (" << rec["reason"].get<std::string>() << ")";
-  if (rec.contains("sc2_transfer_days"))
-    os << ", spacecraft 2 " << rec["sc2_transfer_days"].get<double>() << " days"
-       << (rec.value("sc2_verified", false) ? "" : " (failed verification)");
-  else if (rec.contains("pair_reason"))
-    os << "; spacecraft 2 failed: " << rec["pair_reason"].get<std::string>();
-  return os.str();
 }
 
 void WriteSolution(const Solution& s, const std::filesystem::path& path) {
@@ -154,136 +122,22 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
     if (!fs::is_directory(*dir)) throw InputError("--out: cannot create folder '" + *dir + "'");
     const fs::path root(*dir);
     const std::string results = (root / "results.jsonl").string();
-    VerifyOptions vopt = m.VerifyOptionsOf();
-    vopt.rate_limit = topt.rate_limit;
     std::mutex log_mu;
     std::map<int, std::string> outcomes;  // id -> how far the guess got, for the progress line
 
+    GuessTaskOptions task;
+    task.pair = !*no_pair;
+    task.orbit_file = sso->empty() ? m.target_orbit_file : *sso;
+    Mission used = m;
+    used.transfer = topt;
     auto job = [&](int id) -> nlohmann::json {
-      const auto [phase, window] = topt.Guess(id);
-      const TransferResult r = DesignTransfer(target, phase, window, topt);
-      nlohmann::json rec = {{"arrival_phase", phase},
-                            {"window", window},
-                            {"window_tu", topt.WindowTu(window)},
-                            {"reason", r.reason},
-                            {"cutoff_distance_km", r.cutoff_distance_km}};
-      std::map<std::string, int> iterations;
-      for (const auto& s : r.steps) iterations[s.stage] += s.iterations;
-      // Where the time went [s] (bench/study_throughput.py sums these over a study).
-      std::map<std::string, double> times = {{"guess", r.timings.guess_s},
-                                             {"refine", r.timings.refine_s},
-                                             {"trim", r.timings.trim_s},
-                                             {"altitude_check", r.timings.altitude_check_s},
-                                             {"design", r.wall_s}};
-      std::map<std::string, double> stage_s;
-      auto add_solves = [&](const std::vector<TransferStepRecord>& steps) {
-        double wall = 0;
-        for (const auto& s : steps) {
-          if (s.stage == "trim") continue;
-          times["jacobian"] += s.jacobian_s;
-          times["factorization"] += s.factorization_s;
-          times["linear_solve"] += s.solve_s;
-          times["line_search"] += s.line_search_s;
-          times[s.converged ? "converged_solves" : "failed_solves"] += s.wall_s;
-          stage_s[s.stage] += s.wall_s;
-          wall += s.wall_s;
-        }
-        return wall;
-      };
-      add_solves(r.steps);
-      const auto verify_t0 = std::chrono::steady_clock::now();
-      auto verify_elapsed = [&]() {
-        return std::chrono::duration<double>(std::chrono::steady_clock::now() - verify_t0).count();
-      };
-      std::string stage = ToString(r.stage);
-      // Every file carries its design block (docs/solution-format.md), so `verify FILE`,
-      // `pair FILE` and `mass --sol FILE` take their defaults from it as for `transfer`.
-      Mission used = m;
-      used.transfer = topt;
-      const std::string orbit_file = sso->empty() ? m.target_orbit_file : *sso;
-      auto file_of = [&](const std::string& name) {
-        return "guess_" + std::to_string(id) + "_" + name + ".json";
-      };
-      auto save = [&](const std::optional<Solution>& s, const std::string& name,
-                      const DesignRecord& d) {
-        if (!s) return;
-        Solution written = *s;
-        written.design = DesignRecordToJson(d);
-        WriteSolution(written, root / file_of(name));
-        rec[name + "_solution"] = file_of(name);
-      };
-      auto sc1_record = [&](const std::optional<Solution>& s, const std::string& name) {
-        return MakeTransferRecord(r, used, name, id, orbit_file, s ? &*s : nullptr);
-      };
-      save(r.perigee, "perigee", sc1_record(r.perigee, "perigee"));
-      save(r.heo, "heo", sc1_record(r.heo, "heo"));
-      if (const Solution* best = r.best()) {
-        rec["transfer_days"] = r.transfer_days;
-        rec["apogee_km"] = r.apogee_altitude_km;
-        rec["departure"] = ElementsToJson(r.departure);
-        rec["phi20_deg"] = best->phi20_deg;
-        rec["max_constraint"] = best->summary.max_constraint;
-      }
-      // Only verified transfers count as feasible: the perigee-stage solution without the HEO
-      // elements (not enforced yet), the HEO-stage one with them.
-      if (r.perigee) {
-        VerifyOptions vp = vopt;
-        vp.expect_heo = false;
-        const VerificationReport v = VerifyTransfer(*r.perigee, target, vp);
-        rec["perigee_verified"] = v.passed();
-        if (!v.passed() && !r.heo) {
-          stage = "geo";
-          rec["reason"] = "perigee-stage solution failed verification";
-        }
-      }
-      if (r.heo) {
-        const VerificationReport v = VerifyTransfer(*r.heo, target, vopt);
-        rec["heo_verified"] = v.passed();
-        if (!v.passed()) {
-          stage = "perigee";
-          rec["reason"] = "HEO solution failed verification";
-        }
-      }
-      times["verify"] = verify_elapsed();
-      if (stage == "heo" && !*no_pair) {
-        const auto pair_t0 = std::chrono::steady_clock::now();
-        PairOptions popt = m.PairOptionsOf();
-        popt.transfer = topt;
-        const PairResult p = DesignPair(target, *r.heo, popt);
-        for (const auto& s : p.steps) iterations["pair"] += s.iterations;
-        rec["pair_reason"] = p.reason;
-        if (p.converged) {
-          VerifyOptions v2 = vopt;
-          v2.target_time_offset = 0.5 * target.period;
-          const VerificationReport v = VerifyTransfer(p.solution, target, v2);
-          rec["sc2_verified"] = v.passed();
-          used.pair = popt;
-          const DesignRecord heo_record = sc1_record(r.heo, "heo");
-          save(std::optional<Solution>(p.solution), "sc2",
-               MakePairRecord(p, used, orbit_file, v2.target_time_offset, file_of("heo"),
-                              &heo_record));
-          rec["sc2_transfer_days"] = p.transfer_days;
-          rec["sc2_departure"] = ElementsToJson(p.sc2_departure);
-          rec["sc2_apogee_km"] = p.sc2_departure.ApogeeRadiusKm() - kEarthRadiusKm;
-          if (v.passed()) stage = "pair";
-        }
-        // "pair": spacecraft 2's time outside its solves (guess, refinement, verification);
-        // its solves are in the solver components and under stage_s "pair".
-        const double pair_solves = add_solves(p.steps);
-        times["pair"] =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - pair_t0).count() -
-            pair_solves;
-      }
-      rec["stage"] = stage;
-      rec["iterations"] = iterations;
-      rec["time_s"] = times;
-      rec["stage_s"] = stage_s;
+      GuessTaskResult t = RunGuessTask(target, used, id, task);
+      for (const auto& [name, solution] : t.files) WriteSolution(solution, root / name);
       {
-        const std::string line = GuessOutcome(r, rec, topt);
         std::lock_guard<std::mutex> lock(log_mu);
-        outcomes[id] = line;
+        outcomes[id] = t.outcome;
       }
-      return rec;
+      return std::move(t.record);
     };
 
     BatchOptions bopt;

@@ -12,6 +12,7 @@
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/design/design_record.h"
 #include "sailtraj/scenarios/design/mission.h"
+#include "sailtraj/scenarios/design/transfer_outcome.h"
 #include "sailtraj/scenarios/orbits/orbit_table.h"
 
 namespace sailtraj::cli {
@@ -45,17 +46,6 @@ double ParseSunPhase(const std::string& flag, const std::string& text);
 // number within 1e-6 of a multiple of pi [rad]; returned snapped to exactly 0 or pi.
 // InputError naming `flag` and the text otherwise.
 double ParseSymmetricSunPhase(const std::string& flag, const std::string& text);
-
-// The stage a design stopped in: the stage of its last step when that step failed (rate, geo,
-// perigee, heo), else the stage after the last one completed; "" when it completed.
-std::string FailedStage(const TransferResult& r);
-// How far the failed stage got: its last converged step's target ("perigee altitude reached
-// 1804 km of 250 km"), or "no step of the perigee stage converged".
-std::string HowClose(const TransferResult& r, const TransferOptions& o);
-// True when the failed stage's last converged step reached the stage's final target (the
-// design then stopped for another reason, in TransferResult::reason: a trim of the start, a
-// solve after the last step), so that "reached 35786 km of 35786 km" is not the whole story.
-bool HowCloseReachedTarget(const TransferResult& r, const TransferOptions& o);
 
 // An output file written atomically: Open() checks at once that the target's folder is
 // writable (InputError naming `flag` otherwise) so that bad paths fail before any work;

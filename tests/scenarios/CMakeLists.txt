@@ -1,5 +1,6 @@
 sailtraj_add_tests(sailtraj_scenarios DIR orbits)
 sailtraj_add_tests(sailtraj_scenarios DIR design)
+sailtraj_add_tests(sailtraj_scenarios DIR polesitter)
 # CLI tests run build/sailtraj: build it first.
 sailtraj_add_tests(sailtraj_cli DIR cli)
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cc)

@@ -1,0 +1,238 @@
+"""sailtraj.study on a real Dask LocalCluster of two worker processes: a worker killed during a
+sweep (its task runs again elsewhere, every task recorded exactly once, every counted solution
+passing verify), a task that kills its worker three times (recorded as failed), a time limit,
+an interrupted command-line study resumed on an existing scheduler, and bad studies rejected
+before anything runs."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import pytest
+
+import sailtraj
+from sailtraj import study as st
+
+# Six designs of the paper's mission that take 3-10 s each here: guess 52 reaches the pair
+# stage with and without the rate limit, 12 fails at the perigee stage, 53 at the GEO stage.
+GUESSES = "12,52,53"
+SWEEP = {"path_constraints.rate_limit": [True, False]}
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    c = st.embedded_cluster(2)
+    yield c
+    c.close()
+
+
+@pytest.fixture(scope="module")
+def client(cluster):
+    from distributed import Client
+    with Client(cluster) as c:
+        yield c
+
+
+def stage_rank(stage):
+    return st.STAGES.index(stage) if stage in st.STAGES else -1
+
+
+def assert_recorded_once_and_verified(folder, study, orbit):
+    """Every task of `study` has exactly one record in folder/results.jsonl, and every
+    solution a counted record names passes verify against its point's mission."""
+    records = st.read_records(folder / "results.jsonl")
+    keys = [r["task"] for r in records]
+    assert sorted(keys) == sorted(t.key for t in study.tasks)
+    assert len(set(keys)) == len(keys)
+    missions = {st.point_label(p): m for p, m in zip(study.points, study.missions)}
+    counted = 0
+    for r in records:
+        m = missions[st.point_label(r["sweep"])]
+        k = stage_rank(r["stage"])
+        checks = [("perigee_solution", dict(expect_heo=False), 3),
+                  ("heo_solution", {}, 4),
+                  ("sc2_solution", dict(target_time_offset=0.5 * orbit.period), 5)]
+        for field, kwargs, rank in checks:
+            if k >= rank:
+                s = sailtraj.Solution.load(str(folder / r[field]))
+                report = sailtraj.verify(s, orbit, mission=m, **kwargs)
+                assert report["passed"], (r["task"], field, report)
+                counted += 1
+    return records, counted
+
+
+def kill_a_worker_mid_task(client, killed, stop):
+    """Kills (SIGKILL) the process of the first worker seen running a task for 1.5 s."""
+    first_seen = {}
+    while not stop.is_set():
+        now = time.monotonic()
+        for addr, keys in client.processing().items():
+            for key in keys:
+                if not str(key).startswith("run_task"):
+                    continue
+                if now - first_seen.setdefault((addr, key), now) > 1.5:
+                    pid = client.run(os.getpid, workers=[addr])[addr]
+                    os.kill(pid, signal.SIGKILL)
+                    killed.update(address=addr, key=key, pid=pid, at=now)
+                    return
+        time.sleep(0.1)
+
+
+def test_a_worker_killed_mid_task_loses_nothing_and_duplicates_nothing(client, tmp_path, sso):
+    study = st.make_study(guesses=GUESSES, sweep=SWEEP)
+    assert len(study.tasks) == 6
+    killed, stop = {}, threading.Event()
+    killer = threading.Thread(target=kill_a_worker_mid_task, args=(client, killed, stop))
+    killer.start()
+    lines = []
+    try:
+        summary = st.run(study, tmp_path, client=client, progress=False, log=lines.append)
+    finally:
+        stop.set()
+        killer.join()
+    assert killed, "no worker was killed during the study"
+    # The killed worker's task ran again on another (or the restarted) worker: no record says
+    # failed, each task is recorded once, and the study's counts are the designs' own.
+    records, counted = assert_recorded_once_and_verified(tmp_path, study, sso)
+    assert all(r["stage"] not in st.NOT_DESIGNED for r in records), records
+    by_task = {r["task"]: r for r in records}
+    for rate in ("true", "false"):
+        assert by_task[f"path_constraints.rate_limit={rate}/guess=52"]["stage"] == "pair"
+        assert stage_rank(by_task[f"path_constraints.rate_limit={rate}/guess=53"]["stage"]) < 3
+    assert counted == 6  # guess 52's perigee, HEO and spacecraft-2 files, twice
+    assert summary["total"]["pair"] == 2 and summary["duplicates"] == 0
+    assert summary["points"]["path_constraints.rate_limit=true"]["heo"] == 1
+    # The nanny restarted the killed worker.
+    client.wait_for_workers(2, timeout=60)
+    assert killed["address"] not in client.scheduler_info()["workers"]
+
+
+def crash_on_guess_53(orbit, mission, guess, *args):
+    """A task function that kills its worker process whenever it runs guess 53."""
+    if guess == 53:
+        os._exit(17)
+    return st.run_task(orbit, mission, guess, *args)
+
+
+def test_a_task_that_kills_its_worker_three_times_is_recorded_as_failed(client, tmp_path):
+    study = st.make_study(guesses=[53])
+    st.run(study, tmp_path, client=client, progress=False, task=crash_on_guess_53,
+           log=lambda line: None)
+    (rec,) = st.read_records(tmp_path / "results.jsonl")
+    assert rec["task"] == "guess=53" and rec["stage"] == "failed"
+    assert "died 3 times" in rec["reason"] and "KilledWorker" in rec["reason"]
+    client.wait_for_workers(2, timeout=60)
+
+
+def test_a_task_past_its_time_limit_is_recorded_as_a_timeout(client, tmp_path):
+    study = st.make_study(guesses=[52], time_limit_s=1.0)
+    st.run(study, tmp_path, client=client, progress=False, log=lambda line: None)
+    (rec,) = st.read_records(tmp_path / "results.jsonl")
+    assert rec["stage"] == "timeout", rec
+    assert rec["reason"].startswith("time limit of 1 s reached")
+    # Unhindered the design takes about 7 s to spacecraft 2: stopped after 1 s it has not
+    # reached the HEO, and no pair was attempted.
+    assert rec["stage_reached"] in ("none", "guess", "geo", "perigee"), rec
+    assert "heo_solution" not in rec and "pair_reason" not in rec
+
+
+def test_an_interrupted_study_resumes_on_an_existing_scheduler(cluster, tmp_path, sso):
+    out = tmp_path / "study"
+    cmd = [sys.executable, "-m", "sailtraj.study", "--guesses", GUESSES,
+           "--set", "path_constraints.rate_limit=true,false", "--out", str(out)]
+    first = subprocess.Popen(cmd + ["--workers", "2", "--quiet"], start_new_session=True,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    results = out / "results.jsonl"
+    deadline = time.monotonic() + 180
+    while time.monotonic() < deadline and first.poll() is None:
+        if results.exists() and results.read_bytes().count(b"\n") >= 2:
+            break
+        time.sleep(0.2)
+    assert first.poll() is None, first.stderr.read().decode()
+    os.killpg(first.pid, signal.SIGKILL)  # the client and its cluster's processes
+    first.wait()
+    first.stderr.close()
+    before = st.read_records(results)
+    assert 2 <= len(before) < 6
+    with open(results, "ab") as f:  # as if the disk had filled mid-line
+        f.write(b'{"task": "path_constraints.rate_limit=true/gue')
+    # Without --resume the folder is not overwritten.
+    again = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+    assert again.returncode == 2 and "--resume" in again.stderr
+    r = subprocess.run(cmd + ["--resume", "--scheduler", cluster.scheduler_address],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert f"{len(before)} already recorded" in r.stderr
+    assert "dropping a torn last line" in r.stderr
+    study = st.make_study(guesses=GUESSES, sweep=SWEEP)
+    records, counted = assert_recorded_once_and_verified(out, study, sso)
+    assert records[:len(before)] == before  # the first run's records kept as they were
+    assert counted == 6
+    assert "path_constraints.rate_limit=true" in r.stdout and "52." in r.stdout
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["records"] == 6 and summary["total"]["pair"] == 2
+
+
+@pytest.mark.parametrize("kwargs,text", [
+    (dict(sweep={"a0_max": [0.1]}), "a0_max"),
+    (dict(sweep={"a0": []}), "'a0' has no values"),
+    (dict(sweep={"a0": ["fast"]}), "a0"),
+    (dict(sweep={"path_constraints.rate_limit": [1]}), "path_constraints.rate_limit"),
+    (dict(sweep={"parking_orbit.inclination_deg": [6, 200]}), "inclination_deg"),
+    (dict(sweep={"a0": 0.1}), "not a list"),
+    (dict(guesses="0-170"), "guess 160 is outside"),
+    (dict(guesses="9-3"), "is empty"),
+    (dict(guesses=[]), "selects no guess"),
+    (dict(time_limit_s=-1), "time_limit_s"),
+    (dict(mission="/nonexistent/m.json"), "cannot read"),
+])
+def test_a_bad_study_raises_value_error_naming_the_field(kwargs, text):
+    with pytest.raises(ValueError, match=None) as e:
+        st.make_study(**kwargs)
+    assert text in str(e.value)
+
+
+def test_a_bad_study_on_the_command_line_exits_2_and_writes_nothing(tmp_path):
+    out = tmp_path / "never"
+    for args, text in [(["--set", "path_constraints.rate_limt=true,false"], "rate_limt"),
+                       (["--set", "a0="], "'a0' has no values"),
+                       (["--guesses", "0-999"], "guesses"),
+                       (["--workers", "0"], "--workers")]:
+        r = subprocess.run([sys.executable, "-m", "sailtraj.study", *args, "--out", str(out)],
+                           capture_output=True, text=True, timeout=60)
+        assert r.returncode == 2, (args, r.stderr)
+        assert text in r.stderr, (args, r.stderr)
+        assert not out.exists()
+
+
+def test_resume_refuses_a_different_study(tmp_path):
+    study = st.make_study(guesses=[93], pair=False)
+    (tmp_path / "study.json").write_text(json.dumps(study.spec))
+    other = st.make_study(guesses=[93], pair=False, sweep={"a0": [0.09]})
+    with pytest.raises(ValueError, match="field 'sweep' differs"):
+        st.run(other, tmp_path, resume=True, progress=False)
+
+
+def test_missions_orbits_and_solutions_pickle_through_their_json(sso, source_dir):
+    import pickle
+    m = sailtraj.Mission.from_json('{"format": "sailtraj.mission.v1", "a0": 0.09}')
+    assert pickle.loads(pickle.dumps(m)).to_json() == m.to_json()
+    o = pickle.loads(pickle.dumps(sso))
+    assert (o.x == sso.x).all() and o.period == sso.period
+    s = sailtraj.Solution.load(str(source_dir / "tests" / "data" / "verify_heo_0125_w1.json"))
+    assert pickle.loads(pickle.dumps(s)).to_json() == s.to_json()
+
+
+def test_a_task_is_the_batch_record_of_its_guess(sso):
+    # Guess 93 fails at the rate stage in under a second (the rate bound stops at 83 deg/day).
+    r = sailtraj.run_guess_task(sso, sailtraj.Mission(), 93, pair=False, file_prefix="p/")
+    rec = r["record"]
+    assert rec["stage"] == "guess" and r["files"] == []
+    assert rec["arrival_phase"] == pytest.approx(13 / 40) and rec["window"] == 2
+    assert "failed at rate stage" in r["outcome"]
+    assert set(rec["time_s"]) >= {"guess", "jacobian", "design", "verify"}
+    with pytest.raises(ValueError, match="160"):
+        sailtraj.run_guess_task(sso, sailtraj.Mission(), 160)

@@ -1,0 +1,50 @@
+// One guess of a study, start to end: the transfer design process, verification by
+// re-propagation of every stage's solution, spacecraft 2 for a verified HEO-feasible transfer,
+// and the JSON record `sailtraj batch` writes for it (docs/design-process.md, "Batch
+// records"). `sailtraj batch` (threads) and `sailtraj.study` (Dask tasks) both run this, so
+// their records and counts are the same by construction.
+#pragma once
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sailtraj/mesh/solution_io.h"
+#include "sailtraj/scenarios/design/mission.h"
+#include "sailtraj/scenarios/orbits/orbit_table.h"
+
+namespace sailtraj {
+
+struct GuessTaskOptions {
+  bool pair = true;  // spacecraft 2 for a verified HEO-feasible transfer
+  // The target orbit's file as the design blocks name it ("" when generated).
+  std::string orbit_file;
+  // Prepended to the solution file names (a folder of the study, "" for the batch's layout).
+  std::string file_prefix;
+  // Wall-time limit of the task [s] (0: none). Checked by every Gauss-Newton iteration: a task
+  // past it stops at once and is recorded with stage "timeout".
+  double time_limit_s = 0;
+  // Polled with the time limit (a caller's Ctrl-C); may be empty.
+  std::function<bool()> should_abort;
+};
+
+struct GuessTaskResult {
+  // The record: arrival_phase, window, window_tu, stage, reason, transfer_days, apogee_km,
+  // departure, ..., iterations, time_s, stage_s and the solution file names (without "id" and
+  // "wall_s", which the runner adds).
+  nlohmann::json record;
+  // The solutions the record names, each with its design block: (file name, solution).
+  std::vector<std::pair<std::string, Solution>> files;
+  // One line for progress output: "heo stage, 52.70 days, spacecraft 2 67.81 days" or
+  // "failed at perigee stage (perigee altitude reached 1804 km of 250 km)".
+  std::string outcome;
+};
+
+// Runs guess `id` of the mission's grid (std::invalid_argument when outside it) against
+// `target`. The mission's transfer options are used as they are (rate limit included).
+GuessTaskResult RunGuessTask(const OrbitTable& target, const Mission& mission, int id,
+                             const GuessTaskOptions& options = {});
+
+}  // namespace sailtraj

@@ -40,6 +40,7 @@ import math
 import os
 import pathlib
 import re
+import signal
 import sys
 import time
 
@@ -437,7 +438,10 @@ def run(study, out, *, client=None, scheduler=None, workers=None, resume=False, 
     if not spec_file.exists() or not resume:
         _write_atomically(spec_file, json.dumps(study.spec, indent=2) + "\n")
     done = {r.get("task") for r in read_records(results, repair=True)}
-    todo = [t for t in study.tasks if t.key not in done]
+    # Guess-major: every sweep point's guess K before any point's guess K + 1, so that a
+    # study stopped part-way has compared its sweep values on the same guesses.
+    todo = sorted((t for t in study.tasks if t.key not in done),
+                  key=lambda t: (study.guesses.index(t.guess), t.point_index))
     skipped = len(study.tasks) - len(todo)
     bar = _progress_bar(len(study.tasks), skipped, progress)
 
@@ -467,12 +471,13 @@ def run(study, out, *, client=None, scheduler=None, workers=None, resume=False, 
     task_fn = task or run_task
     writer = _ResultsFile(results)
     failed = lost = 0
+    orbits = {}
     t0 = time.monotonic()
     try:
         from distributed import as_completed
         # Target orbits: one per distinct setting, made on the cluster (or read here when the
         # mission names a file, which the workers may not see) and shared by its tasks.
-        orbits, orbit_of_point = {}, []
+        orbit_of_point = []
         for p, m in zip(study.points, study.missions):
             doc = json.loads(m.to_json())
             key = json.dumps({"a0": doc.get("a0"), "target_orbit": doc.get("target_orbit")},
@@ -532,6 +537,7 @@ def run(study, out, *, client=None, scheduler=None, workers=None, resume=False, 
     summary = summarize(out)
     summary["wall_s"] = time.monotonic() - t0
     summary["unrecorded"] = lost
+    summary["target_orbits"] = len(orbits)  # made (or read) in this run, one per distinct setting
     _write_atomically(out / "summary.json", json.dumps(summary, indent=2) + "\n")
     return summary
 
@@ -718,13 +724,19 @@ def main(argv=None):
     except ValueError as e:
         bad(str(e))
     started = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+
+    def stop(signum, frame):  # SIGTERM (a batch system's stop) as Ctrl-C: close the cluster
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, stop)
     try:
         summary = run(study, a.out, scheduler=a.scheduler, workers=a.workers, resume=a.resume,
                       progress=not a.quiet)
     except ValueError as e:
         bad(str(e))
     except KeyboardInterrupt:
-        print(f"{p.prog}: interrupted; --resume continues the study in {a.out}",
+        print(f"{p.prog}: interrupted; the finished tasks are recorded, --resume continues the "
+              f"study in {a.out}",
               file=sys.stderr)
         return 1
     except OSError as e:

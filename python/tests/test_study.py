@@ -104,6 +104,7 @@ def test_a_worker_killed_mid_task_loses_nothing_and_duplicates_nothing(client, t
         assert stage_rank(by_task[f"path_constraints.rate_limit={rate}/guess=53"]["stage"]) < 3
     assert counted == 6  # guess 52's perigee, HEO and spacecraft-2 files, twice
     assert summary["total"]["pair"] == 2 and summary["duplicates"] == 0
+    assert summary["target_orbits"] == 1  # the two points share the paper's orbit
     assert summary["points"]["path_constraints.rate_limit=true"]["heo"] == 1
     # The nanny restarted the killed worker.
     client.wait_for_workers(2, timeout=60)
@@ -174,6 +175,21 @@ def test_an_interrupted_study_resumes_on_an_existing_scheduler(cluster, tmp_path
     assert "path_constraints.rate_limit=true" in r.stdout and "52." in r.stdout
     summary = json.loads((out / "summary.json").read_text())
     assert summary["records"] == 6 and summary["total"]["pair"] == 2
+    assert summary["target_orbits"] == 1
+
+
+def test_each_distinct_target_orbit_is_made_once(client, tmp_path):
+    # Two a0 values x two rate bounds: two orbits for four points (the tasks stop at a 1 s
+    # time limit; only the orbits they were given matter here).
+    study = st.make_study(guesses=[93], pair=False, time_limit_s=1.0,
+                          sweep={"a0": [0.09, 0.1],
+                                 "path_constraints.max_rotation_rate_deg_per_day": [20, 25]})
+    summary = st.run(study, tmp_path, client=client, progress=False, log=lambda line: None)
+    assert summary["records"] == 4 and summary["target_orbits"] == 2
+    assert set(summary["by_value"]["a0"]) == {"0.09", "0.1"}
+    recs = st.read_records(tmp_path / "results.jsonl")
+    assert {(r["a0"], r["path_constraints.max_rotation_rate_deg_per_day"]) for r in recs} == {
+        (0.09, 20), (0.09, 25), (0.1, 20), (0.1, 25)}
 
 
 @pytest.mark.parametrize("kwargs,text", [

@@ -58,4 +58,11 @@ double ConvertedThatRoundTrips(double value, double to_units, double from_units)
   return q;
 }
 
+std::string RoundTripText(double value) {
+  std::ostringstream os;
+  os.precision(17);
+  os << value;
+  return os.str();
+}
+
 }  // namespace sailtraj

@@ -14,6 +14,10 @@ std::string ReadTextFile(const std::string& path);
 // the temporary is removed, `path` is left as it was, and std::runtime_error names the path.
 void WriteTextFileAtomically(const std::string& path, const std::string& text);
 
+// `value` as text that reads back to the same double (17 significant digits), for messages
+// that quote a field's value.
+std::string RoundTripText(double value);
+
 // The number to write for `value` in other units (radians as degrees: to_units = 180/pi,
 // from_units = pi/180) such that a reader's `written * from_units` gives `value` back bit for
 // bit: value * to_units when it does, else a neighbour a few ulps away (value * to_units when

@@ -73,6 +73,8 @@ std::string NlpOptions::Validate() const {
   if (!(max_wall_s >= 0)) return bad("max_wall_s", max_wall_s, "must be >= 0");
   if (!(objective_scale > 0) || !std::isfinite(objective_scale))
     return bad("objective_scale", objective_scale, "must be finite and > 0");
+  if (!(max_infeasibility_factor > 0) || !std::isfinite(max_infeasibility_factor))
+    return bad("max_infeasibility_factor", max_infeasibility_factor, "must be finite and > 0");
   if (!(initial_barrier > 0) || !std::isfinite(initial_barrier))
     return bad("initial_barrier", initial_barrier, "must be finite and > 0");
   if (print_level < 0 || print_level > 12) return bad("print_level", print_level, "is not 0..12");
@@ -479,6 +481,7 @@ NlpSummary SolveNlp(const NonlinearSystem& constraints, const NlpObjective& obje
   opt->SetIntegerValue("max_iter", options.max_iterations);
   opt->SetStringValue("mu_strategy", options.adaptive_barrier ? "adaptive" : "monotone");
   opt->SetNumericValue("mu_init", options.initial_barrier);
+  opt->SetNumericValue("theta_max_fact", options.max_infeasibility_factor);
   opt->SetNumericValue("obj_scaling_factor", options.objective_scale);
   // The start is feasible (a converged Gauss-Newton point): keep it close to the constraints.
   opt->SetNumericValue("bound_push", 1e-8);

@@ -83,6 +83,10 @@ struct NlpOptions {
   // the iterates near the start (docs/DECISIONS.md D71).
   double initial_barrier = 0.1;
   bool adaptive_barrier = true;
+  // IPOPT's theta_max_fact: the filter rejects trial points whose constraint violation (1-norm)
+  // exceeds this times max(1, that of the start). IPOPT's default 1e4 lets a step from a
+  // feasible warm start go far out of the feasible region when the objective improves (D85).
+  double max_infeasibility_factor = 1e4;
   int limited_memory_history = 20;  // L-BFGS pairs kept
   double max_wall_s = 0;            // 0: no limit [s]
   int print_level = 0;              // IPOPT's console output, 0 (none) .. 12

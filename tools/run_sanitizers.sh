@@ -17,8 +17,8 @@ echo "== ASan+UBSan: the test suite (build-asan/; $SECONDS s into the sanitizer 
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Asan -DSAILTRAJ_BUILD_TESTS=ON \
   -DSAILTRAJ_BUILD_BENCH=OFF -DSAILTRAJ_BUILD_PYTHON=OFF -DSAILTRAJ_INSTALL=OFF >/dev/null
 cmake --build build-asan -j"$jobs"
-# The five full designs (a complete transfer, spacecraft 2, the perigee-stage CLI designs:
-# 10-30 s each in Release, 4-10 min under ASan+UBSan) are left out; the same library code is
+# The full designs (a complete transfer, spacecraft 2, the perigee-stage CLI designs, the
+# pole-sitter optima: 10-30 s each in Release, 4-10 min under ASan+UBSan) are left out; the same library code is
 # reached by the cheaper pipeline tests (a failing guess, the caller's stop, a starved
 # spacecraft-2 solve) and the CLI tests. README.md lists them.
 # Five LOSL-map tests that only check other properties of the same 16-sample map (20-60 s each
@@ -30,7 +30,7 @@ cmake --build build-asan -j"$jobs"
 # ConstructionConvergesAsThePaperDescribes (both Sun phases), the LOSL-map features test and
 # the CLI's sso tests. And the dense backend on the larger transcription (Eigen's dense QR,
 # 19 s there; the sparse backends run the same test).
-slow='^(TransferPipeline\.(OneGuessReachesTheHeo|RateStageTightens|AltitudeBackOffLifts)|Spacecraft2\.PairWithTheSameHeo|CliMission\.ThePaperMissionFileGives|CliDesignBlock\.|GuessTask\.TheRecordNamesItsVerifiedFiles|PoleSitterOptimizer\.NearlyFlatTable2Row|LoslMap\.(A250KmStop|MirrorSymmetry|CutoffsAreTheFlyby|DailyDistances|SummaryAndEnums)|.*SsoPhaseTest\.(EveryTabulatedState|DisplacedSouth|MonodromyIsSymplectic)|Sso\.(IdenticalFromRunToRun|MinimumMoonDistance|TheTwoSunPhasesGiveDistinctOrbits)|.*BackendTest\.AllBackendsAgreeOnLargerTranscriptionShape/dense)'
+slow='^(TransferPipeline\.(OneGuessReachesTheHeo|RateStageTightens|AltitudeBackOffLifts)|Spacecraft2\.PairWithTheSameHeo|CliMission\.ThePaperMissionFileGives|CliDesignBlock\.|GuessTask\.TheRecordNamesItsVerifiedFiles|PoleSitterOptimizer\.NearlyFlatTable2Row|PoleSitterDesign\.ReachesTable2Row|CliPoleSitter\.SolvesTheFlatRow|LoslMap\.(A250KmStop|MirrorSymmetry|CutoffsAreTheFlyby|DailyDistances|SummaryAndEnums)|.*SsoPhaseTest\.(EveryTabulatedState|DisplacedSouth|MonodromyIsSymplectic)|Sso\.(IdenticalFromRunToRun|MinimumMoonDistance|TheTwoSunPhasesGiveDistinctOrbits)|.*BackendTest\.AllBackendsAgreeOnLargerTranscriptionShape/dense)'
 ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1500 -E "$slow"
 
 echo "== ThreadSanitizer: the tests that run in parallel (build-tsan/; $SECONDS s into the sanitizer runs)"

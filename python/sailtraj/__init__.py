@@ -17,6 +17,13 @@ Typical use::
 Bad input raises ValueError naming the option and its value; a design that does not converge
 is a result (its "stage" and "reason" say how far it got), not an exception.
 
+The second mission, the hybrid solar-sail / SEP pole-sitter of Ceriotti & McInnes (2011) in
+the Sun-Earth system (units AU, kg, mN)::
+
+    r = sailtraj.pole_sitter(beta0=0.05, d_max=0.016)     # maximum final mass, a dict
+    r["solution"].verify()["passed"], r["solution"].final_mass_kg
+    r["solution"].save("pole_sitter.json")                # tools/plot_pole_sitter.py draws it
+
 Studies of many designs (parameter sweeps on Dask distributed): ``sailtraj.study`` and
 ``python3 -m sailtraj.study --help``; imported on first use, as it loads Dask.
 """
@@ -24,6 +31,7 @@ Studies of many designs (parameter sweeps on Dask distributed): ``sailtraj.study
 from ._sailtraj import (  # noqa: F401
     Mission,
     Orbit,
+    PoleSitterSolution,
     Solution,
     constants,
     design_pair,
@@ -33,6 +41,7 @@ from ._sailtraj import (  # noqa: F401
     losl_map,
     mass_budget,
     optimize,
+    pole_sitter,
     propagate,
     run_guess_task,
     sso,
@@ -42,6 +51,7 @@ from ._sailtraj import (  # noqa: F401
 __all__ = [
     "Mission",
     "Orbit",
+    "PoleSitterSolution",
     "Solution",
     "constants",
     "design_pair",
@@ -51,6 +61,7 @@ __all__ = [
     "losl_map",
     "mass_budget",
     "optimize",
+    "pole_sitter",
     "propagate",
     "run_guess_task",
     "sso",

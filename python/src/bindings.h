@@ -92,5 +92,6 @@ void BindOrbits(py::module_& m);
 void BindDesign(py::module_& m);
 void BindOptimize(py::module_& m);
 void BindStudy(py::module_& m);
+void BindPoleSitter(py::module_& m);
 
 }  // namespace sailtraj::python

@@ -34,4 +34,5 @@ PYBIND11_MODULE(_sailtraj, m) {
   python::BindDesign(m);
   python::BindOptimize(m);
   python::BindStudy(m);
+  python::BindPoleSitter(m);
 }

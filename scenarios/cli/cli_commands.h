@@ -24,5 +24,6 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code);
 void RegisterVerifyCommand(CLI::App& app, int* exit_code);
 void RegisterExportCommand(CLI::App& app, int* exit_code);
 void RegisterOptimizeCommand(CLI::App& app, int* exit_code);
+void RegisterPoleSitterCommand(CLI::App& app, int* exit_code);
 
 }  // namespace sailtraj::cli

@@ -10,12 +10,14 @@
 #include <sstream>
 #include <string>
 
+#include "sailtraj/lib/text_file.h"
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
 #include "sailtraj/scenarios/design/design_record.h"
 #include "sailtraj/scenarios/design/verify.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
+#include "sailtraj/scenarios/polesitter/pole_sitter_solution_io.h"
 
 namespace sailtraj::cli {
 namespace {
@@ -35,7 +37,72 @@ std::string Short(double v) {
   return os.str();
 }
 
+// A sailtraj.polesitter.v1 file: the re-propagation of VerifyPoleSitter and its checks.
+int RunVerifyPoleSitter(const VerifyArgs& a) {
+  if (!a.sso.empty() || !a.mission.empty() || !a.target_offset.empty() || a.no_rate_limit ||
+      a.no_heo)
+    throw InputError("SOL '" + a.sol +
+                     "' is a pole-sitter solution: --sso, --mission, --target-offset, "
+                     "--no-rate-limit and --no-heo do not apply");
+  PoleSitterSolution sol;
+  try {
+    sol = ReadPoleSitterFile(a.sol);
+  } catch (const std::exception& e) {
+    throw InputError("SOL '" + a.sol + "': " + e.what());
+  }
+  const PoleSitterVerifyReport r = CheckPoleSitter(sol);
+  if (a.json) {
+    nlohmann::json j;
+    j["format"] = "sailtraj.verify.v1";
+    j["solution"] = a.sol;
+    j["kind"] = "pole-sitter";
+    j["passed"] = r.passed();
+    j["segments"] = sol.problem.segments;
+    nlohmann::json checks = nlohmann::json::array();
+    for (const PoleSitterCheck& c : r.checks)
+      checks.push_back({{"name", c.name},
+                        {"value", Num(c.value)},
+                        {"relation", c.relation},
+                        {"bound", Num(c.bound)},
+                        {"unit", c.unit},
+                        {"pass", c.pass}});
+    j["checks"] = checks;
+    std::cout << j.dump(1) << "\n";
+  } else {
+    std::cout << "Verification of pole-sitter " << a.sol << " (" << sol.problem.segments
+              << " segments re-propagated from every node and over the year from x(0), DOP853 "
+                 "rtol 1e-12)\n";
+    std::cout << std::left << std::setw(22) << "check" << std::right << std::setw(15) << "value"
+              << std::setw(4) << "" << std::left << std::setw(18) << "bound" << std::setw(8)
+              << "unit"
+              << "pass\n";
+    for (const PoleSitterCheck& c : r.checks)
+      std::cout << std::left << std::setw(22) << c.name << std::right << std::setw(15)
+                << Short(c.value) << std::setw(4) << "" << std::left << std::setw(18)
+                << (c.relation == "info" ? std::string("-") : c.relation + " " + Short(c.bound))
+                << std::setw(8) << c.unit
+                << (c.relation == "info" ? ""
+                    : c.pass             ? "ok"
+                                         : "FAIL")
+                << "\n";
+    std::cout << (r.passed() ? "PASSED" : "FAILED") << "\n";
+  }
+  return r.passed() ? kExitOk : kExitFailure;
+}
+
+bool IsPoleSitterFile(const std::string& path) {
+  std::string text;
+  try {
+    text = ReadTextFile(path);
+  } catch (const std::exception&) {
+    return false;  // ReadSolutionArg reports it
+  }
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  return j.is_object() && j.contains("format") && j["format"] == kPoleSitterFormatV1;
+}
+
 int RunVerify(const VerifyArgs& a) {
+  if (IsPoleSitterFile(a.sol)) return RunVerifyPoleSitter(a);
   // Defaults from the file's design block (what made it); flags override them.
   std::optional<DesignRecord> rec;
   const Solution sol = ReadSolutionArg("SOL", a.sol, &rec);
@@ -142,8 +209,12 @@ void RegisterVerifyCommand(CLI::App& app, int* exit_code) {
       "1e-12) under its own semilinear control (Eq. 31), check the node mismatch, the minimum "
       "Earth/Moon altitudes along the arcs (Eqs. 43-44), the sail rotation rate (Eq. 45), the "
       "cone angle (Eq. 38), arrival on the target orbit (Eq. 46) and the departure HEO "
-      "(Eq. 47, Sec. 7.3). Exit 0 all checks pass, 1 a check fails, 2 bad input.");
-  sub->add_option("SOL", args->sol, "solution file (sailtraj.solution.v1)")
+      "(Eq. 47, Sec. 7.3). A pole-sitter solution (sailtraj.polesitter.v1, sailtraj "
+      "pole-sitter) is re-propagated under its own controls and checked for the dynamics, the "
+      "polar axis, d_max / d_min, the cone limit 0..90 deg and the final mass. Exit 0 all checks "
+      "pass, 1 a check fails, 2 bad input.");
+  sub->add_option("SOL", args->sol,
+                  "solution file (sailtraj.solution.v1 or sailtraj.polesitter.v1)")
       ->required()
       ->type_name("FILE");
   sub->add_option("--sso", args->sso,

@@ -11,7 +11,8 @@
 int main(int argc, char** argv) {
   CLI::App app{
       "sailtraj: solar-sail trajectory design in the Earth-Moon system (circular restricted "
-      "three-body problem with an ideal solar sail).\nUnits are the paper's dimensionless "
+      "three-body problem with an ideal solar sail), and the hybrid sail/SEP pole-sitter in the "
+      "Sun-Earth system (pole-sitter).\nUnits are the paper's dimensionless "
       "ones unless a flag says otherwise: 1 DU = 384,400 km, 1 TU = 377,500 s = 4.369 days."};
   app.require_subcommand(1);
   // SAILTRAJ_VERSION is the project(VERSION) of the top-level CMakeLists.txt.
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   sailtraj::cli::RegisterVerifyCommand(app, &exit_code);
   sailtraj::cli::RegisterExportCommand(app, &exit_code);
   sailtraj::cli::RegisterOptimizeCommand(app, &exit_code);
+  sailtraj::cli::RegisterPoleSitterCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

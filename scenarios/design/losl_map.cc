@@ -10,17 +10,11 @@
 #include <thread>
 
 #include "sailtraj/lib/steering_law.h"
+#include "sailtraj/lib/text_file.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 
 namespace sailtraj {
 namespace {
-
-std::string Str(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
 
 double EarthDistanceKm(double mu, const State6d& x) {
   return EarthDistance<double>(mu, x.head<3>()) * kLengthUnitKm;
@@ -71,7 +65,7 @@ std::string WindowLabel(double window_tu) {
 
 std::string LoslMapOptions::Validate() const {
   auto bad = [](const std::string& field, double v, const std::string& rule) {
-    return "LoslMapOptions." + field + " = " + Str(v) + " " + rule;
+    return "LoslMapOptions." + field + " = " + RoundTripText(v) + " " + rule;
   };
   if (samples < 1) return bad("samples", samples, "must be >= 1");
   if (!(std::isfinite(max_days) && max_days > 0)) return bad("max_days", max_days, "must be > 0");
@@ -169,7 +163,8 @@ LoslMapSample ComputeLoslMapSample(const OrbitTable& orbit, int index,
     }
     default:
       s.stop = LoslStop::kFailed;
-      s.failure = "propagation: " + ToString(tr.status) + " at t = " + Str(s.t_stop) + " TU";
+      s.failure =
+          "propagation: " + ToString(tr.status) + " at t = " + RoundTripText(s.t_stop) + " TU";
       break;
   }
 

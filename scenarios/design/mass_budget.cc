@@ -4,22 +4,14 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sailtraj/lib/text_file.h"
+
 namespace sailtraj {
-namespace {
-
-std::string Str(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
-
-}  // namespace
 
 std::string MassBudgetOptions::Validate() const {
   auto positive = [](const char* name, double v) -> std::string {
     if (std::isfinite(v) && v > 0) return "";
-    return std::string("MassBudgetOptions.") + name + " = " + Str(v) +
+    return std::string("MassBudgetOptions.") + name + " = " + RoundTripText(v) +
            " must be positive and finite";
   };
   for (const std::string& m :
@@ -72,10 +64,11 @@ std::vector<SubsystemMass> SplitNonSailMass(double non_sail_mass_kg) {
 MassBudget ComputeMassBudget(double a0, double spacecraft_mass_kg,
                              const MassBudgetOptions& options) {
   if (!(std::isfinite(a0) && a0 >= 0))
-    throw std::invalid_argument("mass budget: a0 = " + Str(a0) +
+    throw std::invalid_argument("mass budget: a0 = " + RoundTripText(a0) +
                                 " must be finite and non-negative");
   if (!(std::isfinite(spacecraft_mass_kg) && spacecraft_mass_kg > 0))
-    throw std::invalid_argument("mass budget: spacecraft mass " + Str(spacecraft_mass_kg) +
+    throw std::invalid_argument("mass budget: spacecraft mass " +
+                                RoundTripText(spacecraft_mass_kg) +
                                 " kg must be positive and finite");
   if (const std::string m = options.Validate(); !m.empty()) throw std::invalid_argument(m);
 
@@ -91,11 +84,11 @@ MassBudget ComputeMassBudget(double a0, double spacecraft_mass_kg,
   const double non_sail = spacecraft_mass_kg - b.sail_mass_kg;
   b.feasible = non_sail > 0;
   if (!b.feasible) {
-    b.message =
-        "the sail alone (" + Str(b.sail_mass_kg) + " kg) is not lighter than the " +
-        Str(spacecraft_mass_kg) + " kg spacecraft: a0 = " + Str(a0) +
-        " needs sail loading below sigma*/beta0 = " + Str(options.critical_loading_g_m2 / b.beta0) +
-        " g/m^2";
+    b.message = "the sail alone (" + RoundTripText(b.sail_mass_kg) +
+                " kg) is not lighter than the " + RoundTripText(spacecraft_mass_kg) +
+                " kg spacecraft: a0 = " + RoundTripText(a0) +
+                " needs sail loading below sigma*/beta0 = " +
+                RoundTripText(options.critical_loading_g_m2 / b.beta0) + " g/m^2";
   }
   b.rows = SplitNonSailMass(b.feasible ? non_sail : 0.0);
   b.rows.push_back({"Sail", 0.0, b.sail_mass_kg});

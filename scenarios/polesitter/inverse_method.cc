@@ -5,15 +5,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sailtraj/lib/text_file.h"
+
 namespace sailtraj {
 namespace {
-
-std::string Str(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
 
 // Brent's minimiser without derivatives (Brent 1973, ch. 5; the Forsythe-Malcolm-Moler
 // "fmin"): a minimiser of f on [a, b] to within tol + sqrt(eps) |x|, golden sections where the
@@ -84,7 +79,8 @@ std::string ConeSearchOptions::Validate() const {
   if (grid_points < 3)
     return "ConeSearchOptions.grid_points = " + std::to_string(grid_points) + " must be >= 3";
   if (!(std::isfinite(tolerance) && tolerance > 0.0))
-    return "ConeSearchOptions.tolerance = " + Str(tolerance) + " must be positive and finite";
+    return "ConeSearchOptions.tolerance = " + RoundTripText(tolerance) +
+           " must be positive and finite";
   return "";
 }
 
@@ -93,7 +89,7 @@ MinimumThrustAttitude FindMinimumThrustAttitude(const HybridModel& model, const 
                                                 const ConeSearchOptions& options) {
   if (const std::string msg = options.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   if (!(std::isfinite(m) && m > 0.0))
-    throw std::invalid_argument("FindMinimumThrustAttitude: mass = " + Str(m) +
+    throw std::invalid_argument("FindMinimumThrustAttitude: mass = " + RoundTripText(m) +
                                 " must be positive and finite");
   const Mat3d R = SunLineFrame<double>(model.mu, r);
   const Vec3d a_b = R.transpose() * required;  // Eq. 15
@@ -147,15 +143,16 @@ MinimumThrustAttitude FindMinimumThrustAttitude(const HybridModel& model, const 
 
 std::string InverseMethodOptions::Validate() const {
   if (!(std::isfinite(t0) && std::isfinite(tf) && tf > t0))
-    return "InverseMethodOptions.tf = " + Str(tf) + " must be finite and after t0 = " + Str(t0);
+    return "InverseMethodOptions.tf = " + RoundTripText(tf) +
+           " must be finite and after t0 = " + RoundTripText(t0);
   if (num_steps < 1)
     return "InverseMethodOptions.num_steps = " + std::to_string(num_steps) + " must be >= 1";
   if (!(std::isfinite(initial_mass) && initial_mass > 0.0))
-    return "InverseMethodOptions.initial_mass = " + Str(initial_mass) +
+    return "InverseMethodOptions.initial_mass = " + RoundTripText(initial_mass) +
            " must be positive and finite";
   if (!(std::isfinite(dry_mass) && dry_mass >= 0.0 && dry_mass < initial_mass))
-    return "InverseMethodOptions.dry_mass = " + Str(dry_mass) +
-           " must be in [0, initial_mass = " + Str(initial_mass) + ")";
+    return "InverseMethodOptions.dry_mass = " + RoundTripText(dry_mass) +
+           " must be in [0, initial_mass = " + RoundTripText(initial_mass) + ")";
   return cone_search.Validate();
 }
 
@@ -202,8 +199,9 @@ InverseMethodResult RunInverseMethod(const HybridModel& model, const PathFunctio
     const double next = m - s.thrust * dt / model.exhaust_velocity;  // Eq. 20
     if (!(next > options.dry_mass)) {
       result.status = InverseMethodStatus::kMassDepleted;
-      result.message = "the propellant runs out after t = " + Str(s.t) + " TU (m = " + Str(m) +
-                       ", dry mass " + Str(options.dry_mass) + ")";
+      result.message = "the propellant runs out after t = " + RoundTripText(s.t) +
+                       " TU (m = " + RoundTripText(m) + ", dry mass " +
+                       RoundTripText(options.dry_mass) + ")";
       result.max_thrust = max_thrust;
       return result;
     }
@@ -220,10 +218,10 @@ FlatDistanceOptimum FindBestFlatDistance(const HybridModel& model,
                                          const InverseMethodOptions& options, double d_lo,
                                          double d_hi, double tolerance, double obliquity) {
   if (!(std::isfinite(d_lo) && std::isfinite(d_hi) && d_lo > 0.0 && d_hi > d_lo))
-    throw std::invalid_argument("FindBestFlatDistance: bracket [" + Str(d_lo) + ", " + Str(d_hi) +
-                                "] must be positive and increasing");
+    throw std::invalid_argument("FindBestFlatDistance: bracket [" + RoundTripText(d_lo) + ", " +
+                                RoundTripText(d_hi) + "] must be positive and increasing");
   if (!(std::isfinite(tolerance) && tolerance > 0.0))
-    throw std::invalid_argument("FindBestFlatDistance: tolerance = " + Str(tolerance) +
+    throw std::invalid_argument("FindBestFlatDistance: tolerance = " + RoundTripText(tolerance) +
                                 " must be positive and finite");
   FlatDistanceOptimum out;
   auto loss = [&](double d) {  // minus the final mass; a depleted run is the worst

@@ -33,14 +33,26 @@ void AxisFrame(const T& t, Vec3<T>* p, Vec3<T>* a1, Vec3<T>* a2) {
 }
 
 // f(x, u) of the transcription: HybridDynamics with n / |n| and the mass flow -s / v_e.
+// The SEP force of the raw controls u = [n, q, s]: q itself, or s q / |q| when q is the
+// thrust direction (ThrustSlack::kMagnitudeDirection).
+template <typename T>
+Vec3<T> ThrustOf(const T* u, bool magnitude_direction) {
+  if (!magnitude_direction) return Vec3<T>(u[3], u[4], u[5]);
+  const T qn = internal::Sqrt(u[3] * u[3] + u[4] * u[4] + u[5] * u[5]);
+  return Vec3<T>(u[6] * u[3] / qn, u[6] * u[4] / qn, u[6] * u[5] / qn);
+}
+
+// f(x, u) of the transcription: HybridDynamics with n / |n|, the force ThrustOf and the mass
+// flow -s / v_e (or -|T| / v_e with norm_mass_flow).
 template <typename T>
 HybridState<T> TranscribedDynamics(const HybridModel& model, const T* x, const T* u,
-                                   bool norm_mass_flow = false) {
+                                   bool magnitude_direction, bool norm_mass_flow = false) {
   HybridState<T> xs;
   for (int i = 0; i < 7; ++i) xs(i) = x[i];
   const T nn = internal::Sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+  const Vec3<T> thrust = ThrustOf(u, magnitude_direction);
   HybridControl<T> us;
-  us << u[0] / nn, u[1] / nn, u[2] / nn, u[3], u[4], u[5];
+  us << u[0] / nn, u[1] / nn, u[2] / nn, thrust(0), thrust(1), thrust(2);
   HybridState<T> f = HybridDynamics<T>(model, xs, us);
   if (!norm_mass_flow) f(6) = -u[6] / T(model.exhaust_velocity);
   return f;
@@ -55,15 +67,17 @@ double LinearInterp(const std::vector<double>& t, const std::vector<double>& y, 
   return (1 - w) * y[i] + w * y[i + 1];
 }
 
-OdeCollocationSpec BuildSpec(const HybridModel& model, int segments, double eps) {
+OdeCollocationSpec BuildSpec(const HybridModel& model, int segments, ThrustSlack slack,
+                             double eps) {
   OdeCollocationSpec s;
   s.num_states = kStates;
   s.num_controls = kControls;
   s.num_segments = segments;
   s.t0 = 0.0;
   s.tf = kYear;
-  s.dynamics = [model](const Complex&, const Complex* x, const Complex* u, Complex* f) {
-    const HybridState<Complex> fx = TranscribedDynamics<Complex>(model, x, u);
+  const bool md = slack == ThrustSlack::kMagnitudeDirection;
+  s.dynamics = [model, md](const Complex&, const Complex* x, const Complex* u, Complex* f) {
+    const HybridState<Complex> fx = TranscribedDynamics<Complex>(model, x, u, md);
     for (int i = 0; i < 7; ++i) f[i] = fx(i);
     for (int i = 7; i < kStates; ++i) f[i] = 0.0;
   };
@@ -72,10 +86,22 @@ OdeCollocationSpec BuildSpec(const HybridModel& model, int segments, double eps)
       {1, [](const Complex&, const Complex*, const Complex* u, Complex* c) {
          c[0] = u[0] * u[0] + u[1] * u[1] + u[2] * u[2] - 1.0;
        }});
-  s.path_constraints.push_back(
-      {1, [eps2 = eps * eps](const Complex&, const Complex*, const Complex* u, Complex* c) {
-         c[0] = u[6] * u[6] - (u[3] * u[3] + u[4] * u[4] + u[5] * u[5]) - eps2;
-       }});
+  if (md) {
+    s.path_constraints.push_back(
+        {1, [](const Complex&, const Complex*, const Complex* u, Complex* c) {
+           c[0] = u[3] * u[3] + u[4] * u[4] + u[5] * u[5] - 1.0;
+         }});
+  } else if (slack == ThrustSlack::kSmoothedCone) {
+    s.path_constraints.push_back(
+        {1, [eps](const Complex&, const Complex*, const Complex* u, Complex* c) {
+           c[0] = u[6] - internal::Sqrt(u[3] * u[3] + u[4] * u[4] + u[5] * u[5] + eps * eps) + eps;
+         }});
+  } else {
+    s.path_constraints.push_back(
+        {1, [eps2 = eps * eps](const Complex&, const Complex*, const Complex* u, Complex* c) {
+           c[0] = u[6] * u[6] - (u[3] * u[3] + u[4] * u[4] + u[5] * u[5]) - eps2;
+         }});
+  }
   const double mu = model.mu;
   s.path_constraints.push_back(
       {2, [mu](const Complex& t, const Complex* x, const Complex*, Complex* c) {
@@ -94,8 +120,10 @@ OdeCollocationSpec BuildSpec(const HybridModel& model, int segments, double eps)
        }});
   // 4: z - [T, s], bounded to 0 at t0 and tf only: the thrust is periodic (D81).
   s.path_constraints.push_back(
-      {kCarried, [](const Complex&, const Complex* x, const Complex* u, Complex* c) {
-         for (int k = 0; k < kCarried; ++k) c[k] = x[7 + k] - u[3 + k];
+      {kCarried, [md](const Complex&, const Complex* x, const Complex* u, Complex* c) {
+         const Vec3<Complex> thrust = ThrustOf(u, md);
+         for (int k = 0; k < 3; ++k) c[k] = x[7 + k] - thrust(k);
+         c[3] = x[10] - u[6];
        }});
   // m(0) = 1; d(tf) = d(0) (p(tf) = p(0)); v(tf) = v(0).
   s.boundary_conditions.push_back(
@@ -134,8 +162,11 @@ std::string PoleSitterOptions::Validate() const {
     os << "inverse_steps " << inverse_steps << " must be >= 10";
   else if (guess_d0 < 0.0 || guess_d1 < 0.0)
     os << "guess_d0/guess_d1 must be >= 0";
-  else if (!(slack_epsilon >= 0.0))
-    os << "slack_epsilon " << slack_epsilon << " must be >= 0";
+  else if (!(slack_epsilon >= 0.0) ||
+           (thrust_slack == ThrustSlack::kSmoothedCone && !(slack_epsilon > 0.0)))
+    os << "slack_epsilon " << slack_epsilon
+       << (thrust_slack == ThrustSlack::kSmoothedCone ? " must be > 0 (smoothed cone)"
+                                                      : " must be >= 0");
   return os.str();
 }
 
@@ -151,16 +182,61 @@ std::string PoleSitterResult::ToString() const {
   return buf;
 }
 
+HybridModel PoleSitterModel(const PoleSitterOptions& options) {
+  HybridModel model;
+  model.beta0 = options.beta0;
+  model.exhaust_velocity = ExhaustVelocityLuTu(options.isp_s);
+  return model;
+}
+
+std::shared_ptr<const OdeCollocation> PoleSitterTranscription(const PoleSitterOptions& options) {
+  return std::make_shared<OdeCollocation>(BuildSpec(PoleSitterModel(options), options.segments,
+                                                    options.thrust_slack, options.slack_epsilon));
+}
+
+void DescribePoleSitter(const PoleSitterOptions& options, PoleSitterResult* result_ptr) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  PoleSitterResult& result = *result_ptr;
+  const OdeCollocation* oc = result.collocation.get();
+  const Eigen::VectorXd& X = result.decision;
+  const HybridModel& model = result.model;
+  result.t.clear();
+  result.x.clear();
+  result.u.clear();
+  result.s.clear();
+  result.peak_thrust_mN = 0.0;
+  result.thrust_slack = options.thrust_slack;
+  const bool md = options.thrust_slack == ThrustSlack::kMagnitudeDirection;
+  result.t = oc->NodeTimes(X);
+  result.min_d = kInf;
+  result.max_d = -kInf;
+  for (int i = 0; i < oc->NumNodes(); ++i) {
+    const Eigen::VectorXd x = oc->state(X, i), u = oc->control(X, i);
+    result.x.push_back(x.head<7>());
+    HybridControl6d physical;
+    physical << u.head<3>(), ThrustOf(u.data(), md);
+    result.u.push_back(physical);
+    result.s.push_back(u(6));
+    Vec3d p, a1, a2;
+    AxisFrame<double>(result.t[i], &p, &a1, &a2);
+    const double d = (x.head<3>() - Vec3d(1.0 - model.mu, 0, 0)).dot(p);
+    result.min_d = std::min(result.min_d, d);
+    result.max_d = std::max(result.max_d, d);
+    result.peak_thrust_mN = std::max(
+        result.peak_thrust_mN, 1e3 * ThrustUnitNewtons(options.m0_kg) * physical.tail<3>().norm());
+  }
+  result.final_mass_kg = result.x.back()(6) * options.m0_kg;
+  result.propellant_fraction = 1.0 - result.x.back()(6) / result.x.front()(6);
+}
+
 PoleSitterResult OptimizePoleSitter(const PoleSitterOptions& options,
                                     std::function<bool(const NlpIterate&)> progress) {
   if (const std::string e = options.Validate(); !e.empty())
     throw std::invalid_argument("PoleSitterOptions: " + e);
   PoleSitterResult result;
-  HybridModel& model = result.model;
-  model.beta0 = options.beta0;
-  model.exhaust_velocity = ExhaustVelocityLuTu(options.isp_s);
-  auto oc =
-      std::make_shared<OdeCollocation>(BuildSpec(model, options.segments, options.slack_epsilon));
+  result.model = PoleSitterModel(options);
+  const HybridModel& model = result.model;
+  auto oc = PoleSitterTranscription(options);
   result.collocation = oc;
 
   // The guess.
@@ -212,7 +288,19 @@ PoleSitterResult OptimizePoleSitter(const PoleSitterOptions& options,
           for (int k = 0; k < kControls; ++k) u(k) = LinearInterp(ts, us[k], t);
           const double nn = u.head<3>().norm();
           u.head<3>() /= nn;
-          u(6) = std::hypot(u.segment<3>(3).norm(), options.slack_epsilon);  // s at the nodes
+          const double eps = options.slack_epsilon, thrust = u.segment<3>(3).norm();
+          switch (options.thrust_slack) {
+            case ThrustSlack::kMagnitudeDirection:
+              u(6) = thrust;
+              u.segment<3>(3) = thrust > 0 ? Vec3d(u.segment<3>(3) / thrust) : Vec3d(1, 0, 0);
+              break;
+            case ThrustSlack::kSmoothedCone:
+              u(6) = std::hypot(thrust, eps) - eps + 1e-9;  // just inside s >= ...
+              break;
+            case ThrustSlack::kSquaredEquality:
+              u(6) = std::hypot(thrust, eps);
+              break;
+          }
           return u;
         });
   }
@@ -223,17 +311,24 @@ PoleSitterResult OptimizePoleSitter(const PoleSitterOptions& options,
   bounds.x_lower = Eigen::VectorXd::Constant(oc->NumVariables(), -kInf);
   bounds.x_upper = Eigen::VectorXd::Constant(oc->NumVariables(), kInf);
   for (int i = 0; i < oc->NumNodes(); ++i) {
-    bounds.x_lower[oc->ControlIndex(i)] = 0.0;      // n_r1 >= 0
-    bounds.x_lower[oc->ControlIndex(i) + 6] = 0.0;  // s >= 0
-    bounds.x_lower[oc->StateIndex(i) + 6] = 0.1;    // 0.1 <= m <= 1 (D82)
-    bounds.x_upper[oc->StateIndex(i) + 6] = 1.0;
+    bounds.x_lower[oc->ControlIndex(i)] = 0.0;  // n_r1 >= 0
+    // s >= 0: implied by the smoothed cone, whose row would be dependent on the bound at T = 0.
+    if (options.thrust_slack != ThrustSlack::kSmoothedCone)
+      bounds.x_lower[oc->ControlIndex(i) + 6] = 0.0;
+    bounds.x_lower[oc->StateIndex(i) + 6] = 0.1;  // 0.1 <= m <= 1 (D82)
+    // m <= 1 except at node 0, where m(0) = 1 is a boundary condition (both active at once
+    // would be dependent, D85).
+    if (i > 0) bounds.x_upper[oc->StateIndex(i) + 6] = 1.0;
     // The guess strictly inside the bounds (IPOPT would push it in anyway).
     X[oc->ControlIndex(i)] = std::max(X[oc->ControlIndex(i)], 1e-8);
-    X[oc->ControlIndex(i) + 6] = std::max(X[oc->ControlIndex(i) + 6], 1e-8);
+    if (options.thrust_slack != ThrustSlack::kSmoothedCone)
+      X[oc->ControlIndex(i) + 6] = std::max(X[oc->ControlIndex(i) + 6], 1e-8);
   }
   bounds.f_lower = Eigen::VectorXd::Zero(oc->NumConstraints());
   bounds.f_upper = Eigen::VectorXd::Zero(oc->NumConstraints());
   for (int i = 0; i < oc->NumNodes(); ++i) {
+    if (options.thrust_slack == ThrustSlack::kSmoothedCone)
+      bounds.f_upper[oc->PathRow(i, 1)] = kInf;
     bounds.f_lower[oc->PathRow(i, 3)] = options.d_min;
     bounds.f_upper[oc->PathRow(i, 3)] = options.d_max > 0.0 ? options.d_max : kInf;
   }
@@ -257,31 +352,14 @@ PoleSitterResult OptimizePoleSitter(const PoleSitterOptions& options,
   nlp.constraint_tolerance = options.constraint_tolerance;
   nlp.initial_barrier = options.initial_barrier;
   nlp.adaptive_barrier = options.adaptive_barrier;
+  nlp.max_infeasibility_factor = options.max_infeasibility_factor;
   nlp.print_level = options.print_level;
   nlp.progress = std::move(progress);
   const auto start = std::chrono::steady_clock::now();
   result.summary = SolveNlp(*oc, objective, bounds, nlp, &X);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.decision = X;
-
-  result.t = oc->NodeTimes(X);
-  result.min_d = kInf;
-  result.max_d = -kInf;
-  for (int i = 0; i < oc->NumNodes(); ++i) {
-    const Eigen::VectorXd x = oc->state(X, i), u = oc->control(X, i);
-    result.x.push_back(x.head<7>());
-    result.u.push_back(u.head<6>());
-    result.s.push_back(u(6));
-    Vec3d p, a1, a2;
-    AxisFrame<double>(result.t[i], &p, &a1, &a2);
-    const double d = (x.head<3>() - Vec3d(1.0 - model.mu, 0, 0)).dot(p);
-    result.min_d = std::min(result.min_d, d);
-    result.max_d = std::max(result.max_d, d);
-    result.peak_thrust_mN = std::max(
-        result.peak_thrust_mN, 1e3 * ThrustUnitNewtons(options.m0_kg) * u.segment<3>(3).norm());
-  }
-  result.final_mass_kg = result.x.back()(6) * options.m0_kg;
-  result.propellant_fraction = 1.0 - result.x.back()(6) / result.x.front()(6);
+  DescribePoleSitter(options, &result);
   return result;
 }
 
@@ -304,10 +382,11 @@ PoleSitterVerification VerifyPoleSitter(const PoleSitterResult& result, int samp
   const Eigen::VectorXd& X = result.decision;
   const HybridModel model = result.model;
   const Vec3d earth(1.0 - model.mu, 0.0, 0.0);
+  const bool md = result.thrust_slack == ThrustSlack::kMagnitudeDirection;
   auto rhs = [&](bool norm_flow) {
     return [&, norm_flow](double t, const Eigen::VectorXd& x, Eigen::VectorXd* dx) {
       const Eigen::VectorXd u = oc.ControlAt(X, t);
-      *dx = TranscribedDynamics<double>(model, x.data(), u.data(), norm_flow);
+      *dx = TranscribedDynamics<double>(model, x.data(), u.data(), md, norm_flow);
     };
   };
   PropagatorOptions po;
@@ -341,7 +420,7 @@ PoleSitterVerification VerifyPoleSitter(const PoleSitterResult& result, int samp
       const double cone = std::acos(std::clamp(u(0) / u.head<3>().norm(), -1.0, 1.0)) / kDegToRad;
       v.min_cone_deg = std::min(v.min_cone_deg, cone);
       v.max_cone_deg = std::max(v.max_cone_deg, cone);
-      v.max_slack_gap = std::max(v.max_slack_gap, u(6) - u.segment<3>(3).norm());
+      v.max_slack_gap = std::max(v.max_slack_gap, u(6) - ThrustOf(u.data(), md).norm());
     }
     const Eigen::VectorXd& xc = result.x[i + 1];
     v.max_segment_position = std::max(v.max_segment_position, (x.head<3>() - xc.head<3>()).norm());

@@ -1,0 +1,200 @@
+// sailtraj pole-sitter: the hybrid sail/SEP pole-sitter of maximum final mass over one year
+// (Ceriotti & McInnes 2011; scenarios/polesitter/pole_sitter_design.h), written as a
+// sailtraj.polesitter.v1 file. Exit 0 converged (file written), 1 not converged (no file),
+// 2 bad input.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sailtraj/scenarios/cli/cli_commands.h"
+#include "sailtraj/scenarios/cli/cli_util.h"
+#include "sailtraj/scenarios/polesitter/pole_sitter_design.h"
+#include "sailtraj/scenarios/polesitter/pole_sitter_solution_io.h"
+
+namespace sailtraj::cli {
+namespace {
+
+struct PoleSitterArgs {
+  std::string beta0, dmax = "none", dmin = "0.002", isp = "3200", m0 = "1000", segments = "20",
+                     refine, out, d_step = "0.002", warm_barrier = "1e-4", slack_epsilon = "1e-6",
+                     theta_max = "1e4", beta0_step = "0", failed_out, max_iterations = "500",
+                     step_time = "600";
+  std::string guess = "continuation";
+  bool quiet = false, verbose = false;
+};
+
+int RunPoleSitter(const PoleSitterArgs& a) {
+  PoleSitterDesignOptions o;
+  PoleSitterOptions& p = o.problem;
+  p.beta0 = ParseNumberIn("--beta0", a.beta0, 0.0, 1.0);
+  p.d_min = ParseNumberIn("--dmin", a.dmin, 1e-4, 0.1);
+  p.d_max = a.dmax == "none" ? 0.0 : ParseNumberIn("--dmax", a.dmax, 1e-4, 0.1);
+  if (p.d_max > 0 && p.d_max <= p.d_min)
+    throw InputError("--dmax: value " + a.dmax + " must be > --dmin " + a.dmin);
+  p.isp_s = ParseNumberIn("--isp", a.isp, 1.0, 1e6);
+  p.m0_kg = ParseNumberIn("--m0-kg", a.m0, 1e-3, 1e9);
+  p.segments = ParseCount("--segments", a.segments, 2);
+  if (p.segments > 2000) throw InputError("--segments: value " + a.segments + " must be <= 2000");
+  if (!a.refine.empty()) {
+    std::stringstream ss(a.refine);
+    std::string item;
+    int previous = p.segments;
+    while (std::getline(ss, item, ',')) {
+      const int n = ParseCount("--refine", item, 2);
+      if (n <= previous || n > 2000)
+        throw InputError("--refine: value " + item + " must be > the previous mesh's " +
+                         std::to_string(previous) + " segments and <= 2000");
+      o.refine_segments.push_back(n);
+      previous = n;
+    }
+  }
+  if (p.d_max > 0 && p.d_max < o.d_start) o.d_start = p.d_max;
+  if (a.guess == "flat" || a.guess == "tilted") {
+    o.direct = true;
+    p.guess = a.guess == "flat" ? PoleSitterGuessShape::kFlat : PoleSitterGuessShape::kTilted;
+  } else if (a.guess != "continuation") {
+    throw InputError("--guess: '" + a.guess + "' must be continuation, flat or tilted");
+  }
+  p.max_iterations = ParseCount("--max-iterations", a.max_iterations, 1);
+  p.max_wall_s = ParseNumberIn("--step-time-limit", a.step_time, 1.0, 1e6);
+  o.beta0_step = ParseNumberIn("--beta0-step", a.beta0_step, 0.0, 1.0);
+  o.d_step = ParseNumberIn("--d-step", a.d_step, 1e-5, 0.05);
+  o.warm_barrier = ParseNumberIn("--warm-barrier", a.warm_barrier, 1e-12, 1.0);
+  p.max_infeasibility_factor = ParseNumberIn("--max-infeasibility", a.theta_max, 1e-8, 1e8);
+  p.slack_epsilon = ParseNumberIn("--slack-epsilon", a.slack_epsilon, 1e-12, 1e-2);
+  if (const std::string e = o.Validate(); !e.empty()) throw InputError("pole-sitter: " + e);
+  AtomicOutputFile out("--out", a.out);  // a bad folder fails before the solve
+  std::unique_ptr<AtomicOutputFile> failed;
+  if (!a.failed_out.empty())
+    failed = std::make_unique<AtomicOutputFile>("--failed-out", a.failed_out);
+
+  if (!a.quiet)
+    std::cerr << "pole-sitter: beta0 " << p.beta0 << ", d_max "
+              << (p.d_max > 0 ? a.dmax + " AU" : std::string("none")) << ", Isp " << p.isp_s
+              << " s, m0 " << p.m0_kg << " kg; continuation in d_max from " << o.d_start
+              << " AU by " << o.d_step << " AU at " << p.segments << " segments"
+              << (o.refine_segments.empty() ? "" : ", then refined to " + a.refine)
+              << " (each step 10-60 s)\n";
+  const auto on_step = [&](const PoleSitterDesignStep& s) {
+    if (!a.quiet) std::cerr << "  " << s.ToString() << "\n";
+  };
+  const auto on_iteration = [&](const NlpIterate& it) {
+    if (a.verbose) {
+      char line[160];
+      std::snprintf(line, sizeof line,
+                    "    it %3d  m_f %.3f kg  inf_pr %.1e  inf_du %.1e  lg(mu) %.1f\n",
+                    it.iteration, -it.objective * p.m0_kg, it.constraint_violation,
+                    it.dual_infeasibility, it.barrier);
+      std::cerr << line;
+    }
+    return true;
+  };
+  const PoleSitterDesign design = DesignPoleSitter(o, on_step, on_iteration);
+  const PoleSitterResult& r = design.result;
+  PoleSitterSolution sol;
+  sol.problem = p;
+  sol.problem.segments = r.collocation->NumSegments();
+  sol.problem.beta0 = r.model.beta0;  // the failed step's, when it did not converge
+  sol.result = r;
+  sol.steps = design.steps;
+  if (!design.converged) {
+    std::cerr << "pole-sitter: did not converge: " << design.message << "\n"
+              << r.summary.ToString() << "\nno solution written to " << a.out << "\n";
+    if (failed) {
+      failed->stream() << PoleSitterToText(sol);
+      failed->Commit();
+      std::cerr << "the last iterate (not a solution: summary.converged false) is in "
+                << a.failed_out << "\n";
+    }
+    return kExitFailure;
+  }
+  out.stream() << PoleSitterToText(sol);
+  out.Commit();
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "final mass %.3f kg (propellant fraction %.4f), d %.6f..%.6f AU, peak thrust "
+                "%.1f mN; %zu solves, %d iterations, %.1f s",
+                r.final_mass_kg, r.propellant_fraction, r.min_d, r.max_d, r.peak_thrust_mN,
+                design.steps.size(), design.total_iterations, design.seconds);
+  std::cout << line << "\nwrote " << a.out << " (sailtraj.polesitter.v1; check it with sailtraj "
+            << "verify " << a.out << ")\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterPoleSitterCommand(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<PoleSitterArgs>();
+  auto* sub = app.add_subcommand(
+      "pole-sitter",
+      "The hybrid solar-sail / solar-electric pole-sitter of Ceriotti & McInnes (2011): the "
+      "one-year periodic orbit on the Earth's polar axis (Sun-Earth CR3BP, start at the winter "
+      "solstice) of maximum final mass, on the 12th-order Gauss-Lobatto transcription with "
+      "IPOPT, from the inverse method's flat orbit by continuation in d_max (docs/pole-sitter.md). "
+      "Units: AU, s, kg, mN. Exit 0 converged (OUT written), 1 not converged (nothing written), "
+      "2 bad input.");
+  sub->add_option("--beta0", args->beta0, "sail lightness number at m0, in [0, 1] (0 = pure SEP)")
+      ->required()
+      ->type_name("B");
+  sub->add_option("--dmax", args->dmax,
+                  "upper bound of the distance from the Earth [AU], or none (default)")
+      ->type_name("AU");
+  sub->add_option("--dmin", args->dmin, "lower bound of the distance [AU] (default 0.002)")
+      ->type_name("AU");
+  sub->add_option("--isp", args->isp, "SEP specific impulse [s], g0 = 9.81 m/s^2 (default 3200)")
+      ->type_name("S");
+  sub->add_option("--m0-kg", args->m0, "initial mass [kg] (default 1000)")->type_name("KG");
+  sub->add_option("--segments", args->segments,
+                  "GL7 segments over the year for the continuation (default 20)")
+      ->type_name("N");
+  sub->add_option("--refine", args->refine,
+                  "finer meshes after the continuation, e.g. 60,120 (each starts from the "
+                  "previous optimum; 60 segments take a few minutes)")
+      ->type_name("N,N");
+  sub->add_option("--out", args->out, "solution file to write (sailtraj.polesitter.v1)")
+      ->required()
+      ->type_name("FILE");
+  sub->add_option("--beta0-step", args->beta0_step,
+                  "> 0: run the d_max continuation for pure SEP (beta0 = 0), then raise beta0 by "
+                  "this step to --beta0 (default 0: at --beta0 throughout)")
+      ->type_name("B");
+  sub->add_option("--d-step", args->d_step,
+                  "the continuation's increment of d_max [AU] (default 0.002)")
+      ->type_name("AU");
+  sub->add_option("--warm-barrier", args->warm_barrier,
+                  "IPOPT's initial barrier parameter for the warm-started steps (default 1e-4)")
+      ->type_name("MU");
+  sub->add_option("--slack-epsilon", args->slack_epsilon,
+                  "eps of the smoothed thrust cone s >= sqrt(T.T + eps^2) - eps [m0 LU/TU^2]; "
+                  "costs at most 6 eps m0 of final mass (default 1e-6)")
+      ->type_name("EPS");
+  sub->add_option("--max-infeasibility", args->theta_max,
+                  "IPOPT's theta_max_fact: trial points more infeasible than this times "
+                  "max(1, the start's) are rejected (default 1e4)")
+      ->type_name("F");
+  sub->add_option("--guess", args->guess,
+                  "continuation (default: from the flat orbit at 0.012 AU, raising d_max), or "
+                  "one solve at the target from the inverse method's flat (min(d_max, 0.0175) "
+                  "AU) or tilted (0.0132 to min(d_max, 0.0234) AU) orbit")
+      ->type_name("continuation|flat|tilted");
+  sub->add_option("--max-iterations", args->max_iterations,
+                  "IPOPT iterations per solve before it counts as not converged (default 500)")
+      ->type_name("N");
+  sub->add_option("--step-time-limit", args->step_time,
+                  "wall time per solve before it counts as not converged [s] (default 600)")
+      ->type_name("S");
+  sub->add_option("--failed-out", args->failed_out,
+                  "when the process does not converge, write the failed solve's last iterate "
+                  "here for diagnosis (marked converged: false; verify fails it)")
+      ->type_name("FILE");
+  sub->add_flag("--quiet", args->quiet, "no progress lines on stderr");
+  sub->add_flag("--verbose", args->verbose,
+                "also a line per IPOPT iteration (final mass, primal and dual infeasibility, "
+                "barrier)");
+  sub->callback([args, exit_code] { *exit_code = RunPoleSitter(*args); });
+}
+
+}  // namespace sailtraj::cli

@@ -1,0 +1,144 @@
+#include "sailtraj/scenarios/polesitter/pole_sitter_design.h"
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+namespace sailtraj {
+namespace {
+
+// A bound counts as inactive when every node is this far inside it [AU] (1500 km; an active
+// bound ends within 1e-7 AU of it, the interior point's distance).
+constexpr double kInactiveMargin = 1e-5;
+
+}  // namespace
+
+std::string PoleSitterDesignOptions::Validate() const {
+  if (const std::string e = problem.Validate(); !e.empty()) return e;
+  std::ostringstream os;
+  if (problem.warm_start != nullptr)
+    os << "problem.warm_start must be null (the process makes its own starts)";
+  else if (!(d_start > problem.d_min))
+    os << "d_start " << d_start << " must be > d_min " << problem.d_min;
+  else if (!(d_step > 0.0))
+    os << "d_step " << d_step << " must be > 0";
+  else if (!(beta0_step >= 0.0))
+    os << "beta0_step " << beta0_step << " must be >= 0";
+  else if (!(warm_barrier > 0.0))
+    os << "warm_barrier " << warm_barrier << " must be > 0";
+  else if (!(d_cap > d_start))
+    os << "d_cap " << d_cap << " must be > d_start " << d_start;
+  else {
+    int previous = problem.segments;
+    for (int n : refine_segments) {
+      if (n <= previous) {
+        os << "refine_segments " << n << " must be > the previous mesh's " << previous;
+        break;
+      }
+      previous = n;
+    }
+  }
+  return os.str();
+}
+
+std::string PoleSitterDesignStep::ToString() const {
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "beta0 %.3f d_max %s N=%d: %s, %d it, %.1f s | m_f %.3f kg, d %.6f..%.6f AU, T_max "
+                "%.1f mN",
+                beta0, d_max > 0 ? (std::to_string(d_max).substr(0, 6) + " AU").c_str() : "none",
+                segments, converged ? "converged" : ("FAILED (" + termination + ")").c_str(),
+                iterations, seconds, final_mass_kg, min_d, max_d, peak_thrust_mN);
+  return buf;
+}
+
+PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
+                                  const std::function<void(const PoleSitterDesignStep&)>& on_step,
+                                  const std::function<bool(const NlpIterate&)>& on_iteration) {
+  if (const std::string e = options.Validate(); !e.empty())
+    throw std::invalid_argument("PoleSitterDesignOptions: " + e);
+  const auto start = std::chrono::steady_clock::now();
+  PoleSitterDesign design;
+  const double target = options.problem.d_max;  // 0 = none
+  PoleSitterResult previous;
+  bool have_previous = false;
+  // One solve; false ends the process.
+  double beta0 = options.beta0_step > 0.0 ? 0.0 : options.problem.beta0;
+  auto solve = [&](double d_max, int segments) {
+    PoleSitterOptions o = options.problem;
+    o.beta0 = beta0;
+    o.d_max = d_max;
+    o.segments = segments;
+    o.warm_start = have_previous ? &previous : nullptr;
+    if (have_previous) o.initial_barrier = options.warm_barrier;
+    PoleSitterResult r = OptimizePoleSitter(o, on_iteration);
+    PoleSitterDesignStep step;
+    step.beta0 = beta0;
+    step.d_max = d_max;
+    step.segments = segments;
+    step.converged = r.summary.converged;
+    step.iterations = r.summary.iterations;
+    step.seconds = r.seconds;
+    step.final_mass_kg = r.final_mass_kg;
+    step.min_d = r.min_d;
+    step.max_d = r.max_d;
+    step.peak_thrust_mN = r.peak_thrust_mN;
+    step.termination = r.summary.termination;
+    design.steps.push_back(step);
+    design.total_iterations += step.iterations;
+    if (on_step) on_step(step);
+    previous = std::move(r);
+    have_previous = true;
+    if (!step.converged) design.message = "step " + step.ToString();
+    return step.converged;
+  };
+  auto finish = [&](bool converged) {
+    design.converged = converged;
+    design.result = std::move(previous);
+    design.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return std::move(design);
+  };
+
+  const int n0 = options.problem.segments;
+  // The continuation in d_max at the first mesh.
+  double bound = target > 0.0 ? std::min(target, options.d_start) : options.d_start;
+  if (options.direct) {
+    if (!solve(target, n0)) return finish(false);
+    bound = target;
+  }
+  while (!options.direct) {
+    if (!solve(bound, n0)) return finish(false);
+    if (target > 0.0) {
+      if (bound >= target) break;
+      bound = std::min(target, bound + options.d_step);
+      continue;
+    }
+    // Inactive at every node: the bound's multipliers are zero, so this KKT point is the
+    // unconstrained problem's too. The bound stays for the refinements: dropping it lets
+    // IPOPT's first steps leave the region (inf_pr 1e2 from this very point, D85).
+    if (previous.max_d < bound - kInactiveMargin) break;
+    bound += options.d_step;
+    if (bound > options.d_cap + 1e-12) {
+      design.message = "the distance bound is still active at d_cap " +
+                       std::to_string(options.d_cap) + " AU (max d " +
+                       std::to_string(previous.max_d) + " AU)";
+      return finish(false);
+    }
+  }
+  if (options.beta0_step > 0.0) {
+    const double target_beta0 = options.problem.beta0;
+    while (beta0 < target_beta0) {
+      beta0 = std::min(target_beta0, beta0 + options.beta0_step);
+      if (target_beta0 - beta0 < 1e-12) beta0 = target_beta0;
+      if (!solve(bound, n0)) return finish(false);
+    }
+  }
+  for (int n : options.refine_segments)
+    if (!solve(bound, n)) return finish(false);
+  return finish(true);
+}
+
+}  // namespace sailtraj

@@ -1,0 +1,73 @@
+// The pole-sitter design process: the optimum of scenarios/polesitter/pole_sitter_optimizer.h
+// for a target d_max (or none) reached by continuation in d_max, then refined on finer meshes.
+//
+// From the inverse method's flat orbit only the nearly flat problem converges (D84): the flat
+// orbit at d_start = 0.012 AU is feasible and close to that optimum. Each later step raises
+// d_max by d_step and starts from the previous optimum, which is feasible for the looser bound.
+// Without a target (d_max = 0) the steps go on until the bound is no longer active (the
+// optimum's max d more than 1e-5 AU below it at every node): with zero multipliers on it, that
+// optimum is the unconstrained problem's KKT point too, and the bound stays in place (D85). Each
+// mesh of `refine_segments` then starts from the previous one's optimum at the same bound.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sailtraj/scenarios/polesitter/pole_sitter_optimizer.h"
+
+namespace sailtraj {
+
+struct PoleSitterDesignOptions {
+  // The problem: beta0, d_max (the target; 0 = none), isp, m0, d_min, the first mesh
+  // (segments) and the solver's settings. warm_start must be null.
+  PoleSitterOptions problem;
+  double d_start = 0.012;  // the first bound, with the flat guess at it [AU]
+  double d_step = 0.002;   // the bound's increment between steps [AU]
+  double d_cap = 0.05;     // without a target: fail if the bound is still active here [AU]
+  std::vector<int> refine_segments;  // finer meshes after the continuation, increasing
+  // > 0: the continuation in d_max runs at beta0 = 0 (pure SEP), then beta0 rises to the
+  // target by this step at the final bound, each solve from the previous one (D85).
+  double beta0_step = 0.0;
+  // No continuation: one solve at the target from problem.guess (flat or tilted), then the
+  // refinements.
+  bool direct = false;
+  // IPOPT's mu_init for the warm-started solves (the first uses problem.initial_barrier): a
+  // start that is an optimum of a nearby problem wants a small barrier (D85).
+  double warm_barrier = 1e-4;
+  // Empty when valid, else a message naming the field and its value.
+  std::string Validate() const;
+};
+
+// One solve of the process.
+struct PoleSitterDesignStep {
+  double beta0 = 0;
+  double d_max = 0;  // the bound of this solve [AU]; 0 = none
+  int segments = 0;
+  bool converged = false;
+  int iterations = 0;
+  double seconds = 0;  // [s]
+  double final_mass_kg = 0, min_d = 0, max_d = 0, peak_thrust_mN = 0;
+  std::string termination;
+  std::string ToString() const;  // one line
+};
+
+struct PoleSitterDesign {
+  bool converged = false;  // every step converged; `result` is then the optimum
+  std::string message;     // why not, else empty
+  std::vector<PoleSitterDesignStep> steps;
+  PoleSitterResult result;  // the last solve (a solution only when converged)
+  int total_iterations = 0;
+  double seconds = 0;  // [s]
+};
+
+// Runs the process; `on_step` sees each finished solve (progress), `on_iteration` every IPOPT
+// iteration (returning false stops the solve, which then has not converged). Throws
+// std::invalid_argument for invalid options; a solve that does not converge ends the process
+// with converged = false and the message naming the step.
+PoleSitterDesign DesignPoleSitter(
+    const PoleSitterDesignOptions& options,
+    const std::function<void(const PoleSitterDesignStep&)>& on_step = {},
+    const std::function<bool(const NlpIterate&)>& on_iteration = {});
+
+}  // namespace sailtraj

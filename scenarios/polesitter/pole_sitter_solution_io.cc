@@ -1,0 +1,353 @@
+#include "sailtraj/scenarios/polesitter/pole_sitter_solution_io.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "sailtraj/lib/constants.h"
+#include "sailtraj/lib/hybrid_dynamics.h"
+#include "sailtraj/lib/text_file.h"
+
+namespace sailtraj {
+namespace {
+
+using json = nlohmann::json;
+using ordered_json = nlohmann::ordered_json;
+
+constexpr int kX = 7, kU = 6, kCarried = 4;
+
+ordered_json Row(const double* v, int n) {
+  ordered_json a = ordered_json::array();
+  for (int i = 0; i < n; ++i) a.push_back(v[i]);
+  return a;
+}
+
+[[noreturn]] void Fail(const std::string& source, const std::string& field,
+                       const std::string& why) {
+  throw PoleSitterFormatError(source + ": field '" + field + "': " + why);
+}
+
+const json& Member(const json& j, const char* key, const std::string& source,
+                   const std::string& prefix = "") {
+  if (!j.is_object()) Fail(source, prefix.empty() ? "(top level)" : prefix, "expected an object");
+  auto it = j.find(key);
+  if (it == j.end()) Fail(source, prefix + key, "missing");
+  return *it;
+}
+
+double Number(const json& j, const std::string& source, const std::string& field) {
+  if (!j.is_number()) Fail(source, field, "expected a number, got " + j.dump());
+  const double v = j.get<double>();
+  if (!std::isfinite(v)) Fail(source, field, "not finite");
+  return v;
+}
+
+std::vector<double> Numbers(const json& j, size_t n, const std::string& source,
+                            const std::string& field) {
+  if (!j.is_array() || j.size() != n)
+    Fail(source, field,
+         "expected " + std::to_string(n) + " numbers, got " +
+             (j.is_array() ? std::to_string(j.size()) + " entries" : j.dump().substr(0, 40)));
+  std::vector<double> v(n);
+  for (size_t i = 0; i < n; ++i) v[i] = Number(j[i], source, field + "[" + std::to_string(i) + "]");
+  return v;
+}
+
+const json& Array(const json& j, size_t n, const std::string& source, const std::string& field) {
+  if (!j.is_array() || j.size() != n)
+    Fail(source, field,
+         "expected " + std::to_string(n) + " entries, got " +
+             (j.is_array() ? std::to_string(j.size()) : j.dump().substr(0, 40)));
+  return j;
+}
+
+std::string SlackName(ThrustSlack s) {
+  switch (s) {
+    case ThrustSlack::kMagnitudeDirection:
+      return "magnitude_direction";
+    case ThrustSlack::kSmoothedCone:
+      return "smoothed_cone";
+    case ThrustSlack::kSquaredEquality:
+      break;
+  }
+  return "squared_equality";
+}
+
+}  // namespace
+
+PoleSitterColumns ColumnsOf(const PoleSitterSolution& solution) {
+  const PoleSitterResult& r = solution.result;
+  const double thrust_unit_mN = 1e3 * ThrustUnitNewtons(solution.problem.m0_kg);
+  const double se = std::sin(kPoleSitterObliquityDeg * kDegToRad),
+               ce = std::cos(kPoleSitterObliquityDeg * kDegToRad);
+  PoleSitterColumns c;
+  for (size_t i = 0; i < r.t.size(); ++i) {
+    const Vec3d pole(se * std::cos(r.t[i]), -se * std::sin(r.t[i]), ce);  // Eq. 13
+    c.d_au.push_back((r.x[i].head<3>() - Vec3d(1.0 - r.model.mu, 0, 0)).dot(pole));
+    c.thrust_mN.push_back(thrust_unit_mN * r.u[i].tail<3>().norm());
+    c.cone_deg.push_back(std::acos(std::clamp(r.u[i](0) / r.u[i].head<3>().norm(), -1.0, 1.0)) /
+                         kDegToRad);
+    c.mass_kg.push_back(r.x[i](6) * solution.problem.m0_kg);
+  }
+  return c;
+}
+
+ordered_json PoleSitterToJson(const PoleSitterSolution& solution) {
+  const PoleSitterOptions& p = solution.problem;
+  const PoleSitterResult& r = solution.result;
+  if (!r.collocation || r.decision.size() != r.collocation->NumVariables())
+    throw PoleSitterFormatError("pole-sitter solution: no transcription or decision vector");
+  const OdeCollocation& oc = *r.collocation;
+  ordered_json j;
+  j["format"] = kPoleSitterFormatV1;
+  j["units"] = {{"length", "LU = 1 AU = 149597870.7 km"},
+                {"time", "TU = 1 year / (2 pi) = 58.13 days; t = 0 the winter solstice"},
+                {"mass", "m0 (problem.m0_kg)"},
+                {"thrust", "m0 LU/TU^2 (thrust_mN: mN)"},
+                {"frame",
+                 "Sun-Earth synodic, origin at the barycentre, Earth at [1 - mu, 0, 0], z along "
+                 "the orbital angular momentum"}};
+  j["problem"] = {{"beta0", p.beta0},
+                  {"d_max_au", p.d_max},
+                  {"d_min_au", p.d_min},
+                  {"isp_s", p.isp_s},
+                  {"m0_kg", p.m0_kg},
+                  {"segments", p.segments},
+                  {"thrust_slack", SlackName(p.thrust_slack)},
+                  {"slack_epsilon", p.slack_epsilon}};
+  j["model"] = {{"mu", r.model.mu},
+                {"beta0", r.model.beta0},
+                {"exhaust_velocity", r.model.exhaust_velocity},
+                {"sail_reflectivity", r.model.optics.sail_reflectivity},
+                {"film_reflectivity", r.model.optics.film_reflectivity},
+                {"film_area_fraction", r.model.optics.film_area_fraction}};
+  j["summary"] = {{"converged", r.summary.converged},
+                  {"termination", r.summary.termination},
+                  {"iterations", r.summary.iterations},
+                  {"kkt_error", r.summary.kkt_error},
+                  {"constraint_violation", r.summary.constraint_violation},
+                  {"dual_infeasibility", r.summary.dual_infeasibility},
+                  {"wall_s", r.seconds}};
+  j["figures"] = {{"final_mass_kg", r.final_mass_kg},
+                  {"propellant_fraction", r.propellant_fraction},
+                  {"min_d_au", r.min_d},
+                  {"max_d_au", r.max_d},
+                  {"peak_thrust_mN", r.peak_thrust_mN}};
+  ordered_json steps = ordered_json::array();
+  for (const PoleSitterDesignStep& s : solution.steps)
+    steps.push_back({{"d_max_au", s.d_max},
+                     {"segments", s.segments},
+                     {"converged", s.converged},
+                     {"iterations", s.iterations},
+                     {"wall_s", s.seconds},
+                     {"final_mass_kg", s.final_mass_kg}});
+  j["steps"] = steps;
+  // The variables.
+  ordered_json t = ordered_json::array(), x = ordered_json::array(), u = ordered_json::array(),
+               s = ordered_json::array(), xi = ordered_json::array(), z = ordered_json::array(),
+               zi = ordered_json::array(), q = ordered_json::array();
+  for (size_t i = 0; i < r.t.size(); ++i) {
+    t.push_back(r.t[i]);
+    x.push_back(Row(r.x[i].data(), kX));
+    u.push_back(Row(r.u[i].data(), kU));
+    s.push_back(r.s[i]);
+    q.push_back(Row(r.decision.data() + oc.ControlIndex(static_cast<int>(i)) + 3, 3));
+    z.push_back(Row(r.decision.data() + oc.StateIndex(static_cast<int>(i)) + kX, kCarried));
+  }
+  for (int i = 0; i < oc.NumSegments(); ++i) {
+    ordered_json pair = ordered_json::array(), zpair = ordered_json::array();
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::VectorXd xk = oc.internal_state(r.decision, i, k);
+      pair.push_back(Row(xk.data(), kX));
+      zpair.push_back(Row(xk.data() + kX, kCarried));
+    }
+    xi.push_back(pair);
+    zi.push_back(zpair);
+  }
+  j["t"] = t;
+  j["x"] = x;
+  j["u"] = u;
+  j["s"] = s;
+  j["thrust_control"] = q;
+  j["x_internal"] = xi;
+  j["carried"] = z;
+  j["carried_internal"] = zi;
+  const PoleSitterColumns c = ColumnsOf(solution);
+  j["d_au"] = c.d_au;
+  j["thrust_mN"] = c.thrust_mN;
+  j["cone_deg"] = c.cone_deg;
+  j["mass_kg"] = c.mass_kg;
+  return j;
+}
+
+std::string PoleSitterToText(const PoleSitterSolution& solution) {
+  return PoleSitterToJson(solution).dump(1) + "\n";
+}
+
+PoleSitterSolution PoleSitterFromJson(const json& j, const std::string& source) {
+  const json& format = Member(j, "format", source);
+  if (!format.is_string() || format.get<std::string>() != kPoleSitterFormatV1)
+    Fail(source, "format",
+         std::string("expected \"") + kPoleSitterFormatV1 + "\", got " +
+             format.dump().substr(0, 60));
+  PoleSitterSolution sol;
+  PoleSitterOptions& p = sol.problem;
+  const json& pj = Member(j, "problem", source);
+  p.beta0 = Number(Member(pj, "beta0", source, "problem."), source, "problem.beta0");
+  p.d_max = Number(Member(pj, "d_max_au", source, "problem."), source, "problem.d_max_au");
+  p.d_min = Number(Member(pj, "d_min_au", source, "problem."), source, "problem.d_min_au");
+  p.isp_s = Number(Member(pj, "isp_s", source, "problem."), source, "problem.isp_s");
+  p.m0_kg = Number(Member(pj, "m0_kg", source, "problem."), source, "problem.m0_kg");
+  const json& seg = Member(pj, "segments", source, "problem.");
+  if (!seg.is_number_integer()) Fail(source, "problem.segments", "expected an integer");
+  p.segments = seg.get<int>();
+  const json& slack = Member(pj, "thrust_slack", source, "problem.");
+  if (slack == "magnitude_direction")
+    p.thrust_slack = ThrustSlack::kMagnitudeDirection;
+  else if (slack == "smoothed_cone")
+    p.thrust_slack = ThrustSlack::kSmoothedCone;
+  else if (slack == "squared_equality")
+    p.thrust_slack = ThrustSlack::kSquaredEquality;
+  else
+    Fail(source, "problem.thrust_slack",
+         "expected \"magnitude_direction\", \"smoothed_cone\" or \"squared_equality\", got " +
+             slack.dump());
+  p.slack_epsilon =
+      Number(Member(pj, "slack_epsilon", source, "problem."), source, "problem.slack_epsilon");
+  if (const std::string e = p.Validate(); !e.empty()) Fail(source, "problem", e);
+
+  PoleSitterResult& r = sol.result;
+  const json& sj = Member(j, "summary", source);
+  const json& conv = Member(sj, "converged", source, "summary.");
+  if (!conv.is_boolean()) Fail(source, "summary.converged", "expected true or false");
+  r.summary.converged = conv.get<bool>();
+  const json& term = Member(sj, "termination", source, "summary.");
+  if (!term.is_string()) Fail(source, "summary.termination", "expected a string");
+  r.summary.termination = term.get<std::string>();
+  const json& it = Member(sj, "iterations", source, "summary.");
+  if (!it.is_number_integer()) Fail(source, "summary.iterations", "expected an integer");
+  r.summary.iterations = it.get<int>();
+  r.summary.kkt_error =
+      Number(Member(sj, "kkt_error", source, "summary."), source, "summary.kkt_error");
+  r.summary.constraint_violation = Number(Member(sj, "constraint_violation", source, "summary."),
+                                          source, "summary.constraint_violation");
+  r.summary.dual_infeasibility = Number(Member(sj, "dual_infeasibility", source, "summary."),
+                                        source, "summary.dual_infeasibility");
+  r.seconds = Number(Member(sj, "wall_s", source, "summary."), source, "summary.wall_s");
+  if (auto st = j.find("steps"); st != j.end() && st->is_array())
+    for (size_t i = 0; i < st->size(); ++i) {
+      const std::string f = "steps[" + std::to_string(i) + "].";
+      const json& e = (*st)[i];
+      PoleSitterDesignStep s;
+      s.d_max = Number(Member(e, "d_max_au", source, f), source, f + "d_max_au");
+      s.segments =
+          static_cast<int>(Number(Member(e, "segments", source, f), source, f + "segments"));
+      s.converged = Member(e, "converged", source, f).get<bool>();
+      s.iterations =
+          static_cast<int>(Number(Member(e, "iterations", source, f), source, f + "iterations"));
+      s.seconds = Number(Member(e, "wall_s", source, f), source, f + "wall_s");
+      s.final_mass_kg = Number(Member(e, "final_mass_kg", source, f), source, f + "final_mass_kg");
+      sol.steps.push_back(s);
+    }
+
+  // The variables, into a decision vector of the problem's transcription.
+  r.model = PoleSitterModel(p);
+  r.collocation = PoleSitterTranscription(p);
+  const OdeCollocation& oc = *r.collocation;
+  const size_t nodes = static_cast<size_t>(oc.NumNodes());
+  const json& tj = Array(Member(j, "t", source), nodes, source, "t");
+  const json& xj = Array(Member(j, "x", source), nodes, source, "x");
+  const json& uj = Array(Member(j, "u", source), nodes, source, "u");
+  const std::vector<double> s = Numbers(Member(j, "s", source), nodes, source, "s");
+  const json& qj = Array(Member(j, "thrust_control", source), nodes, source, "thrust_control");
+  const json& ij = Array(Member(j, "x_internal", source), nodes - 1, source, "x_internal");
+  const json& zj = Array(Member(j, "carried", source), nodes, source, "carried");
+  const json& zij =
+      Array(Member(j, "carried_internal", source), nodes - 1, source, "carried_internal");
+  Eigen::VectorXd X = Eigen::VectorXd::Zero(oc.NumVariables());
+  auto put_state = [&](int index, const std::vector<double>& v, const std::vector<double>& z) {
+    for (int k = 0; k < kX; ++k) X[index + k] = v[k];
+    for (int k = 0; k < kCarried; ++k) X[index + kX + k] = z[k];
+  };
+  const double tf = 2.0 * std::numbers::pi;
+  for (size_t i = 0; i < nodes; ++i) {
+    const std::string n = "[" + std::to_string(i) + "]";
+    const double ti = Number(tj[i], source, "t" + n);
+    const double expected = tf * oc.node_fractions()[i];
+    if (std::abs(ti - expected) > 1e-9)
+      Fail(source, "t" + n,
+           "expected the equal-segment node time " + std::to_string(expected) + ", got " +
+               std::to_string(ti));
+    put_state(oc.StateIndex(static_cast<int>(i)), Numbers(xj[i], kX, source, "x" + n),
+              Numbers(zj[i], kCarried, source, "carried" + n));
+    const std::vector<double> ui = Numbers(uj[i], kU, source, "u" + n);
+    const std::vector<double> qi = Numbers(qj[i], 3, source, "thrust_control" + n);
+    for (int k = 0; k < 3; ++k) X[oc.ControlIndex(static_cast<int>(i)) + k] = ui[k];
+    for (int k = 0; k < 3; ++k) X[oc.ControlIndex(static_cast<int>(i)) + 3 + k] = qi[k];
+    X[oc.ControlIndex(static_cast<int>(i)) + kU] = s[i];
+    if (i + 1 < nodes) {
+      const json& pair = Array(ij[i], 2, source, "x_internal" + n);
+      const json& zpair = Array(zij[i], 2, source, "carried_internal" + n);
+      for (int k = 0; k < 2; ++k) {
+        const std::string nk = n + "[" + std::to_string(k) + "]";
+        put_state(oc.InternalStateIndex(static_cast<int>(i), k),
+                  Numbers(pair[k], kX, source, "x_internal" + nk),
+                  Numbers(zpair[k], kCarried, source, "carried_internal" + nk));
+      }
+    }
+  }
+  r.decision = X;
+  DescribePoleSitter(p, &r);
+  return sol;
+}
+
+PoleSitterSolution ReadPoleSitterFile(const std::string& path) {
+  const std::string text = ReadTextFile(path);
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw PoleSitterFormatError(path + ": not JSON: " + e.what());
+  }
+  return PoleSitterFromJson(j, path);
+}
+
+void WritePoleSitterFile(const PoleSitterSolution& solution, const std::string& path) {
+  WriteTextFileAtomically(path, PoleSitterToText(solution));
+}
+
+bool PoleSitterVerifyReport::passed() const {
+  return std::all_of(checks.begin(), checks.end(), [](const PoleSitterCheck& c) { return c.pass; });
+}
+
+PoleSitterVerifyReport CheckPoleSitter(const PoleSitterSolution& solution,
+                                       const PoleSitterVerifyOptions& o) {
+  PoleSitterVerifyReport rep;
+  const PoleSitterVerification& v = rep.figures = VerifyPoleSitter(solution.result);
+  const PoleSitterOptions& p = solution.problem;
+  auto add = [&](std::string name, double value, std::string relation, double bound,
+                 std::string unit) {
+    PoleSitterCheck c{std::move(name), std::move(unit), relation, value, bound, true};
+    if (relation == "<=") c.pass = value <= bound;
+    if (relation == ">=") c.pass = value >= bound;
+    rep.checks.push_back(c);
+  };
+  add("propagated", v.propagated ? 1 : 0, ">=", 1, "-");
+  add("converged", solution.result.summary.converged ? 1 : 0, ">=", 1, "-");
+  add("segment_position", v.max_segment_position, "<=", o.max_segment_position, "AU");
+  add("segment_mass", v.max_segment_mass, "<=", o.max_segment_mass, "m0");
+  add("unit_normal", v.max_unit_error, "<=", o.max_unit_error, "-");
+  add("cone_min", v.min_cone_deg, ">=", -1e-9, "deg");
+  add("cone_max", v.max_cone_deg, "<=", 90.0 + 1e-6, "deg");
+  add("axis_error", v.max_axis_error, "<=", o.max_axis_error, "AU");
+  if (p.d_max > 0) add("d_max", v.max_d, "<=", p.d_max + o.d_tolerance, "AU");
+  add("d_min", v.min_d, ">=", p.d_min - o.d_tolerance, "AU");
+  const double m_file = solution.result.x.back()(6);
+  add("mass_with_norm", std::abs(v.norm_mass_final - m_file), "<=", o.mass_tolerance, "m0");
+  add("final_mass_kg", v.norm_mass_final * p.m0_kg, "info", 0, "kg");
+  add("open_loop_position", v.open_loop_position, "info", 0, "AU");
+  return rep;
+}
+
+}  // namespace sailtraj

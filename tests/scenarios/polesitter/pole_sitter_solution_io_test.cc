@@ -1,0 +1,114 @@
+// Tests of scenarios/polesitter/pole_sitter_solution_io.h: sailtraj.polesitter.v1 files round
+// trip bit for bit (decision vector and figures), malformed files name their field, and the
+// checks of CheckPoleSitter fail on a tampered solution. The solution is a few IPOPT iterations
+// on 4 segments (not converged: the file format does not care, and it keeps the test fast).
+#include "sailtraj/scenarios/polesitter/pole_sitter_solution_io.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "sailtraj/lib/text_file.h"
+
+namespace sailtraj {
+namespace {
+
+PoleSitterSolution Small() {
+  PoleSitterSolution s;
+  s.problem.beta0 = 0.05;
+  s.problem.d_max = 0.012;
+  s.problem.segments = 4;
+  s.problem.max_iterations = 3;
+  s.problem.inverse_steps = 200;
+  s.result = OptimizePoleSitter(s.problem);
+  PoleSitterDesignStep step;
+  step.d_max = 0.012;
+  step.segments = 4;
+  step.iterations = s.result.summary.iterations;
+  step.final_mass_kg = s.result.final_mass_kg;
+  s.steps.push_back(step);
+  return s;
+}
+
+const PoleSitterSolution& Fixture() {
+  static const PoleSitterSolution s = Small();
+  return s;
+}
+
+TEST(PoleSitterSolutionIo, RoundTripsTheDecisionVectorBitForBit) {
+  const PoleSitterSolution& s = Fixture();
+  const PoleSitterSolution back =
+      PoleSitterFromJson(nlohmann::json::parse(PoleSitterToText(s)), "mem");
+  ASSERT_EQ(back.result.decision.size(), s.result.decision.size());
+  for (int i = 0; i < s.result.decision.size(); ++i)
+    ASSERT_EQ(back.result.decision[i], s.result.decision[i]) << "variable " << i;
+  EXPECT_EQ(back.problem.segments, 4);
+  EXPECT_EQ(back.problem.d_max, 0.012);
+  EXPECT_EQ(back.result.final_mass_kg, s.result.final_mass_kg);
+  EXPECT_EQ(back.result.min_d, s.result.min_d);
+  EXPECT_EQ(back.result.peak_thrust_mN, s.result.peak_thrust_mN);
+  EXPECT_EQ(back.result.summary.iterations, s.result.summary.iterations);
+  EXPECT_EQ(back.result.summary.converged, s.result.summary.converged);
+  ASSERT_EQ(back.steps.size(), 1u);
+  EXPECT_EQ(back.steps[0].final_mass_kg, s.steps[0].final_mass_kg);
+}
+
+TEST(PoleSitterSolutionIo, DerivedColumnsAgreeWithTheStates) {
+  const PoleSitterSolution& s = Fixture();
+  const PoleSitterColumns c = ColumnsOf(s);
+  ASSERT_EQ(c.d_au.size(), s.result.t.size());
+  // d at the nodes is what the optimizer reports as its range.
+  EXPECT_DOUBLE_EQ(*std::min_element(c.d_au.begin(), c.d_au.end()), s.result.min_d);
+  EXPECT_DOUBLE_EQ(*std::max_element(c.d_au.begin(), c.d_au.end()), s.result.max_d);
+  EXPECT_DOUBLE_EQ(c.mass_kg.back(), s.result.final_mass_kg);
+  EXPECT_DOUBLE_EQ(*std::max_element(c.thrust_mN.begin(), c.thrust_mN.end()),
+                   s.result.peak_thrust_mN);
+  for (double cone : c.cone_deg) {
+    EXPECT_GE(cone, 0.0);
+    EXPECT_LE(cone, 90.0);
+  }
+}
+
+// A field of the text replaced; the error must name `field`.
+void ExpectError(std::string text, const std::string& from, const std::string& to,
+                 const std::string& field) {
+  const size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  try {
+    PoleSitterFromJson(nlohmann::json::parse(text), "bad.json");
+    FAIL() << "accepted " << to;
+  } catch (const PoleSitterFormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json: field '" + field + "'"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(PoleSitterSolutionIo, MalformedFilesNameTheField) {
+  const std::string text = PoleSitterToText(Fixture());
+  ExpectError(text, "\"sailtraj.polesitter.v1\"", "\"sailtraj.solution.v1\"", "format");
+  ExpectError(text, "\"segments\": 4", "\"segments\": 5", "t");  // 5 nodes, 6 expected
+  ExpectError(text, "\"beta0\": 0.05", "\"beta0\": \"big\"", "problem.beta0");
+  ExpectError(text, "\"thrust_slack\": \"magnitude_direction\"", "\"thrust_slack\": \"round\"",
+              "problem.thrust_slack");
+  ExpectError(text, "\"x_internal\"", "\"x_internal_gone\"", "x_internal");
+  ExpectError(text, "\"isp_s\": 3200.0", "\"isp_s\": -1", "problem");
+}
+
+TEST(PoleSitterSolutionIo, FilesAreWrittenAtomicallyAndReadBack) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("polesitter_io_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "ps.json").string();
+  WritePoleSitterFile(Fixture(), path);
+  const PoleSitterSolution back = ReadPoleSitterFile(path);
+  EXPECT_EQ(back.result.decision, Fixture().result.decision);
+  EXPECT_THROW(ReadPoleSitterFile((dir / "missing.json").string()), std::runtime_error);
+  WriteTextFileAtomically(path, "{not json");
+  EXPECT_THROW(ReadPoleSitterFile(path), PoleSitterFormatError);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace sailtraj

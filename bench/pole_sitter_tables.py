@@ -80,6 +80,9 @@ def main():
     p.add_argument("--sailtraj", required=True)
     p.add_argument("--out-dir", required=True, type=pathlib.Path)
     p.add_argument("--only", default="table2,table1,mesh")
+    p.add_argument("--mesh-dmax", default="none",
+                   help="d_max of the mesh study [AU] or none (default: the unconstrained optimum, "
+                        "whose short summer thrust arc 20 segments resolve worst)")
     p.add_argument("--out-json", type=pathlib.Path)
     p.add_argument("--out-md", type=pathlib.Path)
     a = p.parse_args()
@@ -112,22 +115,31 @@ def main():
                 print(md[-1], flush=True)
             md.append("")
     if "mesh" in parts:
-        md += ["## Mesh (beta0 = 0.05, d_max = 0.016 AU): 20, then 60, then 120 segments", "",
-               "| segments | m_f re-propagated [kg] | m_f transcription [kg] | min d [AU] | "
-               "iterations | time [s] |", "|---|---|---|---|---|---|"]
-        row = run(a.sailtraj, a.out_dir, "mesh_dmax0.016",
-                  ["--beta0", "0.05", "--dmax", "0.016", "--refine", "60,120"])
+        label = "no d_max" if a.mesh_dmax == "none" else f"d_max = {a.mesh_dmax} AU"
+        md += [f"## Mesh (beta0 = 0.05, {label}): 20, then 60, then 120 segments", "",
+               "Each mesh starts from the previous optimum (`--refine 60,120`).", "",
+               "| segments | m_f [kg] | iterations | time [s] |", "|---|---|---|---|"]
+        args = ["--beta0", "0.05", "--refine", "60,120"]
+        if a.mesh_dmax != "none":
+            args += ["--dmax", a.mesh_dmax]
+        row = run(a.sailtraj, a.out_dir, f"mesh_dmax{a.mesh_dmax}", args)
         results["mesh"].append(row)
         if row["converged"]:
-            for s in row["steps"]:
-                if s["d_max_au"] == 0.016:
-                    md.append(f"| {s['segments']} | | {s['final_mass_kg']:.3f} | | "
-                              f"{s['iterations']} | {s['wall_s']:.0f} |")
-            md.append(f"| {row['segments']} (final, verified {row['verified']}) | "
-                      f"{row['final_mass_kg']:.3f} | {row['transcription_mass_kg']:.3f} | "
-                      f"{row['min_d_au']:.6f} | | |")
+            last = {}
+            for s_ in row["steps"]:
+                last[s_["segments"]] = s_
+            for n, s_ in sorted(last.items()):
+                md.append(f"| {n} | {s_['final_mass_kg']:.3f} | {s_['iterations']} | "
+                          f"{s_['wall_s']:.0f} |")
+            md.append("")
+            md.append(f"Final ({row['segments']} segments): re-propagated m_f "
+                      f"{row['final_mass_kg']:.3f} kg, d {row['min_d_au']:.6f}..."
+                      f"{row['max_d_au']:.6f} AU, peak thrust {row['peak_thrust_mN']:.1f} mN, "
+                      f"verified: {row['verified']}.")
         else:
-            md.append("| not converged | | | | | |")
+            md.append("| not converged | | | |")
+            md.append("")
+            md.append("```\n" + row.get("log", "")[-1500:] + "\n```")
         md.append("")
     text = "\n".join(md) + "\n"
     print(text)

@@ -28,9 +28,10 @@ cmake --build build-asan -j"$jobs"
 # Likewise the SSO tests that check properties of the same orbit (each process generates it
 # again: 10-20 s each under the sanitizers); the SSO's construction runs under ASan through
 # ConstructionConvergesAsThePaperDescribes (both Sun phases), the LOSL-map features test and
-# the CLI's sso tests. And the dense backend on the larger transcription (Eigen's dense QR,
+# the CLI's sso tests. The inverse method's brute-force grid check (70 s there; the method runs
+# under ASan through its other tests). And the dense backend on the larger transcription (Eigen's dense QR,
 # 19 s there; the sparse backends run the same test).
-slow='^(TransferPipeline\.(OneGuessReachesTheHeo|RateStageTightens|AltitudeBackOffLifts)|Spacecraft2\.PairWithTheSameHeo|CliMission\.ThePaperMissionFileGives|CliDesignBlock\.|GuessTask\.TheRecordNamesItsVerifiedFiles|PoleSitterOptimizer\.NearlyFlatTable2Row|PoleSitterDesign\.ReachesTable2Row|CliPoleSitter\.SolvesTheFlatRow|LoslMap\.(A250KmStop|MirrorSymmetry|CutoffsAreTheFlyby|DailyDistances|SummaryAndEnums)|.*SsoPhaseTest\.(EveryTabulatedState|DisplacedSouth|MonodromyIsSymplectic)|Sso\.(IdenticalFromRunToRun|MinimumMoonDistance|TheTwoSunPhasesGiveDistinctOrbits)|.*BackendTest\.AllBackendsAgreeOnLargerTranscriptionShape/dense)'
+slow='^(TransferPipeline\.(OneGuessReachesTheHeo|RateStageTightens|AltitudeBackOffLifts)|Spacecraft2\.PairWithTheSameHeo|CliMission\.ThePaperMissionFileGives|CliDesignBlock\.|GuessTask\.TheRecordNamesItsVerifiedFiles|PoleSitterOptimizer\.NearlyFlatTable2Row|PoleSitterDesign\.ReachesTable2Row|CliPoleSitter\.SolvesTheFlatRow|InverseMethod\.SailAttitudeMatchesABruteForceGridSearch|LoslMap\.(A250KmStop|MirrorSymmetry|CutoffsAreTheFlyby|DailyDistances|SummaryAndEnums)|.*SsoPhaseTest\.(EveryTabulatedState|DisplacedSouth|MonodromyIsSymplectic)|Sso\.(IdenticalFromRunToRun|MinimumMoonDistance|TheTwoSunPhasesGiveDistinctOrbits)|.*BackendTest\.AllBackendsAgreeOnLargerTranscriptionShape/dense)'
 ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1500 -E "$slow"
 
 echo "== ThreadSanitizer: the tests that run in parallel (build-tsan/; $SECONDS s into the sanitizer runs)"

@@ -1,10 +1,10 @@
 """sailtraj.pole_sitter and sailtraj.PoleSitterSolution (the hybrid sail/SEP pole-sitter of
 Ceriotti & McInnes 2011), and tools/plot_pole_sitter.py on the file it writes.
 
-One real solve: Table 2's nearly flat row (beta0 = 0.05, d_max = 0.012 AU; about 15 s), whose
-paper value is 878.01 kg. The tolerances: 0.02 kg on the re-propagated mass (the paper prints
-0.01 kg; docs/DECISIONS.md D84 measured 878.012), 0.1 kg on the transcription's mass (its
-linear slack burns up to 0.06 kg more, D79).
+One real solve: Table 2's nearly flat row (beta0 = 0.05, d_max = 0.012 AU) on 10 segments
+(about 10 s), whose paper value is 878.01 kg: measured 878.010 kg (878.007 on 20 segments);
+the tolerance, 0.01 kg, is the paper's printed precision. The transcription's mass equals the
+re-propagated one (the thrust is magnitude and direction, docs/DECISIONS.md D85).
 """
 import json
 import os
@@ -24,7 +24,7 @@ TOOLS = pathlib.Path(os.environ.get("SAILTRAJ_SOURCE_DIR",
 @pytest.fixture(scope="module")
 def flat_row():
     steps = []
-    r = sailtraj.pole_sitter(beta0=0.05, d_max=0.012, progress=steps.append)
+    r = sailtraj.pole_sitter(beta0=0.05, d_max=0.012, segments=10, progress=steps.append)
     return r, steps
 
 
@@ -48,19 +48,19 @@ def test_flat_row_converges_to_the_paper_and_verifies(flat_row):
     assert len(steps) == 1 and steps[0]["converged"] and steps[0]["d_max_au"] == 0.012
     assert r["steps"] == steps
     sol = r["solution"]
-    assert sol.converged and sol.segments == 20 and sol.d_max_au == 0.012
-    assert sol.final_mass_kg == pytest.approx(878.01, abs=0.1)
+    assert sol.converged and sol.segments == 10 and sol.d_max_au == 0.012
+    assert sol.final_mass_kg == pytest.approx(878.01, abs=0.01)
     assert sol.max_d_au <= 0.012 + 1e-9
     assert sol.peak_thrust_mN == pytest.approx(133.0, abs=1.5)  # Table 2, printed to 1 mN
-    assert sol.x.shape == (21, 7) and sol.u.shape == (21, 6) and sol.t.shape == (21,)
+    assert sol.x.shape == (11, 7) and sol.u.shape == (11, 6) and sol.t.shape == (11,)
     assert sol.t[0] == 0.0 and sol.t[-1] == pytest.approx(2 * np.pi)
     assert np.all(np.diff(sol.mass_kg) <= 1e-9)  # the mass only decreases
     assert np.all((sol.cone_deg >= 0) & (sol.cone_deg <= 90))
     # Flat at the bound: the interior point stops within 2e-8 AU (3 km) of it.
-    assert sol.d_au == pytest.approx(np.full(21, 0.012), abs=1e-7)
+    assert sol.d_au == pytest.approx(np.full(11, 0.012), abs=1e-7)
     v = sol.verify()
     assert v["passed"], v["checks"]
-    assert v["final_mass_kg"] == pytest.approx(878.01, abs=0.02)
+    assert v["final_mass_kg"] == pytest.approx(sol.final_mass_kg, abs=1e-4)
 
 
 def test_save_read_round_trip_and_bad_files(flat_row, tmp_path):
@@ -78,7 +78,7 @@ def test_save_read_round_trip_and_bad_files(flat_row, tmp_path):
         sailtraj.PoleSitterSolution.read(str(bad))
     # Tampered dynamics fail the verification.
     data = json.loads(path.read_text())
-    data["x"][20][6] += 1e-3
+    data["x"][10][6] += 1e-3
     bad.write_text(json.dumps(data))
     assert not sailtraj.PoleSitterSolution.read(str(bad)).verify()["passed"]
 

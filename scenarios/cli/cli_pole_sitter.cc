@@ -20,8 +20,8 @@ namespace {
 struct PoleSitterArgs {
   std::string beta0, dmax = "none", dmin = "0.002", isp = "3200", m0 = "1000", segments = "20",
                      refine, out, d_step = "0.002", warm_barrier = "1e-4", slack_epsilon = "1e-6",
-                     theta_max = "1e4", beta0_step = "0", failed_out, max_iterations = "500",
-                     step_time = "600";
+                     theta_max = "1e4", warm_theta_max = "1e-2", beta0_step = "0", failed_out,
+                     max_iterations = "500", step_time = "600";
   std::string guess = "continuation";
   bool quiet = false, verbose = false;
 };
@@ -64,6 +64,8 @@ int RunPoleSitter(const PoleSitterArgs& a) {
   o.d_step = ParseNumberIn("--d-step", a.d_step, 1e-5, 0.05);
   o.warm_barrier = ParseNumberIn("--warm-barrier", a.warm_barrier, 1e-12, 1.0);
   p.max_infeasibility_factor = ParseNumberIn("--max-infeasibility", a.theta_max, 1e-8, 1e8);
+  o.warm_max_infeasibility_factor =
+      ParseNumberIn("--warm-max-infeasibility", a.warm_theta_max, 1e-8, 1e8);
   p.slack_epsilon = ParseNumberIn("--slack-epsilon", a.slack_epsilon, 1e-12, 1e-2);
   if (const std::string e = o.Validate(); !e.empty()) throw InputError("pole-sitter: " + e);
   AtomicOutputFile out("--out", a.out);  // a bad folder fails before the solve
@@ -173,7 +175,10 @@ void RegisterPoleSitterCommand(CLI::App& app, int* exit_code) {
       ->type_name("EPS");
   sub->add_option("--max-infeasibility", args->theta_max,
                   "IPOPT's theta_max_fact: trial points more infeasible than this times "
-                  "max(1, the start's) are rejected (default 1e4)")
+                  "max(1, the start's) are rejected, first solve (default 1e4)")
+      ->type_name("F");
+  sub->add_option("--warm-max-infeasibility", args->warm_theta_max,
+                  "the same for the retry of a failed continuation step (default 1e-2)")
       ->type_name("F");
   sub->add_option("--guess", args->guess,
                   "continuation (default: from the flat orbit at 0.012 AU, raising d_max), or "

@@ -26,6 +26,12 @@ std::string PoleSitterDesignOptions::Validate() const {
     os << "d_step " << d_step << " must be > 0";
   else if (!(beta0_step >= 0.0))
     os << "beta0_step " << beta0_step << " must be >= 0";
+  else if (warm_max_iterations < 1)
+    os << "warm_max_iterations " << warm_max_iterations << " must be >= 1";
+  else if (!(warm_max_infeasibility_factor > 0.0))
+    os << "warm_max_infeasibility_factor " << warm_max_infeasibility_factor << " must be > 0";
+  else if (max_halvings < 0)
+    os << "max_halvings " << max_halvings << " must be >= 0";
   else if (!(warm_barrier > 0.0))
     os << "warm_barrier " << warm_barrier << " must be > 0";
   else if (!(d_cap > d_start))
@@ -62,17 +68,21 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
   const auto start = std::chrono::steady_clock::now();
   PoleSitterDesign design;
   const double target = options.problem.d_max;  // 0 = none
-  PoleSitterResult previous;
+  PoleSitterResult previous, failed;            // the last converged solve; the last failed one
   bool have_previous = false;
   // One solve; false ends the process.
   double beta0 = options.beta0_step > 0.0 ? 0.0 : options.problem.beta0;
-  auto solve = [&](double d_max, int segments) {
+  auto solve = [&](double d_max, int segments, bool restrained = false) {
     PoleSitterOptions o = options.problem;
     o.beta0 = beta0;
     o.d_max = d_max;
     o.segments = segments;
     o.warm_start = have_previous ? &previous : nullptr;
-    if (have_previous) o.initial_barrier = options.warm_barrier;
+    if (have_previous) {
+      o.initial_barrier = options.warm_barrier;
+      o.max_iterations = std::min(o.max_iterations, options.warm_max_iterations);
+      if (restrained) o.max_infeasibility_factor = options.warm_max_infeasibility_factor;
+    }
     PoleSitterResult r = OptimizePoleSitter(o, on_iteration);
     PoleSitterDesignStep step;
     step.beta0 = beta0;
@@ -89,43 +99,52 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
     design.steps.push_back(step);
     design.total_iterations += step.iterations;
     if (on_step) on_step(step);
+    if (!step.converged) {
+      design.message = "step " + step.ToString();
+      failed = std::move(r);
+      return false;
+    }
     previous = std::move(r);
     have_previous = true;
-    if (!step.converged) design.message = "step " + step.ToString();
-    return step.converged;
+    return true;
   };
   auto finish = [&](bool converged) {
     design.converged = converged;
-    design.result = std::move(previous);
+    design.result = converged ? std::move(previous) : std::move(failed);
     design.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return std::move(design);
   };
 
   const int n0 = options.problem.segments;
-  // The continuation in d_max at the first mesh.
+  // The continuation in d_max at the first mesh; a failed step is retried from the last
+  // optimum with half the increment, up to max_halvings times in all.
   double bound = target > 0.0 ? std::min(target, options.d_start) : options.d_start;
-  if (options.direct) {
-    if (!solve(target, n0)) return finish(false);
-    bound = target;
-  }
+  if (options.direct) bound = target;
+  if (!solve(bound, n0)) return finish(false);
+  double increment = options.d_step;
+  int halvings = 0;
   while (!options.direct) {
-    if (!solve(bound, n0)) return finish(false);
-    if (target > 0.0) {
-      if (bound >= target) break;
-      bound = std::min(target, bound + options.d_step);
-      continue;
-    }
+    if (target > 0.0 && bound >= target) break;
     // Inactive at every node: the bound's multipliers are zero, so this KKT point is the
     // unconstrained problem's too. The bound stays for the refinements: dropping it lets
     // IPOPT's first steps leave the region (inf_pr 1e2 from this very point, D85).
-    if (previous.max_d < bound - kInactiveMargin) break;
-    bound += options.d_step;
-    if (bound > options.d_cap + 1e-12) {
+    if (target == 0.0 && previous.max_d < bound - kInactiveMargin) break;
+    const double next = target > 0.0 ? std::min(target, bound + increment) : bound + increment;
+    if (target == 0.0 && next > options.d_cap + 1e-12) {
       design.message = "the distance bound is still active at d_cap " +
                        std::to_string(options.d_cap) + " AU (max d " +
                        std::to_string(previous.max_d) + " AU)";
+      failed = previous;  // converged, but for a bound that is still active
+      failed.summary.converged = false;
+      failed.summary.termination = "distance bound active at d_cap";
       return finish(false);
+    }
+    if (solve(next, n0) || solve(next, n0, /*restrained=*/true)) {
+      bound = next;
+    } else {
+      if (++halvings > options.max_halvings) return finish(false);
+      increment *= 0.5;
     }
   }
   if (options.beta0_step > 0.0) {

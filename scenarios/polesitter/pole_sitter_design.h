@@ -3,7 +3,9 @@
 //
 // From the inverse method's flat orbit only the nearly flat problem converges (D84): the flat
 // orbit at d_start = 0.012 AU is feasible and close to that optimum. Each later step raises
-// d_max by d_step and starts from the previous optimum, which is feasible for the looser bound.
+// d_max by d_step and starts from the previous optimum, which is feasible for the looser bound;
+// a step that fails is retried with a tighter limit on IPOPT's infeasibility, then with half
+// the increment.
 // Without a target (d_max = 0) the steps go on until the bound is no longer active (the
 // optimum's max d more than 1e-5 AU below it at every node): with zero multipliers on it, that
 // optimum is the unconstrained problem's KKT point too, and the bound stays in place (D85). Each
@@ -35,6 +37,17 @@ struct PoleSitterDesignOptions {
   // IPOPT's mu_init for the warm-started solves (the first uses problem.initial_barrier): a
   // start that is an optimum of a nearby problem wants a small barrier (D85).
   double warm_barrier = 1e-4;
+  // The warm-started solves converge in 7-30 iterations (D85); one that has not by this many
+  // is counted as failed, and a failed continuation step is retried from the last optimum
+  // with half the increment, up to max_halvings times in all.
+  int warm_max_iterations = 100;
+  // A failed continuation step is first retried from the same start with IPOPT's
+  // theta_max_fact at this value (problem.max_infeasibility_factor otherwise): from a
+  // feasible start, IPOPT's 1e4 can let the steps leave the feasible region for good (inf_pr
+  // 5e3 at Isp 3000 s, beta0 = 0.05, d_max 0.018 -> 0.020), while 1e-2 on every step makes
+  // some converge 3-4x slower (D85). Then the increment is halved.
+  double warm_max_infeasibility_factor = 1e-2;
+  int max_halvings = 3;
   // Empty when valid, else a message naming the field and its value.
   std::string Validate() const;
 };
@@ -56,7 +69,7 @@ struct PoleSitterDesign {
   bool converged = false;  // every step converged; `result` is then the optimum
   std::string message;     // why not, else empty
   std::vector<PoleSitterDesignStep> steps;
-  PoleSitterResult result;  // the last solve (a solution only when converged)
+  PoleSitterResult result;  // the optimum when converged, else the failed solve's last iterate
   int total_iterations = 0;
   double seconds = 0;  // [s]
 };

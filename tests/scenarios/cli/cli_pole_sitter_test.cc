@@ -1,7 +1,8 @@
 // End-to-end tests of `sailtraj pole-sitter` and the pole-sitter mode of `sailtraj verify`: bad
 // input exits 2 naming the flag with no file left behind; the nearly flat Table 2 row (d_max =
-// 0.012 AU, one solve of about 15 s) is written, passes `verify`, and a copy with its final
-// mass raised by 1 kg fails it.
+// 0.012 AU, one solve on 10 segments, about 10 s: 878.010 kg against 878.007 on 20 and the
+// paper's 878.01) is written, passes `verify`, and a copy with its final mass raised by 1 kg
+// fails it.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -41,15 +42,15 @@ TEST(CliPoleSitter, BadInputExitsTwoNamingTheFlag) {
 TEST(CliPoleSitter, SolvesTheFlatRowAndVerifyChecksTheFile) {
   const auto dir = cli_test::FreshTestDir("cli_pole_sitter_solve");
   const std::string out = (dir / "ps.json").string();
-  const CliRun r = Sailtraj("pole-sitter --beta0 0.05 --dmax 0.012 --out " + out);
+  const CliRun r = Sailtraj("pole-sitter --beta0 0.05 --dmax 0.012 --segments 10 --out " + out);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(Has(r.output, "final mass 878.0")) << r.output;  // Table 2: 878.01
   nlohmann::json j = nlohmann::json::parse(std::ifstream(out));
   EXPECT_EQ(j["format"], "sailtraj.polesitter.v1");
   EXPECT_EQ(j["problem"]["d_max_au"], 0.012);
-  EXPECT_EQ(j["t"].size(), 21u);
+  EXPECT_EQ(j["t"].size(), 11u);
   EXPECT_EQ(j["summary"]["converged"], true);
-  EXPECT_NEAR(j["figures"]["final_mass_kg"].get<double>(), 878.01, 0.1);
+  EXPECT_NEAR(j["figures"]["final_mass_kg"].get<double>(), 878.01, 0.01);
 
   const CliRun v = Sailtraj("verify " + out);
   EXPECT_EQ(v.status, 0) << v.output;
@@ -60,7 +61,7 @@ TEST(CliPoleSitter, SolvesTheFlatRowAndVerifyChecksTheFile) {
   EXPECT_EQ(Sailtraj("verify --sso x.json " + out).status, 2);
 
   // 1 kg more at the end: the last segment's dynamics no longer hold.
-  j["x"][20][6] = j["x"][20][6].get<double>() + 1e-3;
+  j["x"][10][6] = j["x"][10][6].get<double>() + 1e-3;
   const std::string bad = (dir / "heavier.json").string();
   std::ofstream(bad) << j.dump();
   const CliRun f = Sailtraj("verify " + bad);

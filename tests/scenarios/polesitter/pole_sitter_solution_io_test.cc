@@ -1,11 +1,14 @@
 // Tests of scenarios/polesitter/pole_sitter_solution_io.h: sailtraj.polesitter.v1 files round
-// trip bit for bit (decision vector and figures), malformed files name their field, and the
-// checks of CheckPoleSitter fail on a tampered solution. The solution is a few IPOPT iterations
-// on 4 segments (not converged: the file format does not care, and it keeps the test fast).
+// trip bit for bit (decision vector and figures), malformed files name their field, and files
+// are written atomically (CheckPoleSitter is tested with a real optimum in
+// pole_sitter_design_test.cc). The solution is a made-up decision
+// vector on 4 segments (smooth functions of t, not a solve: the file format does not care, and
+// it keeps the test fast under the sanitizers).
 #include "sailtraj/scenarios/polesitter/pole_sitter_solution_io.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -19,14 +22,31 @@ PoleSitterSolution Small() {
   s.problem.beta0 = 0.05;
   s.problem.d_max = 0.012;
   s.problem.segments = 4;
-  s.problem.max_iterations = 3;
-  s.problem.inverse_steps = 200;
-  s.result = OptimizePoleSitter(s.problem);
+  PoleSitterResult& r = s.result;
+  r.model = PoleSitterModel(s.problem);
+  r.collocation = PoleSitterTranscription(s.problem);
+  r.decision = r.collocation->InitialGuess(
+      [](double t) {
+        Eigen::VectorXd x(11);
+        x << 1.0 + 0.01 * std::cos(t), 0.01 * std::sin(t), 0.011 + 0.001 * std::cos(2 * t),
+            -0.01 * std::sin(t), 0.01 * std::cos(t), -0.002 * std::sin(2 * t), 1.0 - 0.02 * t, 0.01,
+            0.0, 0.02, 0.0224;
+        return x;
+      },
+      [](double t) {
+        Eigen::VectorXd u(7);
+        u << 0.6, 0.1 * std::sin(t), 0.79, 0.45, 0.0, 0.89, 0.02 + 0.001 * std::cos(t);
+        return u;
+      });
+  r.summary.converged = true;
+  r.summary.iterations = 7;
+  r.summary.termination = "made up";
+  DescribePoleSitter(s.problem, &r);
   PoleSitterDesignStep step;
   step.d_max = 0.012;
   step.segments = 4;
-  step.iterations = s.result.summary.iterations;
-  step.final_mass_kg = s.result.final_mass_kg;
+  step.iterations = 7;
+  step.final_mass_kg = r.final_mass_kg;
   s.steps.push_back(step);
   return s;
 }

@@ -9,7 +9,8 @@ a d_max family as its Fig. 16):
       spacecraft moves up and down the polar axis, which precesses once a year);
   (b) d(t), the distance from the Earth along the polar axis [AU] (Fig. 12b);
   (c) the SEP thrust |T| [mN] (Fig. 13b);
-  (d) the sail cone angle [deg];
+  (d) the sail cone angle [deg] (not drawn for beta0 = 0: without a sail the normal is
+      arbitrary);
   (e) the mass [kg] (Fig. 14).
 The abscissa is the time since the winter solstice [days]. Labels default to "beta0 = B,
 d_max = D AU". The curves are drawn through the nodes (the file's derived columns d_au,
@@ -101,7 +102,8 @@ def plot(sols, labels, out):
         ax_orbit.plot(p[0, 0], p[0, 2], "o", color=line.get_color())
         ax_d.plot(days, sol["d_au"], ".-", color=line.get_color())
         ax_t.plot(days, sol["thrust_mN"], ".-", color=line.get_color())
-        ax_c.plot(days, sol["cone_deg"], ".-", color=line.get_color())
+        if sol["problem"]["beta0"] > 0:  # no sail: its normal is arbitrary
+            ax_c.plot(days, sol["cone_deg"], ".-", color=line.get_color())
         ax_m.plot(days, sol["mass_kg"], ".-", color=line.get_color())
         d_max = sol["problem"]["d_max_au"]
         if d_max > 0:

@@ -12,6 +12,7 @@ namespace {
 
 py::dict StepDict(const PoleSitterDesignStep& s) {
   py::dict d;
+  d["beta0"] = s.beta0;
   d["d_max_au"] = s.d_max > 0 ? py::cast(s.d_max) : py::none();
   d["segments"] = s.segments;
   d["converged"] = s.converged;
@@ -151,7 +152,7 @@ void BindPoleSitter(py::module_& m) {
       .def("save", &WritePoleSitterFile, "Writes a sailtraj.polesitter.v1 file (atomically).",
            "path"_a)
       .def_static(
-          "read",
+          "load",
           [](const std::string& path) {
             try {
               return ReadPoleSitterFile(path);
@@ -161,6 +162,10 @@ void BindPoleSitter(py::module_& m) {
           },
           "Reads a sailtraj.polesitter.v1 file; ValueError naming the field when malformed.",
           "path"_a)
+      .def(py::pickle([](const PoleSitterSolution& s) { return PoleSitterToText(s); },
+                      [](const std::string& text) {
+                        return PoleSitterFromJson(nlohmann::json::parse(text), "<pickle>");
+                      }))
       .def(
           "verify",
           [](const PoleSitterSolution& s) {
@@ -198,7 +203,7 @@ void BindPoleSitter(py::module_& m) {
         "9.81), m0_kg [kg], segments of the GL7 mesh, refine a list of finer meshes. Solved by\n"
         "continuation in d_max from the inverse method's flat orbit at 0.012 AU (a step each\n"
         "10-60 s). progress(step: dict) sees each solve. Returns a dict: converged, message,\n"
-        "steps (d_max_au, segments, converged, iterations, wall_s, final_mass_kg, ...),\n"
+        "steps (beta0, d_max_au, segments, converged, iterations, wall_s, final_mass_kg, ...),\n"
         "iterations, wall_s, solution (a PoleSitterSolution, None unless converged). Bad input\n"
         "raises ValueError naming the field; Ctrl-C raises KeyboardInterrupt.",
         py::kw_only(), "beta0"_a, "d_max"_a = py::none(), "d_min"_a = 0.002, "isp_s"_a = 3200.0,

@@ -9,6 +9,7 @@ re-propagated one (the thrust is magnitude and direction, docs/DECISIONS.md D85)
 import json
 import os
 import pathlib
+import pickle
 import subprocess
 import sys
 
@@ -67,20 +68,23 @@ def test_save_read_round_trip_and_bad_files(flat_row, tmp_path):
     sol = flat_row[0]["solution"]
     path = tmp_path / "ps.json"
     sol.save(str(path))
-    back = sailtraj.PoleSitterSolution.read(str(path))
+    back = sailtraj.PoleSitterSolution.load(str(path))
     assert np.array_equal(back.x, sol.x) and np.array_equal(back.u, sol.u)
     assert back.final_mass_kg == sol.final_mass_kg
+    copy = pickle.loads(pickle.dumps(sol))  # for Dask tasks
+    assert np.array_equal(copy.x, sol.x) and np.array_equal(copy.u, sol.u)
+    assert copy.final_mass_kg == sol.final_mass_kg and copy.converged
     data = json.loads(path.read_text())
     data["x"] = data["x"][:-1]
     bad = tmp_path / "bad.json"
     bad.write_text(json.dumps(data))
     with pytest.raises(ValueError, match="'x'"):
-        sailtraj.PoleSitterSolution.read(str(bad))
+        sailtraj.PoleSitterSolution.load(str(bad))
     # Tampered dynamics fail the verification.
     data = json.loads(path.read_text())
     data["x"][10][6] += 1e-3
     bad.write_text(json.dumps(data))
-    assert not sailtraj.PoleSitterSolution.read(str(bad)).verify()["passed"]
+    assert not sailtraj.PoleSitterSolution.load(str(bad)).verify()["passed"]
 
 
 def plot(*args):

@@ -243,7 +243,9 @@ PoleSitterSolution PoleSitterFromJson(const json& j, const std::string& source) 
       s.d_max = Number(Member(e, "d_max_au", source, f), source, f + "d_max_au");
       s.segments =
           static_cast<int>(Number(Member(e, "segments", source, f), source, f + "segments"));
-      s.converged = Member(e, "converged", source, f).get<bool>();
+      const json& c = Member(e, "converged", source, f);
+      if (!c.is_boolean()) Fail(source, f + "converged", "expected true or false");
+      s.converged = c.get<bool>();
       s.iterations =
           static_cast<int>(Number(Member(e, "iterations", source, f), source, f + "iterations"));
       s.seconds = Number(Member(e, "wall_s", source, f), source, f + "wall_s");

@@ -75,6 +75,7 @@ const std::vector<int> kTransferNodes = {50, 100, 200, 400};
 const std::vector<std::string> kAllSolvers = {"gn-umfpack",
                                               "gn-cholmod",
                                               "gn-spqr",
+                                              "gn-envelope",
                                               "gn-spqr-full-step",
                                               "ceres-sparse-normal-cholesky",
                                               "ceres-lm-identity",
@@ -84,6 +85,7 @@ const std::vector<std::string> kAllSolvers = {"gn-umfpack",
 const std::vector<std::string> kKnownSolvers = {"gn-umfpack",
                                                 "gn-cholmod",
                                                 "gn-spqr",
+                                                "gn-envelope",
                                                 "gn-spqr-full-step",
                                                 "gn-spqr-armijo",
                                                 "gn-spqr-dogleg",
@@ -244,7 +246,8 @@ Options ParseOptions(int argc, char** argv) {
                    "[--quick] [--out-json FILE] [--out-md FILE] [--machine NAME] "
                    "[--commit TEXT] [--cache-dir DIR] [--ipopt-max-cpu-s S]\n"
                    "  problems: transfer-<nodes>, batch-<id>, transfer, batch, all (default)\n"
-                   "  solvers: gn-umfpack, gn-cholmod, gn-spqr, gn-spqr-full-step, gn-spqr-armijo, "
+                   "  solvers: gn-umfpack, gn-cholmod, gn-spqr, gn-envelope, gn-spqr-full-step, "
+                   "gn-spqr-armijo, "
                    "gn-spqr-dogleg, gn-spqr-apply-q, "
                    "ceres-sparse-normal-cholesky, ceres-lm-identity, ceres-dogleg-identity, "
                    "ceres-dense-qr, ipopt, ipopt-lbfgs, "
@@ -625,11 +628,6 @@ std::string Markdown(const Json& doc) {
        << " | " << Fmt("%.2e", r["max_constraint"]) << " | "
        << Fmt("%.4g", r["distance_from_guess"]) << " | " << r["repeats"] << " |\n";
   }
-  md << "\n## Speed-up of gn-spqr (peer median / gn-spqr median)\n\n"
-        "Only where both succeeded; `(fail)` marks a peer that missed the tolerance (its time "
-        "is a lower bound of what it would need).\n\n| problem | gn-spqr [s] | gn-umfpack [s] | "
-        "gn-cholmod [s] | best Ceres (D = I) | best Ceres / gn-spqr | Ceres defaults / gn-spqr | "
-        "ipopt / gn-spqr |\n|---|---|---|---|---|---|---|---|\n";
   std::map<std::string, std::map<std::string, const Json*>> by;
   std::vector<std::string> order;
   for (const Json& r : doc["runs"]) {
@@ -637,16 +635,34 @@ std::string Markdown(const Json& doc) {
     if (!by.count(p)) order.push_back(p);
     by[p][r["solver"].get<std::string>()] = &r;
   }
+  // The reference is sailtraj's default backend (gn-envelope, D91) when it ran, else gn-spqr.
+  bool have_envelope = false;
+  for (const Json& r : doc["runs"]) have_envelope |= r["solver"] == "gn-envelope";
+  const std::string ref = have_envelope ? "gn-envelope" : "gn-spqr";
+  md << "\n## Speed-up of " << ref << " (peer median / " << ref
+     << " median)\n\n"
+        "Only where both succeeded; `(fail)` marks a peer that missed the tolerance (its time "
+        "is a lower bound of what it would need).\n\n| problem | "
+     << ref << " [s] | gn-spqr / " << ref
+     << " | gn-umfpack [s] | gn-cholmod [s] | best Ceres (D = I) | best Ceres / " << ref
+     << " | Ceres defaults / " << ref << " | ipopt / " << ref
+     << " |\n|---|---|---|---|---|---|---|---|---|\n";
   auto cell = [](const Json* r) {
     if (!r) return std::string("-");
     return Fmt("%.4g", (*r)["median_s"]) + ((*r)["success"].get<bool>() ? "" : " (fail)");
   };
-  auto ratio = [](const Json* peer, const Json* gn) {
+  auto quotient = [](const Json* peer, const Json* gn) {
+    if (!peer || !gn || !(*gn)["success"].get<bool>()) return -1.0;
+    return (*peer)["median_s"].get<double>() / (*gn)["median_s"].get<double>();
+  };
+  auto ratio = [&](const Json* peer, const Json* gn) {
     if (!peer || !gn) return std::string("-");
     if (!(*gn)["success"].get<bool>()) return std::string("gn failed");
-    const double q = (*peer)["median_s"].get<double>() / (*gn)["median_s"].get<double>();
-    return Fmt("%.1fx", q) + ((*peer)["success"].get<bool>() ? "" : " (fail)");
+    return Fmt("%.1fx", quotient(peer, gn)) + ((*peer)["success"].get<bool>() ? "" : " (fail)");
   };
+  // Geometric means over the problems where both ran (a failed peer counts with its time).
+  double log_ceres = 0, log_ipopt = 0;
+  int n_ceres = 0, n_ipopt = 0;
   for (const std::string& p : order) {
     auto& m = by[p];
     auto get = [&](const std::string& s) { return m.count(s) ? m[s] : nullptr; };
@@ -662,11 +678,20 @@ std::string Markdown(const Json& doc) {
       if (!best || key(r) < key(best)) best = r;
     }
     const Json* ipopt = get("ipopt") ? get("ipopt") : get("ipopt-lbfgs");
-    md << "| " << p << " | " << cell(get("gn-spqr")) << " | " << cell(get("gn-umfpack")) << " | "
-       << cell(get("gn-cholmod")) << " | "
+    const Json* gn = get(ref);
+    if (quotient(best, gn) > 0) log_ceres += std::log(quotient(best, gn)), ++n_ceres;
+    if (quotient(ipopt, gn) > 0) log_ipopt += std::log(quotient(ipopt, gn)), ++n_ipopt;
+    md << "| " << p << " | " << cell(gn) << " | " << ratio(get("gn-spqr"), gn) << " | "
+       << cell(get("gn-umfpack")) << " | " << cell(get("gn-cholmod")) << " | "
        << (best ? (*best)["solver"].get<std::string>() : std::string("-")) << " | "
-       << ratio(best, get("gn-spqr")) << " | " << ratio(ceres, get("gn-spqr")) << " | "
-       << ratio(ipopt, get("gn-spqr")) << " |\n";
+       << ratio(best, gn) << " | " << ratio(ceres, gn) << " | " << ratio(ipopt, gn) << " |\n";
+  }
+  if (n_ceres > 0 || n_ipopt > 0) {
+    md << "\nGeometric mean over the problems: best Ceres (D = I) / " << ref << " "
+       << (n_ceres > 0 ? Fmt("%.2fx", std::exp(log_ceres / n_ceres)) : std::string("-")) << " ("
+       << n_ceres << " problems), ipopt / " << ref << " "
+       << (n_ipopt > 0 ? Fmt("%.2fx", std::exp(log_ipopt / n_ipopt)) : std::string("-")) << " ("
+       << n_ipopt << " problems).\n";
   }
   if (doc.contains("floor") && !doc["floor"].empty()) {
     md << "\n## Floor of one Gauss-Newton iteration\n\nJacobian + numeric factorization "

@@ -176,6 +176,20 @@ RefinedMesh RefineMesh(const Transcription& tr, const Eigen::VectorXd& X,
   out.transcription = std::make_unique<Transcription>(spec);
   const Transcription& nt = *out.transcription;
 
+  out.guess = ResampleSolution(tr, X, nt);
+  return out;
+}
+
+Eigen::VectorXd ResampleSolution(const Transcription& tr, const Eigen::VectorXd& X,
+                                 const Transcription& nt) {
+  const int np = tr.NumPhases();
+  if (nt.NumPhases() != np)
+    throw std::invalid_argument("ResampleSolution: " + std::to_string(np) + " phases onto " +
+                                std::to_string(nt.NumPhases()));
+  for (int p = 0; p < np; ++p)
+    if (nt.spec().phases[p].control != tr.spec().phases[p].control)
+      throw std::invalid_argument("ResampleSolution: phase " + std::to_string(p) +
+                                  " has another control mode");
   // Re-interpolated values (Eq. 28 for the states; Eq. 31 for the controls).
   const auto& g = GaussLobatto7Constants();
   std::vector<PhaseValues> values(np);
@@ -199,8 +213,7 @@ RefinedMesh RefineMesh(const Transcription& tr, const Eigen::VectorXd& X,
       for (int i = 0; i + 1 < nn; ++i)
         v.udot.push_back((v.u[i + 1] - v.u[i]) / (v.t[i + 1] - v.t[i]));
   }
-  out.guess = nt.Pack(values);  // slacks empty: recomputed (eta = sqrt(max(0, margin)))
-  return out;
+  return nt.Pack(values);  // slacks empty: recomputed (eta = sqrt(max(0, margin)))
 }
 
 }  // namespace sailtraj

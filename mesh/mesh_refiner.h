@@ -51,6 +51,14 @@ struct RefinedMesh {
   double predicted_error = 0.0;  // max over phases of C (I_p / N_p)^8
 };
 
+// The solution X of `from` re-interpolated onto the mesh of `onto` (the same phases and control
+// modes; the node times may differ): states by Eq. 28, controls by Eq. 31 (the last node's
+// from that node), control rates by differences, slacks recomputed. A time outside a phase's
+// span evaluates the polynomial of its end segment. Throws std::invalid_argument when the
+// phases do not correspond.
+Eigen::VectorXd ResampleSolution(const Transcription& from, const Eigen::VectorXd& X,
+                                 const Transcription& onto);
+
 // Throws std::invalid_argument on invalid options.
 RefinedMesh RefineMesh(const Transcription& transcription, const Eigen::VectorXd& X,
                        const MeshRefinerOptions& options = MeshRefinerOptions());

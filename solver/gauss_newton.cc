@@ -284,8 +284,8 @@ std::string GaussNewtonSummary::FullReport() const {
   text << "  message: " << message << "\n";
   text << "  evaluations: " << num_residual_evaluations << " residual, " << num_jacobian_evaluations
        << " Jacobian; small steps " << num_small_steps << "; symbolic analyses "
-       << num_symbolic_analyses << ", numeric factorizations " << num_numeric_factorizations
-       << "\n";
+       << num_symbolic_analyses << ", numeric factorizations " << num_numeric_factorizations << " ("
+       << num_linear_fallbacks << " by SPQR instead)\n";
   if (jacobian_checked) text << "  Jacobian check: " << jacobian_check.message << "\n";
   text << "  iter      max|F|        ||F||        ||DX||    alpha  ls  "
           "lin.res\n";
@@ -356,6 +356,7 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
     const LinearSolverStatistics& after = linear_solver_->statistics();
     s.num_symbolic_analyses = after.num_analyses - before.num_analyses;
     s.num_numeric_factorizations = after.num_factorizations - before.num_factorizations;
+    s.num_linear_fallbacks = after.num_fallbacks - before.num_fallbacks;
     s.time_normal_matrix = after.time_normal_matrix - before.time_normal_matrix;
     s.time_symbolic = after.time_symbolic - before.time_symbolic;
     s.time_numeric = after.time_numeric - before.time_numeric;

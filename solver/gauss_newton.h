@@ -62,8 +62,9 @@ struct GaussNewtonOptions {
   double constraint_tolerance = 1e-10;
   // kIterationLimit after this many steps without converging.
   int max_iterations = 50;
-  // Backend of the minimum-norm step (see sparse_linear_solver.h).
-  LinearSolverType linear_solver_type = LinearSolverType::kSpqr;
+  // Backend of the minimum-norm step (see sparse_linear_solver.h); the envelope Cholesky since
+  // D91 (SPQR before).
+  LinearSolverType linear_solver_type = LinearSolverType::kEnvelope;
   LinearSolverOptions linear_solver_options;
   // false: always take alpha = alpha_max (plain Gauss-Newton; either globalization).
   bool use_line_search = true;
@@ -131,6 +132,7 @@ struct GaussNewtonSummary {
   int num_small_steps = -1;        // steps with alpha = small_step_factor
   int num_symbolic_analyses = -1;  // by this Solve (0 when a cached analysis was reused)
   int num_numeric_factorizations = -1;
+  int num_linear_fallbacks = -1;  // kEnvelope: factorizations SPQR took over (D91)
   // Constraint violation at the initial and the returned X (-1 until run).
   double initial_max_abs_residual = -1.0;
   double initial_residual_norm = -1.0;

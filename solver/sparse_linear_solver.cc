@@ -7,6 +7,7 @@
 
 #include "sailtraj/solver/internal/cholmod_normal_solver.h"
 #include "sailtraj/solver/internal/dense_solver.h"
+#include "sailtraj/solver/internal/envelope_normal_solver.h"
 #include "sailtraj/solver/internal/spqr_min_norm_solver.h"
 #include "sailtraj/solver/internal/umfpack_normal_solver.h"
 
@@ -32,14 +33,17 @@ std::string ToString(LinearSolverType type) {
       return "spqr";
     case LinearSolverType::kDense:
       return "dense";
+    case LinearSolverType::kEnvelope:
+      return "envelope";
   }
   return "unknown";
 }
 
 bool FromString(std::string_view text, LinearSolverType* type) {
   const std::string lower = Lower(text);
-  for (LinearSolverType candidate : {LinearSolverType::kUmfpack, LinearSolverType::kCholmod,
-                                     LinearSolverType::kSpqr, LinearSolverType::kDense}) {
+  for (LinearSolverType candidate :
+       {LinearSolverType::kUmfpack, LinearSolverType::kCholmod, LinearSolverType::kSpqr,
+        LinearSolverType::kDense, LinearSolverType::kEnvelope}) {
     if (lower == ToString(candidate)) {
       *type = candidate;
       return true;
@@ -105,6 +109,8 @@ std::unique_ptr<MinNormLinearSolver> CreateMinNormLinearSolver(LinearSolverType 
       return std::make_unique<SpqrMinNormSolver>(options);
     case LinearSolverType::kDense:
       return std::make_unique<DenseSolver>(options);
+    case LinearSolverType::kEnvelope:
+      return std::make_unique<EnvelopeNormalSolver>(options);
   }
   return nullptr;
 }

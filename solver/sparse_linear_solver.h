@@ -18,9 +18,13 @@ enum class LinearSolverType {
   kCholmod,  // CHOLMOD supernodal LLT of J J^T; cholmod_analyze once per pattern
   kSpqr,     // SuiteSparseQR of J^T; DX = -Q R^{-T} F (no normal matrix, better conditioned)
   kDense,    // Eigen dense LLT of J J^T; small problems and tests only
+  // Cholesky of J J^T in J's row order, stored by its envelope (a collocation Jacobian's rows
+  // couple only with neighbouring segments' rows), the step from the corrected semi-normal
+  // equations; SPQR where a pivot is too small or the envelope too wide (D91).
+  kEnvelope,
 };
 std::string ToString(LinearSolverType type);
-// Parses "umfpack", "cholmod", "spqr", "dense" (case-insensitive); false if unknown.
+// Parses "umfpack", "cholmod", "spqr", "dense", "envelope" (case-insensitive); false if unknown.
 bool FromString(std::string_view text, LinearSolverType* type);
 
 // The one status every backend's codes are translated to (in linear_solver_status.cc).
@@ -65,6 +69,7 @@ struct LinearSolverStatistics {
   double time_symbolic = 0.0;       // pattern of J J^T + backend symbolic analysis [s]
   double time_numeric = 0.0;        // backend numeric factorization [s]
   double time_solve = 0.0;          // triangular solves and the product with J^T [s]
+  int num_fallbacks = 0;  // kEnvelope: factorizations that SPQR took over (near rank deficiency)
 };
 
 // Minimum-norm solver for an underdetermined (rows <= columns) sparse J of full row rank.

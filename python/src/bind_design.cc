@@ -140,11 +140,17 @@ TransferOptions TransferOptionsFrom(Kwargs& k, const Mission* mission) {
   k.Set("max_iterations", &o.solver.max_iterations);
   k.Set("fast_step_iterations", &o.fast_step_iterations);
   k.Set("slow_step_iterations", &o.slow_step_iterations);
+  k.Set("secant_predictor", &o.secant_predictor);
   std::string globalization = ToString(o.solver.globalization);
   k.Set("globalization", &globalization);
   if (!FromString(globalization, &o.solver.globalization))
     throw py::value_error("globalization: value '" + globalization +
                           "' is not 'line-search' or 'dogleg'");
+  std::string linear_solver = ToString(o.solver.linear_solver_type);
+  k.Set("linear_solver", &linear_solver);
+  if (!FromString(linear_solver, &o.solver.linear_solver_type))
+    throw py::value_error("linear_solver: value '" + linear_solver +
+                          "' is not one of spqr, envelope, cholmod, umfpack, dense");
   std::string spqr_step =
       o.solver.linear_solver_options.spqr_semi_normal ? "semi-normal" : "apply-q";
   k.Set("spqr_step", &spqr_step);
@@ -503,8 +509,10 @@ void BindDesign(py::module_& m) {
         "window 0..3, then the rate, GEO, perigee and HEO stages. Keyword options are the\n"
         "TransferOptions fields (rate_limit, max_rotation_rate_deg_per_day, perigee_altitude_km,\n"
         "inclination_deg, argp_deg, min_earth_altitude_km, min_moon_altitude_km, *_steps,\n"
-        "max_iterations, globalization = 'line-search' (Eq. 55) or 'dogleg', spqr_step =\n"
-        "'semi-normal' (default) or 'apply-q', fast/slow_step_iterations, ...). Each step dict has "
+        "max_iterations, globalization = 'line-search' (Eq. 55) or 'dogleg', linear_solver =\n"
+        "'envelope' (default), 'spqr', 'cholmod', 'umfpack' or 'dense', spqr_step =\n"
+        "'semi-normal' (default) or 'apply-q', fast/slow_step_iterations, secant_predictor,\n"
+        "...). Each step dict has "
         "the solve's time split (jacobian_s, ...) [s].\n"
         "progress(step: dict) is called after every continuation step; returning False stops\n"
         "the design. Ctrl-C stops it and raises KeyboardInterrupt. A design that fails is a\n"

@@ -57,7 +57,7 @@ int RunCollocate(const CollocateArgs& a) {
   o.refine = ParseCount("--refine", a.refine, 0, 100);
   if (!FromString(a.linear_solver, &o.solver.linear_solver_type))
     throw InputError("--linear-solver: value '" + a.linear_solver +
-                     "' is not one of umfpack, cholmod, spqr, dense");
+                     "' is not one of umfpack, cholmod, spqr, envelope, dense");
   o.solver.constraint_tolerance = ParseNumber("--tolerance", a.tolerance);
   if (!(o.solver.constraint_tolerance > 0))
     throw InputError("--tolerance: value '" + a.tolerance + "' must be positive");
@@ -125,11 +125,12 @@ void RegisterCollocateCommand(CLI::App& app, int* exit_code) {
                   "mesh refinements (each followed by a re-solve); default 0")
       ->capture_default_str()
       ->type_name("N");
-  sub->add_option("--linear-solver", args->linear_solver,
-                  "backend of the Gauss-Newton step: umfpack, cholmod, spqr, dense; default "
-                  "the solver's")
+  sub->add_option(
+         "--linear-solver", args->linear_solver,
+         "backend of the Gauss-Newton step: umfpack, cholmod, spqr, envelope, dense; default "
+         "the solver's")
       ->capture_default_str()
-      ->type_name("umfpack|cholmod|spqr|dense");
+      ->type_name("umfpack|cholmod|spqr|envelope|dense");
   sub->add_option("--tolerance", args->tolerance,
                   "converged when max|F| <= this (defects in state units); default 1e-12, "
                   "tighter than the paper's 1e-10 because unstable orbits amplify the defect "

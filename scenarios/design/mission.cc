@@ -225,6 +225,7 @@ Mission MissionFromJson(const std::string& text, const std::string& source,
     f->Integer("max_step_halvings", &t.max_step_halvings, 0, 50);
     f->Integer("fast_step_iterations", &t.fast_step_iterations, 0, 100000);
     f->Integer("slow_step_iterations", &t.slow_step_iterations, 0, 100000);
+    f->Bool("secant_predictor", &t.secant_predictor);
     f->Integer("phi20_candidates", &t.phi20_candidates, 1, 100);
     f->Integer("max_segments", &t.max_segments, 10, 100000);
     f->Bool("refine_mesh", &t.refine_mesh);
@@ -251,7 +252,7 @@ Mission MissionFromJson(const std::string& text, const std::string& source,
     f->Integer("max_iterations", &t.solver.max_iterations, 1, 100000);
     f->Number("constraint_tolerance", &t.solver.constraint_tolerance, 1e-15, 1e-3);
     std::string ls = ToString(t.solver.linear_solver_type);
-    f->Choice("linear_solver", &ls, {"spqr", "cholmod", "umfpack", "dense"});
+    f->Choice("linear_solver", &ls, {"spqr", "envelope", "cholmod", "umfpack", "dense"});
     FromString(ls, &t.solver.linear_solver_type);
     std::string gl = ToString(t.solver.globalization);
     f->Choice("globalization", &gl, {"line-search", "dogleg"});
@@ -320,6 +321,7 @@ std::string MissionToJson(const Mission& m) {
                        {"max_step_halvings", t.max_step_halvings},
                        {"fast_step_iterations", t.fast_step_iterations},
                        {"slow_step_iterations", t.slow_step_iterations},
+                       {"secant_predictor", t.secant_predictor},
                        {"phi20_candidates", t.phi20_candidates},
                        {"max_segments", t.max_segments},
                        {"refine_mesh", t.refine_mesh}};

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "sailtraj/lib/frames.h"
@@ -389,9 +390,12 @@ class Designer {
     double done = from;
     int k = 0;
     Problem saved = pb_.Copy();
+    std::optional<Problem> before;  // the converged solution before `saved` (secant)
+    double done_before = from;
     while (done != to) {
       const double next = control.Next(done, to);
       set_target(next);
+      if (o_.secant_predictor && before && !Predict(*before, done_before, done, next)) return false;
       if (!Solve(stage, ++k, recorded(next), s)) {
         if (s->termination == GaussNewtonTermination::kAborted)
           return Fail(stage + ": stopped by the caller at step " + std::to_string(k));
@@ -400,6 +404,10 @@ class Designer {
                       std::to_string(control.halvings() - 1) + " step halvings)");
         pb_ = saved.Copy();
         continue;
+      }
+      if (o_.secant_predictor) {
+        before = std::move(saved);
+        done_before = done;
       }
       done = next;
       saved = pb_.Copy();
@@ -417,6 +425,19 @@ class Designer {
       if (!TrimToGeo(k, /*keep_spacing=*/true)) return false;
     }
     return Fail(stage + ": the departure does not stay at GEO altitude after trimming");
+  }
+
+  // X <- X + (next - done) / (done - done_before) (X - X_before), with X_before re-interpolated
+  // onto the current mesh (refinements and trims move the nodes between steps).
+  bool Predict(const Problem& before, double done_before, double done, double next) {
+    if (!(done != done_before)) return true;
+    try {
+      const Eigen::VectorXd x_before = ResampleSolution(*before.tr, before.X, *pb_.tr);
+      pb_.X += ((next - done) / (done - done_before)) * (pb_.X - x_before);
+    } catch (const std::exception& e) {
+      return Fail(std::string("secant predictor: ") + e.what());
+    }
+    return true;
   }
 
   bool DepartureOutbound() const {

@@ -60,6 +60,12 @@ struct TransferOptions {
   // one (beyond the nominal step); one that took more than slow_step_iterations halves it.
   int fast_step_iterations = 0;
   int slow_step_iterations = 0;
+  // Secant predictor: each continuation step after the stage's second starts from the last
+  // converged solution extrapolated along the line through the one before it (re-interpolated
+  // onto the current mesh), instead of from the last solution itself (the paper's natural-
+  // parameter continuation). A predicted step that fails is retried from the last solution
+  // with half the step, as any failed step.
+  bool secant_predictor = false;
   // The altitude bounds hold at the nodes only. When the re-propagated arcs of a converged
   // stage dip below a bound by more than `verify`'s 1 km tolerance (a close flyby between
   // nodes), that body's node bound is raised by the dip plus this margin [km] and the stage

@@ -187,5 +187,27 @@ TEST(MeshRefiner, PhaseBoundariesStayNodes) {
   EXPECT_TRUE(SolveTight(nt, &X2).converged());
 }
 
+// ResampleSolution onto the mesh the solution was solved on gives the solution back: the
+// Hermite polynomials interpolate the nodes and the internal points exactly (to rounding);
+// onto a different mesh it keeps the values at the shared times and re-solves there, and a
+// transcription with other phases is refused.
+TEST(MeshRefiner, ResampleOntoTheSameMeshIsTheIdentity) {
+  Transcription tr(BallisticSpec({Linspace(0.0, 0.9, 25), Linspace(0.9, kArcTf, 25)}));
+  Eigen::VectorXd X = tr.InitialGuess(DenseStateFunction(Propagate(EarthArcX0(), kArcTf, 1e-8)));
+  ASSERT_TRUE(SolveTight(tr, &X).converged());
+  const Eigen::VectorXd same = ResampleSolution(tr, X, tr);
+  ASSERT_EQ(same.size(), X.size());
+  EXPECT_LE((same - X).cwiseAbs().maxCoeff(), 1e-12 * X.cwiseAbs().maxCoeff());
+  Transcription other(BallisticSpec({Linspace(0.0, 0.9, 31), Linspace(0.9, kArcTf, 19)}));
+  Eigen::VectorXd moved = ResampleSolution(tr, X, other);
+  // The new nodes carry the old polynomials: equal at the shared times (start, boundary, end).
+  EXPECT_LE((other.state(moved, 0, 0) - tr.state(X, 0, 0)).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_LE((other.state(moved, 1, 0) - tr.state(X, 1, 0)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LE((other.state(moved, 1, 18) - tr.state(X, 1, 24)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_TRUE(SolveTight(other, &moved).converged());
+  Transcription one_phase(BallisticSpec({Linspace(0.0, kArcTf, 49)}));
+  EXPECT_THROW(ResampleSolution(tr, X, one_phase), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace sailtraj

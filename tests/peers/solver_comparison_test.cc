@@ -87,12 +87,12 @@ TEST(SolverComparison, QuickModeWritesTheSchemaAndGaussNewtonSolvesTransfer50) {
         << run["solver"];
     solvers.insert(run["solver"].get<std::string>());
   }
-  for (const char* s :
-       {"gn-umfpack", "gn-cholmod", "gn-spqr", "ceres-sparse-normal-cholesky", "ipopt"})
+  for (const char* s : {"gn-umfpack", "gn-cholmod", "gn-spqr", "gn-envelope",
+                        "ceres-sparse-normal-cholesky", "ipopt"})
     EXPECT_TRUE(solvers.count(s)) << s;
 
   for (const auto& run : doc["runs"]) {
-    if (run["solver"] != "gn-spqr") continue;
+    if (run["solver"] != "gn-spqr" && run["solver"] != "gn-envelope") continue;
     EXPECT_TRUE(run["success"].get<bool>()) << run["message"];
     // The continuation step converges to the solver's tolerance (paper: O(1e-10)).
     EXPECT_LE(run["max_constraint"].get<double>(), 1e-10);
@@ -102,8 +102,8 @@ TEST(SolverComparison, QuickModeWritesTheSchemaAndGaussNewtonSolvesTransfer50) {
   }
   // One floor entry per Gauss-Newton backend (backend -> problem -> entry), its parts adding
   // up to the floor.
-  ASSERT_EQ(doc["floor"].size(), 3u);
-  for (const char* backend : {"gn-umfpack", "gn-cholmod", "gn-spqr"}) {
+  ASSERT_EQ(doc["floor"].size(), 4u);
+  for (const char* backend : {"gn-umfpack", "gn-cholmod", "gn-spqr", "gn-envelope"}) {
     ASSERT_TRUE(doc["floor"].contains(backend)) << backend;
     ASSERT_TRUE(doc["floor"][backend].contains("transfer-50")) << backend;
     const auto& f = doc["floor"][backend]["transfer-50"];
@@ -115,6 +115,9 @@ TEST(SolverComparison, QuickModeWritesTheSchemaAndGaussNewtonSolvesTransfer50) {
   const std::string md = ReadAll(md_path);
   EXPECT_NE(md.find("| transfer-50 |"), std::string::npos);
   EXPECT_NE(md.find("gn-spqr"), std::string::npos);
+  // The speed-ups are against the default backend, with their geometric means.
+  EXPECT_NE(md.find("## Speed-up of gn-envelope"), std::string::npos);
+  EXPECT_NE(md.find("Geometric mean over the problems"), std::string::npos);
   fs::remove_all(dir);
 }
 

@@ -159,7 +159,8 @@ TEST_P(GaussNewtonBackendTest, ChainConvergesToSamePointForEveryBackend) {
 
 INSTANTIATE_TEST_SUITE_P(AllBackends, GaussNewtonBackendTest,
                          ::testing::Values(LinearSolverType::kUmfpack, LinearSolverType::kCholmod,
-                                           LinearSolverType::kSpqr, LinearSolverType::kDense),
+                                           LinearSolverType::kSpqr, LinearSolverType::kDense,
+                                           LinearSolverType::kEnvelope),
                          [](const ::testing::TestParamInfo<LinearSolverType>& info) {
                            return ToString(info.param);
                          });
@@ -249,8 +250,9 @@ TEST(GaussNewtonTest, SingularJacobianIsReported) {
   Eigen::MatrixXd a(2, 2);
   a << 1, 1, 2, 2;
   const FunctionSystem system = MakeLinearSystem(a, Eigen::Vector2d(1, 3));
-  for (LinearSolverType type : {LinearSolverType::kUmfpack, LinearSolverType::kCholmod,
-                                LinearSolverType::kSpqr, LinearSolverType::kDense}) {
+  for (LinearSolverType type :
+       {LinearSolverType::kUmfpack, LinearSolverType::kCholmod, LinearSolverType::kSpqr,
+        LinearSolverType::kDense, LinearSolverType::kEnvelope}) {
     Eigen::VectorXd x = Eigen::Vector2d(0.3, -0.2);
     GaussNewtonOptions options;
     options.linear_solver_type = type;

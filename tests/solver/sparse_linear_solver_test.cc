@@ -226,7 +226,8 @@ TEST_P(BackendTest, BadInputIsAStatus) {
 
 INSTANTIATE_TEST_SUITE_P(AllBackends, BackendTest,
                          ::testing::Values(LinearSolverType::kUmfpack, LinearSolverType::kCholmod,
-                                           LinearSolverType::kSpqr, LinearSolverType::kDense),
+                                           LinearSolverType::kSpqr, LinearSolverType::kDense,
+                                           LinearSolverType::kEnvelope),
                          [](const ::testing::TestParamInfo<LinearSolverType>& info) {
                            return ToString(info.param);
                          });
@@ -269,9 +270,76 @@ TEST(SpqrSemiNormalTest, RefinedSemiNormalStepMatchesTheQrStep) {
   }
 }
 
+// The envelope Cholesky's refined semi-normal step is as accurate as QR's: on the column-scaled
+// transcription shape (cond(J) > 1e4, where one semi-normal solve alone loses cond^2 eps ~ 1e-7)
+// it matches the pseudo-inverse to 100 cond eps, without falling back to SPQR.
+TEST(EnvelopeSolverTest, RefinedStepMatchesThePseudoInverseWithoutFallback) {
+  SparseMatrixd j = MakeSyntheticTranscriptionJacobian(12, 0.57, 6);
+  for (int c = 0; c < j.cols(); ++c)
+    for (SparseMatrixd::InnerIterator it(j, c); it; ++it)
+      it.valueRef() *= std::pow(10.0, -5.0 * c / (j.cols() - 1));
+  const Eigen::VectorXd f = RandomVector(static_cast<int>(j.rows()), 9);
+  const double cond = Condition(j);
+  ASSERT_GT(cond, 1e4);
+  LinearSolverOptions options;
+  options.equilibrate_rows = false;
+  auto solver = CreateMinNormLinearSolver(LinearSolverType::kEnvelope, options);
+  std::string message;
+  Eigen::VectorXd dx;
+  ASSERT_EQ(solver->Factorize(j, &message), LinearSolverStatus::kSuccess) << message;
+  ASSERT_EQ(solver->Solve(f, &dx, &message), LinearSolverStatus::kSuccess) << message;
+  const Eigen::VectorXd expected = PseudoInverseStep(j, f);
+  EXPECT_LE((dx - expected).norm() / expected.norm(), 100.0 * cond * kEps) << "cond " << cond;
+  EXPECT_EQ(solver->statistics().num_fallbacks, 0);
+}
+
+// Two rows 1e-9 apart: the Cholesky pivot of the second (~1e-18) is below kMinPivot, so SPQR
+// takes the step (it still has full rank at QR's tolerance) and solves J dx = -f.
+TEST(EnvelopeSolverTest, NearlyDependentRowsFallBackToQr) {
+  Eigen::MatrixXd dense(MakeSyntheticTranscriptionJacobian(4, 0.57, 22));
+  const Eigen::VectorXd bump = RandomVector(static_cast<int>(dense.cols()), 23);
+  dense.row(1) = dense.row(0);
+  for (int c = 0; c < dense.cols(); ++c)
+    if (dense(0, c) != 0.0) dense(1, c) += 1e-9 * bump[c];
+  SparseMatrixd j = dense.sparseView();
+  j.makeCompressed();
+  const Eigen::VectorXd f = RandomVector(static_cast<int>(j.rows()), 24);
+  auto solver = CreateMinNormLinearSolver(LinearSolverType::kEnvelope);
+  std::string message;
+  Eigen::VectorXd dx;
+  ASSERT_EQ(solver->Factorize(j, &message), LinearSolverStatus::kSuccess) << message;
+  ASSERT_EQ(solver->Solve(f, &dx, &message), LinearSolverStatus::kSuccess) << message;
+  EXPECT_EQ(solver->statistics().num_fallbacks, 1);
+  EXPECT_LE((j * dx + f).norm() / f.norm(), 1e-6);
+}
+
+// A dense column (a free time touches every defect) makes the envelope the whole triangle:
+// the pattern goes to SPQR, with the same step as the dense backend's.
+TEST(EnvelopeSolverTest, DenseColumnGoesToQr) {
+  const SparseMatrixd sparse = MakeSyntheticTranscriptionJacobian(20, 0.57, 25);
+  Eigen::MatrixXd dense(sparse.rows(), sparse.cols() + 1);
+  dense.leftCols(sparse.cols()) = Eigen::MatrixXd(sparse);
+  dense.col(sparse.cols()) = RandomVector(static_cast<int>(sparse.rows()), 26);
+  SparseMatrixd j = dense.sparseView();
+  j.makeCompressed();
+  const Eigen::VectorXd f = RandomVector(static_cast<int>(j.rows()), 27);
+  auto solver = CreateMinNormLinearSolver(LinearSolverType::kEnvelope);
+  auto reference = CreateMinNormLinearSolver(LinearSolverType::kDense);
+  std::string message;
+  Eigen::VectorXd dx, dx_reference;
+  ASSERT_EQ(solver->Factorize(j, &message), LinearSolverStatus::kSuccess) << message;
+  ASSERT_EQ(solver->Solve(f, &dx, &message), LinearSolverStatus::kSuccess) << message;
+  ASSERT_EQ(reference->Factorize(j, &message), LinearSolverStatus::kSuccess) << message;
+  ASSERT_EQ(reference->Solve(f, &dx_reference, &message), LinearSolverStatus::kSuccess);
+  EXPECT_EQ(solver->statistics().num_fallbacks, 1);
+  const double cond = Condition(j);
+  EXPECT_LE((dx - dx_reference).norm() / dx_reference.norm(), 100.0 * cond * cond * kEps);
+}
+
 TEST(LinearSolverEnumTest, RoundTrip) {
-  for (LinearSolverType type : {LinearSolverType::kUmfpack, LinearSolverType::kCholmod,
-                                LinearSolverType::kSpqr, LinearSolverType::kDense}) {
+  for (LinearSolverType type :
+       {LinearSolverType::kUmfpack, LinearSolverType::kCholmod, LinearSolverType::kSpqr,
+        LinearSolverType::kDense, LinearSolverType::kEnvelope}) {
     LinearSolverType parsed = LinearSolverType::kDense;
     ASSERT_TRUE(FromString(ToString(type), &parsed)) << ToString(type);
     EXPECT_EQ(parsed, type);

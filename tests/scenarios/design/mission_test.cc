@@ -42,8 +42,14 @@ TEST(Mission, WrittenMissionsReadBackTheSame) {
     "path_constraints": {"rate_limit": false}, "earth_gm": "standard",
     "guess_grid": {"arrival_phases": 20, "windows_pi": [4, 5.5]},
     "target_orbit": {"sso": {"a0": 0.08, "theta_s0": 0}},
-    "solver": {"spqr_step": "apply-q"}})");
+    "continuation": {"secant_predictor": true},
+    "solver": {"spqr_step": "apply-q", "linear_solver": "spqr"}})");
   EXPECT_EQ(m.transfer.inclination_deg, 28.5);
+  EXPECT_TRUE(m.transfer.secant_predictor);
+  EXPECT_FALSE(MissionFromJson(kMinimal).transfer.secant_predictor);  // the paper's continuation
+  EXPECT_EQ(m.transfer.solver.linear_solver_type, LinearSolverType::kSpqr);
+  EXPECT_EQ(MissionFromJson(kMinimal).transfer.solver.linear_solver_type,
+            LinearSolverType::kEnvelope);  // the default since D91
   EXPECT_FALSE(m.transfer.solver.linear_solver_options.spqr_semi_normal);
   EXPECT_TRUE(MissionFromJson(kMinimal).transfer.solver.linear_solver_options.spqr_semi_normal);
   EXPECT_EQ(m.transfer.earth_gm_km3_s2, kMuEarthStandardKm3S2);

@@ -176,6 +176,28 @@ TEST(TransferPipeline, AltitudeBackOffLiftsTheArcsAboveTheBound) {
   EXPECT_EQ(static_cast<int>(records.size()), step);
 }
 
+// The secant predictor (TransferOptions::secant_predictor) starts each continuation step from
+// the line through the last two solutions, re-interpolated across the refinements and trims
+// between them: the reference guess still reaches its perigee target, and the result passes
+// the independent re-propagation check.
+TEST(TransferPipeline, SecantPredictorReachesAVerifiedPerigeeStage) {
+  TransferOptions opt;
+  opt.rate_limit = false;
+  opt.stop_after_perigee = true;
+  opt.secant_predictor = true;
+  const TransferResult r = DesignTransfer(Target(), 0.125, /*window=*/1, opt);
+  ASSERT_TRUE(r.perigee.has_value()) << r.reason;
+  EXPECT_NEAR(r.departure.PerigeeRadiusKm() - kEarthRadiusKm, kHeoPerigeeAltitudeKm, 1e-3);
+  int perigee_steps = 0;
+  for (const TransferStepRecord& s : r.steps) perigee_steps += s.stage == "perigee";
+  EXPECT_GE(perigee_steps, 3);  // at least one step was predicted
+  VerifyOptions v;
+  v.rate_limit = false;
+  v.expect_heo = false;
+  const VerificationReport report = VerifyTransfer(*r.perigee, Target(), v);
+  for (const auto& c : report.checks) EXPECT_TRUE(c.pass) << c.name << " = " << c.value;
+}
+
 TEST(TransferPipeline, AGuessThatCannotConvergeReportsItsStageAndReason) {
   // Arrival phase 0.25 with the 4 pi window: the backward LOSL arc never comes near the Earth
   // (cut-off ~390,000 km), and the first GEO step cannot be solved.

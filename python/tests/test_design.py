@@ -122,22 +122,37 @@ def test_ctrl_c_stops_a_running_design_within_a_second(sso):
 
 
 def test_the_gil_is_released_during_a_design(sso):
-    ticks = []
+    # A thread that counts as fast as it can and stamps the time every 1000 counts: while a
+    # call holds the GIL the thread cannot run at all, so stamps inside the call's window say
+    # it released the GIL. The window's last 6 ms are left out: a thread waiting for the GIL
+    # gets it after the 5 ms switch interval, which can fall just before the call's end is
+    # timed. (Counting 10 ms sleeps instead depended on how long the calls took: on a fast
+    # day they ended after 4 ticks; a C call holding the GIL, list.sort of 500,000 floats for
+    # 0.1 s, leaves no stamp in its window, a 0.1 s sleep about 1,500.)
+    stamps = []
     done = threading.Event()
 
-    def ticker():
+    def counter():
+        n = 0
         while not done.is_set():
-            ticks.append(time.monotonic())
-            time.sleep(0.01)
+            n += 1
+            if n % 1000 == 0:
+                stamps.append(time.monotonic())
 
-    th = threading.Thread(target=ticker)
+    th = threading.Thread(target=counter)
     th.start()
-    sailtraj.design_transfer(sso, guess=52, stop_after_perigee=True, perigee_steps=2,
-                             geo_steps=2, rate_limit=False, progress=lambda s: False)
-    sailtraj.losl_map(sso, samples=8, max_days=60, jobs=1)
+    windows = []
+    for call in (lambda: sailtraj.design_transfer(sso, guess=52, stop_after_perigee=True,
+                                                   perigee_steps=2, geo_steps=2,
+                                                   rate_limit=False, progress=lambda s: False),
+                 lambda: sailtraj.losl_map(sso, samples=8, max_days=60, jobs=1)):
+        t0 = time.monotonic()
+        call()
+        windows.append((t0, time.monotonic() - 0.006))
     done.set()
     th.join()
-    assert len(ticks) > 5
+    inside = [sum(t0 < t < t1 for t in stamps) for t0, t1 in windows]
+    assert min(inside) >= 3, (inside, [t1 - t0 for t0, t1 in windows])
 
 
 @pytest.mark.parametrize("kwargs, text", [

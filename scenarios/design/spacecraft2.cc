@@ -8,6 +8,7 @@
 #include "sailtraj/lib/frames.h"
 #include "sailtraj/mesh/point_constraints.h"
 #include "sailtraj/scenarios/design/continuation_step.h"
+#include "sailtraj/scenarios/design/secant_predictor.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 
 namespace sailtraj {
@@ -175,14 +176,26 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
   int k = 0;
   std::unique_ptr<Transcription> saved_tr = std::make_unique<Transcription>(*tr);
   Eigen::VectorXd saved_X = X;
+  // With the secant predictor (D94): the converged solution before the saved one.
+  std::unique_ptr<Transcription> before_tr;
+  Eigen::VectorXd before_X;
+  double done_before = 0.0;
   while (done < 1.0) {
     const double next = control.Next(done, 1.0);
     set_departure(next);
+    const bool predicted = o.secant_predictor && before_tr && control.MayPredict();
+    if (predicted) {
+      try {
+        X = SecantPrediction(*before_tr, before_X, done_before, *tr, X, done, next);
+      } catch (const std::exception& e) {
+        return finish(std::string("pair: secant predictor: ") + e.what());
+      }
+    }
     s = solve(++k, next);
     if (!s.converged()) {
       if (s.termination == GaussNewtonTermination::kAborted)
         return finish("pair: stopped by the caller at step " + std::to_string(k));
-      if (!control.OnFailure())
+      if (!control.OnFailure(predicted))
         return finish("pair: departure continuation step " + std::to_string(k) +
                       " did not converge: " + ToString(s.termination) +
                       ", max|F| = " + std::to_string(s.final_max_abs_residual) + " (after " +
@@ -190,6 +203,11 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
       tr = std::make_unique<Transcription>(*saved_tr);
       X = saved_X;
       continue;
+    }
+    if (o.secant_predictor) {
+      before_tr = std::move(saved_tr);
+      before_X = std::move(saved_X);
+      done_before = done;
     }
     done = next;
     control.OnSuccess(s.num_iterations);

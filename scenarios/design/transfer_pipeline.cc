@@ -13,6 +13,7 @@
 #include "sailtraj/mesh/point_constraints.h"
 #include "sailtraj/mesh/trajectory_guess.h"
 #include "sailtraj/scenarios/design/continuation_step.h"
+#include "sailtraj/scenarios/design/secant_predictor.h"
 #include "sailtraj/scenarios/design/verify.h"
 
 namespace sailtraj {
@@ -378,7 +379,9 @@ class Designer {
   // Each converged step is followed by the stage's trim (perigee stage) and a mesh
   // refinement; a step that does not converge is retried from the last converged solution
   // with half the step (at most max_step_halvings times in the stage; the step grows back
-  // after two successes). Ends with a converged solve on the final mesh.
+  // after two successes). With the secant predictor, a step whose predicted start fails is
+  // first retried from the last solution itself, with the same step. Ends with a converged
+  // solve on the final mesh.
   // `shown` maps the continuation parameter to the target recorded per step (identity when
   // empty).
   bool Continue(const std::string& stage, double from, double to, int nsteps,
@@ -395,11 +398,12 @@ class Designer {
     while (done != to) {
       const double next = control.Next(done, to);
       set_target(next);
-      if (o_.secant_predictor && before && !Predict(*before, done_before, done, next)) return false;
+      const bool predicted = o_.secant_predictor && before && control.MayPredict();
+      if (predicted && !Predict(*before, done_before, done, next)) return false;
       if (!Solve(stage, ++k, recorded(next), s)) {
         if (s->termination == GaussNewtonTermination::kAborted)
           return Fail(stage + ": stopped by the caller at step " + std::to_string(k));
-        if (!control.OnFailure())
+        if (!control.OnFailure(predicted))
           return Fail(StepFailure(stage, k, nsteps, *s) + " (after " +
                       std::to_string(control.halvings() - 1) + " step halvings)");
         pb_ = saved.Copy();
@@ -427,13 +431,11 @@ class Designer {
     return Fail(stage + ": the departure does not stay at GEO altitude after trimming");
   }
 
-  // X <- X + (next - done) / (done - done_before) (X - X_before), with X_before re-interpolated
-  // onto the current mesh (refinements and trims move the nodes between steps).
+  // X <- the secant prediction from the solution before the last (scenarios/design/
+  // secant_predictor.h).
   bool Predict(const Problem& before, double done_before, double done, double next) {
-    if (!(done != done_before)) return true;
     try {
-      const Eigen::VectorXd x_before = ResampleSolution(*before.tr, before.X, *pb_.tr);
-      pb_.X += ((next - done) / (done - done_before)) * (pb_.X - x_before);
+      pb_.X = SecantPrediction(*before.tr, before.X, done_before, *pb_.tr, pb_.X, done, next);
     } catch (const std::exception& e) {
       return Fail(std::string("secant predictor: ") + e.what());
     }

@@ -63,8 +63,9 @@ struct TransferOptions {
   // Secant predictor: each continuation step after the stage's second starts from the last
   // converged solution extrapolated along the line through the one before it (re-interpolated
   // onto the current mesh), instead of from the last solution itself (the paper's natural-
-  // parameter continuation). A predicted step that fails is retried from the last solution
-  // with half the step, as any failed step.
+  // parameter continuation); in spacecraft 1's stages and spacecraft 2's departure
+  // continuation. A predicted step that fails is retried once from the last solution itself
+  // with the same step, and only then halved as any failed step (D94).
   bool secant_predictor = false;
   // The altitude bounds hold at the nodes only. When the re-propagated arcs of a converged
   // stage dip below a bound by more than `verify`'s 1 km tolerance (a close flyby between

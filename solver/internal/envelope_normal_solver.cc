@@ -22,6 +22,26 @@ inline double Dot(const double* a, const double* b, int n) {
   return (s0 + s1) + (s2 + s3);
 }
 
+// Dot(a[r], b, n) for R rows a[r] at once, each summed exactly as Dot sums it (the same
+// partial sums in the same order, so the same bits): the R sums are independent chains that
+// share the loads of b.
+template <int R>
+inline void DotRows(const double* const* a, const double* b, int n, double* out) {
+  double s[R][4] = {};
+  int k = 0;
+  for (; k + 4 <= n; k += 4) {
+    for (int r = 0; r < R; ++r) {
+      s[r][0] += a[r][k] * b[k];
+      s[r][1] += a[r][k + 1] * b[k + 1];
+      s[r][2] += a[r][k + 2] * b[k + 2];
+      s[r][3] += a[r][k + 3] * b[k + 3];
+    }
+  }
+  for (; k < n; ++k)
+    for (int r = 0; r < R; ++r) s[r][0] += a[r][k] * b[k];
+  for (int r = 0; r < R; ++r) out[r] = (s[r][0] + s[r][1]) + (s[r][2] + s[r][3]);
+}
+
 }  // namespace
 
 EnvelopeNormalSolver::EnvelopeNormalSolver(const LinearSolverOptions& options)
@@ -52,6 +72,20 @@ LinearSolverStatus EnvelopeNormalSolver::DoAnalyze(std::string* message) {
   }
   // Unsorted columns (not what Eigen's compressed storage gives) go to SPQR too.
   too_wide_ = !sorted || start_[rows_] > static_cast<long>(kMaxMeanWidth) * rows_;
+  // Groups: runs of consecutive rows with the same first(i) (a segment's defects).
+  group_begin_.clear();
+  for (int i = 0; i < rows_; ++i)
+    if (i == 0 || first_[i] != first_[i - 1]) group_begin_.push_back(i);
+  group_begin_.push_back(rows_);
+  // Each column's runs of consecutive rows (1.75 a column on the benchmark problems).
+  run_begin_.assign(cols + 1, 0);
+  runs_.clear();
+  for (int c = 0; c < cols; ++c) {
+    for (int p = outer[c]; p < outer[c + 1]; ++p)
+      if (p == outer[c] || inner[p] != inner[p - 1] + 1) runs_.push_back(p);
+    run_begin_[c + 1] = static_cast<int>(runs_.size());
+  }
+  runs_.push_back(outer[cols]);  // the end of the last run
   factor_.clear();
   if (!too_wide_) factor_.assign(start_[rows_], 0.0);
   fallback_.reset();  // its kind of step follows too_wide_
@@ -78,7 +112,8 @@ LinearSolverStatus EnvelopeNormalSolver::DoFactorize(std::string* message) {
   if (too_wide_) return FallBack(message);
   const double start = WallTimeSeconds();
   // The envelope of J J^T, column by column of J: every pair of entries (a, b) of a column
-  // adds J_ac J_bc to (J J^T)_ab, a <= b (a column's rows are sorted).
+  // adds J_ac J_bc to (J J^T)_ab, a <= b (a column's rows are sorted). The entries a of a run
+  // of consecutive rows go to consecutive entries of row b.
   std::fill(factor_.begin(), factor_.end(), 0.0);
   const int cols = static_cast<int>(jacobian_.cols());
   const int* outer = jacobian_.outerIndexPtr();
@@ -86,37 +121,67 @@ LinearSolverStatus EnvelopeNormalSolver::DoFactorize(std::string* message) {
   const double* values = jacobian_.valuePtr();
   double* a = factor_.data();
   for (int c = 0; c < cols; ++c) {
+    const int* run = runs_.data() + run_begin_[c];
+    const int num_runs = run_begin_[c + 1] - run_begin_[c];
     for (int pb = outer[c]; pb < outer[c + 1]; ++pb) {
       const int rb = inner[pb];
       const double vb = values[pb];
       double* row = a + start_[rb] - first_[rb];  // row[j] = A(rb, j)
-      for (int pa = outer[c]; pa <= pb; ++pa) row[inner[pa]] += vb * values[pa];
+      for (int q = 0; q < num_runs && run[q] <= pb; ++q) {
+        const int p0 = run[q];
+        const int n = std::min(run[q + 1], pb + 1) - p0;  // the run's entries up to pb
+        double* dst = row + inner[p0];
+        const double* src = values + p0;
+        for (int t = 0; t < n; ++t) dst[t] += vb * src[t];
+      }
     }
   }
   stats_.time_normal_matrix += WallTimeSeconds() - start;
-  // Row-by-row Cholesky in the envelope: L(i, j) = (A(i, j) - L(i, :) L(j, :)^T) / L(j, j)
-  // over the common part of the two rows' envelopes; the fill stays inside the envelope.
+  // Cholesky in the envelope: L(i, j) = (A(i, j) - L(i, :) L(j, :)^T) / L(j, j) over the
+  // common part of the two rows' envelopes; the fill stays inside the envelope. The rows of a
+  // group (consecutive rows with the same first(i): a segment's defects) go column by column
+  // together: for a column j, L(i, j) of every row i of the group below j needs only rows j
+  // and i up to column j - 1, so those entries are independent and computed R at a time.
+  // Each entry is the same expression as in a row-by-row order, so the factor is too.
   double min_pivot = HUGE_VAL, max_pivot = 0.0;
-  for (int i = 0; i < rows_; ++i) {
-    const int fi = first_[i];
-    double* li = a + start_[i] - fi;  // li[j] = L(i, j), j in [fi, i]
-    for (int j = fi; j < i; ++j) {
-      const int fj = first_[j];
-      const double* lj = a + start_[j] - fj;
-      const int k0 = std::max(fi, fj);
-      li[j] = (li[j] - Dot(li + k0, lj + k0, j - k0)) / lj[j];
-    }
-    const double d = li[i] - Dot(li + fi, li + fi, i - fi);
-    if (!(d > kMinPivot)) {
-      if (!std::isfinite(d)) {
-        if (message != nullptr) *message = "envelope Cholesky: non-finite pivot";
-        return LinearSolverStatus::kNonFinite;
+  double* rows[kRowBlock];
+  double sums[kRowBlock];
+  for (size_t g = 0; g + 1 < group_begin_.size(); ++g) {
+    const int b0 = group_begin_[g], b1 = group_begin_[g + 1], f = first_[b0];
+    for (int j = f; j < b1; ++j) {
+      double* lj = a + start_[j] - first_[j];  // lj[k] = L(j, k)
+      int i = b0;
+      if (j >= b0) {  // row j is in the group: its pivot
+        const double d = lj[j] - Dot(lj + f, lj + f, j - f);
+        if (!(d > kMinPivot)) {
+          if (!std::isfinite(d)) {
+            if (message != nullptr) *message = "envelope Cholesky: non-finite pivot";
+            return LinearSolverStatus::kNonFinite;
+          }
+          return FallBack(message);  // J close to rank deficient
+        }
+        lj[j] = std::sqrt(d);
+        min_pivot = std::min(min_pivot, d);
+        max_pivot = std::max(max_pivot, d);
+        i = j + 1;
       }
-      return FallBack(message);  // J close to rank deficient
+      const int k0 = std::max(f, first_[j]);
+      const double* bj = lj + k0;
+      const double ljj = lj[j];
+      for (; i < b1; i += kRowBlock) {
+        const int n = std::min(kRowBlock, b1 - i);
+        for (int r = 0; r < n; ++r) rows[r] = a + start_[i + r] - f + k0;
+        if (n == kRowBlock) {
+          DotRows<kRowBlock>(rows, bj, j - k0, sums);
+        } else {
+          for (int r = 0; r < n; ++r) sums[r] = Dot(rows[r], bj, j - k0);
+        }
+        for (int r = 0; r < n; ++r) {
+          double& lij = rows[r][j - k0];
+          lij = (lij - sums[r]) / ljj;
+        }
+      }
     }
-    li[i] = std::sqrt(d);
-    min_pivot = std::min(min_pivot, d);
-    max_pivot = std::max(max_pivot, d);
   }
   if (min_pivot < options_.min_reciprocal_condition * max_pivot) return FallBack(message);
   return LinearSolverStatus::kSuccess;
@@ -125,7 +190,8 @@ LinearSolverStatus EnvelopeNormalSolver::DoFactorize(std::string* message) {
 void EnvelopeNormalSolver::SolveInPlace(Eigen::VectorXd* b) const {
   const double* a = factor_.data();
   double* x = b->data();
-  // L w = b, row by row.
+  // L w = b, row by row. (Summing the terms before a row's group for two rows at once, as
+  // the factorization does, measured slower: 0.64 against 0.60 ms a step on batch-141.)
   for (int i = 0; i < rows_; ++i) {
     const int fi = first_[i];
     const double* li = a + start_[i] - fi;

@@ -7,6 +7,9 @@
 // analysis or a sparse assembly. The step is the one of the corrected semi-normal equations
 // (LinearSolverOptions::spqr_semi_normal): y = (J J^T)^-1 f, DX = -J^T y, then once more on
 // the residual f + J DX.
+// The rows of a group (consecutive rows with the same first(i): the defects of a segment)
+// are factorized together, two at a time, column by column; every entry of L is the same
+// expression as in a row-by-row factorization, so the factor is the same to the bit (D93).
 //
 // Cholesky of J J^T squares J's condition number, where SPQR's QR of J^T does not. So when a
 // pivot of L falls below a threshold (J close to rank deficient: the continuation's folds),
@@ -36,6 +39,8 @@ class EnvelopeNormalSolver final : public MinNormSolverBase {
   // the rows before it) below this is treated as rank deficiency: cond(J) above ~1e7, where
   // the semi-normal equations lose every digit (cond^2 eps > 1), so SPQR takes the step.
   static constexpr double kMinPivot = 1e-14;
+  // Rows of a group factorized together (DoFactorize); 2 measured faster than 3 and 4 (D93).
+  static constexpr int kRowBlock = 2;
 
  private:
   LinearSolverStatus DoAnalyze(std::string* message) override;
@@ -49,6 +54,9 @@ class EnvelopeNormalSolver final : public MinNormSolverBase {
   int rows_ = 0;
   std::vector<int> first_;   // first(i): the envelope of row i is [first(i), i]
   std::vector<long> start_;  // row i's entries at factor_[start_[i] .. start_[i] + i - first(i)]
+  std::vector<int> group_begin_;  // groups of rows with the same first(i), and rows_ at the end
+  std::vector<int> run_begin_;    // column c's runs of consecutive rows: runs_[run_begin_[c]..]
+  std::vector<int> runs_;         // a run's first entry of J (the next run's first ends it)
   std::vector<double> factor_;
   bool too_wide_ = false;                          // this pattern always goes to SPQR
   bool use_fallback_ = false;                      // the last Factorize went to SPQR

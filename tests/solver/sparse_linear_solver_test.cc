@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "sailtraj/solver/internal/normal_matrix.h"
 #include "support/synthetic_jacobian.h"
@@ -293,6 +294,53 @@ TEST(EnvelopeSolverTest, RefinedStepMatchesThePseudoInverseWithoutFallback) {
   EXPECT_EQ(solver->statistics().num_fallbacks, 0);
 }
 
+// The envelope backend's step and the dense backend's for J dx = -f.
+struct EnvelopeAndDenseSteps {
+  bool ok = false;
+  std::string message;
+  Eigen::VectorXd dx, dx_dense;
+  int num_fallbacks = 0;
+};
+EnvelopeAndDenseSteps StepsOfEnvelopeAndDense(const SparseMatrixd& j, const Eigen::VectorXd& f) {
+  EnvelopeAndDenseSteps r;
+  auto envelope = CreateMinNormLinearSolver(LinearSolverType::kEnvelope);
+  auto dense = CreateMinNormLinearSolver(LinearSolverType::kDense);
+  r.ok = envelope->Factorize(j, &r.message) == LinearSolverStatus::kSuccess &&
+         envelope->Solve(f, &r.dx, &r.message) == LinearSolverStatus::kSuccess &&
+         dense->Factorize(j, &r.message) == LinearSolverStatus::kSuccess &&
+         dense->Solve(f, &r.dx_dense, &r.message) == LinearSolverStatus::kSuccess;
+  r.num_fallbacks = envelope->statistics().num_fallbacks;
+  return r;
+}
+
+// The factorization takes the rows of a group (the same first column of the envelope)
+// together, kRowBlock at a time: groups of 1 to 9 rows, with neighbouring groups sharing
+// columns, give the same step as the dense backend and the pseudo-inverse.
+TEST(EnvelopeSolverTest, RowGroupsOfEveryLengthGiveThePseudoInverseStep) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Eigen::Triplet<double>> entries;
+  int rows = 0, first_column = 0;
+  for (int group = 0; group < 18; ++group) {
+    const int size = 1 + group % 9;
+    const int width = size + 4;  // more columns than rows in every group: full row rank
+    for (int r = 0; r < size; ++r, ++rows)
+      for (int c = 0; c < width; ++c) entries.emplace_back(rows, first_column + c, u(rng));
+    first_column += width - 2;  // two columns shared with the next group
+  }
+  const int cols = first_column + 2;
+  SparseMatrixd j(rows, cols);
+  j.setFromTriplets(entries.begin(), entries.end());
+  j.makeCompressed();
+  const Eigen::VectorXd f = RandomVector(rows, 32);
+  const EnvelopeAndDenseSteps r = StepsOfEnvelopeAndDense(j, f);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.num_fallbacks, 0);
+  const double tolerance = 100.0 * Condition(j) * kEps;
+  EXPECT_LE((r.dx - PseudoInverseStep(j, f)).norm() / r.dx.norm(), tolerance);
+  EXPECT_LE((r.dx - r.dx_dense).norm() / r.dx.norm(), tolerance);
+}
+
 // Two rows 1e-9 apart: the Cholesky pivot of the second (~1e-18) is below kMinPivot, so SPQR
 // takes the step (it still has full rank at QR's tolerance) and solves J dx = -f.
 TEST(EnvelopeSolverTest, NearlyDependentRowsFallBackToQr) {
@@ -323,17 +371,11 @@ TEST(EnvelopeSolverTest, DenseColumnGoesToQr) {
   SparseMatrixd j = dense.sparseView();
   j.makeCompressed();
   const Eigen::VectorXd f = RandomVector(static_cast<int>(j.rows()), 27);
-  auto solver = CreateMinNormLinearSolver(LinearSolverType::kEnvelope);
-  auto reference = CreateMinNormLinearSolver(LinearSolverType::kDense);
-  std::string message;
-  Eigen::VectorXd dx, dx_reference;
-  ASSERT_EQ(solver->Factorize(j, &message), LinearSolverStatus::kSuccess) << message;
-  ASSERT_EQ(solver->Solve(f, &dx, &message), LinearSolverStatus::kSuccess) << message;
-  ASSERT_EQ(reference->Factorize(j, &message), LinearSolverStatus::kSuccess) << message;
-  ASSERT_EQ(reference->Solve(f, &dx_reference, &message), LinearSolverStatus::kSuccess);
-  EXPECT_EQ(solver->statistics().num_fallbacks, 1);
+  const EnvelopeAndDenseSteps r = StepsOfEnvelopeAndDense(j, f);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.num_fallbacks, 1);
   const double cond = Condition(j);
-  EXPECT_LE((dx - dx_reference).norm() / dx_reference.norm(), 100.0 * cond * cond * kEps);
+  EXPECT_LE((r.dx - r.dx_dense).norm() / r.dx_dense.norm(), 100.0 * cond * cond * kEps);
 }
 
 TEST(LinearSolverEnumTest, RoundTrip) {

@@ -85,5 +85,27 @@ TEST(ContinuationStep, QuickStepsDoubleAndSlowStepsHalve) {
   EXPECT_EQ(Replay(ContinuationStep(0.1, 6), 1.0, std::vector<int>(10, 3)).targets.size(), 10u);
 }
 
+// A predicted step that fails is retried once, with the same step and unpredicted, before it
+// counts as a failure: only the unpredicted failure halves the step and spends the budget,
+// and the next step may be predicted again.
+TEST(ContinuationStep, APredictedFailureIsRetriedUnpredictedBeforeHalving) {
+  ContinuationStep control(0.25, 1);
+  EXPECT_TRUE(control.MayPredict());
+  EXPECT_TRUE(control.OnFailure(/*predicted=*/true));
+  EXPECT_FALSE(control.MayPredict());
+  EXPECT_DOUBLE_EQ(control.step(), 0.25);
+  EXPECT_EQ(control.halvings(), 0);
+  EXPECT_TRUE(control.OnFailure(/*predicted=*/false));  // the retry failed too: halve
+  EXPECT_TRUE(control.MayPredict());
+  EXPECT_DOUBLE_EQ(control.step(), 0.125);
+  EXPECT_EQ(control.halvings(), 1);
+  EXPECT_TRUE(control.OnFailure(true));  // predicted again, retried again
+  control.OnSuccess(5);                  // the unpredicted retry converged
+  EXPECT_TRUE(control.MayPredict());
+  EXPECT_DOUBLE_EQ(control.step(), 0.125);
+  EXPECT_TRUE(control.OnFailure(true));
+  EXPECT_FALSE(control.OnFailure(false));  // the second halving is over the budget of 1
+}
+
 }  // namespace
 }  // namespace sailtraj

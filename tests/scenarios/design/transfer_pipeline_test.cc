@@ -276,6 +276,29 @@ TEST(Spacecraft2, PairWithTheSameHeoPassesIndependentVerification) {
   EXPECT_TRUE(report.passed());
 }
 
+// Spacecraft 2's departure continuation with the secant predictor (D94): the pair still
+// departs from spacecraft 1's HEO and passes the independent re-propagation check.
+TEST(Spacecraft2, SecantPredictorPairPassesIndependentVerification) {
+  const TransferResult& r1 = ReferenceTransfer();
+  ASSERT_TRUE(r1.heo.has_value()) << r1.reason;
+  PairOptions opt;
+  opt.transfer.rate_limit = false;
+  opt.transfer.secant_predictor = true;
+  const PairResult p = DesignPair(Target(), *r1.heo, opt);
+  ASSERT_TRUE(p.converged) << p.reason;
+  int pair_steps = 0;
+  for (const TransferStepRecord& s : p.steps) pair_steps += s.stage == "pair";
+  EXPECT_GE(pair_steps, 3);  // at least one step was predicted
+  EXPECT_NEAR(p.sc2_departure.PerigeeRadiusKm(), p.sc1_departure.PerigeeRadiusKm(), 1e-3);
+  EXPECT_NEAR(p.sc2_departure.i, p.sc1_departure.i, 1e-8);
+  EXPECT_NEAR(p.sc2_departure.argp, p.sc1_departure.argp, 1e-8);
+  VerifyOptions v;
+  v.rate_limit = false;
+  v.target_time_offset = 0.5 * Target().period;
+  const VerificationReport report = VerifyTransfer(p.solution, Target(), v);
+  for (const auto& c : report.checks) EXPECT_TRUE(c.pass) << c.name << " = " << c.value;
+}
+
 // The cheap failure paths (these also run under the sanitizers, where the full designs above
 // are too slow): spacecraft 2 from the committed reference HEO solution with a starved solver,
 // and a caller's stop, each end with a reason and no solution.

@@ -89,6 +89,7 @@ const std::vector<std::string> kKnownSolvers = {"gn-umfpack",
                                                 "gn-spqr-full-step",
                                                 "gn-spqr-armijo",
                                                 "gn-spqr-dogleg",
+                                                "gn-envelope-dogleg",
                                                 "gn-spqr-apply-q",
                                                 "ceres-sparse-normal-cholesky",
                                                 "ceres-sparse-normal-cholesky-row-scaled",
@@ -248,7 +249,7 @@ Options ParseOptions(int argc, char** argv) {
                    "  problems: transfer-<nodes>, batch-<id>, transfer, batch, all (default)\n"
                    "  solvers: gn-umfpack, gn-cholmod, gn-spqr, gn-envelope, gn-spqr-full-step, "
                    "gn-spqr-armijo, "
-                   "gn-spqr-dogleg, gn-spqr-apply-q, "
+                   "gn-spqr-dogleg, gn-envelope-dogleg, gn-spqr-apply-q, "
                    "ceres-sparse-normal-cholesky, ceres-lm-identity, ceres-dogleg-identity, "
                    "ceres-dense-qr, ipopt, ipopt-lbfgs, "
                    "ipopt-zero-hessian, all (default)\n";
@@ -317,8 +318,9 @@ bool FullStep(const std::string& s) { return s.find("-full-step") != std::string
 // Diagnostic variant: the line search of Eq. 55 only when the full step does not decrease
 // ||F||_2 (full_step_acceptance 0.9999 instead of 0.5).
 bool Armijo(const std::string& s) { return s.find("-armijo") != std::string::npos; }
-// Variants of gn-spqr: the dogleg trust region (D61) instead of Eq. 55's line search, and
-// the step by applying SPQR's Q (the default before D68) instead of from R alone.
+// Variants of gn-spqr (and gn-envelope): the dogleg trust region (D61) instead of Eq. 55's
+// line search, and the step by applying SPQR's Q (the default before D68) instead of from R
+// alone.
 bool Dogleg(const std::string& s) { return s.find("-dogleg") != std::string::npos; }
 bool ApplyQ(const std::string& s) { return s.find("-apply-q") != std::string::npos; }
 bool Variant(const std::string& s) { return FullStep(s) || Armijo(s) || Dogleg(s) || ApplyQ(s); }
@@ -660,14 +662,8 @@ std::string Markdown(const Json& doc) {
     if (!(*gn)["success"].get<bool>()) return std::string("gn failed");
     return Fmt("%.1fx", quotient(peer, gn)) + ((*peer)["success"].get<bool>() ? "" : " (fail)");
   };
-  // Geometric means over the problems where both ran (a failed peer counts with its time).
-  double log_ceres = 0, log_ipopt = 0;
-  int n_ceres = 0, n_ipopt = 0;
-  for (const std::string& p : order) {
-    auto& m = by[p];
-    auto get = [&](const std::string& s) { return m.count(s) ? m[s] : nullptr; };
-    const Json* ceres = get("ceres-sparse-normal-cholesky");
-    // The best D = I configuration: a successful one before a failed one, then the faster.
+  // The best D = I configuration: a successful one before a failed one, then the faster.
+  auto best_ceres = [](const std::function<const Json*(const std::string&)>& get) {
     const Json* best = nullptr;
     for (const char* name : {"ceres-lm-identity", "ceres-dogleg-identity"}) {
       const Json* r = get(name);
@@ -677,6 +673,16 @@ std::string Markdown(const Json& doc) {
       };
       if (!best || key(r) < key(best)) best = r;
     }
+    return best;
+  };
+  // Geometric means over the problems where both ran (a failed peer counts with its time).
+  double log_ceres = 0, log_ipopt = 0;
+  int n_ceres = 0, n_ipopt = 0;
+  for (const std::string& p : order) {
+    auto& m = by[p];
+    auto get = [&](const std::string& s) { return m.count(s) ? m[s] : nullptr; };
+    const Json* ceres = get("ceres-sparse-normal-cholesky");
+    const Json* best = best_ceres(get);
     const Json* ipopt = get("ipopt") ? get("ipopt") : get("ipopt-lbfgs");
     const Json* gn = get(ref);
     if (quotient(best, gn) > 0) log_ceres += std::log(quotient(best, gn)), ++n_ceres;
@@ -692,6 +698,32 @@ std::string Markdown(const Json& doc) {
        << n_ceres << " problems), ipopt / " << ref << " "
        << (n_ipopt > 0 ? Fmt("%.2fx", std::exp(log_ipopt / n_ipopt)) : std::string("-")) << " ("
        << n_ipopt << " problems).\n";
+  }
+  // sailtraj's dogleg option (solver.globalization = "dogleg") against the same peers.
+  const std::string alt = "gn-envelope-dogleg";
+  bool have_alt = false;
+  for (const Json& r : doc["runs"]) have_alt |= r["solver"] == alt;
+  if (have_alt) {
+    double lc = 0, li = 0;
+    int nc = 0, ni = 0;
+    md << "\n| problem | " << alt << " [s] | " << alt << " / " << ref << " | best Ceres / " << alt
+       << " | ipopt / " << alt << " |\n|---|---|---|---|---|\n";
+    for (const std::string& p : order) {
+      auto& m = by[p];
+      auto get = [&](const std::string& s) { return m.count(s) ? m[s] : nullptr; };
+      const Json* best = best_ceres(get);
+      const Json* ipopt = get("ipopt") ? get("ipopt") : get("ipopt-lbfgs");
+      const Json* gn = get(alt);
+      if (quotient(best, gn) > 0) lc += std::log(quotient(best, gn)), ++nc;
+      if (quotient(ipopt, gn) > 0) li += std::log(quotient(ipopt, gn)), ++ni;
+      md << "| " << p << " | " << cell(gn) << " | " << ratio(gn, get(ref)) << " | "
+         << ratio(best, gn) << " | " << ratio(ipopt, gn) << " |\n";
+    }
+    md << "\nGeometric mean over the problems: best Ceres (D = I) / " << alt << " "
+       << (nc > 0 ? Fmt("%.2fx", std::exp(lc / nc)) : std::string("-")) << " (" << nc
+       << " problems), ipopt / " << alt << " "
+       << (ni > 0 ? Fmt("%.2fx", std::exp(li / ni)) : std::string("-")) << " (" << ni
+       << " problems).\n";
   }
   if (doc.contains("floor") && !doc["floor"].empty()) {
     md << "\n## Floor of one Gauss-Newton iteration\n\nJacobian + numeric factorization "

@@ -71,7 +71,11 @@ def summarise(records, wall_s, mode):
             for k, v in r.get("stage_s", {}).items():
                 stages[k] = stages.get(k, 0.0) + v
         out["by_continuation_stage_s"] = stages
-    out["iterations"] = sum(sum(r.get("iterations", {}).values()) for r in records)
+    # A guess that took the design of an earlier guess with the same problem (same_problem_as)
+    # counts, but its iterations are that guess's: summed once.
+    out["repeats"] = sum(1 for r in records if "same_problem_as" in r)
+    out["iterations"] = sum(sum(r.get("iterations", {}).values()) for r in records
+                            if "same_problem_as" not in r)
     return out
 
 

@@ -31,22 +31,24 @@ cmake --build build-asan -j"$jobs"
 # the CLI's sso tests. The inverse method's brute-force grid check (70 s there; the method runs
 # under ASan through its other tests). And the dense backend on the larger transcription (Eigen's dense QR,
 # 19 s there; the sparse backends run the same test).
-slow='^(TransferPipeline\.(OneGuessReachesTheHeo|RateStageTightens|AltitudeBackOffLifts)|Spacecraft2\.(PairWithTheSameHeo|SecantPredictorPair)|CliMission\.ThePaperMissionFileGives|CliDesignBlock\.|GuessTask\.TheRecordNamesItsVerifiedFiles|PoleSitterOptimizer\.NearlyFlatTable2Row|PoleSitterDesign\.ReachesTable2Row|CliPoleSitter\.SolvesTheFlatRow|InverseMethod\.SailAttitudeMatchesABruteForceGridSearch|LoslMap\.(A250KmStop|MirrorSymmetry|CutoffsAreTheFlyby|DailyDistances|SummaryAndEnums)|.*SsoPhaseTest\.(EveryTabulatedState|DisplacedSouth|MonodromyIsSymplectic)|Sso\.(IdenticalFromRunToRun|MinimumMoonDistance|TheTwoSunPhasesGiveDistinctOrbits)|.*BackendTest\.AllBackendsAgreeOnLargerTranscriptionShape/dense)'
+slow='^(TransferPipeline\.(OneGuessReachesTheHeo|RateStageTightens|AltitudeBackOffLifts)|Spacecraft2\.(PairWithTheSameHeo|SecantPredictorPair)|CliMission\.ThePaperMissionFileGives|CliDesignBlock\.|GuessTask\.TheRecordNamesItsVerifiedFiles|SameProblem\.ARepeatRecords|PoleSitterOptimizer\.NearlyFlatTable2Row|PoleSitterDesign\.ReachesTable2Row|CliPoleSitter\.SolvesTheFlatRow|InverseMethod\.SailAttitudeMatchesABruteForceGridSearch|LoslMap\.(A250KmStop|MirrorSymmetry|CutoffsAreTheFlyby|DailyDistances|SummaryAndEnums)|.*SsoPhaseTest\.(EveryTabulatedState|DisplacedSouth|MonodromyIsSymplectic)|Sso\.(IdenticalFromRunToRun|MinimumMoonDistance|TheTwoSunPhasesGiveDistinctOrbits)|.*BackendTest\.AllBackendsAgreeOnLargerTranscriptionShape/dense)'
 ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1500 -E "$slow"
 
 echo "== ThreadSanitizer: the tests that run in parallel (build-tsan/; $SECONDS s into the sanitizer runs)"
-tsan_tests=(batch_runner_test losl_map_test)
+tsan_tests=(batch_runner_test losl_map_test same_problem_test)
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Tsan -DSAILTRAJ_BUILD_TESTS=ON \
   -DSAILTRAJ_BUILD_BENCH=OFF -DSAILTRAJ_BUILD_PYTHON=OFF -DSAILTRAJ_INSTALL=OFF >/dev/null
 cmake --build build-tsan -j"$jobs" --target "${tsan_tests[@]}"
 # Only the subset is built, without the CLI (its --jobs runs the same library pools); its
 # tests are selected by their executable's label (the others are placeholders
 # "<name>_NOT_BUILT"), and the CLI's case (LoslMapCli) is left out.
+# Of the same-problem tests, the grid's keys on 2 threads and the designs handed between
+# threads (not the 5 s design of two guesses).
 # Of the LOSL map's tests, those that run its pool differently (2 workers, 1 against 3) and
 # the paper-figures map; the others check other properties of the same
 # 2-worker map.
 ctest --test-dir build-tsan -j"$jobs" --output-on-failure --timeout 1500 \
   -L "^($(IFS='|'; echo "${tsan_tests[*]}"))\$" \
-  -E '^(LoslMap\.(A250KmStop|MirrorSymmetry|CutoffsAreTheFlyby|DailyDistances|SummaryAndEnums|CsvLayout)|LoslMapCli\.)'
+  -E '^(LoslMap\.(A250KmStop|MirrorSymmetry|CutoffsAreTheFlyby|DailyDistances|SummaryAndEnums|CsvLayout)|LoslMapCli\.|SameProblem\.ARepeatRecords)'
 
 echo "== sanitizer runs done ($SECONDS s)"

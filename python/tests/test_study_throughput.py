@@ -44,6 +44,9 @@ def test_sums_counts_and_splits(tmp_path):
         record(2, "perigee", 8.0, times, {"rate": 6.5}, perigee_verified=True,
                transfer_days=43.6),
         record(3, "guess", 2.0, dict(times, jacobian=0.0), {"rate": 1.0}),
+        # guess 43 repeats guess 3's problem: counted, its iterations (3's) summed once
+        record(43, "pair", 0.0, {k: 0.0 for k in times}, {}, same_problem_as=3,
+               perigee_verified=True, heo_verified=True, sc2_verified=True, transfer_days=50.0),
     ]
     write_study(tmp_path / "rate", records)
     write_study(tmp_path / "norate", records[:1])
@@ -54,7 +57,8 @@ def test_sums_counts_and_splits(tmp_path):
     doc = json.loads(out.read_text())
     rate, norate = doc["studies"]
     assert rate["mode"] == "a (rate)" and norate["mode"] == "b (no-rate)"
-    assert rate["counts"] == {"perigee": 2, "heo": 1, "sc2": 1}
+    assert rate["counts"] == {"perigee": 3, "heo": 2, "sc2": 2}
+    assert rate["repeats"] == 1
     assert rate["quickest_perigee_days"] == 43.6
     assert rate["wall_s"] == 12.0
     assert rate["iterations"] == 66  # 11 + 22 + 33
@@ -65,7 +69,8 @@ def test_sums_counts_and_splits(tmp_path):
     assert rate["by_outcome_s"] == {"converged_solves": 15.0, "failed_solves": 4.5}
     assert rate["by_continuation_stage_s"] == {"rate": 9.5, "perigee": 4.5}
     assert rate["by_final_stage"]["perigee"] == {"guesses": 1, "wall_s": 8.0}
-    assert "| a (rate) | 12 | 2 / 1 / 1 | 43.60 | 66 |" in (tmp_path / "t.md").read_text()
+    assert rate["by_final_stage"]["pair"] == {"guesses": 2, "wall_s": 10.0}
+    assert "| a (rate) | 12 | 3 / 2 / 2 | 43.60 | 66 |" in (tmp_path / "t.md").read_text()
 
 
 def test_bad_arguments_name_the_flag(tmp_path):

@@ -15,6 +15,7 @@
 #include "sailtraj/scenarios/cli/cli_util.h"
 #include "sailtraj/scenarios/design/batch_runner.h"
 #include "sailtraj/scenarios/design/guess_task.h"
+#include "sailtraj/scenarios/design/same_problem.h"
 #include "sailtraj/scenarios/design/transfer_pipeline.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 
@@ -73,13 +74,17 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
       "transfer design process, verified by re-propagation, then spacecraft 2 for every "
       "verified HEO-feasible transfer. Writes DIR/results.jsonl (one JSON record per guess: id, "
       "arrival_phase, window, stage, reason, transfer_days, apogee_km, departure, "
-      "max_constraint, iterations per stage, wall_s, time_s (guess, jacobian, factorization, "
+      "max_constraint, iterations and failed_solves per stage, wall_s, time_s (guess, jacobian, "
+      "factorization, "
       "linear_solve, line_search, refine, trim, altitude_check, converged_solves, failed_solves, "
       "verify, pair, design [s]), stage_s (solve time per stage [s]), solution file names, "
       "perigee_verified, heo_verified; for spacecraft 2 pair_reason, sc2_verified, "
       "sc2_transfer_days, sc2_departure, "
       "sc2_apogee_km), the solutions "
       "DIR/guess_K_<stage>.json, and prints the counts per stage next to the paper's 36/24/8. "
+      "Each problem is designed once: a guess whose initial guess is that of an earlier guess "
+      "(another window of its arrival phase, cut at the same flyby) takes that guess's design "
+      "and records it as its own, with same_problem_as naming it. "
       "Progress on stderr: one line per guess with the stage it reached and its transfer time "
       "[days], or the stage it failed at and how close it got.");
   auto sso = std::make_shared<std::string>();
@@ -130,8 +135,29 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
     task.orbit_file = sso->empty() ? m.target_orbit_file : *sso;
     Mission used = m;
     used.transfer = topt;
+
+    // Each problem is designed once (D96): the guesses that repeat an earlier one's problem
+    // run after every first one, and take its design. Only guesses this run designs count
+    // as first ones (with --resume the rest are recorded already).
+    std::vector<int> todo, recorded_ids;
+    {
+      const std::set<int> recorded = *resume ? RecordedIds(results) : std::set<int>();
+      for (int id : ids) (recorded.count(id) ? recorded_ids : todo).push_back(id);
+    }
+    SharedDesigns shared(todo, SameProblemRepresentatives(target, used, todo, *jobs));
+    std::vector<int> order = shared.Order();
+    order.insert(order.end(), recorded_ids.begin(), recorded_ids.end());  // RunBatch skips them
     auto job = [&](int id) -> nlohmann::json {
-      GuessTaskResult t = RunGuessTask(target, used, id, task);
+      GuessTaskOptions o = task;
+      o.same_problem = shared.Take(id);
+      GuessTaskResult t;
+      try {
+        t = RunGuessTask(target, used, id, o);
+      } catch (...) {
+        shared.Publish(id, nullptr);
+        throw;
+      }
+      shared.Publish(id, t.design);
       for (const auto& [name, solution] : t.files) WriteSolution(solution, root / name);
       {
         std::lock_guard<std::mutex> lock(log_mu);
@@ -151,14 +177,17 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
                 << std::fixed << std::setprecision(1) << p.elapsed_s << std::defaultfloat
                 << " s elapsed, " << p.skipped << " skipped)\n";
     };
-    std::cerr << "sailtraj batch: " << ids.size() << " guesses on " << *jobs << " jobs -> "
-              << results << "\n";
-    const BatchSummary summary = RunBatch(ids, job, results, bopt, progress);
+    std::cerr << "sailtraj batch: " << ids.size() << " guesses on " << *jobs << " jobs (";
+    if (*resume) std::cerr << recorded_ids.size() << " recorded already, ";
+    std::cerr << todo.size() - shared.NumRepeats() << " to design, " << shared.NumRepeats()
+              << " repeating the problem of one of them) -> " << results << "\n";
+    const BatchSummary summary = RunBatch(order, job, results, bopt, progress);
 
     // Summary over every record in the file (this run and resumed ones).
     std::ifstream in(results);
     std::string line;
     int n = 0, perigee = 0, heo = 0, pair = 0, errors = 0;
+    int same[3] = {0, 0, 0};  // of perigee, heo, pair: guesses repeating a problem
     double quickest = 1e300, best_sc1 = 1e300, best_sc2 = 1e300;
     int quickest_id = -1, best_id = -1;
     while (std::getline(in, line)) {
@@ -167,6 +196,8 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
       ++n;
       const int rank = StageRank(rec.value("stage", std::string("none")));
       if (rec.value("stage", std::string()) == "error") ++errors;
+      if (rec.contains("same_problem_as"))
+        for (int k = 0; k < 3; ++k) same[k] += rank >= 3 + k;
       if (rank >= 3) {
         ++perigee;
         const double d = rec.value("transfer_days", 1e300);
@@ -194,6 +225,9 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
               << "   (verified by re-propagation)\n";
     if (!*no_pair) std::cout << "  with spacecraft 2  " << pair << paper(" 8") << "\n";
     std::cout << "  (of " << n << " guesses recorded; " << errors << " raised errors)\n";
+    if (same[0] > 0)
+      std::cout << "  (the counts include " << same[0] << " / " << same[1] << " / " << same[2]
+                << " guesses that pose the problem of an earlier guess: same_problem_as)\n";
     if (!paper_study && topt.NumGuesses() == 160)
       std::cout << "  (the paper gives counts only without the rate limit: --no-rate-limit)\n";
     if (quickest_id >= 0)

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 
 #include "sailtraj/lib/constants.h"
 #include "sailtraj/scenarios/design/design_record.h"
@@ -80,23 +81,47 @@ GuessTaskResult RunGuessTask(const OrbitTable& target, const Mission& mission, i
   }
   GuessTaskResult out;
   nlohmann::json& rec = out.record;
-  const TransferResult r = DesignTransfer(target, phase, window, topt);
+  const GuessDesign* shared = options.same_problem.get();
+  auto design = std::make_shared<GuessDesign>();
+  design->id = shared ? shared->id : id;
+  if (shared) {
+    if (shared->transfer.arrival_phase != phase)
+      throw std::invalid_argument("same_problem: guess " + std::to_string(shared->id) +
+                                  " has another arrival phase than guess " + std::to_string(id));
+    design->transfer = shared->transfer;
+    design->transfer.window = window;  // the labels of this guess (its files' design blocks)
+  } else {
+    design->transfer = DesignTransfer(target, phase, window, topt);
+  }
+  const TransferResult& r = design->transfer;
   rec = {{"arrival_phase", phase},
          {"window", window},
          {"window_tu", topt.WindowTu(window)},
          {"reason", r.reason},
          {"cutoff_distance_km", r.cutoff_distance_km}};
   std::map<std::string, int> iterations;
-  for (const auto& s : r.steps) iterations[s.stage] += s.iterations;
+  std::map<std::string, int> failed_solves;  // per stage: solves that did not converge
+  auto count_steps = [&](const std::vector<TransferStepRecord>& steps, const char* as) {
+    for (const auto& s : steps) {
+      const std::string stage = as ? as : s.stage;
+      iterations[stage] += s.iterations;
+      if (!s.converged && s.stage != "trim") ++failed_solves[stage];
+    }
+  };
+  count_steps(r.steps, nullptr);
   // Where the time went [s] (bench/study_throughput.py sums these over a study).
-  std::map<std::string, double> times = {{"guess", r.timings.guess_s},
-                                         {"refine", r.timings.refine_s},
-                                         {"trim", r.timings.trim_s},
-                                         {"altitude_check", r.timings.altitude_check_s},
-                                         {"design", r.wall_s}};
+  // A guess of a shared problem spent no time designing: its times stay 0 (a study's sums
+  // count each solve once), its iterations are the design's.
+  const double own = shared ? 0.0 : 1.0;
+  std::map<std::string, double> times = {{"guess", own * r.timings.guess_s},
+                                         {"refine", own * r.timings.refine_s},
+                                         {"trim", own * r.timings.trim_s},
+                                         {"altitude_check", own * r.timings.altitude_check_s},
+                                         {"design", own * r.wall_s}};
   std::map<std::string, double> stage_s;
   auto add_solves = [&](const std::vector<TransferStepRecord>& steps) {
     double wall = 0;
+    if (shared) return wall;
     for (const auto& s : steps) {
       if (s.stage == "trim") continue;
       times["jacobian"] += s.jacobian_s;
@@ -167,8 +192,12 @@ GuessTaskResult RunGuessTask(const OrbitTable& target, const Mission& mission, i
     const auto pair_t0 = Clock::now();
     PairOptions popt = mission.PairOptionsOf();
     popt.transfer = topt;
-    const PairResult p = DesignPair(target, *r.heo, popt);
-    for (const auto& s : p.steps) iterations["pair"] += s.iterations;
+    if (!shared || !shared->pair)
+      design->pair = DesignPair(target, *r.heo, popt);
+    else
+      design->pair = shared->pair;
+    const PairResult& p = *design->pair;
+    count_steps(p.steps, "pair");
     rec["pair_reason"] = p.reason;
     if (p.converged) {
       VerifyOptions v2 = vopt;
@@ -189,7 +218,7 @@ GuessTaskResult RunGuessTask(const OrbitTable& target, const Mission& mission, i
     // "pair": spacecraft 2's time outside its solves (guess, refinement, verification);
     // its solves are in the solver components and under stage_s "pair".
     const double pair_solves = add_solves(p.steps);
-    times["pair"] = SecondsSince(pair_t0) - pair_solves;
+    times["pair"] = shared ? 0.0 : SecondsSince(pair_t0) - pair_solves;
   }
   if (*timed_out) {
     // Whatever the design had reached, a stopped task is not a result of the method.
@@ -201,10 +230,14 @@ GuessTaskResult RunGuessTask(const OrbitTable& target, const Mission& mission, i
     rec["reason"] = os.str();
   }
   rec["stage"] = stage;
+  if (shared) rec["same_problem_as"] = shared->id;
   rec["iterations"] = iterations;
+  rec["failed_solves"] = failed_solves;
   rec["time_s"] = times;
   rec["stage_s"] = stage_s;
   out.outcome = GuessOutcome(r, rec, topt);
+  if (shared) out.outcome += " (the problem of guess " + std::to_string(shared->id) + ")";
+  if (!*timed_out) out.design = std::move(design);
   return out;
 }
 

@@ -2,20 +2,34 @@
 // re-propagation of every stage's solution, spacecraft 2 for a verified HEO-feasible transfer,
 // and the JSON record `sailtraj batch` writes for it (docs/design-process.md, "Batch
 // records"). `sailtraj batch` (threads) and `sailtraj.study` (Dask tasks) both run this, so
-// their records and counts are the same by construction.
+// their records and counts are the same by construction. (The batch designs a problem that
+// two guesses pose once, same_problem.h: its repeats record same_problem_as and no solve
+// time; the Dask study designs every guess.)
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/design/mission.h"
+#include "sailtraj/scenarios/design/spacecraft2.h"
+#include "sailtraj/scenarios/design/transfer_pipeline.h"
 #include "sailtraj/scenarios/orbits/orbit_table.h"
 
 namespace sailtraj {
+
+// What a guess's task computed: the transfer design process and, when it ran, spacecraft 2.
+// Shared with the guesses of the same problem (same_problem.h).
+struct GuessDesign {
+  int id = -1;  // the guess that computed it
+  TransferResult transfer;
+  std::optional<PairResult> pair;
+};
 
 struct GuessTaskOptions {
   bool pair = true;  // spacecraft 2 for a verified HEO-feasible transfer
@@ -28,6 +42,11 @@ struct GuessTaskOptions {
   double time_limit_s = 0;
   // Polled with the time limit (a caller's Ctrl-C); may be empty.
   std::function<bool()> should_abort;
+  // The design of an earlier guess with the same problem (SameProblemRepresentatives), or
+  // null. The task then takes its transfer and spacecraft 2 from it instead of solving them
+  // again, and verifies and records them as its own (its id, window and files), with
+  // "same_problem_as" naming that guess and no solve time.
+  std::shared_ptr<const GuessDesign> same_problem;
 };
 
 struct GuessTaskResult {
@@ -40,6 +59,8 @@ struct GuessTaskResult {
   // One line for progress output: "heo stage, 52.70 days, spacecraft 2 67.81 days" or
   // "failed at perigee stage (perigee altitude reached 1804 km of 250 km)".
   std::string outcome;
+  // What the task computed, for a later guess of the same problem (null after a time limit).
+  std::shared_ptr<const GuessDesign> design;
 };
 
 // Runs guess `id` of the mission's grid (std::invalid_argument when outside it) against

@@ -9,19 +9,12 @@
 #include <stdexcept>
 
 #include "sailtraj/scenarios/design/verify.h"
-#include "sailtraj/scenarios/orbits/sso.h"
+#include "support/paper_sso.h"
 
 namespace sailtraj {
 namespace {
 
-const OrbitTable& PaperSso() {
-  static const OrbitTable table = [] {
-    const SsoResult r = GenerateSso(SsoOptions());
-    EXPECT_TRUE(r.ok) << r.message;
-    return r.table;
-  }();
-  return table;
-}
+using testing::PaperSso;
 
 // Guess 52 of the paper's mission (phase 0.3, window 1) reaches the HEO in about 6 s.
 TEST(GuessTask, TheRecordNamesItsVerifiedFilesUnderThePrefix) {

@@ -12,6 +12,7 @@
 #include "sailtraj/mesh/mesh_refiner.h"
 #include "sailtraj/mesh/point_constraints.h"
 #include "sailtraj/mesh/trajectory_guess.h"
+#include "sailtraj/scenarios/design/arc_crossing.h"
 #include "sailtraj/scenarios/design/continuation_step.h"
 #include "sailtraj/scenarios/design/secant_predictor.h"
 #include "sailtraj/scenarios/design/verify.h"
@@ -527,29 +528,6 @@ class Designer {
   State6d DepartureState() const { return pb_.tr->state(pb_.X, 0, 0); }
   double DepartureTime() const { return pb_.tr->time(0, 0); }
 
-  // The nearest time, scanning from the trajectory's start, at which the ballistic arc crosses
-  // the GEO radius outbound (|r13| = R_GEO with r13 . v > 0), located by bisection on the
-  // dense output; NaN when there is none.
-  double OutboundGeoCrossing(const SailTrajectory& tr) const {
-    const double mu = pb_.spec.model.mu, r_geo = KmToDu(kGeoRadiusKm);
-    auto f = [&](const State6d& x) { return EarthDistance<double>(mu, x.head<3>()) - r_geo; };
-    auto rdot = [&](const State6d& x) { return (x(0) + mu) * x(3) + x(1) * x(4) + x(2) * x(5); };
-    for (size_t k = 0; k + 1 < tr.t.size(); ++k) {
-      const double fa = f(tr.x[k]), fb = f(tr.x[k + 1]);
-      if ((fa > 0) == (fb > 0)) continue;
-      const DenseStep& d = tr.dense[k];
-      double a = tr.t[k], b = tr.t[k + 1];
-      const bool a_positive = fa > 0;
-      for (int it = 0; it < 100 && std::abs(b - a) > 1e-14; ++it) {
-        const double mid = 0.5 * (a + b);
-        ((f(d.Evaluate(mid).head<6>()) > 0) == a_positive ? a : b) = mid;
-      }
-      const double tc = 0.5 * (a + b);
-      if (rdot(d.Evaluate(tc).head<6>()) > 0) return tc;
-    }
-    return std::nan("");
-  }
-
   // Moves the start of the ballistic phase to the outbound GEO crossing of the ballistic arc
   // through the current departure state: a Soyuz HEO departure at GEO altitude is on the way
   // up from perigee (an inbound start would fly through the parking orbit's perigee and the
@@ -576,7 +554,7 @@ class Designer {
     po.rtol = po.atol = 1e-12;
     const SailTrajectory search =
         PropagateSail(m, SailOffSteering(), t0, x0, backward ? t0 - span : t0 + 0.9 * span, {}, po);
-    const double t_new = OutboundGeoCrossing(search);
+    const double t_new = OutboundCrossing(search, m.mu, KmToDu(kGeoRadiusKm));
     if (!std::isfinite(t_new))
       return Fail("trim: no outbound GEO crossing within the ballistic phase (departure at " +
                   std::to_string(r0_km) + " km, " + (rdot > 0 ? "outbound" : "inbound") + ")");

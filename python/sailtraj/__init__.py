@@ -29,6 +29,7 @@ Studies of many designs (parameter sweeps on Dask distributed): ``sailtraj.study
 """
 
 from ._sailtraj import (  # noqa: F401
+    GuessDesign,
     Mission,
     Orbit,
     PoleSitterSolution,
@@ -45,11 +46,13 @@ from ._sailtraj import (  # noqa: F401
     pole_sitter,
     propagate,
     run_guess_task,
+    same_problem_representatives,
     sso,
     verify,
 )
 
 __all__ = [
+    "GuessDesign",
     "Mission",
     "Orbit",
     "PoleSitterSolution",
@@ -66,6 +69,7 @@ __all__ = [
     "pole_sitter",
     "propagate",
     "run_guess_task",
+    "same_problem_representatives",
     "sso",
     "verify",
 ]

@@ -12,7 +12,10 @@ for example ::
      "time_limit_s": 0}
 
 Every task is one guess of one sweep point, run exactly as ``sailtraj batch`` runs it (the
-design process, verification by re-propagation, spacecraft 2), on a Dask cluster: by default an
+design process, verification by re-propagation, spacecraft 2). The guesses of a point that pose
+the same problem (two windows of one arrival phase cut at the same flyby) go to the cluster as
+one job that designs it once and records each of them from that design, as the batch does
+(``same_problem_as``, zero times; docs/distributed.md). The jobs run on a Dask cluster: by default an
 embedded ``LocalCluster`` of one single-threaded worker process per core, or an existing one
 (``scheduler="tcp://HOST:8786"``, docs/distributed.md). The target orbit of each distinct
 target-orbit setting is made once, on the cluster, and shared by that point's tasks.
@@ -291,6 +294,34 @@ def run_task(orbit, mission, guess, pair, time_limit_s, file_prefix, orbit_file)
     return r
 
 
+def run_problem_task(orbit, mission, guesses, pair, time_limit_s, file_prefix, orbit_file):
+    """The tasks of one problem: the first guess designs it, each further guess of `guesses`
+    (the same problem, same_problem_representatives) takes that design. A list of run_task
+    results, one per guess, without the (unpicklable) design."""
+    out, design = [], None
+    for guess in guesses:
+        t0 = time.monotonic()
+        r = _sailtraj.run_guess_task(orbit, mission, guess, pair=pair, time_limit_s=time_limit_s,
+                                     file_prefix=file_prefix, orbit_file=orbit_file,
+                                     same_problem=design)
+        own = r.pop("design")
+        if design is None:
+            design = own  # None after a time limit: the next guess designs itself
+        r["wall_s"] = time.monotonic() - t0
+        out.append(r)
+    return out
+
+
+def problem_groups(orbit, mission, guesses):
+    """`guesses` split into lists that pose one problem each, the first guess first, in the
+    order of each list's first guess."""
+    reps = _sailtraj.same_problem_representatives(orbit, mission, guesses)
+    groups = {}
+    for g, rep in zip(guesses, reps):
+        groups.setdefault(rep, []).append(g)
+    return list(groups.values())
+
+
 # ---------------------------------------------------------------------------------------------
 # Results: records written by the client
 
@@ -416,8 +447,8 @@ def run(study, out, *, client=None, scheduler=None, workers=None, resume=False, 
     (default: one per core). resume: keep out/results.jsonl and run only the tasks it does not
     record (the study must be the same as the one recorded in out/study.json). progress: a
     progress bar on stderr; log: called with one line per finished task (None: printed with
-    the bar when progress is on). task: the function run per task (tests only; default
-    run_task).
+    the bar when progress is on). task: the function run per task (tests only); by default
+    the guesses of a point that pose one problem run as one run_problem_task job (D96).
     """
     if not isinstance(study, Study):
         raise ValueError("study: give a Study from make_study() or load_study()")
@@ -490,42 +521,77 @@ def run(study, out, *, client=None, scheduler=None, workers=None, resume=False, 
                                                 key=f"sailtraj-orbit-{len(orbits)}-{os.getpid()}"
                                                     f"-{time.time_ns()}")
             orbit_of_point.append((orbits[key], doc.get("target_orbit", {}).get("file", "")))
+        # Jobs: with the default task, one per problem of a point (its guesses in one list,
+        # D96); with a caller's task function, one per task.
+        jobs = []
+        if task is None:
+            by_point = {}
+            for t in todo:
+                by_point.setdefault(t.point_index, []).append(t)
+            group_futures = {
+                p: client.submit(problem_groups, orbit_of_point[p][0], study.missions[p],
+                                 [t.guess for t in ts], pure=False)
+                for p, ts in by_point.items()}
+            for p, ts in by_point.items():
+                of_guess = {t.guess: t for t in ts}
+                try:
+                    groups = group_futures[p].result()
+                except Exception:  # noqa: BLE001 -- e.g. no target orbit: each task says why
+                    groups = [[t.guess] for t in ts]
+                for group in groups:
+                    jobs.append([of_guess[g] for g in group])
+            rank = {t.key: k for k, t in enumerate(todo)}
+            jobs.sort(key=lambda ts: rank[ts[0].key])
+        else:
+            jobs = [[t] for t in todo]
         futures = {}
-        for t in todo:
+        for ts in jobs:
+            t = ts[0]
             orbit, orbit_file = orbit_of_point[t.point_index]
-            f = client.submit(task_fn, orbit, study.missions[t.point_index], t.guess, study.pair,
-                              study.time_limit_s, point_folder(t.point), orbit_file or "",
-                              pure=False)
-            futures[f] = t
+            args = (orbit, study.missions[t.point_index])
+            rest = (study.pair, study.time_limit_s, point_folder(t.point), orbit_file or "")
+            if task is None:
+                f = client.submit(run_problem_task, *args, [u.guess for u in ts], *rest,
+                                  pure=False)
+            else:
+                f = client.submit(task_fn, *args, t.guess, *rest, pure=False)
+            futures[f] = ts
         for f in as_completed(list(futures)):
-            t = futures.pop(f)
-            rec = {"task": t.key, "id": t.guess, "sweep": t.point}
-            rec.update(t.point)
+            ts = futures.pop(f)
             try:
-                r = f.result()
-                for name, text in r["files"]:
-                    _write_atomically(out / name, text)
-                rec.update(r["record"])
-                rec["wall_s"] = r["wall_s"]
-                line = f"guess {t.guess}: {r['outcome']}"
+                results = f.result()
+                if task is not None:
+                    results = [results]
+                error = None
             except Exception as e:  # noqa: BLE001 -- a task's failure is its record
-                if type(e).__name__ == "CancelledError":
+                results, error = [None] * len(ts), e
+            for t, r in zip(ts, results):
+                rec = {"task": t.key, "id": t.guess, "sweep": t.point}
+                rec.update(t.point)
+                if error is None:
+                    for name, text in r["files"]:
+                        _write_atomically(out / name, text)
+                    rec.update(r["record"])
+                    rec["wall_s"] = r["wall_s"]
+                    line = f"guess {t.guess}: {r['outcome']}"
+                elif type(error).__name__ == "CancelledError":
                     # The scheduler went away, not the task: left for --resume, not recorded.
                     lost += 1
-                    say(f"guess {t.guess}: not run ({_failure_reason(e)})")
+                    say(f"guess {t.guess}: not run ({_failure_reason(error)})")
                     continue
-                rec.update({"stage": "failed" if type(e).__name__ == "KilledWorker" else "error",
-                            "reason": _failure_reason(e)})
-                line = f"guess {t.guess}: {rec['stage']}: {rec['reason']}"
-            if rec["stage"] in NOT_DESIGNED:
-                failed += 1
-            writer.append(_json_safe(rec))
+                else:
+                    rec.update({"stage": "failed" if type(error).__name__ == "KilledWorker"
+                                else "error", "reason": _failure_reason(error)})
+                    line = f"guess {t.guess}: {rec['stage']}: {rec['reason']}"
+                if rec["stage"] in NOT_DESIGNED:
+                    failed += 1
+                writer.append(_json_safe(rec))
+                if bar is not None:
+                    bar.set_postfix(failed=failed, refresh=False)
+                    bar.update(1)
+                where = f"{point_label(t.point)}: " if t.point else ""
+                say(f"{where}{line} ({time.monotonic() - t0:.1f} s elapsed)")
             f.release()
-            if bar is not None:
-                bar.set_postfix(failed=failed, refresh=False)
-                bar.update(1)
-            where = f"{point_label(t.point)}: " if t.point else ""
-            say(f"{where}{line} ({time.monotonic() - t0:.1f} s elapsed)")
     finally:
         writer.close()
         if bar is not None:

@@ -71,7 +71,7 @@ def kill_a_worker_mid_task(client, killed, stop):
         now = time.monotonic()
         for addr, keys in client.processing().items():
             for key in keys:
-                if not str(key).startswith("run_task"):
+                if not str(key).startswith(("run_task", "run_problem_task")):
                     continue
                 if now - first_seen.setdefault((addr, key), now) > 1.5:
                     pid = client.run(os.getpid, workers=[addr])[addr]
@@ -176,6 +176,32 @@ def test_an_interrupted_study_resumes_on_an_existing_scheduler(cluster, tmp_path
     summary = json.loads((out / "summary.json").read_text())
     assert summary["records"] == 6 and summary["total"]["pair"] == 2
     assert summary["target_orbits"] == 1
+
+
+def test_the_guesses_of_one_problem_run_as_one_job_recorded_as_the_batch_does(client, tmp_path,
+                                                                          sso):
+    # Guesses 4, 44 and 84 (arrival phase 0.1, windows 0-2) pose one problem, which fails in
+    # the GEO stage in about 0.2 s; 5 is another phase.
+    study = st.make_study(guesses=[4, 44, 84, 5], pair=False)
+    lines = []
+    st.run(study, tmp_path, client=client, progress=False, log=lines.append)
+    recs = {r["id"]: r for r in st.read_records(tmp_path / "results.jsonl")}
+    assert sorted(recs) == [4, 5, 44, 84]
+    assert "same_problem_as" not in recs[4] and "same_problem_as" not in recs[5]
+    scratch = sailtraj.run_guess_task(sso, sailtraj.Mission(), 44, pair=False)["record"]
+    assert "same_problem_as" not in scratch and scratch["time_s"]["design"] > 0
+
+    def without_times(r):
+        return {k: v for k, v in r.items()
+                if k not in ("time_s", "stage_s", "wall_s", "same_problem_as", "task", "id",
+                             "sweep")}
+    for g in (44, 84):
+        assert recs[g]["same_problem_as"] == 4, recs[g]
+        assert recs[g]["window"] == g // 40
+        assert recs[g]["time_s"]["design"] == 0.0
+        assert recs[g]["iterations"] == recs[4]["iterations"]
+    assert without_times(recs[44]) == without_times(scratch)
+    assert any("(the problem of guess 4)" in line for line in lines), lines
 
 
 def test_each_distinct_target_orbit_is_made_once(client, tmp_path):

@@ -2,9 +2,8 @@
 // re-propagation of every stage's solution, spacecraft 2 for a verified HEO-feasible transfer,
 // and the JSON record `sailtraj batch` writes for it (docs/design-process.md, "Batch
 // records"). `sailtraj batch` (threads) and `sailtraj.study` (Dask tasks) both run this, so
-// their records and counts are the same by construction. (The batch designs a problem that
-// two guesses pose once, same_problem.h: its repeats record same_problem_as and no solve
-// time; the Dask study designs every guess.)
+// their records and counts are the same by construction. Both design a problem that two
+// guesses pose once (same_problem.h): its repeats record same_problem_as and no solve time.
 #pragma once
 
 #include <functional>

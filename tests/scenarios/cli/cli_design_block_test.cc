@@ -130,16 +130,14 @@ TEST(CliDesignBlock, ADesignThatStopsEarlyLeavesItsLastStageMarkedPartial) {
     EXPECT_NEAR(per_stage, solves, 1e-9 * (1 + solves)) << line;
   }
   EXPECT_EQ(records, 2);
-  // A stage whose continuation reached its target and then stopped for another reason says
-  // which: guess 107 of the paper's mission without the rate limit reaches GEO altitude, then
-  // finds no outbound GEO crossing to trim the start to (measured in the 160-guess study).
+  // Guess 107 of the paper's mission without the rate limit reaches GEO altitude a few km
+  // before a perigee just inside GEO, a dip shorter than one step of the trim's propagation:
+  // before D97 the trim found no outbound crossing there and the guess failed; now it is an
+  // HEO-feasible transfer of 56.50 days (the 160-guess study of D97).
   const auto g = Sailtraj("batch --sso " + sso + " --no-rate-limit --guesses 107 --no-pair --out " +
                           (dir / "batch107").string());
   EXPECT_EQ(g.status, 0) << g.output;
-  EXPECT_TRUE(Has(g.output,
-                  "guess 107: failed at geo stage (departure altitude reached 35786 km "
-                  "of 35786 km): trim: no outbound GEO crossing"))
-      << g.output;
+  EXPECT_TRUE(Has(g.output, "guess 107: heo stage, 56.50 days")) << g.output;
 }
 
 // The batch's files are self-describing too: each stage's file says its stage, its own

@@ -30,8 +30,10 @@ cmake --build build-asan -j"$jobs"
 # ConstructionConvergesAsThePaperDescribes (both Sun phases), the LOSL-map features test and
 # the CLI's sso tests. The inverse method's brute-force grid check (70 s there; the method runs
 # under ASan through its other tests). And the dense backend on the larger transcription (Eigen's dense QR,
-# 19 s there; the sparse backends run the same test).
-slow='^(TransferPipeline\.(OneGuessReachesTheHeo|RateStageTightens|AltitudeBackOffLifts)|Spacecraft2\.(PairWithTheSameHeo|SecantPredictorPair)|CliMission\.ThePaperMissionFileGives|CliDesignBlock\.|GuessTask\.TheRecordNamesItsVerifiedFiles|SameProblem\.ARepeatRecords|PoleSitterOptimizer\.NearlyFlatTable2Row|PoleSitterDesign\.ReachesTable2Row|CliPoleSitter\.SolvesTheFlatRow|InverseMethod\.SailAttitudeMatchesABruteForceGridSearch|LoslMap\.(A250KmStop|MirrorSymmetry|CutoffsAreTheFlyby|DailyDistances|SummaryAndEnums)|.*SsoPhaseTest\.(EveryTabulatedState|DisplacedSouth|MonodromyIsSymplectic)|Sso\.(IdenticalFromRunToRun|MinimumMoonDistance|TheTwoSunPhasesGiveDistinctOrbits)|.*BackendTest\.AllBackendsAgreeOnLargerTranscriptionShape/dense)'
+# 19 s there; the sparse backends run the same test). The same-problem grid of 160 initial
+# guesses (40 s there; it runs under ThreadSanitizer below) and the batch CLI's repeat test
+# (100 s; its library code runs under ASan through SameProblem.SharedDesigns...).
+slow='^(TransferPipeline\.(OneGuessReachesTheHeo|RateStageTightens|AltitudeBackOffLifts)|Spacecraft2\.(PairWithTheSameHeo|SecantPredictorPair)|CliMission\.ThePaperMissionFileGives|CliDesignBlock\.|GuessTask\.TheRecordNamesItsVerifiedFiles|SameProblem\.(ARepeatRecords|RepeatsOfThePaperGrid)|CliBatch\.|PoleSitterOptimizer\.NearlyFlatTable2Row|PoleSitterDesign\.ReachesTable2Row|CliPoleSitter\.SolvesTheFlatRow|InverseMethod\.SailAttitudeMatchesABruteForceGridSearch|LoslMap\.(A250KmStop|MirrorSymmetry|CutoffsAreTheFlyby|DailyDistances|SummaryAndEnums)|.*SsoPhaseTest\.(EveryTabulatedState|DisplacedSouth|MonodromyIsSymplectic)|Sso\.(IdenticalFromRunToRun|MinimumMoonDistance|TheTwoSunPhasesGiveDistinctOrbits)|.*BackendTest\.AllBackendsAgreeOnLargerTranscriptionShape/dense)'
 ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1500 -E "$slow"
 
 echo "== ThreadSanitizer: the tests that run in parallel (build-tsan/; $SECONDS s into the sanitizer runs)"

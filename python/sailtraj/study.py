@@ -287,6 +287,7 @@ def make_orbit(mission):
 
 def run_task(orbit, mission, guess, pair, time_limit_s, file_prefix, orbit_file):
     """One task: sailtraj.run_guess_task plus its wall time [s]."""
+    _sailtraj._keep_large_blocks_on_the_heap()  # a Dask worker's malloc setting (D99)
     t0 = time.monotonic()
     r = _sailtraj.run_guess_task(orbit, mission, guess, pair=pair, time_limit_s=time_limit_s,
                                  file_prefix=file_prefix, orbit_file=orbit_file)
@@ -298,6 +299,7 @@ def run_problem_task(orbit, mission, guesses, pair, time_limit_s, file_prefix, o
     """The tasks of one problem: the first guess designs it, each further guess of `guesses`
     (the same problem, same_problem_representatives) takes that design. A list of run_task
     results, one per guess, without the (unpicklable) design."""
+    _sailtraj._keep_large_blocks_on_the_heap()  # a Dask worker's malloc setting (D99)
     out, design = [], None
     for guess in guesses:
         t0 = time.monotonic()

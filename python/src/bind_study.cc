@@ -4,6 +4,11 @@
 // pickle through their JSON text, defined with their classes, so that Dask can send them to
 // workers; a GuessDesign stays in the process that made it.)
 #include <nlohmann/json.hpp>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
+#include <cstdlib>
 
 #include "bindings.h"
 #include "sailtraj/mesh/solution_io.h"
@@ -48,6 +53,21 @@ py::dict RunGuessTaskPy(const OrbitTable& target, const Mission& mission, int gu
   return d;
 }
 
+// Dask's nanny starts its workers with MALLOC_TRIM_THRESHOLD_=65536 (distributed's
+// nanny.pre-spawn-environ). Setting it also switches off glibc's growing mmap threshold, so
+// every block above 128 KiB (a design's Jacobian, factor and step vectors, allocated anew each
+// iteration) is mapped and unmapped again, page faults and all: a design took 1.3-1.8x as long
+// (D99). In such a process this restores what the growing threshold reaches by itself: blocks
+// up to 32 MiB from the heap, trimmed beyond 64 MiB. True when it did so.
+bool KeepLargeBlocksOnTheHeap() {
+#if defined(__GLIBC__)
+  if (std::getenv("MALLOC_TRIM_THRESHOLD_") == nullptr) return false;
+  return mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1 && mallopt(M_TRIM_THRESHOLD, 64 << 20) == 1;
+#else
+  return false;
+#endif
+}
+
 std::vector<int> SameProblemPy(const OrbitTable& target, const Mission& mission,
                                const std::vector<int>& guesses, int threads) {
   if (threads < 1)
@@ -69,6 +89,10 @@ void BindStudy(py::module_& m) {
       .def("__repr__", [](const GuessDesign& d) {
         return "<sailtraj.GuessDesign of guess " + std::to_string(d.id) + ">";
       });
+  m.def("_keep_large_blocks_on_the_heap", &KeepLargeBlocksOnTheHeap,
+        "In a process started with MALLOC_TRIM_THRESHOLD_ set (a Dask nanny's worker), sets\n"
+        "glibc's mmap threshold to 32 MiB and its trim threshold to 64 MiB, as glibc's own\n"
+        "growing threshold would; True when it did (sailtraj.study's tasks call it, D99).");
   m.def("same_problem_representatives", &SameProblemPy,
         "For each guess of the mission's grid in `guesses`, the first guess of the list that\n"
         "poses the same problem (the same initial guess to the bit: two windows of one arrival\n"

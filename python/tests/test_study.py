@@ -204,6 +204,21 @@ def test_the_guesses_of_one_problem_run_as_one_job_recorded_as_the_batch_does(cl
     assert any("(the problem of guess 4)" in line for line in lines), lines
 
 
+def test_a_worker_started_with_dasks_malloc_setting_keeps_large_blocks_on_the_heap():
+    # Dask's nanny sets MALLOC_TRIM_THRESHOLD_=65536, which also fixes glibc's mmap threshold
+    # at 128 KiB (D99); the study's tasks undo that in such a process, and only there.
+    code = "from sailtraj import _sailtraj; print(_sailtraj._keep_large_blocks_on_the_heap())"
+    env = dict(os.environ)
+    env.pop("MALLOC_TRIM_THRESHOLD_", None)
+    plain = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                           text=True, timeout=60)
+    assert plain.returncode == 0 and plain.stdout.strip() == "False", plain.stderr
+    env["MALLOC_TRIM_THRESHOLD_"] = "65536"
+    dask = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                          text=True, timeout=60)
+    assert dask.returncode == 0 and dask.stdout.strip() == "True", dask.stderr
+
+
 def test_each_distinct_target_orbit_is_made_once(client, tmp_path):
     # Two a0 values x two rate bounds: two orbits for four points (the tasks stop at a 1 s
     # time limit; only the orbits they were given matter here).

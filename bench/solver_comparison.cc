@@ -371,13 +371,19 @@ Outcome RunOnce(const std::string& solver, const Transcription& tr, const Eigen:
                 const Options& o) {
   Outcome out;
   if (IsGaussNewton(solver)) {
-    GaussNewtonOptions g = TransferOptions::DefaultSolverOptions();
+    GaussNewtonOptions g = TransferOptions::PaperSolverOptions();
     g.linear_solver_type = Backend(solver);
     g.constraint_tolerance = kTolerance;
     // Diagnostic variant: plain Gauss-Newton, alpha = 1 (no line search of Eq. 55).
     if (FullStep(solver)) g.use_line_search = false;
     if (Armijo(solver)) g.full_step_acceptance = 0.9999;
-    if (Dogleg(solver)) g.globalization = Globalization::kDogleg;
+    if (Dogleg(solver)) {
+      // The design's default solver (D100): the dogleg with the progress rule.
+      const GaussNewtonOptions d = TransferOptions::DefaultSolverOptions();
+      g.globalization = d.globalization;
+      g.progress_window = d.progress_window;
+      g.progress_min_reduction = d.progress_min_reduction;
+    }
     if (ApplyQ(solver)) g.linear_solver_options.spqr_semi_normal = false;
     GaussNewtonSolver gn(g);
     out.x = x0;
@@ -503,7 +509,7 @@ Floor MeasureFloor(const BenchProblem& p, const std::string& solver, int repeats
   f.solver = solver;
   f.nodes = p.nodes;
   const Transcription& tr = *p.transcription;
-  GaussNewtonOptions g = TransferOptions::DefaultSolverOptions();
+  GaussNewtonOptions g = TransferOptions::PaperSolverOptions();
   auto ls = CreateMinNormLinearSolver(Backend(solver), g.linear_solver_options);
   SparseMatrixd J = tr.JacobianPattern();
   Eigen::VectorXd F(tr.NumConstraints()), dx;
@@ -824,7 +830,7 @@ int Run(const Options& o) {
   env["ipopt_max_iterations"] = o.ipopt_max_iterations;
   env["ceres_max_s"] = o.ceres_max_s;
   env["ceres_max_iterations"] = o.ceres_max_iterations;
-  env["gauss_newton_max_iterations"] = TransferOptions::DefaultSolverOptions().max_iterations;
+  env["gauss_newton_max_iterations"] = TransferOptions::PaperSolverOptions().max_iterations;
   doc["environment"] = env;
 
   // Build the problems.

@@ -54,8 +54,11 @@ bool ReferenceTransfer(const std::string& cache_path, Solution* solution, std::s
     }
   }
   const int id = kReferenceGuessId;
-  const TransferResult r =
-      DesignTransfer(DefaultSso(), GuessPhase(id), GuessWindow(id), TransferOptions());
+  // Designed by the paper's method, as before D100, so that transfer-N stays D41's problem.
+  TransferOptions paper;
+  paper.secant_predictor = false;
+  paper.solver = TransferOptions::PaperSolverOptions();
+  const TransferResult r = DesignTransfer(DefaultSso(), GuessPhase(id), GuessWindow(id), paper);
   if (!r.heo) {
     *error = "reference transfer (guess " + std::to_string(id) + ") stopped at stage " +
              ToString(r.stage) + ": " + r.reason;

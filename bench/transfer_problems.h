@@ -47,7 +47,7 @@ struct TransferProblemOptions {
   // reference guess's GEO stage (cut-off altitude - GEO altitude); 0.1 = one GEO step.
   double radius_step_fraction = 0.1;
   // The resampled problem at the reference departure values is solved with this first.
-  GaussNewtonOptions base_solver = TransferOptions::DefaultSolverOptions();
+  GaussNewtonOptions base_solver = TransferOptions::PaperSolverOptions();
 };
 
 // transfer-N: the reference transfer resampled onto ONE free-control sail phase of N - 1

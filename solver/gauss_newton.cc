@@ -235,6 +235,10 @@ bool GaussNewtonOptions::Validate(std::string* message) const {
       OutOfRange("stall_min_relative_decrease", stall_min_relative_decrease,
                  !(stall_min_relative_decrease >= 0.0 && stall_min_relative_decrease < 1.0),
                  message) ||
+      OutOfRange("progress_window", progress_window, progress_window < 0, message) ||
+      OutOfRange("progress_min_reduction", progress_min_reduction,
+                 !(progress_min_reduction > 1.0 && std::isfinite(progress_min_reduction)),
+                 message) ||
       OutOfRange("max_linear_relative_residual", max_linear_relative_residual,
                  !(max_linear_relative_residual > 0.0), message) ||
       OutOfRange("initial_trust_radius", initial_trust_radius,
@@ -408,6 +412,16 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
                       Format("%g", options_.stall_min_relative_decrease) + ") x its best " +
                       Format("%.3e", best_norm) + " for " +
                       std::to_string(options_.stall_iterations) + " iterations");
+    }
+    const int window = options_.progress_window;
+    if (window > 0 && k >= window &&
+        !(norm * options_.progress_min_reduction <= s.iterations[k - window].residual_norm)) {
+      return done(GaussNewtonTermination::kStalled,
+                  "||F||_2 fell by less than a factor " +
+                      Format("%g", options_.progress_min_reduction) + " in the last " +
+                      std::to_string(window) + " iterations (" +
+                      Format("%.3e", s.iterations[k - window].residual_norm) + " -> " +
+                      Format("%.3e", norm) + ")");
     }
     if (k >= options_.max_iterations) {
       return done(GaussNewtonTermination::kIterationLimit,

@@ -98,6 +98,11 @@ struct GaussNewtonOptions {
   // best value for stall_iterations consecutive steps. 0 disables stall detection.
   int stall_iterations = 8;
   double stall_min_relative_decrease = 1e-3;
+  // kStalled when ||F||_2 fell by less than a factor progress_min_reduction over the last
+  // progress_window steps (a solve that creeps: it keeps making new bests, so the rule above
+  // does not end it, but at that rate it would not reach the tolerance). 0 disables it.
+  int progress_window = 0;
+  double progress_min_reduction = 2.0;
   // kSingular when the computed step leaves ||J DX + F||_2 > max_linear_relative_residual *
   // ||F||_2 (the factorization was too ill-conditioned to give a usable step).
   double max_linear_relative_residual = 1e-2;

@@ -138,6 +138,8 @@ TransferOptions TransferOptionsFrom(Kwargs& k, const Mission* mission) {
   k.Set("stop_after_perigee", &o.stop_after_perigee);
   k.Set("max_step_halvings", &o.max_step_halvings);
   k.Set("max_iterations", &o.solver.max_iterations);
+  k.Set("progress_window", &o.solver.progress_window);
+  k.Set("progress_min_reduction", &o.solver.progress_min_reduction);
   k.Set("fast_step_iterations", &o.fast_step_iterations);
   k.Set("slow_step_iterations", &o.slow_step_iterations);
   k.Set("secant_predictor", &o.secant_predictor);
@@ -509,9 +511,13 @@ void BindDesign(py::module_& m) {
         "window 0..3, then the rate, GEO, perigee and HEO stages. Keyword options are the\n"
         "TransferOptions fields (rate_limit, max_rotation_rate_deg_per_day, perigee_altitude_km,\n"
         "inclination_deg, argp_deg, min_earth_altitude_km, min_moon_altitude_km, *_steps,\n"
-        "max_iterations, globalization = 'line-search' (Eq. 55) or 'dogleg', linear_solver =\n"
+        "max_iterations, globalization = 'dogleg' (default) or 'line-search' (Eq. 55),\n"
+        "progress_window (20) and progress_min_reduction (5: a solve whose ||F|| falls less\n"
+        "than that in that many iterations stalls; 0 = off), linear_solver =\n"
         "'envelope' (default), 'spqr', 'cholmod', 'umfpack' or 'dense', spqr_step =\n"
-        "'semi-normal' (default) or 'apply-q', fast/slow_step_iterations, secant_predictor,\n"
+        "'semi-normal' (default) or 'apply-q', fast/slow_step_iterations, secant_predictor\n"
+        "(default True; False with globalization='line-search' and progress_window=0 is the\n"
+        "paper's method, data/paper-mission.json),\n"
         "...). Each step dict has "
         "the solve's time split (jacobian_s, ...) [s].\n"
         "progress(step: dict) is called after every continuation step; returning False stops\n"

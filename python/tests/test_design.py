@@ -23,8 +23,9 @@ def transfer52(sso):
 def test_guess_52_reaches_the_heo_and_verifies(sso, transfer52):
     r, steps = transfer52
     assert r["stage"] == "heo", r["reason"]
-    # The CLI's figure for this transfer (README: about 53 days; 52.70 days measured).
-    assert r["transfer_days"] == pytest.approx(52.70, abs=0.01)
+    # The CLI's figure for this transfer (README: about 53 days; 52.69 days measured, 52.70
+    # with the paper's method before D100).
+    assert r["transfer_days"] == pytest.approx(52.69, abs=0.01)
     assert r["departure"]["perigee_altitude_km"] == pytest.approx(250.0, abs=1.0)
     assert r["departure"]["i_deg"] == pytest.approx(6.0, abs=0.01)
     assert {"rate", "geo", "perigee", "heo"} <= {s["stage"] for s in steps}
@@ -76,7 +77,7 @@ def test_solution_files_round_trip(transfer52, tmp_path):
 def test_spacecraft_2_arrives_half_a_period_later_and_verifies(sso, transfer52):
     p = sailtraj.design_pair(sso, transfer52[0]["solution"])
     assert p["converged"], p["reason"]
-    assert p["transfer_days"] == pytest.approx(67.54, abs=0.05)  # CLI's figure (paper 67.9)
+    assert p["transfer_days"] == pytest.approx(67.52, abs=0.05)  # CLI's figure (paper 67.9)
     report = sailtraj.verify(p["solution"], sso, target_time_offset=p["target_time_offset"])
     assert report["passed"], [c for c in report["checks"] if not c["pass"]]
 
@@ -116,7 +117,10 @@ def test_ctrl_c_stops_a_running_design_within_a_second(sso):
 
     threading.Thread(target=fire, daemon=True).start()
     with pytest.raises(KeyboardInterrupt):
-        sailtraj.design_transfer(sso, guess=52, progress=lambda s: started.set())
+        # The paper's method (about 2 s; the default takes 0.7 s, too quick to interrupt).
+        sailtraj.design_transfer(sso, guess=52, progress=lambda s: started.set(),
+                                 secant_predictor=False, globalization="line-search",
+                                 progress_window=0)
     elapsed = time.monotonic() - t_signal[0]
     assert elapsed < 1.0, f"stopped {elapsed:.2f} s after SIGINT"
 
@@ -209,7 +213,7 @@ def test_the_example_script_designs_verifies_and_plots(source_dir, tmp_path):
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "verification PASSED" in r.stdout
-    assert sailtraj.Solution.load(str(out) + ".json").transfer_days == pytest.approx(52.70, abs=0.01)
+    assert sailtraj.Solution.load(str(out) + ".json").transfer_days == pytest.approx(52.69, abs=0.01)
     assert (tmp_path / "t52.png").stat().st_size > 10000
 
 

@@ -1,15 +1,30 @@
 """Mission files through Python: the shipped paper mission, round trips, bad fields, and a
 mission's grid and options reaching design_transfer."""
+import json
+
 import pytest
 
 import sailtraj
 
 
-def test_the_shipped_paper_mission_is_the_default(source_dir):
-    m = sailtraj.Mission.load(str(source_dir / "data" / "paper-mission.json"))
+def test_the_shipped_default_mission_is_the_default(source_dir):
+    m = sailtraj.Mission.load(str(source_dir / "data" / "default-mission.json"))
     assert m.name == "paper" and m.num_guesses == 160 and m.rate_limit
     assert m.to_json() == sailtraj.Mission().to_json()
     assert sailtraj.Mission.from_json(m.to_json()).to_json() == m.to_json()
+
+
+def test_the_shipped_paper_mission_differs_only_in_the_method(source_dir):
+    paper = json.loads(sailtraj.Mission.load(
+        str(source_dir / "data" / "paper-mission.json")).to_json())
+    default = json.loads(sailtraj.Mission().to_json())
+    assert paper["continuation"]["secant_predictor"] is False
+    assert paper["solver"]["globalization"] == "line-search"
+    assert paper["solver"]["progress_window"] == 0
+    for section, key in (("continuation", "secant_predictor"), ("solver", "globalization"),
+                         ("solver", "progress_window")):
+        del paper[section][key], default[section][key]
+    assert paper == default
 
 
 @pytest.mark.parametrize("text, field", [

@@ -128,13 +128,16 @@ def test_a_task_that_kills_its_worker_three_times_is_recorded_as_failed(client, 
     client.wait_for_workers(2, timeout=60)
 
 
-def test_a_task_past_its_time_limit_is_recorded_as_a_timeout(client, tmp_path):
-    study = st.make_study(guesses=[52], time_limit_s=1.0)
+def test_a_task_past_its_time_limit_is_recorded_as_a_timeout(client, tmp_path, source_dir):
+    # The paper's method (data/paper-mission.json): the default designs guess 52's HEO-stage
+    # transfer in about 0.7 s, the paper's continuation in about 2 s.
+    study = st.make_study(mission=str(source_dir / "data" / "paper-mission.json"), guesses=[52],
+                          time_limit_s=1.0)
     st.run(study, tmp_path, client=client, progress=False, log=lambda line: None)
     (rec,) = st.read_records(tmp_path / "results.jsonl")
     assert rec["stage"] == "timeout", rec
     assert rec["reason"].startswith("time limit of 1 s reached")
-    # Unhindered the design takes about 7 s to spacecraft 2: stopped after 1 s it has not
+    # Unhindered the design takes about 3 s to spacecraft 2: stopped after 1 s it has not
     # reached the HEO, and no pair was attempted.
     assert rec["stage_reached"] in ("none", "guess", "geo", "perigee"), rec
     assert "heo_solution" not in rec and "pair_reason" not in rec

@@ -251,6 +251,8 @@ Mission MissionFromJson(const std::string& text, const std::string& source,
   if (top.Child("solver", &f)) {
     f->Integer("max_iterations", &t.solver.max_iterations, 1, 100000);
     f->Number("constraint_tolerance", &t.solver.constraint_tolerance, 1e-15, 1e-3);
+    f->Integer("progress_window", &t.solver.progress_window, 0, 100000);
+    f->Number("progress_min_reduction", &t.solver.progress_min_reduction, 1.000001, 1e12);
     std::string ls = ToString(t.solver.linear_solver_type);
     f->Choice("linear_solver", &ls, {"spqr", "envelope", "cholmod", "umfpack", "dense"});
     FromString(ls, &t.solver.linear_solver_type);
@@ -332,6 +334,8 @@ std::string MissionToJson(const Mission& m) {
   j["solver"] = {
       {"max_iterations", t.solver.max_iterations},
       {"constraint_tolerance", t.solver.constraint_tolerance},
+      {"progress_window", t.solver.progress_window},
+      {"progress_min_reduction", t.solver.progress_min_reduction},
       {"linear_solver", ToString(t.solver.linear_solver_type)},
       {"globalization", ToString(t.solver.globalization)},
       {"spqr_step", t.solver.linear_solver_options.spqr_semi_normal ? "semi-normal" : "apply-q"}};

@@ -323,8 +323,8 @@ OptimizeResult OptimizeTransfer(const Solution& start, const OrbitTable* target,
     Eigen::VectorXd Xf = tr->Pack(WithoutSlacks(chosen.phases));
     std::vector<TransferStepRecord> recs;
     int n = 0;
-    GaussNewtonSummary s =
-        SolveTransferStep(o.solver, *tr, &Xf, "restore", ++n, 0.0, &recs, step_progress);
+    GaussNewtonSummary s = SolveTransferStep(o.UnretriedSolverOptions(), *tr, &Xf, "restore", ++n,
+                                             0.0, &recs, step_progress);
     if (s.converged() && options.refine_mesh) {
       RefinedMesh rm = RefineSameSize(*tr, Xf, o.max_segments);
       Eigen::VectorXd Xr = rm.guess;

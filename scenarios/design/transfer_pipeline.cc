@@ -228,8 +228,8 @@ bool BackOffAltitudes(const OrbitTable& sso, const TransferOptions& o, double ta
       tr->SetPathBounds(p, earth_km, moon_km,
                         tr->spec().phases[p].path.max_rotation_rate_deg_per_day);
     Eigen::VectorXd X_try = *X;
-    const GaussNewtonSummary s =
-        SolveTransferStep(o.solver, *tr, &X_try, stage, ++*step, raised, records, progress);
+    const GaussNewtonSummary s = SolveTransferStep(o.UnretriedSolverOptions(), *tr, &X_try, stage,
+                                                   ++*step, raised, records, progress);
     if (!s.converged()) return false;
     *X = std::move(X_try);
     *summary = s;
@@ -331,11 +331,15 @@ class Designer {
     if (progress_) progress_(rec);
   }
 
-  // Solves the current problem; records it. True when converged.
-  bool Solve(const std::string& stage, int step, double target, GaussNewtonSummary* out) {
+  // Solves the current problem; records it. True when converged. `retried`: a failure is
+  // retried with a shorter step (a continuation step), else the solve keeps the whole
+  // iteration budget (TransferOptions::UnretriedSolverOptions).
+  bool Solve(const std::string& stage, int step, double target, GaussNewtonSummary* out,
+             bool retried = true) {
     const Eigen::VectorXd x_start = o_.on_solve ? pb_.X : Eigen::VectorXd();
     const GaussNewtonSummary s =
-        SolveTransferStep(o_.solver, *pb_.tr, &pb_.X, stage, step, target, &r_.steps, progress_);
+        SolveTransferStep(retried ? o_.solver : o_.UnretriedSolverOptions(), *pb_.tr, &pb_.X, stage,
+                          step, target, &r_.steps, progress_);
     if (o_.on_solve) o_.on_solve(*pb_.tr, x_start, pb_.X, r_.steps.back());
     if (out) *out = s;
     return s.converged();
@@ -424,7 +428,8 @@ class Designer {
     // Converged solution on the final (refined, trimmed) mesh; trimming moves the start a
     // little, so trim and solve until it stays at GEO altitude.
     for (int round = 0; round < 3; ++round) {
-      if (!Solve(stage, k, recorded(to), s)) return Fail(StepFailure(stage, k, nsteps, *s));
+      if (!Solve(stage, k, recorded(to), s, /*retried=*/false))
+        return Fail(StepFailure(stage, k, nsteps, *s));
       if (!trim || (DepartureMissKm() <= o_.trim_tolerance_km && DepartureOutbound())) return true;
       // This solve is the stage's last: the trim keeps the refined spacing (D62).
       if (!TrimToGeo(k, /*keep_spacing=*/true)) return false;
@@ -499,7 +504,7 @@ class Designer {
     // An inbound departure is moved through the perigee to the outbound crossing (TrimToGeo).
     for (int round = 0; round < 3 && !DepartureOutbound(); ++round) {
       if (!TrimToGeo(o_.geo_steps)) return false;
-      if (!Solve("geo", o_.geo_steps, kGeoAltitudeKm, &s))
+      if (!Solve("geo", o_.geo_steps, kGeoAltitudeKm, &s, /*retried=*/false))
         return Fail(StepFailure("geo", o_.geo_steps, o_.geo_steps, s) + " (after trimming)");
     }
     if (!DepartureOutbound()) return Fail("geo: the departure stays on the inbound leg");

@@ -60,13 +60,14 @@ struct TransferOptions {
   // one (beyond the nominal step); one that took more than slow_step_iterations halves it.
   int fast_step_iterations = 0;
   int slow_step_iterations = 0;
-  // Secant predictor: each continuation step after the stage's second starts from the last
-  // converged solution extrapolated along the line through the one before it (re-interpolated
-  // onto the current mesh), instead of from the last solution itself (the paper's natural-
-  // parameter continuation); in spacecraft 1's stages and spacecraft 2's departure
-  // continuation. A predicted step that fails is retried once from the last solution itself
-  // with the same step, and only then halved as any failed step (D94).
-  bool secant_predictor = false;
+  // Secant predictor (default since D100): each continuation step after the stage's second
+  // starts from the last converged solution extrapolated along the line through the one
+  // before it (re-interpolated onto the current mesh), instead of from the last solution
+  // itself (false: the paper's natural-parameter continuation); in spacecraft 1's stages and
+  // spacecraft 2's departure continuation. A predicted step that fails is retried once from
+  // the last solution itself with the same step, and only then halved as any failed step
+  // (D94).
+  bool secant_predictor = true;
   // The altitude bounds hold at the nodes only. When the re-propagated arcs of a converged
   // stage dip below a bound by more than `verify`'s 1 km tolerance (a close flyby between
   // nodes), that body's node bound is raised by the dip plus this margin [km] and the stage
@@ -99,9 +100,29 @@ struct TransferOptions {
   double WindowTu(int window) const;
   // Empty when valid, else a message naming the field and its value.
   std::string Validate() const;
-  // Gauss-Newton defaults for the transfer: 100 iterations (large min-norm steps near flybys
-  // make the line search take short steps for a while before converging quadratically).
+  // Gauss-Newton defaults for the transfer (D100): the dogleg trust region on the
+  // minimum-norm step, at most 100 iterations, and a solve that creeps (||F||_2 down by less
+  // than 5x in 20 iterations) ends as stalled, so that its step is retried or halved early.
   static GaussNewtonOptions DefaultSolverOptions() {
+    GaussNewtonOptions g = PaperSolverOptions();
+    g.globalization = Globalization::kDogleg;
+    g.progress_window = 20;
+    g.progress_min_reduction = 5.0;
+    return g;
+  }
+  // `solver` for a solve whose failure is not retried with a shorter step (the altitude
+  // back-off, a stage's closing solves on its final mesh): the progress rule off, so that it
+  // keeps the whole iteration budget.
+  GaussNewtonOptions UnretriedSolverOptions() const {
+    GaussNewtonOptions g = solver;
+    g.progress_window = 0;
+    return g;
+  }
+  // The paper's solver (the default before D100): the line search of Eq. 55, 100 iterations
+  // (large min-norm steps near flybys make it take short steps for a while before converging
+  // quadratically), no progress rule. data/paper-mission.json selects it, with the paper's
+  // natural-parameter continuation (secant_predictor = false).
+  static GaussNewtonOptions PaperSolverOptions() {
     GaussNewtonOptions g;
     g.max_iterations = 100;
     return g;

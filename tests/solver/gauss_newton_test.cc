@@ -217,6 +217,51 @@ TEST(GaussNewtonTest, SmallStepEscapesWhenNoTrialPointDecreases) {
   EXPECT_LE(std::abs(x[0]), 1e-10);  // atan(x) ~ x near the root
 }
 
+// The progress rule (D100) ends a solve that keeps making new bests too slowly to converge:
+// atan(x) = 0 from x = 100 creeps down by small steps (the test above converges only after
+// many); with the rule it stops as stalled at the first window that fell by less than the
+// factor, and a solve that converges quickly is not touched by it.
+TEST(GaussNewtonTest, ProgressRuleEndsASolveThatCreeps) {
+  const FunctionSystem system = MakeAtanSystem();
+  GaussNewtonOptions options;
+  options.small_step_factor = 0.005;
+  options.max_iterations = 100;
+  options.stall_iterations = 0;
+  Eigen::VectorXd creeping(1);
+  creeping << 100.0;
+  const GaussNewtonSummary without = Solve(system, options, &creeping);
+  ASSERT_TRUE(without.converged()) << without.FullReport();
+  options.progress_window = 5;
+  options.progress_min_reduction = 2.0;
+  Eigen::VectorXd x(1);
+  x << 100.0;
+  const GaussNewtonSummary with = Solve(system, options, &x);
+  EXPECT_EQ(with.termination, GaussNewtonTermination::kStalled) << with.FullReport();
+  EXPECT_NE(with.message.find("in the last 5 iterations"), std::string::npos) << with.message;
+  ASSERT_GE(with.num_iterations, 5);
+  EXPECT_LT(with.num_iterations, without.num_iterations);
+  // It stopped at the first iteration k whose ||F|| is above half the one 5 steps before.
+  const int k = with.num_iterations;
+  EXPECT_GT(2.0 * with.final_residual_norm, with.iterations[k - 5].residual_norm);
+  for (int j = 5; j < k; ++j)
+    EXPECT_LE(2.0 * with.iterations[j].residual_norm, with.iterations[j - 5].residual_norm) << j;
+  EXPECT_GT(std::abs(x[0]), 1e-3);  // the last iterate, not a solution
+
+  // Quadratic convergence (more than 5x a step) leaves the rule silent even over 1 step.
+  const FunctionSystem spheres = MakeSpheresSystem();
+  GaussNewtonOptions quick;
+  quick.constraint_tolerance = 1e-13;
+  Eigen::VectorXd a = Eigen::Vector3d(1.3, 1.6, 3.4), b = a;
+  const GaussNewtonSummary plain = Solve(spheres, quick, &a);
+  quick.progress_window = 1;
+  quick.progress_min_reduction = 5.0;
+  const GaussNewtonSummary ruled = Solve(spheres, quick, &b);
+  ASSERT_TRUE(plain.converged()) << plain.FullReport();
+  ASSERT_TRUE(ruled.converged()) << ruled.FullReport();
+  EXPECT_EQ(ruled.num_iterations, plain.num_iterations);
+  EXPECT_EQ(a, b);
+}
+
 TEST(GaussNewtonTest, NoSolutionStallsInsteadOfConverging) {
   // F = x^2 + 1 >= 1: GN walks towards x = 0 where |F| = 1 and stops improving.
   const FunctionSystem system = MakeNoRootSystem();
@@ -329,6 +374,9 @@ TEST(GaussNewtonTest, ValidateNamesFieldAndValue) {
       {"line_search_max_evaluations",
        [](GaussNewtonOptions* o) { o->line_search_max_evaluations = 0; }, "0"},
       {"stall_iterations", [](GaussNewtonOptions* o) { o->stall_iterations = -1; }, "-1"},
+      {"progress_window", [](GaussNewtonOptions* o) { o->progress_window = -3; }, "-3"},
+      {"progress_min_reduction", [](GaussNewtonOptions* o) { o->progress_min_reduction = 1.0; },
+       "1"},
       {"max_linear_relative_residual",
        [](GaussNewtonOptions* o) { o->max_linear_relative_residual = 0.0; }, "0"},
       {"min_reciprocal_condition",

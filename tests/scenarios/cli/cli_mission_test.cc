@@ -27,6 +27,7 @@ std::string Slurp(const std::filesystem::path& p) {
 void Write(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
 
 const std::string kPaperMission = std::string(SAILTRAJ_SOURCE_DIR) + "/data/paper-mission.json";
+const std::string kDefaultMission = std::string(SAILTRAJ_SOURCE_DIR) + "/data/default-mission.json";
 
 class CliMission : public ::testing::Test {
  protected:
@@ -39,12 +40,12 @@ class CliMission : public ::testing::Test {
   std::string sso_;
 };
 
-TEST_F(CliMission, ThePaperMissionFileGivesTheSameSolutionBitForBit) {
+TEST_F(CliMission, TheDefaultMissionFileGivesTheSameSolutionBitForBit) {
   const std::string a = (dir_ / "a.json").string(), b = (dir_ / "b.json").string();
   const auto ra =
       Sailtraj("transfer --sso " + sso_ + " --guess 52 --stop-after-perigee --out " + a);
   ASSERT_EQ(ra.status, 0) << ra.output;
-  const auto rb = Sailtraj("transfer --sso " + sso_ + " --mission " + kPaperMission +
+  const auto rb = Sailtraj("transfer --sso " + sso_ + " --mission " + kDefaultMission +
                            " --guess 52 --stop-after-perigee --out " + b);
   ASSERT_EQ(rb.status, 0) << rb.output;
   EXPECT_TRUE(Has(rb.output, "mission 'paper'")) << rb.output;
@@ -56,6 +57,22 @@ TEST_F(CliMission, ThePaperMissionFileGivesTheSameSolutionBitForBit) {
     return j;
   };
   EXPECT_EQ(solution(a), solution(b));
+}
+
+// data/paper-mission.json solves the same mission by the paper's method (D100): guess 52's
+// HEO-stage transfer of the default before D100, 52.70001699471228 days, where the
+// default method now gives 52.687 days; the design block records the method.
+TEST_F(CliMission, ThePaperMissionFileDesignsByThePapersMethod) {
+  const std::string c = (dir_ / "c.json").string();
+  const auto rc =
+      Sailtraj("transfer --sso " + sso_ + " --mission " + kPaperMission + " --guess 52 --out " + c);
+  ASSERT_EQ(rc.status, 0) << rc.output;
+  const nlohmann::json j = nlohmann::json::parse(Slurp(c));
+  EXPECT_EQ(j["design"]["stage"], "heo");
+  EXPECT_NEAR(j["design"]["transfer_days"].get<double>(), 52.70001699471228, 1e-9);
+  EXPECT_EQ(j["design"]["mission"]["continuation"]["secant_predictor"], false);
+  EXPECT_EQ(j["design"]["mission"]["solver"]["globalization"], "line-search");
+  EXPECT_EQ(j["design"]["mission"]["solver"]["progress_window"], 0);
 }
 
 TEST_F(CliMission, BadMissionFilesExitTwoNamingTheFieldAndWriteNothing) {

@@ -16,7 +16,7 @@ namespace {
 
 using testing::PaperSso;
 
-// Guess 52 of the paper's mission (phase 0.3, window 1) reaches the HEO in about 6 s.
+// Guess 52 of the paper's mission (phase 0.3, window 1) reaches the HEO in about 1 s.
 TEST(GuessTask, TheRecordNamesItsVerifiedFilesUnderThePrefix) {
   GuessTaskOptions o;
   o.pair = false;
@@ -29,7 +29,7 @@ TEST(GuessTask, TheRecordNamesItsVerifiedFilesUnderThePrefix) {
   EXPECT_EQ(rec["window"], 1);
   EXPECT_TRUE(rec["heo_verified"].get<bool>());
   EXPECT_FALSE(rec.contains("pair_reason"));  // pair = false
-  EXPECT_NEAR(rec["transfer_days"].get<double>(), 52.70, 0.01);
+  EXPECT_NEAR(rec["transfer_days"].get<double>(), 52.69, 0.01);
   ASSERT_EQ(r.files.size(), 2u);
   EXPECT_EQ(r.files[0].first, "a0=0.1/guess_52_perigee.json");
   EXPECT_EQ(r.files[1].first, "a0=0.1/guess_52_heo.json");
@@ -40,7 +40,7 @@ TEST(GuessTask, TheRecordNamesItsVerifiedFilesUnderThePrefix) {
   EXPECT_EQ(heo.design["target_orbit_file"], "sso.json");
   VerifyOptions v = Mission().VerifyOptionsOf();
   EXPECT_TRUE(VerifyTransfer(heo, PaperSso(), v).passed());
-  EXPECT_NE(r.outcome.find("heo stage, 52.70 days"), std::string::npos) << r.outcome;
+  EXPECT_NE(r.outcome.find("heo stage, 52.69 days"), std::string::npos) << r.outcome;
   // The time split of a record sums within the design's wall time.
   EXPECT_GT(rec["time_s"]["jacobian"].get<double>(), 0.0);
   EXPECT_LE(rec["time_s"]["converged_solves"].get<double>(), rec["time_s"]["design"].get<double>());

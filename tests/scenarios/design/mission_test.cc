@@ -1,5 +1,6 @@
-// Mission files (scenarios/design/mission.h): the paper's defaults, the shipped
-// data/paper-mission.json, round trips, and every kind of bad field named in the error.
+// Mission files (scenarios/design/mission.h): the defaults, the shipped
+// data/default-mission.json and data/paper-mission.json, round trips, and every kind of bad field
+// named in the error.
 #include "sailtraj/scenarios/design/mission.h"
 
 #include <gtest/gtest.h>
@@ -28,12 +29,31 @@ TEST(Mission, AnEmptyMissionIsThePapersAndSoIsTheShippedFile) {
   EXPECT_EQ(m.transfer.earth_gm_km3_s2, kMuEarthCr3bpKm3S2);
   EXPECT_TRUE(m.target_orbit_file.empty());
   EXPECT_EQ(m.sso.theta_s0, std::numbers::pi);
-  // data/paper-mission.json spells out every default: the same options, bit for bit.
+  // data/default-mission.json spells out every default: the same options, bit for bit.
   const Mission shipped =
-      ReadMissionFile(std::string(SAILTRAJ_SOURCE_DIR) + "/data/paper-mission.json");
+      ReadMissionFile(std::string(SAILTRAJ_SOURCE_DIR) + "/data/default-mission.json");
   EXPECT_EQ(MissionToJson(shipped), MissionToJson(m));
   EXPECT_EQ(shipped.transfer.windows_tu, paper.windows_tu);  // 3 pi .. 6 pi exactly
   EXPECT_EQ(shipped.sso.pitch, SsoOptions().pitch);
+}
+
+// data/paper-mission.json is the default mission solved by the paper's method (D100): the
+// natural-parameter continuation and the line search of Eq. 55 without the progress rule,
+// and nothing else different.
+TEST(Mission, ThePaperMissionFileDiffersFromTheDefaultsOnlyInTheMethod) {
+  const Mission paper =
+      ReadMissionFile(std::string(SAILTRAJ_SOURCE_DIR) + "/data/paper-mission.json");
+  EXPECT_FALSE(paper.transfer.secant_predictor);
+  EXPECT_EQ(paper.transfer.solver.globalization, Globalization::kLineSearch);
+  EXPECT_EQ(paper.transfer.solver.progress_window, 0);
+  Mission m = MissionFromJson(kMinimal);
+  EXPECT_TRUE(m.transfer.secant_predictor);
+  EXPECT_EQ(m.transfer.solver.globalization, Globalization::kDogleg);
+  EXPECT_EQ(m.transfer.solver.progress_window, 20);
+  m.transfer.secant_predictor = false;
+  m.transfer.solver.globalization = Globalization::kLineSearch;
+  m.transfer.solver.progress_window = 0;
+  EXPECT_EQ(MissionToJson(paper), MissionToJson(m));
 }
 
 TEST(Mission, WrittenMissionsReadBackTheSame) {
@@ -42,11 +62,11 @@ TEST(Mission, WrittenMissionsReadBackTheSame) {
     "path_constraints": {"rate_limit": false}, "earth_gm": "standard",
     "guess_grid": {"arrival_phases": 20, "windows_pi": [4, 5.5]},
     "target_orbit": {"sso": {"a0": 0.08, "theta_s0": 0}},
-    "continuation": {"secant_predictor": true},
+    "continuation": {"secant_predictor": false},
     "solver": {"spqr_step": "apply-q", "linear_solver": "spqr"}})");
   EXPECT_EQ(m.transfer.inclination_deg, 28.5);
-  EXPECT_TRUE(m.transfer.secant_predictor);
-  EXPECT_FALSE(MissionFromJson(kMinimal).transfer.secant_predictor);  // the paper's continuation
+  EXPECT_FALSE(m.transfer.secant_predictor);                         // the paper's continuation
+  EXPECT_TRUE(MissionFromJson(kMinimal).transfer.secant_predictor);  // the default since D100
   EXPECT_EQ(m.transfer.solver.linear_solver_type, LinearSolverType::kSpqr);
   EXPECT_EQ(MissionFromJson(kMinimal).transfer.solver.linear_solver_type,
             LinearSolverType::kEnvelope);  // the default since D91
@@ -74,6 +94,10 @@ TEST(Mission, BadFieldsAreNamedWithTheirValue) {
       {R"({"format": "sailtraj.mission.v1", "solver": {"globalization": "newton"}})",
        "solver.globalization"},
       {R"({"format": "sailtraj.mission.v1", "solver": {"spqr_step": "q"}})", "solver.spqr_step"},
+      {R"({"format": "sailtraj.mission.v1", "solver": {"progress_window": -1}})",
+       "solver.progress_window"},
+      {R"({"format": "sailtraj.mission.v1", "solver": {"progress_min_reduction": 0.5}})",
+       "solver.progress_min_reduction"},
       {R"({"format": "sailtraj.mission.v1",
            "continuation": {"fast_step_iterations": 5, "slow_step_iterations": 3}})",
        "slow_step_iterations: invalid value 3"},

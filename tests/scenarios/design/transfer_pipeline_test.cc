@@ -166,8 +166,16 @@ TEST(TransferPipeline, AltitudeBackOffLiftsTheArcsAboveTheBound) {
   ASSERT_TRUE(s.converged()) << s.BriefReport();
   int step = 0;
   std::vector<TransferStepRecord> records;
-  ASSERT_TRUE(BackOffAltitudes(Target(), o, 0.0, sol.phi20_deg, &tr, &X, &s, "altitude", &step,
-                               &records, {}));
+  // The back-off's solve is not retried with a shorter step, so it runs without the default
+  // progress rule (D100): with the rule this solve stalls after 21 iterations.
+  EXPECT_EQ(o.solver.progress_window, 20);
+  EXPECT_EQ(o.UnretriedSolverOptions().progress_window, 0);
+  const bool lifted = BackOffAltitudes(Target(), o, 0.0, sol.phi20_deg, &tr, &X, &s, "altitude",
+                                       &step, &records, {});
+  std::string solves;
+  for (const TransferStepRecord& rec : records)
+    solves += " [" + rec.termination + ", " + std::to_string(rec.iterations) + " iterations]";
+  ASSERT_TRUE(lifted) << "the back-off's solves:" << solves;
   EXPECT_TRUE(s.converged());
   const VerificationReport after = VerifyTransfer(MakeSolution(tr, X, sol.phi20_deg), Target(), v);
   // verify's own tolerance: the arcs may sit 1 km below the bound.

@@ -101,11 +101,11 @@ struct DoglegResult {
 };
 DoglegResult DoglegStep(const NonlinearSystem& system, const SparseMatrixd& jacobian,
                         const Eigen::VectorXd& x, const Eigen::VectorXd& f,
-                        const Eigen::VectorXd& dx, const GaussNewtonOptions& o, double* radius) {
+                        const Eigen::VectorXd& dx, const Eigen::VectorXd& jdx,
+                        const GaussNewtonOptions& o, double* radius) {
   const int n = static_cast<int>(x.size()), m = static_cast<int>(f.size());
   const Eigen::VectorXd g = jacobian.transpose() * f;  // gradient of 0.5 ||F||^2
   const Eigen::VectorXd jg = jacobian * g;
-  const Eigen::VectorXd jdx = jacobian * dx;
   const double gg = g.squaredNorm(), jgjg = jg.squaredNorm();
   const double cauchy = jgjg > 0 ? gg / jgjg : 0.0;  // Cauchy step -cauchy g
   const double sd_norm = cauchy * std::sqrt(gg), gn_norm = dx.norm();
@@ -446,7 +446,8 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
                   "iteration " + std::to_string(k) + ": " + ToString(status) + ": " + message);
     }
     t = WallTimeSeconds();
-    const double linear_residual = (jacobian * dx + f).norm() / norm;
+    const Eigen::VectorXd jdx = jacobian * dx;  // J DX, also the dogleg's
+    const double linear_residual = (jdx + f).norm() / norm;
     time_step_check += WallTimeSeconds() - t;
     if (!(linear_residual <= options_.max_linear_relative_residual)) {
       return done(GaussNewtonTermination::kSingular,
@@ -464,7 +465,7 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
     record.linear_relative_residual = linear_residual;
     t = WallTimeSeconds();
     if (options_.globalization == Globalization::kDogleg && options_.use_line_search) {
-      const DoglegResult d = DoglegStep(system, jacobian, *x, f, dx, options_, &radius);
+      const DoglegResult d = DoglegStep(system, jacobian, *x, f, dx, jdx, options_, &radius);
       s.time_line_search += WallTimeSeconds() - t;
       s.num_residual_evaluations += d.evaluations;
       if (!(d.norm2 < norm * norm)) {

@@ -90,6 +90,8 @@ const std::vector<std::string> kKnownSolvers = {"gn-umfpack",
                                                 "gn-spqr-armijo",
                                                 "gn-spqr-dogleg",
                                                 "gn-envelope-dogleg",
+                                                "gn-envelope-watchdog",
+                                                "gn-envelope-dogleg-watchdog",
                                                 "gn-spqr-apply-q",
                                                 "ceres-sparse-normal-cholesky",
                                                 "ceres-sparse-normal-cholesky-row-scaled",
@@ -323,7 +325,12 @@ bool Armijo(const std::string& s) { return s.find("-armijo") != std::string::npo
 // alone.
 bool Dogleg(const std::string& s) { return s.find("-dogleg") != std::string::npos; }
 bool ApplyQ(const std::string& s) { return s.find("-apply-q") != std::string::npos; }
-bool Variant(const std::string& s) { return FullStep(s) || Armijo(s) || Dogleg(s) || ApplyQ(s); }
+// The watchdog (GaussNewtonOptions::watchdog_steps) on top of the globalisation: full steps
+// that may raise ||F||_2 for a few iterations (D103).
+bool Watchdog(const std::string& s) { return s.find("-watchdog") != std::string::npos; }
+bool Variant(const std::string& s) {
+  return FullStep(s) || Armijo(s) || Dogleg(s) || ApplyQ(s) || Watchdog(s);
+}
 
 // F scaled row by row with the fixed weights 1 / ||row of J(X0)||_2: the same zero set, but the
 // least-squares cost of Ceres no longer weighs the constraints by their units (sailtraj's
@@ -385,6 +392,10 @@ Outcome RunOnce(const std::string& solver, const Transcription& tr, const Eigen:
       g.progress_min_reduction = d.progress_min_reduction;
     }
     if (ApplyQ(solver)) g.linear_solver_options.spqr_semi_normal = false;
+    if (Watchdog(solver)) {
+      g.watchdog_steps = 3;
+      g.watchdog_max_increase = 100.0;
+    }
     GaussNewtonSolver gn(g);
     out.x = x0;
     const GaussNewtonSummary s = gn.Solve(tr, &out.x);
@@ -705,13 +716,16 @@ std::string Markdown(const Json& doc) {
        << (n_ipopt > 0 ? Fmt("%.2fx", std::exp(log_ipopt / n_ipopt)) : std::string("-")) << " ("
        << n_ipopt << " problems).\n";
   }
-  // sailtraj's dogleg option (solver.globalization = "dogleg") against the same peers.
-  const std::string alt = "gn-envelope-dogleg";
-  bool have_alt = false;
-  for (const Json& r : doc["runs"]) have_alt |= r["solver"] == alt;
-  if (have_alt) {
+  // sailtraj's dogleg option (solver.globalization = "dogleg") and the watchdog variants
+  // against the same peers.
+  for (const std::string alt :
+       {"gn-envelope-dogleg", "gn-envelope-watchdog", "gn-envelope-dogleg-watchdog"}) {
+    bool have_alt = false;
+    for (const Json& r : doc["runs"]) have_alt |= r["solver"] == alt;
+    if (!have_alt) continue;
     double lc = 0, li = 0;
     int nc = 0, ni = 0;
+    std::string failed;  // problems this variant did not solve (left out of the means)
     md << "\n| problem | " << alt << " [s] | " << alt << " / " << ref << " | best Ceres / " << alt
        << " | ipopt / " << alt << " |\n|---|---|---|---|---|\n";
     for (const std::string& p : order) {
@@ -720,6 +734,7 @@ std::string Markdown(const Json& doc) {
       const Json* best = best_ceres(get);
       const Json* ipopt = get("ipopt") ? get("ipopt") : get("ipopt-lbfgs");
       const Json* gn = get(alt);
+      if (gn && !(*gn)["success"].get<bool>()) failed += (failed.empty() ? "" : ", ") + p;
       if (quotient(best, gn) > 0) lc += std::log(quotient(best, gn)), ++nc;
       if (quotient(ipopt, gn) > 0) li += std::log(quotient(ipopt, gn)), ++ni;
       md << "| " << p << " | " << cell(gn) << " | " << ratio(gn, get(ref)) << " | "
@@ -729,7 +744,10 @@ std::string Markdown(const Json& doc) {
        << (nc > 0 ? Fmt("%.2fx", std::exp(lc / nc)) : std::string("-")) << " (" << nc
        << " problems), ipopt / " << alt << " "
        << (ni > 0 ? Fmt("%.2fx", std::exp(li / ni)) : std::string("-")) << " (" << ni
-       << " problems).\n";
+       << " problems)"
+       << (failed.empty() ? std::string(".")
+                          : "; " + alt + " failed on " + failed + ", left out of both means.")
+       << "\n";
   }
   if (doc.contains("floor") && !doc["floor"].empty()) {
     md << "\n## Floor of one Gauss-Newton iteration\n\nJacobian + numeric factorization "

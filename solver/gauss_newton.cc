@@ -236,6 +236,10 @@ bool GaussNewtonOptions::Validate(std::string* message) const {
                  !(stall_min_relative_decrease >= 0.0 && stall_min_relative_decrease < 1.0),
                  message) ||
       OutOfRange("progress_window", progress_window, progress_window < 0, message) ||
+      OutOfRange("watchdog_steps", watchdog_steps, watchdog_steps < 0, message) ||
+      OutOfRange("watchdog_max_increase", watchdog_max_increase,
+                 !(watchdog_max_increase >= 1.0 && std::isfinite(watchdog_max_increase)),
+                 message) ||
       OutOfRange("progress_min_reduction", progress_min_reduction,
                  !(progress_min_reduction > 1.0 && std::isfinite(progress_min_reduction)),
                  message) ||
@@ -287,9 +291,10 @@ std::string GaussNewtonSummary::FullReport() const {
        << jacobian_nonzeros << " Jacobian non-zeros\n";
   text << "  message: " << message << "\n";
   text << "  evaluations: " << num_residual_evaluations << " residual, " << num_jacobian_evaluations
-       << " Jacobian; small steps " << num_small_steps << "; symbolic analyses "
-       << num_symbolic_analyses << ", numeric factorizations " << num_numeric_factorizations << " ("
-       << num_linear_fallbacks << " by SPQR instead)\n";
+       << " Jacobian; small steps " << num_small_steps << " (*); watchdog: non-monotone steps "
+       << num_nonmonotone_steps << " (w), returns " << num_watchdog_restores
+       << " (r); symbolic analyses " << num_symbolic_analyses << ", numeric factorizations "
+       << num_numeric_factorizations << " (" << num_linear_fallbacks << " by SPQR instead)\n";
   if (jacobian_checked) text << "  Jacobian check: " << jacobian_check.message << "\n";
   text << "  iter      max|F|        ||F||        ||DX||    alpha  ls  "
           "lin.res\n";
@@ -297,7 +302,11 @@ std::string GaussNewtonSummary::FullReport() const {
     char line[160];
     std::snprintf(line, sizeof(line), "  %4d  %.4e  %.4e  %.4e  %6.4f%s %3d  %.1e\n", r.iteration,
                   r.max_abs_residual, r.residual_norm, r.step_norm, r.alpha,
-                  r.small_step ? "*" : " ", r.line_search_evaluations, r.linear_relative_residual);
+                  r.small_step         ? "*"
+                  : r.nonmonotone      ? "w"
+                  : r.watchdog_restore ? "r"
+                                       : " ",
+                  r.line_search_evaluations, r.linear_relative_residual);
     text << line;
   }
   text << "  final max|F| " << Format("%.4e", final_max_abs_residual) << ", ||F|| "
@@ -352,6 +361,8 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
   s.num_residual_evaluations = 0;
   s.num_jacobian_evaluations = 0;
   s.num_small_steps = 0;
+  s.num_nonmonotone_steps = 0;
+  s.num_watchdog_restores = 0;
   s.time_jacobian = 0.0;
   s.time_line_search = 0.0;
   s.time_jacobian_check = 0.0;
@@ -372,7 +383,20 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
   const bool initial_ok = system.EvaluateResidual(*x, &f) && f.allFinite();
   s.initial_max_abs_residual = s.final_max_abs_residual = MaxAbsOrNaN(f);
   s.initial_residual_norm = s.final_residual_norm = NormOrNaN(f);
+  // Watchdog: the reference point, and the full steps taken since it that raised ||F||_2.
+  Eigen::VectorXd x_ref, f_ref;
+  double norm_ref = kInf;
+  int watchdog_taken = 0;
+  // After a return to the reference point the steps are globalised until one of them takes
+  // the full step DX (the region where Gauss-Newton's own step decreases ||F||_2).
+  bool watchdog_skip = false;
   auto done = [&](GaussNewtonTermination termination, const std::string& text) {
+    // An unconverged solve returns the better of X and the watchdog's reference point.
+    if (termination != GaussNewtonTermination::kConverged && watchdog_taken > 0 &&
+        !(NormOrNaN(f) <= norm_ref)) {
+      *x = x_ref;
+      f = f_ref;
+    }
     fill_linear_stats();
     s.final_max_abs_residual = MaxAbsOrNaN(f);
     s.final_residual_norm = NormOrNaN(f);
@@ -464,7 +488,49 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
     record.step_norm = dx.norm();
     record.linear_relative_residual = linear_residual;
     t = WallTimeSeconds();
-    if (options_.globalization == Globalization::kDogleg && options_.use_line_search) {
+    bool stepped = false;
+    if (options_.watchdog_steps > 0 && options_.use_line_search && !watchdog_skip) {
+      if (watchdog_taken == 0) {
+        x_ref = *x;
+        f_ref = f;
+        norm_ref = norm;
+      }
+      Eigen::VectorXd x_trial = *x + dx;
+      Eigen::VectorXd f_trial(m);
+      ++s.num_residual_evaluations;
+      const bool ok = system.EvaluateResidual(x_trial, &f_trial) && f_trial.allFinite();
+      const double trial_norm = ok ? f_trial.norm() : kInf;
+      record.alpha = 1.0;
+      record.line_search_evaluations = 1;
+      if (trial_norm <= (1.0 - 1e-4) * norm_ref) {
+        watchdog_taken = 0;
+        stepped = true;
+      } else if (watchdog_taken < options_.watchdog_steps &&
+                 trial_norm <= options_.watchdog_max_increase * norm_ref) {
+        ++watchdog_taken;
+        ++s.num_nonmonotone_steps;
+        record.nonmonotone = true;
+        stepped = true;
+      } else if (watchdog_taken > 0) {
+        // The excursion did not pay: back to the reference point, globalised from there.
+        x_trial = x_ref;
+        f_trial = f_ref;
+        watchdog_taken = 0;
+        watchdog_skip = true;
+        ++s.num_watchdog_restores;
+        record.alpha = 0.0;
+        record.watchdog_restore = true;
+        stepped = true;
+      }
+      s.time_line_search += WallTimeSeconds() - t;
+      if (stepped) {
+        *x = std::move(x_trial);
+        f = std::move(f_trial);
+      }
+    }
+    if (stepped) {
+      // taken by the watchdog
+    } else if (options_.globalization == Globalization::kDogleg && options_.use_line_search) {
       const DoglegResult d = DoglegStep(system, jacobian, *x, f, dx, jdx, options_, &radius);
       s.time_line_search += WallTimeSeconds() - t;
       s.num_residual_evaluations += d.evaluations;
@@ -478,6 +544,7 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
       record.alpha = record.step_norm > 0 ? d.step.norm() / record.step_norm : 0.0;
       record.trust_radius = radius;
       record.line_search_evaluations = d.evaluations;
+      if (record.alpha >= 1.0 - 1e-12) watchdog_skip = false;
       *x += d.step;
       f = d.f;
     } else {
@@ -539,6 +606,7 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
       record.alpha = search.best_alpha();
       record.small_step = small_step;
       record.line_search_evaluations = search.evaluations();
+      if (record.alpha == options_.alpha_max) watchdog_skip = false;
       *x += record.alpha * dx;
       f = search.best_f();
     }

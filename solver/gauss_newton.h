@@ -47,6 +47,11 @@ struct IterationRecord {
   double new_residual_norm = 0.0;         // ||F(X_{k+1})||_2
   double new_max_abs_residual = 0.0;      // max|F(X_{k+1})|
   double cumulative_time = 0.0;           // wall time since Solve started [s]
+  // Watchdog (GaussNewtonOptions::watchdog_steps): the full step was taken although it raised
+  // ||F||_2 above the watchdog's reference value; or X went back to that reference point (no
+  // step from X_k: X_{k+1} is the reference).
+  bool nonmonotone = false;
+  bool watchdog_restore = false;
 };
 
 // How a step is shortened when the full minimum-norm step does not decrease ||F||.
@@ -103,6 +108,15 @@ struct GaussNewtonOptions {
   // does not end it, but at that rate it would not reach the tolerance). 0 disables it.
   int progress_window = 0;
   double progress_min_reduction = 2.0;
+  // Watchdog (non-monotone) acceptance, tried before the globalisation: the full step DX is
+  // taken when it brings ||F||_2 below (1 - 1e-4) x its value at the watchdog's reference
+  // point (the last point reached by a decrease); it is also taken when it raises ||F||_2,
+  // at most watchdog_steps times in a row and to at most watchdog_max_increase x the
+  // reference value. When those steps end above the reference, X goes back to it and the step
+  // from there is globalised (line search or dogleg). A solve that ends unconverged returns
+  // the better of X and the reference. 0 disables it: every step is globalised.
+  int watchdog_steps = 0;
+  double watchdog_max_increase = 100.0;
   // kSingular when the computed step leaves ||J DX + F||_2 > max_linear_relative_residual *
   // ||F||_2 (the factorization was too ill-conditioned to give a usable step).
   double max_linear_relative_residual = 1e-2;
@@ -135,6 +149,8 @@ struct GaussNewtonSummary {
   int num_residual_evaluations = -1;  // including line search and Jacobian check
   int num_jacobian_evaluations = -1;
   int num_small_steps = -1;        // steps with alpha = small_step_factor
+  int num_nonmonotone_steps = -1;  // full steps the watchdog took although ||F||_2 rose
+  int num_watchdog_restores = -1;  // returns to the watchdog's reference point
   int num_symbolic_analyses = -1;  // by this Solve (0 when a cached analysis was reused)
   int num_numeric_factorizations = -1;
   int num_linear_fallbacks = -1;  // kEnvelope: factorizations SPQR took over (D91)

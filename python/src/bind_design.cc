@@ -140,9 +140,13 @@ TransferOptions TransferOptionsFrom(Kwargs& k, const Mission* mission) {
   k.Set("max_iterations", &o.solver.max_iterations);
   k.Set("progress_window", &o.solver.progress_window);
   k.Set("progress_min_reduction", &o.solver.progress_min_reduction);
+  k.Set("watchdog_steps", &o.solver.watchdog_steps);
+  k.Set("watchdog_max_increase", &o.solver.watchdog_max_increase);
   k.Set("fast_step_iterations", &o.fast_step_iterations);
   k.Set("slow_step_iterations", &o.slow_step_iterations);
   k.Set("secant_predictor", &o.secant_predictor);
+  k.Set("fold_lengthen_days", &o.fold_lengthen_days);
+  k.Set("max_fold_lengthenings", &o.max_fold_lengthenings);
   std::string globalization = ToString(o.solver.globalization);
   k.Set("globalization", &globalization);
   if (!FromString(globalization, &o.solver.globalization))
@@ -513,9 +517,14 @@ void BindDesign(py::module_& m) {
         "inclination_deg, argp_deg, min_earth_altitude_km, min_moon_altitude_km, *_steps,\n"
         "max_iterations, globalization = 'dogleg' (default) or 'line-search' (Eq. 55),\n"
         "progress_window (20) and progress_min_reduction (5: a solve whose ||F|| falls less\n"
-        "than that in that many iterations stalls; 0 = off), linear_solver =\n"
+        "than that in that many iterations stalls; 0 = off), watchdog_steps (0 = off) and\n"
+        "watchdog_max_increase (100): full steps that may raise ||F|| that many times in a row\n"
+        "(GaussNewtonOptions; D103), linear_solver =\n"
         "'envelope' (default), 'spqr', 'cholmod', 'umfpack' or 'dense', spqr_step =\n"
-        "'semi-normal' (default) or 'apply-q', fast/slow_step_iterations, secant_predictor\n"
+        "'semi-normal' (default) or 'apply-q', fast/slow_step_iterations,\n"
+        "fold_lengthen_days (0 = off, the default; 0.5 in data/lengthen-mission.json) and\n"
+        "max_fold_lengthenings (8): a stage stopped at a fold moves the departure that much\n"
+        "earlier and goes on (D104), secant_predictor\n"
         "(default True; False with globalization='line-search' and progress_window=0 is the\n"
         "paper's method, data/paper-mission.json),\n"
         "...). Each step dict has "

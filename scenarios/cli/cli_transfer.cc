@@ -30,12 +30,13 @@ std::string PartialPath(const std::string& out) {
 const char* TargetUnit(const std::string& stage) {
   if (stage == "rate") return "deg/day";  // the bound of Eq. 45
   if (stage == "geo" || stage == "perigee" || stage == "altitude") return "km";  // altitudes
-  if (stage == "trim") return "days";  // shift of the departure time
-  return "-";                          // heo, pair: fraction of the way (0..1); refine: none
+  if (stage == "trim" || stage == "lengthen") return "days";  // shift of the departure time
+  return "-";  // heo, pair: fraction of the way (0..1); refine: none
 }
 
 // One line per continuation step on stderr, under the header PrintStepHeader prints; a trim
-// (the start moved along the ballistic arc, no solve) has its shift as the target.
+// (the start moved along the ballistic arc) or a lengthening (the start moved earlier past a
+// fold, D104), neither a solve, has its shift as the target.
 void PrintStepHeader() {
   std::ostringstream os;
   os << "  " << std::left << std::setw(9) << "stage" << std::right << std::setw(4) << "step"
@@ -48,7 +49,7 @@ void PrintStepHeader() {
 }
 
 void PrintStep(const TransferStepRecord& s) {
-  const bool trim = s.stage == "trim";
+  const bool trim = s.stage == "trim" || s.stage == "lengthen";
   std::ostringstream os;
   os.precision(6);
   os << "  " << std::left << std::setw(9) << s.stage << std::right << std::setw(4) << s.step

@@ -98,6 +98,7 @@ GuessTaskResult RunGuessTask(const OrbitTable& target, const Mission& mission, i
          {"window", window},
          {"window_tu", topt.WindowTu(window)},
          {"reason", r.reason},
+         {"fold_lengthenings", r.fold_lengthenings},
          {"cutoff_distance_km", r.cutoff_distance_km}};
   std::map<std::string, int> iterations;
   std::map<std::string, int> failed_solves;  // per stage: solves that did not converge
@@ -105,7 +106,7 @@ GuessTaskResult RunGuessTask(const OrbitTable& target, const Mission& mission, i
     for (const auto& s : steps) {
       const std::string stage = as ? as : s.stage;
       iterations[stage] += s.iterations;
-      if (!s.converged && s.stage != "trim") ++failed_solves[stage];
+      if (!s.converged && s.stage != "trim" && s.stage != "lengthen") ++failed_solves[stage];
     }
   };
   count_steps(r.steps, nullptr);
@@ -123,7 +124,7 @@ GuessTaskResult RunGuessTask(const OrbitTable& target, const Mission& mission, i
     double wall = 0;
     if (shared) return wall;
     for (const auto& s : steps) {
-      if (s.stage == "trim") continue;
+      if (s.stage == "trim" || s.stage == "lengthen") continue;
       times["jacobian"] += s.jacobian_s;
       times["factorization"] += s.factorization_s;
       times["linear_solve"] += s.solve_s;

@@ -226,6 +226,8 @@ Mission MissionFromJson(const std::string& text, const std::string& source,
     f->Integer("fast_step_iterations", &t.fast_step_iterations, 0, 100000);
     f->Integer("slow_step_iterations", &t.slow_step_iterations, 0, 100000);
     f->Bool("secant_predictor", &t.secant_predictor);
+    f->Number("fold_lengthen_days", &t.fold_lengthen_days, 0.0, 30.0);
+    f->Integer("max_fold_lengthenings", &t.max_fold_lengthenings, 0, 10000);
     f->Integer("phi20_candidates", &t.phi20_candidates, 1, 100);
     f->Integer("max_segments", &t.max_segments, 10, 100000);
     f->Bool("refine_mesh", &t.refine_mesh);
@@ -253,6 +255,8 @@ Mission MissionFromJson(const std::string& text, const std::string& source,
     f->Number("constraint_tolerance", &t.solver.constraint_tolerance, 1e-15, 1e-3);
     f->Integer("progress_window", &t.solver.progress_window, 0, 100000);
     f->Number("progress_min_reduction", &t.solver.progress_min_reduction, 1.000001, 1e12);
+    f->Integer("watchdog_steps", &t.solver.watchdog_steps, 0, 100);
+    f->Number("watchdog_max_increase", &t.solver.watchdog_max_increase, 1.0, 1e12);
     std::string ls = ToString(t.solver.linear_solver_type);
     f->Choice("linear_solver", &ls, {"spqr", "envelope", "cholmod", "umfpack", "dense"});
     FromString(ls, &t.solver.linear_solver_type);
@@ -324,6 +328,8 @@ std::string MissionToJson(const Mission& m) {
                        {"fast_step_iterations", t.fast_step_iterations},
                        {"slow_step_iterations", t.slow_step_iterations},
                        {"secant_predictor", t.secant_predictor},
+                       {"fold_lengthen_days", t.fold_lengthen_days},
+                       {"max_fold_lengthenings", t.max_fold_lengthenings},
                        {"phi20_candidates", t.phi20_candidates},
                        {"max_segments", t.max_segments},
                        {"refine_mesh", t.refine_mesh}};
@@ -336,6 +342,8 @@ std::string MissionToJson(const Mission& m) {
       {"constraint_tolerance", t.solver.constraint_tolerance},
       {"progress_window", t.solver.progress_window},
       {"progress_min_reduction", t.solver.progress_min_reduction},
+      {"watchdog_steps", t.solver.watchdog_steps},
+      {"watchdog_max_increase", t.solver.watchdog_max_increase},
       {"linear_solver", ToString(t.solver.linear_solver_type)},
       {"globalization", ToString(t.solver.globalization)},
       {"spqr_step", t.solver.linear_solver_options.spqr_semi_normal ? "semi-normal" : "apply-q"}};

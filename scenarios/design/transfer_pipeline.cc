@@ -131,6 +131,9 @@ std::string TransferOptions::Validate() const {
   if (slow_step_iterations < 0 ||
       (slow_step_iterations > 0 && slow_step_iterations <= fast_step_iterations))
     return bad("slow_step_iterations", slow_step_iterations);
+  if (!(fold_lengthen_days >= 0 && fold_lengthen_days <= 30))
+    return bad("fold_lengthen_days", fold_lengthen_days);
+  if (max_fold_lengthenings < 0) return bad("max_fold_lengthenings", max_fold_lengthenings);
   if (!(altitude_backoff_margin_km >= 0))
     return bad("altitude_backoff_margin_km", altitude_backoff_margin_km);
   if (altitude_backoff_rounds < 0) return bad("altitude_backoff_rounds", altitude_backoff_rounds);
@@ -408,9 +411,22 @@ class Designer {
       if (!Solve(stage, ++k, recorded(next), s)) {
         if (s->termination == GaussNewtonTermination::kAborted)
           return Fail(stage + ": stopped by the caller at step " + std::to_string(k));
-        if (!control.OnFailure(predicted))
-          return Fail(StepFailure(stage, k, nsteps, *s) + " (after " +
-                      std::to_string(control.halvings() - 1) + " step halvings)");
+        if (!control.OnFailure(predicted)) {
+          const std::string failure = StepFailure(stage, k, nsteps, *s) + " (after " +
+                                      std::to_string(control.halvings() - 1) + " step halvings" +
+                                      LengtheningsText() + ")";
+          // Past a fold (D104): the last converged solution on a longer transfer.
+          pb_ = saved.Copy();
+          set_target(done);
+          if (!PastFold(stage, k, recorded(done), s)) return Fail(failure);
+          saved = pb_.Copy();
+          before.reset();
+          control = ContinuationStep((to - from) / nsteps, o_.max_step_halvings,
+                                     o_.fast_step_iterations, o_.slow_step_iterations);
+          if (trim && !TrimToGeo(k)) return false;
+          if (o_.refine_mesh && !Refine()) return false;
+          continue;
+        }
         pb_ = saved.Copy();
         continue;
       }
@@ -420,6 +436,7 @@ class Designer {
       }
       done = next;
       saved = pb_.Copy();
+      ++advanced_;
       control.OnSuccess(s->num_iterations);
       if (trim && !TrimToGeo(k)) return false;
       if (o_.refine_mesh && !Refine()) return false;
@@ -435,6 +452,62 @@ class Designer {
       if (!TrimToGeo(k, /*keep_spacing=*/true)) return false;
     }
     return Fail(stage + ": the departure does not stay at GEO altitude after trimming");
+  }
+
+  int fold_lengthenings_ = 0;
+  // Continuation steps converged since the last lengthening: another needs two (one small
+  // step after each lengthening let hopeless guesses creep for hundreds of steps, D104).
+  int advanced_ = 2;
+  // The departure moved o_.fold_lengthen_days earlier and the current target solved again
+  // (D104), when lengthenings are on and left, in the GEO, perigee and HEO stages of a
+  // ballistic-then-sail transfer, and the last one let the continuation advance. False when
+  // not tried or not converged.
+  bool PastFold(const std::string& stage, int k, double shown, GaussNewtonSummary* s) {
+    if (!(o_.fold_lengthen_days > 0) || fold_lengthenings_ >= o_.max_fold_lengthenings ||
+        advanced_ < 2 || stage == "rate" || pb_.tr->NumPhases() != 2 ||
+        pb_.tr->HasControlVariables(0))
+      return false;
+    ++fold_lengthenings_;
+    advanced_ = 0;
+    r_.fold_lengthenings = fold_lengthenings_;
+    Lengthen(o_.fold_lengthen_days, k);
+    return Solve(stage, k, shown, s, /*retried=*/false);
+  }
+
+  std::string LengtheningsText() const {
+    if (fold_lengthenings_ == 0) return "";
+    std::ostringstream os;
+    os << " and " << fold_lengthenings_ << " lengthenings of " << o_.fold_lengthen_days << " days";
+    return os.str();
+  }
+
+  // Moves the departure `days` earlier with the same arrival: the ballistic phase shifted in
+  // time (the CR3BP is autonomous, so it stays a solution), the sail phase stretched over
+  // the longer span with every node keeping its fraction; the node values are kept, so the
+  // sail phase's defects (segment lengths, Sun direction) are what the next solve corrects.
+  void Lengthen(double days, int step) {
+    const double d = DaysToTu(days);
+    const Transcription old = *pb_.tr;
+    std::vector<PhaseValues> vals = old.Unpack(pb_.X);
+    std::vector<double>& ballistic = pb_.spec.phases[0].t;
+    for (double& t : ballistic) t -= d;
+    std::vector<double>& sail = pb_.spec.phases[1].t;
+    const double end = sail.back(), span = end - sail.front();
+    for (double& t : sail) t = end - (end - t) * (span + d) / span;
+    sail.front() = ballistic.back();
+    sail.back() = end;
+    vals[0].t = ballistic;
+    vals[1].t = sail;
+    pb_.Rebuild();
+    pb_.X = pb_.tr->Pack(vals);
+    pb_.tr->ComputeSlacks(&pb_.X);
+    TransferStepRecord rec;
+    rec.stage = "lengthen";
+    rec.step = step;
+    rec.target = -days;  // shift of the departure [days]
+    rec.converged = true;
+    rec.segments = pb_.Segments();
+    Record(rec);
   }
 
   // X <- the secant prediction from the solution before the last (scenarios/design/

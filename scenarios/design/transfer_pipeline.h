@@ -68,6 +68,16 @@ struct TransferOptions {
   // the last solution itself with the same step, and only then halved as any failed step
   // (D94).
   bool secant_predictor = true;
+  // Past a fold (D104): when a step of the GEO, perigee or HEO stage still fails after
+  // max_step_halvings, the departure moves fold_lengthen_days earlier with the same arrival
+  // (the ballistic phase shifted, the sail phase stretched), the stage's last target is
+  // solved again on that longer transfer and the continuation resumes from it with a fresh
+  // step; at most max_fold_lengthenings times in a design. At fixed times the stage's target
+  // can stop at a fold (the perigee of the quick transfers, D98); a longer sail phase moves
+  // it. 0 days: off, the default (the times move only by the trims, as in the paper);
+  // data/lengthen-mission.json sets 0.5 days (D104: more transfers, a slower study).
+  double fold_lengthen_days = 0.0;
+  int max_fold_lengthenings = 8;
   // The altitude bounds hold at the nodes only. When the re-propagated arcs of a converged
   // stage dip below a bound by more than `verify`'s 1 km tolerance (a close flyby between
   // nodes), that body's node bound is raised by the dip plus this margin [km] and the stage
@@ -131,7 +141,7 @@ struct TransferOptions {
 
 // One continuation step's solve.
 struct TransferStepRecord {
-  std::string stage;  // "rate", "geo", "perigee", "heo", "trim", "refine"
+  std::string stage;  // "rate", "geo", "perigee", "heo", "trim", "lengthen", "refine"
   int step = 0;       // 1-based within the stage
   double target = 0;  // the stage's target value at this step ([km] or [deg])
   bool converged = false;
@@ -178,6 +188,7 @@ struct TransferResult {
   double transfer_days = 0;
   double apogee_altitude_km = 0;
   double wall_s = 0;
+  int fold_lengthenings = 0;  // departures moved earlier past a fold (TransferOptions, D104)
   const Solution* best() const { return heo ? &*heo : perigee ? &*perigee : geo ? &*geo : nullptr; }
 };
 

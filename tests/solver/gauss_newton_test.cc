@@ -262,6 +262,77 @@ TEST(GaussNewtonTest, ProgressRuleEndsASolveThatCreeps) {
   EXPECT_EQ(a, b);
 }
 
+// Rosenbrock from (-1.2, 1): the first Newton step solves 1 - x0 = 0 exactly but raises ||F||
+// from 4.92 to 48.4 (x1 = -3.84); the second lands on the root. The watchdog takes both steps;
+// with its bound below that rise (5x) it leaves that step to the globalisation.
+TEST(GaussNewtonTest, WatchdogTakesAFullStepThatRaisesTheResidual) {
+  const FunctionSystem system = MakeRosenbrockSystem();
+  const Eigen::Vector2d start(-1.2, 1.0);
+  for (Globalization g : {Globalization::kLineSearch, Globalization::kDogleg}) {
+    GaussNewtonOptions options;
+    options.globalization = g;
+    Eigen::VectorXd plain_x = start;
+    const GaussNewtonSummary plain = Solve(system, options, &plain_x);
+    ASSERT_TRUE(plain.converged()) << plain.FullReport();
+    EXPECT_GT(plain.num_iterations, 2) << plain.FullReport();
+    EXPECT_EQ(plain.num_nonmonotone_steps, 0);
+
+    options.watchdog_steps = 1;
+    Eigen::VectorXd x = start;
+    const GaussNewtonSummary s = Solve(system, options, &x);
+    ASSERT_TRUE(s.converged()) << s.FullReport();
+    EXPECT_EQ(s.num_iterations, 2) << s.FullReport();
+    EXPECT_EQ(s.num_nonmonotone_steps, 1);
+    EXPECT_EQ(s.num_watchdog_restores, 0);
+    EXPECT_TRUE(s.iterations[0].nonmonotone);
+    EXPECT_NEAR(s.iterations[0].new_residual_norm, 48.4, 1e-9);
+    EXPECT_FALSE(s.iterations[1].nonmonotone);
+    EXPECT_NEAR(x[0], 1.0, 1e-14);
+    EXPECT_NEAR(x[1], 1.0, 1e-12);
+
+    options.watchdog_max_increase = 5.0;
+    Eigen::VectorXd bounded = start;
+    const GaussNewtonSummary b = Solve(system, options, &bounded);
+    ASSERT_TRUE(b.converged()) << b.FullReport();
+    // The first step is the globalisation's, as without the watchdog.
+    EXPECT_FALSE(b.iterations[0].nonmonotone);
+    EXPECT_LT(b.iterations[0].alpha, 1.0);
+    EXPECT_EQ(b.iterations[0].new_residual_norm, plain.iterations[0].new_residual_norm);
+  }
+}
+
+// atan from x = 10: Newton diverges (x -> -138.6 -> 29,890 with |F| rising 1.471 -> 1.564 ->
+// 1.571). After two such steps the watchdog returns to x = 10 and the line search takes over;
+// a solve stopped during the excursion returns the reference point, not the worse iterate.
+TEST(GaussNewtonTest, WatchdogReturnsToItsReferenceWhenTheExcursionFails) {
+  const FunctionSystem system = MakeAtanSystem();
+  GaussNewtonOptions options;
+  options.watchdog_steps = 2;
+  options.max_iterations = 200;
+  Eigen::VectorXd x(1);
+  x << 10.0;
+  const GaussNewtonSummary s = Solve(system, options, &x);
+  ASSERT_TRUE(s.converged()) << s.FullReport();
+  EXPECT_NEAR(x[0], 0.0, 1e-10);
+  ASSERT_GE(s.num_iterations, 3);
+  EXPECT_TRUE(s.iterations[0].nonmonotone);
+  EXPECT_TRUE(s.iterations[1].nonmonotone);
+  EXPECT_NEAR(s.iterations[1].new_residual_norm, std::atan(29890.0), 1e-4);
+  ASSERT_TRUE(s.iterations[2].watchdog_restore) << s.FullReport();
+  EXPECT_EQ(s.iterations[2].new_residual_norm, std::atan(10.0));
+  EXPECT_FALSE(s.iterations[3].nonmonotone);  // globalised after the return
+  EXPECT_GE(s.num_watchdog_restores, 1);
+
+  options.max_iterations = 2;
+  Eigen::VectorXd stopped(1);
+  stopped << 10.0;
+  const GaussNewtonSummary t = Solve(system, options, &stopped);
+  EXPECT_EQ(t.termination, GaussNewtonTermination::kIterationLimit) << t.FullReport();
+  EXPECT_EQ(t.num_nonmonotone_steps, 2);
+  EXPECT_EQ(stopped[0], 10.0);
+  EXPECT_EQ(t.final_residual_norm, std::atan(10.0));
+}
+
 TEST(GaussNewtonTest, NoSolutionStallsInsteadOfConverging) {
   // F = x^2 + 1 >= 1: GN walks towards x = 0 where |F| = 1 and stops improving.
   const FunctionSystem system = MakeNoRootSystem();
@@ -377,6 +448,9 @@ TEST(GaussNewtonTest, ValidateNamesFieldAndValue) {
       {"progress_window", [](GaussNewtonOptions* o) { o->progress_window = -3; }, "-3"},
       {"progress_min_reduction", [](GaussNewtonOptions* o) { o->progress_min_reduction = 1.0; },
        "1"},
+      {"watchdog_steps", [](GaussNewtonOptions* o) { o->watchdog_steps = -1; }, "-1"},
+      {"watchdog_max_increase", [](GaussNewtonOptions* o) { o->watchdog_max_increase = 0.5; },
+       "0.5"},
       {"max_linear_relative_residual",
        [](GaussNewtonOptions* o) { o->max_linear_relative_residual = 0.0; }, "0"},
       {"min_reciprocal_condition",

@@ -46,6 +46,7 @@ TEST(Mission, ThePaperMissionFileDiffersFromTheDefaultsOnlyInTheMethod) {
   EXPECT_FALSE(paper.transfer.secant_predictor);
   EXPECT_EQ(paper.transfer.solver.globalization, Globalization::kLineSearch);
   EXPECT_EQ(paper.transfer.solver.progress_window, 0);
+  EXPECT_EQ(paper.transfer.fold_lengthen_days, 0.0);
   Mission m = MissionFromJson(kMinimal);
   EXPECT_TRUE(m.transfer.secant_predictor);
   EXPECT_EQ(m.transfer.solver.globalization, Globalization::kDogleg);
@@ -54,6 +55,20 @@ TEST(Mission, ThePaperMissionFileDiffersFromTheDefaultsOnlyInTheMethod) {
   m.transfer.solver.globalization = Globalization::kLineSearch;
   m.transfer.solver.progress_window = 0;
   EXPECT_EQ(MissionToJson(paper), MissionToJson(m));
+}
+
+// data/lengthen-mission.json is the default mission with the lengthening past a fold on
+// (D104): 0.5 days, at most 8 in a design; the defaults keep it off.
+TEST(Mission, TheLengthenMissionFileDiffersFromTheDefaultsOnlyInTheLengthening) {
+  const Mission lengthen =
+      ReadMissionFile(std::string(SAILTRAJ_SOURCE_DIR) + "/data/lengthen-mission.json");
+  EXPECT_EQ(lengthen.transfer.fold_lengthen_days, 0.5);
+  EXPECT_EQ(lengthen.transfer.max_fold_lengthenings, 8);
+  Mission m = MissionFromJson(kMinimal);
+  EXPECT_EQ(m.transfer.fold_lengthen_days, 0.0);
+  m.transfer.fold_lengthen_days = 0.5;
+  m.name = lengthen.name;
+  EXPECT_EQ(MissionToJson(lengthen), MissionToJson(m));
 }
 
 TEST(Mission, WrittenMissionsReadBackTheSame) {
@@ -98,6 +113,12 @@ TEST(Mission, BadFieldsAreNamedWithTheirValue) {
        "solver.progress_window"},
       {R"({"format": "sailtraj.mission.v1", "solver": {"progress_min_reduction": 0.5}})",
        "solver.progress_min_reduction"},
+      {R"({"format": "sailtraj.mission.v1", "continuation": {"fold_lengthen_days": -0.5}})",
+       "continuation.fold_lengthen_days"},
+      {R"({"format": "sailtraj.mission.v1", "solver": {"watchdog_steps": -1}})",
+       "solver.watchdog_steps"},
+      {R"({"format": "sailtraj.mission.v1", "solver": {"watchdog_max_increase": 0.5}})",
+       "solver.watchdog_max_increase"},
       {R"({"format": "sailtraj.mission.v1",
            "continuation": {"fast_step_iterations": 5, "slow_step_iterations": 3}})",
        "slow_step_iterations: invalid value 3"},

@@ -15,6 +15,7 @@
 #include "sailtraj/scenarios/design/verify.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 #include "sailtraj/scenarios/orbits/sso.h"
+#include "support/paper_sso.h"
 
 namespace sailtraj {
 namespace {
@@ -203,6 +204,50 @@ TEST(TransferPipeline, SecantPredictorReachesAVerifiedPerigeeStage) {
   v.rate_limit = false;
   v.expect_heo = false;
   const VerificationReport report = VerifyTransfer(*r.perigee, Target(), v);
+  for (const auto& c : report.checks) EXPECT_TRUE(c.pass) << c.name << " = " << c.value;
+}
+
+// Past the perigee fold (D104): guess 5 of the paper's grid (arrival phase 0.125, window 0,
+// no rate limit) stops at a fold near 3,400 km of perigee altitude when the times move only
+// by the trims; with the departure moved earlier in 0.25-day lengthenings it reaches 250 km
+// (40.4 days when measured, against the studies' quickest 43.5 days without lengthenings),
+// and the longer transfer passes the independent re-propagation check.
+TEST(TransferPipeline, LengtheningsCarryAQuickGuessPastThePerigeeFold) {
+  TransferOptions opt;
+  opt.rate_limit = false;
+  opt.stop_after_perigee = true;
+  opt.fold_lengthen_days = 0.0;
+  const TransferResult fixed = DesignTransfer(testing::PaperSso(), 0.125, 0, opt);
+  ASSERT_EQ(fixed.stage, TransferStage::kGeo) << fixed.reason;
+  EXPECT_NE(fixed.reason.find("perigee step"), std::string::npos) << fixed.reason;
+  EXPECT_EQ(fixed.fold_lengthenings, 0);
+
+  opt.fold_lengthen_days = 0.25;
+  const TransferResult r = DesignTransfer(testing::PaperSso(), 0.125, 0, opt);
+  ASSERT_TRUE(r.perigee.has_value()) << r.reason;
+  ASSERT_TRUE(r.geo.has_value());
+  EXPECT_NEAR(r.departure.PerigeeRadiusKm() - kEarthRadiusKm, kHeoPerigeeAltitudeKm, 1e-3);
+  ASSERT_GE(r.fold_lengthenings, 1);
+  int lengthenings = 0;
+  for (size_t k = 0; k < r.steps.size(); ++k) {
+    if (r.steps[k].stage != "lengthen") continue;
+    ++lengthenings;
+    EXPECT_EQ(r.steps[k].target, -0.25);
+    // Each is followed by a converged solve of the stage's last target.
+    ASSERT_LT(k + 1, r.steps.size());
+    EXPECT_TRUE(r.steps[k + 1].stage == "perigee" || r.steps[k + 1].stage == "geo");
+    EXPECT_TRUE(r.steps[k + 1].converged);
+  }
+  EXPECT_EQ(lengthenings, r.fold_lengthenings);
+  const double days = TransferDays(*r.perigee);
+  ASSERT_TRUE(fixed.geo.has_value());
+  EXPECT_GT(days, TransferDays(*fixed.geo));  // a longer transfer than the fold's
+  EXPECT_GT(days, 38.0);
+  EXPECT_LT(days, 42.0);
+  VerifyOptions v;
+  v.rate_limit = false;
+  v.expect_heo = false;
+  const VerificationReport report = VerifyTransfer(*r.perigee, testing::PaperSso(), v);
   for (const auto& c : report.checks) EXPECT_TRUE(c.pass) << c.name << " = " << c.value;
 }
 

@@ -523,6 +523,7 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
         stepped = true;
       }
       s.time_line_search += WallTimeSeconds() - t;
+      t = WallTimeSeconds();  // a globalised step after this trial counts its own time
       if (stepped) {
         *x = std::move(x_trial);
         f = std::move(f_trial);

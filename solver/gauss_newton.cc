@@ -488,33 +488,31 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
     record.step_norm = dx.norm();
     record.linear_relative_residual = linear_residual;
     t = WallTimeSeconds();
-    bool stepped = false;
+    bool stepped = false;  // by the watchdog: its full step, or back to its reference
     if (options_.watchdog_steps > 0 && options_.use_line_search && !watchdog_skip) {
       if (watchdog_taken == 0) {
         x_ref = *x;
         f_ref = f;
         norm_ref = norm;
       }
-      Eigen::VectorXd x_trial = *x + dx;
-      Eigen::VectorXd f_trial(m);
+      LineSearch full(system, *x, dx);
+      const double trial_norm = full.Evaluate(1.0);
       ++s.num_residual_evaluations;
-      const bool ok = system.EvaluateResidual(x_trial, &f_trial) && f_trial.allFinite();
-      const double trial_norm = ok ? f_trial.norm() : kInf;
       record.alpha = 1.0;
       record.line_search_evaluations = 1;
-      if (trial_norm <= (1.0 - 1e-4) * norm_ref) {
-        watchdog_taken = 0;
-        stepped = true;
-      } else if (watchdog_taken < options_.watchdog_steps &&
-                 trial_norm <= options_.watchdog_max_increase * norm_ref) {
-        ++watchdog_taken;
-        ++s.num_nonmonotone_steps;
-        record.nonmonotone = true;
+      const bool decrease = trial_norm <= (1.0 - 1e-4) * norm_ref;
+      if (decrease || (watchdog_taken < options_.watchdog_steps &&
+                       trial_norm <= options_.watchdog_max_increase * norm_ref)) {
+        watchdog_taken = decrease ? 0 : watchdog_taken + 1;
+        if (!decrease) ++s.num_nonmonotone_steps;
+        record.nonmonotone = !decrease;
+        *x += dx;
+        f = full.best_f();
         stepped = true;
       } else if (watchdog_taken > 0) {
         // The excursion did not pay: back to the reference point, globalised from there.
-        x_trial = x_ref;
-        f_trial = f_ref;
+        *x = x_ref;
+        f = f_ref;
         watchdog_taken = 0;
         watchdog_skip = true;
         ++s.num_watchdog_restores;
@@ -524,10 +522,6 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
       }
       s.time_line_search += WallTimeSeconds() - t;
       t = WallTimeSeconds();  // a globalised step after this trial counts its own time
-      if (stepped) {
-        *x = std::move(x_trial);
-        f = std::move(f_trial);
-      }
     }
     if (stepped) {
       // taken by the watchdog

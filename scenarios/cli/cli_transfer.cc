@@ -49,13 +49,13 @@ void PrintStepHeader() {
 }
 
 void PrintStep(const TransferStepRecord& s) {
-  const bool trim = s.stage == "trim" || s.stage == "lengthen";
+  const bool moved = !s.solved();  // a trim or a lengthening: no solve
   std::ostringstream os;
   os.precision(6);
   os << "  " << std::left << std::setw(9) << s.stage << std::right << std::setw(4) << s.step
      << std::setw(13) << s.target << "  " << std::left << std::setw(8) << TargetUnit(s.stage)
-     << std::setw(22) << (trim ? "(start moved)" : s.termination) << std::right << std::setw(10);
-  if (trim)
+     << std::setw(22) << (moved ? "(start moved)" : s.termination) << std::right << std::setw(10);
+  if (moved)
     os << "-" << std::setw(11) << "-";
   else
     os << s.iterations << std::setw(11) << std::setprecision(3) << s.max_constraint;

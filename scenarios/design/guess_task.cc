@@ -106,7 +106,7 @@ GuessTaskResult RunGuessTask(const OrbitTable& target, const Mission& mission, i
     for (const auto& s : steps) {
       const std::string stage = as ? as : s.stage;
       iterations[stage] += s.iterations;
-      if (!s.converged && s.stage != "trim" && s.stage != "lengthen") ++failed_solves[stage];
+      if (!s.converged && s.solved()) ++failed_solves[stage];
     }
   };
   count_steps(r.steps, nullptr);
@@ -124,7 +124,7 @@ GuessTaskResult RunGuessTask(const OrbitTable& target, const Mission& mission, i
     double wall = 0;
     if (shared) return wall;
     for (const auto& s : steps) {
-      if (s.stage == "trim" || s.stage == "lengthen") continue;
+      if (!s.solved()) continue;
       times["jacobian"] += s.jacobian_s;
       times["factorization"] += s.factorization_s;
       times["linear_solve"] += s.solve_s;

@@ -154,6 +154,9 @@ struct TransferStepRecord {
   // values, symbolic analysis and numeric factorization; triangular solves and the step
   // check; line search or trust-region trials.
   double jacobian_s = 0, factorization_s = 0, solve_s = 0, line_search_s = 0;
+  // False for a record of a move of the start without a solve: a trim to GEO or a
+  // lengthening past a fold (D104), whose target is the shift [days].
+  bool solved() const { return stage != "trim" && stage != "lengthen"; }
 };
 
 // Where a design's wall time went [s], besides its solves (TransferStepRecord): the initial

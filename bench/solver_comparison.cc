@@ -92,6 +92,10 @@ const std::vector<std::string> kKnownSolvers = {"gn-umfpack",
                                                 "gn-envelope-dogleg",
                                                 "gn-envelope-watchdog",
                                                 "gn-envelope-dogleg-watchdog",
+                                                "gn-envelope-chord",
+                                                "gn-envelope-dogleg-chord",
+                                                "gn-envelope-watchdog-chord",
+                                                "gn-envelope-dogleg-watchdog-chord",
                                                 "gn-spqr-apply-q",
                                                 "ceres-sparse-normal-cholesky",
                                                 "ceres-sparse-normal-cholesky-row-scaled",
@@ -252,6 +256,9 @@ Options ParseOptions(int argc, char** argv) {
                    "  solvers: gn-umfpack, gn-cholmod, gn-spqr, gn-envelope, gn-spqr-full-step, "
                    "gn-spqr-armijo, "
                    "gn-spqr-dogleg, gn-envelope-dogleg, gn-spqr-apply-q, "
+                   "gn-envelope-watchdog, gn-envelope-dogleg-watchdog, gn-envelope-chord, "
+                   "gn-envelope-dogleg-chord, gn-envelope-watchdog-chord, "
+                   "gn-envelope-dogleg-watchdog-chord, "
                    "ceres-sparse-normal-cholesky, ceres-lm-identity, ceres-dogleg-identity, "
                    "ceres-dense-qr, ipopt, ipopt-lbfgs, "
                    "ipopt-zero-hessian, all (default)\n";
@@ -328,8 +335,11 @@ bool ApplyQ(const std::string& s) { return s.find("-apply-q") != std::string::np
 // The watchdog (GaussNewtonOptions::watchdog_steps) on top of the globalisation: full steps
 // that may raise ||F||_2 for a few iterations (D103).
 bool Watchdog(const std::string& s) { return s.find("-watchdog") != std::string::npos; }
+// Chord steps (GaussNewtonOptions::reuse_factorization_ratio = 0.1): in the quadratic phase
+// the next step reuses the last factorization (D105).
+bool Chord(const std::string& s) { return s.find("-chord") != std::string::npos; }
 bool Variant(const std::string& s) {
-  return FullStep(s) || Armijo(s) || Dogleg(s) || ApplyQ(s) || Watchdog(s);
+  return FullStep(s) || Armijo(s) || Dogleg(s) || ApplyQ(s) || Watchdog(s) || Chord(s);
 }
 
 // F scaled row by row with the fixed weights 1 / ||row of J(X0)||_2: the same zero set, but the
@@ -396,6 +406,7 @@ Outcome RunOnce(const std::string& solver, const Transcription& tr, const Eigen:
       g.watchdog_steps = 3;
       g.watchdog_max_increase = 100.0;
     }
+    if (Chord(solver)) g.reuse_factorization_ratio = 0.1;
     GaussNewtonSolver gn(g);
     out.x = x0;
     const GaussNewtonSummary s = gn.Solve(tr, &out.x);
@@ -716,10 +727,12 @@ std::string Markdown(const Json& doc) {
        << (n_ipopt > 0 ? Fmt("%.2fx", std::exp(log_ipopt / n_ipopt)) : std::string("-")) << " ("
        << n_ipopt << " problems).\n";
   }
-  // sailtraj's dogleg option (solver.globalization = "dogleg") and the watchdog variants
-  // against the same peers.
+  // sailtraj's dogleg option (solver.globalization = "dogleg"), the watchdog and the chord
+  // variants against the same peers.
   for (const std::string alt :
-       {"gn-envelope-dogleg", "gn-envelope-watchdog", "gn-envelope-dogleg-watchdog"}) {
+       {"gn-envelope-dogleg", "gn-envelope-watchdog", "gn-envelope-dogleg-watchdog",
+        "gn-envelope-chord", "gn-envelope-dogleg-chord", "gn-envelope-watchdog-chord",
+        "gn-envelope-dogleg-watchdog-chord"}) {
     bool have_alt = false;
     for (const Json& r : doc["runs"]) have_alt |= r["solver"] == alt;
     if (!have_alt) continue;

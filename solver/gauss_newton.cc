@@ -240,6 +240,8 @@ bool GaussNewtonOptions::Validate(std::string* message) const {
       OutOfRange("watchdog_max_increase", watchdog_max_increase,
                  !(watchdog_max_increase >= 1.0 && std::isfinite(watchdog_max_increase)),
                  message) ||
+      OutOfRange("reuse_factorization_ratio", reuse_factorization_ratio,
+                 !(reuse_factorization_ratio >= 0.0 && reuse_factorization_ratio < 1.0), message) ||
       OutOfRange("progress_min_reduction", progress_min_reduction,
                  !(progress_min_reduction > 1.0 && std::isfinite(progress_min_reduction)),
                  message) ||
@@ -293,8 +295,10 @@ std::string GaussNewtonSummary::FullReport() const {
   text << "  evaluations: " << num_residual_evaluations << " residual, " << num_jacobian_evaluations
        << " Jacobian; small steps " << num_small_steps << " (*); watchdog: non-monotone steps "
        << num_nonmonotone_steps << " (w), returns " << num_watchdog_restores
-       << " (r); symbolic analyses " << num_symbolic_analyses << ", numeric factorizations "
-       << num_numeric_factorizations << " (" << num_linear_fallbacks << " by SPQR instead)\n";
+       << " (r), restarts from the initial X " << num_watchdog_restarts << " (s); chord steps "
+       << num_chord_steps << " (c), " << num_chord_rejections << " refused; symbolic analyses "
+       << num_symbolic_analyses << ", numeric factorizations " << num_numeric_factorizations << " ("
+       << num_linear_fallbacks << " by SPQR instead)\n";
   if (jacobian_checked) text << "  Jacobian check: " << jacobian_check.message << "\n";
   text << "  iter      max|F|        ||F||        ||DX||    alpha  ls  "
           "lin.res\n";
@@ -305,6 +309,8 @@ std::string GaussNewtonSummary::FullReport() const {
                   r.small_step         ? "*"
                   : r.nonmonotone      ? "w"
                   : r.watchdog_restore ? "r"
+                  : r.watchdog_restart ? "s"
+                  : r.chord            ? "c"
                                        : " ",
                   r.line_search_evaluations, r.linear_relative_residual);
     text << line;
@@ -363,6 +369,9 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
   s.num_small_steps = 0;
   s.num_nonmonotone_steps = 0;
   s.num_watchdog_restores = 0;
+  s.num_watchdog_restarts = 0;
+  s.num_chord_steps = 0;
+  s.num_chord_rejections = 0;
   s.time_jacobian = 0.0;
   s.time_line_search = 0.0;
   s.time_jacobian_check = 0.0;
@@ -390,6 +399,16 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
   // After a return to the reference point the steps are globalised until one of them takes
   // the full step DX (the region where Gauss-Newton's own step decreases ||F||_2).
   bool watchdog_skip = false;
+  // When the globalised step from the reference cannot take even alpha_min of DX, the
+  // excursions led into a region the monotone method would not have entered: the solve starts
+  // again from the initial X, monotone (the watchdog off) for the rest of it.
+  const bool watchdog_on = options_.watchdog_steps > 0 && options_.use_line_search;
+  bool watchdog_abandoned = false;
+  Eigen::VectorXd x_start, f_start;
+  if (watchdog_on) {
+    x_start = *x;
+    f_start = f;
+  }
   auto done = [&](GaussNewtonTermination termination, const std::string& text) {
     // An unconverged solve returns the better of X and the watchdog's reference point.
     if (termination != GaussNewtonTermination::kConverged && watchdog_taken > 0 &&
@@ -421,6 +440,48 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
   double norm = f.norm();
   double best_norm = norm;
   int since_best = 0;
+  int monotone_from = 0;     // the progress rule looks back no further (a watchdog restart)
+  bool chord_ready = false;  // the next step may reuse the factorization (a chord step)
+  // The watchdog gives up: X back to the initial X, monotone from here on, the stall rules
+  // counting from here.
+  auto restart_from_start = [&](IterationRecord* record) {
+    *x = x_start;
+    f = f_start;
+    watchdog_abandoned = true;
+    watchdog_skip = false;
+    watchdog_taken = 0;
+    ++s.num_watchdog_restarts;
+    record->alpha = 0.0;
+    record->small_step = false;
+    record->watchdog_restart = true;
+    radius = options_.initial_trust_radius;  // the dogleg's, as at the start
+    chord_ready = false;                     // the factorization is of another point
+    best_norm = f.norm();
+    since_best = 0;
+    monotone_from = record->iteration + 1;
+  };
+  // Only after full steps that raised ||F||_2: a monotone solve has nothing to give up.
+  auto may_restart = [&]() {
+    return watchdog_on && !watchdog_abandoned && s.num_nonmonotone_steps > 0;
+  };
+  // A step's record: the values at X_k, then the step (finish_record adds its outcome).
+  auto new_record = [&](int k, double max_abs, double step_norm, double linear_residual) {
+    IterationRecord record;
+    record.iteration = k;
+    record.max_abs_residual = max_abs;
+    record.residual_norm = norm;
+    record.step_norm = step_norm;
+    record.linear_relative_residual = linear_residual;
+    return record;
+  };
+  auto finish_record = [&](IterationRecord* record, int k) {
+    record->new_residual_norm = norm;
+    record->new_max_abs_residual = MaxAbs(f);
+    record->cumulative_time = WallTimeSeconds() - start;
+    s.iterations.push_back(*record);
+    s.num_iterations = k + 1;
+    if (options_.progress_callback) options_.progress_callback(*record);
+  };
   for (int k = 0;; ++k) {
     const double max_abs = MaxAbs(f);
     if (max_abs <= options_.constraint_tolerance) {
@@ -430,6 +491,19 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
     }
     if (options_.should_abort && options_.should_abort())
       return done(GaussNewtonTermination::kAborted, "stopped by the caller (should_abort)");
+    const int window = options_.progress_window;
+    const bool stalled =
+        (options_.stall_iterations > 0 && since_best >= options_.stall_iterations) ||
+        (window > 0 && k - window >= monotone_from &&
+         !(norm * options_.progress_min_reduction <= s.iterations[k - window].residual_norm));
+    if (stalled && may_restart()) {
+      // The watchdog's excursions ended in a stall: it gives up (no step from X_k).
+      IterationRecord record = new_record(k, max_abs, 0.0, 0.0);
+      restart_from_start(&record);
+      norm = f.norm();
+      finish_record(&record, k);
+      continue;
+    }
     if (options_.stall_iterations > 0 && since_best >= options_.stall_iterations) {
       return done(GaussNewtonTermination::kStalled,
                   "||F||_2 has not fallen below (1 - " +
@@ -437,8 +511,7 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
                       Format("%.3e", best_norm) + " for " +
                       std::to_string(options_.stall_iterations) + " iterations");
     }
-    const int window = options_.progress_window;
-    if (window > 0 && k >= window &&
+    if (window > 0 && k - window >= monotone_from &&
         !(norm * options_.progress_min_reduction <= s.iterations[k - window].residual_norm)) {
       return done(GaussNewtonTermination::kStalled,
                   "||F||_2 fell by less than a factor " +
@@ -452,8 +525,48 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
                   "max_iterations " + std::to_string(options_.max_iterations) +
                       " reached with max|F| " + Format("%.3e", max_abs));
     }
-    // Jacobian and the minimum-norm step of Eq. 54.
+    // A chord step: the last full step contracted ||F||_2 by reuse_factorization_ratio or
+    // more, so J of that step, still factorized, gives the step from here too (no Jacobian, no
+    // factorization). Taken when it contracts ||F||_2 by that ratio again; otherwise the
+    // Jacobian is evaluated at X_k as usual and the trial is lost (one residual, one solve).
     double t = WallTimeSeconds();
+    if (chord_ready) {
+      chord_ready = false;
+      if (linear_solver_->Solve(f, &dx, &message) == LinearSolverStatus::kSuccess) {
+        t = WallTimeSeconds();
+        // ||J_old DX + F|| / ||F||: how well the old factorization solved its own system.
+        const double linear_residual = (jacobian * dx + f).norm() / norm;
+        time_step_check += WallTimeSeconds() - t;
+        t = WallTimeSeconds();
+        LineSearch full(system, *x, dx);
+        const double trial_norm = full.Evaluate(1.0);
+        ++s.num_residual_evaluations;
+        s.time_line_search += WallTimeSeconds() - t;
+        if (linear_residual <= options_.max_linear_relative_residual &&
+            trial_norm <= options_.reuse_factorization_ratio * norm) {
+          IterationRecord record = new_record(k, max_abs, dx.norm(), linear_residual);
+          record.alpha = 1.0;
+          record.line_search_evaluations = 1;
+          record.chord = true;
+          ++s.num_chord_steps;
+          *x += dx;
+          f = full.best_f();
+          norm = f.norm();
+          if (norm < (1.0 - options_.stall_min_relative_decrease) * best_norm) {
+            best_norm = norm;
+            since_best = 0;
+          } else {
+            ++since_best;
+          }
+          chord_ready = true;
+          finish_record(&record, k);
+          continue;
+        }
+      }
+      ++s.num_chord_rejections;
+      t = WallTimeSeconds();
+    }
+    // Jacobian and the minimum-norm step of Eq. 54.
     ++s.num_jacobian_evaluations;
     const bool jacobian_ok =
         system.EvaluateJacobian(*x, &f_jacobian, &jacobian) &&
@@ -481,15 +594,11 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
                       " (J J^T too ill-conditioned)");
     }
 
-    IterationRecord record;
-    record.iteration = k;
-    record.max_abs_residual = max_abs;
-    record.residual_norm = norm;
-    record.step_norm = dx.norm();
-    record.linear_relative_residual = linear_residual;
+    IterationRecord record = new_record(k, max_abs, dx.norm(), linear_residual);
     t = WallTimeSeconds();
     bool stepped = false;  // by the watchdog: its full step, or back to its reference
-    if (options_.watchdog_steps > 0 && options_.use_line_search && !watchdog_skip) {
+    bool restart = false;  // the watchdog gives up: back to the initial X
+    if (watchdog_on && !watchdog_skip && !watchdog_abandoned) {
       if (watchdog_taken == 0) {
         x_ref = *x;
         f_ref = f;
@@ -529,7 +638,8 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
       const DoglegResult d = DoglegStep(system, jacobian, *x, f, dx, jdx, options_, &radius);
       s.time_line_search += WallTimeSeconds() - t;
       s.num_residual_evaluations += d.evaluations;
-      if (!(d.norm2 < norm * norm)) {
+      const bool decreased = d.norm2 < norm * norm;
+      if (!decreased && !may_restart()) {
         return done(std::isfinite(d.norm2) ? GaussNewtonTermination::kStalled
                                            : GaussNewtonTermination::kNonFinite,
                     "iteration " + std::to_string(k) + ": no dogleg trial of " +
@@ -540,8 +650,13 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
       record.trust_radius = radius;
       record.line_search_evaluations = d.evaluations;
       if (record.alpha >= 1.0 - 1e-12) watchdog_skip = false;
-      *x += d.step;
-      f = d.f;
+      if (!decreased ||
+          (watchdog_skip && !watchdog_abandoned && record.alpha < options_.alpha_min)) {
+        restart = true;
+      } else {
+        *x += d.step;
+        f = d.f;
+      }
     } else {
       // Line search (Eq. 55).
       LineSearch search(system, *x, dx);
@@ -602,23 +717,26 @@ GaussNewtonSummary GaussNewtonSolver::Solve(const NonlinearSystem& system, Eigen
       record.small_step = small_step;
       record.line_search_evaluations = search.evaluations();
       if (record.alpha == options_.alpha_max) watchdog_skip = false;
-      *x += record.alpha * dx;
-      f = search.best_f();
+      if (watchdog_skip && !watchdog_abandoned && small_step) {
+        restart = true;
+        --s.num_small_steps;  // not taken
+      } else {
+        *x += record.alpha * dx;
+        f = search.best_f();
+      }
     }
+    if (restart) restart_from_start(&record);
     norm = f.norm();
-    record.new_residual_norm = norm;
-    record.new_max_abs_residual = MaxAbs(f);
-    record.cumulative_time = WallTimeSeconds() - start;
-    s.iterations.push_back(record);
-    s.num_iterations = k + 1;
-    if (options_.progress_callback) options_.progress_callback(record);
-
-    if (norm < (1.0 - options_.stall_min_relative_decrease) * best_norm) {
+    chord_ready = options_.reuse_factorization_ratio > 0.0 && !restart && watchdog_taken == 0 &&
+                  record.alpha >= 1.0 - 1e-12 &&
+                  norm <= options_.reuse_factorization_ratio * record.residual_norm;
+    if (!restart && norm < (1.0 - options_.stall_min_relative_decrease) * best_norm) {
       best_norm = norm;
       since_best = 0;
-    } else {
+    } else if (!restart) {
       ++since_best;
     }
+    finish_record(&record, k);
   }
 }
 

@@ -49,9 +49,14 @@ struct IterationRecord {
   double cumulative_time = 0.0;           // wall time since Solve started [s]
   // Watchdog (GaussNewtonOptions::watchdog_steps): the full step was taken although it raised
   // ||F||_2 above the watchdog's reference value; or X went back to that reference point (no
-  // step from X_k: X_{k+1} is the reference).
+  // step from X_k: X_{k+1} is the reference); or the watchdog gave up and X went back to the
+  // initial X (X_{k+1} = X_0, the rest of the solve monotone).
   bool nonmonotone = false;
   bool watchdog_restore = false;
+  bool watchdog_restart = false;
+  // A chord step (GaussNewtonOptions::reuse_factorization_ratio): DX from the Jacobian and
+  // factorization of an earlier step; no Jacobian was evaluated for it.
+  bool chord = false;
 };
 
 // How a step is shortened when the full minimum-norm step does not decrease ||F||.
@@ -113,10 +118,20 @@ struct GaussNewtonOptions {
   // point (the last point reached by a decrease); it is also taken when it raises ||F||_2,
   // at most watchdog_steps times in a row and to at most watchdog_max_increase x the
   // reference value. When those steps end above the reference, X goes back to it and the step
-  // from there is globalised (line search or dogleg). A solve that ends unconverged returns
-  // the better of X and the reference. 0 disables it: every step is globalised.
+  // from there is globalised (line search or dogleg). When that globalised step cannot take
+  // alpha_min of DX (the line search's small step; a dogleg step shorter than alpha_min
+  // ||DX||), the excursions led where the monotone method would not have gone: X goes back
+  // to the initial X and the rest of the solve is monotone, once. A solve that ends
+  // unconverged returns the better of X and the reference. 0 disables it: every step is
+  // globalised.
   int watchdog_steps = 0;
   double watchdog_max_increase = 100.0;
+  // Chord (simplified Newton) steps: after a full step that brought ||F||_2 to at most this
+  // ratio times its value before (the quadratic phase), the next step reuses that step's
+  // Jacobian and factorization, DX = -J_old^T (J_old J_old^T)^{-1} F(X_k), and is taken when
+  // it contracts ||F||_2 by the same ratio; otherwise the step is a normal one (the trial cost
+  // one residual and one solve). 0 disables them. In (0, 1).
+  double reuse_factorization_ratio = 0.0;
   // kSingular when the computed step leaves ||J DX + F||_2 > max_linear_relative_residual *
   // ||F||_2 (the factorization was too ill-conditioned to give a usable step).
   double max_linear_relative_residual = 1e-2;
@@ -151,6 +166,9 @@ struct GaussNewtonSummary {
   int num_small_steps = -1;        // steps with alpha = small_step_factor
   int num_nonmonotone_steps = -1;  // full steps the watchdog took although ||F||_2 rose
   int num_watchdog_restores = -1;  // returns to the watchdog's reference point
+  int num_watchdog_restarts = -1;  // returns to the initial X, the watchdog given up (0 or 1)
+  int num_chord_steps = -1;        // steps that reused an earlier factorization
+  int num_chord_rejections = -1;   // chord trials refused (a normal step followed)
   int num_symbolic_analyses = -1;  // by this Solve (0 when a cached analysis was reused)
   int num_numeric_factorizations = -1;
   int num_linear_fallbacks = -1;  // kEnvelope: factorizations SPQR took over (D91)

@@ -95,6 +95,15 @@ bool LinearSolverOptions::Validate(std::string* message) const {
     }
     return false;
   }
+  if (!(refinement_tolerance >= 0.0 && refinement_tolerance < 1.0)) {
+    if (message != nullptr) {
+      std::ostringstream text;
+      text << "LinearSolverOptions::refinement_tolerance must be in [0, 1), got "
+           << refinement_tolerance;
+      *message = text.str();
+    }
+    return false;
+  }
   return true;
 }
 

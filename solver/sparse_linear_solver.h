@@ -56,6 +56,12 @@ struct LinearSolverOptions {
   // The default since D68: 0.73x the time of applying Q on the benchmark problems, the same
   // iterations on 15 of 16; false applies Q (the step of sailtraj before D68).
   bool spqr_semi_normal = true;
+  // The envelope's and SPQR's semi-normal steps: the refinement step is skipped when the first
+  // step already leaves ||J DX + F||_2 <= refinement_tolerance ||F||_2 (rows equilibrated).
+  // Each refinement costs two triangular solves and two products with J; a Newton step needs
+  // no more than 1e-8 (D105: 23% of the linear-solve time of the study, the same iterations
+  // on the benchmark problems). 0: always refine (the step before D105).
+  double refinement_tolerance = 1e-8;
   // Returns false and names the field and value in *message when a field is out of range.
   bool Validate(std::string* message) const;
 };

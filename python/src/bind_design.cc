@@ -142,6 +142,8 @@ TransferOptions TransferOptionsFrom(Kwargs& k, const Mission* mission) {
   k.Set("progress_min_reduction", &o.solver.progress_min_reduction);
   k.Set("watchdog_steps", &o.solver.watchdog_steps);
   k.Set("watchdog_max_increase", &o.solver.watchdog_max_increase);
+  k.Set("reuse_factorization_ratio", &o.solver.reuse_factorization_ratio);
+  k.Set("refinement_tolerance", &o.solver.linear_solver_options.refinement_tolerance);
   k.Set("fast_step_iterations", &o.fast_step_iterations);
   k.Set("slow_step_iterations", &o.slow_step_iterations);
   k.Set("secant_predictor", &o.secant_predictor);
@@ -519,7 +521,10 @@ void BindDesign(py::module_& m) {
         "progress_window (20) and progress_min_reduction (5: a solve whose ||F|| falls less\n"
         "than that in that many iterations stalls; 0 = off), watchdog_steps (0 = off) and\n"
         "watchdog_max_increase (100): full steps that may raise ||F|| that many times in a row\n"
-        "(GaussNewtonOptions; D103), linear_solver =\n"
+        "(GaussNewtonOptions; D103), reuse_factorization_ratio (chord steps after a full step\n"
+        "that contracted ||F|| by that ratio; 0 = off) and refinement_tolerance (the step's\n"
+        "refinement skipped when its first solve leaves ||J DX + F|| below that x ||F||; D105),\n"
+        "linear_solver =\n"
         "'envelope' (default), 'spqr', 'cholmod', 'umfpack' or 'dense', spqr_step =\n"
         "'semi-normal' (default) or 'apply-q', fast/slow_step_iterations,\n"
         "fold_lengthen_days (0 = off, the default; 0.5 in data/lengthen-mission.json) and\n"

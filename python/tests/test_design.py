@@ -177,6 +177,8 @@ def test_the_gil_is_released_during_a_design(sso):
     (dict(guess=52, fold_lengthen_days=-1.0), "fold_lengthen_days"),
     (dict(guess=52, max_fold_lengthenings=-2), "max_fold_lengthenings"),
     (dict(guess=52, watchdog_max_increase=0.5), "watchdog_max_increase"),
+    (dict(guess=52, reuse_factorization_ratio=1.0), "reuse_factorization_ratio"),
+    (dict(guess=52, refinement_tolerance=-1e-8), "refinement_tolerance"),
     (dict(guess=52, fast_step_iterations=9, slow_step_iterations=4), "slow_step_iterations"),
 ])
 def test_bad_design_input_raises_value_error_naming_it(sso, kwargs, text):

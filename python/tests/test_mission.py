@@ -21,8 +21,12 @@ def test_the_shipped_paper_mission_differs_only_in_the_method(source_dir):
     assert paper["continuation"]["secant_predictor"] is False
     assert paper["solver"]["globalization"] == "line-search"
     assert paper["solver"]["progress_window"] == 0
+    assert paper["solver"]["reuse_factorization_ratio"] == 0
+    assert paper["solver"]["refinement_tolerance"] == 0
+    assert default["solver"]["reuse_factorization_ratio"] == 0.1
     for section, key in (("continuation", "secant_predictor"), ("solver", "globalization"),
-                         ("solver", "progress_window")):
+                         ("solver", "progress_window"), ("solver", "reuse_factorization_ratio"),
+                         ("solver", "refinement_tolerance")):
         del paper[section][key], default[section][key]
     assert paper == default
 

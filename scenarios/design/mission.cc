@@ -257,6 +257,9 @@ Mission MissionFromJson(const std::string& text, const std::string& source,
     f->Number("progress_min_reduction", &t.solver.progress_min_reduction, 1.000001, 1e12);
     f->Integer("watchdog_steps", &t.solver.watchdog_steps, 0, 100);
     f->Number("watchdog_max_increase", &t.solver.watchdog_max_increase, 1.0, 1e12);
+    f->Number("reuse_factorization_ratio", &t.solver.reuse_factorization_ratio, 0.0, 0.99);
+    f->Number("refinement_tolerance", &t.solver.linear_solver_options.refinement_tolerance, 0.0,
+              0.99);
     std::string ls = ToString(t.solver.linear_solver_type);
     f->Choice("linear_solver", &ls, {"spqr", "envelope", "cholmod", "umfpack", "dense"});
     FromString(ls, &t.solver.linear_solver_type);
@@ -344,6 +347,8 @@ std::string MissionToJson(const Mission& m) {
       {"progress_min_reduction", t.solver.progress_min_reduction},
       {"watchdog_steps", t.solver.watchdog_steps},
       {"watchdog_max_increase", t.solver.watchdog_max_increase},
+      {"reuse_factorization_ratio", t.solver.reuse_factorization_ratio},
+      {"refinement_tolerance", t.solver.linear_solver_options.refinement_tolerance},
       {"linear_solver", ToString(t.solver.linear_solver_type)},
       {"globalization", ToString(t.solver.globalization)},
       {"spqr_step", t.solver.linear_solver_options.spqr_semi_normal ? "semi-normal" : "apply-q"}};

@@ -112,12 +112,14 @@ struct TransferOptions {
   std::string Validate() const;
   // Gauss-Newton defaults for the transfer (D100): the dogleg trust region on the
   // minimum-norm step, at most 100 iterations, and a solve that creeps (||F||_2 down by less
-  // than 5x in 20 iterations) ends as stalled, so that its step is retried or halved early.
+  // than 5x in 20 iterations) ends as stalled, so that its step is retried or halved early;
+  // chord steps after a full step that contracted ||F||_2 10x (D105).
   static GaussNewtonOptions DefaultSolverOptions() {
     GaussNewtonOptions g = PaperSolverOptions();
     g.globalization = Globalization::kDogleg;
     g.progress_window = 20;
     g.progress_min_reduction = 5.0;
+    g.reuse_factorization_ratio = 0.1;
     return g;
   }
   // `solver` for a solve whose failure is not retried with a shorter step (the altitude

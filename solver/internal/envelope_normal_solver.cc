@@ -216,6 +216,7 @@ LinearSolverStatus EnvelopeNormalSolver::DoSolve(const Eigen::VectorXd& f, Eigen
   SolveInPlace(&y);
   ApplyMinusTranspose(y, dx);
   y = f + jacobian_ * *dx;
+  if (y.norm() <= options_.refinement_tolerance * f.norm()) return LinearSolverStatus::kSuccess;
   SolveInPlace(&y);
   Eigen::VectorXd correction;
   ApplyMinusTranspose(y, &correction);

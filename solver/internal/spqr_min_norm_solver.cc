@@ -107,6 +107,7 @@ LinearSolverStatus SpqrMinNormSolver::DoSolve(const Eigen::VectorXd& f, Eigen::V
     if (status != LinearSolverStatus::kSuccess) return status;
     ApplyMinusTranspose(y, dx);
     const Eigen::VectorXd r = f + jacobian_ * *dx;
+    if (r.norm() <= options_.refinement_tolerance * f.norm()) return LinearSolverStatus::kSuccess;
     status = SolveThroughR(r, false, &y, message);
     if (status != LinearSolverStatus::kSuccess) return status;
     ApplyMinusTranspose(y, &correction);

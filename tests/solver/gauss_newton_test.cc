@@ -333,6 +333,99 @@ TEST(GaussNewtonTest, WatchdogReturnsToItsReferenceWhenTheExcursionFails) {
   EXPECT_EQ(t.final_residual_norm, std::atan(10.0));
 }
 
+// F = x^3 - 2x + 2 from x = -0.75 (root -1.76929...; a local minimum of |F| at
+// x = sqrt(2/3) with F = 0.911). The monotone line search converges. With the watchdog the
+// first full step is refused (x -> 9.1, |F| up 200x), the next three raise |F|, X returns to
+// the reference, and the line search from there finds no decrease in [0.1, 1]: the watchdog
+// gives up and the solve starts again from x = -0.75, monotone. (Worked through by hand and
+// in a script replaying the rules before this test was written.)
+TEST(GaussNewtonTest, WatchdogGivesUpAndRestartsMonotoneFromTheInitialPoint) {
+  const FunctionSystem system(
+      DensePattern(1, 1),
+      [](const Eigen::VectorXd& x, Eigen::VectorXd* f) {
+        (*f)[0] = x[0] * x[0] * x[0] - 2.0 * x[0] + 2.0;
+        return true;
+      },
+      [](const Eigen::VectorXd& x, Eigen::MatrixXd* j) { (*j)(0, 0) = 3.0 * x[0] * x[0] - 2.0; });
+  const double root = -1.7692923542386314;
+  GaussNewtonOptions options;
+  Eigen::VectorXd monotone_x(1);
+  monotone_x << -0.75;
+  const GaussNewtonSummary m = Solve(system, options, &monotone_x);
+  ASSERT_TRUE(m.converged()) << m.FullReport();
+  EXPECT_NEAR(monotone_x[0], root, 1e-10);
+
+  options.watchdog_steps = 3;
+  Eigen::VectorXd x(1);
+  x << -0.75;
+  const GaussNewtonSummary s = Solve(system, options, &x);
+  ASSERT_TRUE(s.converged()) << s.FullReport();
+  EXPECT_NEAR(x[0], root, 1e-10);
+  EXPECT_EQ(s.num_watchdog_restores, 1) << s.FullReport();
+  EXPECT_EQ(s.num_watchdog_restarts, 1) << s.FullReport();
+  EXPECT_EQ(s.num_nonmonotone_steps, 3) << s.FullReport();
+  int restart = -1;
+  for (const IterationRecord& r : s.iterations)
+    if (r.watchdog_restart) restart = r.iteration;
+  ASSERT_GE(restart, 1) << s.FullReport();
+  EXPECT_TRUE(s.iterations[restart - 1].watchdog_restore) << s.FullReport();
+  EXPECT_EQ(s.iterations[restart].new_residual_norm, s.initial_residual_norm);
+  // Monotone after the restart: no watchdog step (the paper's small step, alpha 0.02, is
+  // taken even where it does not decrease ||F||, as in the monotone solve).
+  for (size_t k = restart + 1; k < s.iterations.size(); ++k) {
+    EXPECT_FALSE(s.iterations[k].nonmonotone) << s.FullReport();
+    EXPECT_FALSE(s.iterations[k].watchdog_restore) << s.FullReport();
+  }
+  // The restarted part is the monotone solve again, step for step.
+  ASSERT_EQ(s.iterations.size() - restart - 1, m.iterations.size()) << s.FullReport();
+  for (size_t k = 0; k < m.iterations.size(); ++k)
+    EXPECT_EQ(s.iterations[restart + 1 + k].alpha, m.iterations[k].alpha);
+}
+
+// F = x^2 - 4 from x = 3 with reuse_factorization_ratio 0.31. The Newton step contracts |F| by
+// 0.139, so the next step reuses J = 6: |F| 0.694 -> 0.206 (0.297, taken); the one after would
+// contract by 0.322 only, so it is refused and J is evaluated at x = 2.0509; that Newton step
+// contracts by 0.0123, and five chord steps with J = 4.10 (0.0248 each) reach 1e-10.
+TEST(GaussNewtonTest, ChordStepsReuseTheFactorizationWhileTheyContract) {
+  const FunctionSystem system(
+      DensePattern(1, 1),
+      [](const Eigen::VectorXd& x, Eigen::VectorXd* f) {
+        (*f)[0] = x[0] * x[0] - 4.0;
+        return true;
+      },
+      [](const Eigen::VectorXd& x, Eigen::MatrixXd* j) { (*j)(0, 0) = 2.0 * x[0]; });
+  GaussNewtonOptions options;
+  options.reuse_factorization_ratio = 0.31;
+  Eigen::VectorXd x(1);
+  x << 3.0;
+  const GaussNewtonSummary s = Solve(system, options, &x);
+  ASSERT_TRUE(s.converged()) << s.FullReport();
+  EXPECT_NEAR(x[0], 2.0, 1e-10);
+  EXPECT_EQ(s.num_iterations, 8) << s.FullReport();
+  EXPECT_EQ(s.num_jacobian_evaluations, 2) << s.FullReport();
+  EXPECT_EQ(s.num_numeric_factorizations, 2) << s.FullReport();
+  EXPECT_EQ(s.num_chord_steps, 6) << s.FullReport();
+  EXPECT_EQ(s.num_chord_rejections, 1) << s.FullReport();
+  ASSERT_EQ(s.iterations.size(), 8u);
+  EXPECT_FALSE(s.iterations[0].chord);
+  EXPECT_TRUE(s.iterations[1].chord);
+  EXPECT_NEAR(s.iterations[1].new_residual_norm / s.iterations[1].residual_norm, 0.29707, 1e-5);
+  EXPECT_FALSE(s.iterations[2].chord);  // after the refused trial
+  for (int k = 3; k < 8; ++k) {
+    EXPECT_TRUE(s.iterations[k].chord) << s.FullReport();
+    EXPECT_NEAR(s.iterations[k].new_residual_norm / s.iterations[k].residual_norm, 0.0248, 2e-4);
+  }
+
+  // Off (the default): Newton all the way, the same root.
+  Eigen::VectorXd newton_x(1);
+  newton_x << 3.0;
+  const GaussNewtonSummary n = Solve(system, GaussNewtonOptions(), &newton_x);
+  ASSERT_TRUE(n.converged());
+  EXPECT_EQ(n.num_chord_steps, 0);
+  EXPECT_EQ(n.num_jacobian_evaluations, n.num_iterations);
+  EXPECT_NEAR(newton_x[0], 2.0, 1e-12);
+}
+
 TEST(GaussNewtonTest, NoSolutionStallsInsteadOfConverging) {
   // F = x^2 + 1 >= 1: GN walks towards x = 0 where |F| = 1 and stops improving.
   const FunctionSystem system = MakeNoRootSystem();
@@ -451,6 +544,10 @@ TEST(GaussNewtonTest, ValidateNamesFieldAndValue) {
       {"watchdog_steps", [](GaussNewtonOptions* o) { o->watchdog_steps = -1; }, "-1"},
       {"watchdog_max_increase", [](GaussNewtonOptions* o) { o->watchdog_max_increase = 0.5; },
        "0.5"},
+      {"reuse_factorization_ratio",
+       [](GaussNewtonOptions* o) { o->reuse_factorization_ratio = 1.0; }, "1"},
+      {"refinement_tolerance",
+       [](GaussNewtonOptions* o) { o->linear_solver_options.refinement_tolerance = -0.1; }, "-0.1"},
       {"max_linear_relative_residual",
        [](GaussNewtonOptions* o) { o->max_linear_relative_residual = 0.0; }, "0"},
       {"min_reciprocal_condition",

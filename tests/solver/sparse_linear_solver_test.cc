@@ -294,6 +294,47 @@ TEST(EnvelopeSolverTest, RefinedStepMatchesThePseudoInverseWithoutFallback) {
   EXPECT_EQ(solver->statistics().num_fallbacks, 0);
 }
 
+// refinement_tolerance: the first semi-normal step leaves ||J dx + f|| below 1e-8 ||f|| both on
+// the well-conditioned transcription shape and with its columns scaled over five decades
+// (cond(J) 8.5e5: the first step's error lies along J^+ r, not in the residual), so at 1e-8
+// the refinement is skipped (which shows in the last bits of dx) and the step still matches
+// the pseudo-inverse to 100 cond eps; with a tolerance below that residual the step is
+// refined, bit for bit the step with the refinement always on.
+TEST(SemiNormalRefinementTest, SkippedOnlyWhereTheFirstStepIsAccurate) {
+  for (LinearSolverType type : {LinearSolverType::kEnvelope, LinearSolverType::kSpqr}) {
+    for (int pass = 0; pass < 2; ++pass) {
+      SparseMatrixd j = MakeSyntheticTranscriptionJacobian(12, 0.57, 6);
+      if (pass == 1) {
+        for (int c = 0; c < j.cols(); ++c)
+          for (SparseMatrixd::InnerIterator it(j, c); it; ++it)
+            it.valueRef() *= std::pow(10.0, -5.0 * c / (j.cols() - 1));
+      }
+      const Eigen::VectorXd f = RandomVector(static_cast<int>(j.rows()), 9);
+      const double cond = Condition(j);
+      ASSERT_TRUE(pass == 0 ? cond < 1e3 : cond > 1e5) << cond;
+      const Eigen::VectorXd expected = PseudoInverseStep(j, f);
+      auto step = [&](double tolerance) {
+        LinearSolverOptions options;
+        options.equilibrate_rows = false;
+        options.refinement_tolerance = tolerance;
+        auto solver = CreateMinNormLinearSolver(type, options);
+        std::string message;
+        Eigen::VectorXd dx;
+        EXPECT_EQ(solver->Factorize(j, &message), LinearSolverStatus::kSuccess) << message;
+        EXPECT_EQ(solver->Solve(f, &dx, &message), LinearSolverStatus::kSuccess) << message;
+        return dx;
+      };
+      const Eigen::VectorXd always = step(0.0), skipped = step(1e-8), refined = step(1e-15);
+      const std::string what = ToString(type) + " at cond " + std::to_string(cond);
+      EXPECT_LE((j * skipped + f).norm() / f.norm(), 1e-8) << what;
+      EXPECT_LE((skipped - expected).norm() / expected.norm(), 100.0 * cond * kEps) << what;
+      EXPECT_NE((skipped - always).norm(), 0.0) << what << ": not skipped";
+      EXPECT_EQ(refined, always) << what;
+      EXPECT_LE((always - expected).norm() / expected.norm(), 100.0 * cond * kEps) << what;
+    }
+  }
+}
+
 // The envelope backend's step and the dense backend's for J dx = -f.
 struct EnvelopeAndDenseSteps {
   bool ok = false;
@@ -409,6 +450,11 @@ TEST(LinearSolverOptionsTest, ValidateNamesFieldAndValue) {
   EXPECT_FALSE(options.Validate(&message));
   EXPECT_NE(message.find("min_reciprocal_condition"), std::string::npos) << message;
   EXPECT_NE(message.find("-1"), std::string::npos) << message;
+  options.min_reciprocal_condition = 1e-15;
+  options.refinement_tolerance = 1.5;
+  EXPECT_FALSE(options.Validate(&message));
+  EXPECT_NE(message.find("refinement_tolerance"), std::string::npos) << message;
+  EXPECT_NE(message.find("1.5"), std::string::npos) << message;
 }
 
 }  // namespace

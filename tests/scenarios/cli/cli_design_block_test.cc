@@ -134,11 +134,11 @@ TEST(CliDesignBlock, ADesignThatStopsEarlyLeavesItsLastStageMarkedPartial) {
   // before a perigee just inside GEO, a dip shorter than one step of the trim's propagation:
   // before D97 the trim found no outbound crossing there and the guess failed; now it is an
   // HEO-feasible transfer (56.50 days by the paper's method in D97's study, 56.83 days by the
-  // default method of D100).
+  // default method of D100, 56.82 with D105's chord steps).
   const auto g = Sailtraj("batch --sso " + sso + " --no-rate-limit --guesses 107 --no-pair --out " +
                           (dir / "batch107").string());
   EXPECT_EQ(g.status, 0) << g.output;
-  EXPECT_TRUE(Has(g.output, "guess 107: heo stage, 56.83 days")) << g.output;
+  EXPECT_TRUE(Has(g.output, "guess 107: heo stage, 56.82 days")) << g.output;
 }
 
 // The batch's files are self-describing too: each stage's file says its stage, its own

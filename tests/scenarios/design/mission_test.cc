@@ -39,21 +39,27 @@ TEST(Mission, AnEmptyMissionIsThePapersAndSoIsTheShippedFile) {
 
 // data/paper-mission.json is the default mission solved by the paper's method (D100): the
 // natural-parameter continuation and the line search of Eq. 55 without the progress rule,
-// and nothing else different.
+// no chord steps and every linear step refined (as before D105), and nothing else different.
 TEST(Mission, ThePaperMissionFileDiffersFromTheDefaultsOnlyInTheMethod) {
   const Mission paper =
       ReadMissionFile(std::string(SAILTRAJ_SOURCE_DIR) + "/data/paper-mission.json");
   EXPECT_FALSE(paper.transfer.secant_predictor);
   EXPECT_EQ(paper.transfer.solver.globalization, Globalization::kLineSearch);
   EXPECT_EQ(paper.transfer.solver.progress_window, 0);
+  EXPECT_EQ(paper.transfer.solver.reuse_factorization_ratio, 0.0);
+  EXPECT_EQ(paper.transfer.solver.linear_solver_options.refinement_tolerance, 0.0);
   EXPECT_EQ(paper.transfer.fold_lengthen_days, 0.0);
   Mission m = MissionFromJson(kMinimal);
   EXPECT_TRUE(m.transfer.secant_predictor);
   EXPECT_EQ(m.transfer.solver.globalization, Globalization::kDogleg);
   EXPECT_EQ(m.transfer.solver.progress_window, 20);
+  EXPECT_EQ(m.transfer.solver.reuse_factorization_ratio, 0.1);
+  EXPECT_EQ(m.transfer.solver.linear_solver_options.refinement_tolerance, 1e-8);
   m.transfer.secant_predictor = false;
   m.transfer.solver.globalization = Globalization::kLineSearch;
   m.transfer.solver.progress_window = 0;
+  m.transfer.solver.reuse_factorization_ratio = 0.0;
+  m.transfer.solver.linear_solver_options.refinement_tolerance = 0.0;
   EXPECT_EQ(MissionToJson(paper), MissionToJson(m));
 }
 
@@ -119,6 +125,10 @@ TEST(Mission, BadFieldsAreNamedWithTheirValue) {
        "solver.watchdog_steps"},
       {R"({"format": "sailtraj.mission.v1", "solver": {"watchdog_max_increase": 0.5}})",
        "solver.watchdog_max_increase"},
+      {R"({"format": "sailtraj.mission.v1", "solver": {"reuse_factorization_ratio": 1}})",
+       "solver.reuse_factorization_ratio"},
+      {R"({"format": "sailtraj.mission.v1", "solver": {"refinement_tolerance": -1e-8}})",
+       "solver.refinement_tolerance"},
       {R"({"format": "sailtraj.mission.v1",
            "continuation": {"fast_step_iterations": 5, "slow_step_iterations": 3}})",
        "slow_step_iterations: invalid value 3"},

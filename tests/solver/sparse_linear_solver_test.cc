@@ -301,18 +301,18 @@ TEST(EnvelopeSolverTest, RefinedStepMatchesThePseudoInverseWithoutFallback) {
 // the pseudo-inverse to 100 cond eps; with a tolerance below that residual the step is
 // refined, bit for bit the step with the refinement always on.
 TEST(SemiNormalRefinementTest, SkippedOnlyWhereTheFirstStepIsAccurate) {
-  for (LinearSolverType type : {LinearSolverType::kEnvelope, LinearSolverType::kSpqr}) {
-    for (int pass = 0; pass < 2; ++pass) {
-      SparseMatrixd j = MakeSyntheticTranscriptionJacobian(12, 0.57, 6);
-      if (pass == 1) {
-        for (int c = 0; c < j.cols(); ++c)
-          for (SparseMatrixd::InnerIterator it(j, c); it; ++it)
-            it.valueRef() *= std::pow(10.0, -5.0 * c / (j.cols() - 1));
-      }
-      const Eigen::VectorXd f = RandomVector(static_cast<int>(j.rows()), 9);
-      const double cond = Condition(j);
-      ASSERT_TRUE(pass == 0 ? cond < 1e3 : cond > 1e5) << cond;
-      const Eigen::VectorXd expected = PseudoInverseStep(j, f);
+  for (int pass = 0; pass < 2; ++pass) {
+    SparseMatrixd j = MakeSyntheticTranscriptionJacobian(12, 0.57, 6);
+    if (pass == 1) {
+      for (int c = 0; c < j.cols(); ++c)
+        for (SparseMatrixd::InnerIterator it(j, c); it; ++it)
+          it.valueRef() *= std::pow(10.0, -5.0 * c / (j.cols() - 1));
+    }
+    const Eigen::VectorXd f = RandomVector(static_cast<int>(j.rows()), 9);
+    const double cond = Condition(j);
+    ASSERT_TRUE(pass == 0 ? cond < 1e3 : cond > 1e5) << cond;
+    const Eigen::VectorXd expected = PseudoInverseStep(j, f);
+    for (LinearSolverType type : {LinearSolverType::kEnvelope, LinearSolverType::kSpqr}) {
       auto step = [&](double tolerance) {
         LinearSolverOptions options;
         options.equilibrate_rows = false;

@@ -120,17 +120,17 @@ struct GaussNewtonOptions {
   // reference value. When those steps end above the reference, X goes back to it and the step
   // from there is globalised (line search or dogleg). When that globalised step cannot take
   // alpha_min of DX (the line search's small step; a dogleg step shorter than alpha_min
-  // ||DX||), the excursions led where the monotone method would not have gone: X goes back
-  // to the initial X and the rest of the solve is monotone, once. A solve that ends
-  // unconverged returns the better of X and the reference. 0 disables it: every step is
-  // globalised.
+  // ||DX||), or when the solve stalls after the watchdog took a rising step, the excursions
+  // led where the monotone method would not have gone: X goes back to the initial X and the
+  // rest of the solve is monotone, once (D106). A solve that ends unconverged returns the
+  // better of X and the reference. 0 disables it: every step is globalised.
   int watchdog_steps = 0;
   double watchdog_max_increase = 100.0;
   // Chord (simplified Newton) steps: after a full step that brought ||F||_2 to at most this
   // ratio times its value before (the quadratic phase), the next step reuses that step's
   // Jacobian and factorization, DX = -J_old^T (J_old J_old^T)^{-1} F(X_k), and is taken when
   // it contracts ||F||_2 by the same ratio; otherwise the step is a normal one (the trial cost
-  // one residual and one solve). 0 disables them. In (0, 1).
+  // one residual and one solve). 0 disables them; in [0, 1) (D105).
   double reuse_factorization_ratio = 0.0;
   // kSingular when the computed step leaves ||J DX + F||_2 > max_linear_relative_residual *
   // ||F||_2 (the factorization was too ill-conditioned to give a usable step).

@@ -1,4 +1,4 @@
-// Solver comparison harness (issue #5): sailtraj's minimum-norm Gauss-Newton (paper Sec. 5.5,
+// Solver comparison harness (D41-D43, docs/benchmarks.md): sailtraj's minimum-norm Gauss-Newton (paper Sec. 5.5,
 // Eqs. 54-55) with each linear backend against Ceres (Levenberg-Marquardt) and IPOPT
 // (feasibility NLP) on the same transfer problems, residual and Jacobian code, starting point
 // and tolerance max|F| <= 1e-10; plus the cost floor of one iteration and the scaling of the
@@ -105,7 +105,7 @@ const std::vector<std::string> kKnownSolvers = {"gn-umfpack",
                                                 "ipopt",
                                                 "ipopt-lbfgs",
                                                 "ipopt-zero-hessian"};
-constexpr double kTolerance = 1e-10;  // max|F| for success, every solver (issue #5)
+constexpr double kTolerance = 1e-10;  // max|F| for success, every solver (D41)
 
 struct Options {
   std::vector<std::string> problems;

@@ -10,8 +10,8 @@
 #include "sailtraj/lib/constants.h"
 #include "sailtraj/mesh/mesh_refiner.h"
 #include "sailtraj/mesh/point_constraints.h"
-#include "sailtraj/scenarios/design/initial_guess.h"
 #include "sailtraj/scenarios/orbits/sso.h"
+#include "sailtraj/scenarios/transfer/initial_guess.h"
 
 namespace sailtraj::bench {
 namespace {

@@ -11,8 +11,8 @@
 
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/mesh/transcription.h"
-#include "sailtraj/scenarios/design/transfer_pipeline.h"
 #include "sailtraj/scenarios/orbits/orbit_table.h"
+#include "sailtraj/scenarios/transfer/transfer_pipeline.h"
 
 namespace sailtraj::bench {
 

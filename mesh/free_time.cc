@@ -1,4 +1,4 @@
-// Free times of the transcription (issue #12, TranscriptionSpec::free_time): the affine map
+// Free times of the transcription (D72, TranscriptionSpec::free_time): the affine map
 // from the start and end time variables to every node time, the synchronisation of the node
 // times and Sun-sail frames with X, the Jacobian columns of the time variables and the sides
 // of the constraint rows for an NLP solver.

@@ -46,7 +46,7 @@ struct PathConstraintOptions {
   double rotation_rate_scale = 0.01;                             // the factor of Eq. 45 [-]
   // true: Eqs. 38 and 43-45 as equalities with slack variables eta (the Gauss-Newton form);
   // false: as inequalities without slacks, u_x >= 0, R + h - r <= 0, udot_max - |udot| >= 0,
-  // whose sides Transcription::ConstraintBounds gives the NLP solver (issue #12).
+  // whose sides Transcription::ConstraintBounds gives the NLP solver (D71, docs/optimization.md).
   bool slack_form = true;
   // All constraints off (a pure initial-value or boundary-value problem).
   static PathConstraintOptions None();
@@ -75,7 +75,7 @@ struct PointConstraintSpec {
   std::shared_ptr<PointConstraint> constraint;  // shared: callers keep a handle to retarget
 };
 
-// Free times (issue #12): the start of the first phase and/or the end of the last phase become
+// Free times (D71, docs/optimization.md): the start of the first phase and/or the end of the last phase become
 // decision variables (the last entries of X, start before end) [TU]. Phases listed in
 // fixed_duration keep their duration (e.g. the one-day ballistic phase); the others share the
 // rest of the span in proportion to their durations in PhaseSpec::t (the reference), and every

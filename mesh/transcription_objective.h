@@ -1,4 +1,4 @@
-// Objectives on the sail transcription for the NLP solver (issue #12): a Mayer term, the sum of
+// Objectives on the sail transcription for the NLP solver (D71, docs/optimization.md): a Mayer term, the sum of
 // linear terms in the free time variables (the transfer time is end - start) and scalar
 // functions of one node's time, state and control (a PointConstraint of size 1, e.g. the
 // departure apogee, ApogeeAltitudeConstraint with target 0). Exact gradients: the time terms are

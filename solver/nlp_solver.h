@@ -1,7 +1,7 @@
-// Optimisation on the same residuals as the Gauss-Newton solver (issue #12): minimise a smooth
-// objective phi(X) subject to f_lower <= F(X) <= f_upper and x_lower <= X <= x_upper, with F a
-// NonlinearSystem (the transcription's defects, path and point constraints) and its exact
-// sparse Jacobian. The solver is IPOPT's primal-dual interior point method with a
+// Optimisation on the same residuals as the Gauss-Newton solver (D71, docs/optimization.md):
+// minimise a smooth objective phi(X) subject to f_lower <= F(X) <= f_upper and x_lower <= X <=
+// x_upper, with F a NonlinearSystem (the transcription's defects, path and point constraints) and
+// its exact sparse Jacobian. The solver is IPOPT's primal-dual interior point method with a
 // limited-memory (L-BFGS) Hessian of the Lagrangian or, on request, an exact one by finite
 // differences of the Lagrangian's gradient on the known sparsity (docs/DECISIONS.md D71).
 // A solve that does not meet the tolerances says so (converged = false); the caller must not

@@ -4,8 +4,8 @@
 - Project headers are included by their installed path, "sailtraj/<layer>/...": no generic
   prefix such as "lib/..." (the build's include root enforces this too).
 - A file includes only its own layer or layers below it:
-  lib < solver < mesh < scenarios/orbits < scenarios/design < scenarios/polesitter <
-  scenarios/cli.
+  lib < solver < mesh < scenarios/orbits < scenarios/analysis < scenarios/transfer <
+  scenarios/formats < scenarios/optimize < scenarios/study < scenarios/polesitter < scenarios/cli.
   (python/, tests/, bench/ and examples/ sit above everything.)
 - A public header (one that is installed) never includes an internal one (*/internal/*) or the
   CLI's headers, so an installed header always finds what it includes.
@@ -14,7 +14,8 @@ import pathlib
 import re
 import sys
 
-ORDER = ["lib", "solver", "mesh", "scenarios/orbits", "scenarios/design", "scenarios/polesitter",
+ORDER = ["lib", "solver", "mesh", "scenarios/orbits", "scenarios/analysis", "scenarios/transfer",
+         "scenarios/formats", "scenarios/optimize", "scenarios/study", "scenarios/polesitter",
          "scenarios/cli"]
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]', re.M)
 

@@ -15,7 +15,7 @@ of a period after the orbit file's t = 0 (the northern tip). Three panels:
   (c) a zoom of (a) on the cut-off points, each labelled with the id of its guess
       (`sailtraj transfer --guess ID`); crosses of several windows at the same flyby share
       one label "id1/id2/...".
-Guess ids are computed as TransferOptions::Guess does (scenarios/design/transfer_pipeline.h;
+Guess ids are computed as TransferOptions::Guess does (scenarios/transfer/transfer_pipeline.h;
 the map CSV carries no ids): guess K arrives at phase (K mod A) / A within the window
 windows_tu[K div A], A = --arrival-phases (40), windows_tu = --guess-windows (3, 4, 5, 6 pi,
 as in data/paper-mission.json). The map sample of guess K is the one at phase (K mod A) / A,

@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/install_deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSAILTRAJ_BUILD_TESTS=OFF -DSAILTRAJ_BUILD_BENCH=OFF
-cmake --build build -j2 --target sailtraj
+cmake --build build -j2 --target sailtraj_app  # the CLI target (its file is build/sailtraj)
 mkdir -p out
 S=${SAILTRAJ_BIN:-build/sailtraj}
 step() { printf '\n== %s\n' "$*"; }

@@ -1,10 +1,10 @@
 // Embeds sailtraj: generates (or loads) the paper's target orbit, designs the transfer of
 // initial guess 52 through the library's API, verifies it by re-propagation and prints the
 // transfer time. Usage: embed_transfer [ORBIT.json] [GUESS]
-#include <sailtraj/scenarios/design/transfer_pipeline.h>
-#include <sailtraj/scenarios/design/verify.h>
 #include <sailtraj/scenarios/orbits/orbit_io.h>
 #include <sailtraj/scenarios/orbits/sso.h>
+#include <sailtraj/scenarios/transfer/transfer_pipeline.h>
+#include <sailtraj/scenarios/transfer/verify.h>
 
 #include <cstdlib>
 #include <iostream>

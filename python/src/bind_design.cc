@@ -6,13 +6,13 @@
 #include "sailtraj/lib/constants.h"
 #include "sailtraj/mesh/solution_export.h"
 #include "sailtraj/mesh/solution_io.h"
-#include "sailtraj/scenarios/design/design_record.h"
-#include "sailtraj/scenarios/design/losl_map.h"
-#include "sailtraj/scenarios/design/mass_budget.h"
-#include "sailtraj/scenarios/design/mission.h"
-#include "sailtraj/scenarios/design/spacecraft2.h"
-#include "sailtraj/scenarios/design/transfer_pipeline.h"
-#include "sailtraj/scenarios/design/verify.h"
+#include "sailtraj/scenarios/analysis/losl_map.h"
+#include "sailtraj/scenarios/analysis/mass_budget.h"
+#include "sailtraj/scenarios/formats/design_record.h"
+#include "sailtraj/scenarios/formats/mission.h"
+#include "sailtraj/scenarios/transfer/spacecraft2.h"
+#include "sailtraj/scenarios/transfer/transfer_pipeline.h"
+#include "sailtraj/scenarios/transfer/verify.h"
 
 namespace sailtraj::python {
 namespace {

@@ -1,12 +1,12 @@
 // sailtraj.optimize: the minimum-time or minimum-apogee version of a feasible transfer
-// (scenarios/design/transfer_optimizer.h), without the GIL; Ctrl-C and the progress callback
+// (scenarios/optimize/transfer_optimizer.h), without the GIL; Ctrl-C and the progress callback
 // stop it.
 #include "bindings.h"
 #include "sailtraj/lib/text_file.h"
 #include "sailtraj/mesh/solution_io.h"
-#include "sailtraj/scenarios/design/design_record.h"
-#include "sailtraj/scenarios/design/pair_optimizer.h"
-#include "sailtraj/scenarios/design/transfer_optimizer.h"
+#include "sailtraj/scenarios/formats/design_record.h"
+#include "sailtraj/scenarios/optimize/pair_optimizer.h"
+#include "sailtraj/scenarios/optimize/transfer_optimizer.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 
 namespace sailtraj::python {

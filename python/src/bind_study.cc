@@ -12,10 +12,10 @@
 
 #include "bindings.h"
 #include "sailtraj/mesh/solution_io.h"
-#include "sailtraj/scenarios/design/guess_task.h"
-#include "sailtraj/scenarios/design/mission.h"
-#include "sailtraj/scenarios/design/same_problem.h"
+#include "sailtraj/scenarios/formats/mission.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
+#include "sailtraj/scenarios/study/guess_task.h"
+#include "sailtraj/scenarios/study/same_problem.h"
 
 namespace sailtraj::python {
 namespace {

@@ -14,7 +14,7 @@
 
 #include "sailtraj/lib/kepler_elements.h"
 #include "sailtraj/lib/sail_model.h"
-#include "sailtraj/scenarios/design/mission.h"
+#include "sailtraj/scenarios/formats/mission.h"
 #include "sailtraj/scenarios/orbits/orbit_table.h"
 
 namespace sailtraj::python {

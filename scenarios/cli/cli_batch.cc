@@ -13,11 +13,11 @@
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
-#include "sailtraj/scenarios/design/batch_runner.h"
-#include "sailtraj/scenarios/design/guess_task.h"
-#include "sailtraj/scenarios/design/same_problem.h"
-#include "sailtraj/scenarios/design/transfer_pipeline.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
+#include "sailtraj/scenarios/study/batch_runner.h"
+#include "sailtraj/scenarios/study/guess_task.h"
+#include "sailtraj/scenarios/study/same_problem.h"
+#include "sailtraj/scenarios/transfer/transfer_pipeline.h"
 
 namespace sailtraj::cli {
 namespace {

@@ -9,9 +9,9 @@
 #include "sailtraj/lib/constants.h"
 #include "sailtraj/lib/steering_law.h"
 #include "sailtraj/mesh/solution_io.h"
+#include "sailtraj/scenarios/analysis/ivp_collocation.h"
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
-#include "sailtraj/scenarios/design/ivp_collocation.h"
 
 namespace sailtraj::cli {
 namespace {

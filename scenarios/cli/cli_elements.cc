@@ -16,7 +16,7 @@
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_orbit_start.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
-#include "sailtraj/scenarios/design/elements_json.h"
+#include "sailtraj/scenarios/formats/elements_json.h"
 
 namespace sailtraj::cli {
 namespace {

@@ -10,9 +10,9 @@
 #include <memory>
 #include <sstream>
 
+#include "sailtraj/scenarios/analysis/losl_map.h"
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
-#include "sailtraj/scenarios/design/losl_map.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 
 namespace sailtraj::cli {

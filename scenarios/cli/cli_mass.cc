@@ -12,11 +12,11 @@
 #include "sailtraj/lib/frames.h"
 #include "sailtraj/lib/kepler_elements.h"
 #include "sailtraj/mesh/solution_io.h"
+#include "sailtraj/scenarios/analysis/launcher_performance.h"
+#include "sailtraj/scenarios/analysis/mass_budget.h"
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
-#include "sailtraj/scenarios/design/design_record.h"
-#include "sailtraj/scenarios/design/launcher_performance.h"
-#include "sailtraj/scenarios/design/mass_budget.h"
+#include "sailtraj/scenarios/formats/design_record.h"
 
 namespace sailtraj::cli {
 namespace {
@@ -35,7 +35,7 @@ std::string Fixed(double v, int digits) {
 
 // a0 and the departure orbit's apogee altitude of a solution file: the osculating Earth
 // orbit (two-body, the CR3BP's own mu_Earth) of the first node of the first phase.
-// When the file has a design block (scenarios/design/design_record.h), its departure elements
+// When the file has a design block (scenarios/formats/design_record.h), its departure elements
 // are used: they are read with the mission's Earth GM, which may be the standard one.
 struct SolutionDeparture {
   double a0 = 0, apogee_km = 0, perigee_km = 0, t = 0;

@@ -1,5 +1,5 @@
 // sailtraj optimize: the minimum-time or minimum-apogee version of a feasible transfer
-// (scenarios/design/transfer_optimizer.h). Exit 0 written (optimal, restored and verified),
+// (scenarios/optimize/transfer_optimizer.h). Exit 0 written (optimal, restored and verified),
 // 1 the solver did not converge or the result fails verification (nothing written), 2 bad
 // input (nothing written).
 #include <iostream>
@@ -11,9 +11,9 @@
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
-#include "sailtraj/scenarios/design/design_record.h"
-#include "sailtraj/scenarios/design/pair_optimizer.h"
-#include "sailtraj/scenarios/design/transfer_optimizer.h"
+#include "sailtraj/scenarios/formats/design_record.h"
+#include "sailtraj/scenarios/optimize/pair_optimizer.h"
+#include "sailtraj/scenarios/optimize/transfer_optimizer.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 
 namespace sailtraj::cli {

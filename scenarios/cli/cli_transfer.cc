@@ -10,10 +10,10 @@
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
-#include "sailtraj/scenarios/design/design_record.h"
-#include "sailtraj/scenarios/design/spacecraft2.h"
-#include "sailtraj/scenarios/design/transfer_pipeline.h"
+#include "sailtraj/scenarios/formats/design_record.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
+#include "sailtraj/scenarios/transfer/spacecraft2.h"
+#include "sailtraj/scenarios/transfer/transfer_pipeline.h"
 
 namespace sailtraj::cli {
 namespace {

@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "sailtraj/mesh/solution_io.h"
-#include "sailtraj/scenarios/design/design_record.h"
-#include "sailtraj/scenarios/design/mission.h"
-#include "sailtraj/scenarios/design/transfer_outcome.h"
+#include "sailtraj/scenarios/formats/design_record.h"
+#include "sailtraj/scenarios/formats/mission.h"
 #include "sailtraj/scenarios/orbits/orbit_table.h"
+#include "sailtraj/scenarios/transfer/transfer_outcome.h"
 
 namespace sailtraj::cli {
 

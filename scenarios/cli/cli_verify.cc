@@ -14,10 +14,10 @@
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
-#include "sailtraj/scenarios/design/design_record.h"
-#include "sailtraj/scenarios/design/verify.h"
+#include "sailtraj/scenarios/formats/design_record.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 #include "sailtraj/scenarios/polesitter/pole_sitter_solution_io.h"
+#include "sailtraj/scenarios/transfer/verify.h"
 
 namespace sailtraj::cli {
 namespace {

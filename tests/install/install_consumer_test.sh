@@ -10,7 +10,7 @@ trap 'rm -rf "$work"' EXIT
 prefix=$work/prefix
 cmake --install "$build" --prefix "$prefix" >"$work/install.log"
 # What a consumer gets: headers under include/sailtraj, no internals, no CLI headers.
-test -f "$prefix/include/sailtraj/scenarios/design/transfer_pipeline.h"
+test -f "$prefix/include/sailtraj/scenarios/transfer/transfer_pipeline.h"
 test -f "$prefix/lib/cmake/sailtraj/sailtrajConfig.cmake"
 test -x "$prefix/bin/sailtraj"
 if find "$prefix/include" -path '*internal*' -o -name 'cli_*' | grep -q .; then

@@ -9,7 +9,7 @@
 #include "sailtraj/lib/propagator.h"
 #include "sailtraj/lib/steering_law.h"
 #include "sailtraj/mesh/solution_io.h"
-#include "sailtraj/scenarios/design/ivp_collocation.h"
+#include "sailtraj/scenarios/analysis/ivp_collocation.h"
 #include "support/cli_test_util.h"
 
 namespace sailtraj {

@@ -1,4 +1,4 @@
-// One set of conventions across the commands (issue #16): one default Sun phase theta_s0 = pi
+// One set of conventions across the commands (D55): one default Sun phase theta_s0 = pi
 // that every --theta-s0 takes as "pi" or a number; typed help placeholders with units;
 // `sailtraj --version`; unknown flags named with the subcommand's help and the closest flag;
 // the family CSV's angles in degrees.

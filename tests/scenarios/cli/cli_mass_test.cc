@@ -9,7 +9,7 @@
 #include "sailtraj/lib/frames.h"
 #include "sailtraj/lib/kepler_elements.h"
 #include "sailtraj/mesh/solution_io.h"
-#include "sailtraj/scenarios/design/design_record.h"
+#include "sailtraj/scenarios/formats/design_record.h"
 #include "support/cli_test_util.h"
 
 namespace {

@@ -11,7 +11,7 @@
 
 #include "sailtraj/lib/libration_points.h"
 #include "sailtraj/lib/propagator.h"
-#include "sailtraj/scenarios/design/losl_map.h"
+#include "sailtraj/scenarios/analysis/losl_map.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 
 namespace sailtraj {

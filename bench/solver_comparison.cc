@@ -1,6 +1,6 @@
-// Solver comparison harness (D41-D43, docs/benchmarks.md): sailtraj's minimum-norm Gauss-Newton (paper Sec. 5.5,
-// Eqs. 54-55) with each linear backend against Ceres (Levenberg-Marquardt) and IPOPT
-// (feasibility NLP) on the same transfer problems, residual and Jacobian code, starting point
+// Solver comparison harness (D41-D43, docs/benchmarks.md): sailtraj's minimum-norm Gauss-Newton
+// (paper Sec. 5.5, Eqs. 54-55) with each linear backend against Ceres (Levenberg-Marquardt) and
+// IPOPT (feasibility NLP) on the same transfer problems, residual and Jacobian code, starting point
 // and tolerance max|F| <= 1e-10; plus the cost floor of one iteration and the scaling of the
 // per-iteration time with the mesh size. Writes JSON and a markdown table; progress on stderr.
 //

@@ -75,8 +75,8 @@ struct PointConstraintSpec {
   std::shared_ptr<PointConstraint> constraint;  // shared: callers keep a handle to retarget
 };
 
-// Free times (D71, docs/optimization.md): the start of the first phase and/or the end of the last phase become
-// decision variables (the last entries of X, start before end) [TU]. Phases listed in
+// Free times (D71, docs/optimization.md): the start of the first phase and/or the end of the last
+// phase become decision variables (the last entries of X, start before end) [TU]. Phases listed in
 // fixed_duration keep their duration (e.g. the one-day ballistic phase); the others share the
 // rest of the span in proportion to their durations in PhaseSpec::t (the reference), and every
 // node keeps its fraction of its phase. Node times are then affine in the two time variables,

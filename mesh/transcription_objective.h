@@ -1,6 +1,6 @@
-// Objectives on the sail transcription for the NLP solver (D71, docs/optimization.md): a Mayer term, the sum of
-// linear terms in the free time variables (the transfer time is end - start) and scalar
-// functions of one node's time, state and control (a PointConstraint of size 1, e.g. the
+// Objectives on the sail transcription for the NLP solver (D71, docs/optimization.md): a Mayer
+// term, the sum of linear terms in the free time variables (the transfer time is end - start) and
+// scalar functions of one node's time, state and control (a PointConstraint of size 1, e.g. the
 // departure apogee, ApogeeAltitudeConstraint with target 0). Exact gradients: the time terms are
 // linear, the node functions are differentiated by complex step in the state, the control and the
 // node's time (chained through the free-time map). (The Lagrange integral of the general form lives

@@ -1,6 +1,6 @@
-// The quickest spacecraft-1 / spacecraft-2 pair with one launch (D71, docs/optimization.md; paper Sec. 7.4:
-// 53.0 / 67.8 days for its quickest pair without the rate limit). Both spacecraft leave the
-// parking orbit at the same epoch (the launch) with the same perigee altitude, inclination and
+// The quickest spacecraft-1 / spacecraft-2 pair with one launch (D71, docs/optimization.md; paper
+// Sec. 7.4: 53.0 / 67.8 days for its quickest pair without the rate limit). Both spacecraft leave
+// the parking orbit at the same epoch (the launch) with the same perigee altitude, inclination and
 // argument of perigee, and each arrives at its own fixed point on the target orbit (spacecraft 2
 // half a period from spacecraft 1, then its turn phase). With the arrivals fixed, shortening the
 // pair means moving the shared departure epoch later, and the pair's feasible epochs are those

@@ -61,7 +61,7 @@ bool ReferenceTransfer(const std::string& cache_path, Solution* solution, std::s
   const TransferResult r = DesignTransfer(DefaultSso(), GuessPhase(id), GuessWindow(id), paper);
   if (!r.heo) {
     *error = "reference transfer (guess " + std::to_string(id) + ") stopped at stage " +
-             ToString(r.stage) + ": " + r.reason;
+             ToString(r.stage) + ": " + r.message;
     return false;
   }
   *solution = *r.heo;

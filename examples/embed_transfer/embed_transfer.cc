@@ -30,19 +30,19 @@ int main(int argc, char** argv) {
     const TransferOptions options;  // the paper's choices: 20 deg/day, 250 km perigee, ...
     const TransferResult t = DesignTransfer(
         sso, (guess % 40) / 40.0, guess / 40, options, [](const TransferStepRecord& s) {
-          std::cerr << "  " << s.stage << " " << s.step << (s.converged ? " ok" : " failed")
-                    << "\n";
+          std::cerr << "  " << ToString(s.stage) << " " << s.step
+                    << (s.converged ? " ok" : " failed") << "\n";
         });
     if (t.stage != TransferStage::kHeo) {
-      std::cerr << "embed_transfer: stopped after stage '" << ToString(t.stage) << "': " << t.reason
-                << "\n";
+      std::cerr << "embed_transfer: stopped after stage '" << ToString(t.stage)
+                << "': " << t.message << "\n";
       return 1;
     }
     const VerificationReport report = VerifyTransfer(*t.heo, sso);
     std::cout << "guess " << guess << ": transfer " << t.transfer_days << " days, perigee "
               << report.perigee_altitude_km << " km, verification "
-              << (report.passed() ? "PASSED" : "FAILED") << "\n";
-    return report.passed() ? 0 : 1;
+              << (report.ok() ? "PASSED" : "FAILED") << "\n";
+    return report.ok() ? 0 : 1;
   } catch (const std::exception& e) {
     std::cerr << "embed_transfer: " << e.what() << "\n";
     return 2;

@@ -101,11 +101,11 @@ py::list StepList(const std::vector<TransferStepRecord>& steps) {
 
 py::dict StepDict(const TransferStepRecord& s) {
   py::dict d;
-  d["stage"] = s.stage;
+  d["stage"] = ToString(s.stage);
   d["step"] = s.step;
   d["target"] = s.target;
   d["converged"] = s.converged;
-  d["termination"] = s.termination;
+  d["termination"] = s.termination_text();
   d["iterations"] = s.iterations;
   d["max_constraint"] = s.max_constraint;
   d["segments"] = s.segments;
@@ -220,8 +220,8 @@ void AttachDesignRecords(TransferResult* r, const Mission& used, int guess) {
 py::dict TransferDict(TransferResult r, bool stopped) {
   py::dict d;
   d["stage"] = ToString(r.stage);
-  d["reason"] = r.reason;
-  d["completed"] = r.stage == TransferStage::kHeo || (r.reason == "completed");
+  d["reason"] = r.message;
+  d["completed"] = r.stage == TransferStage::kHeo || (r.message == "completed");
   d["stopped_by_callback"] = stopped;
   d["arrival_phase"] = r.arrival_phase;
   d["window"] = r.window;
@@ -246,8 +246,7 @@ py::dict DesignTransferPy(const py::object& sso_arg, const py::object& mission_a
   Kwargs k(kwargs, "design_transfer");
   TransferOptions o = TransferOptionsFrom(k, mission);
   k.RejectUnknown();
-  if (const std::string e = o.Validate(); !e.empty())
-    throw py::value_error("design_transfer: " + e);
+  if (std::string e; !o.Validate(&e)) throw py::value_error("design_transfer: " + e);
   const auto [phase, w] = GuessOf(o, guess, arrival_phase, window);
   const OrbitTable sso = TargetOf(sso_arg, mission);
   bool stopped = false;
@@ -283,8 +282,7 @@ py::dict DesignPairPy(const py::object& sso_arg, const Solution& sc1, const py::
   k.Set("turn_nodes", &po.turn_nodes);
   k.Set("departure_steps", &po.departure_steps);
   k.RejectUnknown();
-  if (const std::string e = po.transfer.Validate(); !e.empty())
-    throw py::value_error("design_pair: " + e);
+  if (std::string e; !po.transfer.Validate(&e)) throw py::value_error("design_pair: " + e);
   ValidateSolution(sc1, "sc1");
   const OrbitTable sso = TargetOf(sso_arg, mission);
   bool stopped = false;
@@ -292,15 +290,15 @@ py::dict DesignPairPy(const py::object& sso_arg, const Solution& sc1, const py::
       &po.transfer, progress,
       [&](const TransferProgress& report) { return DesignPair(sso, sc1, po, report); }, &stopped);
   py::dict d;
-  d["converged"] = r.converged;
-  d["reason"] = r.reason;
+  d["converged"] = r.ok();
+  d["reason"] = r.message;
   d["stopped_by_callback"] = stopped;
   d["transfer_days"] = r.transfer_days;
   d["sc1_departure"] = ElementsDict(r.sc1_departure);
   d["sc2_departure"] = ElementsDict(r.sc2_departure);
   d["steps"] = StepList(r.steps);
   d["wall_s"] = r.wall_s;
-  d["solution"] = r.converged ? py::cast(r.solution) : py::none();
+  d["solution"] = r.ok() ? py::cast(r.solution) : py::none();
   d["target_time_offset"] = 0.5 * sso.period;
   return d;
 }
@@ -319,14 +317,14 @@ py::dict VerifyPy(const Solution& s, const OrbitTable& target, const py::object&
   k.Set("min_moon_altitude_km", &o.min_moon_altitude_km);
   k.Set("max_rotation_rate_deg_per_day", &o.max_rotation_rate_deg_per_day);
   k.RejectUnknown();
-  if (const std::string e = o.Validate(); !e.empty()) throw py::value_error("verify: " + e);
+  if (std::string e; !o.Validate(&e)) throw py::value_error("verify: " + e);
   VerificationReport r;
   {
     py::gil_scoped_release release;
     r = VerifyTransfer(s, target, o);
   }
   py::dict d;
-  d["passed"] = r.passed();
+  d["passed"] = r.ok();
   py::list checks;
   for (const VerifyCheck& c : r.checks) {
     py::dict cd;

@@ -27,11 +27,20 @@ std::string PartialPath(const std::string& out) {
 }
 
 // The unit of a step record's target, by stage (TransferStepRecord::target).
-const char* TargetUnit(const std::string& stage) {
-  if (stage == "rate") return "deg/day";  // the bound of Eq. 45
-  if (stage == "geo" || stage == "perigee" || stage == "altitude") return "km";  // altitudes
-  if (stage == "trim" || stage == "lengthen") return "days";  // shift of the departure time
-  return "-";  // heo, pair: fraction of the way (0..1); refine: none
+const char* TargetUnit(StepStage stage) {
+  switch (stage) {
+    case StepStage::kRate:
+      return "deg/day";  // the bound of Eq. 45
+    case StepStage::kGeo:
+    case StepStage::kPerigee:
+    case StepStage::kAltitude:
+      return "km";  // altitudes
+    case StepStage::kTrim:
+    case StepStage::kLengthen:
+      return "days";  // shift of the departure time
+    default:
+      return "-";  // heo, pair: fraction of the way (0..1); refine: none
+  }
 }
 
 // One line per continuation step on stderr, under the header PrintStepHeader prints; a trim
@@ -52,9 +61,10 @@ void PrintStep(const TransferStepRecord& s) {
   const bool moved = !s.solved();  // a trim or a lengthening: no solve
   std::ostringstream os;
   os.precision(6);
-  os << "  " << std::left << std::setw(9) << s.stage << std::right << std::setw(4) << s.step
-     << std::setw(13) << s.target << "  " << std::left << std::setw(8) << TargetUnit(s.stage)
-     << std::setw(22) << (moved ? "(start moved)" : s.termination) << std::right << std::setw(10);
+  os << "  " << std::left << std::setw(9) << ToString(s.stage) << std::right << std::setw(4)
+     << s.step << std::setw(13) << s.target << "  " << std::left << std::setw(8)
+     << TargetUnit(s.stage) << std::setw(22) << (moved ? "(start moved)" : s.termination_text())
+     << std::right << std::setw(10);
   if (moved)
     os << "-" << std::setw(11) << "-";
   else
@@ -144,14 +154,14 @@ void RegisterTransferCommand(CLI::App& app, int* exit_code) {
     const TransferResult r = DesignTransfer(target, arrival, win, opt, PrintStep);
     const Solution* best =
         *stop_perigee ? (r.perigee ? &*r.perigee : nullptr) : (r.heo ? &*r.heo : nullptr);
-    std::cout << "stage reached: " << ToString(r.stage) << " (" << r.reason << ")\n";
+    std::cout << "stage reached: " << ToString(r.stage) << " (" << r.message << ")\n";
     const std::string orbit_file = sso->empty() ? m.target_orbit_file : *sso;
     Mission used = m;  // what the design used, flags included, for the file's design block
     used.transfer = opt;
     if (!best) {
       std::cout << "the design did not reach the " << (*stop_perigee ? "perigee" : "HEO")
                 << " stage: " << HowClose(r, opt)
-                << (HowCloseReachedTarget(r, opt) ? " (then: " + r.reason + ")" : "") << "\n";
+                << (HowCloseReachedTarget(r, opt) ? " (then: " + r.message + ")" : "") << "\n";
       if (const Solution* last = r.best()) {
         // The last converged stage, in a file of its own marked partial (design.partial).
         Solution partial = *last;
@@ -240,8 +250,8 @@ void RegisterPairCommand(CLI::App& app, int* exit_code) {
     const OrbitTable target = DesignTarget(m, *sso);
     PrintStepHeader();
     const PairResult r = DesignPair(target, first, opt, PrintStep);
-    std::cout << "spacecraft 2: " << r.reason << " (" << r.wall_s << " s)\n";
-    if (!r.converged) {
+    std::cout << "spacecraft 2: " << r.message << " (" << r.wall_s << " s)\n";
+    if (!r.ok()) {
       *exit_code = kExitFailure;
       return;
     }

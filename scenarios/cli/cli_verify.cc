@@ -139,7 +139,7 @@ int RunVerify(const VerifyArgs& a) {
     j["format"] = "sailtraj.verify.v1";
     j["solution"] = a.sol;
     j["sso"] = sso_path;
-    j["passed"] = r.passed();
+    j["passed"] = r.ok();
     j["segments"] = r.segments;
     j["failure"] = r.failure;
     nlohmann::json checks = nlohmann::json::array();
@@ -194,9 +194,9 @@ int RunVerify(const VerifyArgs& a) {
                 << c.detail << "\n";
     }
     if (!r.failure.empty()) std::cout << "propagation failure: " << r.failure << "\n";
-    std::cout << (r.passed() ? "PASSED" : "FAILED") << "\n";
+    std::cout << (r.ok() ? "PASSED" : "FAILED") << "\n";
   }
-  return r.passed() ? kExitOk : kExitFailure;
+  return r.ok() ? kExitOk : kExitFailure;
 }
 
 }  // namespace

@@ -32,7 +32,7 @@ DesignRecord MakeTransferRecord(const TransferResult& r, const Mission& mission,
   d.partial = stage == ToString(r.stage) &&
               stage != ToString(mission.transfer.stop_after_perigee ? TransferStage::kPerigee
                                                                     : TransferStage::kHeo);
-  d.reason = r.reason;
+  d.reason = r.message;
   d.guess = guess;
   d.arrival_phase = r.arrival_phase;
   d.window = r.window;
@@ -56,7 +56,7 @@ DesignRecord MakePairRecord(const PairResult& p, const Mission& mission,
   DesignRecord d;
   d.command = "pair";
   d.stage = "pair";
-  d.reason = p.reason;
+  d.reason = p.message;
   if (sc1 != nullptr) {
     d.guess = sc1->guess;
     d.arrival_phase = sc1->arrival_phase;

@@ -283,7 +283,7 @@ Mission MissionFromJson(const std::string& text, const std::string& source,
   }
   top.Done();
   // Backstops: the option structs' own checks (they name their field).
-  if (const std::string e = t.Validate(); !e.empty()) throw MissionFormatError(source + ": " + e);
+  if (std::string e; !t.Validate(&e)) throw MissionFormatError(source + ": " + e);
   if (m.target_orbit_file.empty())
     if (const std::string e = m.sso.Validate(); !e.empty())
       throw MissionFormatError(source + ": target_orbit.sso: " + e);

@@ -46,13 +46,13 @@ std::string GuessOutcome(const TransferResult& r, const nlohmann::json& rec,
     os << "failed at " << failed << " stage (" << HowClose(r, o) << ")";
     // What stopped it, when its continuation got all the way (a trim of the start, a solve
     // after the last step): the design's own words.
-    if (HowCloseReachedTarget(r, o)) os << ": " << r.reason;
+    if (HowCloseReachedTarget(r, o)) os << ": " << r.message;
     if (StageRank(stage) >= 3) os << "; " << stage << " stage, " << r.transfer_days << " days";
     return os.str();
   }
   os << stage << " stage";
   if (StageRank(stage) >= 3) os << ", " << r.transfer_days << " days";
-  if (rec.value("reason", std::string()) != r.reason)
+  if (rec.value("reason", std::string()) != r.message)
     os << " (" << rec["reason"].get<std::string>() << ")";
   if (rec.contains("sc2_transfer_days"))
     os << ", spacecraft 2 " << rec["sc2_transfer_days"].get<double>() << " days"
@@ -97,14 +97,14 @@ GuessTaskResult RunGuessTask(const OrbitTable& target, const Mission& mission, i
   rec = {{"arrival_phase", phase},
          {"window", window},
          {"window_tu", topt.WindowTu(window)},
-         {"reason", r.reason},
+         {"reason", r.message},
          {"fold_lengthenings", r.fold_lengthenings},
          {"cutoff_distance_km", r.cutoff_distance_km}};
   std::map<std::string, int> iterations;
   std::map<std::string, int> failed_solves;  // per stage: solves that did not converge
   auto count_steps = [&](const std::vector<TransferStepRecord>& steps, const char* as) {
     for (const auto& s : steps) {
-      const std::string stage = as ? as : s.stage;
+      const std::string stage = as ? as : ToString(s.stage);
       iterations[stage] += s.iterations;
       if (!s.converged && s.solved()) ++failed_solves[stage];
     }
@@ -130,7 +130,7 @@ GuessTaskResult RunGuessTask(const OrbitTable& target, const Mission& mission, i
       times["linear_solve"] += s.solve_s;
       times["line_search"] += s.line_search_s;
       times[s.converged ? "converged_solves" : "failed_solves"] += s.wall_s;
-      stage_s[s.stage] += s.wall_s;
+      stage_s[ToString(s.stage)] += s.wall_s;
       wall += s.wall_s;
     }
     return wall;
@@ -174,16 +174,16 @@ GuessTaskResult RunGuessTask(const OrbitTable& target, const Mission& mission, i
     VerifyOptions vp = vopt;
     vp.expect_heo = false;
     const VerificationReport v = VerifyTransfer(*r.perigee, target, vp);
-    rec["perigee_verified"] = v.passed();
-    if (!v.passed() && !r.heo) {
+    rec["perigee_verified"] = v.ok();
+    if (!v.ok() && !r.heo) {
       stage = "geo";
       rec["reason"] = "perigee-stage solution failed verification";
     }
   }
   if (r.heo) {
     const VerificationReport v = VerifyTransfer(*r.heo, target, vopt);
-    rec["heo_verified"] = v.passed();
-    if (!v.passed()) {
+    rec["heo_verified"] = v.ok();
+    if (!v.ok()) {
       stage = "perigee";
       rec["reason"] = "HEO solution failed verification";
     }
@@ -199,12 +199,12 @@ GuessTaskResult RunGuessTask(const OrbitTable& target, const Mission& mission, i
       design->pair = shared->pair;
     const PairResult& p = *design->pair;
     count_steps(p.steps, "pair");
-    rec["pair_reason"] = p.reason;
-    if (p.converged) {
+    rec["pair_reason"] = p.message;
+    if (p.ok()) {
       VerifyOptions v2 = vopt;
       v2.target_time_offset = 0.5 * target.period;
       const VerificationReport v = VerifyTransfer(p.solution, target, v2);
-      rec["sc2_verified"] = v.passed();
+      rec["sc2_verified"] = v.ok();
       used.pair = popt;
       used.pair.transfer.solver.should_abort = nullptr;
       const DesignRecord heo_record = sc1_record(r.heo, "heo");
@@ -214,7 +214,7 @@ GuessTaskResult RunGuessTask(const OrbitTable& target, const Mission& mission, i
       rec["sc2_transfer_days"] = p.transfer_days;
       rec["sc2_departure"] = ElementsToJson(p.sc2_departure);
       rec["sc2_apogee_km"] = p.sc2_departure.ApogeeRadiusKm() - kEarthRadiusKm;
-      if (v.passed()) stage = "pair";
+      if (v.ok()) stage = "pair";
     }
     // "pair": spacecraft 2's time outside its solves (guess, refinement, verification);
     // its solves are in the solver components and under stage_s "pair".

@@ -46,16 +46,17 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
                       const TransferProgress& progress) {
   const auto start = std::chrono::steady_clock::now();
   PairResult result;
-  auto finish = [&](const std::string& why) {
-    result.reason = why;
+  auto finish = [&](const std::string& why, Status status) {
+    result.status = status;
+    result.message = why;
     result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
   };
   if (sc1.phases.size() != 2 || sc1.phases[1].control != ControlMode::kFree)
-    return finish("spacecraft 1: expected a two-phase transfer (ballistic, free-control sail)");
+    return finish("spacecraft 1: expected a two-phase transfer (ballistic, free-control sail)",
+                  Status::kInvalidInput);
   const TransferOptions& o = options.transfer;
-  const std::string invalid = o.Validate();
-  if (!invalid.empty()) throw std::invalid_argument(invalid);
+  if (std::string invalid; !o.Validate(&invalid)) throw std::invalid_argument(invalid);
   if (options.departure_steps < 1)
     throw std::invalid_argument("departure_steps: value " +
                                 std::to_string(options.departure_steps) + " must be at least 1");
@@ -96,7 +97,8 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
   // Arrival: half a period from spacecraft 1.
   const Vec3d u_sso = ConeClockToSsf(sso.cone, sso.clock);
   const OrbitStateResult target = OrbitStateAt(sso, t_end + half);
-  if (!target.ok()) return finish("target state on the orbit: " + ToString(target.status));
+  if (!target.ok())
+    return finish("target state on the orbit: " + ToString(target.status), Status::kFailed);
   // The departure targets move from the mirrored departure (where the guess starts) to
   // spacecraft 1's by continuation: mirroring flips z and vz, which at the HEO's inclination
   // to the ecliptic is far from a small violation.
@@ -159,13 +161,14 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
     X = tr->Pack(vals);
     tr->ComputeSlacks(&X);
   } catch (const std::invalid_argument& e) {
-    return finish(std::string("spacecraft 2 guess: ") + e.what());
+    return finish(std::string("spacecraft 2 guess: ") + e.what(), Status::kFailed);
   }
 
   // Target recorded per step: the fraction of the way from the mirrored departure to
   // spacecraft 1's.
   auto solve = [&](int step, double fraction) {
-    return SolveTransferStep(o.solver, *tr, &X, "pair", step, fraction, &result.steps, progress);
+    return SolveTransferStep(o.solver, *tr, &X, StepStage::kPair, step, fraction, &result.steps,
+                             progress);
   };
   GaussNewtonSummary s;
   // The step grows back after successes, as in spacecraft 1's stages (before D63 it only
@@ -188,18 +191,19 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
       try {
         X = SecantPrediction(*before_tr, before_X, done_before, *tr, X, done, next);
       } catch (const std::exception& e) {
-        return finish(std::string("pair: secant predictor: ") + e.what());
+        return finish(std::string("pair: secant predictor: ") + e.what(), Status::kFailed);
       }
     }
     s = solve(++k, next);
     if (!s.converged()) {
       if (s.termination == GaussNewtonTermination::kAborted)
-        return finish("pair: stopped by the caller at step " + std::to_string(k));
+        return finish("pair: stopped by the caller at step " + std::to_string(k), Status::kAborted);
       if (!control.OnFailure(predicted))
         return finish("pair: departure continuation step " + std::to_string(k) +
-                      " did not converge: " + ToString(s.termination) +
-                      ", max|F| = " + std::to_string(s.final_max_abs_residual) + " (after " +
-                      std::to_string(control.halvings() - 1) + " step halvings)");
+                          " did not converge: " + ToString(s.termination) +
+                          ", max|F| = " + std::to_string(s.final_max_abs_residual) + " (after " +
+                          std::to_string(control.halvings() - 1) + " step halvings)",
+                      Status::kNotConverged);
       tr = std::make_unique<Transcription>(*saved_tr);
       X = saved_X;
       continue;
@@ -221,7 +225,7 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
         tr = std::move(rm.transcription);
         X = std::move(rm.guess);
       } catch (const std::exception& e) {
-        return finish(std::string("pair: mesh refinement: ") + e.what());
+        return finish(std::string("pair: mesh refinement: ") + e.what(), Status::kFailed);
       }
     }
   }
@@ -233,8 +237,9 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
     try {
       RefinedMesh rm = RefineSameSize(*tr, X, o.max_segments);
       Eigen::VectorXd X_refined = std::move(rm.guess);
-      const GaussNewtonSummary sr = SolveTransferStep(o.solver, *rm.transcription, &X_refined,
-                                                      "refine", ++k, 0.0, &result.steps, progress);
+      const GaussNewtonSummary sr =
+          SolveTransferStep(o.solver, *rm.transcription, &X_refined, StepStage::kRefine, ++k, 0.0,
+                            &result.steps, progress);
       if (sr.converged()) {
         tr = std::move(rm.transcription);
         X = std::move(X_refined);
@@ -249,15 +254,14 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
     }
   }
   // Altitude back-off: the arcs between the nodes kept above the minimum altitudes.
-  if (!BackOffAltitudes(sso, o, half, sc1.phi20_deg, tr.get(), &X, &s, "altitude", &k,
+  if (!BackOffAltitudes(sso, o, half, sc1.phi20_deg, tr.get(), &X, &s, StepStage::kAltitude, &k,
                         &result.steps, progress))
     note += " (raising the node altitude bounds to keep the arcs above them did not converge)";
   result.solution = MakeSolution(*tr, X, sc1.phi20_deg);
   result.solution.summary = MakeSolutionSummary(s);
-  result.converged = true;
   result.transfer_days = TransferDays(result.solution);
   result.sc2_departure = DepartureElements(result.solution, gm);
-  return finish("completed" + note);
+  return finish("completed" + note, Status::kOk);
 }
 
 }  // namespace sailtraj

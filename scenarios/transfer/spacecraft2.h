@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sailtraj/lib/outcome.h"
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/orbits/orbit_table.h"
 #include "sailtraj/scenarios/transfer/transfer_pipeline.h"
@@ -36,16 +37,17 @@ struct PairOptions {
                              // as for spacecraft 1
 };
 
-struct PairResult {
-  bool converged = false;
-  std::string reason;  // "completed" or why it failed
+// Outcome (lib/outcome.h): kOk with the solution (message "completed", with a note when the
+// refined solve or the altitude back-off did not converge and the solution before it is kept),
+// else why not: kInvalidInput (spacecraft 1 is not a two-phase transfer), kNotConverged (the
+// departure continuation), kFailed (the target state, the guess, a refinement), kAborted.
+struct PairResult : Outcome {
   std::vector<TransferStepRecord> steps;
-  Solution solution;         // valid when converged (3 phases)
+  Solution solution;         // valid when ok() (3 phases)
   double transfer_days = 0;  // spacecraft 2, departure to the end of the turn phase
   // Osculating departure elements (ECI, spacecraft 1's phi_2,0) of both spacecraft; with
   // kSameHeo they share perigee, inclination and argument of perigee, not apogee or RAAN.
   KeplerElements sc1_departure, sc2_departure;
-  double wall_s = 0;
 };
 
 // Mirror image of a state in the Earth-Moon plane: (x, y, -z, vx, vy, -vz). The SSF frame's

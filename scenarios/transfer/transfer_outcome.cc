@@ -14,7 +14,7 @@ std::string FailedStage(const TransferResult& r) {
       return "guess";
     case TransferStage::kGuess:
       // The rate stage, when it runs, comes first and ends a failing guess at kGuess.
-      return !r.steps.empty() && r.steps.back().stage == "rate" ? "rate" : "geo";
+      return !r.steps.empty() && r.steps.back().stage == StepStage::kRate ? "rate" : "geo";
     case TransferStage::kGeo:
       return "perigee";
     case TransferStage::kPerigee:
@@ -42,7 +42,7 @@ StageProgress ProgressOf(const TransferResult& r, const TransferOptions& o) {
                    : p.stage == "rate"  ? o.max_rotation_rate_deg_per_day
                                         : 1.0;
   for (auto it = r.steps.rbegin(); it != r.steps.rend(); ++it) {
-    if (it->stage == p.stage && it->converged) {
+    if (ToString(it->stage) == p.stage && it->converged) {
       p.step = &*it;
       break;
     }

@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -90,49 +91,67 @@ void Add(VerificationReport* r, std::string name, double value, std::string rela
 
 }  // namespace
 
-std::string VerifyOptions::Validate() const {
-  std::ostringstream os;
-  auto positive = [&](const char* name, double v) {
-    if (!(v > 0) || !std::isfinite(v)) os << name << ": invalid value " << v << " (must be > 0)";
-    return os.str().empty();
-  };
-  auto nonneg = [&](const char* name, double v) {
-    if (!(v >= 0) || !std::isfinite(v)) os << name << ": invalid value " << v << " (must be >= 0)";
-    return os.str().empty();
-  };
-  if (!positive("rtol", rtol) || !positive("propagation_tolerance", propagation_tolerance) ||
-      !nonneg("min_earth_altitude_km", min_earth_altitude_km) ||
-      !nonneg("min_moon_altitude_km", min_moon_altitude_km) ||
-      !nonneg("altitude_tolerance_km", altitude_tolerance_km) ||
-      !positive("max_rotation_rate_deg_per_day", max_rotation_rate_deg_per_day) ||
-      !nonneg("rate_tolerance_deg_per_day", rate_tolerance_deg_per_day) ||
-      !nonneg("cone_tolerance_deg", cone_tolerance_deg) ||
-      !nonneg("unit_norm_tolerance", unit_norm_tolerance) ||
-      !nonneg("control_continuity_tolerance", control_continuity_tolerance) ||
-      !nonneg("continuity_tolerance", continuity_tolerance) ||
-      !nonneg("arrival_state_tolerance", arrival_state_tolerance) ||
-      !nonneg("arrival_control_tolerance", arrival_control_tolerance) ||
-      !nonneg("departure_altitude_tolerance_km", departure_altitude_tolerance_km) ||
-      !nonneg("perigee_tolerance_km", perigee_tolerance_km) ||
-      !nonneg("angle_tolerance_deg", angle_tolerance_deg) ||
-      !positive("earth_gm_km3_s2", earth_gm_km3_s2))
-    return os.str();
-  if (!std::isfinite(target_time_offset))
-    return "target_time_offset: invalid value " + std::to_string(target_time_offset);
-  if (!(geo_altitude_km > 0) || !std::isfinite(geo_altitude_km))
-    return "geo_altitude_km: invalid value " + std::to_string(geo_altitude_km);
-  if (!(inclination_deg >= 0 && inclination_deg <= 180))
-    return "inclination_deg: invalid value " + std::to_string(inclination_deg);
-  if (!std::isfinite(argp_deg)) return "argp_deg: invalid value " + std::to_string(argp_deg);
-  if (!std::isfinite(perigee_altitude_km))
-    return "perigee_altitude_km: invalid value " + std::to_string(perigee_altitude_km);
-  return "";
+bool VerifyOptions::Validate(std::string* message) const {
+  const std::string why = [&]() -> std::string {
+    std::ostringstream os;
+    auto positive = [&](const char* name, double v) {
+      if (!(v > 0) || !std::isfinite(v)) os << name << ": invalid value " << v << " (must be > 0)";
+      return os.str().empty();
+    };
+    auto nonneg = [&](const char* name, double v) {
+      if (!(v >= 0) || !std::isfinite(v))
+        os << name << ": invalid value " << v << " (must be >= 0)";
+      return os.str().empty();
+    };
+    if (!positive("rtol", rtol) || !positive("propagation_tolerance", propagation_tolerance) ||
+        !nonneg("min_earth_altitude_km", min_earth_altitude_km) ||
+        !nonneg("min_moon_altitude_km", min_moon_altitude_km) ||
+        !nonneg("altitude_tolerance_km", altitude_tolerance_km) ||
+        !positive("max_rotation_rate_deg_per_day", max_rotation_rate_deg_per_day) ||
+        !nonneg("rate_tolerance_deg_per_day", rate_tolerance_deg_per_day) ||
+        !nonneg("cone_tolerance_deg", cone_tolerance_deg) ||
+        !nonneg("unit_norm_tolerance", unit_norm_tolerance) ||
+        !nonneg("control_continuity_tolerance", control_continuity_tolerance) ||
+        !nonneg("continuity_tolerance", continuity_tolerance) ||
+        !nonneg("arrival_state_tolerance", arrival_state_tolerance) ||
+        !nonneg("arrival_control_tolerance", arrival_control_tolerance) ||
+        !nonneg("departure_altitude_tolerance_km", departure_altitude_tolerance_km) ||
+        !nonneg("perigee_tolerance_km", perigee_tolerance_km) ||
+        !nonneg("angle_tolerance_deg", angle_tolerance_deg) ||
+        !positive("earth_gm_km3_s2", earth_gm_km3_s2))
+      return os.str();
+    if (!std::isfinite(target_time_offset))
+      return "target_time_offset: invalid value " + std::to_string(target_time_offset);
+    if (!(geo_altitude_km > 0) || !std::isfinite(geo_altitude_km))
+      return "geo_altitude_km: invalid value " + std::to_string(geo_altitude_km);
+    if (!(inclination_deg >= 0 && inclination_deg <= 180))
+      return "inclination_deg: invalid value " + std::to_string(inclination_deg);
+    if (!std::isfinite(argp_deg)) return "argp_deg: invalid value " + std::to_string(argp_deg);
+    if (!std::isfinite(perigee_altitude_km))
+      return "perigee_altitude_km: invalid value " + std::to_string(perigee_altitude_km);
+    return "";
+  }();
+  if (why.empty()) return true;
+  if (message != nullptr) *message = why;
+  return false;
 }
 
-bool VerificationReport::passed() const {
-  if (!failure.empty() || checks.empty()) return false;
-  return std::all_of(checks.begin(), checks.end(), [](const VerifyCheck& c) { return c.pass; });
+namespace {
+
+// The report's status and message from its checks and propagation failure.
+void SetOutcome(VerificationReport* r) {
+  std::string failed;
+  for (const VerifyCheck& c : r->checks)
+    if (!c.pass) failed += (failed.empty() ? "" : ", ") + c.name;
+  const bool ok = r->failure.empty() && !r->checks.empty() && failed.empty();
+  r->status = ok ? Status::kOk : Status::kFailed;
+  r->message = !r->failure.empty() ? r->failure
+               : r->checks.empty() ? "no checks"
+               : failed.empty()    ? ""
+                                   : "failed: " + failed;
 }
+
+}  // namespace
 
 const VerifyCheck* VerificationReport::Find(const std::string& name) const {
   for (const VerifyCheck& c : checks)
@@ -142,8 +161,8 @@ const VerifyCheck* VerificationReport::Find(const std::string& name) const {
 
 VerificationReport VerifyTransfer(const Solution& sol, const OrbitTable& target,
                                   const VerifyOptions& o) {
-  if (const std::string msg = o.Validate(); !msg.empty())
-    throw std::invalid_argument("VerifyOptions: " + msg);
+  const auto t_start = std::chrono::steady_clock::now();
+  if (std::string msg; !o.Validate(&msg)) throw std::invalid_argument("VerifyOptions: " + msg);
   ValidateSolution(sol, "solution");
   VerificationReport r;
   const SailModel& m = sol.model;
@@ -322,6 +341,8 @@ VerificationReport VerifyTransfer(const Solution& sol, const OrbitTable& target,
   }
   r.transfer_days = TuToDays(sol.phases.back().t.back() - sol.phases.front().t.front());
   Add(&r, "transfer_time", r.transfer_days, "info", 0, 0, "days");
+  SetOutcome(&r);
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return r;
 }
 

@@ -8,6 +8,7 @@
 
 #include "sailtraj/lib/constants.h"
 #include "sailtraj/lib/kepler_elements.h"
+#include "sailtraj/lib/outcome.h"
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/orbits/orbit_table.h"
 
@@ -46,8 +47,8 @@ struct VerifyOptions {
   double angle_tolerance_deg = 0.01;
   // Earth GM of the departure's osculating elements [km^3/s^2] (TransferOptions's).
   double earth_gm_km3_s2 = kMuEarthCr3bpKm3S2;
-  // Empty when valid, else a message naming the field and its value.
-  std::string Validate() const;
+  // True when valid; else false with *message (may be null) naming the field and its value.
+  bool Validate(std::string* message) const;
 };
 
 // One verified condition. relation "<=": pass when value <= bound + tolerance; ">=": value >=
@@ -64,7 +65,10 @@ struct VerifyCheck {
   std::string detail;  // where (phase/segment) or what
 };
 
-struct VerificationReport {
+// Outcome (lib/outcome.h): kOk when every check passed (and there are checks and no
+// propagation failure), else kFailed with the message naming the propagation failure or the
+// failed checks; wall_s is the verification's time.
+struct VerificationReport : Outcome {
   std::vector<VerifyCheck> checks;
   // Figures (also in checks where bounded).
   double transfer_days = 0;
@@ -82,7 +86,8 @@ struct VerificationReport {
   double perigee_altitude_km = 0, apogee_altitude_km = 0;
   int segments = 0;     // segments re-propagated
   std::string failure;  // a propagation failure (empty when none)
-  bool passed() const;
+  // Transitional alias of ok() for callers outside scenarios/transfer (scenarios/optimize).
+  bool passed() const { return ok(); }
   const VerifyCheck* Find(const std::string& name) const;  // nullptr when absent
 };
 

@@ -229,7 +229,8 @@ TEST(FileReadersFuzz, MissionFilesEndInAValidMissionOrAnError) {
   ExpectBothOutcomes(Fuzz("mission", seed, 5, [](const std::string& text) {
     const Mission m = MissionFromJson(text, "fuzz");
     // An accepted mission is a valid one and writes back to itself.
-    ASSERT_EQ(m.transfer.Validate(), "");
+    std::string why;
+    ASSERT_TRUE(m.transfer.Validate(&why)) << why;
     ASSERT_EQ(MissionToJson(MissionFromJson(MissionToJson(m), "again")), MissionToJson(m));
   }));
 }

@@ -39,7 +39,7 @@ TEST(GuessTask, TheRecordNamesItsVerifiedFilesUnderThePrefix) {
   EXPECT_EQ(heo.design["guess"], 52);
   EXPECT_EQ(heo.design["target_orbit_file"], "sso.json");
   VerifyOptions v = Mission().VerifyOptionsOf();
-  EXPECT_TRUE(VerifyTransfer(heo, PaperSso(), v).passed());
+  EXPECT_TRUE(VerifyTransfer(heo, PaperSso(), v).ok());
   EXPECT_NE(r.outcome.find("heo stage, 52.69 days"), std::string::npos) << r.outcome;
   // The time split of a record sums within the design's wall time.
   EXPECT_GT(rec["time_s"]["jacobian"].get<double>(), 0.0);

@@ -10,7 +10,7 @@
 namespace sailtraj {
 namespace {
 
-TransferStepRecord Step(const std::string& stage, double target, bool converged) {
+TransferStepRecord Step(StepStage stage, double target, bool converged) {
   TransferStepRecord s;
   s.stage = stage;
   s.target = target;
@@ -22,8 +22,8 @@ TEST(TransferOutcome, AGeoStageThatReachedGeoAltitudeAndStoppedAfterSaysSo) {
   const TransferOptions o;
   TransferResult r;
   r.stage = TransferStage::kGuess;  // the GEO stage did not complete
-  r.steps = {Step("geo", 20000.0, true), Step("geo", kGeoAltitudeKm, true)};
-  r.reason = "trim: no outbound GEO crossing within the ballistic phase";
+  r.steps = {Step(StepStage::kGeo, 20000.0, true), Step(StepStage::kGeo, kGeoAltitudeKm, true)};
+  r.message = "trim: no outbound GEO crossing within the ballistic phase";
   EXPECT_EQ(FailedStage(r), "geo");
   EXPECT_EQ(HowClose(r, o), "departure altitude reached 35786 km of 35786 km");
   EXPECT_TRUE(HowCloseReachedTarget(r, o));
@@ -33,17 +33,17 @@ TEST(TransferOutcome, AStageThatFailedOnTheWayGivesItsLastConvergedTarget) {
   const TransferOptions o;
   TransferResult r;
   r.stage = TransferStage::kGeo;  // the perigee stage did not complete
-  r.steps = {Step("geo", kGeoAltitudeKm, true), Step("perigee", 1804.0, true),
-             Step("perigee", 900.0, false)};
+  r.steps = {Step(StepStage::kGeo, kGeoAltitudeKm, true), Step(StepStage::kPerigee, 1804.0, true),
+             Step(StepStage::kPerigee, 900.0, false)};
   EXPECT_EQ(FailedStage(r), "perigee");
   EXPECT_EQ(HowClose(r, o), "perigee altitude reached 1804 km of 250 km");
   EXPECT_FALSE(HowCloseReachedTarget(r, o));
-  r.steps = {Step("geo", kGeoAltitudeKm, true), Step("perigee", 900.0, false)};
+  r.steps = {Step(StepStage::kGeo, kGeoAltitudeKm, true), Step(StepStage::kPerigee, 900.0, false)};
   EXPECT_EQ(HowClose(r, o), "no step of the perigee stage converged");
   EXPECT_FALSE(HowCloseReachedTarget(r, o));
   // With the rate limit the rate stage comes first and also ends a failing guess at kGuess.
   r.stage = TransferStage::kGuess;
-  r.steps = {Step("rate", 40.0, true), Step("rate", 30.0, false)};
+  r.steps = {Step(StepStage::kRate, 40.0, true), Step(StepStage::kRate, 30.0, false)};
   EXPECT_EQ(FailedStage(r), "rate");
   EXPECT_EQ(HowClose(r, o), "rotation-rate bound reached 40 deg/day of 20 deg/day");
 }

@@ -45,9 +45,10 @@ const TransferResult& ReferenceTransfer() {
 
 TEST(TransferPipeline, OneGuessReachesTheHeoAndPassesIndependentVerification) {
   const TransferResult& r = ReferenceTransfer();
-  ASSERT_EQ(r.stage, TransferStage::kHeo) << r.reason;
+  ASSERT_EQ(r.stage, TransferStage::kHeo) << r.message;
   ASSERT_TRUE(r.heo.has_value());
-  EXPECT_EQ(r.reason, "completed");
+  EXPECT_EQ(r.message, "completed");
+  EXPECT_EQ(r.status, Status::kOk);
   // Every recorded solve of a stage that was reached converged at its last step.
   EXPECT_TRUE(r.geo && r.perigee);
   const Solution& s = *r.heo;
@@ -69,7 +70,7 @@ TEST(TransferPipeline, OneGuessReachesTheHeoAndPassesIndependentVerification) {
   v.rate_limit = false;
   const VerificationReport report = VerifyTransfer(s, Target(), v);
   for (const auto& c : report.checks) EXPECT_TRUE(c.pass) << c.name << " = " << c.value;
-  EXPECT_TRUE(report.passed());
+  EXPECT_TRUE(report.ok());
   // Every stage's file matches its re-propagation to 1e-9 DU at every node: the perigee
   // stage ends on a trim of the departure, which must keep the refined spacing (D62).
   VerifyOptions tight = v;
@@ -108,10 +109,10 @@ TEST(TransferPipeline, RateStageTightensTheBoundToTheLimit) {
   TransferOptions opt;
   opt.stop_after_perigee = true;
   const TransferResult r = DesignTransfer(sso.table, 0.3, 1, opt);
-  ASSERT_TRUE(r.perigee.has_value()) << r.reason;
+  ASSERT_TRUE(r.perigee.has_value()) << r.message;
   std::vector<double> bounds;  // the converged rate steps' bounds, in order
   for (const TransferStepRecord& s : r.steps)
-    if (s.stage == "rate" && s.converged) bounds.push_back(s.target);
+    if (s.stage == StepStage::kRate && s.converged) bounds.push_back(s.target);
   ASSERT_GE(bounds.size(), 2u);
   EXPECT_GT(bounds.front(), kMaxSailRateDegPerDay);  // the guess turns faster than the limit
   for (size_t k = 1; k < bounds.size(); ++k) EXPECT_LE(bounds[k], bounds[k - 1]);
@@ -130,7 +131,7 @@ TEST(TransferPipeline, RateStageTightensTheBoundToTheLimit) {
 // until `verify` finds the arcs above it.
 TEST(TransferPipeline, AltitudeBackOffLiftsTheArcsAboveTheBound) {
   const TransferResult& r = ReferenceTransfer();
-  ASSERT_TRUE(r.heo.has_value()) << r.reason;
+  ASSERT_TRUE(r.heo.has_value()) << r.message;
   const Solution& sol = *r.heo;
   VerifyOptions v;
   v.rate_limit = false;
@@ -175,7 +176,8 @@ TEST(TransferPipeline, AltitudeBackOffLiftsTheArcsAboveTheBound) {
                                        &step, &records, {});
   std::string solves;
   for (const TransferStepRecord& rec : records)
-    solves += " [" + rec.termination + ", " + std::to_string(rec.iterations) + " iterations]";
+    solves +=
+        " [" + ToString(rec.termination) + ", " + std::to_string(rec.iterations) + " iterations]";
   ASSERT_TRUE(lifted) << "the back-off's solves:" << solves;
   EXPECT_TRUE(s.converged());
   const VerificationReport after = VerifyTransfer(MakeSolution(tr, X, sol.phi20_deg), Target(), v);
@@ -195,10 +197,10 @@ TEST(TransferPipeline, SecantPredictorReachesAVerifiedPerigeeStage) {
   opt.stop_after_perigee = true;
   opt.secant_predictor = true;
   const TransferResult r = DesignTransfer(Target(), 0.125, /*window=*/1, opt);
-  ASSERT_TRUE(r.perigee.has_value()) << r.reason;
+  ASSERT_TRUE(r.perigee.has_value()) << r.message;
   EXPECT_NEAR(r.departure.PerigeeRadiusKm() - kEarthRadiusKm, kHeoPerigeeAltitudeKm, 1e-3);
   int perigee_steps = 0;
-  for (const TransferStepRecord& s : r.steps) perigee_steps += s.stage == "perigee";
+  for (const TransferStepRecord& s : r.steps) perigee_steps += s.stage == StepStage::kPerigee;
   EXPECT_GE(perigee_steps, 3);  // at least one step was predicted
   VerifyOptions v;
   v.rate_limit = false;
@@ -218,24 +220,25 @@ TEST(TransferPipeline, LengtheningsCarryAQuickGuessPastThePerigeeFold) {
   opt.stop_after_perigee = true;
   opt.fold_lengthen_days = 0.0;
   const TransferResult fixed = DesignTransfer(testing::PaperSso(), 0.125, 0, opt);
-  ASSERT_EQ(fixed.stage, TransferStage::kGeo) << fixed.reason;
-  EXPECT_NE(fixed.reason.find("perigee step"), std::string::npos) << fixed.reason;
+  ASSERT_EQ(fixed.stage, TransferStage::kGeo) << fixed.message;
+  EXPECT_NE(fixed.message.find("perigee step"), std::string::npos) << fixed.message;
   EXPECT_EQ(fixed.fold_lengthenings, 0);
 
   opt.fold_lengthen_days = 0.25;
   const TransferResult r = DesignTransfer(testing::PaperSso(), 0.125, 0, opt);
-  ASSERT_TRUE(r.perigee.has_value()) << r.reason;
+  ASSERT_TRUE(r.perigee.has_value()) << r.message;
   ASSERT_TRUE(r.geo.has_value());
   EXPECT_NEAR(r.departure.PerigeeRadiusKm() - kEarthRadiusKm, kHeoPerigeeAltitudeKm, 1e-3);
   ASSERT_GE(r.fold_lengthenings, 1);
   int lengthenings = 0;
   for (size_t k = 0; k < r.steps.size(); ++k) {
-    if (r.steps[k].stage != "lengthen") continue;
+    if (r.steps[k].stage != StepStage::kLengthen) continue;
     ++lengthenings;
     EXPECT_EQ(r.steps[k].target, -0.25);
     // Each is followed by a converged solve of the stage's last target.
     ASSERT_LT(k + 1, r.steps.size());
-    EXPECT_TRUE(r.steps[k + 1].stage == "perigee" || r.steps[k + 1].stage == "geo");
+    EXPECT_TRUE(r.steps[k + 1].stage == StepStage::kPerigee ||
+                r.steps[k + 1].stage == StepStage::kGeo);
     EXPECT_TRUE(r.steps[k + 1].converged);
   }
   EXPECT_EQ(lengthenings, r.fold_lengthenings);
@@ -257,8 +260,8 @@ TEST(TransferPipeline, AGuessThatCannotConvergeReportsItsStageAndReason) {
   const TransferResult r = DesignTransfer(Target(), 0.25, 1, TransferOptions());
   EXPECT_LT(static_cast<int>(r.stage), static_cast<int>(TransferStage::kHeo));
   EXPECT_FALSE(r.heo.has_value());
-  EXPECT_FALSE(r.reason.empty());
-  EXPECT_NE(r.reason, "completed");
+  EXPECT_FALSE(r.message.empty());
+  EXPECT_NE(r.message, "completed");
   ASSERT_FALSE(r.steps.empty());
   EXPECT_FALSE(r.steps.back().converged);
 }
@@ -299,11 +302,11 @@ TEST(InitialGuess, CutoffIsAFlybyWithinTheWindow) {
 
 TEST(Spacecraft2, PairWithTheSameHeoPassesIndependentVerification) {
   const TransferResult& r1 = ReferenceTransfer();
-  ASSERT_TRUE(r1.heo.has_value()) << r1.reason;
+  ASSERT_TRUE(r1.heo.has_value()) << r1.message;
   PairOptions opt;
   opt.transfer.rate_limit = false;
   const PairResult p = DesignPair(Target(), *r1.heo, opt);
-  ASSERT_TRUE(p.converged) << p.reason;
+  ASSERT_TRUE(p.ok()) << p.message;
   EXPECT_LE(p.solution.summary.max_constraint, 1e-10);  // the solver's stopping test
   // Three phases (ballistic, sail, turn) ending pi / Omega_S after spacecraft 1's arrival.
   ASSERT_EQ(p.solution.phases.size(), 3u);
@@ -326,21 +329,21 @@ TEST(Spacecraft2, PairWithTheSameHeoPassesIndependentVerification) {
   v.target_time_offset = 0.5 * Target().period;
   const VerificationReport report = VerifyTransfer(p.solution, Target(), v);
   for (const auto& c : report.checks) EXPECT_TRUE(c.pass) << c.name << " = " << c.value;
-  EXPECT_TRUE(report.passed());
+  EXPECT_TRUE(report.ok());
 }
 
 // Spacecraft 2's departure continuation with the secant predictor (D94): the pair still
 // departs from spacecraft 1's HEO and passes the independent re-propagation check.
 TEST(Spacecraft2, SecantPredictorPairPassesIndependentVerification) {
   const TransferResult& r1 = ReferenceTransfer();
-  ASSERT_TRUE(r1.heo.has_value()) << r1.reason;
+  ASSERT_TRUE(r1.heo.has_value()) << r1.message;
   PairOptions opt;
   opt.transfer.rate_limit = false;
   opt.transfer.secant_predictor = true;
   const PairResult p = DesignPair(Target(), *r1.heo, opt);
-  ASSERT_TRUE(p.converged) << p.reason;
+  ASSERT_TRUE(p.ok()) << p.message;
   int pair_steps = 0;
-  for (const TransferStepRecord& s : p.steps) pair_steps += s.stage == "pair";
+  for (const TransferStepRecord& s : p.steps) pair_steps += s.stage == StepStage::kPair;
   EXPECT_GE(pair_steps, 3);  // at least one step was predicted
   EXPECT_NEAR(p.sc2_departure.PerigeeRadiusKm(), p.sc1_departure.PerigeeRadiusKm(), 1e-3);
   EXPECT_NEAR(p.sc2_departure.i, p.sc1_departure.i, 1e-8);
@@ -374,8 +377,9 @@ TEST(Spacecraft2, AStarvedSolverEndsWithAReasonAndNoSolution) {
   opt.transfer.solver.max_iterations = 1;
   opt.departure_steps = 1;
   const PairResult p = DesignPair(ReferenceOrbitFile(), ReferenceHeoFile(), opt);
-  EXPECT_FALSE(p.converged);
-  EXPECT_NE(p.reason.find("did not converge"), std::string::npos) << p.reason;
+  EXPECT_FALSE(p.ok());
+  EXPECT_EQ(p.status, Status::kNotConverged);
+  EXPECT_NE(p.message.find("did not converge"), std::string::npos) << p.message;
   EXPECT_TRUE(p.solution.phases.empty());  // never a point returned as a solution
   ASSERT_FALSE(p.steps.empty());
   EXPECT_FALSE(p.steps.back().converged);
@@ -388,8 +392,9 @@ TEST(Spacecraft2, ACallersStopEndsThePairAtOnce) {
   int polls = 0;
   opt.transfer.solver.should_abort = [&polls] { return ++polls > 2; };
   const PairResult p = DesignPair(ReferenceOrbitFile(), ReferenceHeoFile(), opt);
-  EXPECT_FALSE(p.converged);
-  EXPECT_NE(p.reason.find("stopped by the caller"), std::string::npos) << p.reason;
+  EXPECT_FALSE(p.ok());
+  EXPECT_EQ(p.status, Status::kAborted);
+  EXPECT_NE(p.message.find("stopped by the caller"), std::string::npos) << p.message;
   EXPECT_EQ(polls, 3);  // no retries after the stop
 }
 
@@ -399,7 +404,8 @@ TEST(TransferPipeline, ACallersStopEndsTheDesignAtOnceWithItsStage) {
   opt.solver.should_abort = [&polls] { return ++polls > 3; };
   const TransferResult r = DesignTransfer(ReferenceOrbitFile(), 0.125, 1, opt);
   EXPECT_EQ(r.stage, TransferStage::kGuess);
-  EXPECT_NE(r.reason.find("stopped by the caller"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.status, Status::kAborted);
+  EXPECT_NE(r.message.find("stopped by the caller"), std::string::npos) << r.message;
   EXPECT_FALSE(r.geo || r.perigee || r.heo);
   EXPECT_EQ(polls, 4);
 }

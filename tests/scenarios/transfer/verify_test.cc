@@ -57,7 +57,7 @@ OrbitTable* VerifyTest::sso_ = nullptr;
 
 TEST_F(VerifyTest, ProvidedTransferPassesEveryCheck) {
   const VerificationReport r = VerifyTransfer(*sol_, *sso_, Opts());
-  EXPECT_TRUE(r.passed()) << Failed(r) << r.failure;
+  EXPECT_TRUE(r.ok()) << Failed(r) << r.failure;
   EXPECT_EQ(r.segments, 13 + 184);
   // The mesh is refined to a predicted local error of 1e-12 and the defects are solved to
   // 1.5e-13; an independent rtol-1e-12 propagation over one segment agrees to well below 1e-8.
@@ -80,7 +80,7 @@ TEST_F(VerifyTest, ProvidedTransferPassesEveryCheck) {
 TEST_F(VerifyTest, RateLimitFailsOnlyTheRateCheckOfAnUnlimitedTransfer) {
   // Designed without Eq. 45: with the 20 deg/day limit on, exactly that check fails.
   const VerificationReport r = VerifyTransfer(*sol_, *sso_);  // defaults: rate limit on
-  EXPECT_FALSE(r.passed());
+  EXPECT_FALSE(r.ok());
   for (const VerifyCheck& c : r.checks) EXPECT_EQ(c.pass, c.name != "max_rotation_rate") << c.name;
   EXPECT_GT(r.max_rate_deg_per_day, 100.0);  // 276 deg/day measured; the LOSL turns fast
 }
@@ -143,7 +143,7 @@ TEST_F(VerifyTest, PerturbedNodeStateFailsThePropagationCheck) {
   Solution bad = *sol_;
   bad.phases[1].x[80](0) += 1e-4;  // 38 km
   const VerificationReport r = VerifyTransfer(bad, *sso_, Opts());
-  EXPECT_FALSE(r.passed());
+  EXPECT_FALSE(r.ok());
   EXPECT_FALSE(Passes(r, "propagation_mismatch"));
   // The segment ending at the perturbed node misses it by the perturbation itself (the rest
   // of the trajectory agrees to < 1e-8).
@@ -226,7 +226,7 @@ TEST_F(VerifyTest, ArrivalAndBoundaryCorruptionsFailTheirChecks) {
     VerifyOptions o = Opts();
     o.expect_heo = false;
     const VerificationReport r2 = VerifyTransfer(bad, *sso_, o);
-    EXPECT_TRUE(r2.passed()) << Failed(r2);
+    EXPECT_TRUE(r2.ok()) << Failed(r2);
   }
   {  // Bounds the trajectory cannot meet: a Moon altitude above its closest approach.
     VerifyOptions o = Opts();
@@ -245,13 +245,17 @@ TEST_F(VerifyTest, ModelMismatchWithTheTargetFails) {
 
 TEST(VerifyOptionsTest, ValidateNamesTheField) {
   VerifyOptions o;
-  EXPECT_EQ(o.Validate(), "");
+  std::string why;
+  EXPECT_TRUE(o.Validate(&why));
+  EXPECT_TRUE(o.Validate(nullptr));
   o.propagation_tolerance = -1;
-  EXPECT_NE(o.Validate().find("propagation_tolerance"), std::string::npos);
-  EXPECT_NE(o.Validate().find("-1"), std::string::npos);
+  EXPECT_FALSE(o.Validate(&why));
+  EXPECT_NE(why.find("propagation_tolerance"), std::string::npos);
+  EXPECT_NE(why.find("-1"), std::string::npos);
   o = VerifyOptions();
   o.inclination_deg = 200;
-  EXPECT_NE(o.Validate().find("inclination_deg"), std::string::npos);
+  EXPECT_FALSE(o.Validate(&why));
+  EXPECT_NE(why.find("inclination_deg"), std::string::npos);
   Solution s;
   EXPECT_THROW(VerifyTransfer(s, OrbitTable(), o), std::invalid_argument);
 }

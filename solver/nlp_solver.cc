@@ -1,18 +1,16 @@
 #include "sailtraj/solver/nlp_solver.h"
 
 #include <IpIpoptApplication.hpp>
-#include <IpIpoptCalculatedQuantities.hpp>
-#include <IpIpoptData.hpp>
 #include <IpSolveStatistics.hpp>
-#include <IpTNLP.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <limits>
-#include <memory>
 #include <sstream>
+#include <utility>
 #include <vector>
+
+#include "sailtraj/solver/internal/ipopt_tnlp.h"
 
 namespace sailtraj {
 
@@ -101,8 +99,6 @@ std::string NlpSummary::ToString() const {
 
 namespace {
 
-using Ipopt::Index;
-using Ipopt::Number;
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point since) {
@@ -141,291 +137,6 @@ std::string StatusText(Ipopt::SolverReturn status) {
       return "IPOPT status " + std::to_string(static_cast<int>(status));
   }
 }
-
-// Lower-triangular Hessian pattern of the Lagrangian (structural J^T J plus the objective's
-// groups), its column colouring for finite differences of the gradient, and the values.
-class HessianByDifferences {
- public:
-  HessianByDifferences(const SparseMatrixd& jac, const std::vector<std::vector<int>>& groups, int n)
-      : n_(n) {
-    // Columns coupled through a constraint row, or through an objective group.
-    std::vector<std::vector<int>> rows_of(n), cols_of_row(jac.rows());
-    for (int c = 0; c < jac.outerSize(); ++c)
-      for (int p = jac.outerIndexPtr()[c]; p < jac.outerIndexPtr()[c + 1]; ++p)
-        cols_of_row[jac.innerIndexPtr()[p]].push_back(c);
-    std::vector<std::vector<int>> cliques = cols_of_row;
-    cliques.insert(cliques.end(), groups.begin(), groups.end());
-    std::vector<std::vector<int>> adj(n);
-    for (const auto& q : cliques)
-      for (int a : q)
-        for (int b : q) adj[a].push_back(b);
-    for (int j = 0; j < n; ++j) {
-      auto& v = adj[j];
-      v.push_back(j);
-      std::sort(v.begin(), v.end());
-      v.erase(std::unique(v.begin(), v.end()), v.end());
-    }
-    column_rows_ = adj;  // H(:, j) may be non-zero in rows adj[j] (symmetric pattern)
-    // Dense columns (a free time couples with every defect): each is differenced alone, and
-    // the other columns take their entries in its row from it by symmetry, so a dense column
-    // does not force every other column into a colour of its own.
-    const size_t dense_size = std::max<size_t>(200, n / 4);
-    dense_.assign(n, 0);
-    for (int j = 0; j < n; ++j) dense_[j] = adj[j].size() > dense_size;
-    // Greedy colouring: columns of one colour share no (non-dense) row of H.
-    colour_.assign(n, -1);
-    num_colours_ = 0;
-    std::vector<std::vector<char>> used;  // used[colour][row]
-    for (int j = 0; j < n; ++j) {
-      int c = dense_[j] ? num_colours_ : 0;
-      for (; c < num_colours_; ++c) {
-        if (dense_colour_[c]) continue;
-        bool clash = false;
-        for (int r : adj[j])
-          if (!dense_[r] && used[c][r]) {
-            clash = true;
-            break;
-          }
-        if (!clash) break;
-      }
-      if (c == num_colours_) {
-        used.emplace_back(n, 0);
-        dense_colour_.push_back(dense_[j]);
-        ++num_colours_;
-      }
-      for (int r : adj[j]) used[c][r] = 1;
-      colour_[j] = c;
-    }
-    members_.assign(num_colours_, {});
-    for (int j = 0; j < n; ++j) members_[colour_[j]].push_back(j);
-    for (int j = 0; j < n; ++j)
-      for (int r : adj[j])
-        if (r >= j) {
-          lower_rows_.push_back(r);
-          lower_cols_.push_back(j);
-        }
-  }
-  int nnz() const { return static_cast<int>(lower_rows_.size()); }
-  int num_colours() const { return num_colours_; }
-  void Structure(Index* iRow, Index* jCol) const {
-    for (int k = 0; k < nnz(); ++k) iRow[k] = lower_rows_[k], jCol[k] = lower_cols_[k];
-  }
-  // grad(x): the Lagrangian's gradient. Fills the lower triangle in Structure's order.
-  template <typename Gradient>
-  bool Values(const Eigen::VectorXd& x, const Gradient& grad, Number* values) const {
-    Eigen::VectorXd g0, g1;
-    // H(r, j) per column j, in adjacency order.
-    std::vector<std::vector<double>> col(n_);
-    for (int c = 0; c < num_colours_; ++c) {
-      // Central differences: the gradient's entries reach ~1e6 near the Earth, so a forward
-      // difference's rounding (eps |g| / h) would swamp the curvature; h = 1e-5 keeps
-      // rounding and truncation (h^2 |g'''|) both near 1e-5 relative.
-      Eigen::VectorXd xp = x, xm = x;
-      const std::vector<int>& members = members_[c];
-      std::vector<double> h(members.size());
-      for (size_t k = 0; k < members.size(); ++k) {
-        const int j = members[k];
-        h[k] = 1e-5 * std::max(1.0, std::abs(x[j]));
-        xp[j] += h[k];
-        xm[j] -= h[k];
-        h[k] = xp[j] - xm[j];  // the representable step, both sides
-      }
-      if (!grad(xp, &g1) || !grad(xm, &g0)) return false;
-      for (size_t k = 0; k < members.size(); ++k) {
-        const int j = members[k];
-        auto& v = col[j];
-        v.resize(column_rows_[j].size());
-        for (size_t q = 0; q < column_rows_[j].size(); ++q)
-          v[q] = (g1[column_rows_[j][q]] - g0[column_rows_[j][q]]) / h[k];
-      }
-    }
-    auto entry = [&](int r, int j) {
-      const auto& rows = column_rows_[j];
-      const auto it = std::lower_bound(rows.begin(), rows.end(), r);
-      return col[j][it - rows.begin()];
-    };
-    for (int k = 0; k < nnz(); ++k) {
-      const int r = lower_rows_[k], j = lower_cols_[k];
-      if (dense_[j])
-        values[k] = entry(r, j);
-      else if (dense_[r])
-        values[k] = entry(j, r);
-      else
-        values[k] = r == j ? entry(r, j) : 0.5 * (entry(r, j) + entry(j, r));
-    }
-    return true;
-  }
-
- private:
-  int n_;
-  int num_colours_ = 0;
-  std::vector<int> colour_;
-  std::vector<char> dense_, dense_colour_;
-  std::vector<std::vector<int>> members_;  // columns of each colour
-  std::vector<std::vector<int>> column_rows_;
-  std::vector<int> lower_rows_, lower_cols_;
-};
-
-class Nlp final : public Ipopt::TNLP {
- public:
-  Nlp(const NonlinearSystem& system, const NlpObjective& objective, const NlpBounds& bounds,
-      const NlpOptions& options, const Eigen::VectorXd& x0, NlpSummary* summary)
-      : system_(system),
-        objective_(objective),
-        bounds_(bounds),
-        options_(options),
-        x0_(x0),
-        summary_(*summary),
-        jac_(system.JacobianPattern()),
-        n_(system.NumVariables()),
-        m_(system.NumConstraints()) {
-    if (options.hessian == NlpHessian::kExact)
-      hessian_ = std::make_unique<HessianByDifferences>(jac_, objective.HessianGroups(n_), n_);
-  }
-
-  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
-                    IndexStyleEnum& index_style) override {
-    n = n_;
-    m = m_;
-    nnz_jac_g = static_cast<Index>(jac_.nonZeros());
-    nnz_h_lag = hessian_ ? hessian_->nnz() : 0;
-    index_style = C_STYLE;
-    return true;
-  }
-  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
-                       Number* g_u) override {
-    const double inf = 2e19;  // IPOPT's default nlp_upper_bound_inf is 1e19
-    auto clip = [inf](double v) { return std::isfinite(v) ? v : (v > 0 ? inf : -inf); };
-    for (Index i = 0; i < n; ++i) {
-      x_l[i] = bounds_.x_lower.size() ? clip(bounds_.x_lower[i]) : -inf;
-      x_u[i] = bounds_.x_upper.size() ? clip(bounds_.x_upper[i]) : inf;
-    }
-    for (Index j = 0; j < m; ++j) {
-      g_l[j] = bounds_.f_lower.size() ? clip(bounds_.f_lower[j]) : 0.0;
-      g_u[j] = bounds_.f_upper.size() ? clip(bounds_.f_upper[j]) : 0.0;
-    }
-    return true;
-  }
-  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool,
-                          Number*) override {
-    if (init_x) std::memcpy(x, x0_.data(), sizeof(double) * n);
-    return true;
-  }
-  bool eval_f(Index n, const Number* x, bool, Number& obj_value) override {
-    const auto t0 = Clock::now();
-    ++summary_.objective_evaluations;
-    const bool ok =
-        objective_.Evaluate(Eigen::Map<const Eigen::VectorXd>(x, n), &obj_value, nullptr);
-    summary_.objective_s += Seconds(t0);
-    return ok && std::isfinite(obj_value);
-  }
-  bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
-    const auto t0 = Clock::now();
-    double v;
-    Eigen::VectorXd g;
-    const bool ok = objective_.Evaluate(Eigen::Map<const Eigen::VectorXd>(x, n), &v, &g);
-    summary_.objective_s += Seconds(t0);
-    if (!ok || g.size() != n || !g.allFinite()) return false;
-    std::memcpy(grad_f, g.data(), sizeof(double) * n);
-    return true;
-  }
-  bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
-    const auto t0 = Clock::now();
-    ++summary_.constraint_evaluations;
-    Eigen::VectorXd F(m);
-    const bool ok = system_.EvaluateResidual(Eigen::Map<const Eigen::VectorXd>(x, n), &F);
-    summary_.constraints_s += Seconds(t0);
-    if (!ok) return false;
-    std::memcpy(g, F.data(), sizeof(double) * m);
-    return true;
-  }
-  bool eval_jac_g(Index n, const Number* x, bool, Index m, Index, Index* iRow, Index* jCol,
-                  Number* values) override {
-    if (!values) {
-      Index k = 0;
-      for (int c = 0; c < jac_.outerSize(); ++c)
-        for (int p = jac_.outerIndexPtr()[c]; p < jac_.outerIndexPtr()[c + 1]; ++p, ++k) {
-          iRow[k] = jac_.innerIndexPtr()[p];
-          jCol[k] = c;
-        }
-      return true;
-    }
-    const auto t0 = Clock::now();
-    ++summary_.jacobian_evaluations;
-    Eigen::VectorXd F(m);
-    const bool ok = system_.EvaluateJacobian(Eigen::Map<const Eigen::VectorXd>(x, n), &F, &jac_);
-    summary_.constraints_s += Seconds(t0);
-    if (!ok) return false;
-    std::memcpy(values, jac_.valuePtr(), sizeof(double) * jac_.nonZeros());
-    return true;
-  }
-  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index m, const Number* lambda,
-              bool, Index, Index* iRow, Index* jCol, Number* values) override {
-    if (!hessian_) return false;
-    if (!values) {
-      hessian_->Structure(iRow, jCol);
-      return true;
-    }
-    const auto t0 = Clock::now();
-    ++summary_.hessian_evaluations;
-    const Eigen::Map<const Eigen::VectorXd> lam(lambda, m);
-    SparseMatrixd jac = jac_;
-    auto grad = [&](const Eigen::VectorXd& xv, Eigen::VectorXd* g) {
-      Eigen::VectorXd F(m), gf;
-      double v;
-      if (!system_.EvaluateJacobian(xv, &F, &jac)) return false;
-      if (!objective_.Evaluate(xv, &v, &gf)) return false;
-      *g = obj_factor * gf + jac.transpose() * lam;
-      return g->allFinite();
-    };
-    const bool ok = hessian_->Values(Eigen::Map<const Eigen::VectorXd>(x, n), grad, values);
-    summary_.hessian_s += Seconds(t0);
-    return ok;
-  }
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj_value, Number inf_pr,
-                             Number inf_du, Number mu, Number, Number, Number, Number, Index,
-                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    if (options_.max_wall_s > 0 && Seconds(start_) > options_.max_wall_s) {
-      wall_limit_hit_ = true;
-      return false;
-    }
-    if (!options_.progress) return true;
-    NlpIterate it;
-    it.iteration = iter;
-    it.objective = obj_value;
-    it.constraint_violation = inf_pr;
-    it.dual_infeasibility = inf_du;
-    it.barrier = mu > 0 ? std::log10(mu) : -99;
-    return options_.progress(it);
-  }
-  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number*,
-                         const Number*, Index, const Number*, const Number*, Number,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities* cq) override {
-    x_final_ = Eigen::Map<const Eigen::VectorXd>(x, n);
-    status_ = status;
-    if (cq) {
-      summary_.dual_infeasibility = cq->unscaled_curr_dual_infeasibility(Ipopt::NORM_MAX);
-      summary_.kkt_error = cq->curr_nlp_error();
-    }
-  }
-
-  Eigen::VectorXd x_final_;
-  Ipopt::SolverReturn status_ = Ipopt::INTERNAL_ERROR;
-  bool wall_limit_hit_ = false;
-  Clock::time_point start_ = Clock::now();
-  int num_colours() const { return hessian_ ? hessian_->num_colours() : 0; }
-
- private:
-  const NonlinearSystem& system_;
-  const NlpObjective& objective_;
-  const NlpBounds& bounds_;
-  const NlpOptions& options_;
-  Eigen::VectorXd x0_;
-  NlpSummary& summary_;
-  SparseMatrixd jac_;
-  int n_, m_;
-  std::unique_ptr<HessianByDifferences> hessian_;
-};
 
 // max violation of lo <= v <= hi (empty bounds: the default lo = hi = def or unbounded).
 double Violation(const Eigen::VectorXd& v, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
@@ -467,7 +178,13 @@ NlpSummary SolveNlp(const NonlinearSystem& constraints, const NlpObjective& obje
     return summary;
   }
 
-  Ipopt::SmartPtr<Nlp> nlp = new Nlp(constraints, objective, bounds, options, *x, &summary);
+  TnlpSettings settings;
+  settings.hessian =
+      options.hessian == NlpHessian::kExact ? TnlpHessian::kByDifferences : TnlpHessian::kNone;
+  settings.max_wall_s = options.max_wall_s;
+  settings.progress = options.progress;
+  Ipopt::SmartPtr<NlpTnlp> nlp =
+      new NlpTnlp(constraints, objective, bounds, std::move(settings), *x, &summary);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   auto opt = app->Options();
   opt->SetIntegerValue("print_level", options.print_level);
@@ -499,9 +216,10 @@ NlpSummary SolveNlp(const NonlinearSystem& constraints, const NlpObjective& obje
   Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
   summary.iterations = Ipopt::IsValid(stats) ? stats->IterationCount() : 0;
   summary.hessian_colours = nlp->num_colours();
-  summary.termination = nlp->wall_limit_hit_ ? std::string("time limit") : StatusText(nlp->status_);
-  if (nlp->x_final_.size() != n) return summary;
-  *x = nlp->x_final_;
+  summary.termination =
+      nlp->wall_limit_hit() ? std::string("time limit") : StatusText(nlp->status());
+  if (nlp->x_final().size() != n) return summary;
+  *x = nlp->x_final();
   Eigen::VectorXd F(m);
   double phi = NAN;
   const bool evaluated =
@@ -511,10 +229,10 @@ NlpSummary SolveNlp(const NonlinearSystem& constraints, const NlpObjective& obje
       evaluated ? std::max(Violation(F, bounds.f_lower, bounds.f_upper, true),
                            Violation(*x, bounds.x_lower, bounds.x_upper, false))
                 : INFINITY;
-  summary.converged = evaluated && nlp->status_ == Ipopt::SUCCESS && !nlp->wall_limit_hit_ &&
+  summary.converged = evaluated && nlp->status() == Ipopt::SUCCESS && !nlp->wall_limit_hit() &&
                       summary.constraint_violation <= options.constraint_tolerance &&
                       summary.dual_infeasibility <= options.dual_tolerance;
-  if (nlp->status_ == Ipopt::SUCCESS && !summary.converged)
+  if (nlp->status() == Ipopt::SUCCESS && !summary.converged)
     summary.termination = "IPOPT's optimum misses the unscaled tolerances";
   return summary;
 }

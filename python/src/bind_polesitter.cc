@@ -5,6 +5,7 @@
 
 #include "bindings.h"
 #include "sailtraj/lib/text_file.h"
+#include "sailtraj/scenarios/polesitter/pole_sitter_checks.h"
 #include "sailtraj/scenarios/polesitter/pole_sitter_design.h"
 #include "sailtraj/scenarios/polesitter/pole_sitter_solution_io.h"
 

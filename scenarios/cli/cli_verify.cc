@@ -17,6 +17,7 @@
 #include "sailtraj/scenarios/design/design_record.h"
 #include "sailtraj/scenarios/design/verify.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
+#include "sailtraj/scenarios/polesitter/pole_sitter_checks.h"
 #include "sailtraj/scenarios/polesitter/pole_sitter_solution_io.h"
 
 namespace sailtraj::cli {

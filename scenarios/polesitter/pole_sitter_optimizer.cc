@@ -8,8 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sailtraj/lib/dop853.h"
 #include "sailtraj/lib/pole_sitter_kinematics.h"
-#include "sailtraj/lib/propagator.h"
 #include "sailtraj/scenarios/polesitter/distance_shapes.h"
 #include "sailtraj/scenarios/polesitter/inverse_method.h"
 

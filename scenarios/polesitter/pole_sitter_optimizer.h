@@ -121,7 +121,7 @@ PoleSitterResult OptimizePoleSitter(const PoleSitterOptions& options,
                                     std::function<bool(const NlpIterate&)> progress = {});
 
 // The independent check of a solution: the dynamics re-propagated by DOP853
-// (lib/propagator.h, rtol = atol = 1e-12) under the control of ControlAt (linear between the
+// (lib/dop853.h, rtol = atol = 1e-12) under the control of ControlAt (linear between the
 // nodes, n normalised as in the transcription), segment by segment from each collocated node
 // (local error) and over the whole year from x(0) (open loop, through the CR3BP's instability).
 struct PoleSitterVerification {

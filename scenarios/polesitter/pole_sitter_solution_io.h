@@ -3,7 +3,7 @@
 // (nodes, internal states, controls, slacks) with the problem it solved and the solver's
 // summary, plus derived columns for plotting (d, |T|, cone, mass in kg). Read back, it becomes a
 // PoleSitterResult again (transcription and decision vector rebuilt), so that VerifyPoleSitter
-// checks the file itself.
+// checks the file itself (pole_sitter_checks.h).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -47,31 +47,5 @@ PoleSitterSolution PoleSitterFromJson(const nlohmann::json& json,
 PoleSitterSolution ReadPoleSitterFile(const std::string& path);  // + std::runtime_error on I/O
 // Writes atomically (lib/text_file.h); `path` is untouched on error.
 void WritePoleSitterFile(const PoleSitterSolution& solution, const std::string& path);
-
-// The checks of a pole-sitter solution (VerifyPoleSitter's figures against tolerances), for
-// `sailtraj verify` and Python.
-struct PoleSitterCheck {
-  std::string name, unit, relation;  // relation "<=", ">=", "=" or "info"
-  double value = 0, bound = 0;
-  bool pass = true;
-};
-struct PoleSitterVerifyOptions {
-  double max_segment_position = 1e-9;  // per-segment re-propagation mismatch [AU] (150 m)
-  double max_segment_mass = 1e-9;      // [m0]
-  double max_unit_error = 1e-6;        // | |n| - 1 | at the nodes
-  // Off the axis and above d_max between the nodes: the constraints hold at the nodes only
-  // (D83: 4.2e-6 AU at 20 segments, ~h^2).
-  double max_axis_error = 2e-5;  // [AU] (3000 km)
-  double d_tolerance = 5e-5;     // on d_max and d_min between the nodes [AU]
-  // |m(tf) re-propagated with -|T| / v_e - m(tf) of the file| [m0] (D79, D85).
-  double mass_tolerance = 2e-4;
-};
-struct PoleSitterVerifyReport {
-  PoleSitterVerification figures;
-  std::vector<PoleSitterCheck> checks;
-  bool passed() const;
-};
-PoleSitterVerifyReport CheckPoleSitter(const PoleSitterSolution& solution,
-                                       const PoleSitterVerifyOptions& options = {});
 
 }  // namespace sailtraj

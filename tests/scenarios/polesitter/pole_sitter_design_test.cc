@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "sailtraj/scenarios/polesitter/pole_sitter_checks.h"
 #include "sailtraj/scenarios/polesitter/pole_sitter_solution_io.h"
 
 namespace sailtraj {

@@ -19,10 +19,8 @@ namespace {
 
 struct PoleSitterArgs {
   std::string beta0, dmax = "none", dmin = "0.002", isp = "3200", m0 = "1000", segments = "20",
-                     refine, out, d_step = "0.002", warm_barrier = "1e-4", slack_epsilon = "1e-6",
-                     theta_max = "1e4", warm_theta_max = "1e-2", beta0_step = "0", failed_out,
-                     max_iterations = "500", step_time = "600";
-  std::string guess = "continuation";
+                     refine, out, d_step = "0.002", warm_barrier = "1e-4", theta_max = "1e4",
+                     warm_theta_max = "1e-2", failed_out, max_iterations = "500", step_time = "600";
   bool quiet = false, verbose = false;
 };
 
@@ -52,21 +50,13 @@ int RunPoleSitter(const PoleSitterArgs& a) {
     }
   }
   if (p.d_max > 0 && p.d_max < o.d_start) o.d_start = p.d_max;
-  if (a.guess == "flat" || a.guess == "tilted") {
-    o.direct = true;
-    p.guess = a.guess == "flat" ? PoleSitterGuessShape::kFlat : PoleSitterGuessShape::kTilted;
-  } else if (a.guess != "continuation") {
-    throw InputError("--guess: '" + a.guess + "' must be continuation, flat or tilted");
-  }
   p.max_iterations = ParseCount("--max-iterations", a.max_iterations, 1);
   p.max_wall_s = ParseNumberIn("--step-time-limit", a.step_time, 1.0, 1e6);
-  o.beta0_step = ParseNumberIn("--beta0-step", a.beta0_step, 0.0, 1.0);
   o.d_step = ParseNumberIn("--d-step", a.d_step, 1e-5, 0.05);
   o.warm_barrier = ParseNumberIn("--warm-barrier", a.warm_barrier, 1e-12, 1.0);
   p.max_infeasibility_factor = ParseNumberIn("--max-infeasibility", a.theta_max, 1e-8, 1e8);
   o.warm_max_infeasibility_factor =
       ParseNumberIn("--warm-max-infeasibility", a.warm_theta_max, 1e-8, 1e8);
-  p.slack_epsilon = ParseNumberIn("--slack-epsilon", a.slack_epsilon, 1e-12, 1e-2);
   if (const std::string e = o.Validate(); !e.empty()) throw InputError("pole-sitter: " + e);
   AtomicOutputFile out("--out", a.out);  // a bad folder fails before the solve
   std::unique_ptr<AtomicOutputFile> failed;
@@ -159,20 +149,12 @@ void RegisterPoleSitterCommand(CLI::App& app, int* exit_code) {
   sub->add_option("--out", args->out, "solution file to write (sailtraj.polesitter.v1)")
       ->required()
       ->type_name("FILE");
-  sub->add_option("--beta0-step", args->beta0_step,
-                  "> 0: run the d_max continuation for pure SEP (beta0 = 0), then raise beta0 by "
-                  "this step to --beta0 (default 0: at --beta0 throughout)")
-      ->type_name("B");
   sub->add_option("--d-step", args->d_step,
                   "the continuation's increment of d_max [AU] (default 0.002)")
       ->type_name("AU");
   sub->add_option("--warm-barrier", args->warm_barrier,
                   "IPOPT's initial barrier parameter for the warm-started steps (default 1e-4)")
       ->type_name("MU");
-  sub->add_option("--slack-epsilon", args->slack_epsilon,
-                  "eps of the smoothed thrust cone s >= sqrt(T.T + eps^2) - eps [m0 LU/TU^2]; "
-                  "costs at most 6 eps m0 of final mass (default 1e-6)")
-      ->type_name("EPS");
   sub->add_option("--max-infeasibility", args->theta_max,
                   "IPOPT's theta_max_fact: trial points more infeasible than this times "
                   "max(1, the start's) are rejected, first solve (default 1e4)")
@@ -180,11 +162,6 @@ void RegisterPoleSitterCommand(CLI::App& app, int* exit_code) {
   sub->add_option("--warm-max-infeasibility", args->warm_theta_max,
                   "the same for the retry of a failed continuation step (default 1e-2)")
       ->type_name("F");
-  sub->add_option("--guess", args->guess,
-                  "continuation (default: from the flat orbit at 0.012 AU, raising d_max), or "
-                  "one solve at the target from the inverse method's flat (min(d_max, 0.0175) "
-                  "AU) or tilted (0.0132 to min(d_max, 0.0234) AU) orbit")
-      ->type_name("continuation|flat|tilted");
   sub->add_option("--max-iterations", args->max_iterations,
                   "IPOPT iterations per solve before it counts as not converged (default 500)")
       ->type_name("N");

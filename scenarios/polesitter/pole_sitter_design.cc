@@ -24,8 +24,6 @@ std::string PoleSitterDesignOptions::Validate() const {
     os << "d_start " << d_start << " must be > d_min " << problem.d_min;
   else if (!(d_step > 0.0))
     os << "d_step " << d_step << " must be > 0";
-  else if (!(beta0_step >= 0.0))
-    os << "beta0_step " << beta0_step << " must be >= 0";
   else if (warm_max_iterations < 1)
     os << "warm_max_iterations " << warm_max_iterations << " must be >= 1";
   else if (!(warm_max_infeasibility_factor > 0.0))
@@ -71,10 +69,8 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
   PoleSitterResult previous, failed;            // the last converged solve; the last failed one
   bool have_previous = false;
   // One solve; false ends the process.
-  double beta0 = options.beta0_step > 0.0 ? 0.0 : options.problem.beta0;
   auto solve = [&](double d_max, int segments, bool restrained = false) {
     PoleSitterOptions o = options.problem;
-    o.beta0 = beta0;
     o.d_max = d_max;
     o.segments = segments;
     o.warm_start = have_previous ? &previous : nullptr;
@@ -85,7 +81,7 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
     }
     PoleSitterResult r = OptimizePoleSitter(o, on_iteration);
     PoleSitterDesignStep step;
-    step.beta0 = beta0;
+    step.beta0 = o.beta0;
     step.d_max = d_max;
     step.segments = segments;
     step.converged = r.summary.converged;
@@ -120,11 +116,10 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
   // The continuation in d_max at the first mesh; a failed step is retried from the last
   // optimum with half the increment, up to max_halvings times in all.
   double bound = target > 0.0 ? std::min(target, options.d_start) : options.d_start;
-  if (options.direct) bound = target;
   if (!solve(bound, n0)) return finish(false);
   double increment = options.d_step;
   int halvings = 0;
-  while (!options.direct) {
+  while (true) {
     if (target > 0.0 && bound >= target) break;
     // Inactive at every node: the bound's multipliers are zero, so this KKT point is the
     // unconstrained problem's too. The bound stays for the refinements: dropping it lets
@@ -145,14 +140,6 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
     } else {
       if (++halvings > options.max_halvings) return finish(false);
       increment *= 0.5;
-    }
-  }
-  if (options.beta0_step > 0.0) {
-    const double target_beta0 = options.problem.beta0;
-    while (beta0 < target_beta0) {
-      beta0 = std::min(target_beta0, beta0 + options.beta0_step);
-      if (target_beta0 - beta0 < 1e-12) beta0 = target_beta0;
-      if (!solve(bound, n0)) return finish(false);
     }
   }
   for (int n : options.refine_segments)

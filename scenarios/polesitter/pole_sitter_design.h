@@ -28,12 +28,6 @@ struct PoleSitterDesignOptions {
   double d_step = 0.002;   // the bound's increment between steps [AU]
   double d_cap = 0.05;     // without a target: fail if the bound is still active here [AU]
   std::vector<int> refine_segments;  // finer meshes after the continuation, increasing
-  // > 0: the continuation in d_max runs at beta0 = 0 (pure SEP), then beta0 rises to the
-  // target by this step at the final bound, each solve from the previous one (D85).
-  double beta0_step = 0.0;
-  // No continuation: one solve at the target from problem.guess (flat or tilted), then the
-  // refinements.
-  bool direct = false;
   // IPOPT's mu_init for the warm-started solves (the first uses problem.initial_barrier): a
   // start that is an optimum of a nearby problem wants a small barrier (D85).
   double warm_barrier = 1e-4;

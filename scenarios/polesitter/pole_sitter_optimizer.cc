@@ -32,12 +32,9 @@ void AxisFrame(const T& t, Vec3<T>* p, Vec3<T>* a1, Vec3<T>* a2) {
   *a2 = Vec3<T>(ce * c, -ce * s, T(-se));
 }
 
-// f(x, u) of the transcription: HybridDynamics with n / |n| and the mass flow -s / v_e.
-// The SEP force of the raw controls u = [n, q, s]: q itself, or s q / |q| when q is the
-// thrust direction (ThrustSlack::kMagnitudeDirection).
+// The SEP force of the raw controls u = [n, q, s]: s q / |q| (D85).
 template <typename T>
-Vec3<T> ThrustOf(const T* u, bool magnitude_direction) {
-  if (!magnitude_direction) return Vec3<T>(u[3], u[4], u[5]);
+Vec3<T> ThrustOf(const T* u) {
   const T qn = internal::Sqrt(u[3] * u[3] + u[4] * u[4] + u[5] * u[5]);
   return Vec3<T>(u[6] * u[3] / qn, u[6] * u[4] / qn, u[6] * u[5] / qn);
 }
@@ -46,11 +43,11 @@ Vec3<T> ThrustOf(const T* u, bool magnitude_direction) {
 // flow -s / v_e (or -|T| / v_e with norm_mass_flow).
 template <typename T>
 HybridState<T> TranscribedDynamics(const HybridModel& model, const T* x, const T* u,
-                                   bool magnitude_direction, bool norm_mass_flow = false) {
+                                   bool norm_mass_flow = false) {
   HybridState<T> xs;
   for (int i = 0; i < 7; ++i) xs(i) = x[i];
   const T nn = internal::Sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-  const Vec3<T> thrust = ThrustOf(u, magnitude_direction);
+  const Vec3<T> thrust = ThrustOf(u);
   HybridControl<T> us;
   us << u[0] / nn, u[1] / nn, u[2] / nn, thrust(0), thrust(1), thrust(2);
   HybridState<T> f = HybridDynamics<T>(model, xs, us);
@@ -67,41 +64,27 @@ double LinearInterp(const std::vector<double>& t, const std::vector<double>& y, 
   return (1 - w) * y[i] + w * y[i + 1];
 }
 
-OdeCollocationSpec BuildSpec(const HybridModel& model, int segments, ThrustSlack slack,
-                             double eps) {
+OdeCollocationSpec BuildSpec(const HybridModel& model, int segments) {
   OdeCollocationSpec s;
   s.num_states = kStates;
   s.num_controls = kControls;
   s.num_segments = segments;
   s.t0 = 0.0;
   s.tf = kYear;
-  const bool md = slack == ThrustSlack::kMagnitudeDirection;
-  s.dynamics = [model, md](const Complex&, const Complex* x, const Complex* u, Complex* f) {
-    const HybridState<Complex> fx = TranscribedDynamics<Complex>(model, x, u, md);
+  s.dynamics = [model](const Complex&, const Complex* x, const Complex* u, Complex* f) {
+    const HybridState<Complex> fx = TranscribedDynamics<Complex>(model, x, u);
     for (int i = 0; i < 7; ++i) f[i] = fx(i);
     for (int i = 7; i < kStates; ++i) f[i] = 0.0;
   };
-  // 0: |n|^2 - 1, 1: s^2 - T . T, 2: the axis (2 rows), 3: d.
+  // 0: |n|^2 - 1, 1: |q|^2 - 1, 2: the axis (2 rows), 3: d.
   s.path_constraints.push_back(
       {1, [](const Complex&, const Complex*, const Complex* u, Complex* c) {
          c[0] = u[0] * u[0] + u[1] * u[1] + u[2] * u[2] - 1.0;
        }});
-  if (md) {
-    s.path_constraints.push_back(
-        {1, [](const Complex&, const Complex*, const Complex* u, Complex* c) {
-           c[0] = u[3] * u[3] + u[4] * u[4] + u[5] * u[5] - 1.0;
-         }});
-  } else if (slack == ThrustSlack::kSmoothedCone) {
-    s.path_constraints.push_back(
-        {1, [eps](const Complex&, const Complex*, const Complex* u, Complex* c) {
-           c[0] = u[6] - internal::Sqrt(u[3] * u[3] + u[4] * u[4] + u[5] * u[5] + eps * eps) + eps;
-         }});
-  } else {
-    s.path_constraints.push_back(
-        {1, [eps2 = eps * eps](const Complex&, const Complex*, const Complex* u, Complex* c) {
-           c[0] = u[6] * u[6] - (u[3] * u[3] + u[4] * u[4] + u[5] * u[5]) - eps2;
-         }});
-  }
+  s.path_constraints.push_back(
+      {1, [](const Complex&, const Complex*, const Complex* u, Complex* c) {
+         c[0] = u[3] * u[3] + u[4] * u[4] + u[5] * u[5] - 1.0;
+       }});
   const double mu = model.mu;
   s.path_constraints.push_back(
       {2, [mu](const Complex& t, const Complex* x, const Complex*, Complex* c) {
@@ -120,8 +103,8 @@ OdeCollocationSpec BuildSpec(const HybridModel& model, int segments, ThrustSlack
        }});
   // 4: z - [T, s], bounded to 0 at t0 and tf only: the thrust is periodic (D81).
   s.path_constraints.push_back(
-      {kCarried, [md](const Complex&, const Complex* x, const Complex* u, Complex* c) {
-         const Vec3<Complex> thrust = ThrustOf(u, md);
+      {kCarried, [](const Complex&, const Complex* x, const Complex* u, Complex* c) {
+         const Vec3<Complex> thrust = ThrustOf(u);
          for (int k = 0; k < 3; ++k) c[k] = x[7 + k] - thrust(k);
          c[3] = x[10] - u[6];
        }});
@@ -162,11 +145,8 @@ std::string PoleSitterOptions::Validate() const {
     os << "inverse_steps " << inverse_steps << " must be >= 10";
   else if (guess_d0 < 0.0 || guess_d1 < 0.0)
     os << "guess_d0/guess_d1 must be >= 0";
-  else if (!(slack_epsilon >= 0.0) ||
-           (thrust_slack == ThrustSlack::kSmoothedCone && !(slack_epsilon > 0.0)))
-    os << "slack_epsilon " << slack_epsilon
-       << (thrust_slack == ThrustSlack::kSmoothedCone ? " must be > 0 (smoothed cone)"
-                                                      : " must be >= 0");
+  else if (!(slack_epsilon >= 0.0))
+    os << "slack_epsilon " << slack_epsilon << " must be >= 0";
   return os.str();
 }
 
@@ -190,8 +170,7 @@ HybridModel PoleSitterModel(const PoleSitterOptions& options) {
 }
 
 std::shared_ptr<const OdeCollocation> PoleSitterTranscription(const PoleSitterOptions& options) {
-  return std::make_shared<OdeCollocation>(BuildSpec(PoleSitterModel(options), options.segments,
-                                                    options.thrust_slack, options.slack_epsilon));
+  return std::make_shared<OdeCollocation>(BuildSpec(PoleSitterModel(options), options.segments));
 }
 
 void DescribePoleSitter(const PoleSitterOptions& options, PoleSitterResult* result_ptr) {
@@ -205,8 +184,6 @@ void DescribePoleSitter(const PoleSitterOptions& options, PoleSitterResult* resu
   result.u.clear();
   result.s.clear();
   result.peak_thrust_mN = 0.0;
-  result.thrust_slack = options.thrust_slack;
-  const bool md = options.thrust_slack == ThrustSlack::kMagnitudeDirection;
   result.t = oc->NodeTimes(X);
   result.min_d = kInf;
   result.max_d = -kInf;
@@ -214,7 +191,7 @@ void DescribePoleSitter(const PoleSitterOptions& options, PoleSitterResult* resu
     const Eigen::VectorXd x = oc->state(X, i), u = oc->control(X, i);
     result.x.push_back(x.head<7>());
     HybridControl6d physical;
-    physical << u.head<3>(), ThrustOf(u.data(), md);
+    physical << u.head<3>(), ThrustOf(u.data());
     result.u.push_back(physical);
     result.s.push_back(u(6));
     Vec3d p, a1, a2;
@@ -288,19 +265,9 @@ PoleSitterResult OptimizePoleSitter(const PoleSitterOptions& options,
           for (int k = 0; k < kControls; ++k) u(k) = LinearInterp(ts, us[k], t);
           const double nn = u.head<3>().norm();
           u.head<3>() /= nn;
-          const double eps = options.slack_epsilon, thrust = u.segment<3>(3).norm();
-          switch (options.thrust_slack) {
-            case ThrustSlack::kMagnitudeDirection:
-              u(6) = thrust;
-              u.segment<3>(3) = thrust > 0 ? Vec3d(u.segment<3>(3) / thrust) : Vec3d(1, 0, 0);
-              break;
-            case ThrustSlack::kSmoothedCone:
-              u(6) = std::hypot(thrust, eps) - eps + 1e-9;  // just inside s >= ...
-              break;
-            case ThrustSlack::kSquaredEquality:
-              u(6) = std::hypot(thrust, eps);
-              break;
-          }
+          const double thrust = u.segment<3>(3).norm();
+          u(6) = thrust;
+          u.segment<3>(3) = thrust > 0 ? Vec3d(u.segment<3>(3) / thrust) : Vec3d(1, 0, 0);
           return u;
         });
   }
@@ -311,24 +278,19 @@ PoleSitterResult OptimizePoleSitter(const PoleSitterOptions& options,
   bounds.x_lower = Eigen::VectorXd::Constant(oc->NumVariables(), -kInf);
   bounds.x_upper = Eigen::VectorXd::Constant(oc->NumVariables(), kInf);
   for (int i = 0; i < oc->NumNodes(); ++i) {
-    bounds.x_lower[oc->ControlIndex(i)] = 0.0;  // n_r1 >= 0
-    // s >= 0: implied by the smoothed cone, whose row would be dependent on the bound at T = 0.
-    if (options.thrust_slack != ThrustSlack::kSmoothedCone)
-      bounds.x_lower[oc->ControlIndex(i) + 6] = 0.0;
-    bounds.x_lower[oc->StateIndex(i) + 6] = 0.1;  // 0.1 <= m <= 1 (D82)
+    bounds.x_lower[oc->ControlIndex(i)] = 0.0;      // n_r1 >= 0
+    bounds.x_lower[oc->ControlIndex(i) + 6] = 0.0;  // s >= 0
+    bounds.x_lower[oc->StateIndex(i) + 6] = 0.1;    // 0.1 <= m <= 1 (D82)
     // m <= 1 except at node 0, where m(0) = 1 is a boundary condition (both active at once
     // would be dependent, D85).
     if (i > 0) bounds.x_upper[oc->StateIndex(i) + 6] = 1.0;
     // The guess strictly inside the bounds (IPOPT would push it in anyway).
     X[oc->ControlIndex(i)] = std::max(X[oc->ControlIndex(i)], 1e-8);
-    if (options.thrust_slack != ThrustSlack::kSmoothedCone)
-      X[oc->ControlIndex(i) + 6] = std::max(X[oc->ControlIndex(i) + 6], 1e-8);
+    X[oc->ControlIndex(i) + 6] = std::max(X[oc->ControlIndex(i) + 6], 1e-8);
   }
   bounds.f_lower = Eigen::VectorXd::Zero(oc->NumConstraints());
   bounds.f_upper = Eigen::VectorXd::Zero(oc->NumConstraints());
   for (int i = 0; i < oc->NumNodes(); ++i) {
-    if (options.thrust_slack == ThrustSlack::kSmoothedCone)
-      bounds.f_upper[oc->PathRow(i, 1)] = kInf;
     bounds.f_lower[oc->PathRow(i, 3)] = options.d_min;
     bounds.f_upper[oc->PathRow(i, 3)] = options.d_max > 0.0 ? options.d_max : kInf;
   }
@@ -382,11 +344,10 @@ PoleSitterVerification VerifyPoleSitter(const PoleSitterResult& result, int samp
   const Eigen::VectorXd& X = result.decision;
   const HybridModel model = result.model;
   const Vec3d earth(1.0 - model.mu, 0.0, 0.0);
-  const bool md = result.thrust_slack == ThrustSlack::kMagnitudeDirection;
   auto rhs = [&](bool norm_flow) {
     return [&, norm_flow](double t, const Eigen::VectorXd& x, Eigen::VectorXd* dx) {
       const Eigen::VectorXd u = oc.ControlAt(X, t);
-      *dx = TranscribedDynamics<double>(model, x.data(), u.data(), md, norm_flow);
+      *dx = TranscribedDynamics<double>(model, x.data(), u.data(), norm_flow);
     };
   };
   PropagatorOptions po;
@@ -420,7 +381,7 @@ PoleSitterVerification VerifyPoleSitter(const PoleSitterResult& result, int samp
       const double cone = std::acos(std::clamp(u(0) / u.head<3>().norm(), -1.0, 1.0)) / kDegToRad;
       v.min_cone_deg = std::min(v.min_cone_deg, cone);
       v.max_cone_deg = std::max(v.max_cone_deg, cone);
-      v.max_slack_gap = std::max(v.max_slack_gap, u(6) - ThrustOf(u.data(), md).norm());
+      v.max_slack_gap = std::max(v.max_slack_gap, u(6) - ThrustOf(u.data()).norm());
     }
     const Eigen::VectorXd& xc = result.x[i + 1];
     v.max_segment_position = std::max(v.max_segment_position, (x.head<3>() - xc.head<3>()).norm());

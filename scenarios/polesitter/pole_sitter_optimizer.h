@@ -5,14 +5,14 @@
 //
 // Problem (units of lib/hybrid_dynamics.h, t in [0, 2 pi] TU fixed, N equal segments):
 //   states   x = [r (3), v (3), m] (m in m0),
-//   controls u = [n^(B) (3), T^(B) (3), s]: the sail normal (used as n / |n| in the dynamics),
-//            the SEP force [m0 LU/TU^2] and a slack s = |T| so that the mass flow -s / v_e is
-//            smooth at T = 0 (docs/DECISIONS.md D77, D79),
-//   path     |n|^2 = 1, s >= |T| (smoothed, D85; or s^2 = T . T), (r - r_E) . a_1(t) = (r - r_E) .
-//   a_2(t) = 0 with a_1, a_2
+//   controls u = [n^(B) (3), q^(B) (3), s]: the sail normal (used as n / |n| in the dynamics),
+//            the SEP force's direction q and its magnitude s [m0 LU/TU^2], T = s q / |q|, so
+//            that a ballistic arc is the bound s = 0 and the mass flow -s / v_e is -|T| / v_e
+//            (docs/DECISIONS.md D77, D79, D85),
+//   path     |n|^2 = |q|^2 = 1, (r - r_E) . a_1(t) = (r - r_E) . a_2(t) = 0 with a_1, a_2
 //            the unit vectors orthogonal to the polar axis p(t) of Eq. 13 (the paper's Eq. 22
 //            without its atan2 wrap), d_min <= d = (r - r_E) . p(t) <= d_max,
-//   bounds   n_r1 >= 0 (cone 0..90 deg, Eq. 7), s >= 0 (with the equality form only),
+//   bounds   n_r1 >= 0 (cone 0..90 deg, Eq. 7), s >= 0,
 //   boundary m(0) = 1, d(tf) = d(0), v(tf) = v(0): the paper's r(tf) = r(0), v(tf) = v(0) with
 //            r(0), v(0) free (r_y(0) = 0 follows from the axis constraint at t = 0); at tf the
 //            axis constraint already holds, so of r(tf) = r(0) only the distance is left
@@ -40,19 +40,6 @@ enum class PoleSitterGuessShape {
 
 struct PoleSitterResult;
 
-// How the slack s of the mass flow -s / v_e is tied to the SEP force T (D85).
-enum class ThrustSlack {
-  // The controls are the thrust direction q (|q|^2 = 1 at the nodes, used as q / |q|) and its
-  // magnitude s >= 0: T = s q / |q|. A ballistic arc is the bound s = 0, so the kink of |T| at
-  // T = 0 is a bound for the interior point instead of a corner of a constraint (D85).
-  kMagnitudeDirection,
-  // s - (sqrt(T . T + eps^2) - eps) >= 0, eps = slack_epsilon: its gradient in s is 1, so the
-  // row stays independent on ballistic arcs (T = 0); the cost makes it active, s <= |T| there.
-  kSmoothedCone,
-  // s^2 = T . T + eps^2, s >= 0 (D77, D79): its gradient vanishes at s = T = 0 when eps = 0.
-  kSquaredEquality,
-};
-
 struct PoleSitterOptions {
   double beta0 = 0.05;    // lightness number at m0 [-]
   double d_max = 0.0;     // upper bound of d(t) [AU]; 0 = none
@@ -70,11 +57,9 @@ struct PoleSitterOptions {
   bool adaptive_barrier = false;
   double max_infeasibility_factor = 1e4;  // NlpOptions::max_infeasibility_factor (D85)
   int print_level = 0;                    // IPOPT's console output
-  ThrustSlack thrust_slack = ThrustSlack::kMagnitudeDirection;
-  // eps of thrust_slack [m0 LU/TU^2]. kSmoothedCone needs eps > 0 (the row is not smooth at
-  // T = 0 otherwise); s then undercounts |T| by at most eps, at most eps 2 pi / v_e = 6 eps of
-  // mass over the year (6e-3 kg at 1e-6 and m0 = 1000 kg), which VerifyPoleSitter's
-  // re-propagation with -|T| / v_e measures. kSquaredEquality: s overcounts by <= eps (D84).
+  // The eps of the slack forms s >= sqrt(T . T + eps^2) - eps and s^2 = T . T + eps^2 tried
+  // before the magnitude-direction controls (D84, D85) [m0 LU/TU^2]: no longer used by the
+  // transcription, only recorded in solution files (problem.slack_epsilon, >= 0).
   double slack_epsilon = 1e-6;
   // The inverse-method guess: shape and distances [AU]; 0 = automatic (flat: min(d_max,
   // 0.0175), the best flat distance of Fig. 7; tilted: 0.0132 to min(d_max, 0.0234), Table 1's
@@ -98,9 +83,8 @@ struct PoleSitterResult {
   double peak_thrust_mN = 0.0;     // max over the nodes of s [mN]
   std::vector<double> t;           // node times [TU]
   std::vector<HybridState7d> x;    // node states
-  std::vector<HybridControl6d> u;  // node controls [n^(B), T^(B)] (T from the raw controls)
-  ThrustSlack thrust_slack = ThrustSlack::kMagnitudeDirection;  // how decision holds T
-  std::vector<double> s;                                        // node slacks |T| [m0 LU/TU^2]
+  std::vector<HybridControl6d> u;  // node controls [n^(B), T^(B)] (T = s q / |q|)
+  std::vector<double> s;           // node thrust magnitudes |T| [m0 LU/TU^2]
   // The transcription and its decision vector (StateAt / ControlAt between nodes).
   std::shared_ptr<const OdeCollocation> collocation;
   Eigen::VectorXd decision;

@@ -26,17 +26,9 @@ ordered_json Row(const double* v, int n) {
 
 using Fields = JsonFields<PoleSitterFormatError>;
 
-std::string SlackName(ThrustSlack s) {
-  switch (s) {
-    case ThrustSlack::kMagnitudeDirection:
-      return "magnitude_direction";
-    case ThrustSlack::kSmoothedCone:
-      return "smoothed_cone";
-    case ThrustSlack::kSquaredEquality:
-      break;
-  }
-  return "squared_equality";
-}
+// How thrust_control holds the SEP force: the direction q, T = s q / |q| (D85); the only form
+// since the slack forms "smoothed_cone" and "squared_equality" were removed.
+constexpr char kThrustForm[] = "magnitude_direction";
 
 }  // namespace
 
@@ -78,7 +70,7 @@ ordered_json PoleSitterToJson(const PoleSitterSolution& solution) {
                   {"isp_s", p.isp_s},
                   {"m0_kg", p.m0_kg},
                   {"segments", p.segments},
-                  {"thrust_slack", SlackName(p.thrust_slack)},
+                  {"thrust_slack", kThrustForm},
                   {"slack_epsilon", p.slack_epsilon}};
   j["model"] = {{"mu", r.model.mu},
                 {"beta0", r.model.beta0},
@@ -165,16 +157,9 @@ PoleSitterSolution PoleSitterFromJson(const json& j, const std::string& source) 
   p.m0_kg = r.NumberAt(pj, "m0_kg", "problem");
   p.segments = r.IntegerAt(pj, "segments", "problem");
   const json& slack = r.Member(pj, "thrust_slack", "problem");
-  if (slack == "magnitude_direction")
-    p.thrust_slack = ThrustSlack::kMagnitudeDirection;
-  else if (slack == "smoothed_cone")
-    p.thrust_slack = ThrustSlack::kSmoothedCone;
-  else if (slack == "squared_equality")
-    p.thrust_slack = ThrustSlack::kSquaredEquality;
-  else
+  if (slack != kThrustForm)
     r.Fail("problem.thrust_slack",
-           "expected \"magnitude_direction\", \"smoothed_cone\" or \"squared_equality\", got " +
-               slack.dump());
+           std::string("expected \"") + kThrustForm + "\", got " + slack.dump().substr(0, 60));
   p.slack_epsilon = r.NumberAt(pj, "slack_epsilon", "problem");
   if (const std::string e = p.Validate(); !e.empty()) r.Fail("problem", e);
 

@@ -16,6 +16,7 @@
 #include "sailtraj/scenarios/cli/cli_util.h"
 #include "sailtraj/scenarios/formats/design_record.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
+#include "sailtraj/scenarios/polesitter/pole_sitter_checks.h"
 #include "sailtraj/scenarios/polesitter/pole_sitter_solution_io.h"
 #include "sailtraj/scenarios/transfer/verify.h"
 

@@ -26,17 +26,9 @@ ordered_json Row(const double* v, int n) {
 
 using Fields = JsonFields<PoleSitterFormatError>;
 
-std::string SlackName(ThrustSlack s) {
-  switch (s) {
-    case ThrustSlack::kMagnitudeDirection:
-      return "magnitude_direction";
-    case ThrustSlack::kSmoothedCone:
-      return "smoothed_cone";
-    case ThrustSlack::kSquaredEquality:
-      break;
-  }
-  return "squared_equality";
-}
+// How thrust_control holds the SEP force: the direction q, T = s q / |q| (D85); the only form
+// since the slack forms "smoothed_cone" and "squared_equality" were removed.
+constexpr char kThrustForm[] = "magnitude_direction";
 
 }  // namespace
 
@@ -78,7 +70,7 @@ ordered_json PoleSitterToJson(const PoleSitterSolution& solution) {
                   {"isp_s", p.isp_s},
                   {"m0_kg", p.m0_kg},
                   {"segments", p.segments},
-                  {"thrust_slack", SlackName(p.thrust_slack)},
+                  {"thrust_slack", kThrustForm},
                   {"slack_epsilon", p.slack_epsilon}};
   j["model"] = {{"mu", r.model.mu},
                 {"beta0", r.model.beta0},
@@ -165,16 +157,9 @@ PoleSitterSolution PoleSitterFromJson(const json& j, const std::string& source) 
   p.m0_kg = r.NumberAt(pj, "m0_kg", "problem");
   p.segments = r.IntegerAt(pj, "segments", "problem");
   const json& slack = r.Member(pj, "thrust_slack", "problem");
-  if (slack == "magnitude_direction")
-    p.thrust_slack = ThrustSlack::kMagnitudeDirection;
-  else if (slack == "smoothed_cone")
-    p.thrust_slack = ThrustSlack::kSmoothedCone;
-  else if (slack == "squared_equality")
-    p.thrust_slack = ThrustSlack::kSquaredEquality;
-  else
+  if (slack != kThrustForm)
     r.Fail("problem.thrust_slack",
-           "expected \"magnitude_direction\", \"smoothed_cone\" or \"squared_equality\", got " +
-               slack.dump());
+           std::string("expected \"") + kThrustForm + "\", got " + slack.dump().substr(0, 60));
   p.slack_epsilon = r.NumberAt(pj, "slack_epsilon", "problem");
   if (const std::string e = p.Validate(); !e.empty()) r.Fail("problem", e);
 
@@ -265,39 +250,6 @@ PoleSitterSolution ReadPoleSitterFile(const std::string& path) {
 
 void WritePoleSitterFile(const PoleSitterSolution& solution, const std::string& path) {
   WriteTextFileAtomically(path, PoleSitterToText(solution));
-}
-
-bool PoleSitterVerifyReport::passed() const {
-  return std::all_of(checks.begin(), checks.end(), [](const PoleSitterCheck& c) { return c.pass; });
-}
-
-PoleSitterVerifyReport CheckPoleSitter(const PoleSitterSolution& solution,
-                                       const PoleSitterVerifyOptions& o) {
-  PoleSitterVerifyReport rep;
-  const PoleSitterVerification& v = rep.figures = VerifyPoleSitter(solution.result);
-  const PoleSitterOptions& p = solution.problem;
-  auto add = [&](std::string name, double value, std::string relation, double bound,
-                 std::string unit) {
-    PoleSitterCheck c{std::move(name), std::move(unit), relation, value, bound, true};
-    if (relation == "<=") c.pass = value <= bound;
-    if (relation == ">=") c.pass = value >= bound;
-    rep.checks.push_back(c);
-  };
-  add("propagated", v.propagated ? 1 : 0, ">=", 1, "-");
-  add("converged", solution.result.summary.converged ? 1 : 0, ">=", 1, "-");
-  add("segment_position", v.max_segment_position, "<=", o.max_segment_position, "AU");
-  add("segment_mass", v.max_segment_mass, "<=", o.max_segment_mass, "m0");
-  add("unit_normal", v.max_unit_error, "<=", o.max_unit_error, "-");
-  add("cone_min", v.min_cone_deg, ">=", -1e-9, "deg");
-  add("cone_max", v.max_cone_deg, "<=", 90.0 + 1e-6, "deg");
-  add("axis_error", v.max_axis_error, "<=", o.max_axis_error, "AU");
-  if (p.d_max > 0) add("d_max", v.max_d, "<=", p.d_max + o.d_tolerance, "AU");
-  add("d_min", v.min_d, ">=", p.d_min - o.d_tolerance, "AU");
-  const double m_file = solution.result.x.back()(6);
-  add("mass_with_norm", std::abs(v.norm_mass_final - m_file), "<=", o.mass_tolerance, "m0");
-  add("final_mass_kg", v.norm_mass_final * p.m0_kg, "info", 0, "kg");
-  add("open_loop_position", v.open_loop_position, "info", 0, "AU");
-  return rep;
 }
 
 }  // namespace sailtraj

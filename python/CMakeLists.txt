@@ -18,12 +18,15 @@ target_link_libraries(_sailtraj PRIVATE sailtraj_scenarios)
 sailtraj_warnings(_sailtraj)
 set(py_out ${PROJECT_BINARY_DIR}/python/sailtraj)
 set_target_properties(_sailtraj PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${py_out})
-# The pure-Python part of the package, copied beside the extension at build time.
+# The pure-Python part of the package, copied beside the extension at build time: sailtraj/*.py
+# and the sailtraj.study package (sailtraj/study/*.py).
 file(GLOB py_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sailtraj/*.py)
+file(GLOB py_study_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sailtraj/study/*.py)
 add_custom_target(sailtraj_python_files ALL
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${py_out}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${py_out}/study
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${py_files} ${py_out}
-  DEPENDS ${py_files})
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${py_study_files} ${py_out}/study
+  DEPENDS ${py_files} ${py_study_files})
 add_dependencies(_sailtraj sailtraj_python_files)
 
 if(SAILTRAJ_INSTALL)
@@ -31,6 +34,7 @@ if(SAILTRAJ_INSTALL)
       "Where the sailtraj Python package is installed, relative to the prefix")
   install(TARGETS _sailtraj LIBRARY DESTINATION ${SAILTRAJ_PYTHON_INSTALL_DIR}/sailtraj)
   install(FILES ${py_files} DESTINATION ${SAILTRAJ_PYTHON_INSTALL_DIR}/sailtraj)
+  install(FILES ${py_study_files} DESTINATION ${SAILTRAJ_PYTHON_INSTALL_DIR}/sailtraj/study)
 endif()
 
 if(SAILTRAJ_BUILD_TESTS)

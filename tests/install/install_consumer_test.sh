@@ -35,7 +35,10 @@ if [ -d "$pydir/sailtraj" ]; then
 import sailtraj, sys
 assert sailtraj.__file__.startswith('$pydir'), sailtraj.__file__
 print('installed Python module:', sailtraj.__file__, file=sys.stderr)
-assert sailtraj.mass_budget(0.1, 1160.0)['sail_side_m'] > 185"
+assert sailtraj.mass_budget(0.1, 1160.0)['sail_side_m'] > 185
+import sailtraj.study  # the package and each of its modules (cli imports the others)
+assert sailtraj.study.__file__.startswith('$pydir'), sailtraj.study.__file__
+assert sailtraj.study.make_study(guesses=[52]).tasks[0].key == 'guess=52'"
 fi
 "$prefix/bin/sailtraj" sso --out "$work/sso.json" >/dev/null
 "$work/example/embed_transfer" "$work/sso.json" 52 2>/dev/null | tee "$work/out.txt"

@@ -193,7 +193,7 @@ BenchProblem BuildBatchProblem(const OrbitTable& sso, int id) {
   try {
     TransferGuess g = BuildTransferGuess(sso, GuessPhase(id), GuessWindow(id), TransferOptions());
     if (!g.ok()) {
-      p.error = p.name + ": " + g.error;
+      p.error = p.name + ": " + g.message;
       return p;
     }
     const double d0 = g.departure_distance->distance() * kLengthUnitKm - kEarthRadiusKm;

@@ -6,9 +6,7 @@
 
 namespace sailtraj {
 
-bool PoleSitterVerifyReport::passed() const {
-  return std::all_of(checks.begin(), checks.end(), [](const PoleSitterCheck& c) { return c.pass; });
-}
+bool PoleSitterVerifyReport::passed() const { return AllPass(checks); }
 
 PoleSitterVerifyReport CheckPoleSitter(const PoleSitterSolution& solution,
                                        const PoleSitterVerifyOptions& o) {
@@ -17,10 +15,8 @@ PoleSitterVerifyReport CheckPoleSitter(const PoleSitterSolution& solution,
   const PoleSitterOptions& p = solution.problem;
   auto add = [&](std::string name, double value, std::string relation, double bound,
                  std::string unit) {
-    PoleSitterCheck c{std::move(name), std::move(unit), relation, value, bound, true};
-    if (relation == "<=") c.pass = value <= bound;
-    if (relation == ">=") c.pass = value >= bound;
-    rep.checks.push_back(c);
+    rep.checks.push_back(
+        MakeCheck(std::move(name), value, std::move(relation), bound, 0.0, std::move(unit)));
   };
   add("propagated", v.propagated ? 1 : 0, ">=", 1, "-");
   add("converged", solution.result.summary.converged ? 1 : 0, ">=", 1, "-");

@@ -6,17 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "sailtraj/lib/check.h"
 #include "sailtraj/scenarios/polesitter/pole_sitter_optimizer.h"
 #include "sailtraj/scenarios/polesitter/pole_sitter_solution_io.h"
 
 namespace sailtraj {
 
-// One check: value against bound by relation (an "info" row only reports).
-struct PoleSitterCheck {
-  std::string name, unit, relation;  // relation "<=", ">=", "=" or "info"
-  double value = 0, bound = 0;
-  bool pass = true;
-};
+using PoleSitterCheck = Check;  // the one check type (lib/check.h); tolerances 0
 struct PoleSitterVerifyOptions {
   double max_segment_position = 1e-9;  // per-segment re-propagation mismatch [AU] (150 m)
   double max_segment_mass = 1e-9;      // [m0]

@@ -65,28 +65,8 @@ void MinOverStep(const DenseStep& step, const G& g, double* best, double* t_best
 
 void Add(VerificationReport* r, std::string name, double value, std::string relation, double bound,
          double tolerance, std::string unit, std::string detail = "", bool angle = false) {
-  VerifyCheck c;
-  c.name = std::move(name);
-  c.value = value;
-  c.bound = bound;
-  c.tolerance = tolerance;
-  c.relation = std::move(relation);
-  c.unit = std::move(unit);
-  c.detail = std::move(detail);
-  if (c.relation == "info") {
-    c.pass = true;
-  } else if (!std::isfinite(value)) {
-    c.pass = false;
-  } else if (c.relation == "<=") {
-    c.pass = value <= bound + tolerance;
-  } else if (c.relation == ">=") {
-    c.pass = value >= bound - tolerance;
-  } else {  // "="
-    const double diff =
-        angle ? std::abs(WrapPi((value - bound) * kDegToRad)) * kRadToDeg : std::abs(value - bound);
-    c.pass = diff <= tolerance;
-  }
-  r->checks.push_back(std::move(c));
+  r->checks.push_back(MakeCheck(std::move(name), value, std::move(relation), bound, tolerance,
+                                std::move(unit), std::move(detail), angle));
 }
 
 }  // namespace
@@ -140,9 +120,7 @@ namespace {
 
 // The report's status and message from its checks and propagation failure.
 void SetOutcome(VerificationReport* r) {
-  std::string failed;
-  for (const VerifyCheck& c : r->checks)
-    if (!c.pass) failed += (failed.empty() ? "" : ", ") + c.name;
+  const std::string failed = FailedCheckNames(r->checks);
   const bool ok = r->failure.empty() && !r->checks.empty() && failed.empty();
   r->status = ok ? Status::kOk : Status::kFailed;
   r->message = !r->failure.empty() ? r->failure
@@ -154,9 +132,7 @@ void SetOutcome(VerificationReport* r) {
 }  // namespace
 
 const VerifyCheck* VerificationReport::Find(const std::string& name) const {
-  for (const VerifyCheck& c : checks)
-    if (c.name == name) return &c;
-  return nullptr;
+  return FindCheck(checks, name);
 }
 
 VerificationReport VerifyTransfer(const Solution& sol, const OrbitTable& target,

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "sailtraj/lib/check.h"
 #include "sailtraj/lib/constants.h"
 #include "sailtraj/lib/kepler_elements.h"
 #include "sailtraj/lib/outcome.h"
@@ -54,16 +55,7 @@ struct VerifyOptions {
 // One verified condition. relation "<=": pass when value <= bound + tolerance; ">=": value >=
 // bound - tolerance; "=": |value - bound| <= tolerance (angles: wrapped difference); "info":
 // a figure without a bound (always passes). A non-finite value never passes.
-struct VerifyCheck {
-  std::string name;
-  double value = 0;
-  double bound = 0;
-  double tolerance = 0;
-  std::string relation;  // "<=", ">=", "=" or "info"
-  std::string unit;
-  bool pass = false;
-  std::string detail;  // where (phase/segment) or what
-};
+using VerifyCheck = Check;  // the one check type (lib/check.h)
 
 // Outcome (lib/outcome.h): kOk when every check passed (and there are checks and no
 // propagation failure), else kFailed with the message naming the propagation failure or the

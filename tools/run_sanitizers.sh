@@ -3,8 +3,8 @@
 # - build-asan/: AddressSanitizer + UndefinedBehaviorSanitizer (a UBSan report aborts the
 #   test: -fno-sanitize-recover=undefined), the whole GoogleTest suite except the benchmark
 #   harness's peers (Ceres, IPOPT are not built there);
-# - build-tsan/: ThreadSanitizer, the tests that run code in parallel (the batch runner's and
-#   the LOSL map's thread pools, in the library).
+# - build-tsan/: ThreadSanitizer, the tests that run code in parallel (the batch runner's,
+#   the LOSL map's and the same-problem keys' jobs on lib/thread_pool.h, and the pool's own test).
 # Each prints ctest's own closing line with its test count.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -37,7 +37,7 @@ slow='^(TransferPipeline\.(OneGuessReachesTheHeo|RateStageTightens|AltitudeBackO
 ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1500 -E "$slow"
 
 echo "== ThreadSanitizer: the tests that run in parallel (build-tsan/; $SECONDS s into the sanitizer runs)"
-tsan_tests=(batch_runner_test losl_map_test same_problem_test)
+tsan_tests=(thread_pool_test batch_runner_test losl_map_test same_problem_test)
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Tsan -DSAILTRAJ_BUILD_TESTS=ON \
   -DSAILTRAJ_BUILD_BENCH=OFF -DSAILTRAJ_BUILD_PYTHON=OFF -DSAILTRAJ_INSTALL=OFF >/dev/null
 cmake --build build-tsan -j"$jobs" --target "${tsan_tests[@]}"

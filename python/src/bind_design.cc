@@ -388,7 +388,7 @@ py::dict LoslMapPy(const OrbitTable& orbit, const py::kwargs& kwargs) {
       s.quickest_altitude_index >= 0 ? py::cast(s.quickest_altitude_phase) : py::none();
   d["quickest_days"] =
       s.quickest_altitude_index >= 0 ? py::cast(s.quickest_altitude_days) : py::none();
-  d["wall_s"] = r.wall_seconds;
+  d["wall_s"] = r.wall_s;
   return d;
 }
 

@@ -1,16 +1,15 @@
 #include "sailtraj/scenarios/analysis/losl_map.h"
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <mutex>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "sailtraj/lib/steering_law.h"
 #include "sailtraj/lib/text_file.h"
+#include "sailtraj/lib/thread_pool.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 
 namespace sailtraj {
@@ -63,29 +62,33 @@ std::string WindowLabel(double window_tu) {
 
 }  // namespace
 
-std::string LoslMapOptions::Validate() const {
-  auto bad = [](const std::string& field, double v, const std::string& rule) {
-    return "LoslMapOptions." + field + " = " + RoundTripText(v) + " " + rule;
-  };
-  if (samples < 1) return bad("samples", samples, "must be >= 1");
-  if (!(std::isfinite(max_days) && max_days > 0)) return bad("max_days", max_days, "must be > 0");
-  if (jobs < 1) return bad("jobs", jobs, "must be >= 1");
-  if (!(std::isfinite(stop_earth_altitude_km) && stop_earth_altitude_km > -kEarthRadiusKm))
-    return bad("stop_earth_altitude_km", stop_earth_altitude_km, "must be above -R_E");
-  if (!(std::isfinite(max_earth_distance_du) && max_earth_distance_du > 0))
-    return bad("max_earth_distance_du", max_earth_distance_du, "must be > 0");
-  if (!(std::isfinite(stop_moon_altitude_km) && stop_moon_altitude_km > -kMoonRadiusKm))
-    return bad("stop_moon_altitude_km", stop_moon_altitude_km, "must be above -R_M");
-  if (!std::isfinite(transfer_a0)) return bad("transfer_a0", transfer_a0, "must be finite");
-  for (size_t i = 0; i < cutoff_windows_tu.size(); ++i)
-    if (!(std::isfinite(cutoff_windows_tu[i]) && cutoff_windows_tu[i] > 0))
-      return bad("cutoff_windows_tu[" + std::to_string(i) + "]", cutoff_windows_tu[i],
-                 "must be > 0");
-  if (!(std::isfinite(distance_interval_days) && distance_interval_days > 0))
-    return bad("distance_interval_days", distance_interval_days, "must be > 0");
-  if (const std::string p = propagator.Validate(); !p.empty())
-    return "LoslMapOptions.propagator: " + p;
-  return "";
+bool LoslMapOptions::Validate(std::string* message) const {
+  const std::string why = [this]() -> std::string {
+    auto bad = [](const std::string& field, double v, const std::string& rule) {
+      return "LoslMapOptions." + field + " = " + RoundTripText(v) + " " + rule;
+    };
+    if (samples < 1) return bad("samples", samples, "must be >= 1");
+    if (!(std::isfinite(max_days) && max_days > 0)) return bad("max_days", max_days, "must be > 0");
+    if (jobs < 1) return bad("jobs", jobs, "must be >= 1");
+    if (!(std::isfinite(stop_earth_altitude_km) && stop_earth_altitude_km > -kEarthRadiusKm))
+      return bad("stop_earth_altitude_km", stop_earth_altitude_km, "must be above -R_E");
+    if (!(std::isfinite(max_earth_distance_du) && max_earth_distance_du > 0))
+      return bad("max_earth_distance_du", max_earth_distance_du, "must be > 0");
+    if (!(std::isfinite(stop_moon_altitude_km) && stop_moon_altitude_km > -kMoonRadiusKm))
+      return bad("stop_moon_altitude_km", stop_moon_altitude_km, "must be above -R_M");
+    if (!std::isfinite(transfer_a0)) return bad("transfer_a0", transfer_a0, "must be finite");
+    for (size_t i = 0; i < cutoff_windows_tu.size(); ++i)
+      if (!(std::isfinite(cutoff_windows_tu[i]) && cutoff_windows_tu[i] > 0))
+        return bad("cutoff_windows_tu[" + std::to_string(i) + "]", cutoff_windows_tu[i],
+                   "must be > 0");
+    if (!(std::isfinite(distance_interval_days) && distance_interval_days > 0))
+      return bad("distance_interval_days", distance_interval_days, "must be > 0");
+    if (const std::string p = propagator.Validate(); !p.empty())
+      return "LoslMapOptions.propagator: " + p;
+    return "";
+  }();
+  if (message) *message = why;
+  return why.empty();
 }
 
 std::string ToString(LoslStop stop) {
@@ -221,7 +224,7 @@ LoslMapSample ComputeLoslMapSample(const OrbitTable& orbit, int index,
 
 LoslMapResult ComputeLoslMap(const OrbitTable& orbit, const LoslMapOptions& options,
                              const LoslMapProgress& progress) {
-  if (const std::string m = options.Validate(); !m.empty()) throw std::invalid_argument(m);
+  if (std::string m; !options.Validate(&m)) throw std::invalid_argument(m);
   ValidateOrbitTable(orbit, "LOSL map target orbit");
   const auto start = std::chrono::steady_clock::now();
   LoslMapResult result;
@@ -229,34 +232,26 @@ LoslMapResult ComputeLoslMap(const OrbitTable& orbit, const LoslMapOptions& opti
   if (result.options.transfer_a0 < 0) result.options.transfer_a0 = orbit.model.a0;
   const int n = options.samples;
   result.samples.resize(n);
-  std::atomic<int> next{0};
   std::mutex progress_mutex;
   int done = 0;
-  auto worker = [&] {
-    for (int i = next++; i < n; i = next++) {
-      try {
-        result.samples[i] = ComputeLoslMapSample(orbit, i, result.options);
-      } catch (const std::exception& e) {  // e.g. std::bad_alloc: a failed sample, not a crash
-        LoslMapSample s;
-        s.index = i;
-        s.arrival_phase = static_cast<double>(i) / n;
-        s.t_arrival = s.arrival_phase * orbit.period;
-        s.failure = e.what();
-        s.cutoffs.resize(options.cutoff_windows_tu.size());
-        result.samples[i] = std::move(s);
-      }
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      ++done;
-      if (progress) progress(done, n);
+  ParallelFor(n, std::min(options.jobs, n), [&](int i) {
+    try {
+      result.samples[i] = ComputeLoslMapSample(orbit, i, result.options);
+    } catch (const std::exception& e) {  // e.g. std::bad_alloc: a failed sample, not a crash
+      LoslMapSample s;
+      s.index = i;
+      s.arrival_phase = static_cast<double>(i) / n;
+      s.t_arrival = s.arrival_phase * orbit.period;
+      s.failure = e.what();
+      s.cutoffs.resize(options.cutoff_windows_tu.size());
+      result.samples[i] = std::move(s);
     }
-  };
-  const int jobs = std::min(options.jobs, n);
-  std::vector<std::thread> threads;
-  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
-  result.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    ++done;
+    if (progress) progress(done, n);
+  });
+  result.status = Status::kOk;
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "sailtraj/lib/outcome.h"
 #include "sailtraj/lib/propagator.h"
 #include "sailtraj/scenarios/orbits/orbit_table.h"
 
@@ -31,8 +32,14 @@ struct LoslMapOptions {
                                            5 * std::numbers::pi, 6 * std::numbers::pi};
   double distance_interval_days = 1.0;  // Earth distance sampled every this many days
   PropagatorOptions propagator;         // DOP853 tolerances (1e-12 default)
-  // Empty when valid, else a message naming the field and its value.
-  std::string Validate() const;
+  // True when valid; else false, and *message (when given) names the field and its value.
+  bool Validate(std::string* message) const;
+  // The same as a string ("" when valid), for the callers outside the analysis files.
+  std::string Validate() const {
+    std::string m;
+    Validate(&m);
+    return m;
+  }
 };
 
 enum class LoslStop { kEarthAltitude, kEarthDistance, kMoonImpact, kTimeLimit, kFailed };
@@ -65,10 +72,11 @@ struct LoslMapSample {
   int steps = 0;                          // accepted integration steps
 };
 
-struct LoslMapResult {
+// The shared result shape (lib/outcome.h): status kOk once every sample is computed (a
+// sample's own failure is its stop, kFailed); wall_s is the whole map's wall time.
+struct LoslMapResult : Outcome {
   LoslMapOptions options;              // as used (transfer_a0 resolved)
   std::vector<LoslMapSample> samples;  // in index order whatever the thread count
-  double wall_seconds = 0;
 };
 
 // Called after each finished sample (from worker threads, serialised by a mutex).

@@ -106,8 +106,8 @@ int RunLoslMap(const LoslMapArgs& a) {
 
   const LoslMapSummary s = SummarizeLoslMap(map);
   std::cout << "LOSL map: " << map.samples.size() << " arrival phases, " << opt.max_days
-            << " days, " << std::fixed << std::setprecision(1) << map.wall_seconds << " s on "
-            << opt.jobs << " jobs\n"
+            << " days, " << std::fixed << std::setprecision(1) << map.wall_s << " s on " << opt.jobs
+            << " jobs\n"
             << std::setprecision(4);
   for (LoslStop st : {LoslStop::kEarthAltitude, LoslStop::kEarthDistance, LoslStop::kMoonImpact,
                       LoslStop::kTimeLimit, LoslStop::kFailed})

@@ -3,15 +3,15 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 #include <vector>
+
+#include "sailtraj/lib/thread_pool.h"
 
 namespace sailtraj {
 
@@ -90,53 +90,54 @@ BatchSummary RunBatch(const std::vector<int>& ids, const BatchJob& job,
   BatchSummary summary;
   summary.skipped = static_cast<int>(
       todo.size() < static_cast<size_t>(count) ? count - static_cast<int>(todo.size()) : 0);
-  std::atomic<size_t> next{0};
   std::mutex mu;
   int finished = 0;
   bool write_failed = false;
-  auto worker = [&] {
-    for (;;) {
-      const size_t k = next.fetch_add(1);
-      if (k >= todo.size()) return;
-      const int id = todo[k];
-      const auto t0 = std::chrono::steady_clock::now();
-      nlohmann::json rec;
-      bool threw = false;
-      try {
-        rec = job(id);
-        if (!rec.is_object()) rec = nlohmann::json{{"result", rec}};
-      } catch (const std::exception& e) {
-        rec = nlohmann::json{{"stage", "error"}, {"reason", e.what()}};
-        threw = true;
-      }
-      rec["id"] = id;
-      rec["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const std::string line = rec.dump() + "\n";
-      std::lock_guard<std::mutex> lock(mu);
-      const ssize_t w = ::write(fd, line.data(), line.size());
-      if (w != static_cast<ssize_t>(line.size())) write_failed = true;
-      ::fsync(fd);
-      ++finished;
-      ++summary.ran;
-      if (threw) ++summary.failed;
-      if (progress) {
-        BatchProgress p;
-        p.id = id;
-        p.done = finished;
-        p.total = static_cast<int>(todo.size());
-        p.skipped = summary.skipped;
-        p.elapsed_s =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        progress(p);
-      }
+  // One job of the pool per id, started in the order of `todo` (SharedDesigns relies on it).
+  auto run_one = [&](int id) {
+    const auto t0 = std::chrono::steady_clock::now();
+    nlohmann::json rec;
+    bool threw = false;
+    try {
+      rec = job(id);
+      if (!rec.is_object()) rec = nlohmann::json{{"result", rec}};
+    } catch (const std::exception& e) {
+      rec = nlohmann::json{{"stage", "error"}, {"reason", e.what()}};
+      threw = true;
+    }
+    rec["id"] = id;
+    rec["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::string line = rec.dump() + "\n";
+    std::lock_guard<std::mutex> lock(mu);
+    const ssize_t w = ::write(fd, line.data(), line.size());
+    if (w != static_cast<ssize_t>(line.size())) write_failed = true;
+    ::fsync(fd);
+    ++finished;
+    ++summary.ran;
+    if (threw) ++summary.failed;
+    if (progress) {
+      BatchProgress p;
+      p.id = id;
+      p.done = finished;
+      p.total = static_cast<int>(todo.size());
+      p.skipped = summary.skipped;
+      p.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      progress(p);
     }
   };
-  std::vector<std::thread> pool;
-  const int nthreads = std::min<int>(options.jobs, std::max<size_t>(todo.size(), 1));
-  for (int i = 0; i < nthreads; ++i) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  try {
+    ParallelFor(static_cast<int>(todo.size()), options.jobs,
+                [&](int k) { run_one(todo[static_cast<size_t>(k)]); });
+  } catch (...) {  // a progress callback that threw: the file is closed all the same
+    ::close(fd);
+    throw;
+  }
   ::close(fd);
   if (write_failed) throw std::runtime_error("writing '" + results_path + "' failed (disk full?)");
+  summary.status = summary.failed == 0 ? Status::kOk : Status::kFailed;
+  if (summary.failed > 0)
+    summary.message = std::to_string(summary.failed) + " of " + std::to_string(summary.ran) +
+                      " jobs threw (their records have stage \"error\")";
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "sailtraj/lib/outcome.h"
+
 namespace sailtraj {
 
 struct BatchOptions {
@@ -29,9 +31,10 @@ struct BatchProgress {
 // recorded with "stage": "error" and the message in "reason", so the batch goes on.
 using BatchJob = std::function<nlohmann::json(int id)>;
 
-struct BatchSummary {
+// The shared result shape (lib/outcome.h): status kOk when every job ran without throwing,
+// kFailed when some threw (message says how many; their records say why); wall_s: the batch.
+struct BatchSummary : Outcome {
   int ran = 0, skipped = 0, failed = 0;  // failed = jobs that threw
-  double wall_s = 0;
 };
 
 // Ids already recorded in a JSON-lines file (complete lines with an integer "id").

@@ -1,12 +1,11 @@
 #include "sailtraj/scenarios/study/same_problem.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cstring>
 #include <map>
 #include <stdexcept>
-#include <thread>
 
+#include "sailtraj/lib/thread_pool.h"
 #include "sailtraj/scenarios/transfer/transfer_pipeline.h"
 
 namespace sailtraj {
@@ -40,16 +39,9 @@ std::vector<int> SameProblemRepresentatives(const OrbitTable& target, const Miss
                                             const std::vector<int>& ids, int threads) {
   for (int id : ids) mission.transfer.Guess(id);  // throws here, not in a worker thread
   std::vector<std::string> keys(ids.size());
-  std::atomic<size_t> next{0};
-  auto work = [&] {
-    for (size_t k; (k = next.fetch_add(1)) < ids.size();)
-      keys[k] = GuessProblemKey(target, mission, ids[k]);
-  };
-  std::vector<std::thread> pool;
   const int n = std::max(1, std::min<int>(threads, static_cast<int>(ids.size())));
-  for (int t = 1; t < n; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  ParallelFor(static_cast<int>(ids.size()), n,
+              [&](int k) { keys[k] = GuessProblemKey(target, mission, ids[k]); });
   std::vector<int> rep(ids.size());
   std::map<std::string, int> first;
   for (size_t k = 0; k < ids.size(); ++k) {

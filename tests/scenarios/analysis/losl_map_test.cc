@@ -371,5 +371,17 @@ TEST(LoslMapCli, WritesBothFilesAndRejectsBadInput) {
   fs::remove_all(dir);
 }
 
+TEST(LoslMap, ResultAndOptionsFollowTheSharedConventions) {
+  static_assert(ResultShape<LoslMapResult>);
+  LoslMapOptions o;
+  std::string why;
+  EXPECT_TRUE(o.Validate(&why));
+  EXPECT_TRUE(why.empty());
+  o.jobs = 0;
+  EXPECT_FALSE(o.Validate(&why));
+  EXPECT_EQ(why, "LoslMapOptions.jobs = 0 must be >= 1");
+  EXPECT_EQ(o.Validate(), why);
+}
+
 }  // namespace
 }  // namespace sailtraj

@@ -158,5 +158,32 @@ TEST(BatchRunner, InvalidJobCountIsRejectedByName) {
   }
 }
 
+TEST(BatchRunner, TheSummaryHasTheSharedResultShape) {
+  static_assert(ResultShape<BatchSummary>);
+  const std::string path = ::testing::TempDir() + "batch_shape.jsonl";
+  BatchOptions opt;
+  opt.jobs = 2;
+  const BatchSummary s = RunBatch(
+      4,
+      [](int id) -> nlohmann::json {
+        if (id == 2) throw std::runtime_error("job 2");
+        return {{"x", id}};
+      },
+      path, opt);
+  EXPECT_EQ(s.status, Status::kFailed);
+  EXPECT_FALSE(s.ok());
+  EXPECT_EQ(s.failed, 1);
+  EXPECT_NE(s.message.find("1 of 4 jobs threw"), std::string::npos) << s.message;
+  EXPECT_GE(s.wall_s, 0.0);
+  const BatchSummary fine = RunBatch(
+      3,
+      [](int id) -> nlohmann::json {
+        return {{"x", id}};
+      },
+      path, opt);
+  EXPECT_TRUE(fine.ok());
+  EXPECT_TRUE(fine.message.empty());
+}
+
 }  // namespace
 }  // namespace sailtraj

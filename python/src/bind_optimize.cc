@@ -116,8 +116,8 @@ void Connect(OptimizeOptions* o, InterruptibleCall* call, const py::object& prog
 
 py::dict ResultDict(const OptimizeResult& r, TransferObjective objective) {
   py::dict d;
-  d["ok"] = r.ok;
-  d["reason"] = r.reason;
+  d["ok"] = r.ok();
+  d["reason"] = r.message;
   d["objective"] = ToString(objective);
   d["objective_before"] = r.objective_before;
   d["objective_after"] = r.objective_after;
@@ -153,7 +153,7 @@ py::dict OptimizePy(const Solution& start, const py::object& target_arg,
   o.transfer.solver.should_abort = nullptr;
   o.nlp.progress = nullptr;
   call.Rethrow();
-  if (r.bad_input) throw py::value_error("optimize: " + r.reason);
+  if (r.bad_input()) throw py::value_error("optimize: " + r.message);
   return ResultDict(r, o.objective);
 }
 
@@ -189,10 +189,10 @@ py::dict OptimizePairPy(const Solution& sc1, const Solution& sc2, const py::obje
   setup.o.transfer.solver.should_abort = nullptr;
   setup.o.nlp.progress = nullptr;
   call.Rethrow();
-  if (r.bad_input) throw py::value_error("optimize_pair: " + r.reason);
+  if (r.bad_input()) throw py::value_error("optimize_pair: " + r.message);
   py::dict d;
-  d["ok"] = r.ok;
-  d["reason"] = r.reason;
+  d["ok"] = r.ok();
+  d["reason"] = r.message;
   d["sc1"] = ResultDict(r.sc1, setup.o.objective);
   d["sc2"] = ResultDict(r.sc2, setup.o.objective);
   d["bounded_runs"] = r.bounded_runs;

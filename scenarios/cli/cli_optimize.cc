@@ -45,7 +45,7 @@ void PrintResult(const OptimizeResult& r, const OptimizeOptions& o, const std::s
             << r.restore.final_max_abs_residual << "; verify "
             << (r.verified ? "passed" : "FAILED " + r.verify_failure) << "; " << r.wall_s
             << " s in all\n"
-            << who << r.reason << "\n";
+            << who << r.message << "\n";
 }
 
 int RunOptimize(const OptimizeArgs& a) {
@@ -113,7 +113,8 @@ int RunOptimize(const OptimizeArgs& a) {
             << " days\n";
   if (sc2) {
     const PairOptimizeResult p = OptimizePair(sol, *sc2, *target, sc2_offset, o, print_progress);
-    if (p.bad_input) throw InputError("SOL '" + a.sol + "' / --pair '" + a.pair + "': " + p.reason);
+    if (p.bad_input())
+      throw InputError("SOL '" + a.sol + "' / --pair '" + a.pair + "': " + p.message);
     PrintResult(p.sc1, o, "spacecraft 1: ");
     PrintResult(p.sc2, o, "spacecraft 2: ");
     std::cout << "pair: " << p.sc1.days_before << " / " << p.sc2.days_before << " -> "
@@ -122,9 +123,9 @@ int RunOptimize(const OptimizeArgs& a) {
               << " days later, " << p.bounded_runs
               << " bounded runs (alone: " << p.sc1_alone_shift_days << " / "
               << p.sc2_alone_shift_days << " days later), " << p.wall_s << " s in all\n"
-              << p.reason << "\n";
-    if (!p.ok) {
-      std::cerr << "optimize: " << p.reason << "; nothing written\n";
+              << p.message << "\n";
+    if (!p.ok()) {
+      std::cerr << "optimize: " << p.message << "; nothing written\n";
       return kExitFailure;
     }
     write(*p.sc1.solution, offset, &out, a.out);
@@ -132,10 +133,10 @@ int RunOptimize(const OptimizeArgs& a) {
     return kExitOk;
   }
   const OptimizeResult r = OptimizeTransfer(sol, &*target, offset, o, print_progress);
-  if (r.bad_input) throw InputError("SOL '" + a.sol + "': " + r.reason);
+  if (r.bad_input()) throw InputError("SOL '" + a.sol + "': " + r.message);
   PrintResult(r, o, "");
-  if (!r.ok) {
-    std::cerr << "optimize: " << r.reason << "; nothing written\n";
+  if (!r.ok()) {
+    std::cerr << "optimize: " << r.message << "; nothing written\n";
     return kExitFailure;
   }
   write(*r.solution, offset, &out, a.out);

@@ -38,9 +38,9 @@ PairOptimizeResult OptimizePair(const Solution& sc1, const Solution& sc2, const 
   auto say = [&](const std::string& line) {
     if (progress) progress(line);
   };
-  auto done = [&](bool ok, const std::string& why) {
-    r.ok = ok;
-    r.reason = why;
+  auto done = [&](bool ok, const std::string& why, Status failure = Status::kFailed) {
+    r.status = ok ? Status::kOk : failure;
+    r.message = why;
     r.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
     if (!ok) {
       r.sc1.solution.reset();
@@ -48,10 +48,7 @@ PairOptimizeResult OptimizePair(const Solution& sc1, const Solution& sc2, const 
     }
     return r;
   };
-  auto bad = [&](const std::string& why) {
-    r.bad_input = true;
-    return done(false, why);
-  };
+  auto bad = [&](const std::string& why) { return done(false, why, Status::kInvalidInput); };
   if (options.objective != TransferObjective::kMinTime)
     return bad("objective: '" + ToString(options.objective) +
                "' has no pair form (spacecraft 2's apogee is free in the one-launch departure "
@@ -78,13 +75,13 @@ PairOptimizeResult OptimizePair(const Solution& sc1, const Solution& sc2, const 
     *results[k] = OptimizeTransfer(*starts[k], &target, offsets[k], o, [&](const std::string& s) {
       say(std::string(names[k]) + ": " + s);
     });
-    return results[k]->ok;
+    return results[k]->ok();
   };
   for (int k = 0; k < 2; ++k) {
     say(std::string(names[k]) + ": min-time alone");
     if (!run(k, HUGE_VAL)) {
-      if (results[k]->bad_input) return bad(std::string(names[k]) + ": " + results[k]->reason);
-      return done(false, std::string(names[k]) + " alone: " + results[k]->reason);
+      if (results[k]->bad_input()) return bad(std::string(names[k]) + ": " + results[k]->message);
+      return done(false, std::string(names[k]) + " alone: " + results[k]->message);
     }
   }
   r.sc1_alone_days = r.sc1.days_after;
@@ -105,10 +102,10 @@ PairOptimizeResult OptimizePair(const Solution& sc1, const Solution& sc2, const 
     say(std::string(names[later]) + ": min-time with the departure at most " +
         Days(TuToDays(bound - DepartureTu(sc1))) + " days after the start's (the other's optimum)");
     if (!run(later, bound)) {
-      if (results[later]->bad_input)
-        return bad(std::string(names[later]) + ": " + results[later]->reason);
-      return done(
-          false, std::string(names[later]) + " at the shared departure: " + results[later]->reason);
+      if (results[later]->bad_input())
+        return bad(std::string(names[later]) + ": " + results[later]->message);
+      return done(false, std::string(names[later]) +
+                             " at the shared departure: " + results[later]->message);
     }
   }
   r.departure_shift_days = TuToDays(DepartureTu(*r.sc1.solution) - DepartureTu(sc1));

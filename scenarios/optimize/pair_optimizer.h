@@ -19,10 +19,11 @@
 
 namespace sailtraj {
 
-struct PairOptimizeResult {
-  bool ok = false;         // both optimised, verified and departing at one epoch
-  bool bad_input = false;  // the files or options are unusable (the CLI's exit 2)
-  std::string reason;
+// The shared result shape (lib/outcome.h). status: kOk when both are optimised, verified and
+// depart at one epoch; kInvalidInput when the files or options are unusable (the CLI's exit
+// 2); kFailed otherwise. message: what became of the pair (the Python dict's "reason").
+struct PairOptimizeResult : Outcome {
+  bool bad_input() const { return status == Status::kInvalidInput; }
   // The last run of each spacecraft (its before/after, continuation and NLP figures); the
   // solutions are set only when ok.
   OptimizeResult sc1, sc2;
@@ -34,7 +35,6 @@ struct PairOptimizeResult {
   // departure is the earlier of the two (the spacecraft with the smaller shift binds).
   double sc1_alone_days = 0, sc2_alone_days = 0;
   double sc1_alone_shift_days = 0, sc2_alone_shift_days = 0;
-  double wall_s = 0;
 };
 
 // sc1: a converged spacecraft-1 transfer (HEO stage); sc2: its spacecraft 2 (`pair`), which

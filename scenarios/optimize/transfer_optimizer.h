@@ -28,6 +28,7 @@
 #include <string>
 #include <string_view>
 
+#include "sailtraj/lib/outcome.h"
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/orbits/orbit_table.h"
 #include "sailtraj/scenarios/transfer/transfer_pipeline.h"
@@ -76,8 +77,8 @@ struct OptimizeOptions {
   double rate_regularization = 1e-6;
   // After the NLP: equidistribute the mesh and re-solve (false: keep the NLP's mesh).
   bool refine_mesh = true;
-  // Empty when valid, else a message naming the field and its value.
-  std::string Validate() const;
+  // True when valid; else false, and *message (when given) names the field and its value.
+  bool Validate(std::string* message) const;
   // Exact Hessian, the objective scaled by 0.01 and a monotone barrier from mu = 1e-6 (a
   // feasible start with active inequalities; the measurements of D71).
   static NlpOptions DefaultNlpOptions() {
@@ -90,10 +91,12 @@ struct OptimizeOptions {
   }
 };
 
-struct OptimizeResult {
-  bool ok = false;  // improved or not, restored to max|F| <= 1e-10 and (with a target) verified
-  bool bad_input = false;  // the start or the options were unusable (the CLI's exit 2)
-  std::string reason;      // "optimal" or why not
+// The shared result shape (lib/outcome.h). status: kOk when improved or not, restored to
+// max|F| <= 1e-10 and (with a target) verified; kInvalidInput when the start or the options
+// were unusable (the CLI's exit 2); kFailed otherwise. message: "optimal ..." or why not (the
+// records' and the Python dict's "reason"). wall_s: the whole call.
+struct OptimizeResult : Outcome {
+  bool bad_input() const { return status == Status::kInvalidInput; }
   int continuation_steps = 0, continuation_iterations = 0;  // the fold's Gauss-Newton work
   bool kkt_certified = false;  // IPOPT converged from the fold (a KKT point, not worse)
   NlpSummary nlp;              // IPOPT from the fold
@@ -107,7 +110,6 @@ struct OptimizeResult {
   double objective_before = 0, objective_after = 0;  // in the objective's unit
   bool verified = false;       // VerifyTransfer passed (false without a target orbit)
   std::string verify_failure;  // the first failed check, when not verified
-  double wall_s = 0;
 };
 
 // One line per NLP iteration and per restoration step.

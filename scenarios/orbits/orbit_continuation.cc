@@ -1,9 +1,12 @@
 #include "sailtraj/scenarios/orbits/orbit_continuation.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <sstream>
+
+#include "sailtraj/lib/continuation_step.h"
 
 namespace sailtraj {
 namespace {
@@ -17,13 +20,16 @@ double NodeChange(const PeriodicOrbit& a, const PeriodicOrbit& b) {
   return m;
 }
 
-// Linear extrapolation of nodes and period: cur + (cur - prev) * ratio.
-PeriodicOrbit Extrapolate(const PeriodicOrbit& prev, const PeriodicOrbit& cur, double ratio) {
+// The secant through the last two members (lib/continuation_step.h), for nodes and period,
+// evaluated at the parameter value `next`.
+PeriodicOrbit Extrapolate(const PeriodicOrbit& prev, double prev_value, const PeriodicOrbit& cur,
+                          double value, double next) {
   PeriodicOrbit p = cur;
   for (size_t k = 0; k < p.nodes.size(); ++k)
-    p.nodes[k] = cur.nodes[k] + (cur.nodes[k] - prev.nodes[k]) * ratio;
+    p.nodes[k] = SecantExtrapolate<State6d>(prev.nodes[k], prev_value, cur.nodes[k], value, next);
   if (cur.problem.free_period)
-    p.problem.period = cur.problem.period + (cur.problem.period - prev.problem.period) * ratio;
+    p.problem.period =
+        SecantExtrapolate(prev.problem.period, prev_value, cur.problem.period, value, next);
   // Keep the tip on the symmetry plane exactly.
   p.nodes[0](1) = 0.0;
   p.nodes[0](3) = 0.0;
@@ -81,7 +87,7 @@ std::string ToString(ContinuationStatus s) {
   return "unknown";
 }
 
-std::string ContinuationOptions::Validate() const {
+bool ContinuationOptions::Validate(std::string* message) const {
   std::ostringstream os;
   if (!(initial_step > 0.0 && std::isfinite(initial_step)))
     os << "initial_step = " << initial_step << " must be finite and > 0";
@@ -99,7 +105,8 @@ std::string ContinuationOptions::Validate() const {
     os << "max_period_change = " << max_period_change << " must be > 0";
   else if (max_attempts < 1)
     os << "max_attempts = " << max_attempts << " must be >= 1";
-  return os.str();
+  if (message) *message = os.str();
+  return os.str().empty();
 }
 
 std::string ContinuationResult::BriefReport() const {
@@ -149,12 +156,14 @@ void SetParameter(ContinuationParameter p, double value, PeriodicOrbit* orbit) {
   }
 }
 
-ContinuationResult ContinueOrbit(const PeriodicOrbit& start, ContinuationParameter parameter,
-                                 double target, const ContinuationOptions& options,
-                                 const ShootingOptions& shooting,
-                                 const ContinuationCallback& callback) {
+namespace {
+
+ContinuationResult Continue(const PeriodicOrbit& start, ContinuationParameter parameter,
+                            double target, const ContinuationOptions& options,
+                            const ShootingOptions& shooting, const ContinuationCallback& callback) {
   ContinuationResult res;
-  std::string err = options.Validate();
+  std::string err;
+  options.Validate(&err);
   if (err.empty()) err = shooting.Validate();
   if (err.empty() && !std::isfinite(target)) err = "target is not finite";
   if (err.empty() && parameter == ContinuationParameter::kTipHeight && !start.problem.free_period)
@@ -181,8 +190,17 @@ ContinuationResult ContinueOrbit(const PeriodicOrbit& start, ContinuationParamet
 
   double value = GetParameter(current, parameter);
   const double direction = target >= value ? 1.0 : -1.0;
-  double step = options.initial_step;
+  // The orbit families' rule of the one step controller (lib/continuation_step.h).
+  ContinuationStep::Options rule;
+  rule.from_taken_step = true;
+  rule.shrink = options.shrink;
+  rule.grow = options.grow;
+  rule.fast_iterations = options.fast_iterations;
+  rule.min_step = options.min_step;
+  rule.max_step = options.max_step;
+  ContinuationStep control(options.initial_step, rule);
   double last_step = 0.0;  // last accepted step, for the secant predictor
+  double previous_value = value;
   int attempts = 0;
   const double eps = 1e-14 * std::max(1.0, std::abs(target));
   while (std::abs(target - value) > eps) {
@@ -195,7 +213,7 @@ ContinuationResult ContinueOrbit(const PeriodicOrbit& start, ContinuationParamet
       return res;
     }
     ++attempts;
-    const double h = direction * std::min(step, std::abs(target - value));
+    const double h = direction * std::min(control.step(), std::abs(target - value));
     const double next = (std::abs(target - value) <= std::abs(h) + eps) ? target : value + h;
     ContinuationAttempt at;
     at.parameter = next;
@@ -203,7 +221,8 @@ ContinuationResult ContinueOrbit(const PeriodicOrbit& start, ContinuationParamet
 
     PeriodicOrbit trial = current;
     if (options.secant_predictor && res.members.size() >= 2 && last_step != 0.0)
-      trial = Extrapolate(res.members[res.members.size() - 2], current, at.step / last_step);
+      trial =
+          Extrapolate(res.members[res.members.size() - 2], previous_value, current, value, next);
     SetParameter(parameter, next, &trial);
     RefreshNodeTimes(&trial);
 
@@ -237,8 +256,7 @@ ContinuationResult ContinueOrbit(const PeriodicOrbit& start, ContinuationParamet
     if (c.iterations > 0) res.total_iterations += c.iterations;
     if (!accept) {
       ++res.rejected_steps;
-      const double smaller = std::abs(at.step) * options.shrink;
-      if (smaller < options.min_step) {
+      if (!control.OnFailureOfTaken(at.step)) {
         res.status = ContinuationStatus::kStepTooSmall;
         std::ostringstream os;
         os.precision(10);
@@ -248,23 +266,32 @@ ContinuationResult ContinueOrbit(const PeriodicOrbit& start, ContinuationParamet
         res.message = os.str();
         return res;
       }
-      step = smaller;
       continue;
     }
     ++res.accepted_steps;
     last_step = at.step;
+    previous_value = value;
     value = next;
     current = trial;
     res.members.push_back(current);
     res.parameters.push_back(value);
     res.iterations.push_back(c.iterations);
-    if (c.iterations <= options.fast_iterations)
-      step = std::min(options.max_step, std::abs(at.step) * options.grow);
-    else
-      step = std::min(options.max_step, std::max(step, std::abs(at.step)));
+    control.OnSuccessOfTaken(at.step, c.iterations);
   }
   res.status = ContinuationStatus::kReachedTarget;
   res.message = "reached " + ToString(parameter) + " target";
+  return res;
+}
+
+}  // namespace
+
+ContinuationResult ContinueOrbit(const PeriodicOrbit& start, ContinuationParameter parameter,
+                                 double target, const ContinuationOptions& options,
+                                 const ShootingOptions& shooting,
+                                 const ContinuationCallback& callback) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ContinuationResult res = Continue(start, parameter, target, options, shooting, callback);
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }
 

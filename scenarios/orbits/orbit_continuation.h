@@ -5,7 +5,8 @@
 //
 // Step control: a failed correction, or one whose shooting nodes moved more than a bound
 // (the guard against jumping to another family), is rejected and the step halved; when the
-// step falls below the minimum the continuation stops with kStepTooSmall and a message.
+// step falls below the minimum the continuation stops with kStepTooSmall and a message (the
+// orbit families' rule of the one step controller, lib/continuation_step.h).
 #pragma once
 
 #include <functional>
@@ -39,7 +40,14 @@ struct ContinuationOptions {
   double max_period_change = 0.05;  // free period only: reject when |dT| / T exceeds this
   int max_attempts = 2000;          // accepted + rejected steps before kMaxAttempts
   bool secant_predictor = true;     // predict from the last two members (else the last one)
-  std::string Validate() const;
+  // True when valid; else false, and *message (when given) names the field and its value.
+  bool Validate(std::string* message) const;
+  // The same as a string ("" when valid), for the callers outside these files.
+  std::string Validate() const {
+    std::string m;
+    Validate(&m);
+    return m;
+  }
 };
 
 // One attempted step.
@@ -70,6 +78,8 @@ struct ContinuationResult {
   std::vector<int> iterations;         // Gauss-Newton iterations of each member
   std::vector<ContinuationAttempt> attempts;
   int accepted_steps = 0, rejected_steps = 0, total_iterations = 0;
+  double wall_s = 0;  // wall time of the whole continuation [s]
+  // The shared result shape (lib/outcome.h) with its own finer status.
   bool ok() const { return status == ContinuationStatus::kReachedTarget; }
   std::string BriefReport() const;
 };

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "sailtraj/lib/continuation_step.h"
+
 namespace sailtraj {
 namespace {
 
@@ -15,10 +17,11 @@ constexpr double kInactiveMargin = 1e-5;
 
 }  // namespace
 
-std::string PoleSitterDesignOptions::Validate() const {
-  if (const std::string e = problem.Validate(); !e.empty()) return e;
+bool PoleSitterDesignOptions::Validate(std::string* message) const {
   std::ostringstream os;
-  if (problem.warm_start != nullptr)
+  if (const std::string e = problem.Validate(); !e.empty())
+    os << e;
+  else if (problem.warm_start != nullptr)
     os << "problem.warm_start must be null (the process makes its own starts)";
   else if (!(d_start > problem.d_min))
     os << "d_start " << d_start << " must be > d_min " << problem.d_min;
@@ -46,7 +49,8 @@ std::string PoleSitterDesignOptions::Validate() const {
       previous = n;
     }
   }
-  return os.str();
+  if (message) *message = os.str();
+  return os.str().empty();
 }
 
 std::string PoleSitterDesignStep::ToString() const {
@@ -63,7 +67,7 @@ std::string PoleSitterDesignStep::ToString() const {
 PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
                                   const std::function<void(const PoleSitterDesignStep&)>& on_step,
                                   const std::function<bool(const NlpIterate&)>& on_iteration) {
-  if (const std::string e = options.Validate(); !e.empty())
+  if (std::string e; !options.Validate(&e))
     throw std::invalid_argument("PoleSitterDesignOptions: " + e);
   const auto start = std::chrono::steady_clock::now();
   PoleSitterDesign design;
@@ -109,10 +113,11 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
     return true;
   };
   auto finish = [&](bool converged) {
+    design.status = converged ? Status::kOk : Status::kNotConverged;
     design.converged = converged;
     design.result = converged ? std::move(previous) : std::move(failed);
-    design.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    design.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    design.seconds = design.wall_s;
     return std::move(design);
   };
 
@@ -122,15 +127,19 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
   double bound = target > 0.0 ? std::min(target, options.d_start) : options.d_start;
   if (options.direct) bound = target;
   if (!solve(bound, n0)) return finish(false);
-  double increment = options.d_step;
-  int halvings = 0;
+  // The one step controller (lib/continuation_step.h): halving within the budget, no regrowth.
+  ContinuationStep::Options rule;
+  rule.max_halvings = options.max_halvings;
+  rule.regrow = false;
+  ContinuationStep control(options.d_step, rule);
   while (!options.direct) {
     if (target > 0.0 && bound >= target) break;
     // Inactive at every node: the bound's multipliers are zero, so this KKT point is the
     // unconstrained problem's too. The bound stays for the refinements: dropping it lets
     // IPOPT's first steps leave the region (inf_pr 1e2 from this very point, D85).
     if (target == 0.0 && previous.max_d < bound - kInactiveMargin) break;
-    const double next = target > 0.0 ? std::min(target, bound + increment) : bound + increment;
+    const double next =
+        target > 0.0 ? std::min(target, bound + control.step()) : bound + control.step();
     if (target == 0.0 && next > options.d_cap + 1e-12) {
       design.message = "the distance bound is still active at d_cap " +
                        std::to_string(options.d_cap) + " AU (max d " +
@@ -142,9 +151,9 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
     }
     if (solve(next, n0) || solve(next, n0, /*restrained=*/true)) {
       bound = next;
-    } else {
-      if (++halvings > options.max_halvings) return finish(false);
-      increment *= 0.5;
+      control.OnSuccess(0);
+    } else if (!control.OnFailure()) {
+      return finish(false);
     }
   }
   if (options.beta0_step > 0.0) {

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "sailtraj/lib/outcome.h"
 #include "sailtraj/scenarios/polesitter/pole_sitter_optimizer.h"
 
 namespace sailtraj {
@@ -48,8 +49,14 @@ struct PoleSitterDesignOptions {
   // some converge 3-4x slower (D85). Then the increment is halved.
   double warm_max_infeasibility_factor = 1e-2;
   int max_halvings = 3;
-  // Empty when valid, else a message naming the field and its value.
-  std::string Validate() const;
+  // True when valid; else false, and *message (when given) names the field and its value.
+  bool Validate(std::string* message) const;
+  // The same as a string ("" when valid), for the callers outside this file.
+  std::string Validate() const {
+    std::string m;
+    Validate(&m);
+    return m;
+  }
 };
 
 // One solve of the process.
@@ -65,9 +72,11 @@ struct PoleSitterDesignStep {
   std::string ToString() const;  // one line
 };
 
-struct PoleSitterDesign {
-  bool converged = false;  // every step converged; `result` is then the optimum
-  std::string message;     // why not, else empty
+// The shared result shape (lib/outcome.h): status kOk when every step converged (`result` is
+// then the optimum), else kNotConverged; message: why not, else empty; wall_s: the process.
+// `converged` and `seconds` repeat ok() and wall_s for the callers outside this file.
+struct PoleSitterDesign : Outcome {
+  bool converged = false;
   std::vector<PoleSitterDesignStep> steps;
   PoleSitterResult result;  // the optimum when converged, else the failed solve's last iterate
   int total_iterations = 0;

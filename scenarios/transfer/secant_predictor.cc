@@ -1,5 +1,6 @@
 #include "sailtraj/scenarios/transfer/secant_predictor.h"
 
+#include "sailtraj/lib/continuation_step.h"
 #include "sailtraj/mesh/mesh_refiner.h"
 
 namespace sailtraj {
@@ -9,7 +10,7 @@ Eigen::VectorXd SecantPrediction(const Transcription& before, const Eigen::Vecto
                                  const Eigen::VectorXd& X, double done, double next) {
   if (!(done != done_before)) return X;
   const Eigen::VectorXd x_before = ResampleSolution(before, X_before, mesh);
-  return X + ((next - done) / (done - done_before)) * (X - x_before);
+  return SecantExtrapolate<Eigen::VectorXd>(x_before, done_before, X, done, next);
 }
 
 }  // namespace sailtraj

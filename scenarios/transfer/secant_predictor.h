@@ -1,7 +1,9 @@
 // The secant predictor of the design's continuations (D92, D94): the start of the next step
 // extrapolated along the line through the last two converged solutions, the one before
 // re-interpolated onto the last one's mesh (mesh refinements and trims move the nodes between
-// steps, so the two vectors cannot be subtracted as they are).
+// steps, so the two vectors cannot be subtracted as they are). The formula is
+// lib/continuation_step.h's SecantExtrapolate, shared with the optimiser's continuation
+// (whose steps keep the mesh) and the orbit families'.
 #pragma once
 
 #include <Eigen/Core>

@@ -5,10 +5,10 @@
 #include <functional>
 #include <numbers>
 
+#include "sailtraj/lib/continuation_step.h"
 #include "sailtraj/lib/frames.h"
 #include "sailtraj/mesh/point_constraints.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
-#include "sailtraj/scenarios/transfer/continuation_step.h"
 #include "sailtraj/scenarios/transfer/secant_predictor.h"
 
 namespace sailtraj {

@@ -7,13 +7,13 @@
 #include <optional>
 #include <sstream>
 
+#include "sailtraj/lib/continuation_step.h"
 #include "sailtraj/lib/frames.h"
 #include "sailtraj/lib/steering_law.h"
 #include "sailtraj/mesh/mesh_refiner.h"
 #include "sailtraj/mesh/point_constraints.h"
 #include "sailtraj/mesh/trajectory_guess.h"
 #include "sailtraj/scenarios/transfer/arc_crossing.h"
-#include "sailtraj/scenarios/transfer/continuation_step.h"
 #include "sailtraj/scenarios/transfer/secant_predictor.h"
 #include "sailtraj/scenarios/transfer/verify.h"
 

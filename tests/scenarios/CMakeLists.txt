@@ -2,6 +2,7 @@ sailtraj_add_tests(sailtraj_scenarios DIR orbits)
 sailtraj_add_tests(sailtraj_scenarios DIR analysis)
 sailtraj_add_tests(sailtraj_scenarios DIR transfer)
 sailtraj_add_tests(sailtraj_scenarios DIR formats)
+sailtraj_add_tests(sailtraj_scenarios DIR optimize)
 sailtraj_add_tests(sailtraj_scenarios DIR study)
 sailtraj_add_tests(sailtraj_scenarios DIR polesitter)
 # CLI tests run build/sailtraj: build it first.

@@ -87,5 +87,18 @@ TEST(PoleSitterDesign, ReachesTable2RowByContinuationAndVerifies) {
   EXPECT_FALSE(bad_orbit.passed());
 }
 
+TEST(PoleSitterDesign, ResultAndOptionsFollowTheSharedConventions) {
+  static_assert(ResultShape<PoleSitterDesign>);
+  PoleSitterDesignOptions o;
+  std::string why;
+  EXPECT_TRUE(o.Validate(&why)) << why;
+  o.max_halvings = -1;
+  EXPECT_FALSE(o.Validate(&why));
+  EXPECT_EQ(why, "max_halvings -1 must be >= 0");
+  EXPECT_EQ(o.Validate(), why);
+  const PoleSitterDesign d;
+  EXPECT_FALSE(d.ok());
+}
+
 }  // namespace
 }  // namespace sailtraj

@@ -1,11 +1,12 @@
-// Tests of scenarios/transfer/continuation_step.h: the paper's schedule (nominal steps, halving
+// Tests of lib/continuation_step.h: the paper's schedule (nominal steps, halving
 // on failure within a budget), the step growing back after two successes, and the adaptive
 // rules (a quick step doubles the next, a slow one halves it), walked against a brute-force
 // replay of the targets a continuation would visit.
-#include "sailtraj/scenarios/transfer/continuation_step.h"
+#include "sailtraj/lib/continuation_step.h"
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <vector>
 
 namespace sailtraj {
@@ -105,6 +106,53 @@ TEST(ContinuationStep, APredictedFailureIsRetriedUnpredictedBeforeHalving) {
   EXPECT_DOUBLE_EQ(control.step(), 0.125);
   EXPECT_TRUE(control.OnFailure(true));
   EXPECT_FALSE(control.OnFailure(false));  // the second halving is over the budget of 1
+}
+
+TEST(ContinuationStep, WithoutRegrowAHalvedStepStaysHalved) {
+  // The optimiser's and the pole-sitter's rule: a failure halves, successes never double back.
+  ContinuationStep::Options o;
+  o.max_halvings = 3;
+  o.regrow = false;
+  ContinuationStep control(0.25, o);
+  ASSERT_TRUE(control.OnFailure());
+  for (int k = 0; k < 5; ++k) control.OnSuccess(3);
+  EXPECT_EQ(control.step(), 0.125);
+  ASSERT_TRUE(control.OnFailure(/*retry=*/true));  // a retry first: no halving
+  EXPECT_TRUE(control.Retrying());
+  EXPECT_EQ(control.step(), 0.125);
+  ASSERT_TRUE(control.OnFailure());
+  ASSERT_TRUE(control.OnFailure());
+  EXPECT_FALSE(control.OnFailure());  // the fourth halving is over the budget of three
+  EXPECT_EQ(control.halvings(), 4);
+}
+
+TEST(ContinuationStep, TheOrbitRuleShrinksAndGrowsTheTakenStepWithinItsBounds) {
+  ContinuationStep::Options o;
+  o.from_taken_step = true;
+  o.shrink = 0.5;
+  o.grow = 1.5;
+  o.fast_iterations = 3;
+  o.min_step = 1e-3;
+  o.max_step = 0.01;
+  ContinuationStep control(0.004, o);
+  control.OnSuccessOfTaken(0.004, 2);  // fast: 0.004 * 1.5
+  EXPECT_DOUBLE_EQ(control.step(), 0.006);
+  control.OnSuccessOfTaken(0.006, 2);  // 0.009
+  control.OnSuccessOfTaken(0.009, 2);  // capped at max_step
+  EXPECT_EQ(control.step(), 0.01);
+  control.OnSuccessOfTaken(0.002, 7);  // slow: keeps the larger of the step and the taken one
+  EXPECT_EQ(control.step(), 0.01);
+  ASSERT_TRUE(control.OnFailureOfTaken(-0.004));  // a magnitude: 0.002
+  EXPECT_EQ(control.step(), 0.002);
+  EXPECT_FALSE(control.OnFailureOfTaken(0.0015));  // 7.5e-4 < min_step
+}
+
+TEST(ContinuationStep, TheSecantThroughTwoPointsIsExactOnALine) {
+  EXPECT_DOUBLE_EQ(SecantExtrapolate(1.0, 0.0, 3.0, 1.0, 2.5), 6.0);  // 1 + 2 t at t = 2.5
+  const Eigen::Vector2d a(1.0, -1.0), b(2.0, 1.0);
+  const Eigen::Vector2d p = SecantExtrapolate(a, 10.0, b, 11.0, 10.5);
+  EXPECT_DOUBLE_EQ(p(0), 1.5);
+  EXPECT_DOUBLE_EQ(p(1), 0.0);
 }
 
 }  // namespace

@@ -8,11 +8,11 @@
 #include <optional>
 #include <sstream>
 
+#include "sailtraj/lib/continuation_step.h"
 #include "sailtraj/lib/frames.h"
 #include "sailtraj/mesh/point_constraints.h"
 #include "sailtraj/mesh/trajectory_guess.h"
 #include "sailtraj/scenarios/transfer/arc_crossing.h"
-#include "sailtraj/scenarios/transfer/continuation_step.h"
 #include "sailtraj/scenarios/transfer/secant_predictor.h"
 #include "sailtraj/scenarios/transfer/transfer_pipeline.h"
 

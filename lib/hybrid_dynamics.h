@@ -45,8 +45,15 @@ struct HybridModel {
   double m0 = 1.0;          // mass at which beta0 is defined (Eq. 2's m0) [m0]
   NonIdealSailOptics optics;
   double exhaust_velocity = ExhaustVelocityLuTu(kPoleSitterIspS);  // v_e [LU/TU]
-  // Empty when valid, else a message naming the field and its value.
-  std::string Validate() const;
+  // True when valid, else false with *message naming the field and its value (lib/validation.h).
+  bool Validate(std::string* message) const;
+  // Transitional: the same check as an error text, empty when valid, for the callers in files
+  // of other owners (scenarios/polesitter/inverse_method.cc) until they call Validate(&message).
+  std::string Validate() const {
+    std::string message;
+    Validate(&message);
+    return message;
+  }
 };
 
 namespace internal {

@@ -3,9 +3,11 @@
 #include <cmath>
 #include <sstream>
 
+#include "sailtraj/lib/validation.h"
+
 namespace sailtraj {
 
-std::string NonIdealSailOptics::Validate() const {
+bool NonIdealSailOptics::Validate(std::string* message) const {
   const struct {
     const char* name;
     double value;
@@ -17,9 +19,9 @@ std::string NonIdealSailOptics::Validate() const {
     std::ostringstream os;
     os.precision(17);
     os << "NonIdealSailOptics." << f.name << " = " << f.value << " must be in [0, 1]";
-    return os.str();
+    return ValidIfEmpty(os.str(), message);
   }
-  return "";
+  return true;
 }
 
 SailForceCoefficients ForceCoefficients(const NonIdealSailOptics& o) {

@@ -25,8 +25,8 @@ struct NonIdealSailOptics {
   double sail_reflectivity = 0.9;    // r~_s of the reflective film [-], in [0, 1]
   double film_reflectivity = 0.4;    // r~_TF of the thin-film solar cells [-], in [0, 1]
   double film_area_fraction = 0.05;  // A_TF / A [-], in [0, 1]
-  // Empty when valid, else a message naming the field and its value.
-  std::string Validate() const;
+  // True when valid, else false with *message naming the field and its value (lib/validation.h).
+  bool Validate(std::string* message) const;
 };
 
 // The coefficients g, h of Eqs. 2-3. With the area-weighted reflectivity

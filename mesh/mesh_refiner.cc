@@ -6,11 +6,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sailtraj/lib/validation.h"
 #include "sailtraj/mesh/gauss_lobatto7.h"
 
 namespace sailtraj {
 
-std::string MeshRefinerOptions::Validate() const {
+bool MeshRefinerOptions::Validate(std::string* message) const {
   std::ostringstream os;
   if (num_segments < 0)
     os << "num_segments = " << num_segments << " must be >= 0";
@@ -22,7 +23,7 @@ std::string MeshRefinerOptions::Validate() const {
     os << "min_segments_per_phase = " << min_segments_per_phase << " must be >= 1";
   else if (!(relative_density_floor > 0 && relative_density_floor <= 1))
     os << "relative_density_floor = " << relative_density_floor << " must be in (0, 1]";
-  return os.str();
+  return ValidIfEmpty(os.str(), message);
 }
 
 double SegmentErrorEstimate::MaxError() const {
@@ -97,8 +98,8 @@ std::vector<double> Equidistribute(const std::vector<double>& t, const std::vect
 
 RefinedMesh RefineMesh(const Transcription& tr, const Eigen::VectorXd& X,
                        const MeshRefinerOptions& options) {
-  const std::string why = options.Validate();
-  if (!why.empty()) throw std::invalid_argument("MeshRefinerOptions: " + why);
+  if (std::string why; !options.Validate(&why))
+    throw std::invalid_argument("MeshRefinerOptions: " + why);
   RefinedMesh out;
   out.before = EstimateSegmentErrors(tr, X);
   const int np = tr.NumPhases();

@@ -27,8 +27,8 @@ struct MeshRefinerOptions {
   // theta8^(1/8) below relative_density_floor * max over the phase is raised to it, so
   // that locally polynomial stretches still get segments (longest/shortest <= 1/floor).
   double relative_density_floor = 1e-2;
-  // Empty when valid, else a message naming the field and its value.
-  std::string Validate() const;
+  // True when valid, else false with *message naming the field and its value (lib/validation.h).
+  bool Validate(std::string* message) const;
 };
 
 // Per phase: the 7th-derivative vectors y_i (Eq. 60), ||x^(8)|| (Eqs. 57-59, maximum over

@@ -9,6 +9,7 @@
 
 #include "sailtraj/lib/constants.h"
 #include "sailtraj/lib/frames.h"
+#include "sailtraj/lib/validation.h"
 #include "sailtraj/mesh/gauss_lobatto7.h"
 
 namespace sailtraj {
@@ -51,7 +52,7 @@ bool FromString(std::string_view text, ExportFrame* frame) {
   return true;
 }
 
-std::string ExportOptions::Validate() const {
+bool ExportOptions::Validate(std::string* message) const {
   std::ostringstream os;
   if (!(step_tu >= 0.0) || !std::isfinite(step_tu))
     os << "step_tu: value " << step_tu << " must be finite and >= 0 (0 = the nodes)";
@@ -59,7 +60,7 @@ std::string ExportOptions::Validate() const {
     os << "merge_tu: value " << merge_tu << " must be finite and >= 0";
   else if (max_rows < 1)
     os << "max_rows: value " << max_rows << " must be >= 1";
-  return os.str();
+  return ValidIfEmpty(os.str(), message);
 }
 
 State6d SolutionStateAt(const Solution& solution, int phase, double t) {
@@ -97,7 +98,7 @@ Vec3d SolutionControlAt(const Solution& solution, int phase, double t) {
 }
 
 std::vector<ExportRow> SampleSolution(const Solution& solution, const ExportOptions& options) {
-  if (const std::string e = options.Validate(); !e.empty()) throw std::invalid_argument(e);
+  if (std::string e; !options.Validate(&e)) throw std::invalid_argument(e);
   ValidateSolution(solution);
   const int num_phases = static_cast<int>(solution.phases.size());
   const double t_begin = solution.phases.front().t.front();

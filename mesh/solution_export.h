@@ -33,8 +33,8 @@ struct ExportOptions {
   double merge_tu = 1e-9;
   // With step_tu > 0: more rows than this is an error (Validate cannot know the span).
   int max_rows = 10000000;
-  // Empty when valid, else a message naming the field and its value.
-  std::string Validate() const;
+  // True when valid, else false with *message naming the field and its value (lib/validation.h).
+  bool Validate(std::string* message) const;
 };
 
 // One sampled time. Sail-off rows (the phase has no sail deployed, its stored u is zero) have

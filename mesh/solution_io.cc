@@ -32,7 +32,8 @@ Solution MakeSolution(const Transcription& tr, const Eigen::VectorXd& X, double 
 
 SolutionSummary MakeSolutionSummary(const GaussNewtonSummary& g) {
   SolutionSummary s;
-  s.converged = g.converged();
+  s.status = g.converged() ? Status::kOk : Status::kNotConverged;
+  s.message = g.message;
   s.iterations = g.num_iterations;
   s.max_constraint = g.final_max_abs_residual;
   s.wall_s = g.time_total;
@@ -99,7 +100,7 @@ json SolutionToJson(const Solution& s) {
     for (const Eigen::VectorXd& e : v.slack) p["slack"].push_back(ToJson(e));
     j["phases"].push_back(std::move(p));
   }
-  j["summary"] = {{"converged", s.summary.converged},
+  j["summary"] = {{"converged", s.summary.ok()},
                   {"iterations", s.summary.iterations},
                   {"max_constraint", s.summary.max_constraint},
                   {"wall_s", s.summary.wall_s}};
@@ -172,7 +173,7 @@ Solution SolutionFromJson(const json& j, const std::string& source) {
     s.phases.push_back(std::move(v));
   }
   const json& sm = r.Member(j, "summary");
-  s.summary.converged = r.BooleanAt(sm, "converged", "summary");
+  s.summary.status = r.BooleanAt(sm, "converged", "summary") ? Status::kOk : Status::kNotConverged;
   s.summary.iterations = r.IntegerAt(sm, "iterations", "summary");
   s.summary.max_constraint = r.NumberAt(sm, "max_constraint", "summary");
   s.summary.wall_s = r.NumberAt(sm, "wall_s", "summary");

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sailtraj/lib/outcome.h"
 #include "sailtraj/lib/sail_model.h"
 #include "sailtraj/mesh/transcription.h"
 #include "sailtraj/solver/gauss_newton.h"
@@ -23,11 +24,14 @@ class SolutionFormatError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-struct SolutionSummary {
-  bool converged = false;
+// The solve's summary, in the result shape of lib/outcome.h: status kOk when the solve converged
+// (the file's "converged": true), kNotConverged when it did not (false), kNotRun for a solution
+// not made by a solve (written as false); message is not written; wall_s is the wall-clock time
+// of the solve(s) [s], -1 when unknown.
+struct SolutionSummary : Outcome {
+  SolutionSummary() { wall_s = -1; }
   int iterations = -1;         // Gauss-Newton steps
   double max_constraint = -1;  // max|F| at the written solution
-  double wall_s = -1;          // wall-clock time of the solve(s) [s]
 };
 
 struct Solution {

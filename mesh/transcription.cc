@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sailtraj/lib/validation.h"
 #include "sailtraj/mesh/gauss_lobatto7.h"
 
 namespace sailtraj {
@@ -95,7 +96,7 @@ PathConstraintOptions PathConstraintOptions::None() {
   return o;
 }
 
-std::string PathConstraintOptions::Validate() const {
+bool PathConstraintOptions::Validate(std::string* message) const {
   std::ostringstream os;
   if (!std::isfinite(min_earth_altitude_km) || min_earth_altitude_km <= -kEarthRadiusKm)
     os << "min_earth_altitude_km = " << min_earth_altitude_km << " must be finite and > -R_E";
@@ -106,7 +107,7 @@ std::string PathConstraintOptions::Validate() const {
        << " must be finite and positive";
   else if (!std::isfinite(rotation_rate_scale) || rotation_rate_scale <= 0)
     os << "rotation_rate_scale = " << rotation_rate_scale << " must be finite and positive";
-  return os.str();
+  return ValidIfEmpty(os.str(), message);
 }
 
 Transcription::Transcription(TranscriptionSpec spec) : spec_(std::move(spec)) {
@@ -147,8 +148,8 @@ void Transcription::BuildLayout() {
         throw std::invalid_argument(os.str());
       }
     }
-    const std::string why = ph.path.Validate();
-    if (!why.empty()) throw std::invalid_argument(who + ": path." + why);
+    if (std::string why; !ph.path.Validate(&why))
+      throw std::invalid_argument(who + ": path." + why);
     if (ph.control == ControlMode::kFixed && !ph.fixed_control)
       throw std::invalid_argument(who + ": control 'fixed' needs a fixed_control law");
 
@@ -426,8 +427,7 @@ void Transcription::SetPathBounds(int phase, double min_earth_altitude_km,
   o.min_earth_altitude_km = min_earth_altitude_km;
   o.min_moon_altitude_km = min_moon_altitude_km;
   o.max_rotation_rate_deg_per_day = max_rotation_rate_deg_per_day;
-  const std::string why = o.Validate();
-  if (!why.empty()) throw std::invalid_argument("SetPathBounds: " + why);
+  if (std::string why; !o.Validate(&why)) throw std::invalid_argument("SetPathBounds: " + why);
   spec_.phases[phase].path = o;
 }
 

@@ -50,8 +50,8 @@ struct PathConstraintOptions {
   bool slack_form = true;
   // All constraints off (a pure initial-value or boundary-value problem).
   static PathConstraintOptions None();
-  // Empty when valid, else a message naming the field and its value.
-  std::string Validate() const;
+  // True when valid, else false with *message naming the field and its value (lib/validation.h).
+  bool Validate(std::string* message) const;
 };
 
 struct PhaseSpec {

@@ -448,7 +448,7 @@ void BindDesign(py::module_& m) {
       .def_property_readonly("transfer_days", [](const Solution& s) { return TransferDays(s); })
       .def_property_readonly("departure",
                              [](const Solution& s) { return ElementsDict(DepartureElements(s)); })
-      .def_property_readonly("converged", [](const Solution& s) { return s.summary.converged; })
+      .def_property_readonly("converged", [](const Solution& s) { return s.summary.ok(); })
       .def_property_readonly(
           "design",
           [](const Solution& s) {

@@ -21,7 +21,7 @@ OrbitTable GenerateSsoPy(const py::kwargs& kwargs) {
   k.Set("samples", &o.samples);
   k.RejectUnknown();
   o.pitch = pitch_deg * kDegToRad;
-  if (const std::string e = o.Validate(); !e.empty()) throw py::value_error("sso: " + e);
+  if (std::string e; !o.Validate(&e)) throw py::value_error("sso: " + e);
   SsoResult r;
   {
     py::gil_scoped_release release;
@@ -51,7 +51,7 @@ py::dict FamilyPy(const py::kwargs& kwargs) {
     o.point = CollinearPoint::kL1;
   else if (point != "L2")
     throw py::value_error("family: point = '" + point + "' must be L1 or L2");
-  if (const std::string e = o.Validate(); !e.empty()) throw py::value_error("family: " + e);
+  if (std::string e; !o.Validate(&e)) throw py::value_error("family: " + e);
   if (samples < kMinOrbitSamples)
     throw py::value_error("family: samples = " + std::to_string(samples) + " must be at least " +
                           std::to_string(kMinOrbitSamples));
@@ -76,7 +76,7 @@ py::dict FamilyPy(const py::kwargs& kwargs) {
     members.append(d);
   }
   py::dict d;
-  d["ok"] = r.ok;
+  d["ok"] = r.ok();
   d["message"] = r.message;
   d["parameter"] = ToString(r.parameter);
   d["members"] = members;

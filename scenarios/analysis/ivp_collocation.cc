@@ -1,17 +1,19 @@
 #include "sailtraj/scenarios/analysis/ivp_collocation.h"
 
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 #include "sailtraj/lib/propagator.h"
 #include "sailtraj/lib/steering_law.h"
+#include "sailtraj/lib/validation.h"
 #include "sailtraj/mesh/mesh_refiner.h"
 #include "sailtraj/mesh/trajectory_guess.h"
 
 namespace sailtraj {
 
-std::string IvpCollocationOptions::Validate() const {
+bool IvpCollocationOptions::Validate(std::string* message) const {
   std::ostringstream os;
   os.precision(17);
   if (!x0.allFinite())
@@ -34,7 +36,7 @@ std::string IvpCollocationOptions::Validate() const {
     std::string why;
     if (!solver.Validate(&why)) os << "solver: " << why;
   }
-  return os.str();
+  return ValidIfEmpty(os.str(), message);
 }
 
 State6d IvpCollocationResult::FinalState() const {
@@ -42,9 +44,9 @@ State6d IvpCollocationResult::FinalState() const {
   return transcription->state(X, p, transcription->NumNodes(p) - 1);
 }
 
-IvpCollocationResult CollocateIvp(const IvpCollocationOptions& o) {
-  const std::string why = o.Validate();
-  if (!why.empty()) throw std::invalid_argument("IvpCollocationOptions: " + why);
+namespace {
+
+IvpCollocationResult CollocateUntimed(const IvpCollocationOptions& o) {
   std::shared_ptr<const SteeringLaw> law = ParseSteeringLaw(o.steering);
   if (!law->StateIndependent())
     throw std::invalid_argument("IvpCollocationOptions: steering = '" + o.steering +
@@ -55,6 +57,7 @@ IvpCollocationResult CollocateIvp(const IvpCollocationOptions& o) {
   po.rtol = po.atol = o.guess_rtol;
   const SailTrajectory guess = PropagateSail(o.model, *law, o.t0, o.x0, o.tf, {}, po);
   if (guess.status != PropagationStatus::kReachedFinalTime) {
+    r.status = Status::kFailed;
     r.message = "the initial-guess propagation failed: " + guess.StopDescription();
     return r;
   }
@@ -94,14 +97,14 @@ IvpCollocationResult CollocateIvp(const IvpCollocationOptions& o) {
       break;
     }
   }
-  r.converged = r.message.empty();
+  r.status = r.message.empty() ? Status::kOk : Status::kNotConverged;
   double max_err = 0;
   for (const auto& e : EstimateSegmentErrors(*r.transcription, r.X))
     max_err = std::max(max_err, e.MaxError());
   r.max_segment_error = max_err;
   r.solution = MakeSolution(*r.transcription, r.X);
   r.solution.summary = MakeSolutionSummary(r.solves.back());
-  r.solution.summary.converged = r.converged;
+  r.solution.summary.status = r.ok() ? Status::kOk : Status::kNotConverged;
   int iterations = 0;
   double wall = 0;
   for (const auto& s : r.solves) {
@@ -110,6 +113,17 @@ IvpCollocationResult CollocateIvp(const IvpCollocationOptions& o) {
   }
   r.solution.summary.iterations = iterations;
   r.solution.summary.wall_s = wall;
+  return r;
+}
+
+}  // namespace
+
+IvpCollocationResult CollocateIvp(const IvpCollocationOptions& o) {
+  if (std::string why; !o.Validate(&why))
+    throw std::invalid_argument("IvpCollocationOptions: " + why);
+  const auto start = std::chrono::steady_clock::now();
+  IvpCollocationResult r = CollocateUntimed(o);
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
 

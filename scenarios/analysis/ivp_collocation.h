@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sailtraj/lib/outcome.h"
 #include "sailtraj/lib/sail_model.h"
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/mesh/transcription.h"
@@ -27,15 +28,16 @@ struct IvpCollocationOptions {
   int refine = 0;             // refinement passes (equidistribution, same segment count)
   double guess_rtol = 1e-6;   // DOP853 tolerance of the initial-guess propagation
   GaussNewtonOptions solver;  // every solve uses these
-  // Empty when valid, else a message naming the field and its value.
-  std::string Validate() const;
+  // True when valid, else false with *message naming the field and its value (lib/validation.h).
+  bool Validate(std::string* message) const;
 };
 
-struct IvpCollocationResult {
-  bool converged = false;                        // every solve converged
-  std::string message;                           // why not, when !converged
+// Status kOk when every solve converged, kNotConverged when one did not, kFailed when the
+// initial-guess propagation failed; message says why not ok (empty when ok); wall_s the time of
+// the whole call.
+struct IvpCollocationResult : Outcome {
   std::unique_ptr<Transcription> transcription;  // the last mesh
-  Eigen::VectorXd X;                             // its solution (last iterate when !converged)
+  Eigen::VectorXd X;                             // its solution (last iterate when !ok())
   std::vector<GaussNewtonSummary> solves;        // first solve, then one per refinement
   double max_segment_error = -1;                 // Eq. 56 estimate on the last mesh
   Solution solution;                             // ready to write (summary: totals over the solves)

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sailtraj/lib/validation.h"
+
 namespace sailtraj {
 namespace {
 
@@ -127,15 +129,17 @@ double LauncherPerformance::MassPerLaunchKg(double apogee_km, double tolerance_k
   return (1 - w) * mass_kg_[k - 1] + w * mass_kg_[k];
 }
 
-std::string UpperStageModel::Validate() const {
-  if (!(std::isfinite(isp_s) && isp_s > 0)) return "isp_s: value " + Str(isp_s) + " must be > 0";
+bool UpperStageModel::Validate(std::string* message) const {
+  if (!(std::isfinite(isp_s) && isp_s > 0))
+    return ValidIfEmpty("isp_s: value " + Str(isp_s) + " must be > 0", message);
   if (!(std::isfinite(dry_mass_kg) && dry_mass_kg >= 0))
-    return "dry_mass_kg: value " + Str(dry_mass_kg) + " must be >= 0";
+    return ValidIfEmpty("dry_mass_kg: value " + Str(dry_mass_kg) + " must be >= 0", message);
   if (!(std::isfinite(perigee_altitude_km) && perigee_altitude_km > 0))
-    return "perigee_altitude_km: value " + Str(perigee_altitude_km) + " must be > 0";
+    return ValidIfEmpty("perigee_altitude_km: value " + Str(perigee_altitude_km) + " must be > 0",
+                        message);
   if (!(std::isfinite(earth_gm_km3_s2) && earth_gm_km3_s2 > 0))
-    return "earth_gm_km3_s2: value " + Str(earth_gm_km3_s2) + " must be > 0";
-  return "";
+    return ValidIfEmpty("earth_gm_km3_s2: value " + Str(earth_gm_km3_s2) + " must be > 0", message);
+  return true;
 }
 
 double UpperStageModel::PerigeeSpeedKmS(double apogee_km) const {
@@ -144,8 +148,8 @@ double UpperStageModel::PerigeeSpeedKmS(double apogee_km) const {
 }
 
 double LauncherPerformance::MassPerLaunchKg(double apogee_km, const UpperStageModel& stage) const {
-  const std::string invalid = stage.Validate();
-  if (!invalid.empty()) throw std::invalid_argument("upper stage: " + invalid);
+  if (std::string invalid; !stage.Validate(&invalid))
+    throw std::invalid_argument("upper stage: " + invalid);
   if (!(std::isfinite(apogee_km) && apogee_km > stage.perigee_altitude_km))
     throw std::invalid_argument("apogee altitude " + Str(apogee_km) +
                                 " km must be finite and above the perigee altitude " +

@@ -22,8 +22,8 @@ struct UpperStageModel {
   double dry_mass_kg = 0;  // its dry mass, carried to the HEO with the payload [kg]
   double perigee_altitude_km = kHeoPerigeeAltitudeKm;  // of every HEO of the table [km]
   double earth_gm_km3_s2 = kMuEarthStandardKm3S2;
-  // Empty when valid, else a message naming the field and its value.
-  std::string Validate() const;
+  // True when valid, else false with *message naming the field and its value (lib/validation.h).
+  bool Validate(std::string* message) const;
   // Perigee speed of the HEO with this apogee altitude [km/s].
   double PerigeeSpeedKmS(double apogee_km) const;
 };

@@ -1,14 +1,16 @@
 #include "sailtraj/scenarios/analysis/mass_budget.h"
 
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 #include "sailtraj/lib/text_file.h"
+#include "sailtraj/lib/validation.h"
 
 namespace sailtraj {
 
-std::string MassBudgetOptions::Validate() const {
+bool MassBudgetOptions::Validate(std::string* message) const {
   auto positive = [](const char* name, double v) -> std::string {
     if (std::isfinite(v) && v > 0) return "";
     return std::string("MassBudgetOptions.") + name + " = " + RoundTripText(v) +
@@ -18,8 +20,8 @@ std::string MassBudgetOptions::Validate() const {
        {positive("critical_loading_g_m2", critical_loading_g_m2),
         positive("sail_loading_g_m2", sail_loading_g_m2),
         positive("sun_distance_km", sun_distance_km), positive("mu_sun_km3_s2", mu_sun_km3_s2)})
-    if (!m.empty()) return m;
-  return "";
+    if (!m.empty()) return ValidIfEmpty(m, message);
+  return true;
 }
 
 const std::vector<SubsystemFraction>& CommunicationSatelliteFractions() {
@@ -70,8 +72,9 @@ MassBudget ComputeMassBudget(double a0, double spacecraft_mass_kg,
     throw std::invalid_argument("mass budget: spacecraft mass " +
                                 RoundTripText(spacecraft_mass_kg) +
                                 " kg must be positive and finite");
-  if (const std::string m = options.Validate(); !m.empty()) throw std::invalid_argument(m);
+  if (std::string m; !options.Validate(&m)) throw std::invalid_argument(m);
 
+  const auto start = std::chrono::steady_clock::now();
   MassBudget b;
   b.a0 = a0;
   b.a0_mm_s2 = CharacteristicAccelerationMmS2(a0);
@@ -93,6 +96,8 @@ MassBudget ComputeMassBudget(double a0, double spacecraft_mass_kg,
   b.rows = SplitNonSailMass(b.feasible ? non_sail : 0.0);
   b.rows.push_back({"Sail", 0.0, b.sail_mass_kg});
   for (const auto& r : b.rows) b.total_kg += r.mass_kg;
+  b.status = Status::kOk;
+  b.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return b;
 }
 

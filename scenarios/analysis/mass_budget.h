@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sailtraj/lib/constants.h"
+#include "sailtraj/lib/outcome.h"
 
 namespace sailtraj {
 
@@ -16,8 +17,8 @@ struct MassBudgetOptions {
   double sail_loading_g_m2 = 10.0;      // sigma_s [g/m^2], sail areal density (Eq. 64)
   double sun_distance_km = 149.6e6;     // r_S [km] at which beta0 is defined (Eq. 63)
   double mu_sun_km3_s2 = kMuSunKm3S2;   // mu_4 [km^3/s^2] (the paper prints e6: a typo)
-  // Empty when valid, else a message naming the field and its value.
-  std::string Validate() const;
+  // True when valid, else false with *message naming the field and its value (lib/validation.h).
+  bool Validate(std::string* message) const;
 };
 
 // One row of Table 4.
@@ -43,7 +44,10 @@ struct SubsystemMass {
   double mass_kg = 0;              // [kg]
 };
 
-struct MassBudget {
+// The result shape of lib/outcome.h: status kOk for every computed budget, feasible or not (an
+// infeasible budget is an answer, not a failure: `feasible` says which, and message says why
+// not, empty when feasible); wall_s the time of the computation.
+struct MassBudget : Outcome {
   double a0 = 0;                  // [DU/TU^2]
   double a0_mm_s2 = 0;            // [mm/s^2]
   double beta0 = 0;               // lightness number [-]
@@ -57,7 +61,6 @@ struct MassBudget {
   // False when the sail alone would weigh as much as the spacecraft
   // (beta0 sigma_s / sigma* >= 1); then the rows other than the sail are zero.
   bool feasible = false;
-  std::string message;  // why not feasible
 };
 
 // Splits a non-sail mass [kg] over the normalised fractions (the first six Table 5 rows).

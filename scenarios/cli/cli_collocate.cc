@@ -68,7 +68,7 @@ int RunCollocate(const CollocateArgs& a) {
     std::cout << (k == 0 ? "solve: " : "solve after refinement " + std::to_string(k) + ": ")
               << (a.verbose ? r.solves[k].FullReport() : r.solves[k].BriefReport()) << "\n";
   }
-  if (!r.converged) {
+  if (!r.ok()) {
     std::cerr << "sailtraj collocate: " << r.message << "; no solution written\n";
     return kExitFailure;
   }

@@ -118,7 +118,7 @@ int RunFamily(const FamilyArgs& args) {
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("--max-step/--min-step: ") + e.what());
   }
-  if (!r.ok) {
+  if (!r.ok()) {
     std::cerr << "sailtraj family: failed at " << r.message << "\n";
     return kExitFailure;
   }

@@ -140,8 +140,8 @@ int RunMass(const MassArgs& a) {
       stage.emplace();
       stage->isp_s = ParseNumber("--upper-stage", a.upper_stage.substr(0, comma));
       stage->dry_mass_kg = ParseNumber("--upper-stage", a.upper_stage.substr(comma + 1));
-      const std::string why = stage->Validate();
-      if (!why.empty()) throw InputError("--upper-stage: '" + a.upper_stage + "': " + why);
+      if (std::string why; !stage->Validate(&why))
+        throw InputError("--upper-stage: '" + a.upper_stage + "': " + why);
     }
     double per_launch_kg = 0;
     try {

@@ -1,16 +1,18 @@
 #include "sailtraj/scenarios/orbits/orbit_family.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
+#include "sailtraj/lib/validation.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 #include "sailtraj/scenarios/orbits/sso.h"
 
 namespace sailtraj {
 
-std::string FamilyOptions::Validate() const {
+bool FamilyOptions::Validate(std::string* message) const {
   std::ostringstream os;
   const bool sail = a0_max > 0.0;
   if (!std::isfinite(a0_max) || a0_max < 0.0 || a0_max > 10.0)
@@ -34,12 +36,13 @@ std::string FamilyOptions::Validate() const {
     os << "max_step: invalid value " << max_step;
   else if (!(min_step >= 0.0 && std::isfinite(min_step)))
     os << "min_step: invalid value " << min_step;
-  return os.str();
+  return ValidIfEmpty(os.str(), message);
 }
 
-FamilyResult ContinueFamily(const FamilyOptions& o,
-                            const std::function<void(const FamilyMember&)>& on_member) {
-  if (const std::string e = o.Validate(); !e.empty()) throw std::invalid_argument(e);
+namespace {
+
+FamilyResult ContinueUntimed(const FamilyOptions& o,
+                             const std::function<void(const FamilyMember&)>& on_member) {
   const bool sail = o.a0_max > 0.0;
   const int steps = o.steps > 0 ? o.steps : (sail ? 10 : 20);
   ShootingOptions shooting;
@@ -60,6 +63,7 @@ FamilyResult ContinueFamily(const FamilyOptions& o,
     co.initial_step = co.max_step = 0.01;
     co.min_step = 1e-4;
     if (!OrbitGuessFromTip(p, SsoNaturalTip(), shooting, &start, &message)) {
+      result.status = Status::kFailed;
       result.message = message;
       return result;
     }
@@ -73,6 +77,7 @@ FamilyResult ContinueFamily(const FamilyOptions& o,
     // another family): start at z0 <= 0.02 and continue from there to z0_min.
     if (!VerticalLyapunovGuess(kMuEarthMoon, o.point, std::min(first, 0.02), shooting, &start,
                                &message)) {
+      result.status = Status::kFailed;
       result.message = message;
       return result;
     }
@@ -99,6 +104,7 @@ FamilyResult ContinueFamily(const FamilyOptions& o,
     std::ostringstream where;
     where << "member " << i << " (" << ToString(result.parameter) << " = " << target << "): ";
     if (!r.ok()) {
+      result.status = Status::kNotConverged;
       result.message = where.str() + r.message;
       return result;
     }
@@ -107,7 +113,8 @@ FamilyResult ContinueFamily(const FamilyOptions& o,
     m.parameter = target;
     m.orbit = current;
     m.analysis = AnalyzeOrbit(current, shooting, 1, nullptr, nullptr);
-    if (!m.analysis.ok) {
+    if (!m.analysis.ok()) {
+      result.status = Status::kFailed;
       result.message = where.str() + m.analysis.message;
       return result;
     }
@@ -115,8 +122,19 @@ FamilyResult ContinueFamily(const FamilyOptions& o,
     result.members.push_back(m);
     if (on_member) on_member(result.members.back());
   }
-  result.ok = true;
+  result.status = Status::kOk;
   result.message = "ok";
+  return result;
+}
+
+}  // namespace
+
+FamilyResult ContinueFamily(const FamilyOptions& o,
+                            const std::function<void(const FamilyMember&)>& on_member) {
+  if (std::string e; !o.Validate(&e)) throw std::invalid_argument(e);
+  const auto start = std::chrono::steady_clock::now();
+  FamilyResult result = ContinueUntimed(o, on_member);
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 
@@ -127,7 +145,7 @@ OrbitTable FamilyMemberTable(const FamilyMember& member, int samples) {
   std::vector<double> t;
   std::vector<State6d> x;
   const OrbitAnalysis a = AnalyzeOrbit(member.orbit, ShootingOptions(), samples, &t, &x);
-  if (!a.ok) throw std::runtime_error("tabulating the member failed: " + a.message);
+  if (!a.ok()) throw std::runtime_error("tabulating the member failed: " + a.message);
   return MakeOrbitTable(member.orbit, a, t, x);
 }
 

@@ -12,6 +12,7 @@
 
 #include "sailtraj/lib/constants.h"
 #include "sailtraj/lib/libration_points.h"
+#include "sailtraj/lib/outcome.h"
 #include "sailtraj/scenarios/orbits/orbit_continuation.h"
 #include "sailtraj/scenarios/orbits/orbit_table.h"
 #include "sailtraj/scenarios/orbits/periodic_orbit.h"
@@ -29,8 +30,8 @@ struct FamilyOptions {
   int steps = 0;                       // intervals between members; 0 = 10 (sail) or 20 (natural)
   double max_step = 0.0;  // largest continuation step; 0 = 0.01 (sail) / 0.02 (natural)
   double min_step = 0.0;  // smallest step before giving up; 0 = the continuation's default
-  // Empty when valid, else a message naming the field and its value.
-  std::string Validate() const;
+  // True when valid, else false with *message naming the field and its value (lib/validation.h).
+  bool Validate(std::string* message) const;
 };
 
 struct FamilyMember {
@@ -40,16 +41,17 @@ struct FamilyMember {
   int iterations = 0;      // corrector iterations of the member's last solve
 };
 
-struct FamilyResult {
-  bool ok = false;
-  std::string message;  // what failed, or "ok"
+// Status kOk when every member was found; kNotConverged when the continuation to a member
+// failed, kFailed when a guess or an analysis did; message says what failed, or "ok"; wall_s
+// the time of the whole run.
+struct FamilyResult : Outcome {
   ContinuationParameter parameter = ContinuationParameter::kA0;
   std::vector<FamilyMember> members;
   int accepted_steps = 0, rejected_steps = 0, total_iterations = 0;
 };
 
 // Runs the continuation; `on_member` (may be empty) sees each member as it is found. Numerical
-// failure gives ok = false with the members found so far; invalid options throw
+// failure gives !ok() with the members found so far; invalid options throw
 // std::invalid_argument naming the field.
 FamilyResult ContinueFamily(const FamilyOptions& options,
                             const std::function<void(const FamilyMember&)>& on_member = {});

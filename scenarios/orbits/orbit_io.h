@@ -42,8 +42,11 @@ OrbitTable ReadOrbitFile(const std::string& path);
 // State on the orbit at time t [TU] (any real t; taken modulo the period). The Sun angle at
 // the returned state is omega_s (t mod period) + theta_s0, so this is the state of the
 // periodic orbit when the period is a whole number of synodic Sun cycles (the SSO) or a0 = 0.
+// The result shape of lib/outcome.h with the propagator's own, finer status.
 struct OrbitStateResult {
   PropagationStatus status = PropagationStatus::kMaxSteps;  // kReachedFinalTime on success
+  std::string message;                                      // why not ok (empty when ok)
+  double wall_s = 0.0;                                      // wall time of the call [s]
   double t_mod = 0.0;                                       // t reduced to [0, period) [TU]
   State6d x = State6d::Zero();                              // state at t_mod [DU, DU/TU]
   int propagated_from = -1;  // index of the tabulated state propagated from

@@ -1,6 +1,7 @@
 // OrbitStateAt (declared in scenarios/orbit_io.h). Kept apart from the file I/O so that the
 // reader and writer link without the propagator.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "sailtraj/lib/steering_law.h"
@@ -8,11 +9,15 @@
 
 namespace sailtraj {
 
-OrbitStateResult OrbitStateAt(const OrbitTable& orbit, double t, const PropagatorOptions& options) {
+namespace {
+
+OrbitStateResult StateAtUntimed(const OrbitTable& orbit, double t,
+                                const PropagatorOptions& options) {
   OrbitStateResult r;
   if (orbit.t.empty() || orbit.x.size() != orbit.t.size() || !(orbit.period > 0) ||
       !std::isfinite(t)) {
     r.status = PropagationStatus::kNonFinite;
+    r.message = "an empty or inconsistent orbit table, or a time that is not finite";
     return r;
   }
   double tau = std::fmod(t, orbit.period);
@@ -42,7 +47,17 @@ OrbitStateResult OrbitStateAt(const OrbitTable& orbit, double t, const Propagato
   const SailTrajectory traj =
       PropagateSail(orbit.model, steering, orbit.t[k], orbit.x[k], tau, {}, options);
   r.status = traj.status;
+  if (!r.ok()) r.message = traj.StopDescription();
   if (!traj.x.empty()) r.x = traj.x.back();
+  return r;
+}
+
+}  // namespace
+
+OrbitStateResult OrbitStateAt(const OrbitTable& orbit, double t, const PropagatorOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  OrbitStateResult r = StateAtUntimed(orbit, t, options);
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
 

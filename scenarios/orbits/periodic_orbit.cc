@@ -2,10 +2,12 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <sstream>
 
+#include "sailtraj/lib/validation.h"
 #include "sailtraj/solver/gauss_newton.h"
 
 namespace sailtraj {
@@ -32,7 +34,7 @@ State6d ProblemRhs(const SymmetricOrbitProblem& p, const Vec3d& n, double t, con
 
 }  // namespace
 
-std::string SymmetricOrbitProblem::Validate() const {
+bool SymmetricOrbitProblem::Validate(std::string* message) const {
   std::ostringstream os;
   os.precision(15);
   if (!(model.mu > 0.0 && model.mu < 0.5)) {
@@ -64,10 +66,10 @@ std::string SymmetricOrbitProblem::Validate() const {
          << " synodic periods; with a0 > 0 it must be a whole number of 2 pi / omega_s";
     }
   }
-  return os.str();
+  return ValidIfEmpty(os.str(), message);
 }
 
-std::string ShootingOptions::Validate() const {
+bool ShootingOptions::Validate(std::string* message) const {
   std::ostringstream os;
   if (arcs_per_revolution < 1) {
     os << "arcs_per_revolution = " << arcs_per_revolution << " must be >= 1";
@@ -76,9 +78,9 @@ std::string ShootingOptions::Validate() const {
   } else if (max_iterations < 1) {
     os << "max_iterations = " << max_iterations << " must be >= 1";
   } else {
-    return propagator.Validate();
+    return ValidIfEmpty(propagator.Validate(), message);
   }
-  return os.str();
+  return ValidIfEmpty(os.str(), message);
 }
 
 int HalfPeriodArcs(const SymmetricOrbitProblem& problem, const ShootingOptions& options) {
@@ -297,10 +299,12 @@ std::string ToString(CorrectionStatus s) {
   return "unknown";
 }
 
-CorrectionSummary CorrectSymmetricOrbit(const ShootingOptions& options, PeriodicOrbit* orbit) {
+namespace {
+
+CorrectionSummary CorrectUntimed(const ShootingOptions& options, PeriodicOrbit* orbit) {
   CorrectionSummary s;
-  std::string err = orbit->problem.Validate();
-  if (err.empty()) err = options.Validate();
+  std::string err;
+  if (orbit->problem.Validate(&err)) options.Validate(&err);
   if (err.empty() && orbit->nodes.size() < 2) err = "the orbit has fewer than 2 shooting nodes";
   if (err.empty() && orbit->nodes.size() != orbit->node_times.size())
     err = "nodes and node_times differ in size";
@@ -346,11 +350,23 @@ CorrectionSummary CorrectSymmetricOrbit(const ShootingOptions& options, Periodic
   return s;
 }
 
+}  // namespace
+
+CorrectionSummary CorrectSymmetricOrbit(const ShootingOptions& options, PeriodicOrbit* orbit) {
+  const auto start = std::chrono::steady_clock::now();
+  CorrectionSummary s = CorrectUntimed(options, orbit);
+  s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return s;
+}
+
 // --- Full-period analysis --------------------------------------------------------------------
 
-OrbitAnalysis AnalyzeOrbit(const PeriodicOrbit& orbit, const ShootingOptions& options, int samples,
-                           std::vector<double>* t_out, std::vector<State6d>* x_out) {
+namespace {
+
+OrbitAnalysis AnalyzeUntimed(const PeriodicOrbit& orbit, const ShootingOptions& options,
+                             int samples, std::vector<double>* t_out, std::vector<State6d>* x_out) {
   OrbitAnalysis a;
+  a.status = Status::kFailed;  // until the analysis is complete
   const SymmetricOrbitProblem& p = orbit.problem;
   const double period = p.period;
   const int n = static_cast<int>(orbit.nodes.size());
@@ -501,8 +517,18 @@ OrbitAnalysis AnalyzeOrbit(const PeriodicOrbit& orbit, const ShootingOptions& op
   }
   if (t_out) *t_out = std::move(t);
   if (x_out) *x_out = std::move(x);
-  a.ok = true;
+  a.status = Status::kOk;
   a.message = "ok";
+  return a;
+}
+
+}  // namespace
+
+OrbitAnalysis AnalyzeOrbit(const PeriodicOrbit& orbit, const ShootingOptions& options, int samples,
+                           std::vector<double>* t_out, std::vector<State6d>* x_out) {
+  const auto start = std::chrono::steady_clock::now();
+  OrbitAnalysis a = AnalyzeUntimed(orbit, options, samples, t_out, x_out);
+  a.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return a;
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "sailtraj/lib/libration_points.h"
+#include "sailtraj/lib/outcome.h"
 #include "sailtraj/lib/propagator.h"
 #include "sailtraj/lib/sail_model.h"
 #include "sailtraj/lib/steering_law.h"
@@ -29,9 +30,10 @@ struct SymmetricOrbitProblem {
   double period = 0.0;       // full period T [TU]; the initial guess when free_period is set
   int revolutions = 1;       // revolutions about L2 per period (sets the number of arcs)
   bool free_period = false;  // a0 = 0 only: T is an unknown and the tip height z0 is fixed
-  // Empty when valid, else a message naming the field and its value. With a0 > 0 the period
-  // must be a whole number of synodic Sun periods 2 pi / omega_s (else no symmetric orbit).
-  std::string Validate() const;
+  // True when valid, else false with *message naming the field and its value (lib/validation.h).
+  // With a0 > 0 the period must be a whole number of synodic Sun periods 2 pi / omega_s (else
+  // no symmetric orbit).
+  bool Validate(std::string* message) const;
 };
 
 // How the shooting problem is discretised and solved.
@@ -47,7 +49,15 @@ struct ShootingOptions {
     p.record_steps = false;
     return p;
   }();  // arcs and STMs are integrated with these settings
-  std::string Validate() const;
+  // True when valid, else false with *message naming the field and its value (lib/validation.h).
+  bool Validate(std::string* message) const;
+  // Transitional: the same check as an error text, empty when valid, for the callers in files
+  // of other owners (scenarios/orbits/orbit_continuation.cc) until they call Validate(&message).
+  std::string Validate() const {
+    std::string message;
+    Validate(&message);
+    return message;
+  }
 };
 
 // A (candidate or converged) symmetric orbit: shooting nodes on [0, T/2).
@@ -108,22 +118,25 @@ class SymmetricShootingSystem final : public NonlinearSystem {
 enum class CorrectionStatus { kConverged, kNotConverged, kEvaluationFailed, kInvalidInput };
 std::string ToString(CorrectionStatus s);
 
+// The result shape of lib/outcome.h with the correction's own, finer status.
 struct CorrectionSummary {
   CorrectionStatus status = CorrectionStatus::kNotConverged;
   std::string message;
+  double wall_s = 0.0;           // wall time of the correction [s]
   int iterations = -1;           // Gauss-Newton iterations taken
   double initial_residual = -1;  // max|F| of the guess
   double final_residual = -1;    // max|F| at the returned orbit
-  bool converged() const { return status == CorrectionStatus::kConverged; }
+  bool ok() const { return status == CorrectionStatus::kConverged; }
+  // The same as ok(), for the continuation (orbit_continuation.cc) that calls it by this name.
+  bool converged() const { return ok(); }
 };
 
 // Corrects *orbit in place (it is left unchanged unless the correction converges).
 CorrectionSummary CorrectSymmetricOrbit(const ShootingOptions& options, PeriodicOrbit* orbit);
 
-// Full-period results of a converged orbit.
-struct OrbitAnalysis {
-  bool ok = false;
-  std::string message;
+// Full-period results of a converged orbit. Status kOk, or kFailed when a propagation failed
+// (message says which); wall_s the time of the analysis and tabulation.
+struct OrbitAnalysis : Outcome {
   Eigen::Matrix<double, 6, 6> monodromy;          // Phi(T, 0)
   std::vector<std::complex<double>> eigenvalues;  // sorted by decreasing modulus
   // Stability indices nu_k = (lambda_k + lambda_{7-k}) / 2, pairing the k-th largest with the

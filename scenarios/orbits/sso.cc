@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sailtraj/lib/validation.h"
+
 namespace sailtraj {
 namespace {
 
@@ -85,7 +87,7 @@ State6d SsoNaturalTip() {
   return tip;
 }
 
-std::string SsoOptions::Validate() const {
+bool SsoOptions::Validate(std::string* message) const {
   std::ostringstream os;
   os.precision(15);
   if (!(std::isfinite(a0) && a0 >= 0.0)) {
@@ -102,11 +104,11 @@ std::string SsoOptions::Validate() const {
   } else if (samples < 199) {
     os << "samples = " << samples << " must be >= 199 (the orbit format needs 200 states)";
   } else {
-    std::string e = shooting.Validate();
-    if (e.empty()) e = continuation.Validate();
+    std::string e;
+    if (shooting.Validate(&e)) e = continuation.Validate();
     if (!e.empty()) os << e;
   }
-  return os.str();
+  return ValidIfEmpty(os.str(), message);
 }
 
 OrbitTable MakeOrbitTable(const PeriodicOrbit& orbit, const OrbitAnalysis& analysis,
@@ -124,8 +126,7 @@ OrbitTable MakeOrbitTable(const PeriodicOrbit& orbit, const OrbitAnalysis& analy
 }
 
 SsoResult GenerateSso(const SsoOptions& options, const ContinuationCallback& callback) {
-  const std::string err = options.Validate();
-  if (!err.empty()) throw std::invalid_argument("SsoOptions: " + err);
+  if (std::string err; !options.Validate(&err)) throw std::invalid_argument("SsoOptions: " + err);
   SsoResult res;
   const double omega_s = kOmegaSun;
   const double period = options.synodic_periods * 2.0 * std::numbers::pi / omega_s;
@@ -154,7 +155,7 @@ SsoResult GenerateSso(const SsoOptions& options, const ContinuationCallback& cal
   {
     PeriodicOrbit check = start;
     res.natural = CorrectSymmetricOrbit(options.shooting, &check);
-    if (!res.natural.converged()) {
+    if (!res.natural.ok()) {
       res.message = "natural start orbit: " + res.natural.message;
       return res;
     }
@@ -170,7 +171,7 @@ SsoResult GenerateSso(const SsoOptions& options, const ContinuationCallback& cal
   std::vector<double> t;
   std::vector<State6d> x;
   res.analysis = AnalyzeOrbit(res.orbit, options.shooting, options.samples, &t, &x);
-  if (!res.analysis.ok) {
+  if (!res.analysis.ok()) {
     res.message = "analysis: " + res.analysis.message;
     return res;
   }

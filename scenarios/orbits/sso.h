@@ -32,8 +32,16 @@ struct SsoOptions {
     c.max_step = 0.01;
     c.min_step = 1e-4;
     return c;
-  }();                           // a0 steps (the paper: 0.005-0.01)
-  std::string Validate() const;  // empty or names the field and value
+  }();  // a0 steps (the paper: 0.005-0.01)
+  // True when valid, else false with *message naming the field and its value (lib/validation.h).
+  bool Validate(std::string* message) const;
+  // Transitional: the same check as an error text, empty when valid, for the callers in files
+  // of other owners (scenarios/formats/mission.cc) until they call Validate(&message).
+  std::string Validate() const {
+    std::string message;
+    Validate(&message);
+    return message;
+  }
 };
 
 struct SsoResult {

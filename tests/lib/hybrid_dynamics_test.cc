@@ -20,6 +20,15 @@
 namespace sailtraj {
 namespace {
 
+// The message of Validate(&message), empty when valid (checking that the two agree).
+template <typename Options>
+std::string ValidationMessage(const Options& o) {
+  std::string message;
+  const bool valid = o.Validate(&message);
+  EXPECT_EQ(valid, message.empty()) << message;
+  return message;
+}
+
 using Cd = std::complex<double>;
 constexpr double kCs = 1e-30;  // complex step: no subtraction, exact to rounding
 constexpr double kMu = kMuSunEarth;
@@ -232,12 +241,13 @@ TEST(HybridDynamics, SunFacingSailConservesThePhotogravitationalJacobiIntegral) 
 
 TEST(HybridModel, ValidateNamesTheField) {
   HybridModel m;
-  EXPECT_EQ(m.Validate(), "");
+  EXPECT_EQ(ValidationMessage(m), "");
   m.beta0 = -0.1;
-  EXPECT_NE(m.Validate().find("beta0 = -0.1"), std::string::npos) << m.Validate();
+  EXPECT_NE(ValidationMessage(m).find("beta0 = -0.1"), std::string::npos) << ValidationMessage(m);
   m = HybridModel{};
   m.optics.sail_reflectivity = 2.0;
-  EXPECT_NE(m.Validate().find("sail_reflectivity"), std::string::npos) << m.Validate();
+  EXPECT_NE(ValidationMessage(m).find("sail_reflectivity"), std::string::npos)
+      << ValidationMessage(m);
 }
 
 }  // namespace

@@ -15,6 +15,15 @@
 namespace sailtraj {
 namespace {
 
+// The message of Validate(&message), empty when valid (checking that the two agree).
+template <typename Options>
+std::string ValidationMessage(const Options& o) {
+  std::string message;
+  const bool valid = o.Validate(&message);
+  EXPECT_EQ(valid, message.empty()) << message;
+  return message;
+}
+
 constexpr double kPi = std::numbers::pi;
 const Vec3d kE1 = Vec3d::UnitX();  // r1_hat in the Sun-line frame
 
@@ -158,9 +167,10 @@ TEST(NonIdealSail, ComplexStepOfTheForceAngleMatchesCentralDifferences) {
 
 TEST(NonIdealSailOptics, ValidateNamesTheField) {
   NonIdealSailOptics o;
-  EXPECT_EQ(o.Validate(), "");
+  EXPECT_EQ(ValidationMessage(o), "");
   o.film_reflectivity = 1.5;
-  EXPECT_NE(o.Validate().find("film_reflectivity = 1.5"), std::string::npos) << o.Validate();
+  EXPECT_NE(ValidationMessage(o).find("film_reflectivity = 1.5"), std::string::npos)
+      << ValidationMessage(o);
 }
 
 }  // namespace

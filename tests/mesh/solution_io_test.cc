@@ -67,7 +67,8 @@ TEST(SolutionIo, RoundTripIsBitExact) {
     }
   }
   EXPECT_EQ(r.phases[1].slack[0].size(), 4);
-  EXPECT_TRUE(r.summary.converged);
+  EXPECT_TRUE(r.summary.ok());
+  static_assert(ResultShape<SolutionSummary>);
   EXPECT_EQ(r.summary.iterations, 4);
   EXPECT_EQ(r.summary.max_constraint, 3.25e-11);
   EXPECT_EQ(r.summary.wall_s, 0.125);

@@ -105,6 +105,11 @@ TEST(MassBudget, SailAreaScalesWithMassAndInfeasibleSailIsReported) {
   const MassBudget heavy = ComputeMassBudget(0.4, 100.0);
   EXPECT_FALSE(heavy.feasible);
   EXPECT_FALSE(heavy.message.empty());
+  // An infeasible budget is an answer, not a failure: the call is ok().
+  static_assert(ResultShape<MassBudget>);
+  EXPECT_TRUE(heavy.ok()) << ToString(heavy.status);
+  EXPECT_TRUE(a.ok());
+  EXPECT_TRUE(a.message.empty()) << a.message;
   EXPECT_THROW(ComputeMassBudget(-0.1, 100.0), std::invalid_argument);
   EXPECT_THROW(ComputeMassBudget(0.1, 0.0), std::invalid_argument);
   MassBudgetOptions bad;
@@ -115,6 +120,23 @@ TEST(MassBudget, SailAreaScalesWithMassAndInfeasibleSailIsReported) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("sail_loading_g_m2 = -1"), std::string::npos) << e.what();
   }
+}
+
+TEST(MassBudgetOptions, ValidateNamesTheFieldAndTheValue) {
+  MassBudgetOptions o;
+  std::string message = "untouched";
+  EXPECT_TRUE(o.Validate(&message));
+  EXPECT_EQ(message, "untouched");
+  EXPECT_TRUE(o.Validate(nullptr));
+  o.critical_loading_g_m2 = 0;
+  EXPECT_FALSE(o.Validate(&message));
+  EXPECT_EQ(message, "MassBudgetOptions.critical_loading_g_m2 = 0 must be positive and finite");
+  EXPECT_FALSE(o.Validate(nullptr));
+  UpperStageModel stage;
+  EXPECT_FALSE(stage.Validate(&message));  // isp_s = 0
+  EXPECT_EQ(message, "isp_s: value 0 must be > 0");
+  stage.isp_s = 320;
+  EXPECT_TRUE(stage.Validate(&message));
 }
 
 TEST(LauncherPerformance, ShippedCsvIsThePaperPoint) {

@@ -39,14 +39,16 @@ TEST(IvpCollocation, LyapunovPeriodLibrary) {
   o.tf = kPeriod;
   o.segments = 40;
   const IvpCollocationResult r = CollocateIvp(o);
-  ASSERT_TRUE(r.converged) << r.message;
+  static_assert(ResultShape<IvpCollocationResult>);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_GT(r.wall_s, 0.0);
   SailOffSteering off;
   // Must-show: 1e-8 after one period. With the library's default tolerance 1e-10 the
   // measured error is 5.8e-9: the defect residual 4e-11 amplified ~1e3 by the orbit's
   // instability, not the discretisation error (~1e-13 here).
   EXPECT_LT((r.FinalState() - Reference(o.model, off, kPeriod)).cwiseAbs().maxCoeff(), 1e-8);
   EXPECT_LE(r.solution.summary.iterations, 3);
-  EXPECT_TRUE(r.solution.summary.converged);
+  EXPECT_TRUE(r.solution.summary.ok());
 }
 
 TEST(IvpCollocation, SailArcWithRefinement) {
@@ -60,7 +62,7 @@ TEST(IvpCollocation, SailArcWithRefinement) {
   o.refine = 1;
   o.solver.constraint_tolerance = 1e-12;
   const IvpCollocationResult r = CollocateIvp(o);
-  ASSERT_TRUE(r.converged) << r.message;
+  ASSERT_TRUE(r.ok()) << r.message;
   ASSERT_EQ(r.solves.size(), 2u);
   ConeClockSteering law(35.26 * kDegToRad, 90 * kDegToRad);
   // Tolerance 1e-12 on the defects, 2 TU of a milder arc: ~1e-10 in the final state.
@@ -78,7 +80,7 @@ TEST(CliCollocate, LyapunovPeriodWritesSolution) {
   ASSERT_EQ(s.phases.size(), 1u);
   EXPECT_EQ(s.phases[0].t.size(), 41u);
   EXPECT_FALSE(s.phases[0].sail_on());
-  EXPECT_TRUE(s.summary.converged);
+  EXPECT_TRUE(s.summary.ok());
   EXPECT_LE(s.summary.max_constraint, 1e-12);  // the CLI's default tolerance
   SailOffSteering off;
   // Must-show 1e-8; measured 1e-12 with the CLI's tolerance 1e-12 (2 iterations).

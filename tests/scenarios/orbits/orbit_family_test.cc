@@ -10,6 +10,15 @@
 namespace sailtraj {
 namespace {
 
+// The message of Validate(&message), empty when valid (checking that the two agree).
+template <typename Options>
+std::string ValidationMessage(const Options& o) {
+  std::string message;
+  const bool valid = o.Validate(&message);
+  EXPECT_EQ(valid, message.empty()) << message;
+  return message;
+}
+
 TEST(OrbitFamily, NaturalMemberAtTheTabulatedTipHeightHasTheTabulatedPeriod) {
   // REFERENCE.md: tip [0.9784508971820044, 0, 0.2658305477407798, 0, 0.1427754126775297, 0],
   // single-revolution period 2 P_syn / 3 = 4.527442936431464 (closes to 4e-13).
@@ -19,7 +28,7 @@ TEST(OrbitFamily, NaturalMemberAtTheTabulatedTipHeightHasTheTabulatedPeriod) {
   o.steps = 1;
   int seen = 0;
   const FamilyResult r = ContinueFamily(o, [&](const FamilyMember&) { ++seen; });
-  ASSERT_TRUE(r.ok) << r.message;
+  ASSERT_TRUE(r.ok()) << r.message;
   ASSERT_EQ(r.members.size(), 2u);
   EXPECT_EQ(seen, 2);
   const PeriodicOrbit& m = r.members[0].orbit;
@@ -36,7 +45,7 @@ TEST(OrbitFamily, SailFamilyMembersBecomeValidOrbitFiles) {
   o.a0_max = 0.02;
   o.steps = 2;
   const FamilyResult r = ContinueFamily(o);
-  ASSERT_TRUE(r.ok) << r.message;
+  ASSERT_TRUE(r.ok()) << r.message;
   ASSERT_EQ(r.members.size(), 3u);
   EXPECT_EQ(r.members[0].parameter, 0.0);
   EXPECT_EQ(r.members[2].parameter, 0.02);
@@ -52,7 +61,7 @@ TEST(OrbitFamily, SailFamilyMembersBecomeValidOrbitFiles) {
 }
 
 TEST(OrbitFamily, InvalidOptionsNameTheField) {
-  auto message = [](FamilyOptions o) { return o.Validate(); };
+  auto message = [](const FamilyOptions& o) { return ValidationMessage(o); };
   FamilyOptions o;
   o.z0_max = 0.01;
   EXPECT_NE(message(o).find("z0_max"), std::string::npos);

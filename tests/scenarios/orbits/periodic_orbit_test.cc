@@ -18,6 +18,15 @@
 namespace sailtraj {
 namespace {
 
+// The message of Validate(&message), empty when valid (checking that the two agree).
+template <typename Options>
+std::string ValidationMessage(const Options& o) {
+  std::string message;
+  const bool valid = o.Validate(&message);
+  EXPECT_EQ(valid, message.empty()) << message;
+  return message;
+}
+
 PropagatorOptions Tight() {
   PropagatorOptions p;
   p.rtol = 1e-13;
@@ -73,7 +82,7 @@ TEST_P(NaturalMemberTest, FreePeriodCorrectorReproducesTabulatedMember) {
   std::string msg;
   ASSERT_TRUE(OrbitGuessFromTip(p, guess_tip, so, &orbit, &msg)) << msg;
   const CorrectionSummary s = CorrectSymmetricOrbit(so, &orbit);
-  ASSERT_TRUE(s.converged()) << s.message;
+  ASSERT_TRUE(s.ok()) << s.message;
   EXPECT_LE(s.iterations, 8);
   // The tabulated period has 12 decimals (the measurement's precision, ~1e-12); the
   // corrector's residual 1e-11 moves the period by < 1e-10 on these mildly unstable orbits.
@@ -101,7 +110,7 @@ TEST(PeriodicOrbit, FixedPeriodSsoNaturalStartIsAlreadyConverged) {
   std::string msg;
   ASSERT_TRUE(OrbitGuessFromTip(p, SsoNaturalTip(), so, &orbit, &msg)) << msg;
   const CorrectionSummary s = CorrectSymmetricOrbit(so, &orbit);
-  ASSERT_TRUE(s.converged()) << s.message;
+  ASSERT_TRUE(s.ok()) << s.message;
   EXPECT_LE(s.iterations, 2);
   // Initial mismatch: the 4e-13 closure amplified by <1e4 within half the orbit.
   EXPECT_LT(s.initial_residual, 1e-8);
@@ -141,21 +150,21 @@ TEST(PeriodicOrbit, ValidateNamesFieldAndValue) {
   p.period = 2.0 * kSynodicPeriodTu;
   p.model.a0 = 0.1;
   p.model.theta_s0 = 0.3;
-  EXPECT_NE(p.Validate().find("theta_s0 = 0.3"), std::string::npos) << p.Validate();
+  EXPECT_NE(ValidationMessage(p).find("theta_s0 = 0.3"), std::string::npos) << ValidationMessage(p);
   p.model.theta_s0 = std::numbers::pi;
-  EXPECT_EQ(p.Validate(), "");
+  EXPECT_EQ(ValidationMessage(p), "");
   p.period = 1.5 * kSynodicPeriodTu;
-  EXPECT_NE(p.Validate().find("period ="), std::string::npos) << p.Validate();
+  EXPECT_NE(ValidationMessage(p).find("period ="), std::string::npos) << ValidationMessage(p);
   p.period = 2.0 * kSynodicPeriodTu;
   p.cone = -0.6;
   p.clock = 0.5;  // n_y,SSF = sin(cone) sin(clock) != 0 breaks the symmetry
-  EXPECT_NE(p.Validate().find("n_y,SSF"), std::string::npos) << p.Validate();
+  EXPECT_NE(ValidationMessage(p).find("n_y,SSF"), std::string::npos) << ValidationMessage(p);
   p.clock = 0.0;
   p.free_period = true;
-  EXPECT_NE(p.Validate().find("free_period"), std::string::npos) << p.Validate();
+  EXPECT_NE(ValidationMessage(p).find("free_period"), std::string::npos) << ValidationMessage(p);
   ShootingOptions so;
   so.arcs_per_revolution = 0;
-  EXPECT_NE(so.Validate().find("arcs_per_revolution = 0"), std::string::npos);
+  EXPECT_NE(ValidationMessage(so).find("arcs_per_revolution = 0"), std::string::npos);
 }
 
 TEST(Continuation, NaturalFamilyPeriodRisesWithTipHeight) {

@@ -36,7 +36,10 @@ Solution MakeSample() {
       },
       [](double t) { return Vec3d(0.9, 0.1 * t, -0.3); });
   Solution s = MakeSolution(tr, X, 135.4);
-  s.summary = {true, 4, 3.25e-11, 0.125};
+  s.summary.status = Status::kOk;
+  s.summary.iterations = 4;
+  s.summary.max_constraint = 3.25e-11;
+  s.summary.wall_s = 0.125;
   return s;
 }
 

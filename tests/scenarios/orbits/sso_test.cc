@@ -187,7 +187,7 @@ TEST(Sso, MinimumMoonDistanceMatchesBruteForceSampling) {
   std::vector<State6d> x;
   SsoOptions o;
   const OrbitAnalysis dense = AnalyzeOrbit(r.orbit, o.shooting, 8000, &t, &x);
-  ASSERT_TRUE(dense.ok) << dense.message;
+  ASSERT_TRUE(dense.ok()) << dense.message;
   double brute = 1e9;
   for (const State6d& s : x)
     brute = std::min(brute, MoonDistance<double>(kMuEarthMoon, s.head<3>()));

@@ -51,7 +51,7 @@ TEST(TransferPipeline, OneGuessReachesTheHeoAndPassesIndependentVerification) {
   // Every recorded solve of a stage that was reached converged at its last step.
   EXPECT_TRUE(r.geo && r.perigee);
   const Solution& s = *r.heo;
-  EXPECT_TRUE(s.summary.converged);
+  EXPECT_TRUE(s.summary.ok());
   EXPECT_LE(s.summary.max_constraint, 1e-10);  // the solver's stopping test
   // The departure satisfies Eq. 47 and the HEO conditions to the solver tolerance, so to
   // well within 1 km / 1e-6 deg.

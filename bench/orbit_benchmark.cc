@@ -16,7 +16,7 @@ void BM_GenerateSso(benchmark::State& state) {
   o.shooting.arcs_per_revolution = static_cast<int>(state.range(0));
   for (auto _ : state) {
     const SsoResult r = GenerateSso(o);
-    if (!r.ok) state.SkipWithError(r.message.c_str());
+    if (!r.ok()) state.SkipWithError(r.message.c_str());
     benchmark::DoNotOptimize(r.table.x.back());
   }
 }

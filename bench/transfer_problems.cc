@@ -32,7 +32,7 @@ std::string Format(const char* fmt, double a, double b = 0, double c = 0) {
 const OrbitTable& DefaultSso() {
   static const OrbitTable table = [] {
     const SsoResult r = GenerateSso(SsoOptions());
-    if (!r.ok) throw std::runtime_error("SSO construction failed: " + r.message);
+    if (!r.ok()) throw std::runtime_error("SSO construction failed: " + r.message);
     return r.table;
   }();
   return table;

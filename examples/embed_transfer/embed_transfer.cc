@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
       sso = ReadOrbitFile(argv[1]);
     } else {
       const SsoResult r = GenerateSso(SsoOptions());
-      if (!r.ok) {
+      if (!r.ok()) {
         std::cerr << "embed_transfer: the target orbit did not converge\n";
         return 1;
       }

@@ -27,7 +27,7 @@ OrbitTable GenerateSsoPy(const py::kwargs& kwargs) {
     py::gil_scoped_release release;
     r = GenerateSso(o);
   }
-  if (!r.ok) throw std::runtime_error("sso: the target orbit did not converge: " + r.message);
+  if (!r.ok()) throw std::runtime_error("sso: the target orbit did not converge: " + r.message);
   return r.table;
 }
 

@@ -54,7 +54,7 @@ int RunSso(const SsoArgs& args) {
     std::cout << "natural start (a0 = 0, " << r.orbit.problem.revolutions
               << " revolutions): " << r.natural.iterations << " iterations, max|F| "
               << r.natural.final_residual << "\n";
-  if (!r.ok) {
+  if (!r.ok()) {
     std::cerr << "sailtraj sso: failed: " << r.message << "\n";
     return kExitFailure;
   }

@@ -362,7 +362,7 @@ std::string MissionToJson(const Mission& m) {
 OrbitTable LoadTargetOrbit(const Mission& m) {
   if (m.target_orbit_file.empty()) {
     const SsoResult r = GenerateSso(m.sso);
-    if (!r.ok) throw std::runtime_error("target orbit: the SSO did not converge: " + r.message);
+    if (!r.ok()) throw std::runtime_error("target orbit: the SSO did not converge: " + r.message);
     return r.table;
   }
   OrbitTable o;

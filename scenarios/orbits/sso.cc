@@ -1,5 +1,6 @@
 #include "sailtraj/scenarios/orbits/sso.h"
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -125,8 +126,9 @@ OrbitTable MakeOrbitTable(const PeriodicOrbit& orbit, const OrbitAnalysis& analy
   return table;
 }
 
-SsoResult GenerateSso(const SsoOptions& options, const ContinuationCallback& callback) {
-  if (std::string err; !options.Validate(&err)) throw std::invalid_argument("SsoOptions: " + err);
+namespace {
+
+SsoResult GenerateUntimed(const SsoOptions& options, const ContinuationCallback& callback) {
   SsoResult res;
   const double omega_s = kOmegaSun;
   const double period = options.synodic_periods * 2.0 * std::numbers::pi / omega_s;
@@ -138,6 +140,7 @@ SsoResult GenerateSso(const SsoOptions& options, const ContinuationCallback& cal
   }
   State6d tip;
   if (!NaturalTipForPeriod(period / revolutions, options.shooting, &tip, &res.message)) {
+    res.status = Status::kFailed;
     return res;
   }
 
@@ -151,11 +154,15 @@ SsoResult GenerateSso(const SsoOptions& options, const ContinuationCallback& cal
   problem.period = period;
   problem.revolutions = revolutions;
   PeriodicOrbit start;
-  if (!OrbitGuessFromTip(problem, tip, options.shooting, &start, &res.message)) return res;
+  if (!OrbitGuessFromTip(problem, tip, options.shooting, &start, &res.message)) {
+    res.status = Status::kFailed;
+    return res;
+  }
   {
     PeriodicOrbit check = start;
     res.natural = CorrectSymmetricOrbit(options.shooting, &check);
     if (!res.natural.ok()) {
+      res.status = Status::kNotConverged;
       res.message = "natural start orbit: " + res.natural.message;
       return res;
     }
@@ -164,6 +171,7 @@ SsoResult GenerateSso(const SsoOptions& options, const ContinuationCallback& cal
   res.continuation = ContinueOrbit(start, ContinuationParameter::kA0, options.a0,
                                    options.continuation, options.shooting, callback);
   if (!res.continuation.ok()) {
+    res.status = Status::kNotConverged;
     res.message = res.continuation.message;
     return res;
   }
@@ -172,12 +180,23 @@ SsoResult GenerateSso(const SsoOptions& options, const ContinuationCallback& cal
   std::vector<State6d> x;
   res.analysis = AnalyzeOrbit(res.orbit, options.shooting, options.samples, &t, &x);
   if (!res.analysis.ok()) {
+    res.status = Status::kFailed;
     res.message = "analysis: " + res.analysis.message;
     return res;
   }
   res.table = MakeOrbitTable(res.orbit, res.analysis, t, x);
-  res.ok = true;
+  res.status = Status::kOk;
   res.message = "ok";
+  return res;
+}
+
+}  // namespace
+
+SsoResult GenerateSso(const SsoOptions& options, const ContinuationCallback& callback) {
+  if (std::string err; !options.Validate(&err)) throw std::invalid_argument("SsoOptions: " + err);
+  const auto start = std::chrono::steady_clock::now();
+  SsoResult res = GenerateUntimed(options, callback);
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
 }
 

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string>
 
+#include "sailtraj/lib/outcome.h"
 #include "sailtraj/scenarios/orbits/orbit_continuation.h"
 #include "sailtraj/scenarios/orbits/orbit_table.h"
 #include "sailtraj/scenarios/orbits/periodic_orbit.h"
@@ -44,9 +45,10 @@ struct SsoOptions {
   }
 };
 
-struct SsoResult {
-  bool ok = false;
-  std::string message;              // what failed, or "ok"
+// Status kOk when the orbit was built; kNotConverged when the natural start or the
+// continuation did not converge, kFailed when no natural start exists or the analysis failed;
+// message says what failed, or "ok"; wall_s the time of the whole construction.
+struct SsoResult : Outcome {
   CorrectionSummary natural;        // correction of the natural three-revolution start
   ContinuationResult continuation;  // a0 from 0 to the target
   PeriodicOrbit orbit;              // converged shooting solution at the final a0
@@ -54,7 +56,7 @@ struct SsoResult {
   OrbitTable table;                 // ready for WriteOrbitFile
 };
 
-// Runs the construction. Numerical failure (an impossible continuation step) gives ok = false
+// Runs the construction. Numerical failure (an impossible continuation step) gives !ok()
 // and a message; bad options throw std::invalid_argument naming the field.
 SsoResult GenerateSso(const SsoOptions& options, const ContinuationCallback& callback = nullptr);
 

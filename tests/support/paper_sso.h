@@ -12,7 +12,7 @@ namespace sailtraj::testing {
 inline const OrbitTable& PaperSso() {
   static const OrbitTable table = [] {
     const SsoResult r = GenerateSso(SsoOptions());
-    EXPECT_TRUE(r.ok) << r.message;
+    EXPECT_TRUE(r.ok()) << r.message;
     return r.table;
   }();
   return table;

@@ -282,7 +282,7 @@ TEST(LoslMap, InvalidOptionsNameTheField) {
 // --- The paper's SSO (theta_s0 = pi) ------------------------------------------------------
 TEST(LoslMap, PaperQuickestTransferAndCutoffsOnTheSso) {
   const SsoResult sso = GenerateSso(SsoOptions());
-  ASSERT_TRUE(sso.ok) << sso.message;
+  ASSERT_TRUE(sso.ok()) << sso.message;
   ASSERT_EQ(sso.table.model.theta_s0, std::numbers::pi);
   // Paper Sec. 8: the quickest transfer reaching 250 km arrives at 0.1205 P_SSO and takes
   // 50.7 days. Sample 241 of 2000 is that phase; the full 2000-sample map (docs/losl-map.md)

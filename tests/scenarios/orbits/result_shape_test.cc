@@ -8,6 +8,7 @@
 #include "sailtraj/scenarios/orbits/orbit_family.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 #include "sailtraj/scenarios/orbits/periodic_orbit.h"
+#include "sailtraj/scenarios/orbits/sso.h"
 
 namespace sailtraj {
 namespace {
@@ -16,12 +17,14 @@ static_assert(ResultShape<CorrectionSummary>);
 static_assert(ResultShape<OrbitAnalysis>);
 static_assert(ResultShape<FamilyResult>);
 static_assert(ResultShape<OrbitStateResult>);
+static_assert(ResultShape<SsoResult>);
 
 TEST(ResultShape, OrbitResultsStartNotOk) {
   EXPECT_FALSE(CorrectionSummary().ok());
   EXPECT_FALSE(OrbitStateResult().ok());
   EXPECT_EQ(OrbitAnalysis().status, Status::kNotRun);
   EXPECT_EQ(FamilyResult().status, Status::kNotRun);
+  EXPECT_EQ(SsoResult().status, Status::kNotRun);
   CorrectionSummary c;
   c.status = CorrectionStatus::kConverged;
   EXPECT_TRUE(c.ok());

@@ -36,7 +36,7 @@ class SsoPhaseTest : public ::testing::TestWithParam<double> {};
 
 TEST_P(SsoPhaseTest, ConstructionConvergesAsThePaperDescribes) {
   const SsoResult& r = Sso(GetParam());
-  ASSERT_TRUE(r.ok) << r.message;
+  ASSERT_TRUE(r.ok()) << r.message;
   // a0 from 0 to 0.1 in steps of 0.01 (REFERENCE.md: 0.005-0.01 steps converge in a few
   // Newton iterations).
   EXPECT_EQ(r.continuation.rejected_steps, 0);
@@ -62,7 +62,7 @@ TEST_P(SsoPhaseTest, ConstructionConvergesAsThePaperDescribes) {
 
 TEST_P(SsoPhaseTest, EveryTabulatedStatePropagatesOntoTheNext) {
   const SsoResult& r = Sso(GetParam());
-  ASSERT_TRUE(r.ok) << r.message;
+  ASSERT_TRUE(r.ok()) << r.message;
   const OrbitTable& t = r.table;
   const ConeClockSteering steering(t.cone, t.clock);
   PropagatorOptions po;
@@ -87,7 +87,7 @@ TEST_P(SsoPhaseTest, EveryTabulatedStatePropagatesOntoTheNext) {
 
 TEST_P(SsoPhaseTest, DisplacedSouthAroundL2AndClearOfTheMoon) {
   const SsoResult& r = Sso(GetParam());
-  ASSERT_TRUE(r.ok) << r.message;
+  ASSERT_TRUE(r.ok()) << r.message;
   double z_mean = 0.0, x_mean = 0.0, x_min = 1e9, x_max = -1e9;
   for (size_t k = 0; k + 1 < r.table.x.size(); ++k) {
     z_mean += r.table.x[k](2);
@@ -113,7 +113,7 @@ TEST_P(SsoPhaseTest, DisplacedSouthAroundL2AndClearOfTheMoon) {
 
 TEST_P(SsoPhaseTest, MonodromyIsSymplectic) {
   const SsoResult& r = Sso(GetParam());
-  ASSERT_TRUE(r.ok) << r.message;
+  ASSERT_TRUE(r.ok()) << r.message;
   const auto& ev = r.table.monodromy_eigenvalues;
   ASSERT_EQ(ev.size(), 6u);
   // REFERENCE.md: the orbit is very unstable, largest eigenvalue ~3e6.
@@ -135,7 +135,7 @@ INSTANTIATE_TEST_SUITE_P(BothSunPhases, SsoPhaseTest, ::testing::Values(0.0, std
 TEST(Sso, IdenticalFromRunToRun) {
   SsoOptions o;
   const SsoResult again = GenerateSso(o);
-  ASSERT_TRUE(again.ok) << again.message;
+  ASSERT_TRUE(again.ok()) << again.message;
   const SsoResult& first = Sso(std::numbers::pi);  // the default phase
   ASSERT_EQ(again.table.x.size(), first.table.x.size());
   for (size_t k = 0; k < first.table.x.size(); ++k) {
@@ -146,8 +146,8 @@ TEST(Sso, IdenticalFromRunToRun) {
 }
 
 TEST(Sso, TheTwoSunPhasesGiveDistinctOrbits) {
-  ASSERT_TRUE(Sso(0.0).ok);
-  ASSERT_TRUE(Sso(std::numbers::pi).ok);
+  ASSERT_TRUE(Sso(0.0).ok());
+  ASSERT_TRUE(Sso(std::numbers::pi).ok());
   const double d =
       (Sso(0.0).orbit.tip() - Sso(std::numbers::pi).orbit.tip()).lpNorm<Eigen::Infinity>();
   EXPECT_GT(d, 0.01);  // REFERENCE.md: two distinct solutions at a0 = 0.1
@@ -160,7 +160,7 @@ TEST(Sso, DefaultSunPhaseReproducesThePapersLoslMapFeatures) {
   // theta_s0 = pi gives escapes over 0.46-0.505, Moon impacts over 0.56-0.57 and 50.74
   // days at 0.12 P; theta_s0 = 0 matches none of these (docs/DECISIONS.md).
   const SsoResult& def = Sso(std::numbers::pi);
-  ASSERT_TRUE(def.ok) << def.message;
+  ASSERT_TRUE(def.ok()) << def.message;
   LoslMapOptions lo;
   lo.samples = 200;
   lo.jobs = 1;
@@ -173,7 +173,7 @@ TEST(Sso, DefaultSunPhaseReproducesThePapersLoslMapFeatures) {
   EXPECT_NEAR(quick.stop_days, 50.7, 0.5);  // the paper's value; sampling offset 0.0005 P
   // The other phase: phase 0.48 reaches the Earth instead of escaping.
   const SsoResult& other = Sso(0.0);
-  ASSERT_TRUE(other.ok) << other.message;
+  ASSERT_TRUE(other.ok()) << other.message;
   EXPECT_NE(ComputeLoslMapSample(other.table, 96, lo).stop, LoslStop::kEarthDistance);
 }
 
@@ -182,7 +182,7 @@ TEST(Sso, MinimumMoonDistanceMatchesBruteForceSampling) {
   // an 8000-sample table: 8000 samples leave at most ~(0.3 DU/TU * T/8000)^2 / (2 r) ~ 1e-7 DU,
   // so the two agree to 1e-6 DU (0.4 km), and the refined one is never larger.
   const SsoResult& r = Sso(std::numbers::pi);
-  ASSERT_TRUE(r.ok) << r.message;
+  ASSERT_TRUE(r.ok()) << r.message;
   std::vector<double> t;
   std::vector<State6d> x;
   SsoOptions o;
@@ -212,7 +212,7 @@ TEST(Sso, OnePeriodDoesNotExistAndSaysSo) {
   SsoOptions o;
   o.synodic_periods = 1;
   const SsoResult r = GenerateSso(o);
-  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.ok());
   EXPECT_NE(r.message.find("no natural L2 vertical Lyapunov orbit"), std::string::npos)
       << r.message;
 }

@@ -27,7 +27,7 @@ const OrbitTable& Target() {
     SsoOptions o;
     o.theta_s0 = 0.0;
     const SsoResult r = GenerateSso(o);
-    EXPECT_TRUE(r.ok) << r.message;
+    EXPECT_TRUE(r.ok()) << r.message;
     return r.table;
   }();
   return table;
@@ -104,7 +104,7 @@ TEST(TransferPipeline, RateStageTightensTheBoundToTheLimit) {
   SsoOptions so;
   so.theta_s0 = std::numbers::pi;
   const SsoResult sso = GenerateSso(so);
-  ASSERT_TRUE(sso.ok) << sso.message;
+  ASSERT_TRUE(sso.ok()) << sso.message;
   TransferOptions opt;
   opt.stop_after_perigee = true;
   const TransferResult r = DesignTransfer(sso.table, 0.3, 1, opt);

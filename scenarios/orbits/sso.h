@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string>
 
+#include "sailtraj/lib/outcome.h"
 #include "sailtraj/scenarios/orbits/orbit_continuation.h"
 #include "sailtraj/scenarios/orbits/orbit_table.h"
 #include "sailtraj/scenarios/orbits/periodic_orbit.h"
@@ -32,13 +33,22 @@ struct SsoOptions {
     c.max_step = 0.01;
     c.min_step = 1e-4;
     return c;
-  }();                           // a0 steps (the paper: 0.005-0.01)
-  std::string Validate() const;  // empty or names the field and value
+  }();  // a0 steps (the paper: 0.005-0.01)
+  // True when valid, else false with *message naming the field and its value (lib/validation.h).
+  bool Validate(std::string* message) const;
+  // Transitional: the same check as an error text, empty when valid, for the callers in files
+  // of other owners (scenarios/formats/mission.cc) until they call Validate(&message).
+  std::string Validate() const {
+    std::string message;
+    Validate(&message);
+    return message;
+  }
 };
 
-struct SsoResult {
-  bool ok = false;
-  std::string message;              // what failed, or "ok"
+// Status kOk when the orbit was built; kNotConverged when the natural start or the
+// continuation did not converge, kFailed when no natural start exists or the analysis failed;
+// message says what failed, or "ok"; wall_s the time of the whole construction.
+struct SsoResult : Outcome {
   CorrectionSummary natural;        // correction of the natural three-revolution start
   ContinuationResult continuation;  // a0 from 0 to the target
   PeriodicOrbit orbit;              // converged shooting solution at the final a0
@@ -46,7 +56,7 @@ struct SsoResult {
   OrbitTable table;                 // ready for WriteOrbitFile
 };
 
-// Runs the construction. Numerical failure (an impossible continuation step) gives ok = false
+// Runs the construction. Numerical failure (an impossible continuation step) gives !ok()
 // and a message; bad options throw std::invalid_argument naming the field.
 SsoResult GenerateSso(const SsoOptions& options, const ContinuationCallback& callback = nullptr);
 

@@ -36,7 +36,10 @@ Solution MakeSample() {
       },
       [](double t) { return Vec3d(0.9, 0.1 * t, -0.3); });
   Solution s = MakeSolution(tr, X, 135.4);
-  s.summary = {true, 4, 3.25e-11, 0.125};
+  s.summary.status = Status::kOk;
+  s.summary.iterations = 4;
+  s.summary.max_constraint = 3.25e-11;
+  s.summary.wall_s = 0.125;
   return s;
 }
 
@@ -67,7 +70,8 @@ TEST(SolutionIo, RoundTripIsBitExact) {
     }
   }
   EXPECT_EQ(r.phases[1].slack[0].size(), 4);
-  EXPECT_TRUE(r.summary.converged);
+  EXPECT_TRUE(r.summary.ok());
+  static_assert(ResultShape<SolutionSummary>);
   EXPECT_EQ(r.summary.iterations, 4);
   EXPECT_EQ(r.summary.max_constraint, 3.25e-11);
   EXPECT_EQ(r.summary.wall_s, 0.125);

@@ -27,7 +27,7 @@ const OrbitTable& Target() {
     SsoOptions o;
     o.theta_s0 = 0.0;
     const SsoResult r = GenerateSso(o);
-    EXPECT_TRUE(r.ok) << r.message;
+    EXPECT_TRUE(r.ok()) << r.message;
     return r.table;
   }();
   return table;
@@ -52,7 +52,7 @@ TEST(TransferPipeline, OneGuessReachesTheHeoAndPassesIndependentVerification) {
   // Every recorded solve of a stage that was reached converged at its last step.
   EXPECT_TRUE(r.geo && r.perigee);
   const Solution& s = *r.heo;
-  EXPECT_TRUE(s.summary.converged);
+  EXPECT_TRUE(s.summary.ok());
   EXPECT_LE(s.summary.max_constraint, 1e-10);  // the solver's stopping test
   // The departure satisfies Eq. 47 and the HEO conditions to the solver tolerance, so to
   // well within 1 km / 1e-6 deg.
@@ -105,7 +105,7 @@ TEST(TransferPipeline, RateStageTightensTheBoundToTheLimit) {
   SsoOptions so;
   so.theta_s0 = std::numbers::pi;
   const SsoResult sso = GenerateSso(so);
-  ASSERT_TRUE(sso.ok) << sso.message;
+  ASSERT_TRUE(sso.ok()) << sso.message;
   TransferOptions opt;
   opt.stop_after_perigee = true;
   const TransferResult r = DesignTransfer(sso.table, 0.3, 1, opt);

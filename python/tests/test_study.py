@@ -106,6 +106,14 @@ def test_a_worker_killed_mid_task_loses_nothing_and_duplicates_nothing(client, t
     assert summary["total"]["pair"] == 2 and summary["duplicates"] == 0
     assert summary["target_orbits"] == 1  # the two points share the paper's orbit
     assert summary["points"]["path_constraints.rate_limit=true"]["heo"] == 1
+    # The killed job's records say so: run twice, the lost run on the killed worker.
+    retried = [r for r in records if r["attempts"] == 2]
+    assert retried and all(r["attempts"] == 1 and r["retries"] == [] for r in records
+                           if r not in retried), records
+    for r in retried:
+        (retry,) = r["retries"]
+        assert retry["reason"] == "worker died while running"
+        assert (retry["worker"], retry["pid"]) == (killed["address"], killed["pid"])
     # The nanny restarted the killed worker.
     client.wait_for_workers(2, timeout=60)
     assert killed["address"] not in client.scheduler_info()["workers"]
@@ -125,6 +133,9 @@ def test_a_task_that_kills_its_worker_three_times_is_recorded_as_failed(client, 
     (rec,) = st.read_records(tmp_path / "results.jsonl")
     assert rec["task"] == "guess=53" and rec["stage"] == "failed"
     assert "died 3 times" in rec["reason"] and "KilledWorker" in rec["reason"]
+    assert rec["attempts"] == 3 and len(rec["retries"]) == 3
+    assert {r["reason"] for r in rec["retries"]} == {"worker died while running"}
+    assert len({r["worker"] for r in rec["retries"]}) == 3  # three worker processes
     client.wait_for_workers(2, timeout=60)
 
 
@@ -197,7 +208,9 @@ def test_the_guesses_of_one_problem_run_as_one_job_recorded_as_the_batch_does(cl
     def without_times(r):
         return {k: v for k, v in r.items()
                 if k not in ("time_s", "stage_s", "wall_s", "same_problem_as", "task", "id",
-                             "sweep")}
+                             "sweep", "attempts", "retries")}
+    for g in (4, 5, 44, 84):
+        assert recs[g]["attempts"] == 1 and recs[g]["retries"] == [], recs[g]
     for g in (44, 84):
         assert recs[g]["same_problem_as"] == 4, recs[g]
         assert recs[g]["window"] == g // 40

@@ -25,8 +25,10 @@ plus ``task``, ``sweep`` and each sweep key), and the solution files beside it (
 sweep point when there is a sweep). Each line goes out in one write and is flushed to disk, so a
 crash of the client leaves whole lines only; ``resume=True`` skips the tasks already recorded.
 
-Faults: a task whose worker process dies runs again on another worker; one involved in three
-worker deaths is recorded with stage ``"failed"`` and the reason; a task past ``time_limit_s``
+Faults: a task whose worker process dies while running it runs again on another worker; one
+whose worker dies three times while running it is recorded with stage ``"failed"`` and the
+reason (a death while a task only waited on that worker does not count; every record says how
+many times it ran, ``attempts``, and why, ``retries``); a task past ``time_limit_s``
 stops at its next solver iteration and is recorded with stage ``"timeout"``; a task that raises
 is recorded with stage ``"error"``. A bad study (unknown field, empty range, wrong type, a guess
 outside the grid) raises ValueError naming the field before any task is sent.
@@ -37,7 +39,7 @@ Command line: ``python3 -m sailtraj.study --help``.
 # The package's modules, each importing only those before it: task (a task and what runs on
 # the workers) <- spec (the study) <- results_file <- summary <- dask_runner <- cli.
 from .task import Task, make_orbit, point_folder, point_label, problem_groups, \
-    run_problem_task, run_task
+    run_problem_task, run_reporting_start, run_task
 from .spec import FORMAT, Study, load_study, make_study, parse_guesses
 from .results_file import NOT_DESIGNED, STAGES, read_records
 from .summary import format_summary, summarize
@@ -71,6 +73,7 @@ __all__ = [
     "read_records",
     "run",
     "run_problem_task",
+    "run_reporting_start",
     "run_task",
     "summarize",
 ]

@@ -3,10 +3,12 @@
 :class:`Task` is one guess of one sweep point, named in results.jsonl by its ``key``
 (:func:`point_label`) and writing its solution files under :func:`point_folder`. The functions
 below it are the ones the Dask driver submits: the target orbit, one task, the tasks of one
-problem, and the split of a point's guesses into problems.
+problem, and the split of a point's guesses into problems; :func:`run_reporting_start` wraps a
+job so that the client learns which worker began running it (docs/distributed.md, "Faults").
 """
 
 import json
+import os
 import re
 import time
 
@@ -41,11 +43,13 @@ def make_orbit(mission):
 
 
 def run_task(orbit, mission, guess, pair, time_limit_s, file_prefix, orbit_file):
-    """One task: sailtraj.run_guess_task plus its wall time [s]."""
+    """One task: sailtraj.run_guess_task plus its wall time [s], without the (unpicklable)
+    design."""
     _sailtraj._keep_large_blocks_on_the_heap()  # a Dask worker's malloc setting (D99)
     t0 = time.monotonic()
     r = _sailtraj.run_guess_task(orbit, mission, guess, pair=pair, time_limit_s=time_limit_s,
                                  file_prefix=file_prefix, orbit_file=orbit_file)
+    r.pop("design", None)
     r["wall_s"] = time.monotonic() - t0
     return r
 
@@ -77,3 +81,15 @@ def problem_groups(orbit, mission, guesses):
     for g, rep in zip(guesses, reps):
         groups.setdefault(rep, []).append(g)
     return list(groups.values())
+
+
+def run_reporting_start(topic, fn, *args):
+    """fn(*args) on a Dask worker, after logging {"key", "worker", "pid"} under `topic` in the
+    scheduler's event log. The log call returns once the scheduler holds the event, so the
+    client (subscribed to `topic`) knows the job began on this worker before any of its work
+    can kill the worker, and can tell a death while it ran from one while it waited."""
+    from distributed import get_client, get_worker  # on a worker only; the package loads no Dask
+    worker = get_worker()
+    get_client().log_event(topic, {"key": worker.get_current_task(), "worker": worker.address,
+                                   "pid": os.getpid()})
+    return fn(*args)

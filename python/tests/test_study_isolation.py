@@ -1,8 +1,10 @@
 """A worker death is charged only to the task it ran: on a real LocalCluster of two worker
 processes, the same worker (the nanny's slot 0) is killed with SIGKILL three times, each time
 while it runs a different task; no task is recorded failed, every record equals an undisturbed
-run's (timing keys aside), and attempts / retries name exactly the runs that were killed. The
-accounting rule itself (sailtraj.study.dask_runner._charged) is checked without a cluster."""
+run's (timing keys aside), and attempts / retries name exactly the runs that were killed. On a
+scheduler that gives up at the first death, a job failed while it only waited is sent again
+and not charged. The accounting rule itself (dask_runner._charged) is checked without a
+cluster."""
 import functools
 import os
 import pathlib
@@ -39,12 +41,12 @@ def client(cluster):
         yield c
 
 
-def held_task(orbit, mission, guess, *args, marks):
-    """run_task after a hold, leaving a mark 'GUESS-PID-NS' when it starts: the killer's view
-    of which task each worker process runs."""
+def held_task(orbit, mission, guess, *args, marks, holds=HOLD_S):
+    """run_task after a hold (by worker name), leaving a mark 'GUESS-PID-NS' when it starts:
+    the killer's view of which task each worker process runs."""
     from distributed import get_worker
     (pathlib.Path(marks) / f"{guess}-{os.getpid()}-{time.time_ns()}").touch()
-    time.sleep(HOLD_S[get_worker().name])
+    time.sleep(holds[get_worker().name])
     return st.run_task(orbit, mission, guess, *args)
 
 
@@ -134,6 +136,55 @@ def test_three_deaths_of_one_worker_charge_only_the_tasks_it_ran(client, tmp_pat
         assert retry["reason"] == "worker died while running"
         assert retry["worker"] == k["worker"] and retry["pid"] == k["pid"]
         assert KILL_AFTER_S - 0.3 < retry["after_s"] < HOLD_S[SLOT] + 1.0, retry
+
+
+def test_a_job_the_scheduler_gives_up_on_while_it_waited_is_sent_again(tmp_path):
+    # A scheduler that fails a task at its first worker death (allowed-failures 0). The worker
+    # running guess 3 is killed: the scheduler fails it, the client sends it again (one death
+    # while it ran), and it waits on the other worker behind guess 4 (the first is not back
+    # yet). That one is killed: the scheduler fails both; guess 3 had only waited there, so
+    # its count stays 1; guess 4's becomes 1. Both run a second time and end as designed.
+    from distributed import Client, LocalCluster
+    marks = tmp_path / "marks"
+    marks.mkdir()
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                           dashboard_address=None, scheduler_kwargs={"allowed_failures": 0})
+    lines = []
+    try:
+        with Client(cluster) as client:
+            client.wait_for_workers(2, timeout=60)
+            pids = client.run(os.getpid)
+            killed = []
+
+            def killer():
+                while not any(p.name.startswith("3-") for p in marks.iterdir()):
+                    time.sleep(0.02)
+                pid = int(next(p for p in marks.iterdir() if p.name.startswith("3-")).name
+                          .split("-")[1])
+                first = next(a for a, p in pids.items() if p == pid)
+                other = next(a for a in pids if a != first)
+                os.kill(pid, signal.SIGKILL)
+                killed.append((first, pid))
+                # guess 3 sent again, and waiting on the other worker behind guess 4
+                while len(client.processing().get(other, ())) < 2:
+                    time.sleep(0.02)
+                os.kill(pids[other], signal.SIGKILL)
+                killed.append((other, pids[other]))
+            thread = threading.Thread(target=killer)
+            thread.start()
+            st.run(st.make_study(guesses=[3, 4]), tmp_path / "out", client=client,
+                   progress=False, log=lines.append,
+                   task=functools.partial(held_task, marks=str(marks), holds={0: 3.0, 1: 6.0}))
+            thread.join()
+    finally:
+        cluster.close()
+    recs = {r["id"]: r for r in st.read_records(tmp_path / "out" / "results.jsonl")}
+    print("\n".join(lines))
+    assert {g: r["stage"] for g, r in recs.items()} == {3: "guess", 4: "guess"}, recs
+    for guess, (address, pid) in zip((3, 4), killed):
+        assert recs[guess]["attempts"] == 2, recs[guess]
+        assert [(r["worker"], r["pid"]) for r in recs[guess]["retries"]] == [(address, pid)]
+    assert sum("the scheduler gave up" in line for line in lines) >= 3, lines
 
 
 class _J:

@@ -376,9 +376,10 @@ def run(study, out, *, client=None, scheduler=None, workers=None, resume=False, 
                     # while it waited there; sailtraj counts those while it ran. Below the
                     # limit it runs again, under a new key (the scheduler's count starts anew).
                     finish(job)
+                    last = getattr(getattr(error, "last_worker", None), "address", "?")
                     say(f"guess {','.join(str(t.guess) for t in job.tasks)}: the scheduler "
-                        f"gave up ({error}); {len(job.retries)} of its {WORKER_DEATHS} deaths "
-                        f"came while it ran, so it is sent again")
+                        f"gave up on it (KilledWorker, last on {last}); {len(job.retries)} of "
+                        f"{WORKER_DEATHS} worker deaths came while it ran, so it is sent again")
                     submit(job)
                     continue
                 finish(job)

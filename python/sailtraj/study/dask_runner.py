@@ -62,7 +62,10 @@ class _Job:
         self.retries = []
 
     def attempts(self, failed=False):
-        """The runs: each lost one, and the one that finished (none when it failed)."""
+        """The runs: each lost one, and the one that finished (none when it failed; none at
+        all when it was never sent, its target orbit not made)."""
+        if self.key is None:
+            return 0
         return len(self.retries) + (0 if failed else 1)
 
 
@@ -206,7 +209,7 @@ def run(study, out, *, client=None, scheduler=None, workers=None, resume=False, 
                 stage = "failed" if reason or type(error).__name__ == "KilledWorker" else "error"
                 rec.update({"stage": stage, "reason": reason or _failure_reason(error)})
                 line = f"guess {t.guess}: {rec['stage']}: {rec['reason']}"
-            rec["attempts"] = job.attempts(failed=rec["stage"] == "failed")
+            rec["attempts"] = job.attempts(failed=r is None and rec["stage"] == "failed")
             rec["retries"] = [dict(x) for x in job.retries]
             if job.retries:
                 line += f" (ran {rec['attempts']} times: {_retries_text(job.retries)})"

@@ -117,72 +117,41 @@ py::dict StepDict(const TransferStepRecord& s) {
   return d;
 }
 
-// Transfer options: the mission's (the paper's when none), then keyword arguments
+// The mission's options (the paper's when none) with the keyword arguments applied: each
+// keyword names a field of the one table (field_reader.h) and is checked there
 // (docs/design-process.md names every one).
-TransferOptions TransferOptionsFrom(Kwargs& k, const Mission* mission) {
-  TransferOptions o = mission ? mission->transfer : TransferOptions();
-  k.Set("rate_limit", &o.rate_limit);
-  k.Set("max_rotation_rate_deg_per_day", &o.max_rotation_rate_deg_per_day);
-  k.Set("min_earth_altitude_km", &o.min_earth_altitude_km);
-  k.Set("min_moon_altitude_km", &o.min_moon_altitude_km);
-  k.Set("rate_steps", &o.rate_steps);
-  k.Set("geo_steps", &o.geo_steps);
-  k.Set("perigee_steps", &o.perigee_steps);
-  k.Set("heo_steps", &o.heo_steps);
-  k.Set("perigee_altitude_km", &o.perigee_altitude_km);
-  k.Set("inclination_deg", &o.inclination_deg);
-  k.Set("argp_deg", &o.argp_deg);
-  k.Set("ballistic_days", &o.ballistic_days);
-  k.Set("refine_mesh", &o.refine_mesh);
-  k.Set("max_segments", &o.max_segments);
-  k.Set("stop_after_perigee", &o.stop_after_perigee);
-  k.Set("max_step_halvings", &o.max_step_halvings);
-  k.Set("max_iterations", &o.solver.max_iterations);
-  k.Set("progress_window", &o.solver.progress_window);
-  k.Set("progress_min_reduction", &o.solver.progress_min_reduction);
-  k.Set("watchdog_steps", &o.solver.watchdog_steps);
-  k.Set("watchdog_max_increase", &o.solver.watchdog_max_increase);
-  k.Set("reuse_factorization_ratio", &o.solver.reuse_factorization_ratio);
-  k.Set("refinement_tolerance", &o.solver.linear_solver_options.refinement_tolerance);
-  k.Set("fast_step_iterations", &o.fast_step_iterations);
-  k.Set("slow_step_iterations", &o.slow_step_iterations);
-  k.Set("secant_predictor", &o.secant_predictor);
-  k.Set("fold_lengthen_days", &o.fold_lengthen_days);
-  k.Set("max_fold_lengthenings", &o.max_fold_lengthenings);
-  std::string globalization = ToString(o.solver.globalization);
-  k.Set("globalization", &globalization);
-  if (!FromString(globalization, &o.solver.globalization))
-    throw py::value_error("globalization: value '" + globalization +
-                          "' is not 'line-search' or 'dogleg'");
-  std::string linear_solver = ToString(o.solver.linear_solver_type);
-  k.Set("linear_solver", &linear_solver);
-  if (!FromString(linear_solver, &o.solver.linear_solver_type))
-    throw py::value_error("linear_solver: value '" + linear_solver +
-                          "' is not one of spqr, envelope, cholmod, umfpack, dense");
-  std::string spqr_step =
-      o.solver.linear_solver_options.spqr_semi_normal ? "semi-normal" : "apply-q";
-  k.Set("spqr_step", &spqr_step);
-  if (spqr_step != "semi-normal" && spqr_step != "apply-q")
-    throw py::value_error("spqr_step: value '" + spqr_step + "' is not 'semi-normal' or 'apply-q'");
-  o.solver.linear_solver_options.spqr_semi_normal = spqr_step == "semi-normal";
-  return o;
+Mission MissionWithKeywords(Kwargs& k, const Mission* mission) {
+  Mission m = mission ? *mission : Mission();
+  for (const char* key :
+       {"rate_limit", "max_rotation_rate_deg_per_day", "min_earth_altitude_km",
+        "min_moon_altitude_km", "rate_steps", "geo_steps", "perigee_steps", "heo_steps",
+        "perigee_altitude_km", "inclination_deg", "argp_deg", "ballistic_days", "refine_mesh",
+        "max_segments", "stop_after_perigee", "max_step_halvings", "max_iterations",
+        "progress_window", "progress_min_reduction", "watchdog_steps", "watchdog_max_increase",
+        "reuse_factorization_ratio", "refinement_tolerance", "fast_step_iterations",
+        "slow_step_iterations", "secant_predictor", "fold_lengthen_days", "max_fold_lengthenings",
+        "globalization", "linear_solver", "spqr_step"})
+    k.Field(key, &m);
+  return m;
 }
 
-// Guess K of the options' grid or (arrival_phase, window).
+// Guess K of the options' grid or (arrival_phase, window), each checked by the field table
+// with the grid's own ranges.
 std::pair<double, int> GuessOf(const TransferOptions& o, const py::object& guess,
                                const py::object& phase, const py::object& window) {
   if (!guess.is_none()) {
     if (!phase.is_none() || !window.is_none())
       throw py::value_error("give either guess or arrival_phase and window, not both");
-    return o.Guess(guess.cast<int>());  // ValueError naming the guess when outside the grid
+    FieldSpec g = Field("guess");
+    g.hi = o.NumGuesses() - 1;
+    return o.Guess(CheckPyField(g, guess).get<int>());
   }
   if (phase.is_none() || window.is_none())
     throw py::value_error("give guess, or arrival_phase and window");
-  const double p = phase.cast<double>();
-  const int w = window.cast<int>();
-  if (!(p >= 0 && p < 1))
-    throw py::value_error("arrival_phase: value " + std::to_string(p) + " is outside [0, 1)");
-  o.WindowTu(w);  // ValueError naming the window when outside the grid
+  const double p = CheckPyField(Field("arrival_phase"), phase).get<double>();
+  FieldSpec wf = Field("window");
+  wf.hi = static_cast<double>(o.windows_tu.size()) - 1;
+  const int w = CheckPyField(wf, window).get<int>();
   return {p, w};
 }
 
@@ -244,7 +213,8 @@ py::dict DesignTransferPy(const py::object& sso_arg, const py::object& mission_a
   std::optional<Mission> storage;
   const Mission* mission = MissionOf(mission_arg, &storage);
   Kwargs k(kwargs, "design_transfer");
-  TransferOptions o = TransferOptionsFrom(k, mission);
+  Mission used = MissionWithKeywords(k, mission);
+  TransferOptions o = used.transfer;
   k.RejectUnknown();
   if (std::string e; !o.Validate(&e)) throw py::value_error("design_transfer: " + e);
   const auto [phase, w] = GuessOf(o, guess, arrival_phase, window);
@@ -256,32 +226,25 @@ py::dict DesignTransferPy(const py::object& sso_arg, const py::object& mission_a
         return DesignTransfer(sso, phase, w, o, report);
       },
       &stopped);
-  Mission used = mission ? *mission : Mission();
   used.transfer = o;
   AttachDesignRecords(&r, used, guess.is_none() ? -1 : guess.cast<int>());
   return TransferDict(std::move(r), stopped);
 }
 
 py::dict DesignPairPy(const py::object& sso_arg, const Solution& sc1, const py::object& mission_arg,
-                      const std::string& departure, const py::object& progress,
+                      const py::object& departure, const py::object& progress,
                       const py::kwargs& kwargs) {
   std::optional<Mission> storage;
   const Mission* mission = MissionOf(mission_arg, &storage);
-  PairOptions po = mission ? mission->PairOptionsOf() : PairOptions();
-  if (departure.empty()) {
-    // the mission's choice
-  } else if (departure == "same-heo") {
-    po.departure = PairDeparture::kSameHeo;
-  } else if (departure == "same-state") {
-    po.departure = PairDeparture::kSameState;
-  } else {
-    throw py::value_error("departure: '" + departure + "' is not one of same-heo, same-state");
-  }
   Kwargs k(kwargs, "design_pair");
-  po.transfer = TransferOptionsFrom(k, mission);
-  k.Set("turn_nodes", &po.turn_nodes);
-  k.Set("departure_steps", &po.departure_steps);
+  Mission used = MissionWithKeywords(k, mission);
+  k.Field("turn_nodes", &used);
+  k.Field("departure_steps", &used);
   k.RejectUnknown();
+  // "" (the default): the mission's choice.
+  if (!(py::isinstance<py::str>(departure) && departure.cast<std::string>().empty()))
+    SetMissionFieldPy(&used, Field("spacecraft2.departure"), departure);
+  PairOptions po = used.PairOptionsOf();
   if (std::string e; !po.transfer.Validate(&e)) throw py::value_error("design_pair: " + e);
   ValidateSolution(sc1, "sc1");
   const OrbitTable sso = TargetOf(sso_arg, mission);
@@ -390,7 +353,9 @@ py::dict LoslMapPy(const OrbitTable& orbit, const py::kwargs& kwargs) {
   return d;
 }
 
-py::dict MassBudgetPy(double a0, double mass_kg) {
+py::dict MassBudgetPy(const py::object& a0_arg, const py::object& mass_arg) {
+  const double a0 = CheckPyField(Field("a0"), a0_arg).get<double>();
+  const double mass_kg = CheckPyField(Field("mass_kg"), mass_arg).get<double>();
   const MassBudget b = ComputeMassBudget(a0, mass_kg);
   py::dict d;
   d["a0"] = b.a0;
@@ -410,19 +375,30 @@ py::dict MassBudgetPy(double a0, double mass_kg) {
 
 }  // namespace
 
-// A Mission, a mission file path, or None.
+// A Mission, a mission file path (str or os.PathLike), or None; TypeError naming `mission`
+// for anything else, FileNotFoundError for a missing file.
 const Mission* MissionOf(const py::object& mission, std::optional<Mission>* storage) {
   if (mission.is_none()) return nullptr;
-  if (py::isinstance<py::str>(mission)) {
-    storage->emplace(ReadMissionFile(mission.cast<std::string>()));
+  if (py::isinstance<Mission>(mission)) return &mission.cast<const Mission&>();
+  if (py::isinstance<py::str>(mission) ||
+      py::isinstance(mission, py::module_::import("os").attr("PathLike"))) {
+    RequireFile("mission", mission);
+    storage->emplace(ReadMissionFile(PathOf("mission", mission)));
     return &**storage;
   }
-  return &mission.cast<const Mission&>();
+  throw py::type_error("mission: expected a sailtraj.Mission or a mission file path, got " +
+                       std::string(py::repr(mission)));
 }
 
 // The target orbit: `sso` when given, else the mission's (read or generated).
 OrbitTable TargetOf(const py::object& sso, const Mission* mission) {
-  if (!sso.is_none()) return sso.cast<OrbitTable>();
+  if (!sso.is_none()) {
+    if (!py::isinstance<OrbitTable>(sso))
+      throw py::type_error("sso: expected a sailtraj.Orbit, got " + std::string(py::repr(sso)) +
+                           (py::isinstance<py::str>(sso) ? " (read a file with sailtraj.Orbit.load)"
+                                                         : ""));
+    return sso.cast<OrbitTable>();
+  }
   if (!mission) throw py::value_error("give the target orbit (sso) or a mission");
   py::gil_scoped_release release;
   return LoadTargetOrbit(*mission);
@@ -464,10 +440,15 @@ void BindDesign(py::module_& m) {
           "once); else every step_days days plus every phase's end points.",
           "frame"_a = "synodic", "step_days"_a = py::none())
       .def("save", &WriteSolutionFile, "Writes a sailtraj.solution.v1 file (atomically).", "path"_a)
-      .def_static("load", &ReadSolutionFile,
-                  "Reads a sailtraj.solution.v1 file; ValueError naming the field when "
-                  "malformed.",
-                  "path"_a)
+      .def_static(
+          "load",
+          [](const py::object& path) {
+            RequireFile("path", path);
+            return ReadSolutionFile(PathOf("path", path));
+          },
+          "Reads a sailtraj.solution.v1 file; ValueError naming the field when malformed,\n"
+          "FileNotFoundError when there is no such file.",
+          "path"_a)
       .def("to_json", &SolutionToText)
       .def(py::pickle([](const Solution& s) { return SolutionToText(s); },
                       [](const std::string& text) { return SolutionFromText(text, "<pickle>"); }))
@@ -483,8 +464,15 @@ void BindDesign(py::module_& m) {
                       "A mission (sailtraj.mission.v1, docs/mission-format.md): every choice the\n"
                       "paper fixes, with the paper's values as defaults.")
       .def(py::init<>(), "The paper's mission.")
-      .def_static("load", &ReadMissionFile,
-                  "Reads a mission file; ValueError naming the field when it is invalid.", "path"_a)
+      .def_static(
+          "load",
+          [](const py::object& path) {
+            RequireFile("path", path);
+            return ReadMissionFile(PathOf("path", path));
+          },
+          "Reads a mission file; ValueError naming the field when it is invalid,\n"
+          "FileNotFoundError when there is no such file.",
+          "path"_a)
       .def_static(
           "from_json",
           [](const std::string& text, const std::string& base_dir) {
@@ -546,7 +534,7 @@ void BindDesign(py::module_& m) {
         "arriving half an orbit period later. Same options, progress and Ctrl-C as\n"
         "design_transfer, plus turn_nodes and departure_steps. Returns a dict with converged,\n"
         "reason, solution, transfer_days, both departures and target_time_offset (P/2 [TU]).",
-        "sso"_a, "sc1"_a, py::kw_only(), "mission"_a = py::none(), "departure"_a = "",
+        "sso"_a, "sc1"_a, py::kw_only(), "mission"_a = py::none(), "departure"_a = py::str(""),
         "progress"_a = py::none());
   m.def("verify", &VerifyPy,
         "Verifies a solution by re-propagation against the target orbit: dynamics, path\n"
@@ -560,6 +548,35 @@ void BindDesign(py::module_& m) {
         "stop_earth_altitude_km = 250, max_earth_distance_du = 2. Returns arrays per sample and\n"
         "the quickest transfer reaching the altitude (quickest_phase [P], quickest_days).",
         "orbit"_a);
+  m.def(
+      "_field_table",
+      [] {
+        py::list l;
+        for (const FieldSpec& f : FieldTable()) {
+          py::dict d;
+          d["name"] = f.name;
+          d["keyword"] = f.keyword;
+          d["allowed"] = f.AllowedText();
+          d["in_mission"] = f.in_mission;
+          l.append(d);
+        }
+        return l;
+      },
+      "The field table (field_reader.h): name, keyword, allowed (as messages print it) and\n"
+      "in_mission of every field the readers check.");
+  m.def(
+      "_check_field",
+      [](const std::string& name, const py::object& value) {
+        const FieldSpec* f = FindField(name);
+        if (!f) return false;
+        CheckPyField(*f, value);
+        return true;
+      },
+      "Checks a value of the mission field `name` (its dotted path) against the field table\n"
+      "that the mission reader, the keywords and the command line share: False when the table\n"
+      "has no such field, True when the value is valid, else ValueError (TypeError for a wrong\n"
+      "type) with the reader's message.",
+      "name"_a, "value"_a);
   m.def("mass_budget", &MassBudgetPy,
         "The mass budget of paper Tables 4-5 for a spacecraft of mass_kg [kg] with\n"
         "characteristic acceleration a0 [DU/TU^2]: beta0, sail area [m^2] and side [m], sail\n"

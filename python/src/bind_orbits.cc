@@ -10,17 +10,17 @@ namespace sailtraj::python {
 namespace {
 
 OrbitTable GenerateSsoPy(const py::kwargs& kwargs) {
-  SsoOptions o;
-  double pitch_deg = kSsoPitchDeg;
+  // The mission's target_orbit.sso fields, checked by the field table; theta_s0 [rad] here.
+  Mission m;
   Kwargs k(kwargs, "sso");
-  k.Set("a0", &o.a0);
-  k.Set("pitch_deg", &pitch_deg);
-  k.Set("theta_s0", &o.theta_s0);
-  k.Set("synodic_periods", &o.synodic_periods);
-  k.Set("revolutions", &o.revolutions);
-  k.Set("samples", &o.samples);
+  k.Field("a0", &m);
+  k.Field("pitch_deg", &m);
+  k.Set("theta_s0", &m.sso.theta_s0);
+  k.Field("synodic_periods", &m);
+  k.Field("revolutions", &m);
+  k.Field("samples", &m);
   k.RejectUnknown();
-  o.pitch = pitch_deg * kDegToRad;
+  SsoOptions o = m.sso;
   if (const std::string e = o.Validate(); !e.empty()) throw py::value_error("sso: " + e);
   SsoResult r;
   {
@@ -113,6 +113,9 @@ void BindOrbits(py::module_& m) {
       .def(
           "state_at",
           [](const OrbitTable& o, double t) {
+            if (!std::isfinite(t))
+              throw py::value_error("t: value " + std::string(py::repr(py::float_(t))) +
+                                    " is not a finite time [TU]");
             OrbitStateResult r;
             {
               py::gil_scoped_release release;
@@ -123,9 +126,15 @@ void BindOrbits(py::module_& m) {
           },
           "The state (6,) at time t [TU] (modulo the period).", "t"_a)
       .def("save", &WriteOrbitFile, "Writes a sailtraj.orbit.v1 file (atomically).", "path"_a)
-      .def_static("load", &ReadOrbitFile,
-                  "Reads a sailtraj.orbit.v1 file; ValueError naming the field when malformed.",
-                  "path"_a)
+      .def_static(
+          "load",
+          [](const py::object& path) {
+            RequireFile("path", path);
+            return ReadOrbitFile(PathOf("path", path));
+          },
+          "Reads a sailtraj.orbit.v1 file; ValueError naming the field when malformed,\n"
+          "FileNotFoundError when there is no such file.",
+          "path"_a)
       .def("to_json", &OrbitToJson)
       .def(py::pickle([](const OrbitTable& o) { return OrbitToJson(o); },
                       [](const std::string& text) { return OrbitFromJson(text, "<pickle>"); }))

@@ -1,5 +1,9 @@
 #include "bindings.h"
 
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+
 #include "sailtraj/lib/constants.h"
 
 namespace sailtraj::python {
@@ -44,6 +48,86 @@ py::dict ElementsDict(const KeplerElements& k) {
   d["perigee_altitude_km"] = k.PerigeeRadiusKm() - kEarthRadiusKm;
   d["apogee_altitude_km"] = k.ApogeeRadiusKm() - kEarthRadiusKm;
   return d;
+}
+
+nlohmann::json JsonOf(const py::handle& v) {
+  if (PyBool_Check(v.ptr())) return v.cast<bool>();
+  if (py::isinstance<py::str>(v)) return v.cast<std::string>();
+  if (PyLong_Check(v.ptr()) || (!PyFloat_Check(v.ptr()) && PyIndex_Check(v.ptr()))) {
+    const py::int_ i = py::reinterpret_steal<py::int_>(PyNumber_Index(v.ptr()));
+    int overflow = 0;
+    const long long x = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
+    if (overflow == 0) return x;
+    return overflow > 0 ? std::numeric_limits<double>::infinity()
+                        : -std::numeric_limits<double>::infinity();
+  }
+  if (PyFloat_Check(v.ptr()) || py::hasattr(v, "__float__")) {
+    const double x = PyFloat_AsDouble(v.ptr());
+    if (x == -1.0 && PyErr_Occurred()) {
+      PyErr_Clear();
+      return nullptr;
+    }
+    return x;
+  }
+  return nullptr;
+}
+
+nlohmann::json CheckPyField(const FieldSpec& field, const py::handle& value) {
+  const nlohmann::json j = JsonOf(value);
+  // Quoted as the user typed it: repr() (True, 0.1), but a str as JSON quotes it, as the
+  // mission reader and the command line do.
+  // (a numpy scalar as the number it holds).
+  const std::string shown =
+      j.is_string() || j.is_number_integer() ? ""
+      : j.is_number_float() ? std::string(py::repr(py::float_(j.get<double>())))
+                            : std::string(py::repr(value));
+  try {
+    // A non-finite float is a number outside every range (JSON has none: CheckField sees it
+    // only from here and from flags).
+    return CheckField(field, j, shown);
+  } catch (const FieldError& e) {
+    if (e.wrong_type()) throw py::type_error(e.what());
+    throw py::value_error(e.what());
+  }
+}
+
+void SetMissionFieldPy(Mission* mission, const FieldSpec& field, const py::handle& value) {
+  SetMissionField(mission, field, CheckPyField(field, value));
+}
+
+std::string PathOf(const std::string& what, const py::handle& path) {
+  if (py::isinstance<py::str>(path)) return path.cast<std::string>();
+  const py::object os = py::module_::import("os");
+  if (py::isinstance(path, os.attr("PathLike"))) {
+    const py::object s = os.attr("fspath")(path);
+    if (py::isinstance<py::str>(s)) return s.cast<std::string>();
+  }
+  throw py::type_error(what + ": expected a file path (str or os.PathLike), got " +
+                       std::string(py::repr(path)));
+}
+
+void RequireFile(const std::string& what, const py::handle& path) {
+  const std::string p = PathOf(what, path);
+  std::ifstream in(p);
+  if (in) return;
+  const int err = errno != 0 ? errno : ENOENT;
+  const std::string text = what + ": " + std::strerror(err);
+  PyObject* args = Py_BuildValue("(iss)", err, text.c_str(), p.c_str());
+  PyErr_SetObject(err == ENOENT ? PyExc_FileNotFoundError : PyExc_OSError, args);
+  Py_XDECREF(args);
+  throw py::error_already_set();
+}
+
+void Kwargs::Field(const char* keyword, Mission* mission) {
+  const FieldSpec* f = FindKeyword(keyword);
+  if (!f) throw std::logic_error(std::string("no field for the keyword ") + keyword);
+  if (const auto v = Checked(keyword, *f)) SetMissionField(mission, *f, *v);
+}
+
+std::optional<nlohmann::json> Kwargs::Checked(const char* keyword, const FieldSpec& field) {
+  known_.push_back(keyword);
+  if (!kwargs_.contains(keyword)) return std::nullopt;
+  return CheckPyField(field, kwargs_[keyword]);
 }
 
 void Kwargs::RejectUnknown() const {

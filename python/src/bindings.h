@@ -10,10 +10,12 @@
 
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "sailtraj/lib/kepler_elements.h"
 #include "sailtraj/lib/sail_model.h"
+#include "sailtraj/scenarios/formats/field_reader.h"
 #include "sailtraj/scenarios/formats/mission.h"
 #include "sailtraj/scenarios/orbits/orbit_table.h"
 
@@ -39,21 +41,55 @@ std::vector<double> ArrayToVector(const Array& a, const std::string& name);
 // altitudes [km].
 py::dict ElementsDict(const KeplerElements& k);
 
+// A Python value as the field reader's JSON: bool, int (or any __index__ but bool), float (or
+// any __float__), str; anything else is JSON null, which every field refuses as a wrong type.
+nlohmann::json JsonOf(const py::handle& value);
+// A Python value checked against a field of the table (field_reader.h): the checked JSON value;
+// TypeError (wrong type) or ValueError naming the field, the value as repr() shows it and what
+// the field allows.
+nlohmann::json CheckPyField(const FieldSpec& field, const py::handle& value);
+// Sets a mission field from a Python value (as CheckPyField).
+void SetMissionFieldPy(Mission* mission, const FieldSpec& field, const py::handle& value);
+// Raises FileNotFoundError for `path` unless it names a readable file ("what: ..." message).
+void RequireFile(const std::string& what, const py::handle& path);
+// A path argument (str or os.PathLike) as text; TypeError naming `what` otherwise.
+std::string PathOf(const std::string& what, const py::handle& path);
+
 // Keyword arguments applied to an options struct: each known key sets its field, an unknown
 // key raises ValueError naming it and listing the known ones.
 class Kwargs {
  public:
   Kwargs(const py::kwargs& kwargs, std::string what) : kwargs_(kwargs), what_(std::move(what)) {}
+  // A keyword that names a field of the table (field_reader.h, FindKeyword): checked there and
+  // set in *mission.
+  void Field(const char* keyword, Mission* mission);
+  // The keyword's value checked against `field` (nullopt when the keyword is absent).
+  std::optional<nlohmann::json> Checked(const char* keyword, const FieldSpec& field);
   template <typename T>
   void Set(const char* key, T* field) {
     known_.push_back(key);
     if (!kwargs_.contains(key)) return;
+    const py::object v = kwargs_[key];
+    // bool is not a number here (pybind11 would take True as 1).
+    const bool bool_for_number = std::is_arithmetic_v<T> && !std::is_same_v<T, bool> &&
+                                 PyBool_Check(v.ptr());
     try {
-      *field = kwargs_[key].cast<T>();
+      if (!bool_for_number) {
+        *field = v.cast<T>();
+        return;
+      }
     } catch (const py::cast_error&) {
-      throw py::value_error(what_ + ": " + key + " = " + std::string(py::repr(kwargs_[key])) +
-                            " has the wrong type");
     }
+    throw py::type_error(what_ + ": " + key + ": expected " + TypeName<T>() + ", got " +
+                         std::string(py::repr(v)));
+  }
+  template <typename T>
+  static const char* TypeName() {
+    if constexpr (std::is_same_v<T, bool>) return "true or false";
+    else if constexpr (std::is_integral_v<T>) return "an integer";
+    else if constexpr (std::is_floating_point_v<T>) return "a number";
+    else if constexpr (std::is_same_v<T, std::string>) return "a string";
+    else return "another type";
   }
   // Raises ValueError for any key that no Set call named.
   void RejectUnknown() const;

@@ -50,7 +50,7 @@ def test_the_missions_grid_and_options_reach_the_design(sso, tmp_path):
                     ' "path_constraints": {"rate_limit": false}}')
     m = sailtraj.Mission.load(str(path))
     assert m.num_guesses == 40 and not m.rate_limit
-    with pytest.raises(ValueError, match="guess: value 40 is outside 0..39"):
+    with pytest.raises(ValueError, match=r"guess: value 40 is outside \[0, 39\]"):
         sailtraj.design_transfer(sso, mission=m, guess=40)
     # A path works as well as a Mission; the first step's record shows no rate stage (the
     # mission turned the rate limit off) and the caller stops the design there.

@@ -95,6 +95,7 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
   auto resume = std::make_shared<bool>(false);
   auto no_pair = std::make_shared<bool>(false);
   auto guesses = std::make_shared<std::string>();
+  auto sets = std::make_shared<std::vector<std::string>>();
   sub->add_option("--sso", *sso, "target orbit file (sailtraj.orbit.v1); default: the mission's")
       ->type_name("FILE");
   sub->add_option("--mission", *mission,
@@ -105,6 +106,7 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
   sub->add_flag("--no-rate-limit", *no_rate, "drop the 20 deg/day rotation-rate constraint");
   sub->add_flag("--resume", *resume, "keep DIR/results.jsonl and skip the guesses it records");
   sub->add_flag("--no-pair", *no_pair, "skip spacecraft 2");
+  sub->add_option("--set", *sets, kSetFlagHelp)->type_name("KEY=VALUE");
   sub->add_option("--guesses", *guesses,
                   "guesses to run, e.g. '5,45-47' (default: all of the mission's grid, 0-159)")
       ->type_name("LIST");
@@ -113,7 +115,8 @@ void RegisterBatchCommand(CLI::App& app, int* exit_code) {
     if (*jobs < 1) throw InputError("--jobs: value " + std::to_string(*jobs) + " must be >= 1");
     if (sso->empty() && mission->empty())
       throw InputError("--sso or --mission: give the target orbit file or a mission file");
-    const Mission m = ReadMissionFlag("--mission", *mission);
+    Mission m = ReadMissionFlag("--mission", *mission);
+    ApplySetFlags(*sets, &m);
     TransferOptions topt = m.transfer;
     if (*no_rate) topt.rate_limit = false;
     const std::vector<int> ids =

@@ -96,8 +96,9 @@ int RunMass(const MassArgs& a) {
                        " (--mass-kg or --launcher may be given with --sol)");
     dep = ReadDeparture(a.sol);
   }
-  const double a0 = from_sol ? dep.a0 : a.a0.empty() ? kDefaultA0 : ParseNumber("--a0", a.a0);
-  if (a0 < 0) throw InputError("--a0: value " + a.a0 + " must be >= 0");
+  const double a0 = from_sol       ? dep.a0
+                    : a.a0.empty() ? kDefaultA0
+                                   : FlagField(Field("a0"), a.a0).get<double>();
   const double cubesat = ParseNumber("--cubesat-kg", a.cubesat_kg);
   RequireFinite("--cubesat-kg", cubesat, true);
 
@@ -107,8 +108,7 @@ int RunMass(const MassArgs& a) {
   if (!a.mass_kg.empty()) {
     if (!a.launcher.empty() || (!from_sol && !a.apogee_km.empty()))
       throw InputError("--mass-kg: give either --mass-kg or --apogee-km/--launcher, not both");
-    mass = ParseNumber("--mass-kg", a.mass_kg);
-    RequireFinite("--mass-kg", mass, true);
+    mass = FlagField(Field("mass_kg"), a.mass_kg).get<double>();
     if (from_sol)
       source << "solution " << a.sol << ": a0 = " << a0 << " (departure perigee altitude "
              << Fixed(dep.perigee_km, 1) << " km, apogee altitude " << Fixed(dep.apogee_km, 1)

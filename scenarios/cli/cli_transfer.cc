@@ -89,9 +89,10 @@ void RegisterTransferCommand(CLI::App& app, int* exit_code) {
   auto sso = std::make_shared<std::string>();
   auto mission = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
-  auto guess = std::make_shared<int>(-1);
-  auto phase = std::make_shared<double>(-1.0);
-  auto window = std::make_shared<int>(-1);
+  auto guess = std::make_shared<std::string>();
+  auto phase = std::make_shared<std::string>();
+  auto window = std::make_shared<std::string>();
+  auto sets = std::make_shared<std::vector<std::string>>();
   auto no_rate = std::make_shared<bool>(false);
   auto stop_perigee = std::make_shared<bool>(false);
   sub->add_option("--sso", *sso,
@@ -119,31 +120,34 @@ void RegisterTransferCommand(CLI::App& app, int* exit_code) {
   p->needs(w);
   w->needs(p);
   sub->add_flag("--no-rate-limit", *no_rate, "drop the 20 deg/day sail rotation-rate constraint");
+  sub->add_option("--set", *sets, kSetFlagHelp)->type_name("KEY=VALUE");
   sub->add_flag("--stop-after-perigee", *stop_perigee,
                 "stop after the perigee stage and write that solution");
   sub->add_option("--out", *out, "solution file to write (JSON)")->required()->type_name("FILE");
   sub->callback([=] {
     if (sso->empty() && mission->empty())
       throw InputError("--sso or --mission: give the target orbit file or a mission file");
-    const Mission m = ReadMissionFlag("--mission", *mission);
+    Mission m = ReadMissionFlag("--mission", *mission);
+    ApplySetFlags(*sets, &m);
     TransferOptions opt = m.transfer;
     if (*no_rate) opt.rate_limit = false;
     opt.stop_after_perigee = *stop_perigee;
-    double arrival = *phase;
-    int win = *window;
-    if (*guess >= 0 || *phase < 0) {
-      if (*guess < 0) throw InputError("--guess or --arrival-phase/--window: give the guess");
-      if (*guess >= opt.NumGuesses())
-        throw InputError("--guess: value " + std::to_string(*guess) + " is outside 0.." +
-                         std::to_string(opt.NumGuesses() - 1));
-      std::tie(arrival, win) = opt.Guess(*guess);
+    // The guess, or the arrival phase and window: fields of the table, with the mission grid's
+    // ranges.
+    double arrival = 0;
+    int win = 0;
+    int guess_id = -1;
+    if (!guess->empty() || phase->empty()) {
+      if (guess->empty()) throw InputError("--guess or --arrival-phase/--window: give the guess");
+      FieldSpec g = Field("guess");
+      g.hi = opt.NumGuesses() - 1;
+      guess_id = FlagField(g, *guess).get<int>();
+      std::tie(arrival, win) = opt.Guess(guess_id);
     } else {
-      if (!(arrival >= 0 && arrival < 1))
-        throw InputError("--arrival-phase: value " + std::to_string(arrival) +
-                         " is outside [0, 1)");
-      if (win < 0 || win >= static_cast<int>(opt.windows_tu.size()))
-        throw InputError("--window: value " + std::to_string(win) + " is outside 0.." +
-                         std::to_string(opt.windows_tu.size() - 1));
+      arrival = FlagField(Field("arrival_phase"), *phase).get<double>();
+      FieldSpec w = Field("window");
+      w.hi = static_cast<double>(opt.windows_tu.size()) - 1;
+      win = FlagField(w, *window).get<int>();
     }
     AtomicOutputFile file("--out", *out);
     const OrbitTable target = DesignTarget(m, *sso);
@@ -166,7 +170,7 @@ void RegisterTransferCommand(CLI::App& app, int* exit_code) {
         // The last converged stage, in a file of its own marked partial (design.partial).
         Solution partial = *last;
         partial.design =
-            DesignRecordToJson(MakeTransferRecord(r, used, ToString(r.stage), *guess, orbit_file));
+            DesignRecordToJson(MakeTransferRecord(r, used, ToString(r.stage), guess_id, orbit_file));
         const std::string path = PartialPath(*out);
         WriteSolutionFile(partial, path);
         std::cout << "partial result: the " << ToString(r.stage) << "-stage solution written to "
@@ -185,7 +189,7 @@ void RegisterTransferCommand(CLI::App& app, int* exit_code) {
               << " deg, max|F| " << best->summary.max_constraint << ", " << r.wall_s << " s\n";
     Solution written = *best;
     written.design = DesignRecordToJson(
-        MakeTransferRecord(r, used, *stop_perigee ? "perigee" : "heo", *guess, orbit_file));
+        MakeTransferRecord(r, used, *stop_perigee ? "perigee" : "heo", guess_id, orbit_file));
     file.stream() << SolutionToText(written);
     file.Commit();
     std::cout << "wrote " << *out << "\n";
@@ -208,6 +212,7 @@ void RegisterPairCommand(CLI::App& app, int* exit_code) {
   auto out = std::make_shared<std::string>();
   auto no_rate = std::make_shared<bool>(false);
   auto departure = std::make_shared<std::string>();
+  auto sets = std::make_shared<std::vector<std::string>>();
   sub->add_option("--sso", *sso, "target orbit file (sailtraj.orbit.v1); default: the mission's")
       ->type_name("FILE");
   sub->add_option("--mission", *mission,
@@ -221,24 +226,18 @@ void RegisterPairCommand(CLI::App& app, int* exit_code) {
       ->required()
       ->type_name("FILE");
   sub->add_flag("--no-rate-limit", *no_rate, "drop the 20 deg/day rotation-rate constraint");
+  sub->add_option("--set", *sets, kSetFlagHelp)->type_name("KEY=VALUE");
   sub->add_option("--out", *out, "spacecraft-2 solution file to write (JSON)")
       ->required()
       ->type_name("FILE");
   sub->callback([=] {
     if (sso->empty() && mission->empty())
       throw InputError("--sso or --mission: give the target orbit file or a mission file");
-    const Mission m = ReadMissionFlag("--mission", *mission);
+    Mission m = ReadMissionFlag("--mission", *mission);
+    ApplySetFlags(*sets, &m);
+    if (!departure->empty())  // else the mission's choice
+      ApplySetFlags({"spacecraft2.departure=" + *departure}, &m);
     PairOptions opt = m.PairOptionsOf();
-    if (departure->empty()) {
-      // the mission's choice
-    } else if (*departure == "same-heo") {
-      opt.departure = PairDeparture::kSameHeo;
-    } else if (*departure == "same-state") {
-      opt.departure = PairDeparture::kSameState;
-    } else {
-      throw InputError("--departure: value '" + *departure +
-                       "' is not one of same-heo, same-state");
-    }
     Solution first;
     try {
       first = ReadSolutionFile(*sc1);

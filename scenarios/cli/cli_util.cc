@@ -89,6 +89,36 @@ double ParseSymmetricSunPhase(const std::string& flag, const std::string& text) 
   return std::abs(std::remainder(theta, 2.0 * std::numbers::pi)) < 1.0 ? 0.0 : std::numbers::pi;
 }
 
+nlohmann::json FlagField(const FieldSpec& field, const std::string& text) {
+  try {
+    const nlohmann::json v = FieldValueFromText(field, text);
+    return CheckField(field, v, v.is_string() ? "" : text);  // a word quoted as JSON quotes it
+  } catch (const FieldError& e) {
+    throw InputError(e.what());
+  }
+}
+
+void ApplySetFlags(const std::vector<std::string>& items, Mission* mission) {
+  for (const std::string& item : items) {
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError("--set: '" + item + "' is not KEY=VALUE");
+    const std::string key = item.substr(0, eq);
+    const FieldSpec* f = FindKeyword(key);
+    if (!f || !f->in_mission || f->name == "guess_grid.windows_pi")
+      throw InputError("--set: '" + key +
+                       "' is not a mission field that takes one value (docs/mission-format.md; "
+                       "lists and files are given in a mission file)");
+    try {
+      const std::string text = item.substr(eq + 1);
+      const nlohmann::json v = FieldValueFromText(*f, text);
+      SetMissionField(mission, *f, v, v.is_string() ? "" : text);
+    } catch (const FieldError& e) {
+      throw InputError(e.what());
+    }
+  }
+}
+
 OrbitTable ReadOrbitFlag(const std::string& flag, const std::string& path) {
   try {
     return ReadOrbitFile(path);

@@ -11,6 +11,7 @@
 
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/formats/design_record.h"
+#include "sailtraj/scenarios/formats/field_reader.h"
 #include "sailtraj/scenarios/formats/mission.h"
 #include "sailtraj/scenarios/orbits/orbit_table.h"
 #include "sailtraj/scenarios/transfer/transfer_outcome.h"
@@ -37,6 +38,19 @@ void RequireFinite(const std::string& flag, double value, bool positive = false)
 int ParseCount(const std::string& flag, const std::string& text, int min_value);
 // One finite number in [lo, hi] or InputError naming `flag` and the text.
 double ParseNumberIn(const std::string& flag, const std::string& text, double lo, double hi);
+// A flag's text checked against a field of the one table (field_reader.h); InputError with
+// the field's message ("guess: value 200 is outside [0, 159]") otherwise.
+nlohmann::json FlagField(const FieldSpec& field, const std::string& text);
+// `--set KEY=VALUE` items applied to *mission in order: KEY is a mission field's dotted path
+// (docs/mission-format.md) or its keyword ("perigee_altitude_km"), VALUE as for a flag.
+// InputError naming the item or the field otherwise.
+void ApplySetFlags(const std::vector<std::string>& items, Mission* mission);
+// The help text of --set.
+inline constexpr const char* kSetFlagHelp =
+    "override a mission field, KEY=VALUE (repeatable): KEY is its dotted path in "
+    "docs/mission-format.md or its last part (parking_orbit.perigee_altitude_km=300 or "
+    "perigee_altitude_km=300), checked against the same ranges as a mission file";
+
 // The default of every --theta-s0 flag (the Sun angle at t = 0 [rad]): pi, the phase of the
 // paper's SSO (docs/DECISIONS.md D15, D19), so a state of an SSO file propagates along the orbit.
 inline constexpr const char* kDefaultSunPhase = "pi";

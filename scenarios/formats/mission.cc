@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "sailtraj/lib/text_file.h"
+#include "sailtraj/scenarios/formats/field_reader.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 
 namespace sailtraj {
@@ -34,7 +35,7 @@ class Fields {
   }
 
   [[noreturn]] void Fail(const std::string& field, const std::string& what) const {
-    throw MissionFormatError(source_ + ": field '" + field + "': " + what);
+    throw MissionFormatError(source_ + ": " + field + ": " + what);
   }
   std::string Path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
@@ -44,43 +45,26 @@ class Fields {
     return it == j_.end() ? nullptr : &*it;
   }
 
-  void Number(const std::string& key, double* v, double lo, double hi) {
+  // A field of the table (field_reader.h): checked and set in *m; FieldError -> the message
+  // with the source.
+  void Read(const std::string& key, Mission* m) {
     const json* e = Find(key);
     if (!e) return;
-    if (!e->is_number()) Fail(Path(key), "expected a number, got " + Show(*e));
-    const double x = e->get<double>();
-    if (!std::isfinite(x) || x < lo || x > hi) {
-      std::ostringstream os;
-      os << "value " << Show(*e) << " is outside [" << lo << ", " << hi << "]";
-      Fail(Path(key), os.str());
+    try {
+      SetMissionField(m, Field(Path(key)), *e);
+    } catch (const FieldError& err) {
+      throw MissionFormatError(source_ + ": " + err.what());
     }
-    *v = x;
   }
-  void Integer(const std::string& key, int* v, int lo, int hi) {
+  // A table field's checked value (no setting), nullopt when absent.
+  std::optional<json> Checked(const std::string& key) {
     const json* e = Find(key);
-    if (!e) return;
-    if (!e->is_number_integer()) Fail(Path(key), "expected an integer, got " + Show(*e));
-    const auto x = e->get<long long>();
-    if (x < lo || x > hi)
-      Fail(Path(key), "value " + Show(*e) + " is outside [" + std::to_string(lo) + ", " +
-                          std::to_string(hi) + "]");
-    *v = static_cast<int>(x);
-  }
-  void Bool(const std::string& key, bool* v) {
-    const json* e = Find(key);
-    if (!e) return;
-    if (!e->is_boolean()) Fail(Path(key), "expected true or false, got " + Show(*e));
-    *v = e->get<bool>();
-  }
-  void Choice(const std::string& key, std::string* v, const std::vector<std::string>& allowed) {
-    const json* e = Find(key);
-    if (!e) return;
-    std::string list;
-    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-    if (!e->is_string() ||
-        std::find(allowed.begin(), allowed.end(), e->get<std::string>()) == allowed.end())
-      Fail(Path(key), "value " + Show(*e) + " is not one of " + list);
-    *v = e->get<std::string>();
+    if (!e) return std::nullopt;
+    try {
+      return CheckField(Field(Path(key)), *e);
+    } catch (const FieldError& err) {
+      throw MissionFormatError(source_ + ": " + err.what());
+    }
   }
   void Text(const std::string& key, std::string* v) {
     const json* e = Find(key);
@@ -164,11 +148,7 @@ Mission MissionFromJson(const std::string& text, const std::string& source,
     top.Fail("format",
              "expected \"" + std::string(kMissionFormatV1) + "\", got \"" + format + "\"");
   top.Text("name", &m.name);
-  if (top.Raw("a0")) {
-    top.Number("a0", &m.a0, 0.0, 10.0);
-    m.a0_given = true;
-    m.sso.a0 = m.a0;
-  }
+  top.Read("a0", &m);
 
   std::optional<Fields> f;
   if (top.Child("target_orbit", &f)) {
@@ -186,99 +166,90 @@ Mission MissionFromJson(const std::string& text, const std::string& source,
               : std::filesystem::absolute(std::filesystem::path(base_dir) / file).string();
     }
     if (has_sso) {
-      double a0 = m.sso.a0, pitch = kSsoPitchDeg;
-      s->Number("a0", &a0, 0.0, 10.0);
-      if (m.a0_given && a0 != m.a0)
-        s->Fail(s->Path("a0"), "value " + std::to_string(a0) + " differs from the mission's a0 " +
-                                   std::to_string(m.a0));
-      m.sso.a0 = m.a0 = a0;
-      s->Number("pitch_deg", &pitch, -90.0, 90.0);
-      m.sso.pitch = pitch * kDegToRad;
+      if (const auto a0 = s->Checked("a0")) {
+        if (m.a0_given && a0->get<double>() != m.a0)
+          s->Fail(s->Path("a0"), "value " + ShortestText(a0->get<double>()) +
+                                     " differs from the mission's a0 " + ShortestText(m.a0));
+        SetMissionField(&m, Field("target_orbit.sso.a0"), *a0);
+      }
+      s->Read("pitch_deg", &m);
       m.sso.theta_s0 = SunPhase(*s, "theta_s0", m.sso.theta_s0);
-      s->Integer("synodic_periods", &m.sso.synodic_periods, 1, 12);
-      s->Integer("revolutions", &m.sso.revolutions, 1, 12);
-      s->Integer("samples", &m.sso.samples, kMinOrbitSamples, 100000);
+      s->Read("synodic_periods", &m);
+      s->Read("revolutions", &m);
+      s->Read("samples", &m);
       s->Done();
     }
     f->Done();
   }
   TransferOptions& t = m.transfer;
   if (top.Child("parking_orbit", &f)) {
-    f->Number("perigee_altitude_km", &t.perigee_altitude_km, 100.0, 1e6);
-    f->Number("inclination_deg", &t.inclination_deg, 0.0, 180.0);
-    f->Number("argp_deg", &t.argp_deg, -360.0, 360.0);
+    f->Read("perigee_altitude_km", &m);
+    f->Read("inclination_deg", &m);
+    f->Read("argp_deg", &m);
     f->Done();
   }
   if (top.Child("path_constraints", &f)) {
-    f->Number("min_earth_altitude_km", &t.min_earth_altitude_km, 0.0, 1e6);
-    f->Number("min_moon_altitude_km", &t.min_moon_altitude_km, 0.0, 1e6);
-    f->Bool("rate_limit", &t.rate_limit);
-    f->Number("max_rotation_rate_deg_per_day", &t.max_rotation_rate_deg_per_day, 1e-3, 1e6);
+    f->Read("min_earth_altitude_km", &m);
+    f->Read("min_moon_altitude_km", &m);
+    f->Read("rate_limit", &m);
+    f->Read("max_rotation_rate_deg_per_day", &m);
     f->Done();
   }
-  top.Number("ballistic_days", &t.ballistic_days, 1e-3, 100.0);
+  top.Read("ballistic_days", &m);
   if (top.Child("continuation", &f)) {
-    f->Integer("rate_steps", &t.rate_steps, 0, 1000);
-    f->Integer("geo_steps", &t.geo_steps, 1, 1000);
-    f->Integer("perigee_steps", &t.perigee_steps, 1, 1000);
-    f->Integer("heo_steps", &t.heo_steps, 1, 1000);
-    f->Integer("max_step_halvings", &t.max_step_halvings, 0, 50);
-    f->Integer("fast_step_iterations", &t.fast_step_iterations, 0, 100000);
-    f->Integer("slow_step_iterations", &t.slow_step_iterations, 0, 100000);
-    f->Bool("secant_predictor", &t.secant_predictor);
-    f->Number("fold_lengthen_days", &t.fold_lengthen_days, 0.0, 30.0);
-    f->Integer("max_fold_lengthenings", &t.max_fold_lengthenings, 0, 10000);
-    f->Integer("phi20_candidates", &t.phi20_candidates, 1, 100);
-    f->Integer("max_segments", &t.max_segments, 10, 100000);
-    f->Bool("refine_mesh", &t.refine_mesh);
+    f->Read("rate_steps", &m);
+    f->Read("geo_steps", &m);
+    f->Read("perigee_steps", &m);
+    f->Read("heo_steps", &m);
+    f->Read("max_step_halvings", &m);
+    f->Read("fast_step_iterations", &m);
+    f->Read("slow_step_iterations", &m);
+    f->Read("secant_predictor", &m);
+    f->Read("fold_lengthen_days", &m);
+    f->Read("max_fold_lengthenings", &m);
+    f->Read("phi20_candidates", &m);
+    f->Read("max_segments", &m);
+    f->Read("refine_mesh", &m);
     f->Done();
   }
   if (top.Child("guess_grid", &f)) {
-    f->Integer("arrival_phases", &t.arrival_phases, 1, 100000);
+    f->Read("arrival_phases", &m);
     if (const json* w = f->Raw("windows_pi")) {
       if (!w->is_array() || w->empty())
         f->Fail(f->Path("windows_pi"), "expected a non-empty list of numbers, got " + Show(*w));
       t.windows_tu.clear();
+      FieldSpec window = Field("guess_grid.windows_pi");
       for (size_t k = 0; k < w->size(); ++k) {
-        const json& e = (*w)[k];
-        const std::string field = f->Path("windows_pi") + "[" + std::to_string(k) + "]";
-        if (!e.is_number() || !std::isfinite(e.get<double>()) || !(e.get<double>() > 0) ||
-            e.get<double>() > 300)
-          f->Fail(field, "value " + Show(e) + " is not a window in (0, 300] pi TU");
-        t.windows_tu.push_back(e.get<double>() * std::numbers::pi);
+        window.name = f->Path("windows_pi") + "[" + std::to_string(k) + "]";
+        try {
+          t.windows_tu.push_back(ReadNumberField(window, (*w)[k]) * std::numbers::pi);
+        } catch (const FieldError& e) {
+          throw MissionFormatError(source + ": " + e.what());
+        }
       }
     }
     f->Done();
   }
   if (top.Child("solver", &f)) {
-    f->Integer("max_iterations", &t.solver.max_iterations, 1, 100000);
-    f->Number("constraint_tolerance", &t.solver.constraint_tolerance, 1e-15, 1e-3);
-    f->Integer("progress_window", &t.solver.progress_window, 0, 100000);
-    f->Number("progress_min_reduction", &t.solver.progress_min_reduction, 1.000001, 1e12);
-    f->Integer("watchdog_steps", &t.solver.watchdog_steps, 0, 100);
-    f->Number("watchdog_max_increase", &t.solver.watchdog_max_increase, 1.0, 1e12);
-    f->Number("reuse_factorization_ratio", &t.solver.reuse_factorization_ratio, 0.0, 0.99);
-    f->Number("refinement_tolerance", &t.solver.linear_solver_options.refinement_tolerance, 0.0,
-              0.99);
-    std::string ls = ToString(t.solver.linear_solver_type);
-    f->Choice("linear_solver", &ls, {"spqr", "envelope", "cholmod", "umfpack", "dense"});
-    FromString(ls, &t.solver.linear_solver_type);
-    std::string gl = ToString(t.solver.globalization);
-    f->Choice("globalization", &gl, {"line-search", "dogleg"});
-    FromString(gl, &t.solver.globalization);
-    std::string qr = t.solver.linear_solver_options.spqr_semi_normal ? "semi-normal" : "apply-q";
-    f->Choice("spqr_step", &qr, {"semi-normal", "apply-q"});
-    t.solver.linear_solver_options.spqr_semi_normal = qr == "semi-normal";
+    f->Read("max_iterations", &m);
+    f->Read("constraint_tolerance", &m);
+    f->Read("progress_window", &m);
+    f->Read("progress_min_reduction", &m);
+    f->Read("watchdog_steps", &m);
+    f->Read("watchdog_max_increase", &m);
+    f->Read("reuse_factorization_ratio", &m);
+    f->Read("refinement_tolerance", &m);
+    f->Read("linear_solver", &m);
+    f->Read("globalization", &m);
+    f->Read("spqr_step", &m);
     f->Done();
   }
-  top.Choice("earth_gm", &m.earth_gm, {"cr3bp", "standard"});
+  top.Read("earth_gm", &m);
   t.earth_gm_km3_s2 = m.earth_gm == "standard" ? kMuEarthStandardKm3S2 : kMuEarthCr3bpKm3S2;
   if (top.Child("spacecraft2", &f)) {
-    std::string dep = ToString(m.pair.departure);
-    f->Choice("departure", &dep, {"same-heo", "same-state"});
-    m.pair.departure = dep == "same-state" ? PairDeparture::kSameState : PairDeparture::kSameHeo;
-    f->Integer("turn_nodes", &m.pair.turn_nodes, 3, 10000);
-    f->Integer("departure_steps", &m.pair.departure_steps, 1, 1000);
+    f->Read("departure", &m);
+    f->Read("turn_nodes", &m);
+    f->Read("departure_steps", &m);
     f->Done();
   }
   top.Done();

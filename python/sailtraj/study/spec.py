@@ -72,6 +72,19 @@ def parse_guesses(value, count, field="guesses"):
     return sorted(set(ids))
 
 
+def _check_sweep_values(key, values):
+    """Each value of a swept field through the field table the mission reader, the keywords
+    and the command line share: the same ranges and the same message (ValueError, also for a
+    wrong type: a study's input is a document)."""
+    if key == "guess_grid.windows_pi":  # a list per value: the mission reader checks it
+        return
+    for v in values:
+        try:
+            _sailtraj._check_field(key, v)
+        except (ValueError, TypeError) as e:
+            raise ValueError(f"sweep: {e}") from None
+
+
 def _set_field(doc, path, value):
     """Sets a dotted mission field in a JSON dict, creating the objects on the way."""
     parts = path.split(".")
@@ -153,6 +166,7 @@ def make_study(mission=None, guesses=None, sweep=None, pair=True, time_limit_s=0
             raise ValueError(f"sweep: '{key}' has no values (an empty range)")
         if len({json.dumps(v, sort_keys=True) for v in values}) != len(values):
             raise ValueError(f"sweep: '{key}': {list(values)!r} repeats a value")
+        _check_sweep_values(key, values)
     if isinstance(pair, bool) is False:
         raise ValueError(f"pair: {pair!r} is not true or false")
     if isinstance(time_limit_s, bool) or not isinstance(time_limit_s, (int, float)) or \

@@ -116,13 +116,13 @@ TEST_F(CliMission, TheMissionsGridAndParkingOrbitReachTheDesign) {
   const auto beyond = Sailtraj("transfer --sso " + sso_ + " --mission " + m.string() +
                                " --guess 40 --out " + (dir_ / "x.json").string());
   EXPECT_EQ(beyond.status, 2);
-  EXPECT_TRUE(Has(beyond.output, "--guess: value 40 is outside 0..39")) << beyond.output;
+  EXPECT_TRUE(Has(beyond.output, "guess: value 40 is outside [0, 39]")) << beyond.output;
   // --arrival-phase/--window instead of --guess, checked against the mission's windows.
   const auto bad_window =
       Sailtraj("transfer --sso " + sso_ + " --arrival-phase 0.3 --window 4 --out " +
                (dir_ / "x.json").string());
   EXPECT_EQ(bad_window.status, 2);
-  EXPECT_TRUE(Has(bad_window.output, "--window: value 4 is outside 0..3")) << bad_window.output;
+  EXPECT_TRUE(Has(bad_window.output, "window: value 4 is outside [0, 3]")) << bad_window.output;
   const auto both = Sailtraj("transfer --sso " + sso_ + " --guess 3 --arrival-phase 0.3 " +
                              "--window 1 --out " + (dir_ / "x.json").string());
   EXPECT_EQ(both.status, 2) << both.output;

@@ -1,0 +1,379 @@
+#include "sailtraj/scenarios/formats/field_reader.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
+
+#include "sailtraj/lib/constants.h"
+#include "sailtraj/scenarios/formats/mission.h"
+#include "sailtraj/scenarios/orbits/orbit_io.h"
+
+namespace sailtraj {
+namespace {
+
+using nlohmann::json;
+
+FieldSpec Num(std::string name, double lo, double hi, std::string unit = "") {
+  FieldSpec f;
+  f.name = std::move(name);
+  f.kind = FieldKind::kNumber;
+  f.lo = lo;
+  f.hi = hi;
+  f.unit = std::move(unit);
+  return f;
+}
+FieldSpec Int(std::string name, int lo, int hi, std::string unit = "") {
+  FieldSpec f = Num(std::move(name), lo, hi, std::move(unit));
+  f.kind = FieldKind::kInteger;
+  return f;
+}
+FieldSpec Bool(std::string name) {
+  FieldSpec f;
+  f.name = std::move(name);
+  f.kind = FieldKind::kBool;
+  return f;
+}
+FieldSpec Choice(std::string name, std::vector<std::string> choices) {
+  FieldSpec f;
+  f.name = std::move(name);
+  f.kind = FieldKind::kChoice;
+  f.choices = std::move(choices);
+  return f;
+}
+FieldSpec NotInMission(FieldSpec f) {
+  f.in_mission = false;
+  return f;
+}
+FieldSpec LoOpen(FieldSpec f) {
+  f.lo_open = true;
+  return f;
+}
+FieldSpec HiOpen(FieldSpec f) {
+  f.hi_open = true;
+  return f;
+}
+
+std::vector<FieldSpec> MakeTable() {
+  std::vector<FieldSpec> t = {
+      // The sail (and the generated target orbit).
+      Num("a0", 0.0, 10.0, "DU/TU^2"),
+      Num("target_orbit.sso.a0", 0.0, 10.0, "DU/TU^2"),
+      Num("target_orbit.sso.pitch_deg", -90.0, 90.0, "deg"),
+      Int("target_orbit.sso.synodic_periods", 1, 12),
+      Int("target_orbit.sso.revolutions", 1, 12),
+      Int("target_orbit.sso.samples", kMinOrbitSamples, 100000),
+      // The departure orbit.
+      Num("parking_orbit.perigee_altitude_km", 100.0, 1e6, "km"),
+      Num("parking_orbit.inclination_deg", 0.0, 180.0, "deg"),
+      Num("parking_orbit.argp_deg", -360.0, 360.0, "deg"),
+      // Path constraints (Eqs. 43-45).
+      Num("path_constraints.min_earth_altitude_km", 0.0, 1e6, "km"),
+      Num("path_constraints.min_moon_altitude_km", 0.0, 1e6, "km"),
+      Bool("path_constraints.rate_limit"),
+      Num("path_constraints.max_rotation_rate_deg_per_day", 1e-3, 1e6, "deg/day"),
+      Num("ballistic_days", 1e-3, 100.0, "days"),
+      // The continuation.
+      Int("continuation.rate_steps", 0, 1000),
+      Int("continuation.geo_steps", 1, 1000),
+      Int("continuation.perigee_steps", 1, 1000),
+      Int("continuation.heo_steps", 1, 1000),
+      Int("continuation.max_step_halvings", 0, 50),
+      Int("continuation.fast_step_iterations", 0, 100000),
+      Int("continuation.slow_step_iterations", 0, 100000),
+      Bool("continuation.secant_predictor"),
+      Num("continuation.fold_lengthen_days", 0.0, 30.0, "days"),
+      Int("continuation.max_fold_lengthenings", 0, 10000),
+      Int("continuation.phi20_candidates", 1, 100),
+      Int("continuation.max_segments", 10, 100000),
+      Bool("continuation.refine_mesh"),
+      // The guess grid; windows_pi is a list, each of its numbers in this range.
+      Int("guess_grid.arrival_phases", 1, 100000),
+      LoOpen(Num("guess_grid.windows_pi", 0.0, 300.0, "pi TU")),
+      // The Gauss-Newton solver.
+      Int("solver.max_iterations", 1, 100000),
+      Num("solver.constraint_tolerance", 1e-15, 1e-3),
+      Int("solver.progress_window", 0, 100000),
+      Num("solver.progress_min_reduction", 1.000001, 1e12),
+      Int("solver.watchdog_steps", 0, 100),
+      Num("solver.watchdog_max_increase", 1.0, 1e12),
+      Num("solver.reuse_factorization_ratio", 0.0, 0.99),
+      Num("solver.refinement_tolerance", 0.0, 0.99),
+      Choice("solver.linear_solver", {"spqr", "envelope", "cholmod", "umfpack", "dense"}),
+      Choice("solver.globalization", {"line-search", "dogleg"}),
+      Choice("solver.spqr_step", {"semi-normal", "apply-q"}),
+      Choice("earth_gm", {"cr3bp", "standard"}),
+      // Spacecraft 2.
+      Choice("spacecraft2.departure", {"same-heo", "same-state"}),
+      Int("spacecraft2.turn_nodes", 3, 10000),
+      Int("spacecraft2.departure_steps", 1, 1000),
+      // Design arguments, not mission fields: the guess of the grid (its upper end is the
+      // mission's grid, set by the caller) or an arrival phase and a window.
+      NotInMission(Int("guess", 0, 159)),
+      NotInMission(HiOpen(Num("arrival_phase", 0.0, 1.0))),
+      NotInMission(Int("window", 0, 3)),
+      NotInMission(Bool("stop_after_perigee")),
+      // The mass budget's spacecraft mass (its a0 is the sail's, above).
+      NotInMission(LoOpen(Num("mass_kg", 0.0, 1e9, "kg"))),
+  };
+  for (FieldSpec& f : t)
+    if (f.keyword.empty()) f.keyword = f.name.substr(f.name.rfind('.') + 1);
+  return t;
+}
+
+std::string Quoted(const json& value, const std::string& shown) {
+  if (!shown.empty()) return shown;
+  std::string s = value.dump();
+  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
+}
+
+[[noreturn]] void WrongType(const FieldSpec& f, const char* expected, const json& value,
+                            const std::string& shown) {
+  throw FieldError(f.name + ": expected " + expected + ", got " + Quoted(value, shown), true);
+}
+
+[[noreturn]] void Outside(const FieldSpec& f, const json& value, const std::string& shown) {
+  throw FieldError(f.name + ": value " + Quoted(value, shown) + " is outside " +
+                       f.AllowedText(),
+                   false);
+}
+
+bool InRange(const FieldSpec& f, double x) {
+  if (!std::isfinite(x)) return false;
+  if (f.lo_open ? !(x > f.lo) : !(x >= f.lo)) return false;
+  if (f.hi_open ? !(x < f.hi) : !(x <= f.hi)) return false;
+  return true;
+}
+
+using Setter = std::function<void(Mission&, const json&)>;
+
+const std::map<std::string, Setter, std::less<>>& Setters() {
+  static const auto* setters = [] {
+    auto* s = new std::map<std::string, Setter, std::less<>>;
+    auto& m = *s;
+    auto num = [&m](const char* name, auto get) {
+      m[name] = [get](Mission& x, const json& v) { *get(x) = v.get<double>(); };
+    };
+    auto integer = [&m](const char* name, auto get) {
+      m[name] = [get](Mission& x, const json& v) { *get(x) = v.get<int>(); };
+    };
+    auto flag = [&m](const char* name, auto get) {
+      m[name] = [get](Mission& x, const json& v) { *get(x) = v.get<bool>(); };
+    };
+    m["a0"] = [](Mission& x, const json& v) {
+      x.a0 = x.sso.a0 = v.get<double>();
+      x.a0_given = true;
+    };
+    m["target_orbit.sso.a0"] = [](Mission& x, const json& v) { x.a0 = x.sso.a0 = v.get<double>(); };
+    m["target_orbit.sso.pitch_deg"] = [](Mission& x, const json& v) {
+      x.sso.pitch = v.get<double>() * kDegToRad;
+    };
+    integer("target_orbit.sso.synodic_periods", [](Mission& x) { return &x.sso.synodic_periods; });
+    integer("target_orbit.sso.revolutions", [](Mission& x) { return &x.sso.revolutions; });
+    integer("target_orbit.sso.samples", [](Mission& x) { return &x.sso.samples; });
+    num("parking_orbit.perigee_altitude_km",
+        [](Mission& x) { return &x.transfer.perigee_altitude_km; });
+    num("parking_orbit.inclination_deg", [](Mission& x) { return &x.transfer.inclination_deg; });
+    num("parking_orbit.argp_deg", [](Mission& x) { return &x.transfer.argp_deg; });
+    num("path_constraints.min_earth_altitude_km",
+        [](Mission& x) { return &x.transfer.min_earth_altitude_km; });
+    num("path_constraints.min_moon_altitude_km",
+        [](Mission& x) { return &x.transfer.min_moon_altitude_km; });
+    flag("path_constraints.rate_limit", [](Mission& x) { return &x.transfer.rate_limit; });
+    num("path_constraints.max_rotation_rate_deg_per_day",
+        [](Mission& x) { return &x.transfer.max_rotation_rate_deg_per_day; });
+    num("ballistic_days", [](Mission& x) { return &x.transfer.ballistic_days; });
+    integer("continuation.rate_steps", [](Mission& x) { return &x.transfer.rate_steps; });
+    integer("continuation.geo_steps", [](Mission& x) { return &x.transfer.geo_steps; });
+    integer("continuation.perigee_steps", [](Mission& x) { return &x.transfer.perigee_steps; });
+    integer("continuation.heo_steps", [](Mission& x) { return &x.transfer.heo_steps; });
+    integer("continuation.max_step_halvings",
+            [](Mission& x) { return &x.transfer.max_step_halvings; });
+    integer("continuation.fast_step_iterations",
+            [](Mission& x) { return &x.transfer.fast_step_iterations; });
+    integer("continuation.slow_step_iterations",
+            [](Mission& x) { return &x.transfer.slow_step_iterations; });
+    flag("continuation.secant_predictor", [](Mission& x) { return &x.transfer.secant_predictor; });
+    num("continuation.fold_lengthen_days",
+        [](Mission& x) { return &x.transfer.fold_lengthen_days; });
+    integer("continuation.max_fold_lengthenings",
+            [](Mission& x) { return &x.transfer.max_fold_lengthenings; });
+    integer("continuation.phi20_candidates",
+            [](Mission& x) { return &x.transfer.phi20_candidates; });
+    integer("continuation.max_segments", [](Mission& x) { return &x.transfer.max_segments; });
+    flag("continuation.refine_mesh", [](Mission& x) { return &x.transfer.refine_mesh; });
+    integer("guess_grid.arrival_phases", [](Mission& x) { return &x.transfer.arrival_phases; });
+    integer("solver.max_iterations", [](Mission& x) { return &x.transfer.solver.max_iterations; });
+    num("solver.constraint_tolerance",
+        [](Mission& x) { return &x.transfer.solver.constraint_tolerance; });
+    integer("solver.progress_window",
+            [](Mission& x) { return &x.transfer.solver.progress_window; });
+    num("solver.progress_min_reduction",
+        [](Mission& x) { return &x.transfer.solver.progress_min_reduction; });
+    integer("solver.watchdog_steps", [](Mission& x) { return &x.transfer.solver.watchdog_steps; });
+    num("solver.watchdog_max_increase",
+        [](Mission& x) { return &x.transfer.solver.watchdog_max_increase; });
+    num("solver.reuse_factorization_ratio",
+        [](Mission& x) { return &x.transfer.solver.reuse_factorization_ratio; });
+    num("solver.refinement_tolerance", [](Mission& x) {
+      return &x.transfer.solver.linear_solver_options.refinement_tolerance;
+    });
+    m["solver.linear_solver"] = [](Mission& x, const json& v) {
+      FromString(v.get<std::string>(), &x.transfer.solver.linear_solver_type);
+    };
+    m["solver.globalization"] = [](Mission& x, const json& v) {
+      FromString(v.get<std::string>(), &x.transfer.solver.globalization);
+    };
+    m["solver.spqr_step"] = [](Mission& x, const json& v) {
+      x.transfer.solver.linear_solver_options.spqr_semi_normal = v.get<std::string>() ==
+                                                                 "semi-normal";
+    };
+    m["earth_gm"] = [](Mission& x, const json& v) {
+      x.earth_gm = v.get<std::string>();
+      x.transfer.earth_gm_km3_s2 =
+          x.earth_gm == "standard" ? kMuEarthStandardKm3S2 : kMuEarthCr3bpKm3S2;
+    };
+    m["spacecraft2.departure"] = [](Mission& x, const json& v) {
+      x.pair.departure =
+          v.get<std::string>() == "same-state" ? PairDeparture::kSameState : PairDeparture::kSameHeo;
+    };
+    integer("spacecraft2.turn_nodes", [](Mission& x) { return &x.pair.turn_nodes; });
+    integer("spacecraft2.departure_steps", [](Mission& x) { return &x.pair.departure_steps; });
+    flag("stop_after_perigee", [](Mission& x) { return &x.transfer.stop_after_perigee; });
+    return s;
+  }();
+  return *setters;
+}
+
+}  // namespace
+
+std::string ShortestText(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string FieldSpec::AllowedText() const {
+  switch (kind) {
+    case FieldKind::kBool:
+      return "true or false";
+    case FieldKind::kChoice: {
+      std::string list;
+      for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+      return "one of " + list;
+    }
+    case FieldKind::kText:
+      return "a string";
+    default: {
+      std::string s = std::string(lo_open ? "(" : "[") + ShortestText(lo) + ", " +
+                      ShortestText(hi) + (hi_open ? ")" : "]");
+      return unit.empty() ? s : s + " " + unit;
+    }
+  }
+}
+
+const std::vector<FieldSpec>& FieldTable() {
+  static const std::vector<FieldSpec> table = MakeTable();
+  return table;
+}
+
+const FieldSpec* FindField(std::string_view name) {
+  for (const FieldSpec& f : FieldTable())
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
+const FieldSpec* FindKeyword(std::string_view keyword) {
+  std::string k(keyword);
+  std::replace(k.begin(), k.end(), '-', '_');
+  if (const FieldSpec* f = FindField(k)) return f;
+  for (const FieldSpec& f : FieldTable())
+    if (f.keyword == k && f.name != "target_orbit.sso.a0") return &f;
+  return nullptr;
+}
+
+const FieldSpec& Field(std::string_view name) {
+  if (const FieldSpec* f = FindField(name)) return *f;
+  throw std::logic_error("no field '" + std::string(name) + "' in the field table");
+}
+
+json CheckField(const FieldSpec& f, const json& value, const std::string& shown) {
+  switch (f.kind) {
+    case FieldKind::kNumber: {
+      if (!value.is_number()) WrongType(f, "a number", value, shown);
+      const double x = value.get<double>();
+      if (!InRange(f, x)) Outside(f, value, shown);
+      return x;
+    }
+    case FieldKind::kInteger: {
+      if (!value.is_number_integer()) WrongType(f, "an integer", value, shown);
+      const double x = value.is_number_unsigned()
+                           ? static_cast<double>(value.get<unsigned long long>())
+                           : static_cast<double>(value.get<long long>());
+      if (!InRange(f, x)) Outside(f, value, shown);
+      return value.get<long long>();
+    }
+    case FieldKind::kBool:
+      if (!value.is_boolean()) WrongType(f, "true or false", value, shown);
+      return value;
+    case FieldKind::kChoice: {
+      if (!value.is_string() || std::find(f.choices.begin(), f.choices.end(),
+                                          value.get<std::string>()) == f.choices.end())
+        throw FieldError(f.name + ": value " + Quoted(value, shown) + " is not " +
+                             f.AllowedText(),
+                         !value.is_string());
+      return value;
+    }
+    case FieldKind::kText:
+      if (!value.is_string()) WrongType(f, "a string", value, shown);
+      return value;
+  }
+  return value;
+}
+
+double ReadNumberField(const FieldSpec& f, const json& v, const std::string& shown) {
+  return CheckField(f, v, shown).get<double>();
+}
+int ReadIntegerField(const FieldSpec& f, const json& v, const std::string& shown) {
+  return static_cast<int>(CheckField(f, v, shown).get<long long>());
+}
+bool ReadBoolField(const FieldSpec& f, const json& v, const std::string& shown) {
+  return CheckField(f, v, shown).get<bool>();
+}
+std::string ReadTextField(const FieldSpec& f, const json& v, const std::string& shown) {
+  return CheckField(f, v, shown).get<std::string>();
+}
+
+json FieldValueFromText(const FieldSpec& f, const std::string& text) {
+  if (f.kind == FieldKind::kNumber || f.kind == FieldKind::kInteger) {
+    // A number as JSON writes it (also "+5", ".5", "1e3"), read whole; else the text.
+    const char* b = text.data();
+    const char* e = b + text.size();
+    if (b != e && *b == '+') ++b;
+    long long i = 0;
+    if (auto r = std::from_chars(b, e, i); r.ec == std::errc() && r.ptr == e && b != e)
+      return i;
+    double d = 0;
+    if (auto r = std::from_chars(b, e, d); r.ec == std::errc() && r.ptr == e && b != e)
+      return d;
+    return text;
+  }
+  if (f.kind == FieldKind::kBool) {
+    if (text == "true") return true;
+    if (text == "false") return false;
+  }
+  return text;
+}
+
+void SetMissionField(Mission* mission, const FieldSpec& f, const json& value,
+                     const std::string& shown) {
+  const json checked = CheckField(f, value, shown);
+  const auto it = Setters().find(f.name);
+  if (it == Setters().end())
+    throw std::logic_error("field '" + f.name + "' is not a mission's own");
+  it->second(*mission, checked);
+}
+
+}  // namespace sailtraj

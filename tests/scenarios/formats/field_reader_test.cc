@@ -1,0 +1,115 @@
+// The field table (scenarios/formats/field_reader.h): every mission field in it reads back
+// through the mission reader, keywords map to one field, and the messages quote the value as
+// typed with the allowed range.
+#include "sailtraj/scenarios/formats/field_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "sailtraj/scenarios/formats/mission.h"
+
+namespace sailtraj {
+namespace {
+
+using nlohmann::json;
+
+std::string MessageOf(const FieldSpec& f, const json& v, const std::string& shown = "") {
+  try {
+    CheckField(f, v, shown);
+  } catch (const FieldError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(FieldReader, KeywordsNameOneFieldEach) {
+  std::map<std::string, int> count;
+  for (const FieldSpec& f : FieldTable())
+    if (f.name != "target_orbit.sso.a0") ++count[f.keyword];
+  for (const auto& [k, n] : count) EXPECT_EQ(n, 1) << k;
+  EXPECT_EQ(FindKeyword("perigee_altitude_km")->name, "parking_orbit.perigee_altitude_km");
+  EXPECT_EQ(FindKeyword("perigee-altitude-km")->name, "parking_orbit.perigee_altitude_km");
+  EXPECT_EQ(FindKeyword("solver.max_iterations")->name, "solver.max_iterations");
+  EXPECT_EQ(FindKeyword("a0")->name, "a0");
+  EXPECT_EQ(FindKeyword("nope"), nullptr);
+}
+
+TEST(FieldReader, MessagesGiveTheFieldTheValueAsTypedAndTheRange) {
+  const FieldSpec& p = Field("parking_orbit.perigee_altitude_km");
+  EXPECT_EQ(MessageOf(p, -300), "parking_orbit.perigee_altitude_km: value -300 is outside "
+                                "[100, 1e+06] km");
+  EXPECT_EQ(MessageOf(p, -0.1), "parking_orbit.perigee_altitude_km: value -0.1 is outside "
+                                "[100, 1e+06] km");
+  EXPECT_EQ(MessageOf(p, "6"), "parking_orbit.perigee_altitude_km: expected a number, got \"6\"");
+  EXPECT_EQ(MessageOf(p, 250), "");
+  EXPECT_EQ(MessageOf(Field("arrival_phase"), 1.0, "1"), "arrival_phase: value 1 is outside [0, 1)");
+  EXPECT_EQ(MessageOf(Field("solver.progress_min_reduction"), 1),
+            "solver.progress_min_reduction: value 1 is outside [1.000001, 1e+12]");
+  EXPECT_EQ(MessageOf(Field("continuation.geo_steps"), 2.5),
+            "continuation.geo_steps: expected an integer, got 2.5");
+  EXPECT_EQ(MessageOf(Field("solver.globalization"), "newton"),
+            "solver.globalization: value \"newton\" is not one of line-search, dogleg");
+  try {
+    CheckField(Field("path_constraints.rate_limit"), 1);
+    ADD_FAILURE();
+  } catch (const FieldError& e) {
+    EXPECT_TRUE(e.wrong_type());
+  }
+}
+
+TEST(FieldReader, FlagTextBecomesTheFieldsJson) {
+  const FieldSpec& n = Field("parking_orbit.perigee_altitude_km");
+  EXPECT_EQ(FieldValueFromText(n, "-300"), json(-300));
+  EXPECT_EQ(FieldValueFromText(n, "2.5e2"), json(250.0));
+  EXPECT_EQ(FieldValueFromText(n, "+7"), json(7));
+  EXPECT_EQ(FieldValueFromText(n, "abc"), json("abc"));
+  EXPECT_EQ(FieldValueFromText(n, ""), json(""));
+  EXPECT_EQ(FieldValueFromText(Field("path_constraints.rate_limit"), "false"), json(false));
+  EXPECT_EQ(FieldValueFromText(Field("earth_gm"), "standard"), json("standard"));
+}
+
+// Each scalar mission field set by SetMissionField reads back from MissionToJson: the table's
+// setters and the writer agree on where the field lives.
+TEST(FieldReader, EverySetterReachesTheWrittenMission) {
+  const json defaults = json::parse(MissionToJson(Mission()));
+  for (const FieldSpec& f : FieldTable()) {
+    if (!f.in_mission || f.name == "guess_grid.windows_pi") continue;
+    std::string pointer = "/" + f.name;
+    for (char& c : pointer)
+      if (c == '.') c = '/';
+    const json::json_pointer ptr(pointer);
+    ASSERT_TRUE(defaults.contains(ptr)) << f.name;
+    json value;
+    switch (f.kind) {
+      case FieldKind::kNumber:
+        value = f.lo_open ? f.hi : f.lo;
+        break;
+      case FieldKind::kInteger:
+        value = static_cast<long long>(f.lo);
+        break;
+      case FieldKind::kBool:
+        value = !defaults[ptr].get<bool>();
+        break;
+      case FieldKind::kChoice:
+        value = f.choices.back();
+        break;
+      case FieldKind::kText:
+        value = "x";
+        break;
+    }
+    Mission m;
+    SetMissionField(&m, f, value);
+    const json written = json::parse(MissionToJson(m));
+    if (f.kind == FieldKind::kNumber)
+      EXPECT_NEAR(written[ptr].get<double>(), value.get<double>(),
+                  1e-12 * (1 + std::abs(value.get<double>())))
+          << f.name;
+    else
+      EXPECT_EQ(written[ptr], value) << f.name;
+  }
+}
+
+}  // namespace
+}  // namespace sailtraj

@@ -391,10 +391,10 @@ const Mission* MissionOf(const py::object& mission, std::optional<Mission>* stor
 }
 
 // The target orbit: `sso` when given, else the mission's (read or generated).
-OrbitTable TargetOf(const py::object& sso, const Mission* mission) {
+OrbitTable TargetOf(const py::object& sso, const Mission* mission, const char* name) {
   if (!sso.is_none()) {
     if (!py::isinstance<OrbitTable>(sso))
-      throw py::type_error("sso: expected a sailtraj.Orbit, got " + std::string(py::repr(sso)) +
+      throw py::type_error(std::string(name) + ": expected a sailtraj.Orbit, got " + std::string(py::repr(sso)) +
                            (py::isinstance<py::str>(sso) ? " (read a file with sailtraj.Orbit.load)"
                                                          : ""));
     return sso.cast<OrbitTable>();

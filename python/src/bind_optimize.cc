@@ -35,11 +35,11 @@ py::dict NlpDict(const NlpSummary& s) {
 // a number.
 double OffsetArg(const py::object& value, const std::string& name, double fallback) {
   if (value.is_none()) return fallback;
-  try {
-    return value.cast<double>();
-  } catch (const py::cast_error&) {
-    throw py::value_error(name + ": " + std::string(py::repr(value)) + " is not a number [TU]");
-  }
+  const nlohmann::json v = JsonOf(value);
+  if (!v.is_number() || PyBool_Check(value.ptr()))
+    throw py::type_error(name + ": expected a number [TU] or None, got " +
+                         std::string(py::repr(value)));
+  return v.get<double>();
 }
 
 // The options, target orbit and arrival offset of one call, from its arguments and the
@@ -82,7 +82,7 @@ Setup SetUp(const Solution& start, const py::object& target_arg, const std::stri
   ValidateSolution(start, "solution");
   std::optional<OrbitTable>& target = setup.target;
   if (!target_arg.is_none()) {
-    target = target_arg.cast<OrbitTable>();
+    target = TargetOf(target_arg, mission, "target");  // TypeError for a wrong type
   } else if (rec && !rec->target_orbit_file.empty()) {
     try {
       target = ReadOrbitFile(rec->target_orbit_file);

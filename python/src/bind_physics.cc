@@ -12,8 +12,7 @@ namespace sailtraj::python {
 namespace {
 
 SailModel ModelFrom(double a0, double theta_s0, double mu) {
-  if (!std::isfinite(a0) || a0 < 0)
-    throw py::value_error("a0: " + std::to_string(a0) + " must be >= 0");
+  CheckPyField(Field("a0"), py::float_(a0));  // the mission's a0 range and message
   if (!std::isfinite(theta_s0)) throw py::value_error("theta_s0 is not finite");
   SailModel m;
   m.a0 = a0;

@@ -34,7 +34,7 @@ py::dict PoleSitterPy(double beta0, const py::object& d_max, double d_min, doubl
   PoleSitterDesignOptions o;
   PoleSitterOptions& p = o.problem;
   auto check = [](bool ok, const std::string& field, double value, const std::string& why) {
-    if (!ok) throw py::value_error(field + ": value " + RoundTripText(value) + " " + why);
+    if (!ok) throw py::value_error(field + ": value " + ShortestText(value) + " " + why);
   };
   check(std::isfinite(beta0) && beta0 >= 0 && beta0 <= 1, "beta0", beta0, "must be in [0, 1]");
   p.beta0 = beta0;

@@ -121,7 +121,8 @@ class InterruptibleCall {
 const Mission* MissionOf(const py::object& mission, std::optional<Mission>* storage);
 // The target orbit: `sso` when given, else the mission's (read or generated); ValueError when
 // neither is given.
-OrbitTable TargetOf(const py::object& sso, const Mission* mission);
+// TypeError naming `name` when `sso` is neither None nor an Orbit.
+OrbitTable TargetOf(const py::object& sso, const Mission* mission, const char* name = "sso");
 
 void BindPhysics(py::module_& m);
 void BindOrbits(py::module_& m);

@@ -101,6 +101,6 @@ def test_the_pair_departs_at_one_epoch_no_later_than_either_alone(transfer, targ
 def test_pair_inputs_raise_value_error(transfer, target, no_rate):
     with pytest.raises(ValueError, match="hessian: 'bfgs'"):
         sailtraj.optimize_pair(transfer, transfer, target, hessian="bfgs", mission=no_rate)
-    with pytest.raises(ValueError, match="sc2_time_offset"):
+    with pytest.raises(TypeError, match="sc2_time_offset: expected a number"):
         sailtraj.optimize_pair(transfer, transfer, target, mission=no_rate,
                                sc2_time_offset="half")

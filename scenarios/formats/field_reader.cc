@@ -267,8 +267,13 @@ std::string FieldSpec::AllowedText() const {
     case FieldKind::kText:
       return "a string";
     default: {
-      std::string s = std::string(lo_open ? "(" : "[") + ShortestText(lo) + ", " +
-                      ShortestText(hi) + (hi_open ? ")" : "]");
+      // An integer's range as integers ("[1, 100000]"), a number's shortest ("[100, 1e+06]").
+      auto text = [this](double v) {
+        return kind == FieldKind::kInteger ? std::to_string(static_cast<long long>(v))
+                                           : ShortestText(v);
+      };
+      std::string s = std::string(lo_open ? "(" : "[") + text(lo) + ", " + text(hi) +
+                      (hi_open ? ")" : "]");
       return unit.empty() ? s : s + " " + unit;
     }
   }

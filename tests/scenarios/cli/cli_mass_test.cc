@@ -48,13 +48,16 @@ TEST(CliMass, InterpolatesAUserLauncherTable) {
   std::filesystem::remove(csv);
 }
 
+// The flags of a field of the table (--a0, --mass-kg) get its message, which names the field.
 TEST(CliMass, BadInputExitsTwoNamingFlagAndValue) {
   struct Case {
     std::string args, flag, value;
   };
   for (const Case& c :
-       {Case{"--a0 abc", "--a0", "abc"}, Case{"--a0 -0.1", "--a0", "-0.1"},
-        Case{"--apogee-km 5e5", "--apogee-km", "500000"}, Case{"--mass-kg 0", "--mass-kg", "0"},
+       {Case{"--a0 abc", "a0: expected a number, got \"abc\"", "abc"},
+        Case{"--a0 -0.1", "a0: value -0.1 is outside [0, 10] DU/TU^2", "-0.1"},
+        Case{"--apogee-km 5e5", "--apogee-km", "500000"},
+        Case{"--mass-kg 0", "mass_kg: value 0 is outside (0, 1e+09] kg", "0"},
         Case{"--spacecraft-per-launch 1.5", "--spacecraft-per-launch", "1.5"},
         Case{"--launcher /nonexistent.csv", "--launcher", "/nonexistent.csv"},
         Case{"--cubesat-kg nan", "--cubesat-kg", "nan"}}) {

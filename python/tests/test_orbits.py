@@ -41,7 +41,7 @@ def test_bad_sso_options_raise_value_error():
         sailtraj.sso(samples=-3)
     with pytest.raises(ValueError, match="unknown option 'a_0'"):
         sailtraj.sso(a_0=0.1)
-    with pytest.raises(ValueError, match="a0"):
+    with pytest.raises(TypeError, match='a0: expected a number, got "fast"'):
         sailtraj.sso(a0="fast")
 
 

@@ -132,6 +132,11 @@ Mission MissionWithKeywords(Kwargs& k, const Mission* mission) {
         "slow_step_iterations", "secant_predictor", "fold_lengthen_days", "max_fold_lengthenings",
         "globalization", "linear_solver", "spqr_step"})
     k.Field(key, &m);
+  try {
+    CheckMissionFields(m);
+  } catch (const FieldError& e) {
+    throw py::value_error(e.what());
+  }
   return m;
 }
 

@@ -12,15 +12,18 @@ namespace {
 OrbitTable GenerateSsoPy(const py::kwargs& kwargs) {
   // The mission's target_orbit.sso fields, checked by the field table; theta_s0 [rad] here.
   Mission m;
+  double pitch_deg = kSsoPitchDeg;
   Kwargs k(kwargs, "sso");
   k.Field("a0", &m);
-  k.Field("pitch_deg", &m);
+  if (const auto v = k.Checked("pitch_deg", Field("target_orbit.sso.pitch_deg")))
+    pitch_deg = v->get<double>();
   k.Set("theta_s0", &m.sso.theta_s0);
   k.Field("synodic_periods", &m);
   k.Field("revolutions", &m);
   k.Field("samples", &m);
-  k.RejectUnknown();
   SsoOptions o = m.sso;
+  k.RejectUnknown();
+  o.pitch = pitch_deg * kDegToRad;
   if (const std::string e = o.Validate(); !e.empty()) throw py::value_error("sso: " + e);
   SsoResult r;
   {

@@ -132,6 +132,26 @@ def test_the_study_cli_gives_the_message(tmp_path):
     assert not (tmp_path / "study").exists()
 
 
+def test_a_check_between_fields_gives_one_message_too(tmp_path):
+    message = ("continuation.slow_step_iterations: value 4 must exceed "
+               "continuation.fast_step_iterations 9 (or be 0: off)")
+    doc = {"format": "sailtraj.mission.v1",
+           "continuation": {"fast_step_iterations": 9, "slow_step_iterations": 4}}
+    with pytest.raises(ValueError) as e:
+        sailtraj.Mission.from_json(json.dumps(doc))
+    assert str(e.value) == f"<string>: {message}"
+    with pytest.raises(ValueError) as e:
+        sailtraj.design_transfer(guess=52, fast_step_iterations=9, slow_step_iterations=4)
+    assert str(e.value) == message
+    with pytest.raises(ValueError) as e:
+        make_study(mission=doc, guesses=[52])
+    assert str(e.value) == f"mission: <string>: {message}"
+    status, output = _cli("transfer", "--sso", str(tmp_path / "o.json"), "--guess", "52",
+                          "--set", "fast_step_iterations=9", "--set", "slow_step_iterations=4",
+                          "--out", str(tmp_path / "t.json"))
+    assert status == 2 and f"sailtraj: error: {message}\n" in output, output
+
+
 # Values that only some entries take (the guess, the design arguments, the mass budget's).
 @pytest.mark.parametrize("kwargs, error, message", [
     (dict(guess=200), ValueError, "guess: value 200 is outside [0, 159]"),

@@ -117,6 +117,12 @@ void ApplySetFlags(const std::vector<std::string>& items, Mission* mission) {
       throw InputError(e.what());
     }
   }
+  try {
+    CheckMissionFields(*mission);
+  } catch (const FieldError& e) {
+    throw InputError(e.what());
+  }
+  if (std::string e; !mission->transfer.Validate(&e)) throw InputError("--set: " + e);
 }
 
 OrbitTable ReadOrbitFlag(const std::string& flag, const std::string& path) {
@@ -151,8 +157,8 @@ OrbitTable DesignTarget(const Mission& mission, const std::string& sso_path) {
   if (!sso_path.empty()) {
     const OrbitTable o = ReadOrbitFlag("--sso", sso_path);
     if (mission.a0_given && o.model.a0 != mission.a0)
-      throw InputError("--sso: the orbit's a0 " + std::to_string(o.model.a0) +
-                       " differs from the mission's a0 " + std::to_string(mission.a0));
+      throw InputError("--sso: the orbit's a0 " + ShortestText(o.model.a0) +
+                       " differs from the mission's a0 " + ShortestText(mission.a0));
     return o;
   }
   if (mission.target_orbit_file.empty())

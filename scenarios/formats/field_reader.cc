@@ -372,6 +372,16 @@ json FieldValueFromText(const FieldSpec& f, const std::string& text) {
   return text;
 }
 
+void CheckMissionFields(const Mission& m) {
+  const TransferOptions& t = m.transfer;
+  if (t.slow_step_iterations > 0 && t.slow_step_iterations <= t.fast_step_iterations)
+    throw FieldError("continuation.slow_step_iterations: value " +
+                         std::to_string(t.slow_step_iterations) +
+                         " must exceed continuation.fast_step_iterations " +
+                         std::to_string(t.fast_step_iterations) + " (or be 0: off)",
+                     false);
+}
+
 void SetMissionField(Mission* mission, const FieldSpec& f, const json& value,
                      const std::string& shown) {
   const json checked = CheckField(f, value, shown);

@@ -88,6 +88,10 @@ nlohmann::json FieldValueFromText(const FieldSpec& field, const std::string& tex
 void SetMissionField(Mission* mission, const FieldSpec& field, const nlohmann::json& value,
                      const std::string& shown = "");
 
+// The checks between fields (each alone already checked): slow_step_iterations above
+// fast_step_iterations unless 0. FieldError naming the field otherwise.
+void CheckMissionFields(const Mission& mission);
+
 // Shortest text that reads back to `v` ("0.1", "1e+06", "100").
 std::string ShortestText(double v);
 

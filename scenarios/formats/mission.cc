@@ -253,6 +253,11 @@ Mission MissionFromJson(const std::string& text, const std::string& source,
     f->Done();
   }
   top.Done();
+  try {
+    CheckMissionFields(m);
+  } catch (const FieldError& e) {
+    throw MissionFormatError(source + ": " + e.what());
+  }
   // Backstops: the option structs' own checks (they name their field).
   if (std::string e; !t.Validate(&e)) throw MissionFormatError(source + ": " + e);
   if (m.target_orbit_file.empty())
@@ -343,8 +348,8 @@ OrbitTable LoadTargetOrbit(const Mission& m) {
     throw MissionFormatError("target_orbit.file: " + std::string(e.what()));
   }
   if (m.a0_given && o.model.a0 != m.a0)
-    throw MissionFormatError("target_orbit.file: the orbit's a0 " + std::to_string(o.model.a0) +
-                             " differs from the mission's a0 " + std::to_string(m.a0));
+    throw MissionFormatError("target_orbit.file: the orbit's a0 " + ShortestText(o.model.a0) +
+                             " differs from the mission's a0 " + ShortestText(m.a0));
   return o;
 }
 

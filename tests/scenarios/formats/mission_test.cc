@@ -131,7 +131,8 @@ TEST(Mission, BadFieldsAreNamedWithTheirValue) {
        "solver.refinement_tolerance"},
       {R"({"format": "sailtraj.mission.v1",
            "continuation": {"fast_step_iterations": 5, "slow_step_iterations": 3}})",
-       "slow_step_iterations: invalid value 3"},
+       "m.json: continuation.slow_step_iterations: value 3 must exceed "
+       "continuation.fast_step_iterations 5 (or be 0: off)"},
       {R"({})", "m.json: format: "},
       {R"({"format": "sailtraj.mission.v1", "parking": {}})", "m.json: parking: unknown field"},
       {R"({"format": "sailtraj.mission.v1", "parking_orbit": {"inclination": 6}})",

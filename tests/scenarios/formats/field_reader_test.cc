@@ -38,13 +38,16 @@ TEST(FieldReader, KeywordsNameOneFieldEach) {
 
 TEST(FieldReader, MessagesGiveTheFieldTheValueAsTypedAndTheRange) {
   const FieldSpec& p = Field("parking_orbit.perigee_altitude_km");
-  EXPECT_EQ(MessageOf(p, -300), "parking_orbit.perigee_altitude_km: value -300 is outside "
-                                "[100, 1e+06] km");
-  EXPECT_EQ(MessageOf(p, -0.1), "parking_orbit.perigee_altitude_km: value -0.1 is outside "
-                                "[100, 1e+06] km");
+  EXPECT_EQ(MessageOf(p, -300),
+            "parking_orbit.perigee_altitude_km: value -300 is outside "
+            "[100, 1e+06] km");
+  EXPECT_EQ(MessageOf(p, -0.1),
+            "parking_orbit.perigee_altitude_km: value -0.1 is outside "
+            "[100, 1e+06] km");
   EXPECT_EQ(MessageOf(p, "6"), "parking_orbit.perigee_altitude_km: expected a number, got \"6\"");
   EXPECT_EQ(MessageOf(p, 250), "");
-  EXPECT_EQ(MessageOf(Field("arrival_phase"), 1.0, "1"), "arrival_phase: value 1 is outside [0, 1)");
+  EXPECT_EQ(MessageOf(Field("arrival_phase"), 1.0, "1"),
+            "arrival_phase: value 1 is outside [0, 1)");
   EXPECT_EQ(MessageOf(Field("solver.progress_min_reduction"), 1),
             "solver.progress_min_reduction: value 1 is outside [1.000001, 1e+12]");
   EXPECT_EQ(MessageOf(Field("continuation.geo_steps"), 2.5),

@@ -215,11 +215,19 @@ void AttachDesignRecords(TransferResult* r, const Mission& used, int guess) {
        {std::pair{&r->geo, "geo"}, std::pair{&r->perigee, "perigee"}, std::pair{&r->heo, "heo"}})
     if (*sol)
       (*sol)->design = DesignRecordToJson(MakeTransferRecord(*r, used, stage, guess, "", &**sol));
+  // The converged step of a design stopped by the caller: its stage, always partial.
+  if (r->partial) {
+    DesignRecord rec =
+        MakeTransferRecord(*r, used, ToString(r->partial_stage), guess, "", &*r->partial);
+    rec.partial = true;
+    r->partial->design = DesignRecordToJson(rec);
+  }
 }
 
 py::dict TransferDict(TransferResult r, bool stopped) {
   py::dict d;
-  d["stage"] = ToString(r.stage);
+  // The last converged stage: a stopped design's partial step's stage (rate, ...) when it has one.
+  d["stage"] = r.partial ? ToString(r.partial_stage) : ToString(r.stage);
   d["reason"] = r.message;
   d["completed"] = r.stage == TransferStage::kHeo || (r.message == "completed");
   d["stopped_by_callback"] = stopped;
@@ -233,7 +241,9 @@ py::dict TransferDict(TransferResult r, bool stopped) {
   d["geo"] = r.geo ? py::cast(*r.geo) : py::none();
   d["perigee"] = r.perigee ? py::cast(*r.perigee) : py::none();
   d["heo"] = r.heo ? py::cast(*r.heo) : py::none();
-  d["solution"] = r.best() ? py::cast(*r.best()) : py::none();
+  d["solution"] = r.last() ? py::cast(*r.last()) : py::none();
+  // The design stopped short of its end and `solution` is its last converged work.
+  d["partial"] = !r.ok() && r.last() != nullptr;
   return d;
 }
 
@@ -298,7 +308,8 @@ py::dict DesignPairPy(const py::object& sso_arg, const Solution& sc1, const py::
   d["sc2_departure"] = ElementsDict(r.sc2_departure);
   d["steps"] = StepList(r.steps);
   d["wall_s"] = r.wall_s;
-  d["solution"] = r.ok() ? py::cast(r.solution) : py::none();
+  d["solution"] = r.ok() || r.partial ? py::cast(r.solution) : py::none();
+  d["partial"] = r.partial;  // stopped by the caller: solution is its last converged step's
   d["target_time_offset"] = 0.5 * sso.period;
   return d;
 }
@@ -362,11 +373,16 @@ py::dict LoslMapPy(const OrbitTable& orbit, const py::kwargs& kwargs) {
   k.Set("max_earth_distance_du", &o.max_earth_distance_du);
   k.RejectUnknown();
   if (const std::string e = o.Validate(); !e.empty()) throw py::value_error("losl_map: " + e);
+  // Polled from this (the calling) thread while the samples run: Ctrl-C stops the map.
+  InterruptibleCall call;
+  o.should_abort = [&call] { return call.ShouldAbort(); };
   LoslMapResult r;
   {
     py::gil_scoped_release release;
     r = ComputeLoslMap(orbit, o);
   }
+  o.should_abort = nullptr;
+  call.Rethrow();
   const LoslMapSummary s = SummarizeLoslMap(r);
   const size_t n = r.samples.size();
   std::vector<double> phase(n), stop_days(n), min_alt(n);
@@ -535,7 +551,10 @@ void BindDesign(py::module_& m) {
         "progress(step: dict) is called after every continuation step; returning False stops\n"
         "the design. Ctrl-C stops it and raises KeyboardInterrupt. A design that fails is a\n"
         "result: dict with stage (last completed), reason, the solutions of the stages reached\n"
-        "(geo, perigee, heo, solution = the last one), transfer_days, departure, steps.\n"
+        "(geo, perigee, heo, solution = the last one), transfer_days, departure, steps, and\n"
+        "partial (True when the design stopped short of its end with a solution). A design\n"
+        "stopped by progress keeps its last converged work: after a converged step of the stage\n"
+        "it was in, stage is that stage (rate, geo, perigee, heo) and solution that step's.\n"
         "mission (a Mission or a mission file path) sets every option and the guess grid\n"
         "first; sso may then be None (the mission's target orbit is used).",
         "sso"_a = py::none(), py::kw_only(), "mission"_a = py::none(), "guess"_a = py::none(),
@@ -545,7 +564,9 @@ void BindDesign(py::module_& m) {
         "launch ('same-heo': spacecraft 1's HEO constraints; 'same-state': its six states),\n"
         "arriving half an orbit period later. Same options, progress and Ctrl-C as\n"
         "design_transfer, plus turn_nodes and departure_steps. Returns a dict with converged,\n"
-        "reason, solution, transfer_days, both departures and target_time_offset (P/2 [TU]).",
+        "reason, solution, transfer_days, both departures, target_time_offset (P/2 [TU]) and\n"
+        "partial (stopped by progress after a converged departure step: solution is that\n"
+        "step's).",
         "sso"_a, "sc1"_a, py::kw_only(), "mission"_a = py::none(), "departure"_a = "",
         "progress"_a = py::none());
   m.def("verify", &VerifyPy,

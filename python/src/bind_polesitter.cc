@@ -81,12 +81,20 @@ py::dict PoleSitterPy(double beta0, const py::object& d_max, double d_min, doubl
   d["steps"] = steps;
   d["iterations"] = design.total_iterations;
   d["wall_s"] = design.seconds;
-  if (design.converged) {
+  // A stop by the callback keeps the last converged step's optimum, marked partial.
+  d["partial"] = design.partial;
+  if (design.converged || design.partial) {
     PoleSitterSolution sol;
     sol.problem = p;
     sol.problem.segments = design.result.collocation->NumSegments();
     sol.result = design.result;
     sol.steps = design.steps;
+    if (design.partial)  // the bound the kept optimum was solved for
+      for (auto it = design.steps.rbegin(); it != design.steps.rend(); ++it)
+        if (it->converged) {
+          sol.problem.d_max = it->d_max;
+          break;
+        }
     d["solution"] = py::cast(sol);
   } else {
     d["solution"] = py::none();
@@ -206,8 +214,10 @@ void BindPoleSitter(py::module_& m) {
         "continuation in d_max from the inverse method's flat orbit at 0.012 AU (a step each\n"
         "10-60 s). progress(step: dict) sees each solve. Returns a dict: converged, message,\n"
         "steps (beta0, d_max_au, segments, converged, iterations, wall_s, final_mass_kg, ...),\n"
-        "iterations, wall_s, solution (a PoleSitterSolution, None unless converged). Bad input\n"
-        "raises ValueError naming the field; Ctrl-C raises KeyboardInterrupt.",
+        "iterations, wall_s, solution (a PoleSitterSolution, None unless converged or partial),\n"
+        "partial (progress returned False after a converged step: solution is that step's\n"
+        "optimum, for its d_max). Bad input raises ValueError naming the field; Ctrl-C raises\n"
+        "KeyboardInterrupt.",
         py::kw_only(), "beta0"_a, "d_max"_a = py::none(), "d_min"_a = 0.002, "isp_s"_a = 3200.0,
         "m0_kg"_a = 1000.0, "segments"_a = 20, "refine"_a = std::vector<int>{},
         "progress"_a = py::none());

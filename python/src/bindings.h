@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,10 +65,12 @@ class Kwargs {
   std::vector<std::string> known_;
 };
 
-// Runs a long library call with the GIL released. The library polls ShouldAbort() (from its
-// own thread): it takes the GIL, checks for Ctrl-C (PyErr_CheckSignals) and reports whether
-// the user's callback asked to stop. Afterwards Rethrow() raises what Python raised
-// (KeyboardInterrupt, an exception of the callback), if anything.
+// Runs a long library call with the GIL released. The library polls ShouldAbort(): it takes
+// the GIL, checks for Ctrl-C (PyErr_CheckSignals) and reports whether the user's callback
+// asked to stop. Python runs signal handlers in the main thread only, so Ctrl-C is seen when
+// the polls come from the calling thread (the solvers' hooks, LoslMapOptions::should_abort);
+// a poll from a worker thread only reports a stop already requested. Afterwards Rethrow()
+// raises what Python raised (KeyboardInterrupt, an exception of the callback), if anything.
 class InterruptibleCall {
  public:
   bool ShouldAbort();
@@ -77,7 +80,8 @@ class InterruptibleCall {
   void Rethrow();
 
  private:
-  bool abort_ = false, stopped_by_callback_ = false;
+  std::atomic<bool> abort_{false};  // read without the GIL by ShouldAbort's fast path
+  bool stopped_by_callback_ = false;
   std::optional<py::error_already_set> error_;
 };
 

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <mutex>
 #include <ostream>
 #include <sstream>
@@ -230,27 +231,63 @@ LoslMapResult ComputeLoslMap(const OrbitTable& orbit, const LoslMapOptions& opti
   LoslMapResult result;
   result.options = options;
   if (result.options.transfer_a0 < 0) result.options.transfer_a0 = orbit.model.a0;
+  result.options.should_abort = nullptr;  // the caller's, valid during the call only
   const int n = options.samples;
   result.samples.resize(n);
+  // A sample never computed (an exception, or the map stopped before it started).
+  auto unfinished = [&](int i, const std::string& why) {
+    LoslMapSample s;
+    s.index = i;
+    s.arrival_phase = static_cast<double>(i) / n;
+    s.t_arrival = s.arrival_phase * orbit.period;
+    s.failure = why;
+    s.cutoffs.resize(options.cutoff_windows_tu.size());
+    return s;
+  };
   std::mutex progress_mutex;
   int done = 0;
-  ParallelFor(n, std::min(options.jobs, n), [&](int i) {
+  auto job = [&](int i) {
     try {
       result.samples[i] = ComputeLoslMapSample(orbit, i, result.options);
     } catch (const std::exception& e) {  // e.g. std::bad_alloc: a failed sample, not a crash
-      LoslMapSample s;
-      s.index = i;
-      s.arrival_phase = static_cast<double>(i) / n;
-      s.t_arrival = s.arrival_phase * orbit.period;
-      s.failure = e.what();
-      s.cutoffs.resize(options.cutoff_windows_tu.size());
-      result.samples[i] = std::move(s);
+      result.samples[i] = unfinished(i, e.what());
     }
     std::lock_guard<std::mutex> lock(progress_mutex);
     ++done;
     if (progress) progress(done, n);
-  });
-  result.status = Status::kOk;
+  };
+  // ParallelFor's pool, with the calling thread polling should_abort while it waits.
+  bool stopped = false;
+  {
+    ThreadPool pool(std::min(options.jobs, n));
+    std::vector<std::future<void>> futures;
+    futures.reserve(n);
+    for (int i = 0; i < n; ++i) futures.push_back(pool.Submit([&job, i] { job(i); }));
+    std::exception_ptr first;
+    for (int i = 0; i < n; ++i) {
+      if (options.should_abort)
+        while (futures[i].wait_for(std::chrono::milliseconds(20)) != std::future_status::ready)
+          if (!stopped && options.should_abort()) {
+            stopped = true;
+            pool.Cancel();
+          }
+      try {
+        futures[i].get();
+      } catch (const JobCancelled&) {
+        result.samples[i] = unfinished(i, "not computed: the map was stopped");
+      } catch (...) {
+        if (!first) first = std::current_exception();
+      }
+    }
+    if (first) std::rethrow_exception(first);
+  }
+  if (stopped) {
+    result.status = Status::kAborted;
+    result.message = "stopped by the caller after " + std::to_string(done) + " of " +
+                     std::to_string(n) + " samples";
+  } else {
+    result.status = Status::kOk;
+  }
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

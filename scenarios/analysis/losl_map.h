@@ -32,6 +32,10 @@ struct LoslMapOptions {
                                            5 * std::numbers::pi, 6 * std::numbers::pi};
   double distance_interval_days = 1.0;  // Earth distance sampled every this many days
   PropagatorOptions propagator;         // DOP853 tolerances (1e-12 default)
+  // Polled from the calling thread about every 20 ms while the samples run (the workers never
+  // call it); true stops the map: the samples not started are dropped, the running ones
+  // finish, and the result is kAborted (D50's hook, as GaussNewtonOptions::should_abort).
+  std::function<bool()> should_abort;
   // True when valid; else false, and *message (when given) names the field and its value.
   bool Validate(std::string* message) const;
   // The same as a string ("" when valid), for the callers outside the analysis files.
@@ -73,9 +77,11 @@ struct LoslMapSample {
 };
 
 // The shared result shape (lib/outcome.h): status kOk once every sample is computed (a
-// sample's own failure is its stop, kFailed); wall_s is the whole map's wall time.
+// sample's own failure is its stop, kFailed); kAborted when should_abort stopped the map
+// (message: how many samples were computed; the others are kFailed, failure "not computed:
+// the map was stopped"); wall_s is the whole map's wall time.
 struct LoslMapResult : Outcome {
-  LoslMapOptions options;              // as used (transfer_a0 resolved)
+  LoslMapOptions options;              // as used (transfer_a0 resolved; should_abort cleared)
   std::vector<LoslMapSample> samples;  // in index order whatever the thread count
 };
 

@@ -231,6 +231,10 @@ Fold ContinueToFold(const Solution& start, const OptimizeOptions& options, const
                           p.min_time ? TuToDays(start.phases.back().t.back() - trial) : trial,
                           &records, step_progress);
     if (!sk.converged()) {
+      if (sk.termination == GaussNewtonTermination::kAborted) {  // the caller stopped it
+        ++k;
+        break;
+      }
       control.OnFailure(/*retry=*/predict);
       continue;
     }
@@ -484,10 +488,19 @@ OptimizeResult OptimizeTransfer(const Solution& start, const OrbitTable* target,
       !why.empty())
     return finish(Status::kInvalidInput, why);
 
+  // The caller's stop (D50's hook; Python's Ctrl-C and progress callback set it): checked
+  // between the phases, so that no later phase starts once a solve was stopped.
+  const auto& should_abort = options.transfer.solver.should_abort;
+  auto stopped = [&](const char* where) {
+    if (!(should_abort && should_abort()) && r.nlp.termination != "aborted") return false;
+    finish(Status::kAborted, std::string("stopped by the caller ") + where);
+    return true;
+  };
   const TransferProgress step_progress = StepProgressOf(progress);
   const Fold fold = ContinueToFold(start, options, parameter, step_progress);
   r.continuation_steps = fold.steps;
   r.continuation_iterations = fold.iterations;
+  if (stopped("during the continuation to the fold")) return r;
   const double fold_objective = ObjectiveOf(fold.current, options);
   if (progress)
     progress("continuation: " + std::to_string(fold.steps) + " steps, " +
@@ -495,10 +508,12 @@ OptimizeResult OptimizeTransfer(const Solution& start, const OrbitTable* target,
              Fixed(r.objective_before, 10) + " -> " + Fixed(fold_objective, 10));
   const Solution chosen =
       SolveFromFold(fold.current, fold_objective, options, parameter.latest_t0, progress, &r);
+  if (stopped("during the NLP from the fold")) return r;
 
   const RestoreContext context{start, target, target_time_offset, options, step_progress};
   const bool nlp_chosen = r.kkt_certified;
   Finished done = Restore(chosen, context);
+  if (stopped("while the result was restored")) return r;
   if (!done.verified) {
     if (progress)
       progress("the result does not verify (" + done.failure +

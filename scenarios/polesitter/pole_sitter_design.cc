@@ -72,6 +72,8 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
   const double target = options.problem.d_max;  // 0 = none
   PoleSitterResult previous, failed;            // the last converged solve; the last failed one
   bool have_previous = false;
+  // on_iteration returned false: the caller stopped the process (no retry, no further step).
+  bool stopped = false;
   // One solve; false ends the process.
   auto solve = [&](double d_max, int segments, bool restrained = false) {
     PoleSitterOptions o = options.problem;
@@ -100,6 +102,7 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
     design.total_iterations += step.iterations;
     if (on_step) on_step(step);
     if (!step.converged) {
+      stopped = r.summary.termination == "aborted";
       design.message = "step " + step.ToString();
       failed = std::move(r);
       return false;
@@ -111,7 +114,17 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
   auto finish = [&](bool converged) {
     design.status = converged ? Status::kOk : Status::kNotConverged;
     design.converged = converged;
-    design.result = converged ? std::move(previous) : std::move(failed);
+    if (stopped) {
+      // The last converged step's optimum is the design's last work: kept, marked partial.
+      design.status = Status::kAborted;
+      design.partial = have_previous;
+      design.message = "stopped by the caller after " +
+                       std::to_string(design.steps.size() - 1) + " converged steps" +
+                       (have_previous ? " (the last one's optimum kept, partial)" : "");
+      design.result = have_previous ? std::move(previous) : std::move(failed);
+    } else {
+      design.result = converged ? std::move(previous) : std::move(failed);
+    }
     design.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     design.seconds = design.wall_s;
     return std::move(design);
@@ -144,10 +157,10 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
       failed.summary.termination = "distance bound active at d_cap";
       return finish(false);
     }
-    if (solve(next, n0) || solve(next, n0, /*restrained=*/true)) {
+    if (solve(next, n0) || (!stopped && solve(next, n0, /*restrained=*/true))) {
       bound = next;
       control.OnSuccess(0);
-    } else if (!control.OnFailure()) {
+    } else if (stopped || !control.OnFailure()) {
       return finish(false);
     }
   }

@@ -67,12 +67,17 @@ struct PoleSitterDesignStep {
 };
 
 // The shared result shape (lib/outcome.h): status kOk when every step converged (`result` is
-// then the optimum), else kNotConverged; message: why not, else empty; wall_s: the process.
+// then the optimum), kAborted when on_iteration stopped it, else kNotConverged; message: why
+// not, else empty; wall_s: the process.
 // `converged` and `seconds` repeat ok() and wall_s for the callers outside this file.
 struct PoleSitterDesign : Outcome {
   bool converged = false;
   std::vector<PoleSitterDesignStep> steps;
-  PoleSitterResult result;  // the optimum when converged, else the failed solve's last iterate
+  // The optimum when converged, else the failed solve's last iterate; when the caller stopped
+  // the process (on_iteration false: status kAborted) after a converged step, that step's
+  // optimum (partial).
+  PoleSitterResult result;
+  bool partial = false;
   int total_iterations = 0;
   double seconds = 0;  // [s]
 };

@@ -183,6 +183,8 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
   std::unique_ptr<Transcription> before_tr;
   Eigen::VectorXd before_X;
   double done_before = 0.0;
+  int converged_k = 0;             // the last converged step (0: none yet)
+  GaussNewtonSummary converged_s;  // its solve
   while (done < 1.0) {
     const double next = control.Next(done, 1.0);
     set_departure(next);
@@ -196,8 +198,20 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
     }
     s = solve(++k, next);
     if (!s.converged()) {
-      if (s.termination == GaussNewtonTermination::kAborted)
-        return finish("pair: stopped by the caller at step " + std::to_string(k), Status::kAborted);
+      if (s.termination == GaussNewtonTermination::kAborted) {
+        if (converged_k == 0)
+          return finish("pair: stopped by the caller before a departure step converged",
+                        Status::kAborted);
+        // The last converged step's solution, kept as a partial result.
+        result.solution = MakeSolution(*saved_tr, saved_X, sc1.phi20_deg);
+        result.solution.summary = MakeSolutionSummary(converged_s);
+        result.transfer_days = TransferDays(result.solution);
+        result.sc2_departure = DepartureElements(result.solution, gm);
+        result.partial = true;
+        return finish("pair: stopped by the caller after departure step " +
+                          std::to_string(converged_k) + " converged (its solution kept, partial)",
+                      Status::kAborted);
+      }
       if (!control.OnFailure(predicted))
         return finish("pair: departure continuation step " + std::to_string(k) +
                           " did not converge: " + ToString(s.termination) +
@@ -217,6 +231,8 @@ PairResult DesignPair(const OrbitTable& sso, const Solution& sc1, const PairOpti
     control.OnSuccess(s.num_iterations);
     saved_tr = std::make_unique<Transcription>(*tr);
     saved_X = X;
+    converged_k = k;
+    converged_s = s;
     // As in spacecraft 1's stages, the next step starts on a mesh equidistributed for this
     // solution (the mirrored trajectory drifts away from the mesh it was refined for).
     if (o.refine_mesh && done < 1.0) {

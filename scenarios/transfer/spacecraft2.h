@@ -43,7 +43,10 @@ struct PairOptions {
 // departure continuation), kFailed (the target state, the guess, a refinement), kAborted.
 struct PairResult : Outcome {
   std::vector<TransferStepRecord> steps;
-  Solution solution;         // valid when ok() (3 phases)
+  Solution solution;         // valid when ok() (3 phases), or when partial
+  // Stopped by the caller (kAborted) after a converged departure step: `solution` is that
+  // step's (the departure part of the way to spacecraft 1's), a partial result.
+  bool partial = false;
   double transfer_days = 0;  // spacecraft 2, departure to the end of the turn phase
   // Osculating departure elements (ECI, spacecraft 1's phi_2,0) of both spacecraft; with
   // kSameHeo they share perigee, inclination and argument of perigee, not apogee or RAAN.

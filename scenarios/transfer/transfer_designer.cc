@@ -169,24 +169,32 @@ class Designer {
     Problem saved = problem_.Copy();
     std::optional<Problem> before;  // the converged solution before `saved` (secant)
     double done_before = from;
+    int converged_k = 0;            // the stage's last converged step (0: none yet)
+    GaussNewtonSummary converged_s;  // its solve
+    // A stop by the caller: the last converged step (`saved`) kept as the partial solution.
+    auto stopped = [&] { return Stopped(stage, converged_k, saved, converged_s); };
     while (done != to) {
       const double next = control.Next(done, to);
       set_target(next);
       const bool predicted = options_.secant_predictor && before && control.MayPredict();
       if (predicted && !Predict(*before, done_before, done, next)) return false;
       if (!Solve(stage, ++k, recorded(next), s)) {
-        if (s->termination == GaussNewtonTermination::kAborted)
-          return Fail(ToString(stage) + ": stopped by the caller at step " + std::to_string(k),
-                      Status::kAborted);
+        if (s->termination == GaussNewtonTermination::kAborted) return stopped();
         if (!control.OnFailure(predicted)) {
-          const std::string failure = StepFailure(stage, k, nsteps, *s) + " (after " +
-                                      std::to_string(control.halvings() - 1) + " step halvings" +
-                                      LengtheningsText() + ")";
+          std::ostringstream when;
+          when << nsteps << " planned, " << control.halvings() - 1 << " step halvings"
+               << LengtheningsText();
+          const std::string failure = StepFailure(stage, k, when.str(), *s);
           // Past a fold (D104): the last converged solution on a longer transfer.
           problem_ = saved.Copy();
           set_target(done);
-          if (!PastFold(stage, k, recorded(done), s)) return Fail(failure);
+          if (!PastFold(stage, k, recorded(done), s)) {
+            if (s->termination == GaussNewtonTermination::kAborted) return stopped();
+            return Fail(failure);
+          }
           saved = problem_.Copy();
+          converged_k = k;
+          converged_s = *s;
           before.reset();
           control = ContinuationStep((to - from) / nsteps, options_.max_step_halvings,
                                      options_.fast_step_iterations, options_.slow_step_iterations);
@@ -202,12 +210,31 @@ class Designer {
       }
       done = next;
       saved = problem_.Copy();
+      converged_k = k;
+      converged_s = *s;
       ++advanced_;
       control.OnSuccess(s->num_iterations);
       if (!AfterStep(trim, k)) return false;
     }
     if (!(options_.refine_mesh || trim)) return true;
-    return SolveOnFinalMesh(stage, k, nsteps, recorded(to), trim, s);
+    if (SolveOnFinalMesh(stage, k, recorded(to), trim, s)) return true;
+    if (s->termination == GaussNewtonTermination::kAborted) return stopped();
+    return false;
+  }
+
+  // The caller stopped the design during `stage` (status kAborted): after step `step`
+  // converged, its solution `converged` is kept as the result's partial solution; with no
+  // converged step in the stage, the last completed stage's solution is the design's last.
+  bool Stopped(StepStage stage, int step, const Problem& converged, const GaussNewtonSummary& s) {
+    if (step == 0)
+      return Fail(ToString(stage) + ": stopped by the caller before a step of the stage converged",
+                  Status::kAborted);
+    result_.partial = Snapshot(converged, phi20_, s);
+    result_.partial_stage = stage;
+    Summarise(*result_.partial);
+    return Fail(ToString(stage) + ": stopped by the caller after step " + std::to_string(step) +
+                    " converged (its solution kept, partial)",
+                Status::kAborted);
   }
 
   // After a converged step (or a lengthening): the stage's trim (perigee stage), then the mesh
@@ -220,11 +247,10 @@ class Designer {
 
   // Converged solution on the final (refined, trimmed) mesh; trimming moves the start a
   // little, so trim and solve until it stays at GEO altitude.
-  bool SolveOnFinalMesh(StepStage stage, int k, int nsteps, double shown, bool trim,
-                        GaussNewtonSummary* s) {
+  bool SolveOnFinalMesh(StepStage stage, int k, double shown, bool trim, GaussNewtonSummary* s) {
     for (int round = 0; round < 3; ++round) {
       if (!Solve(stage, k, shown, s, /*retried=*/false))
-        return Fail(StepFailure(stage, k, nsteps, *s));
+        return Fail(StepFailure(stage, k, "the stage's last, solved again on the final mesh", *s));
       if (!trim || (DepartureMissKm() <= options_.trim_tolerance_km && DepartureOutbound()))
         return true;
       // This solve is the stage's last: the trim keeps the refined spacing (D62).
@@ -233,6 +259,7 @@ class Designer {
     return Fail(ToString(stage) + ": the departure does not stay at GEO altitude after trimming");
   }
 
+  double phi20_ = 0.0;  // of the stage being continued (the HEO attempt's; 0 before)
   int fold_lengthenings_ = 0;
   // Continuation steps converged since the last lengthening: another needs two (one small
   // step after each lengthening let hopeless guesses creep for hundreds of steps, D104).
@@ -361,9 +388,13 @@ class Designer {
     // An inbound departure is moved through the perigee to the outbound crossing (TrimToGeo).
     for (int round = 0; round < 3 && !DepartureOutbound(); ++round) {
       if (!TrimToGeo(options_.geo_steps)) return false;
-      if (!Solve(StepStage::kGeo, options_.geo_steps, kGeoAltitudeKm, &s, /*retried=*/false))
-        return Fail(StepFailure(StepStage::kGeo, options_.geo_steps, options_.geo_steps, s) +
-                    " (after trimming)");
+      if (!Solve(StepStage::kGeo, options_.geo_steps, kGeoAltitudeKm, &s, /*retried=*/false)) {
+        if (s.termination == GaussNewtonTermination::kAborted)
+          return Fail("geo: stopped by the caller while the trimmed departure was solved again",
+                      Status::kAborted);
+        return Fail(StepFailure(StepStage::kGeo, options_.geo_steps,
+                                "the stage's last, solved again after trimming", s));
+      }
     }
     if (!DepartureOutbound()) return Fail("geo: the departure stays on the inbound leg");
     result_.geo = Snapshot(problem_, 0.0, s);
@@ -371,9 +402,13 @@ class Designer {
     return true;
   }
 
-  static std::string StepFailure(StepStage stage, int k, int n, const GaussNewtonSummary& s) {
+  // "perigee step 35 (20 planned, 6 step halvings) did not converge: ...": k is the step's
+  // number in the stage's records (every solve attempt counts, so after halvings it exceeds
+  // the planned count); `which` says what the step was.
+  static std::string StepFailure(StepStage stage, int k, const std::string& which,
+                                 const GaussNewtonSummary& s) {
     std::ostringstream os;
-    os << ToString(stage) << " step " << k << "/" << n
+    os << ToString(stage) << " step " << k << " (" << which << ")"
        << " did not converge: " << ToString(s.termination) << " after " << s.num_iterations
        << " iterations, max|F| = " << s.final_max_abs_residual;
     return os.str();
@@ -532,6 +567,7 @@ class Designer {
     for (size_t c = 0; c < candidates.size(); ++c) {
       if (c > 0) problem_ = perigee_problem.Copy();
       if (HeoAttempt(candidates[c])) return true;
+      if (result_.status == Status::kAborted) return false;  // no other candidate: stopped
       std::ostringstream os;
       os.precision(5);
       os << (c ? "; " : "") << "phi20 " << candidates[c] * kRadToDeg << " deg: " << result_.message;
@@ -542,6 +578,7 @@ class Designer {
   }
 
   bool HeoAttempt(double phi20) {
+    phi20_ = phi20;
     const KeplerElements e0 = ElementsAt(problem_.spec.model, DepartureTime(), DepartureState(),
                                          phi20, options_.earth_gm_km3_s2);
     const double i_t = options_.inclination_deg * kDegToRad, w_t = options_.argp_deg * kDegToRad;

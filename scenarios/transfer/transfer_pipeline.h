@@ -47,6 +47,8 @@ KeplerElements DepartureElements(const Solution& solution,
 // "completed (stopped after the perigee stage)"), else why it stopped: kNotConverged (a
 // continuation or a solve), kFailed (no guess, a mesh refinement, the secant predictor),
 // kAborted (stopped by the caller). message is the design's own words, as records print them.
+// A design stopped by the caller keeps its last converged work: the completed stages' solutions
+// and, when a step of the stage it was in had converged, that step's solution in `partial`.
 struct TransferResult : Outcome {
   TransferStage stage = TransferStage::kNone;  // the last stage completed
   double arrival_phase = 0;                    // [fraction of the orbit period]
@@ -60,7 +62,15 @@ struct TransferResult : Outcome {
   double transfer_days = 0;
   double apogee_altitude_km = 0;
   int fold_lengthenings = 0;  // departures moved earlier past a fold (TransferOptions, D104)
+  // Only when stopped by the caller (kAborted) after a converged step of the stage it was in
+  // (rate, geo, perigee or heo, partial_stage): that step's solution, a partial result. The
+  // departure and transfer time above are then its own.
+  std::optional<Solution> partial;
+  StepStage partial_stage = StepStage::kRate;
+  // The last completed stage's solution (null when none).
   const Solution* best() const { return heo ? &*heo : perigee ? &*perigee : geo ? &*geo : nullptr; }
+  // The design's last converged work: `partial` when set, else best().
+  const Solution* last() const { return partial ? &*partial : best(); }
 };
 
 // Runs the design process for the guess (arrival_phase, window). Never throws for numerical

@@ -383,5 +383,28 @@ TEST(LoslMap, ResultAndOptionsFollowTheSharedConventions) {
   EXPECT_EQ(o.Validate(), why);
 }
 
+TEST(LoslMap, ACallersStopDropsTheSamplesNotStartedAndSaysSo) {
+  LoslMapOptions o = SmallMap(40, 365.0);
+  int polls = 0;  // from the calling thread only: no lock needed
+  o.should_abort = [&polls] { return ++polls > 1; };
+  const LoslMapResult r = ComputeLoslMap(Orbit(), o);
+  EXPECT_EQ(r.status, Status::kAborted);
+  EXPECT_NE(r.message.find("stopped by the caller after"), std::string::npos) << r.message;
+  ASSERT_EQ(r.samples.size(), 40u);
+  int dropped = 0;
+  for (const LoslMapSample& s : r.samples) {
+    EXPECT_EQ(s.index, &s - r.samples.data());
+    if (s.failure == "not computed: the map was stopped") ++dropped;
+  }
+  EXPECT_GT(dropped, 0);
+  EXPECT_FALSE(r.options.should_abort);  // the caller's hook is not kept
+  // The samples that ran are the ones a full map computes.
+  o.should_abort = [] { return false; };
+  const LoslMapResult full = ComputeLoslMap(Orbit(), o);
+  EXPECT_TRUE(full.ok());
+  for (size_t i = 0; i < r.samples.size(); ++i)
+    if (r.samples[i].failure.empty()) EXPECT_EQ(r.samples[i].stop_days, full.samples[i].stop_days);
+}
+
 }  // namespace
 }  // namespace sailtraj

@@ -410,6 +410,29 @@ TEST(TransferPipeline, ACallersStopEndsTheDesignAtOnceWithItsStage) {
   EXPECT_EQ(polls, 4);
 }
 
+TEST(TransferPipeline, AStopAfterAConvergedStepKeepsThatStepsSolution) {
+  TransferOptions opt;
+  bool stop = false;
+  int first_step = 0;
+  StepStage first_stage = StepStage::kTrim;
+  opt.solver.should_abort = [&stop] { return stop; };
+  const TransferProgress progress = [&](const TransferStepRecord& s) {
+    if (stop || !s.solved() || !s.converged) return;
+    stop = true;  // the next poll stops the design, after this step
+    first_step = s.step;
+    first_stage = s.stage;
+  };
+  const TransferResult r = DesignTransfer(ReferenceOrbitFile(), 0.125, 1, opt, progress);
+  EXPECT_EQ(r.status, Status::kAborted);
+  ASSERT_TRUE(r.partial.has_value()) << r.message;
+  EXPECT_EQ(r.partial_stage, first_stage);
+  EXPECT_EQ(r.last(), &*r.partial);
+  EXPECT_TRUE(r.partial->summary.ok());
+  EXPECT_EQ(r.message, ToString(first_stage) + ": stopped by the caller after step " +
+                           std::to_string(first_step) + " converged (its solution kept, partial)");
+  EXPECT_DOUBLE_EQ(r.transfer_days, TransferDays(*r.partial));
+}
+
 TEST(Spacecraft2, MirrorIsAnInvolutionAndFlipsTheOutOfPlaneParts) {
   State6d x;
   x << 0.9, 0.1, 0.2, 0.3, -0.4, 0.5;

@@ -1,0 +1,149 @@
+"""Stopping long calls: Ctrl-C (SIGINT) raises KeyboardInterrupt within a second in every long
+call (LOSL map, design, pole-sitter, optimisation), a progress callback that stops a design
+keeps its last converged step's solution marked partial, and the stop and failure messages
+say what happened."""
+import os
+import re
+import signal
+import threading
+import time
+
+import pytest
+
+import sailtraj
+
+# The goal: KeyboardInterrupt within a second of the signal. The calls poll for it about every
+# 20 ms (the LOSL map, between samples) or at every solver iteration (tens of ms), so the
+# latency measured alone is 0.01-0.1 s; the margin up to 1 s is for the shared 2-core test
+# machine, where other builds can slow a sample or an iteration several times.
+LATENCY_S = 1.0
+
+
+def interrupt_after(delay_s, call):
+    """Runs call() with SIGINT sent to this process delay_s after it started; returns the
+    seconds from the signal to the KeyboardInterrupt."""
+    sent = []
+
+    def fire():
+        time.sleep(delay_s)
+        sent.append(time.monotonic())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Thread(target=fire, daemon=True).start()
+    with pytest.raises(KeyboardInterrupt):
+        call()
+        time.sleep(delay_s + 1.0)  # the call ended first: the signal still comes, in here
+        pytest.fail("the call returned before the signal")
+    assert sent, "KeyboardInterrupt before the signal was sent"
+    return time.monotonic() - sent[0]
+
+
+@pytest.fixture(scope="module")
+def optimize_start(source_dir, tmp_path_factory):
+    transfer = sailtraj.Solution.load(str(source_dir / "tests/data/verify_heo_0125_w1.json"))
+    target = sailtraj.Orbit.load(str(source_dir / "tests/data/verify_sso_theta0.json"))
+    path = tmp_path_factory.mktemp("mission") / "no-rate.json"
+    path.write_text('{"format": "sailtraj.mission.v1", "name": "no-rate",'
+                    ' "path_constraints": {"rate_limit": false}}')
+    return transfer, target, sailtraj.Mission.load(str(path))
+
+
+def test_ctrl_c_stops_the_losl_map_within_a_second(sso):
+    # 2000 samples take about 30 s; before the map polled, the interrupt came when it ended.
+    latency = interrupt_after(1.0, lambda: sailtraj.losl_map(sso, samples=2000))
+    assert latency < LATENCY_S, f"KeyboardInterrupt {latency:.2f} s after SIGINT"
+
+
+def test_ctrl_c_stops_a_design_within_a_second(sso):
+    # The paper's method (a few seconds; the default is too quick to interrupt after 1 s).
+    latency = interrupt_after(1.0, lambda: sailtraj.design_transfer(
+        sso, guess=52, secant_predictor=False, globalization="line-search", progress_window=0))
+    assert latency < LATENCY_S, f"KeyboardInterrupt {latency:.2f} s after SIGINT"
+
+
+def test_ctrl_c_stops_the_pole_sitter_within_a_second():
+    # Before, a stopped solve counted as a failed continuation step and was retried with a
+    # tighter limit and halved steps: 8 s to the interrupt.
+    latency = interrupt_after(1.0, lambda: sailtraj.pole_sitter(beta0=0.05, d_max=0.012,
+                                                                segments=40))
+    assert latency < LATENCY_S, f"KeyboardInterrupt {latency:.2f} s after SIGINT"
+
+
+@pytest.mark.parametrize("delay_s", [1.0, 3.0])
+def test_ctrl_c_stops_an_optimisation_within_a_second(optimize_start, delay_s):
+    # 1 s: in the continuation to the fold; 3 s: in the NLP (the later phases did not start).
+    transfer, target, mission = optimize_start
+    latency = interrupt_after(delay_s, lambda: sailtraj.optimize(transfer, target,
+                                                                 mission=mission))
+    assert latency < LATENCY_S, f"KeyboardInterrupt {latency:.2f} s after SIGINT"
+
+
+def stop_after_converged(stage, count, seen):
+    """A progress callback that returns False at the count-th converged step of `stage`."""
+    def progress(step):
+        seen.append(step)
+        done = [s for s in seen if s["stage"] == stage and s["converged"]]
+        return len(done) < count
+    return progress
+
+
+def test_a_callback_stop_after_three_rate_steps_keeps_the_rate_solution(sso):
+    seen = []
+    r = sailtraj.design_transfer(sso, guess=52, progress=stop_after_converged("rate", 3, seen))
+    third = [s for s in seen if s["stage"] == "rate" and s["converged"]][-1]
+    assert r["stopped_by_callback"]
+    assert r["stage"] == "rate" and r["partial"] is True and not r["completed"]
+    assert r["geo"] is None and r["perigee"] is None and r["heo"] is None
+    s = r["solution"]
+    assert s is not None and s.converged
+    assert s.design["stage"] == "rate" and s.design["partial"] is True
+    assert r["transfer_days"] == pytest.approx(s.transfer_days, abs=1e-12)
+    assert r["reason"] == f"rate: stopped by the caller after step {third['step']} converged " \
+                          "(its solution kept, partial)"
+
+
+def test_a_stop_after_step_1_says_after_step_1(sso):
+    seen = []
+    r = sailtraj.design_transfer(sso, guess=52, progress=stop_after_converged("rate", 1, seen))
+    assert seen[0]["stage"] == "rate" and seen[0]["converged"] and seen[0]["step"] == 1
+    assert "stopped by the caller after step 1 converged" in r["reason"], r["reason"]
+    assert r["stage"] == "rate" and r["partial"] is True
+
+
+def test_a_callback_stop_in_the_perigee_stage_keeps_the_perigee_step(sso):
+    seen = []
+    r = sailtraj.design_transfer(sso, guess=52, progress=stop_after_converged("perigee", 2, seen))
+    assert r["stage"] == "perigee" and r["partial"] is True
+    assert r["geo"] is not None and r["perigee"] is None
+    assert r["solution"].design["stage"] == "perigee" and r["solution"].design["partial"]
+
+
+def test_a_completed_design_is_not_partial(sso):
+    r = sailtraj.design_transfer(sso, guess=52)
+    assert r["stage"] == "heo" and r["partial"] is False and r["completed"]
+
+
+def test_a_failed_step_names_its_number_the_planned_steps_and_the_halvings(sso):
+    # Two iterations per solve and one halving: the first stage fails after the retry. The
+    # step number counts every solve of the stage, so it may exceed the planned count.
+    r = sailtraj.design_transfer(sso, guess=52, max_iterations=2, max_step_halvings=1)
+    assert r["stage"] == "guess" and not r["completed"]
+    m = re.search(r"(\w+) step (\d+) \((\d+) planned, (\d+) step halvings\) did not converge",
+                  r["reason"])
+    assert m, r["reason"]
+    assert "/" not in r["reason"].split(" did not converge")[0]
+    assert int(m.group(4)) == 1
+
+
+def test_a_callback_stop_of_the_pole_sitter_keeps_the_last_optimum():
+    steps = []
+
+    def stop_after_first(step):
+        steps.append(step)
+        return False
+
+    r = sailtraj.pole_sitter(beta0=0.05, d_max=0.016, segments=10, progress=stop_after_first)
+    assert len(steps) == 1 and steps[0]["converged"]
+    assert not r["converged"] and r["partial"] is True
+    assert r["solution"] is not None and r["solution"].d_max_au == pytest.approx(0.012)
+    assert "stopped by the caller after 1 converged steps" in r["message"]

@@ -317,9 +317,33 @@ Eigen::VectorXd DenseStep::Evaluate(double t) const {
   return r.col(0) + s * (r.col(1) + s1 * (r.col(2) + s * (r.col(3) + s1 * conpar)));
 }
 
-GenericResult IntegrateDop853(const Rhs& f, double t0, const Eigen::VectorXd& x0, double tf,
-                              const std::vector<EventFunction>& events,
-                              const PropagatorOptions& options) {
+namespace {
+
+// The stage derivatives k1..k16 of one step, the step's end state y1 and a trial state yt.
+struct Dop853Stages {
+  explicit Dop853Stages(int n)
+      : k1(n),
+        k2(n),
+        k3(n),
+        k4(n),
+        k5(n),
+        k6(n),
+        k7(n),
+        k8(n),
+        k9(n),
+        k10(n),
+        k11(n),
+        k12(n),
+        k13(n),
+        k14(n),
+        k15(n),
+        k16(n),
+        y1(n),
+        yt(n) {}
+  Eigen::VectorXd k1, k2, k3, k4, k5, k6, k7, k8, k9, k10, k11, k12, k13, k14, k15, k16, y1, yt;
+};
+
+void ThrowIfInvalid(const PropagatorOptions& options, double t0, double tf) {
   const std::string invalid = options.Validate();
   if (!invalid.empty()) throw std::invalid_argument("PropagatorOptions: " + invalid);
   if (!std::isfinite(t0) || !std::isfinite(tf)) {
@@ -327,231 +351,326 @@ GenericResult IntegrateDop853(const Rhs& f, double t0, const Eigen::VectorXd& x0
     os << "IntegrateDop853: t0 = " << t0 << " and tf = " << tf << " must be finite";
     throw std::invalid_argument(os.str());
   }
-  const int n = static_cast<int>(x0.size());
-  GenericResult res;
-  res.t.push_back(t0);
-  res.x.push_back(x0);
-  res.t_final = t0;
-  res.x_final = x0;
-  if (!AllFinite(x0)) {
-    res.status = PropagationStatus::kNonFinite;
-    return res;
+}
+
+// Stages 2-12 of the step of size h from (t, y), k1 given; returns the 8th-order increment
+// (y1 = y + h * increment).
+Eigen::VectorXd Dop853Step(const Rhs& f, double t, double h, const Eigen::VectorXd& y,
+                           Dop853Stages* s) {
+  const Eigen::VectorXd &k1 = s->k1, &k2 = s->k2, &k3 = s->k3, &k4 = s->k4, &k5 = s->k5;
+  const Eigen::VectorXd &k6 = s->k6, &k7 = s->k7, &k8 = s->k8, &k9 = s->k9, &k10 = s->k10;
+  const Eigen::VectorXd &k11 = s->k11, &k12 = s->k12;
+  Eigen::VectorXd& yt = s->yt;
+  yt = y + h * a21 * k1;
+  f(t + c2 * h, yt, &s->k2);
+  yt = y + h * (a31 * k1 + a32 * k2);
+  f(t + c3 * h, yt, &s->k3);
+  yt = y + h * (a41 * k1 + a43 * k3);
+  f(t + c4 * h, yt, &s->k4);
+  yt = y + h * (a51 * k1 + a53 * k3 + a54 * k4);
+  f(t + c5 * h, yt, &s->k5);
+  yt = y + h * (a61 * k1 + a64 * k4 + a65 * k5);
+  f(t + c6 * h, yt, &s->k6);
+  yt = y + h * (a71 * k1 + a74 * k4 + a75 * k5 + a76 * k6);
+  f(t + c7 * h, yt, &s->k7);
+  yt = y + h * (a81 * k1 + a84 * k4 + a85 * k5 + a86 * k6 + a87 * k7);
+  f(t + c8 * h, yt, &s->k8);
+  yt = y + h * (a91 * k1 + a94 * k4 + a95 * k5 + a96 * k6 + a97 * k7 + a98 * k8);
+  f(t + c9 * h, yt, &s->k9);
+  yt = y + h * (a101 * k1 + a104 * k4 + a105 * k5 + a106 * k6 + a107 * k7 + a108 * k8 + a109 * k9);
+  f(t + c10 * h, yt, &s->k10);
+  yt = y + h * (a111 * k1 + a114 * k4 + a115 * k5 + a116 * k6 + a117 * k7 + a118 * k8 + a119 * k9 +
+                a1110 * k10);
+  f(t + c11 * h, yt, &s->k11);
+  yt = y + h * (a121 * k1 + a124 * k4 + a125 * k5 + a126 * k6 + a127 * k7 + a128 * k8 + a129 * k9 +
+                a1210 * k10 + a1211 * k11);
+  f(t + h, yt, &s->k12);
+  return b1 * k1 + b6 * k6 + b7 * k7 + b8 * k8 + b9 * k9 + b10 * k10 + b11 * k11 + b12 * k12;
+}
+
+// Scaled error norm of the step from y to s.y1: the 5th-order estimator stretched by the
+// 3rd-order one (Hairer); <= 1 accepts the step.
+double ErrorNorm(const Dop853Stages& s, const Eigen::VectorXd& incr, const Eigen::VectorXd& y,
+                 double h, const PropagatorOptions& options) {
+  const int n = static_cast<int>(y.size());
+  double err = 0, err2 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double sk = options.atol + options.rtol * std::max(std::abs(y(i)), std::abs(s.y1(i)));
+    const double e3 = incr(i) - bhh1 * s.k1(i) - bhh2 * s.k9(i) - bhh3 * s.k12(i);
+    const double e5 = er1 * s.k1(i) + er6 * s.k6(i) + er7 * s.k7(i) + er8 * s.k8(i) +
+                      er9 * s.k9(i) + er10 * s.k10(i) + er11 * s.k11(i) + er12 * s.k12(i);
+    err2 += (e3 / sk) * (e3 / sk);
+    err += (e5 / sk) * (e5 / sk);
   }
-  if (tf == t0) {
-    res.status = PropagationStatus::kReachedFinalTime;
-    return res;
+  double deno = err + 0.01 * err2;
+  if (deno <= 0.0) deno = 1.0;
+  return std::abs(h) * err * std::sqrt(1.0 / (n * deno));
+}
+
+// The step the controller proposes after a trial step of size h with error norm err: the
+// retry of a rejected step (err > 1) or the next step after an accepted one.
+double ProposedStep(double h, double err) {
+  const double fac11 = std::pow(err, kExponent);
+  if (err > 1.0) return h / std::min(1.0 / kFacMin, fac11 / kSafety);
+  return h / std::clamp(fac11 / kSafety, 1.0 / kFacMax, 1.0 / kFacMin);
+}
+
+// The proposed step limited to hmax, and after a rejection to no more than the step just taken.
+double LimitedStep(double hnew, double h, double hmax, double dir, bool after_reject) {
+  if (std::abs(hnew) > hmax) hnew = dir * hmax;
+  if (after_reject) hnew = dir * std::min(std::abs(hnew), std::abs(h));
+  return hnew;
+}
+
+// The 7th-order continuous extension of the accepted step [t, t_new] of size h from y (k13 =
+// f(t_new, y1) given): three more stages, counted in *nfev.
+DenseStep DenseOutput(const Rhs& f, double t, double t_new, double h, const Eigen::VectorXd& y,
+                      Dop853Stages* s, int* nfev) {
+  const Eigen::VectorXd &k1 = s->k1, &k6 = s->k6, &k7 = s->k7, &k8 = s->k8, &k9 = s->k9;
+  const Eigen::VectorXd &k10 = s->k10, &k11 = s->k11, &k12 = s->k12, &k13 = s->k13;
+  const Eigen::VectorXd &k14 = s->k14, &k15 = s->k15, &k16 = s->k16;
+  Eigen::VectorXd& yt = s->yt;
+  DenseStep dense;
+  Eigen::MatrixXd& r = dense.coefficients;
+  r.resize(y.size(), 8);
+  const Eigen::VectorXd ydiff = s->y1 - y;
+  const Eigen::VectorXd bspl = h * k1 - ydiff;
+  r.col(0) = y;
+  r.col(1) = ydiff;
+  r.col(2) = bspl;
+  r.col(3) = ydiff - h * k13 - bspl;
+  r.col(4) =
+      d41 * k1 + d46 * k6 + d47 * k7 + d48 * k8 + d49 * k9 + d410 * k10 + d411 * k11 + d412 * k12;
+  r.col(5) =
+      d51 * k1 + d56 * k6 + d57 * k7 + d58 * k8 + d59 * k9 + d510 * k10 + d511 * k11 + d512 * k12;
+  r.col(6) =
+      d61 * k1 + d66 * k6 + d67 * k7 + d68 * k8 + d69 * k9 + d610 * k10 + d611 * k11 + d612 * k12;
+  r.col(7) =
+      d71 * k1 + d76 * k6 + d77 * k7 + d78 * k8 + d79 * k9 + d710 * k10 + d711 * k11 + d712 * k12;
+  // The three extra stages of the continuous extension.
+  yt = y + h * (a141 * k1 + a147 * k7 + a148 * k8 + a149 * k9 + a1410 * k10 + a1411 * k11 +
+                a1412 * k12 + a1413 * k13);
+  f(t + c14 * h, yt, &s->k14);
+  yt = y + h * (a151 * k1 + a156 * k6 + a157 * k7 + a158 * k8 + a1511 * k11 + a1512 * k12 +
+                a1513 * k13 + a1514 * k14);
+  f(t + c15 * h, yt, &s->k15);
+  yt = y + h * (a161 * k1 + a166 * k6 + a167 * k7 + a168 * k8 + a169 * k9 + a1613 * k13 +
+                a1614 * k14 + a1615 * k15);
+  f(t + c16 * h, yt, &s->k16);
+  *nfev += 3;
+  r.col(4) = h * (r.col(4) + d413 * k13 + d414 * k14 + d415 * k15 + d416 * k16);
+  r.col(5) = h * (r.col(5) + d513 * k13 + d514 * k14 + d515 * k15 + d516 * k16);
+  r.col(6) = h * (r.col(6) + d613 * k13 + d614 * k14 + d615 * k15 + d616 * k16);
+  r.col(7) = h * (r.col(7) + d713 * k13 + d714 * k14 + d715 * k15 + d716 * k16);
+  dense.t_begin = t;
+  dense.t_end = t_new;
+  dense.h = h;
+  return dense;
+}
+
+// The earliest sign change of the events within the step [t, t_new] (g_prev at t, the values
+// at (t_new, y1) into *g_new), located on the dense output; returns its index (-1 for none)
+// and its time in *t_event.
+int EarliestEvent(const std::vector<EventFunction>& events, const std::vector<double>& g_prev,
+                  const DenseStep& dense, double t, double t_new, const Eigen::VectorXd& y1,
+                  double dir, double tolerance, std::vector<double>* g_new, double* t_event) {
+  int fired = -1;
+  *t_event = 0;
+  g_new->assign(events.size(), 0.0);
+  for (size_t e = 0; e < events.size(); ++e) {
+    (*g_new)[e] = events[e].g(t_new, y1);
+    const double ga = g_prev[e], gb = (*g_new)[e];
+    const bool change = ga != 0 && (gb == 0 || (ga > 0) != (gb > 0));
+    if (!change) continue;
+    auto g_of = [&](double s) { return events[e].g(s, dense.Evaluate(s)); };
+    const double te = BrentRoot(g_of, t, t_new, ga, gb, tolerance);
+    if (fired < 0 || (te - *t_event) * dir < 0) {
+      fired = static_cast<int>(e);
+      *t_event = te;
+    }
   }
-  const bool want_dense = options.record_steps || !events.empty();
-  const double dir = tf > t0 ? 1.0 : -1.0;
-  const double hmax = std::min(options.max_step, std::abs(tf - t0));
+  return fired;
+}
 
-  Eigen::VectorXd k1(n), k2(n), k3(n), k4(n), k5(n), k6(n), k7(n), k8(n), k9(n), k10(n), k11(n),
-      k12(n), k13(n), k14(n), k15(n), k16(n), y1(n), yt(n);
-  double t = t0;
-  Eigen::VectorXd y = x0;
-  f(t, y, &k1);
-  res.rhs_evaluations = 1;
-  if (!AllFinite(k1)) {
-    res.status = PropagationStatus::kNonFinite;
-    return res;
+// Ends the integration at the event `fired` at t_event within the step `dense` ending at
+// (t_new, y1).
+void StopAtEvent(int fired, double t_event, double t_new, const Eigen::VectorXd& y1,
+                 DenseStep dense, bool record_steps, GenericResult* res) {
+  const Eigen::VectorXd x_event = t_event == t_new ? y1 : dense.Evaluate(t_event);
+  dense.t_end = t_event;
+  res->t.push_back(t_event);
+  res->x.push_back(x_event);
+  if (record_steps) res->dense.push_back(std::move(dense));
+  res->t_final = t_event;
+  res->x_final = x_event;
+  res->status = PropagationStatus::kEvent;
+  res->event_index = fired;
+}
+
+// The state of one integration: the current point and step, the stage vectors, the event
+// values at the current point and the result being built.
+class Dop853Integrator {
+ public:
+  Dop853Integrator(const Rhs& f, double t0, const Eigen::VectorXd& x0, double tf,
+                   const std::vector<EventFunction>& events, const PropagatorOptions& options)
+      : f_(f),
+        events_(events),
+        o_(options),
+        tf_(tf),
+        dir_(tf > t0 ? 1.0 : -1.0),
+        hmax_(std::min(options.max_step, std::abs(tf - t0))),
+        want_dense_(options.record_steps || !events.empty()),
+        k_(static_cast<int>(x0.size())),
+        t_(t0),
+        y_(x0) {
+    res_.t.push_back(t0);
+    res_.x.push_back(x0);
+    res_.t_final = t0;
+    res_.x_final = x0;
   }
-  double h = options.initial_step > 0
-                 ? dir * std::min(options.initial_step, hmax)
-                 : InitialStep(f, t, y, k1, dir, hmax, options, &res.rhs_evaluations);
 
-  std::vector<double> g_prev(events.size());
-  for (size_t e = 0; e < events.size(); ++e) g_prev[e] = events[e].g(t, y);
+  GenericResult Run() {
+    if (Start()) Steps();
+    return std::move(res_);
+  }
 
-  bool reject = false, last_nonfinite = false;
-  double facold = 1e-4;
-  int nsteps = 0;
-  while (true) {
-    if (nsteps >= options.max_steps) {
-      res.status = PropagationStatus::kMaxSteps;
-      break;
-    }
-    if (std::abs(h) < MinStep(t)) {
-      res.status =
-          last_nonfinite ? PropagationStatus::kNonFinite : PropagationStatus::kStepTooSmall;
-      break;
-    }
-    bool last = false;
-    if ((t + 1.01 * h - tf) * dir > 0.0) {
-      h = tf - t;
-      last = true;
-    }
-    ++nsteps;
-    // Stages 2-12.
-    yt = y + h * a21 * k1;
-    f(t + c2 * h, yt, &k2);
-    yt = y + h * (a31 * k1 + a32 * k2);
-    f(t + c3 * h, yt, &k3);
-    yt = y + h * (a41 * k1 + a43 * k3);
-    f(t + c4 * h, yt, &k4);
-    yt = y + h * (a51 * k1 + a53 * k3 + a54 * k4);
-    f(t + c5 * h, yt, &k5);
-    yt = y + h * (a61 * k1 + a64 * k4 + a65 * k5);
-    f(t + c6 * h, yt, &k6);
-    yt = y + h * (a71 * k1 + a74 * k4 + a75 * k5 + a76 * k6);
-    f(t + c7 * h, yt, &k7);
-    yt = y + h * (a81 * k1 + a84 * k4 + a85 * k5 + a86 * k6 + a87 * k7);
-    f(t + c8 * h, yt, &k8);
-    yt = y + h * (a91 * k1 + a94 * k4 + a95 * k5 + a96 * k6 + a97 * k7 + a98 * k8);
-    f(t + c9 * h, yt, &k9);
-    yt =
-        y + h * (a101 * k1 + a104 * k4 + a105 * k5 + a106 * k6 + a107 * k7 + a108 * k8 + a109 * k9);
-    f(t + c10 * h, yt, &k10);
-    yt = y + h * (a111 * k1 + a114 * k4 + a115 * k5 + a116 * k6 + a117 * k7 + a118 * k8 +
-                  a119 * k9 + a1110 * k10);
-    f(t + c11 * h, yt, &k11);
-    const double t_new = last ? tf : t + h;
-    yt = y + h * (a121 * k1 + a124 * k4 + a125 * k5 + a126 * k6 + a127 * k7 + a128 * k8 +
-                  a129 * k9 + a1210 * k10 + a1211 * k11);
-    f(t + h, yt, &k12);
-    res.rhs_evaluations += 11;
-    const Eigen::VectorXd incr =
-        b1 * k1 + b6 * k6 + b7 * k7 + b8 * k8 + b9 * k9 + b10 * k10 + b11 * k11 + b12 * k12;
-    y1 = y + h * incr;
+ private:
+  enum class Outcome { kRejected, kAccepted, kEvent };
 
-    // Error estimate: the 5th-order estimator stretched by the 3rd-order one (Hairer).
-    double err = 0, err2 = 0;
-    for (int i = 0; i < n; ++i) {
-      const double sk = options.atol + options.rtol * std::max(std::abs(y(i)), std::abs(y1(i)));
-      const double e3 = incr(i) - bhh1 * k1(i) - bhh2 * k9(i) - bhh3 * k12(i);
-      const double e5 = er1 * k1(i) + er6 * k6(i) + er7 * k7(i) + er8 * k8(i) + er9 * k9(i) +
-                        er10 * k10(i) + er11 * k11(i) + er12 * k12(i);
-      err2 += (e3 / sk) * (e3 / sk);
-      err += (e5 / sk) * (e5 / sk);
+  // k1, the initial step and the event values at t0; false when there is no step to take.
+  bool Start() {
+    if (!AllFinite(y_)) {
+      res_.status = PropagationStatus::kNonFinite;
+      return false;
     }
-    double deno = err + 0.01 * err2;
-    if (deno <= 0.0) deno = 1.0;
-    err = std::abs(h) * err * std::sqrt(1.0 / (n * deno));
-    if (!std::isfinite(err) || !AllFinite(y1)) {
-      // A trial step that overflowed or hit a singularity: shrink hard and retry.
-      last_nonfinite = true;
-      ++res.rejected_steps;
-      h *= 0.1;
-      reject = true;
-      continue;
+    if (tf_ == t_) {
+      res_.status = PropagationStatus::kReachedFinalTime;
+      return false;
     }
-    const double fac11 = std::pow(err, kExponent);
-    double fac = std::clamp(fac11 / kSafety, 1.0 / kFacMax, 1.0 / kFacMin);
-    double hnew = h / fac;
+    f_(t_, y_, &k_.k1);
+    res_.rhs_evaluations = 1;
+    if (!AllFinite(k_.k1)) {
+      res_.status = PropagationStatus::kNonFinite;
+      return false;
+    }
+    h_ = o_.initial_step > 0
+             ? dir_ * std::min(o_.initial_step, hmax_)
+             : InitialStep(f_, t_, y_, k_.k1, dir_, hmax_, o_, &res_.rhs_evaluations);
+    g_prev_.resize(events_.size());
+    for (size_t e = 0; e < events_.size(); ++e) g_prev_[e] = events_[e].g(t_, y_);
+    return true;
+  }
+
+  // Steps until tf, an event or a failure.
+  void Steps() {
+    int nsteps = 0;
+    while (true) {
+      if (nsteps >= o_.max_steps) {
+        res_.status = PropagationStatus::kMaxSteps;
+        break;
+      }
+      if (std::abs(h_) < MinStep(t_)) {
+        res_.status =
+            last_nonfinite_ ? PropagationStatus::kNonFinite : PropagationStatus::kStepTooSmall;
+        break;
+      }
+      bool last = false;
+      if ((t_ + 1.01 * h_ - tf_) * dir_ > 0.0) {
+        h_ = tf_ - t_;
+        last = true;
+      }
+      ++nsteps;
+      double hnew = 0;
+      const Outcome outcome = Attempt(last ? tf_ : t_ + h_, &hnew);
+      if (outcome == Outcome::kEvent) return;
+      if (outcome == Outcome::kRejected) continue;
+      if (last) {
+        res_.status = PropagationStatus::kReachedFinalTime;
+        break;
+      }
+      h_ = LimitedStep(hnew, h_, hmax_, dir_, reject_);
+      reject_ = false;
+    }
+    res_.t_final = t_;
+    res_.x_final = y_;
+    if (!o_.record_steps && res_.t.back() != t_) {
+      res_.t.push_back(t_);
+      res_.x.push_back(y_);
+    }
+  }
+
+  // One attempt at the step h_ from (t_, y_) to t_new: rejected (h_ set for the retry),
+  // accepted (the point advanced to t_new, *hnew the step proposed next) or ended at an event.
+  Outcome Attempt(double t_new, double* hnew) {
+    const Eigen::VectorXd incr = Dop853Step(f_, t_, h_, y_, &k_);
+    res_.rhs_evaluations += 11;
+    k_.y1 = y_ + h_ * incr;
+    const double err = ErrorNorm(k_, incr, y_, h_, o_);
+    if (!std::isfinite(err) || !AllFinite(k_.y1)) return RejectNonFinite();
+    *hnew = ProposedStep(h_, err);
     if (err > 1.0) {
-      hnew = h / std::min(1.0 / kFacMin, fac11 / kSafety);
-      reject = true;
-      ++res.rejected_steps;
-      last_nonfinite = false;
-      h = hnew;
-      continue;
+      reject_ = true;
+      ++res_.rejected_steps;
+      last_nonfinite_ = false;
+      h_ = *hnew;
+      return Outcome::kRejected;
     }
-    // Accepted.
-    facold = std::max(err, 1e-4);
-    (void)facold;
-    f(t_new, y1, &k13);
-    ++res.rhs_evaluations;
-    if (!AllFinite(k13)) {
-      last_nonfinite = true;
-      ++res.rejected_steps;
-      h *= 0.1;
-      reject = true;
-      continue;
-    }
-    last_nonfinite = false;
-    ++res.accepted_steps;
+    f_(t_new, k_.y1, &k_.k13);
+    ++res_.rhs_evaluations;
+    if (!AllFinite(k_.k13)) return RejectNonFinite();
+    last_nonfinite_ = false;
+    ++res_.accepted_steps;
 
     DenseStep dense;
-    if (want_dense) {
-      Eigen::MatrixXd& r = dense.coefficients;
-      r.resize(n, 8);
-      const Eigen::VectorXd ydiff = y1 - y;
-      const Eigen::VectorXd bspl = h * k1 - ydiff;
-      r.col(0) = y;
-      r.col(1) = ydiff;
-      r.col(2) = bspl;
-      r.col(3) = ydiff - h * k13 - bspl;
-      r.col(4) = d41 * k1 + d46 * k6 + d47 * k7 + d48 * k8 + d49 * k9 + d410 * k10 + d411 * k11 +
-                 d412 * k12;
-      r.col(5) = d51 * k1 + d56 * k6 + d57 * k7 + d58 * k8 + d59 * k9 + d510 * k10 + d511 * k11 +
-                 d512 * k12;
-      r.col(6) = d61 * k1 + d66 * k6 + d67 * k7 + d68 * k8 + d69 * k9 + d610 * k10 + d611 * k11 +
-                 d612 * k12;
-      r.col(7) = d71 * k1 + d76 * k6 + d77 * k7 + d78 * k8 + d79 * k9 + d710 * k10 + d711 * k11 +
-                 d712 * k12;
-      // The three extra stages of the continuous extension.
-      yt = y + h * (a141 * k1 + a147 * k7 + a148 * k8 + a149 * k9 + a1410 * k10 + a1411 * k11 +
-                    a1412 * k12 + a1413 * k13);
-      f(t + c14 * h, yt, &k14);
-      yt = y + h * (a151 * k1 + a156 * k6 + a157 * k7 + a158 * k8 + a1511 * k11 + a1512 * k12 +
-                    a1513 * k13 + a1514 * k14);
-      f(t + c15 * h, yt, &k15);
-      yt = y + h * (a161 * k1 + a166 * k6 + a167 * k7 + a168 * k8 + a169 * k9 + a1613 * k13 +
-                    a1614 * k14 + a1615 * k15);
-      f(t + c16 * h, yt, &k16);
-      res.rhs_evaluations += 3;
-      r.col(4) = h * (r.col(4) + d413 * k13 + d414 * k14 + d415 * k15 + d416 * k16);
-      r.col(5) = h * (r.col(5) + d513 * k13 + d514 * k14 + d515 * k15 + d516 * k16);
-      r.col(6) = h * (r.col(6) + d613 * k13 + d614 * k14 + d615 * k15 + d616 * k16);
-      r.col(7) = h * (r.col(7) + d713 * k13 + d714 * k14 + d715 * k15 + d716 * k16);
-      dense.t_begin = t;
-      dense.t_end = t_new;
-      dense.h = h;
-    }
-
-    // Events: the earliest sign change within this step, located on the dense output.
-    int fired = -1;
+    if (want_dense_) dense = DenseOutput(f_, t_, t_new, h_, y_, &k_, &res_.rhs_evaluations);
     double t_event = 0;
-    std::vector<double> g_new(events.size());
-    for (size_t e = 0; e < events.size(); ++e) {
-      g_new[e] = events[e].g(t_new, y1);
-      const double ga = g_prev[e], gb = g_new[e];
-      const bool change = ga != 0 && (gb == 0 || (ga > 0) != (gb > 0));
-      if (!change) continue;
-      auto g_of = [&](double s) { return events[e].g(s, dense.Evaluate(s)); };
-      const double te = BrentRoot(g_of, t, t_new, ga, gb, options.event_tolerance);
-      if (fired < 0 || (te - t_event) * dir < 0) {
-        fired = static_cast<int>(e);
-        t_event = te;
-      }
-    }
+    const int fired = EarliestEvent(events_, g_prev_, dense, t_, t_new, k_.y1, dir_,
+                                    o_.event_tolerance, &g_new_, &t_event);
     if (fired >= 0) {
-      const Eigen::VectorXd x_event = t_event == t_new ? y1 : dense.Evaluate(t_event);
-      dense.t_end = t_event;
-      res.t.push_back(t_event);
-      res.x.push_back(x_event);
-      if (options.record_steps) res.dense.push_back(std::move(dense));
-      res.t_final = t_event;
-      res.x_final = x_event;
-      res.status = PropagationStatus::kEvent;
-      res.event_index = fired;
-      return res;
+      StopAtEvent(fired, t_event, t_new, k_.y1, std::move(dense), o_.record_steps, &res_);
+      return Outcome::kEvent;
     }
-    g_prev = std::move(g_new);
+    std::swap(g_prev_, g_new_);
+    t_ = t_new;
+    y_ = k_.y1;
+    k_.k1 = k_.k13;
+    if (o_.record_steps) {
+      res_.t.push_back(t_);
+      res_.x.push_back(y_);
+      res_.dense.push_back(std::move(dense));
+    }
+    return Outcome::kAccepted;
+  }
 
-    t = t_new;
-    y = y1;
-    k1 = k13;
-    if (options.record_steps) {
-      res.t.push_back(t);
-      res.x.push_back(y);
-      res.dense.push_back(std::move(dense));
-    }
-    if (last) {
-      res.status = PropagationStatus::kReachedFinalTime;
-      break;
-    }
-    if (std::abs(hnew) > hmax) hnew = dir * hmax;
-    if (reject) hnew = dir * std::min(std::abs(hnew), std::abs(h));
-    reject = false;
-    h = hnew;
+  // A trial step that overflowed or hit a singularity: shrink hard and retry.
+  Outcome RejectNonFinite() {
+    last_nonfinite_ = true;
+    ++res_.rejected_steps;
+    h_ *= 0.1;
+    reject_ = true;
+    return Outcome::kRejected;
   }
-  res.t_final = t;
-  res.x_final = y;
-  if (!options.record_steps && res.t.back() != t) {
-    res.t.push_back(t);
-    res.x.push_back(y);
-  }
-  return res;
+
+  const Rhs& f_;
+  const std::vector<EventFunction>& events_;
+  const PropagatorOptions& o_;
+  const double tf_, dir_, hmax_;
+  const bool want_dense_;
+  Dop853Stages k_;
+  double t_, h_ = 0;
+  Eigen::VectorXd y_;
+  std::vector<double> g_prev_, g_new_;
+  bool reject_ = false, last_nonfinite_ = false;
+  GenericResult res_;
+};
+
+}  // namespace
+
+GenericResult IntegrateDop853(const Rhs& f, double t0, const Eigen::VectorXd& x0, double tf,
+                              const std::vector<EventFunction>& events,
+                              const PropagatorOptions& options) {
+  ThrowIfInvalid(options, t0, tf);
+  return Dop853Integrator(f, t0, x0, tf, events, options).Run();
 }
 
 }  // namespace sailtraj

@@ -246,10 +246,15 @@ void Transcription::AddBlock(BlockInfo block) {
   blocks_.push_back(std::move(block));
 }
 
-void Transcription::BuildBlocks() {
-  blocks_.clear();
-  num_constraints_ = 0;
-  // Point constraints grouped by (phase, node).
+namespace {
+
+void AppendRange(int start, int count, std::vector<int>* cols) {
+  for (int j = 0; j < count; ++j) cols->push_back(start + j);
+}
+
+}  // namespace
+
+std::vector<std::vector<std::vector<int>>> Transcription::PointConstraintsByNode() const {
   std::vector<std::vector<std::vector<int>>> points(NumPhases());
   for (int p = 0; p < NumPhases(); ++p) points[p].resize(NumNodes(p));
   for (size_t k = 0; k < spec_.point_constraints.size(); ++k) {
@@ -265,133 +270,98 @@ void Transcription::BuildBlocks() {
                                   ToString(spec_.phases[pc.where.phase].control) + "')");
     points[pc.where.phase][node].push_back(static_cast<int>(k));
   }
-  auto range = [](int start, int count, std::vector<int>* cols) {
-    for (int j = 0; j < count; ++j) cols->push_back(start + j);
-  };
-  for (int p = 0; p < NumPhases(); ++p) {
-    const PhaseLayout& L = layout_[p];
-    const PathConstraintOptions& path = spec_.phases[p].path;
-    const int n = NumNodes(p);
-    for (int i = 0; i < n; ++i) {
-      for (int k : points[p][i]) {  // Eqs. 46-47 (c_1 before F_1, c_n after F_n-1: Eq. 51)
-        BlockInfo b;
-        b.kind = BlockKind::kPoint;
-        b.phase = p;
-        b.index = i;
-        b.point = k;
-        b.rows = spec_.point_constraints[k].constraint->Size();
-        range(StateIndex(p, i), 6, &b.cols);
-        if (spec_.point_constraints[k].constraint->UsesControl())
-          range(ControlIndex(p, i), 3, &b.cols);
-        if (spec_.point_constraints[k].constraint->UsesTime()) AddTimeColumns(&b);
-        AddBlock(std::move(b));
-      }
-      if (i == n - 1) break;
-      {  // Defects, Eqs. 35-37.
-        BlockInfo b;
-        b.kind = BlockKind::kDefect;
-        b.phase = p;
-        b.index = i;
-        b.rows = 18;
-        range(StateIndex(p, i), 6, &b.cols);
-        if (L.free) range(ControlIndex(p, i), 6, &b.cols);  // u_i, udot_i
-        range(InternalStateIndex(p, i, 0), 12, &b.cols);
-        range(StateIndex(p, i + 1), 6, &b.cols);
-        AddTimeColumns(&b);
-        AddBlock(std::move(b));
-      }
-      const int slack0 = SlackIndex(p, i);
-      if (L.free && path.cone) {  // Eq. 38
-        BlockInfo b;
-        b.kind = BlockKind::kCone;
-        b.phase = p;
-        b.index = i;
-        b.rows = 1;
-        b.cols = {ControlIndex(p, i)};
-        if (L.slack_cone >= 0) b.cols.push_back(slack0 + L.slack_cone);
-        AddBlock(std::move(b));
-      }
-      if (L.free && path.unit_norm) {  // Eq. 39
-        BlockInfo b;
-        b.kind = BlockKind::kUnitNorm;
-        b.phase = p;
-        b.index = i;
-        b.rows = 1;
-        range(ControlIndex(p, i), 3, &b.cols);
-        AddBlock(std::move(b));
-      }
-      if (L.free && path.control_continuity) {  // Eqs. 40-42
-        BlockInfo b;
-        b.kind = BlockKind::kContinuity;
-        b.phase = p;
-        b.index = i;
-        b.rows = 3;
-        range(ControlIndex(p, i), 6, &b.cols);
-        range(ControlIndex(p, i + 1), 3, &b.cols);
-        AddTimeColumns(&b);
-        const int nc = static_cast<int>(b.cols.size());
-        b.mask.assign(3 * nc, 0);
-        for (int c = 0; c < 3; ++c) {
-          for (int j : {c, 3 + c, 6 + c}) b.mask[c * nc + j] = 1;
-          for (int j = 9; j < nc; ++j) b.mask[c * nc + j] = 1;  // d t_i, d t_i+1 (Delta_t)
-        }
-        AddBlock(std::move(b));
-      }
-      if (path.earth_altitude) {  // Eq. 43
-        BlockInfo b;
-        b.kind = BlockKind::kEarthAltitude;
-        b.phase = p;
-        b.index = i;
-        b.rows = 1;
-        range(StateIndex(p, i), 3, &b.cols);
-        if (L.slack_earth >= 0) b.cols.push_back(slack0 + L.slack_earth);
-        AddBlock(std::move(b));
-      }
-      if (path.moon_altitude) {  // Eq. 44
-        BlockInfo b;
-        b.kind = BlockKind::kMoonAltitude;
-        b.phase = p;
-        b.index = i;
-        b.rows = 1;
-        range(StateIndex(p, i), 3, &b.cols);
-        if (L.slack_moon >= 0) b.cols.push_back(slack0 + L.slack_moon);
-        AddBlock(std::move(b));
-      }
-      if (L.free && path.rotation_rate) {  // Eq. 45
-        BlockInfo b;
-        b.kind = BlockKind::kRotationRate;
-        b.phase = p;
-        b.index = i;
-        b.rows = 1;
-        range(ControlRateIndex(p, i), 3, &b.cols);
-        if (L.slack_rate >= 0) b.cols.push_back(slack0 + L.slack_rate);
-        AddBlock(std::move(b));
-      }
-    }
-    if (p + 1 < NumPhases()) {
-      // State continuity across the phase boundary; between two free-control phases also the
-      // sail normal (the attitude cannot jump).
-      const bool link_control = L.free && layout_[p + 1].free;
-      BlockInfo b;
-      b.kind = BlockKind::kPhaseLink;
-      b.phase = p;
-      b.index = p;
-      b.rows = link_control ? 9 : 6;
-      range(StateIndex(p, n - 1), 6, &b.cols);
-      range(StateIndex(p + 1, 0), 6, &b.cols);
-      if (link_control) {
-        range(ControlIndex(p, n - 1), 3, &b.cols);
-        range(ControlIndex(p + 1, 0), 3, &b.cols);
-      }
-      const int nc = static_cast<int>(b.cols.size());
-      b.mask.assign(b.rows * nc, 0);
-      for (int c = 0; c < 6; ++c) b.mask[c * nc + c] = b.mask[c * nc + 6 + c] = 1;
-      for (int c = 0; link_control && c < 3; ++c)
-        b.mask[(6 + c) * nc + 12 + c] = b.mask[(6 + c) * nc + 15 + c] = 1;
-      AddBlock(std::move(b));
-    }
+  return points;
+}
+
+BlockInfo Transcription::NewBlock(BlockKind kind, int phase, int index, int rows) {
+  BlockInfo b;
+  b.kind = kind;
+  b.phase = phase;
+  b.index = index;
+  b.rows = rows;
+  return b;
+}
+
+void Transcription::AddPointBlock(int p, int i, int k) {
+  const PointConstraint& c = *spec_.point_constraints[k].constraint;
+  BlockInfo b = NewBlock(BlockKind::kPoint, p, i, c.Size());
+  b.point = k;
+  AppendRange(StateIndex(p, i), 6, &b.cols);
+  if (c.UsesControl()) AppendRange(ControlIndex(p, i), 3, &b.cols);
+  if (c.UsesTime()) AddTimeColumns(&b);
+  AddBlock(std::move(b));
+}
+
+void Transcription::AddDefectBlock(int p, int i) {
+  BlockInfo b = NewBlock(BlockKind::kDefect, p, i, 18);
+  AppendRange(StateIndex(p, i), 6, &b.cols);
+  if (layout_[p].free) AppendRange(ControlIndex(p, i), 6, &b.cols);  // u_i, udot_i
+  AppendRange(InternalStateIndex(p, i, 0), 12, &b.cols);
+  AppendRange(StateIndex(p, i + 1), 6, &b.cols);
+  AddTimeColumns(&b);
+  AddBlock(std::move(b));
+}
+
+void Transcription::AddPathBlock(BlockKind kind, int p, int i, int first, int count, int slack) {
+  BlockInfo b = NewBlock(kind, p, i, 1);
+  AppendRange(first, count, &b.cols);
+  if (slack >= 0) b.cols.push_back(SlackIndex(p, i) + slack);
+  AddBlock(std::move(b));
+}
+
+void Transcription::AddContinuityBlock(int p, int i) {
+  BlockInfo b = NewBlock(BlockKind::kContinuity, p, i, 3);
+  AppendRange(ControlIndex(p, i), 6, &b.cols);
+  AppendRange(ControlIndex(p, i + 1), 3, &b.cols);
+  AddTimeColumns(&b);
+  const int nc = static_cast<int>(b.cols.size());
+  b.mask.assign(3 * nc, 0);
+  for (int c = 0; c < 3; ++c) {
+    for (int j : {c, 3 + c, 6 + c}) b.mask[c * nc + j] = 1;
+    for (int j = 9; j < nc; ++j) b.mask[c * nc + j] = 1;  // d t_i, d t_i+1 (Delta_t)
   }
-  // Pattern from the declared masks, then each mask entry's slot in the value array.
+  AddBlock(std::move(b));
+}
+
+void Transcription::AddSegmentBlocks(int p, int i) {
+  const PhaseLayout& L = layout_[p];
+  const PathConstraintOptions& path = spec_.phases[p].path;
+  AddDefectBlock(p, i);     // Eqs. 35-37
+  if (L.free && path.cone)  // Eq. 38
+    AddPathBlock(BlockKind::kCone, p, i, ControlIndex(p, i), 1, L.slack_cone);
+  if (L.free && path.unit_norm)  // Eq. 39
+    AddPathBlock(BlockKind::kUnitNorm, p, i, ControlIndex(p, i), 3, -1);
+  if (L.free && path.control_continuity) AddContinuityBlock(p, i);  // Eqs. 40-42
+  if (path.earth_altitude)                                          // Eq. 43
+    AddPathBlock(BlockKind::kEarthAltitude, p, i, StateIndex(p, i), 3, L.slack_earth);
+  if (path.moon_altitude)  // Eq. 44
+    AddPathBlock(BlockKind::kMoonAltitude, p, i, StateIndex(p, i), 3, L.slack_moon);
+  if (L.free && path.rotation_rate)  // Eq. 45
+    AddPathBlock(BlockKind::kRotationRate, p, i, ControlRateIndex(p, i), 3, L.slack_rate);
+}
+
+// State continuity across the boundary after phase p; between two free-control phases also
+// the sail normal (the attitude cannot jump).
+void Transcription::AddPhaseLinkBlock(int p) {
+  const int n = NumNodes(p);
+  const bool link_control = layout_[p].free && layout_[p + 1].free;
+  BlockInfo b = NewBlock(BlockKind::kPhaseLink, p, p, link_control ? 9 : 6);
+  AppendRange(StateIndex(p, n - 1), 6, &b.cols);
+  AppendRange(StateIndex(p + 1, 0), 6, &b.cols);
+  if (link_control) {
+    AppendRange(ControlIndex(p, n - 1), 3, &b.cols);
+    AppendRange(ControlIndex(p + 1, 0), 3, &b.cols);
+  }
+  const int nc = static_cast<int>(b.cols.size());
+  b.mask.assign(b.rows * nc, 0);
+  for (int c = 0; c < 6; ++c) b.mask[c * nc + c] = b.mask[c * nc + 6 + c] = 1;
+  for (int c = 0; link_control && c < 3; ++c)
+    b.mask[(6 + c) * nc + 12 + c] = b.mask[(6 + c) * nc + 15 + c] = 1;
+  AddBlock(std::move(b));
+}
+
+// Pattern from the declared masks, then each mask entry's slot in the value array.
+void Transcription::BuildPatternAndSlots() {
   std::vector<Eigen::Triplet<double, int>> triplets;
   for (const BlockInfo& b : blocks_) {
     const int nc = static_cast<int>(b.cols.size());
@@ -415,6 +385,22 @@ void Transcription::BuildBlocks() {
         b.slots[r * nc + c] = static_cast<int>(it - inner);
       }
   }
+}
+
+void Transcription::BuildBlocks() {
+  blocks_.clear();
+  num_constraints_ = 0;
+  const std::vector<std::vector<std::vector<int>>> points = PointConstraintsByNode();
+  for (int p = 0; p < NumPhases(); ++p) {
+    const int n = NumNodes(p);
+    for (int i = 0; i < n; ++i) {
+      // Eqs. 46-47 (c_1 before F_1, c_n after F_n-1: Eq. 51)
+      for (int k : points[p][i]) AddPointBlock(p, i, k);
+      if (i < n - 1) AddSegmentBlocks(p, i);
+    }
+    if (p + 1 < NumPhases()) AddPhaseLinkBlock(p);
+  }
+  BuildPatternAndSlots();
 }
 
 void Transcription::SetPathBounds(int phase, double min_earth_altitude_km,

@@ -266,6 +266,18 @@ class Transcription final : public NonlinearSystem {
 
   void BuildLayout();
   void BuildBlocks();
+  // The point constraints' indices per phase and node (throws on an invalid one).
+  std::vector<std::vector<std::vector<int>>> PointConstraintsByNode() const;
+  static BlockInfo NewBlock(BlockKind kind, int phase, int index, int rows);
+  void AddPointBlock(int phase, int node, int constraint);
+  // The defect and the enabled path blocks of a segment, in row order.
+  void AddSegmentBlocks(int phase, int segment);
+  void AddDefectBlock(int phase, int segment);
+  // One row on `count` variables from `first`, plus the segment's slack `slack` if >= 0.
+  void AddPathBlock(BlockKind kind, int phase, int segment, int first, int count, int slack);
+  void AddContinuityBlock(int phase, int segment);
+  void AddPhaseLinkBlock(int phase);
+  void BuildPatternAndSlots();
   void AddBlock(BlockInfo block);
   template <typename T>
   void EvalBlock(const BlockInfo& b, const T* in, T* out) const;

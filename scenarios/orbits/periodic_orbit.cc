@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <complex>
+#include <limits>
 #include <numbers>
 #include <sstream>
+#include <utility>
 
 #include "sailtraj/lib/validation.h"
 #include "sailtraj/solver/gauss_newton.h"
@@ -363,158 +366,199 @@ CorrectionSummary CorrectSymmetricOrbit(const ShootingOptions& options, Periodic
 
 namespace {
 
-OrbitAnalysis AnalyzeUntimed(const PeriodicOrbit& orbit, const ShootingOptions& options,
-                             int samples, std::vector<double>* t_out, std::vector<State6d>* x_out) {
-  OrbitAnalysis a;
-  a.status = Status::kFailed;  // until the analysis is complete
+// The full-period shooting nodes and their times: the half-period nodes, then their mirrors
+// x(T - t_k) = M x(t_k) in increasing time (the symmetric point at T/2 is reached by the last
+// half-period arc); false (with a->message) when the propagation to T/2 fails.
+bool FullPeriodNodes(const PeriodicOrbit& orbit, const ConeClockSteering& steering,
+                     const ShootingOptions& options, std::vector<double>* tn,
+                     std::vector<State6d>* xn, OrbitAnalysis* a) {
   const SymmetricOrbitProblem& p = orbit.problem;
   const double period = p.period;
   const int n = static_cast<int>(orbit.nodes.size());
-  const ConeClockSteering steering = ProblemSteering(p);
-  // Full-period nodes: the half-period nodes, then their mirrors x(T - t_k) = M x(t_k) in
-  // increasing time (the symmetric point at T/2 is reached by the last half-period arc).
-  std::vector<double> tn;
-  std::vector<State6d> xn;
   for (int k = 0; k < n; ++k) {
-    tn.push_back(orbit.node_times[k]);
-    xn.push_back(orbit.nodes[k]);
+    tn->push_back(orbit.node_times[k]);
+    xn->push_back(orbit.nodes[k]);
   }
   // The state at T/2 from the last arc, mirrored onto itself: keep the propagated value.
-  {
-    const SailTrajectory r =
-        PropagateSail(p.model, steering, tn.back(), xn.back(), period / 2, {}, options.propagator);
-    if (r.status != PropagationStatus::kReachedFinalTime) {
-      a.message = "propagation to T/2 failed: " + r.StopDescription();
-      return a;
-    }
-    State6d half = r.x.back();
-    half(1) = 0.0;
-    half(3) = 0.0;
-    half(5) = 0.0;
-    tn.push_back(period / 2);
-    xn.push_back(half);
+  const SailTrajectory r =
+      PropagateSail(p.model, steering, tn->back(), xn->back(), period / 2, {}, options.propagator);
+  if (r.status != PropagationStatus::kReachedFinalTime) {
+    a->message = "propagation to T/2 failed: " + r.StopDescription();
+    return false;
   }
+  State6d half = r.x.back();
+  half(1) = 0.0;
+  half(3) = 0.0;
+  half(5) = 0.0;
+  tn->push_back(period / 2);
+  xn->push_back(half);
   for (int k = n - 1; k >= 1; --k) {
-    tn.push_back(period - orbit.node_times[k]);
-    xn.push_back(MirrorState(orbit.nodes[k]));
+    tn->push_back(period - orbit.node_times[k]);
+    xn->push_back(MirrorState(orbit.nodes[k]));
   }
-  tn.push_back(period);
-  xn.push_back(orbit.nodes[0]);
-  const int arcs = static_cast<int>(tn.size()) - 1;
+  tn->push_back(period);
+  xn->push_back(orbit.nodes[0]);
+  return true;
+}
 
-  // Monodromy = product of the arc STMs; continuity error between consecutive arcs. The
-  // inverse is accumulated from the (well-conditioned) arc inverses: the smallest eigenvalues
-  // of the monodromy (~1e-7 beside ~1e6) are taken as reciprocals of the largest of the
-  // inverse, because an eigensolver on the monodromy resolves them only to ~eps * |M|.
+std::vector<std::complex<double>> SortedEigenvalues(const Eigen::Matrix<double, 6, 6>& m) {
+  Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> es(m, false);
+  std::vector<std::complex<double>> ev;
+  for (int i = 0; i < 6; ++i) ev.push_back(es.eigenvalues()(i));
+  std::stable_sort(ev.begin(), ev.end(),
+                   [](const std::complex<double>& l, const std::complex<double>& r) {
+                     return std::abs(l) > std::abs(r);
+                   });
+  return ev;
+}
+
+// Monodromy = product of the arc STMs; continuity error between consecutive arcs. The
+// inverse is accumulated from the (well-conditioned) arc inverses: the smallest eigenvalues
+// of the monodromy (~1e-7 beside ~1e6) are taken as reciprocals of the largest of the
+// inverse, because an eigensolver on the monodromy resolves them only to ~eps * |M|.
+bool MonodromyAndStability(const SymmetricOrbitProblem& p, const ConeClockSteering& steering,
+                           const ShootingOptions& options, const std::vector<double>& tn,
+                           const std::vector<State6d>& xn, OrbitAnalysis* a) {
+  const int arcs = static_cast<int>(tn.size()) - 1;
   Eigen::Matrix<double, 6, 6> inverse = Eigen::Matrix<double, 6, 6>::Identity();
-  a.monodromy.setIdentity();
-  a.continuity_error = 0.0;
+  a->monodromy.setIdentity();
+  a->continuity_error = 0.0;
   for (int k = 0; k < arcs; ++k) {
     const StmResult r =
         PropagateWithStm(p.model, steering, tn[k], xn[k], tn[k + 1], options.propagator);
     if (r.status != PropagationStatus::kReachedFinalTime) {
-      a.message = "STM propagation failed on arc " + std::to_string(k);
-      return a;
+      a->message = "STM propagation failed on arc " + std::to_string(k);
+      return false;
     }
-    a.monodromy = r.stm * a.monodromy;
+    a->monodromy = r.stm * a->monodromy;
     inverse = inverse * r.stm.partialPivLu().inverse();
-    a.continuity_error =
-        std::max(a.continuity_error, (r.x_final - xn[k + 1]).lpNorm<Eigen::Infinity>());
+    a->continuity_error =
+        std::max(a->continuity_error, (r.x_final - xn[k + 1]).lpNorm<Eigen::Infinity>());
   }
-  auto sorted_eigenvalues = [](const Eigen::Matrix<double, 6, 6>& m) {
-    Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> es(m, false);
-    std::vector<std::complex<double>> ev;
-    for (int i = 0; i < 6; ++i) ev.push_back(es.eigenvalues()(i));
-    std::stable_sort(ev.begin(), ev.end(),
-                     [](const std::complex<double>& l, const std::complex<double>& r) {
-                       return std::abs(l) > std::abs(r);
-                     });
-    return ev;
-  };
-  const std::vector<std::complex<double>> ev = sorted_eigenvalues(a.monodromy);
-  const std::vector<std::complex<double>> ev_inv = sorted_eigenvalues(inverse);
+  const std::vector<std::complex<double>> ev = SortedEigenvalues(a->monodromy);
+  const std::vector<std::complex<double>> ev_inv = SortedEigenvalues(inverse);
   // Two largest from M, the middle pair from M, the two smallest as 1 / (largest of M^-1).
-  a.eigenvalues = {ev[0], ev[1], ev[2], ev[3], 1.0 / ev_inv[1], 1.0 / ev_inv[0]};
+  a->eigenvalues = {ev[0], ev[1], ev[2], ev[3], 1.0 / ev_inv[1], 1.0 / ev_inv[0]};
   for (int k = 0; k < 3; ++k)
-    a.stability_indices.push_back(0.5 * (a.eigenvalues[k] + a.eigenvalues[5 - k]).real());
+    a->stability_indices.push_back(0.5 * (a->eigenvalues[k] + a->eigenvalues[5 - k]).real());
+  return true;
+}
 
-  // One full-period propagation from the tip (limited by the instability, ~1e-9).
-  {
-    const SailTrajectory r =
-        PropagateSail(p.model, steering, 0.0, orbit.nodes[0], period, {}, options.propagator);
-    if (r.status != PropagationStatus::kReachedFinalTime) {
-      a.message = "full-period propagation failed: " + r.StopDescription();
-      return a;
-    }
-    a.periodicity_error = (r.x.back() - orbit.nodes[0]).lpNorm<Eigen::Infinity>();
+// One full-period propagation from the tip (limited by the instability, ~1e-9).
+bool PeriodicityError(const PeriodicOrbit& orbit, const ConeClockSteering& steering,
+                      const ShootingOptions& options, OrbitAnalysis* a) {
+  const SymmetricOrbitProblem& p = orbit.problem;
+  const SailTrajectory r =
+      PropagateSail(p.model, steering, 0.0, orbit.nodes[0], p.period, {}, options.propagator);
+  if (r.status != PropagationStatus::kReachedFinalTime) {
+    a->message = "full-period propagation failed: " + r.StopDescription();
+    return false;
   }
+  a->periodicity_error = (r.x.back() - orbit.nodes[0]).lpNorm<Eigen::Infinity>();
+  return true;
+}
 
-  // Table: each sample propagated from the last full-period node at or before it.
-  if (samples < 1) samples = 1;
-  std::vector<double> t(samples + 1);
-  std::vector<State6d> x(samples + 1);
-  a.min_moon_distance = std::numeric_limits<double>::infinity();
+// The table of samples + 1 equally spaced states over the period: each sample propagated from
+// the last full-period node at or before it; a->min_moon_distance over the samples.
+bool Tabulate(const PeriodicOrbit& orbit, const ConeClockSteering& steering,
+              const ShootingOptions& options, const std::vector<double>& tn,
+              const std::vector<State6d>& xn, int samples, std::vector<double>* t,
+              std::vector<State6d>* x, OrbitAnalysis* a) {
+  const SymmetricOrbitProblem& p = orbit.problem;
+  const double period = p.period;
+  const int arcs = static_cast<int>(tn.size()) - 1;
+  t->resize(samples + 1);
+  x->resize(samples + 1);
+  a->min_moon_distance = std::numeric_limits<double>::infinity();
   int node = 0;
   for (int j = 0; j <= samples; ++j) {
     const double tj = (j == samples) ? period : period * j / samples;
     const double tiny = 1e-12 * period;
     while (node + 1 < arcs && tn[node + 1] <= tj + tiny) ++node;
-    t[j] = tj;
+    (*t)[j] = tj;
     if (j == samples) {
-      x[j] = orbit.nodes[0];
+      (*x)[j] = orbit.nodes[0];
     } else if (std::abs(tj - tn[node]) <= tiny) {
-      x[j] = xn[node];
+      (*x)[j] = xn[node];
     } else {
       const SailTrajectory r =
           PropagateSail(p.model, steering, tn[node], xn[node], tj, {}, options.propagator);
       if (r.status != PropagationStatus::kReachedFinalTime) {
-        a.message = "tabulation failed at t = " + std::to_string(tj);
-        return a;
+        a->message = "tabulation failed at t = " + std::to_string(tj);
+        return false;
       }
-      x[j] = r.x.back();
+      (*x)[j] = r.x.back();
     }
-    a.min_moon_distance =
-        std::min(a.min_moon_distance, MoonDistance<double>(p.model.mu, x[j].head<3>()));
+    a->min_moon_distance =
+        std::min(a->min_moon_distance, MoonDistance<double>(p.model.mu, (*x)[j].head<3>()));
   }
-  // Refine each sampled local minimum of the Moon distance by golden-section search over the
-  // two neighbouring intervals, propagating from the sample before it.
-  {
-    std::vector<double> d(samples + 1);
-    for (int j = 0; j <= samples; ++j) d[j] = MoonDistance<double>(p.model.mu, x[j].head<3>());
-    for (int j = 0; j < samples; ++j) {
-      const int jm = (j == 0) ? samples - 1 : j - 1, jp = j + 1;
-      if (!(d[j] <= d[jm] && d[j] <= d[jp])) continue;
-      const double ta = (j == 0) ? t[samples - 1] - period : t[jm];
-      const State6d& xa = x[jm];
-      const double t_base = (j == 0) ? t[samples - 1] : t[jm];
-      auto dist = [&](double tt) {
-        const SailTrajectory r = PropagateSail(p.model, steering, t_base, xa, t_base + (tt - ta),
-                                               {}, options.propagator);
-        if (r.status != PropagationStatus::kReachedFinalTime) return d[j];
-        return MoonDistance<double>(p.model.mu, r.x.back().head<3>());
-      };
-      constexpr double kGolden = 0.6180339887498949;
-      double lo = ta, hi = t[jp];
-      double c1 = hi - kGolden * (hi - lo), c2 = lo + kGolden * (hi - lo);
-      double f1 = dist(c1), f2 = dist(c2);
-      for (int it = 0; it < 40; ++it) {
-        if (f1 < f2) {
-          hi = c2;
-          c2 = c1;
-          f2 = f1;
-          c1 = hi - kGolden * (hi - lo);
-          f1 = dist(c1);
-        } else {
-          lo = c1;
-          c1 = c2;
-          f1 = f2;
-          c2 = lo + kGolden * (hi - lo);
-          f2 = dist(c2);
-        }
-      }
-      a.min_moon_distance = std::min({a.min_moon_distance, f1, f2});
+  return true;
+}
+
+// Golden-section search for a minimum of f on [lo, hi], 40 iterations; the last two values.
+template <typename F>
+std::pair<double, double> GoldenSection(const F& f, double lo, double hi) {
+  constexpr double kGolden = 0.6180339887498949;
+  double c1 = hi - kGolden * (hi - lo), c2 = lo + kGolden * (hi - lo);
+  double f1 = f(c1), f2 = f(c2);
+  for (int it = 0; it < 40; ++it) {
+    if (f1 < f2) {
+      hi = c2;
+      c2 = c1;
+      f2 = f1;
+      c1 = hi - kGolden * (hi - lo);
+      f1 = f(c1);
+    } else {
+      lo = c1;
+      c1 = c2;
+      f1 = f2;
+      c2 = lo + kGolden * (hi - lo);
+      f2 = f(c2);
     }
   }
+  return {f1, f2};
+}
+
+// Refines each sampled local minimum of the Moon distance by golden-section search over the
+// two neighbouring intervals, propagating from the sample before it.
+void RefineMoonDistanceMinima(const PeriodicOrbit& orbit, const ConeClockSteering& steering,
+                              const ShootingOptions& options, const std::vector<double>& t,
+                              const std::vector<State6d>& x, OrbitAnalysis* a) {
+  const SymmetricOrbitProblem& p = orbit.problem;
+  const double period = p.period;
+  const int samples = static_cast<int>(t.size()) - 1;
+  std::vector<double> d(samples + 1);
+  for (int j = 0; j <= samples; ++j) d[j] = MoonDistance<double>(p.model.mu, x[j].head<3>());
+  for (int j = 0; j < samples; ++j) {
+    const int jm = (j == 0) ? samples - 1 : j - 1, jp = j + 1;
+    if (!(d[j] <= d[jm] && d[j] <= d[jp])) continue;
+    const double ta = (j == 0) ? t[samples - 1] - period : t[jm];
+    const State6d& xa = x[jm];
+    const double t_base = (j == 0) ? t[samples - 1] : t[jm];
+    auto dist = [&](double tt) {
+      const SailTrajectory r =
+          PropagateSail(p.model, steering, t_base, xa, t_base + (tt - ta), {}, options.propagator);
+      if (r.status != PropagationStatus::kReachedFinalTime) return d[j];
+      return MoonDistance<double>(p.model.mu, r.x.back().head<3>());
+    };
+    const auto [f1, f2] = GoldenSection(dist, ta, t[jp]);
+    a->min_moon_distance = std::min({a->min_moon_distance, f1, f2});
+  }
+}
+
+OrbitAnalysis AnalyzeUntimed(const PeriodicOrbit& orbit, const ShootingOptions& options,
+                             int samples, std::vector<double>* t_out, std::vector<State6d>* x_out) {
+  OrbitAnalysis a;
+  a.status = Status::kFailed;  // until the analysis is complete
+  const ConeClockSteering steering = ProblemSteering(orbit.problem);
+  std::vector<double> tn, t;
+  std::vector<State6d> xn, x;
+  if (!FullPeriodNodes(orbit, steering, options, &tn, &xn, &a) ||
+      !MonodromyAndStability(orbit.problem, steering, options, tn, xn, &a) ||
+      !PeriodicityError(orbit, steering, options, &a) ||
+      !Tabulate(orbit, steering, options, tn, xn, std::max(samples, 1), &t, &x, &a))
+    return a;
+  RefineMoonDistanceMinima(orbit, steering, options, t, x, &a);
   if (t_out) *t_out = std::move(t);
   if (x_out) *x_out = std::move(x);
   a.status = Status::kOk;

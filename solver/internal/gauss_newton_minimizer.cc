@@ -18,6 +18,18 @@ GaussNewtonTermination FromLinearStatus(LinearSolverStatus status) {
   }
 }
 
+// The counts and times the iterations accumulate, from 0 (the summary's other fields kept).
+void ZeroCounters(GaussNewtonSummary* s) {
+  using S = GaussNewtonSummary;
+  for (int S::*count :
+       {&S::num_iterations, &S::num_residual_evaluations, &S::num_jacobian_evaluations,
+        &S::num_small_steps, &S::num_nonmonotone_steps, &S::num_watchdog_restores,
+        &S::num_watchdog_restarts, &S::num_chord_steps, &S::num_chord_rejections})
+    s->*count = 0;
+  for (double S::*time : {&S::time_jacobian, &S::time_line_search, &S::time_jacobian_check})
+    s->*time = 0.0;
+}
+
 }  // namespace
 
 GaussNewtonMinimizer::GaussNewtonMinimizer(const GaussNewtonOptions& options,
@@ -45,18 +57,7 @@ bool GaussNewtonMinimizer::IterationZero() {
   IterationState& st = state_;
   GaussNewtonSummary& s = st.summary;
   st.linear_before = linear_solver_.statistics();
-  s.num_iterations = 0;
-  s.num_residual_evaluations = 0;
-  s.num_jacobian_evaluations = 0;
-  s.num_small_steps = 0;
-  s.num_nonmonotone_steps = 0;
-  s.num_watchdog_restores = 0;
-  s.num_watchdog_restarts = 0;
-  s.num_chord_steps = 0;
-  s.num_chord_rejections = 0;
-  s.time_jacobian = 0.0;
-  s.time_line_search = 0.0;
-  s.time_jacobian_check = 0.0;
+  ZeroCounters(&s);
 
   const int m = system_.NumConstraints();
   const int n = system_.NumVariables();

@@ -16,18 +16,12 @@
 #include <numbers>
 
 #include "sailtraj/lib/propagator.h"
+#include "support/validation_message.h"
 
 namespace sailtraj {
 namespace {
 
-// The message of Validate(&message), empty when valid (checking that the two agree).
-template <typename Options>
-std::string ValidationMessage(const Options& o) {
-  std::string message;
-  const bool valid = o.Validate(&message);
-  EXPECT_EQ(valid, message.empty()) << message;
-  return message;
-}
+using testing::ValidationMessage;
 
 using Cd = std::complex<double>;
 constexpr double kCs = 1e-30;  // complex step: no subtraction, exact to rounding

@@ -12,17 +12,12 @@
 #include <complex>
 #include <numbers>
 
+#include "support/validation_message.h"
+
 namespace sailtraj {
 namespace {
 
-// The message of Validate(&message), empty when valid (checking that the two agree).
-template <typename Options>
-std::string ValidationMessage(const Options& o) {
-  std::string message;
-  const bool valid = o.Validate(&message);
-  EXPECT_EQ(valid, message.empty()) << message;
-  return message;
-}
+using testing::ValidationMessage;
 
 constexpr double kPi = std::numbers::pi;
 const Vec3d kE1 = Vec3d::UnitX();  // r1_hat in the Sun-line frame

@@ -6,18 +6,12 @@
 #include <gtest/gtest.h>
 
 #include "sailtraj/scenarios/orbits/orbit_io.h"
+#include "support/validation_message.h"
 
 namespace sailtraj {
 namespace {
 
-// The message of Validate(&message), empty when valid (checking that the two agree).
-template <typename Options>
-std::string ValidationMessage(const Options& o) {
-  std::string message;
-  const bool valid = o.Validate(&message);
-  EXPECT_EQ(valid, message.empty()) << message;
-  return message;
-}
+using testing::ValidationMessage;
 
 TEST(OrbitFamily, NaturalMemberAtTheTabulatedTipHeightHasTheTabulatedPeriod) {
   // REFERENCE.md: tip [0.9784508971820044, 0, 0.2658305477407798, 0, 0.1427754126775297, 0],

@@ -14,18 +14,12 @@
 #include "sailtraj/scenarios/orbits/orbit_continuation.h"
 #include "sailtraj/scenarios/orbits/sso.h"
 #include "sailtraj/solver/jacobian_check.h"
+#include "support/validation_message.h"
 
 namespace sailtraj {
 namespace {
 
-// The message of Validate(&message), empty when valid (checking that the two agree).
-template <typename Options>
-std::string ValidationMessage(const Options& o) {
-  std::string message;
-  const bool valid = o.Validate(&message);
-  EXPECT_EQ(valid, message.empty()) << message;
-  return message;
-}
+using testing::ValidationMessage;
 
 PropagatorOptions Tight() {
   PropagatorOptions p;

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <string>
+#include <vector>
 
 #include "sailtraj/lib/outcome.h"
 #include "sailtraj/scenarios/transfer/spacecraft2.h"
@@ -40,15 +42,13 @@ TEST(StepStage, EveryValueRoundTripsThroughItsText) {
 
 TEST(StepStage, TheTextsAreTheRecordsOfBefore) {
   // The texts records, progress lines and Python dicts printed when the stage was a string.
-  const std::pair<StepStage, const char*> expected[] = {
-      {StepStage::kRate, "rate"},       {StepStage::kGeo, "geo"},
-      {StepStage::kPerigee, "perigee"}, {StepStage::kHeo, "heo"},
-      {StepStage::kTrim, "trim"},       {StepStage::kLengthen, "lengthen"},
-      {StepStage::kRefine, "refine"},   {StepStage::kAltitude, "altitude"},
-      {StepStage::kPair, "pair"},       {StepStage::kContinuation, "continuation"},
-      {StepStage::kRestore, "restore"},
-  };
-  for (const auto& [stage, text] : expected) EXPECT_EQ(ToString(stage), text);
+  // In the order StepStage declares them.
+  const std::vector<std::string> expected = {"rate", "geo",          "perigee", "heo",
+                                             "trim", "lengthen",     "refine",  "altitude",
+                                             "pair", "continuation", "restore"};
+  ASSERT_EQ(AllStepStages().size(), expected.size());
+  for (StepStage stage : AllStepStages())
+    EXPECT_EQ(ToString(stage), expected.at(static_cast<size_t>(stage)));
 }
 
 TEST(TransferStage, EveryValueRoundTripsThroughItsText) {
@@ -64,12 +64,9 @@ TEST(TransferStage, EveryValueRoundTripsThroughItsText) {
 }
 
 TEST(TransferStepRecord, TheTerminationTextIsEmptyForAMoveOfTheStart) {
-  for (GaussNewtonTermination t :
-       {GaussNewtonTermination::kNotRun, GaussNewtonTermination::kConverged,
-        GaussNewtonTermination::kIterationLimit, GaussNewtonTermination::kStalled,
-        GaussNewtonTermination::kSingular, GaussNewtonTermination::kNonFinite,
-        GaussNewtonTermination::kLinearSolverFailure, GaussNewtonTermination::kInvalidOptions,
-        GaussNewtonTermination::kAborted}) {
+  // Every termination, kNotRun to kAborted in the order GaussNewtonTermination declares them.
+  for (int k = 0; k <= static_cast<int>(GaussNewtonTermination::kAborted); ++k) {
+    const auto t = static_cast<GaussNewtonTermination>(k);
     TransferStepRecord rec;
     rec.stage = StepStage::kPerigee;
     rec.termination = t;

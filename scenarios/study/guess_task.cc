@@ -155,7 +155,7 @@ class GuessTask {
   }
 
   // The transfer design process, or the shared problem's design under this guess's labels.
-  void Design(int phase, int window) {
+  void Design(double phase, int window) {
     design_->id = shared_ ? shared_->id : id_;
     if (shared_) {
       if (shared_->transfer.arrival_phase != phase)
@@ -168,7 +168,7 @@ class GuessTask {
     }
   }
 
-  void StartRecord(int phase, int window) {
+  void StartRecord(double phase, int window) {
     rec() = {{"arrival_phase", phase},
              {"window", window},
              {"window_tu", topt_.WindowTu(window)},

@@ -1,6 +1,9 @@
 // The design process: solutions, design_transfer / design_pair, verify, the LOSL map and the
 // mass budget. Long calls release the GIL; Ctrl-C and a progress callback can stop them.
 #include <cmath>
+#include <map>
+#include <mutex>
+#include <sstream>
 
 #include "bindings.h"
 #include "sailtraj/lib/constants.h"
@@ -10,6 +13,7 @@
 #include "sailtraj/scenarios/analysis/mass_budget.h"
 #include "sailtraj/scenarios/formats/design_record.h"
 #include "sailtraj/scenarios/formats/mission.h"
+#include "sailtraj/scenarios/orbits/orbit_io.h"
 #include "sailtraj/scenarios/transfer/spacecraft2.h"
 #include "sailtraj/scenarios/transfer/transfer_pipeline.h"
 #include "sailtraj/scenarios/transfer/verify.h"
@@ -207,14 +211,58 @@ Result RunInterruptibly(TransferOptions* o, const py::object& progress, Run run,
   return r;
 }
 
-// Each stage's solution carries its design block, as the batch's files do (no orbit file):
-// that stage's departure and transfer time; partial only on the stage where the design stopped
-// short of its last.
-void AttachDesignRecords(TransferResult* r, const Mission& used, int guess) {
+// The target-orbit part of a design block for the orbit a caller handed over: the mission's
+// own (its file or its SSO parameters, to the bit) when it is that orbit, else the table
+// itself. Whether it is the mission's SSO is measured once per SSO setting and process
+// (generating it takes about 0.6 s, a design several seconds).
+TargetOrbitRecord TargetOrbitRecordFor(const OrbitTable& target, bool given, const Mission& used) {
+  const TargetOrbitRecord own = TargetOrbitRecordOf("", used, &target);
+  if (!given) return own;
+  if (!own.file.empty()) {
+    try {
+      if (OrbitFingerprint(ReadOrbitFile(own.file)) == own.fingerprint) return own;
+    } catch (const std::exception&) {
+    }
+    return EmbeddedTargetOrbit(target);
+  }
+  const SsoOptions& o = *own.sso;
+  const bool alike = target.model.a0 == o.a0 && target.model.theta_s0 == o.theta_s0 &&
+                     target.revolutions == o.revolutions &&
+                     static_cast<int>(target.t.size()) == o.samples + 1;
+  if (!alike) return EmbeddedTargetOrbit(target);
+  static std::mutex mu;
+  static std::map<std::string, std::string> fingerprints;  // SSO parameters -> fingerprint
+  std::ostringstream key;
+  key.precision(17);
+  key << o.a0 << " " << o.pitch << " " << o.synodic_periods << " " << o.revolutions << " "
+      << o.theta_s0 << " " << o.samples << " " << o.shooting.arcs_per_revolution;
+  std::string fingerprint;
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    if (const auto it = fingerprints.find(key.str()); it != fingerprints.end())
+      fingerprint = it->second;
+  }
+  if (fingerprint.empty()) {
+    const SsoResult r = GenerateSso(o);
+    fingerprint = r.ok() ? OrbitFingerprint(r.table) : "-";
+    std::lock_guard<std::mutex> lock(mu);
+    fingerprints[key.str()] = fingerprint;
+  }
+  return fingerprint == own.fingerprint ? own : EmbeddedTargetOrbit(target);
+}
+
+// Each stage's solution carries its design block, as the batch's files do, with what verify
+// needs to have the target orbit again (TargetOrbitRecordFor): that stage's departure and
+// transfer time; partial only on the stage where the design stopped short of its last.
+void AttachDesignRecords(TransferResult* r, const Mission& used, int guess,
+                         const TargetOrbitRecord& target) {
   for (auto [sol, stage] :
        {std::pair{&r->geo, "geo"}, std::pair{&r->perigee, "perigee"}, std::pair{&r->heo, "heo"}})
-    if (*sol)
-      (*sol)->design = DesignRecordToJson(MakeTransferRecord(*r, used, stage, guess, "", &**sol));
+    if (*sol) {
+      DesignRecord d = MakeTransferRecord(*r, used, stage, guess, "", &**sol);
+      d.target_orbit = target;
+      (*sol)->design = DesignRecordToJson(d);
+    }
 }
 
 py::dict TransferDict(TransferResult r, bool stopped) {
@@ -258,7 +306,12 @@ py::dict DesignTransferPy(const py::object& sso_arg, const py::object& mission_a
       &stopped);
   Mission used = mission ? *mission : Mission();
   used.transfer = o;
-  AttachDesignRecords(&r, used, guess.is_none() ? -1 : guess.cast<int>());
+  used.transfer.solver.should_abort = nullptr;
+  const TargetOrbitRecord target = [&] {
+    py::gil_scoped_release release;
+    return TargetOrbitRecordFor(sso, !sso_arg.is_none(), used);
+  }();
+  AttachDesignRecords(&r, used, guess.is_none() ? -1 : guess.cast<int>(), target);
   return TransferDict(std::move(r), stopped);
 }
 
@@ -289,6 +342,26 @@ py::dict DesignPairPy(const py::object& sso_arg, const Solution& sc1, const py::
   PairResult r = RunInterruptibly<PairResult>(
       &po.transfer, progress,
       [&](const TransferProgress& report) { return DesignPair(sso, sc1, po, report); }, &stopped);
+  if (r.ok()) {
+    // The design block of spacecraft 2: half a period after spacecraft 1 on the same orbit.
+    Mission used = mission ? *mission : Mission();
+    used.transfer = po.transfer;
+    used.transfer.solver.should_abort = nullptr;
+    used.pair = po;
+    used.pair.transfer = used.transfer;
+    std::optional<DesignRecord> sc1_record;
+    try {
+      sc1_record = DesignRecordOf(sc1);
+    } catch (const std::exception&) {
+    }
+    DesignRecord d =
+        MakePairRecord(r, used, "", 0.5 * sso.period, "", sc1_record ? &*sc1_record : nullptr);
+    {
+      py::gil_scoped_release release;
+      d.target_orbit = TargetOrbitRecordFor(sso, !sso_arg.is_none(), used);
+    }
+    r.solution.design = DesignRecordToJson(d);
+  }
   py::dict d;
   d["converged"] = r.ok();
   d["reason"] = r.message;
@@ -303,11 +376,48 @@ py::dict DesignPairPy(const py::object& sso_arg, const Solution& sc1, const py::
   return d;
 }
 
-py::dict VerifyPy(const Solution& s, const OrbitTable& target, const py::object& mission_arg,
+// verify(solution, target=None, *, mission=None, **options): the solution's design block
+// gives the defaults (its target orbit, mission, HEO checks and target-time offset), as for
+// `sailtraj verify FILE`; target, mission and the keywords override them.
+py::dict VerifyPy(const Solution& s, const py::object& target_arg, const py::object& mission_arg,
                   const py::kwargs& kwargs) {
+  std::optional<DesignRecord> rec;
+  try {
+    rec = DesignRecordOf(s);
+  } catch (const std::exception& e) {
+    throw py::value_error(std::string("verify: solution: ") + e.what());
+  }
+  OrbitTable target;
+  if (!target_arg.is_none()) {
+    target = target_arg.cast<OrbitTable>();
+  } else if (!rec) {
+    throw py::value_error(
+        "verify: the solution has no design block: give the target orbit (target=)");
+  } else {
+    try {
+      py::gil_scoped_release release;
+      target = RecordedTargetOrbit(*rec);
+    } catch (const DesignRecordIncomplete& e) {
+      throw py::value_error(std::string("verify: ") + e.what() +
+                            "; give the target orbit (target=)");
+    }
+  }
   std::optional<Mission> storage;
   const Mission* mission = MissionOf(mission_arg, &storage);
-  VerifyOptions o = mission ? mission->VerifyOptionsOf() : VerifyOptions();
+  VerifyOptions o;
+  if (mission || !rec) {
+    o = mission ? mission->VerifyOptionsOf() : VerifyOptions();
+    if (rec) {
+      o.expect_heo = rec->stage == "heo" || rec->stage == "pair";
+      o.target_time_offset = rec->target_time_offset;
+    }
+  } else {
+    try {
+      o = RecordedVerifyOptions(*rec);
+    } catch (const DesignRecordIncomplete& e) {
+      throw py::value_error(std::string("verify: ") + e.what() + "; give mission=");
+    }
+  }
   Kwargs k(kwargs, "verify");
   k.Set("target_time_offset", &o.target_time_offset);
   k.Set("expect_heo", &o.expect_heo);
@@ -316,6 +426,9 @@ py::dict VerifyPy(const Solution& s, const OrbitTable& target, const py::object&
   k.Set("min_earth_altitude_km", &o.min_earth_altitude_km);
   k.Set("min_moon_altitude_km", &o.min_moon_altitude_km);
   k.Set("max_rotation_rate_deg_per_day", &o.max_rotation_rate_deg_per_day);
+  k.Set("perigee_altitude_km", &o.perigee_altitude_km);
+  k.Set("inclination_deg", &o.inclination_deg);
+  k.Set("argp_deg", &o.argp_deg);
   k.RejectUnknown();
   if (std::string e; !o.Validate(&e)) throw py::value_error("verify: " + e);
   VerificationReport r;
@@ -550,10 +663,17 @@ void BindDesign(py::module_& m) {
         "progress"_a = py::none());
   m.def("verify", &VerifyPy,
         "Verifies a solution by re-propagation against the target orbit: dynamics, path\n"
-        "constraints, arrival (at t_f + target_time_offset [TU]) and departure. Keywords:\n"
-        "target_time_offset, expect_heo, rate_limit, propagation_tolerance [DU], ... Returns the\n"
-        "report as a dict: passed, checks (name, value, bound, tolerance, relation, unit, pass).",
-        "solution"_a, "target"_a, py::kw_only(), "mission"_a = py::none());
+        "constraints, arrival (at t_f + target_time_offset [TU]) and departure. The solution's\n"
+        "design block gives the defaults, as for `sailtraj verify FILE`: the target orbit (its\n"
+        "file, regenerated from its SSO parameters or embedded), the mission's constraints and\n"
+        "parking orbit, the HEO checks (heo and pair stages) and the target-time offset;\n"
+        "target, mission and the keywords override them. Keywords: target_time_offset,\n"
+        "expect_heo, rate_limit, propagation_tolerance [DU], min_earth_altitude_km,\n"
+        "min_moon_altitude_km, max_rotation_rate_deg_per_day, perigee_altitude_km,\n"
+        "inclination_deg, argp_deg. ValueError naming what is missing when target is None and\n"
+        "the design block cannot give it. Returns the report as a dict: passed, checks (name,\n"
+        "value, bound, tolerance, relation, unit, pass).",
+        "solution"_a, "target"_a = py::none(), py::kw_only(), "mission"_a = py::none());
   m.def("losl_map", &LoslMapPy,
         "The LOSL map (paper Fig. 11): backward LOSL arcs from `samples` arrival phases of the\n"
         "orbit, up to max_days. Keywords: samples = 2000, max_days = 365, jobs = 2,\n"

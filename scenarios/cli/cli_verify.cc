@@ -3,6 +3,7 @@
 // arrival and departure constraints. Exit 0 when every check passes, 1 when one fails,
 // 2 on bad input.
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -108,22 +109,42 @@ int RunVerify(const VerifyArgs& a) {
   std::optional<DesignRecord> rec;
   const Solution sol = ReadSolutionArg("SOL", a.sol, &rec);
   std::string sso_path = a.sso;
-  if (sso_path.empty() && rec) sso_path = rec->target_orbit_file;
-  if (sso_path.empty())
-    throw InputError("--sso: the target orbit file is required (the solution names none)");
   OrbitTable sso;
-  try {
-    sso = ReadOrbitFile(sso_path);
-  } catch (const std::exception& e) {
-    throw InputError("--sso '" + sso_path + "': " + e.what());
+  if (!sso_path.empty()) {
+    try {
+      sso = ReadOrbitFile(sso_path);
+    } catch (const std::exception& e) {
+      throw InputError("--sso '" + sso_path + "': " + e.what());
+    }
+  } else if (!rec) {
+    throw InputError("--sso: the target orbit file is required (the solution has no design block)");
+  } else {
+    const TargetOrbitRecord* t = rec->target_orbit ? &*rec->target_orbit : nullptr;
+    if (rec->target_orbit_file.empty() && t && t->file.empty() && !t->table && t->sso)
+      std::cerr << "regenerating the target orbit from the design block's SSO parameters\n";
+    try {
+      sso =
+          RecordedTargetOrbit(*rec, std::filesystem::path(a.sol).parent_path().string(), &sso_path);
+    } catch (const DesignRecordIncomplete& e) {
+      throw InputError(std::string("--sso: ") + e.what() + "; give --sso FILE");
+    }
   }
-  VerifyOptions o = !a.mission.empty() || !rec || !rec->mission
-                        ? ReadMissionFlag("--mission", a.mission).VerifyOptionsOf()
-                        : rec->mission->VerifyOptionsOf();
+  VerifyOptions o;
+  if (!a.mission.empty() || !rec) {
+    o = ReadMissionFlag("--mission", a.mission).VerifyOptionsOf();
+    if (rec) {
+      o.expect_heo = rec->stage == "heo" || rec->stage == "pair";
+      o.target_time_offset = rec->target_time_offset;
+    }
+  } else {
+    try {
+      o = RecordedVerifyOptions(*rec);
+    } catch (const DesignRecordIncomplete& e) {
+      throw InputError(std::string("--mission: ") + e.what() + "; give --mission FILE");
+    }
+  }
   if (a.no_rate_limit) o.rate_limit = false;
-  o.expect_heo = !a.no_heo;
-  if (rec && !a.no_heo) o.expect_heo = rec->stage == "heo" || rec->stage == "pair";
-  if (rec) o.target_time_offset = rec->target_time_offset;
+  if (a.no_heo) o.expect_heo = false;
   if (!a.target_offset.empty())
     o.target_time_offset = a.target_offset == "P/2"
                                ? 0.5 * sso.period
@@ -132,7 +153,8 @@ int RunVerify(const VerifyArgs& a) {
     std::cerr << "from the solution's design block: " << rec->command << " " << rec->stage
               << (rec->partial ? " (partial)" : "") << ", target orbit " << sso_path
               << ", target offset " << o.target_time_offset << " TU"
-              << (o.expect_heo ? "" : ", no HEO checks") << "\n";
+              << (o.rate_limit ? "" : ", no rate limit") << (o.expect_heo ? "" : ", no HEO checks")
+              << "\n";
   const VerificationReport r = VerifyTransfer(sol, sso, o);
 
   if (a.json) {
@@ -173,7 +195,7 @@ int RunVerify(const VerifyArgs& a) {
                     {"phi20_deg", Num(sol.phi20_deg)}};
     std::cout << j.dump(1) << "\n";
   } else {
-    std::cout << "Verification of " << a.sol << " against " << a.sso << " (" << r.segments
+    std::cout << "Verification of " << a.sol << " against " << sso_path << " (" << r.segments
               << " segments re-propagated, DOP853 rtol 1e-12)\n";
     std::cout << std::left << std::setw(22) << "check" << std::right << std::setw(15) << "value"
               << std::setw(4) << "" << std::left << std::setw(24) << "bound" << std::setw(12)
@@ -220,7 +242,7 @@ void RegisterVerifyCommand(CLI::App& app, int* exit_code) {
       ->type_name("FILE");
   sub->add_option("--sso", args->sso,
                   "target orbit file (sailtraj.orbit.v1); default: the one the solution's "
-                  "design block names")
+                  "design block names, regenerates or embeds")
       ->type_name("FILE");
   sub->add_flag("--no-rate-limit", args->no_rate_limit,
                 "report the rotation rate without checking it against 20 deg/day");
@@ -233,7 +255,8 @@ void RegisterVerifyCommand(CLI::App& app, int* exit_code) {
       ->type_name("TU|P/2");
   sub->add_option("--mission", args->mission,
                   "mission file (sailtraj.mission.v1): its altitude limits, rate limit, parking "
-                  "orbit and Earth GM are checked (default: the paper's)")
+                  "orbit and Earth GM are checked (default: the one the solution's design block "
+                  "records; the paper's for a file without one)")
       ->type_name("FILE");
   sub->add_flag("--json", args->json, "print one JSON object instead of the table");
   sub->callback([args, exit_code] { *exit_code = RunVerify(*args); });

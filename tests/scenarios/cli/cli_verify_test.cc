@@ -1,6 +1,7 @@
 // End-to-end tests of `sailtraj verify`: exit 0 on the provided HEO transfer (table and
 // --json), 1 on a corrupted copy naming the failed check, 2 on missing or malformed input
-// with the flag and value named.
+// with the flag and value named; and `verify FILE` with no flags on the files of every
+// writer whose target orbit was generated from a mission (no orbit file anywhere).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "sailtraj/lib/text_file.h"
 #include "sailtraj/mesh/solution_io.h"
 #include "support/cli_test_util.h"
 
@@ -111,6 +113,127 @@ TEST(CliVerify, BadInputExitsTwoNamingFlagAndValue) {
     EXPECT_TRUE(Has(r.output, c.value)) << c.args << "\n" << r.output;
   }
   std::filesystem::remove(garbage);
+}
+
+nlohmann::json ReadJson(const std::filesystem::path& p) {
+  return nlohmann::json::parse(sailtraj::ReadTextFile(p.string()));
+}
+
+// The check `name` of `verify --json` output ({"missing": true} when it has none).
+nlohmann::json CheckOf(const std::string& json_output, const std::string& name) {
+  const nlohmann::json j = nlohmann::json::parse(json_output, nullptr, false);
+  if (j.is_object() && j.contains("checks"))
+    for (const auto& c : j["checks"])
+      if (c.value("name", "") == name) return c;
+  ADD_FAILURE() << "no check " << name << " in\n" << json_output;
+  return {{"missing", true}, {"bound", nullptr}, {"relation", ""}, {"pass", nullptr}};
+}
+
+// A mission without the rate limit and with a 28.5 deg parking orbit, whose target orbit is
+// generated: `transfer`, `pair`, `optimize` and `batch` write files that name no orbit file,
+// and each verifies with no flags, against its own mission (not the paper's 20 deg/day and
+// 6 deg), the orbit regenerated from the design block's SSO parameters.
+TEST(CliVerifyFromFile, EveryWriterOfAGeneratedOrbitVerifiesWithNoFlags) {
+  const auto dir = cli_test::FreshTestDir("sailtraj_cli_verify_from_file");
+  const std::string m = (dir / "m.json").string();
+  std::ofstream(m) << R"({"format": "sailtraj.mission.v1", "name": "no-rate 28.5",
+    "path_constraints": {"rate_limit": false}, "parking_orbit": {"inclination_deg": 28.5}})";
+  const std::string t = (dir / "t.json").string();
+  const CliRun tr = Sailtraj("transfer --mission " + m + " --guess 52 --out " + t);
+  ASSERT_EQ(tr.status, 0) << tr.output;
+  const nlohmann::json d = ReadJson(t)["design"];
+  EXPECT_FALSE(d.contains("target_orbit_file"));
+  ASSERT_TRUE(d["target_orbit"].contains("sso")) << d["target_orbit"].dump();
+  EXPECT_FALSE(d["target_orbit"].contains("table"));
+  EXPECT_EQ(d["target_orbit"]["sso"]["theta_s0"], "pi");
+
+  const CliRun v = Sailtraj("verify " + t);
+  EXPECT_EQ(v.status, 0) << v.output;
+  EXPECT_TRUE(Has(v.output, "regenerated from design.target_orbit.sso")) << v.output;
+  EXPECT_TRUE(Has(v.output, "no rate limit")) << v.output;
+  const CliRun vj = Sailtraj("verify " + t + " --json", CliStderr::kDiscard);
+  EXPECT_EQ(vj.status, 0) << vj.output;
+  EXPECT_EQ(CheckOf(vj.output, "inclination").at("bound"), 28.5) << vj.output;
+  EXPECT_EQ(CheckOf(vj.output, "max_rotation_rate").at("relation"), "info") << vj.output;
+  // Explicit flags still override: the paper's mission checks 6 deg and 20 deg/day.
+  const std::string paper = std::string(SAILTRAJ_SOURCE_DIR) + "/data/paper-mission.json";
+  const CliRun vp =
+      Sailtraj("verify " + t + " --mission " + paper + " --json", CliStderr::kDiscard);
+  EXPECT_EQ(vp.status, 1) << vp.output;
+  EXPECT_FALSE(CheckOf(vp.output, "inclination").at("pass").get<bool>()) << vp.output;
+  EXPECT_EQ(Sailtraj("verify " + t + " --sso " + kSso).status, 1);  // another orbit: fails
+
+  const std::string p = (dir / "p.json").string();
+  const CliRun pr = Sailtraj("pair --mission " + m + " --sc1 " + t + " --out " + p);
+  ASSERT_EQ(pr.status, 0) << pr.output;
+  const CliRun vp2 = Sailtraj("verify " + p);
+  EXPECT_EQ(vp2.status, 0) << vp2.output;
+
+  const std::string o = (dir / "o.json").string();
+  const CliRun opt = Sailtraj("optimize " + t + " --max-iterations 0 --out " + o);
+  ASSERT_EQ(opt.status, 0) << opt.output;
+  const CliRun vo = Sailtraj("verify " + o);
+  EXPECT_EQ(vo.status, 0) << vo.output;
+  EXPECT_TRUE(Has(vo.output, "regenerated from design.target_orbit.sso")) << vo.output;
+
+  const CliRun b = Sailtraj("batch --mission " + m + " --guesses 52 --out " + (dir / "b").string());
+  ASSERT_EQ(b.status, 0) << b.output;
+  ASSERT_TRUE(Has(b.output, "guess 52: pair stage")) << b.output;
+  for (const char* f : {"guess_52_perigee.json", "guess_52_heo.json", "guess_52_sc2.json"}) {
+    const CliRun vb = Sailtraj("verify " + (dir / "b" / f).string());
+    EXPECT_EQ(vb.status, 0) << f << "\n" << vb.output;
+  }
+}
+
+// A block that lacks what verification needs is an error naming it (exit 2), not a verdict:
+// an older block with no target orbit, one whose parameters do not give the recorded orbit,
+// one with no mission; a file without a block needs --sso.
+TEST(CliVerifyFromFile, WhatTheBlockLacksIsNamed) {
+  const auto dir = cli_test::FreshTestDir("sailtraj_cli_verify_lacks");
+  sailtraj::Solution s = sailtraj::ReadSolutionFile(kSol);
+  const nlohmann::json block = {
+      {"command", "transfer"},
+      {"stage", "heo"},
+      {"target_time_offset", 0.0},
+      {"mission",
+       nlohmann::json::parse(
+           R"({"format": "sailtraj.mission.v1", "path_constraints": {"rate_limit": false},
+                          "target_orbit": {"sso": {"theta_s0": 0}}})")}};
+  auto write = [&](const std::string& name, const nlohmann::json& design) {
+    s.design = design;
+    const std::string path = (dir / name).string();
+    std::ofstream(path) << sailtraj::SolutionToText(s);
+    return path;
+  };
+  struct Case {
+    std::string file, named;
+  };
+  nlohmann::json stale = block;  // parameters of today's generator, an orbit of an older one
+  stale["target_orbit"] = {{"sso", block["mission"]["target_orbit"]["sso"]},
+                           {"fingerprint", "0123456789abcdef"}};
+  stale["target_orbit"]["sso"].update({{"a0", 0.1},
+                                       {"pitch_deg", -35.26},
+                                       {"synodic_periods", 2},
+                                       {"revolutions", 3},
+                                       {"samples", 400},
+                                       {"arcs_per_revolution", 8}});
+  nlohmann::json no_mission = block;
+  no_mission.erase("mission");
+  no_mission["target_orbit_file"] = kSso;
+  for (const Case& c : {Case{write("old.json", block), "design.target_orbit"},
+                        Case{write("stale.json", stale), "is not the one the design used"},
+                        Case{write("no_mission.json", no_mission), "design.mission"},
+                        Case{kSol, "no design block"}}) {
+    const CliRun r = Sailtraj("verify " + c.file);
+    EXPECT_EQ(r.status, 2) << c.file << "\n" << r.output;
+    EXPECT_TRUE(Has(r.output, c.named)) << c.file << "\n" << r.output;
+  }
+  // With the orbit file named (relative to the solution's folder) the old block verifies.
+  std::filesystem::copy_file(kSso, dir / "sso.json");
+  nlohmann::json named = block;
+  named["target_orbit_file"] = "sso.json";
+  const CliRun r = Sailtraj("verify " + write("named.json", named));
+  EXPECT_EQ(r.status, 0) << r.output;
 }
 
 }  // namespace

@@ -165,8 +165,8 @@ void RegisterTransferCommand(CLI::App& app, int* exit_code) {
       if (const Solution* last = r.best()) {
         // The last converged stage, in a file of its own marked partial (design.partial).
         Solution partial = *last;
-        partial.design =
-            DesignRecordToJson(MakeTransferRecord(r, used, ToString(r.stage), *guess, orbit_file));
+        partial.design = DesignRecordToJson(
+            MakeTransferRecord(r, used, ToString(r.stage), *guess, orbit_file, nullptr, &target));
         const std::string path = PartialPath(*out);
         WriteSolutionFile(partial, path);
         std::cout << "partial result: the " << ToString(r.stage) << "-stage solution written to "
@@ -184,8 +184,8 @@ void RegisterTransferCommand(CLI::App& app, int* exit_code) {
               << r.departure.argp * kRadToDeg << " deg, phi20 " << best->phi20_deg
               << " deg, max|F| " << best->summary.max_constraint << ", " << r.wall_s << " s\n";
     Solution written = *best;
-    written.design = DesignRecordToJson(
-        MakeTransferRecord(r, used, *stop_perigee ? "perigee" : "heo", *guess, orbit_file));
+    written.design = DesignRecordToJson(MakeTransferRecord(
+        r, used, *stop_perigee ? "perigee" : "heo", *guess, orbit_file, nullptr, &target));
     file.stream() << SolutionToText(written);
     file.Commit();
     std::cout << "wrote " << *out << "\n";
@@ -274,7 +274,7 @@ void RegisterPairCommand(CLI::App& app, int* exit_code) {
     // Spacecraft 2 arrives half a period after spacecraft 1.
     written.design = DesignRecordToJson(
         MakePairRecord(r, used, sso->empty() ? m.target_orbit_file : *sso, 0.5 * target.period,
-                       *sc1, sc1_rec ? &*sc1_rec : nullptr));
+                       *sc1, sc1_rec ? &*sc1_rec : nullptr, &target));
     file.stream() << SolutionToText(written);
     file.Commit();
     std::cout << "wrote " << *out << "\n";

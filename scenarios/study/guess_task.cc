@@ -155,7 +155,7 @@ GuessTaskResult RunGuessTask(const OrbitTable& target, const Mission& mission, i
     rec[name + "_solution"] = file_of(name);
   };
   auto sc1_record = [&](const std::optional<Solution>& s, const std::string& name) {
-    return MakeTransferRecord(r, used, name, id, options.orbit_file, s ? &*s : nullptr);
+    return MakeTransferRecord(r, used, name, id, options.orbit_file, s ? &*s : nullptr, &target);
   };
   save(r.perigee, "perigee", sc1_record(r.perigee, "perigee"));
   save(r.heo, "heo", sc1_record(r.heo, "heo"));
@@ -210,7 +210,7 @@ GuessTaskResult RunGuessTask(const OrbitTable& target, const Mission& mission, i
       const DesignRecord heo_record = sc1_record(r.heo, "heo");
       save(std::optional<Solution>(p.solution), "sc2",
            MakePairRecord(p, used, options.orbit_file, v2.target_time_offset, file_of("heo"),
-                          &heo_record));
+                          &heo_record, &target));
       rec["sc2_transfer_days"] = p.transfer_days;
       rec["sc2_departure"] = ElementsToJson(p.sc2_departure);
       rec["sc2_apogee_km"] = p.sc2_departure.ApogeeRadiusKm() - kEarthRadiusKm;

@@ -200,7 +200,8 @@ class GuessTask {
   }
 
   DesignRecord Spacecraft1Record(const std::optional<Solution>& s, const std::string& name) const {
-    return MakeTransferRecord(r(), used_, name, id_, options_.orbit_file, s ? &*s : nullptr);
+    return MakeTransferRecord(r(), used_, name, id_, options_.orbit_file, s ? &*s : nullptr,
+                              &target_);
   }
 
   void SaveSpacecraft1() {
@@ -257,7 +258,7 @@ class GuessTask {
       const DesignRecord heo_record = Spacecraft1Record(r().heo, "heo");
       Save(std::optional<Solution>(p.solution), "sc2",
            MakePairRecord(p, used_, options_.orbit_file, v2.target_time_offset, FileOf("heo"),
-                          &heo_record));
+                          &heo_record, &target_));
       rec()["sc2_transfer_days"] = p.transfer_days;
       rec()["sc2_departure"] = ElementsToJson(p.sc2_departure);
       rec()["sc2_apogee_km"] = p.sc2_departure.ApogeeRadiusKm() - kEarthRadiusKm;

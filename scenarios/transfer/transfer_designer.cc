@@ -169,7 +169,7 @@ class Designer {
     Problem saved = problem_.Copy();
     std::optional<Problem> before;  // the converged solution before `saved` (secant)
     double done_before = from;
-    int converged_k = 0;            // the stage's last converged step (0: none yet)
+    int converged_k = 0;             // the stage's last converged step (0: none yet)
     GaussNewtonSummary converged_s;  // its solve
     // A stop by the caller: the last converged step (`saved`) kept as the partial solution.
     auto stopped = [&] { return Stopped(stage, converged_k, saved, converged_s); };

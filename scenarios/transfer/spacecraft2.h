@@ -43,7 +43,7 @@ struct PairOptions {
 // departure continuation), kFailed (the target state, the guess, a refinement), kAborted.
 struct PairResult : Outcome {
   std::vector<TransferStepRecord> steps;
-  Solution solution;         // valid when ok() (3 phases), or when partial
+  Solution solution;  // valid when ok() (3 phases), or when partial
   // Stopped by the caller (kAborted) after a converged departure step: `solution` is that
   // step's (the departure part of the way to spacecraft 1's), a partial result.
   bool partial = false;

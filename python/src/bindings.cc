@@ -77,10 +77,10 @@ nlohmann::json CheckPyField(const FieldSpec& field, const py::handle& value) {
   // Quoted as the user typed it: repr() (True, 0.1), but a str as JSON quotes it, as the
   // mission reader and the command line do.
   // (a numpy scalar as the number it holds).
-  const std::string shown =
-      j.is_string() || j.is_number_integer() ? ""
-      : j.is_number_float() ? std::string(py::repr(py::float_(j.get<double>())))
-                            : std::string(py::repr(value));
+  const std::string shown = j.is_string() || j.is_number_integer() ? ""
+                            : j.is_number_float()
+                                ? std::string(py::repr(py::float_(j.get<double>())))
+                                : std::string(py::repr(value));
   try {
     // A non-finite float is a number outside every range (JSON has none: CheckField sees it
     // only from here and from flags).

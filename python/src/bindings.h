@@ -72,8 +72,8 @@ class Kwargs {
     if (!kwargs_.contains(key)) return;
     const py::object v = kwargs_[key];
     // bool is not a number here (pybind11 would take True as 1).
-    const bool bool_for_number = std::is_arithmetic_v<T> && !std::is_same_v<T, bool> &&
-                                 PyBool_Check(v.ptr());
+    const bool bool_for_number =
+        std::is_arithmetic_v<T> && !std::is_same_v<T, bool> && PyBool_Check(v.ptr());
     try {
       if (!bool_for_number) {
         *field = v.cast<T>();
@@ -86,11 +86,16 @@ class Kwargs {
   }
   template <typename T>
   static const char* TypeName() {
-    if constexpr (std::is_same_v<T, bool>) return "true or false";
-    else if constexpr (std::is_integral_v<T>) return "an integer";
-    else if constexpr (std::is_floating_point_v<T>) return "a number";
-    else if constexpr (std::is_same_v<T, std::string>) return "a string";
-    else return "another type";
+    if constexpr (std::is_same_v<T, bool>)
+      return "true or false";
+    else if constexpr (std::is_integral_v<T>)
+      return "an integer";
+    else if constexpr (std::is_floating_point_v<T>)
+      return "a number";
+    else if constexpr (std::is_same_v<T, std::string>)
+      return "a string";
+    else
+      return "another type";
   }
   // Raises ValueError for any key that no Set call named.
   void RejectUnknown() const;

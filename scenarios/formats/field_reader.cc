@@ -135,8 +135,7 @@ std::string Quoted(const json& value, const std::string& shown) {
 }
 
 [[noreturn]] void Outside(const FieldSpec& f, const json& value, const std::string& shown) {
-  throw FieldError(f.name + ": value " + Quoted(value, shown) + " is outside " +
-                       f.AllowedText(),
+  throw FieldError(f.name + ": value " + Quoted(value, shown) + " is outside " + f.AllowedText(),
                    false);
 }
 
@@ -217,9 +216,8 @@ const std::map<std::string, Setter, std::less<>>& Setters() {
         [](Mission& x) { return &x.transfer.solver.watchdog_max_increase; });
     num("solver.reuse_factorization_ratio",
         [](Mission& x) { return &x.transfer.solver.reuse_factorization_ratio; });
-    num("solver.refinement_tolerance", [](Mission& x) {
-      return &x.transfer.solver.linear_solver_options.refinement_tolerance;
-    });
+    num("solver.refinement_tolerance",
+        [](Mission& x) { return &x.transfer.solver.linear_solver_options.refinement_tolerance; });
     m["solver.linear_solver"] = [](Mission& x, const json& v) {
       FromString(v.get<std::string>(), &x.transfer.solver.linear_solver_type);
     };
@@ -227,8 +225,8 @@ const std::map<std::string, Setter, std::less<>>& Setters() {
       FromString(v.get<std::string>(), &x.transfer.solver.globalization);
     };
     m["solver.spqr_step"] = [](Mission& x, const json& v) {
-      x.transfer.solver.linear_solver_options.spqr_semi_normal = v.get<std::string>() ==
-                                                                 "semi-normal";
+      x.transfer.solver.linear_solver_options.spqr_semi_normal =
+          v.get<std::string>() == "semi-normal";
     };
     m["earth_gm"] = [](Mission& x, const json& v) {
       x.earth_gm = v.get<std::string>();
@@ -236,8 +234,8 @@ const std::map<std::string, Setter, std::less<>>& Setters() {
           x.earth_gm == "standard" ? kMuEarthStandardKm3S2 : kMuEarthCr3bpKm3S2;
     };
     m["spacecraft2.departure"] = [](Mission& x, const json& v) {
-      x.pair.departure =
-          v.get<std::string>() == "same-state" ? PairDeparture::kSameState : PairDeparture::kSameHeo;
+      x.pair.departure = v.get<std::string>() == "same-state" ? PairDeparture::kSameState
+                                                              : PairDeparture::kSameHeo;
     };
     integer("spacecraft2.turn_nodes", [](Mission& x) { return &x.pair.turn_nodes; });
     integer("spacecraft2.departure_steps", [](Mission& x) { return &x.pair.departure_steps; });
@@ -272,8 +270,8 @@ std::string FieldSpec::AllowedText() const {
         return kind == FieldKind::kInteger ? std::to_string(static_cast<long long>(v))
                                            : ShortestText(v);
       };
-      std::string s = std::string(lo_open ? "(" : "[") + text(lo) + ", " + text(hi) +
-                      (hi_open ? ")" : "]");
+      std::string s =
+          std::string(lo_open ? "(" : "[") + text(lo) + ", " + text(hi) + (hi_open ? ")" : "]");
       return unit.empty() ? s : s + " " + unit;
     }
   }
@@ -326,8 +324,7 @@ json CheckField(const FieldSpec& f, const json& value, const std::string& shown)
     case FieldKind::kChoice: {
       if (!value.is_string() || std::find(f.choices.begin(), f.choices.end(),
                                           value.get<std::string>()) == f.choices.end())
-        throw FieldError(f.name + ": value " + Quoted(value, shown) + " is not " +
-                             f.AllowedText(),
+        throw FieldError(f.name + ": value " + Quoted(value, shown) + " is not " + f.AllowedText(),
                          !value.is_string());
       return value;
     }
@@ -358,11 +355,9 @@ json FieldValueFromText(const FieldSpec& f, const std::string& text) {
     const char* e = b + text.size();
     if (b != e && *b == '+') ++b;
     long long i = 0;
-    if (auto r = std::from_chars(b, e, i); r.ec == std::errc() && r.ptr == e && b != e)
-      return i;
+    if (auto r = std::from_chars(b, e, i); r.ec == std::errc() && r.ptr == e && b != e) return i;
     double d = 0;
-    if (auto r = std::from_chars(b, e, d); r.ec == std::errc() && r.ptr == e && b != e)
-      return d;
+    if (auto r = std::from_chars(b, e, d); r.ec == std::errc() && r.ptr == e && b != e) return d;
     return text;
   }
   if (f.kind == FieldKind::kBool) {

@@ -33,11 +33,11 @@ struct FieldSpec {
   std::string name;     // canonical: the mission file's dotted path
   std::string keyword;  // the keyword argument / flag stem naming it ("" : the path's last part)
   FieldKind kind = FieldKind::kNumber;
-  double lo = 0, hi = 0;              // kNumber, kInteger: the allowed range
+  double lo = 0, hi = 0;  // kNumber, kInteger: the allowed range
   bool lo_open = false, hi_open = false;
-  std::string unit;                   // quoted after the range ("km"; "" for none)
-  std::vector<std::string> choices;   // kChoice
-  bool in_mission = true;             // a field of sailtraj.mission.v1 (false: keyword/flag only)
+  std::string unit;                  // quoted after the range ("km"; "" for none)
+  std::vector<std::string> choices;  // kChoice
+  bool in_mission = true;            // a field of sailtraj.mission.v1 (false: keyword/flag only)
 
   const std::string& Keyword() const { return keyword; }
   // "[100, 1e+06] km", "[0, 1)", "one of a, b", "true or false".

@@ -118,8 +118,8 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
       // The last converged step's optimum is the design's last work: kept, marked partial.
       design.status = Status::kAborted;
       design.partial = have_previous;
-      design.message = "stopped by the caller after " +
-                       std::to_string(design.steps.size() - 1) + " converged steps" +
+      design.message = "stopped by the caller after " + std::to_string(design.steps.size() - 1) +
+                       " converged steps" +
                        (have_previous ? " (the last one's optimum kept, partial)" : "");
       design.result = have_previous ? std::move(previous) : std::move(failed);
     } else {

@@ -48,14 +48,15 @@ TEST(GuessTask, TheRecordNamesItsVerifiedFilesUnderThePrefix) {
 
 TEST(GuessTask, ATimeLimitStopsTheTaskAtTheNextSolverIteration) {
   GuessTaskOptions o;
-  o.time_limit_s = 0.5;
+  // Unhindered the design reaches the HEO in about 0.5 s on this project's 2-core machine
+  // (258 Gauss-Newton iterations since D105): a limit of a tenth of that stops it well before.
+  o.time_limit_s = 0.05;
   const GuessTaskResult r = RunGuessTask(PaperSso(), Mission(), 52, o);
   EXPECT_EQ(r.record["stage"], "timeout") << r.record.dump();
-  EXPECT_EQ(r.record["reason"].get<std::string>().rfind("time limit of 0.5 s reached", 0), 0u)
+  EXPECT_EQ(r.record["reason"].get<std::string>().rfind("time limit of 0.05 s reached", 0), 0u)
       << r.record["reason"];
   EXPECT_EQ(r.outcome, r.record["reason"].get<std::string>());
-  // Unhindered the design takes about 6 s to the HEO (and more for spacecraft 2): stopped
-  // after 0.5 s it has not got there, and no pair was attempted.
+  // Stopped after 0.05 s it has not got to the HEO, and no pair was attempted.
   const std::string reached = r.record["stage_reached"].get<std::string>();
   EXPECT_TRUE(reached == "none" || reached == "guess" || reached == "geo" || reached == "perigee")
       << reached;

@@ -148,3 +148,39 @@ def test_a_callback_stop_of_the_pole_sitter_keeps_the_last_optimum():
     assert not r["converged"] and r["partial"] is True
     assert r["solution"] is not None and r["solution"].d_max_au == pytest.approx(0.012)
     assert "stopped by the caller after 1 converged steps" in r["message"]
+
+
+def test_ctrl_c_stops_the_cli_transfer_and_keeps_the_converged_step(tmp_path):
+    """`sailtraj transfer` on SIGINT: exit 130 within a second, OUT not written, and the last
+    converged step's solution in OUT.partial.json (marked partial) when a step had converged.
+    The paper's method takes several seconds on guess 52, so a signal 1.5 s in lands inside it."""
+    import json
+    import subprocess
+    import sys
+    sailtraj_bin = os.environ.get("SAILTRAJ_BIN", "build/sailtraj")
+    source = os.environ.get("SAILTRAJ_SOURCE_DIR", ".")
+    sso_path = tmp_path / "sso.json"
+    sailtraj.sso().save(str(sso_path))
+    out = tmp_path / "t.json"
+    proc = subprocess.Popen([sailtraj_bin, "transfer", "--sso", str(sso_path), "--mission",
+                             os.path.join(source, "data", "paper-mission.json"), "--guess", "52",
+                             "--out", str(out)], stdout=subprocess.PIPE,
+                            stderr=subprocess.DEVNULL, text=True)
+    time.sleep(1.5)
+    if proc.poll() is not None:
+        pytest.skip("the design finished within 1.5 s on this machine: nothing to interrupt")
+    sent = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    stdout, _ = proc.communicate(timeout=30)
+    latency = time.monotonic() - sent
+    assert proc.returncode == 130, stdout
+    assert latency < LATENCY_S, latency
+    assert not out.exists()
+    partial = tmp_path / "t.partial.json"
+    if "no solution written" in stdout:
+        assert not partial.exists()
+    else:
+        assert "interrupted: the last converged step's solution written to" in stdout, stdout
+        design = json.loads(partial.read_text())["design"]
+        assert design["partial"] is True
+        assert design["stage"] in ("rate", "geo", "perigee", "heo"), design["stage"]

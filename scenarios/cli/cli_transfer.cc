@@ -155,13 +155,38 @@ void RegisterTransferCommand(CLI::App& app, int* exit_code) {
               << opt.WindowTu(win) / std::numbers::pi << " pi TU), rate limit "
               << (opt.rate_limit ? "on" : "off") << ", mission '" << m.name << "'\n";
     PrintStepHeader();
-    const TransferResult r = DesignTransfer(target, arrival, win, opt, PrintStep);
+    InstallInterruptHandler();  // Ctrl-C: the design stops at its next solver iteration
+    TransferOptions run = opt;
+    run.solver.should_abort = [outer = opt.solver.should_abort] {
+      return InterruptRequested() || (outer && outer());
+    };
+    const TransferResult r = DesignTransfer(target, arrival, win, run, PrintStep);
     const Solution* best =
         *stop_perigee ? (r.perigee ? &*r.perigee : nullptr) : (r.heo ? &*r.heo : nullptr);
     std::cout << "stage reached: " << ToString(r.stage) << " (" << r.message << ")\n";
     const std::string orbit_file = sso->empty() ? m.target_orbit_file : *sso;
     Mission used = m;  // what the design used, flags included, for the file's design block
     used.transfer = opt;
+    if (r.status == Status::kAborted && InterruptRequested()) {
+      // Ctrl-C: the last converged step's solution (any stage, the rate stage's too) in
+      // OUT.partial.json, marked partial; OUT itself is not written.
+      if (const Solution* last = r.last()) {
+        Solution partial = *last;
+        DesignRecord rec =
+            MakeTransferRecord(r, used, r.partial ? ToString(r.partial_stage) : ToString(r.stage),
+                               guess_id, orbit_file, last, &target);
+        rec.partial = true;
+        partial.design = DesignRecordToJson(rec);
+        const std::string path = PartialPath(*out);
+        WriteSolutionFile(partial, path);
+        std::cout << "interrupted: the last converged step's solution written to " << path
+                  << " (not " << *out << ")\n";
+      } else {
+        std::cout << "interrupted: no solution written (no step had converged)\n";
+      }
+      *exit_code = kExitInterrupted;
+      return;
+    }
     if (!best) {
       std::cout << "the design did not reach the " << (*stop_perigee ? "perigee" : "HEO")
                 << " stage: " << HowClose(r, opt)

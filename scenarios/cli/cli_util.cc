@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -199,5 +200,20 @@ void AtomicOutputFile::Commit() {
   if (ec) throw std::runtime_error("cannot rename onto '" + path_ + "': " + ec.message());
   committed_ = true;
 }
+
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+
+extern "C" void OnInterrupt(int) {
+  if (g_interrupted) std::_Exit(kExitInterrupted);  // the second Ctrl-C: at once
+  g_interrupted = 1;
+}
+
+}  // namespace
+
+void InstallInterruptHandler() { std::signal(SIGINT, OnInterrupt); }
+
+bool InterruptRequested() { return g_interrupted != 0; }
 
 }  // namespace sailtraj::cli

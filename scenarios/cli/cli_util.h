@@ -21,6 +21,14 @@ namespace sailtraj::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitInterrupted = 130;  // stopped by Ctrl-C (128 + SIGINT, as shells do)
+
+// Ctrl-C for the long commands: after InstallInterruptHandler, the first SIGINT only sets the
+// flag that InterruptRequested reads (the running solve stops at its next iteration, and the
+// command writes what it has and exits kExitInterrupted); a second one ends the process at
+// once with kExitInterrupted.
+void InstallInterruptHandler();
+bool InterruptRequested();
 
 // Bad user input. The message names the flag and the offending value.
 class InputError : public std::runtime_error {

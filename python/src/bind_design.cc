@@ -26,10 +26,11 @@ py::dict PhaseDict(const PhaseValues& p) {
   d["name"] = p.name;
   d["control"] = ToString(p.control);
   d["sail_on"] = p.sail_on();
-  d["t"] = VectorToArray(p.t);
-  d["x"] = RowsToArray(p.x, 6);
-  d["u"] = RowsToArray(p.u, 3);
-  d["udot"] = RowsToArray(p.udot, 3);
+  // Copies of the solution's values: read-only, so that a write is not silently lost.
+  d["t"] = ReadOnly(VectorToArray(p.t));
+  d["x"] = ReadOnly(RowsToArray(p.x, 6));
+  d["u"] = ReadOnly(RowsToArray(p.u, 3));
+  d["udot"] = ReadOnly(RowsToArray(p.udot, 3));
   return d;
 }
 
@@ -57,7 +58,7 @@ py::dict ExportPy(const Solution& s, const std::string& frame, const py::object&
                           e.what());
   }
   const size_t n = rows.size();
-  std::vector<double> t(n), t_days(n), re(n), rm(n), cone(n), clock(n);
+  std::vector<double> t(n), t_days(n), from_departure(n), re(n), rm(n), cone(n), clock(n);
   std::vector<Vec3d> r(n), v(n), normal(n);
   std::vector<State6d> x(n);
   py::array_t<int> phase(static_cast<py::ssize_t>(n));
@@ -68,6 +69,7 @@ py::dict ExportPy(const Solution& s, const std::string& frame, const py::object&
     const ExportRow& w = rows[k];
     t[k] = w.t;
     t_days[k] = TuToDays(w.t);
+    from_departure[k] = TuToDays(w.t - rows.front().t);
     re[k] = w.earth_altitude_km;
     rm[k] = w.moon_altitude_km;
     cone[k] = w.cone_deg;
@@ -83,6 +85,7 @@ py::dict ExportPy(const Solution& s, const std::string& frame, const py::object&
   d["frame"] = ToString(o.frame);
   d["t"] = VectorToArray(t);
   d["t_days"] = VectorToArray(t_days);
+  d["days_from_departure"] = VectorToArray(from_departure);  // 0 at the first row
   d["phase"] = phase;
   d["sail_on"] = sail_on;
   d["r_km"] = RowsToArray(r, 3);

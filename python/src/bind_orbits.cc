@@ -95,10 +95,11 @@ void BindOrbits(py::module_& m) {
                          "docs/orbit-format.md): t [TU], x [DU, DU/TU], the model and the\n"
                          "fixed SSF steering (cone/clock) that generates it.")
       .def_property_readonly(
-          "t", [](const OrbitTable& o) { return VectorToArray(o.t); },
-          "sample times (n,) [TU], 0 .. period")
+          "t", [](const OrbitTable& o) { return ReadOnly(VectorToArray(o.t)); },
+          "sample times (n,) [TU], 0 .. period (a read-only copy)")
       .def_property_readonly(
-          "x", [](const OrbitTable& o) { return RowsToArray(o.x, 6); }, "states (n, 6) [DU, DU/TU]")
+          "x", [](const OrbitTable& o) { return ReadOnly(RowsToArray(o.x, 6)); },
+          "states (n, 6) [DU, DU/TU] (a read-only copy)")
       .def_property_readonly(
           "period", [](const OrbitTable& o) { return o.period; }, "[TU]")
       .def_property_readonly("period_days", [](const OrbitTable& o) { return TuToDays(o.period); })
@@ -111,8 +112,17 @@ void BindOrbits(py::module_& m) {
       .def_property_readonly("cone_deg", [](const OrbitTable& o) { return o.cone * kRadToDeg; })
       .def_property_readonly("clock_deg", [](const OrbitTable& o) { return o.clock * kRadToDeg; })
       .def_property_readonly(
-          "monodromy_eigenvalues", [](const OrbitTable& o) { return o.monodromy_eigenvalues; },
-          "eigenvalues of the monodromy matrix (empty when unknown)")
+          "monodromy_eigenvalues",
+          [](const OrbitTable& o) {
+            py::array_t<std::complex<double>> a(
+                static_cast<py::ssize_t>(o.monodromy_eigenvalues.size()));
+            auto m = a.mutable_unchecked<1>();
+            for (size_t k = 0; k < o.monodromy_eigenvalues.size(); ++k)
+              m(k) = o.monodromy_eigenvalues[k];
+            return ReadOnly(a);
+          },
+          "eigenvalues of the monodromy matrix, a read-only complex array (n,) (empty when\n"
+          "unknown)")
       .def(
           "state_at",
           [](const OrbitTable& o, double t) {

@@ -3,6 +3,7 @@
 // while Ctrl-C and a Python progress callback can still stop it.
 #pragma once
 
+#include <pybind11/complex.h>
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -35,6 +36,12 @@ Array RowsToArray(const std::vector<Vec>& rows, int k) {
   return a;
 }
 Array VectorToArray(const std::vector<double>& v);
+// `a` marked read-only: for arrays that copy an object's data, where a write would be lost.
+template <typename A>
+A ReadOnly(A a) {
+  a.attr("flags").attr("writeable") = false;
+  return a;
+}
 // A (6,) state; ValueError naming `name` otherwise.
 State6d StateFromArray(const Array& a, const std::string& name);
 std::vector<double> ArrayToVector(const Array& a, const std::string& name);

@@ -47,13 +47,6 @@ struct HybridModel {
   double exhaust_velocity = ExhaustVelocityLuTu(kPoleSitterIspS);  // v_e [LU/TU]
   // True when valid, else false with *message naming the field and its value (lib/validation.h).
   bool Validate(std::string* message) const;
-  // Transitional: the same check as an error text, empty when valid, for the callers in files
-  // of other owners (scenarios/polesitter/inverse_method.cc) until they call Validate(&message).
-  std::string Validate() const {
-    std::string message;
-    Validate(&message);
-    return message;
-  }
 };
 
 namespace internal {

@@ -74,16 +74,16 @@ py::dict PoleSitterPy(double beta0, const py::object& d_max, double d_min, doubl
   }
   call.Rethrow();
   py::dict d;
-  d["converged"] = design.converged;
+  d["converged"] = design.ok();
   d["message"] = design.message;
   py::list steps;
   for (const PoleSitterDesignStep& s : design.steps) steps.append(StepDict(s));
   d["steps"] = steps;
   d["iterations"] = design.total_iterations;
-  d["wall_s"] = design.seconds;
+  d["wall_s"] = design.wall_s;
   // A stop by the callback keeps the last converged step's optimum, marked partial.
   d["partial"] = design.partial;
-  if (design.converged || design.partial) {
+  if (design.ok() || design.partial) {
     PoleSitterSolution sol;
     sol.problem = p;
     sol.problem.segments = design.result.collocation->NumSegments();
@@ -185,7 +185,7 @@ void BindPoleSitter(py::module_& m) {
               r = CheckPoleSitter(s);
             }
             py::dict d;
-            d["passed"] = r.passed();
+            d["passed"] = r.ok();
             py::list checks;
             for (const PoleSitterCheck& c : r.checks) {
               py::dict e;

@@ -92,7 +92,7 @@ int RunPoleSitter(const PoleSitterArgs& a) {
   sol.problem.beta0 = r.model.beta0;  // the failed step's, when it did not converge
   sol.result = r;
   sol.steps = design.steps;
-  if (!design.converged) {
+  if (!design.ok()) {
     std::cerr << "pole-sitter: did not converge: " << design.message << "\n"
               << r.summary.ToString() << "\nno solution written to " << a.out << "\n";
     if (failed) {
@@ -110,7 +110,7 @@ int RunPoleSitter(const PoleSitterArgs& a) {
                 "final mass %.3f kg (propellant fraction %.4f), d %.6f..%.6f AU, peak thrust "
                 "%.1f mN; %zu solves, %d iterations, %.1f s",
                 r.final_mass_kg, r.propellant_fraction, r.min_d, r.max_d, r.peak_thrust_mN,
-                design.steps.size(), design.total_iterations, design.seconds);
+                design.steps.size(), design.total_iterations, design.wall_s);
   std::cout << line << "\nwrote " << a.out << " (sailtraj.polesitter.v1; check it with sailtraj "
             << "verify " << a.out << ")\n";
   return kExitOk;

@@ -58,7 +58,7 @@ int RunVerifyPoleSitter(const VerifyArgs& a) {
     j["format"] = "sailtraj.verify.v1";
     j["solution"] = a.sol;
     j["kind"] = "pole-sitter";
-    j["passed"] = r.passed();
+    j["passed"] = r.ok();
     j["segments"] = sol.problem.segments;
     nlohmann::json checks = nlohmann::json::array();
     for (const PoleSitterCheck& c : r.checks)
@@ -87,9 +87,9 @@ int RunVerifyPoleSitter(const VerifyArgs& a) {
                     : c.pass             ? "ok"
                                          : "FAIL")
                 << "\n";
-    std::cout << (r.passed() ? "PASSED" : "FAILED") << "\n";
+    std::cout << (r.ok() ? "PASSED" : "FAILED") << "\n";
   }
-  return r.passed() ? kExitOk : kExitFailure;
+  return r.ok() ? kExitOk : kExitFailure;
 }
 
 bool IsPoleSitterFile(const std::string& path) {

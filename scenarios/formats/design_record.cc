@@ -72,7 +72,7 @@ SsoOptions SsoFromJson(const json& j) {
     o.theta_s0 = 0.0;
   else
     BadField("sso.theta_s0", "value " + th->dump() + " must be 0 or \"pi\"");
-  if (const std::string e = o.Validate(); !e.empty()) BadField("sso", e);
+  if (std::string e; !o.Validate(&e)) BadField("sso", e);
   return o;
 }
 

@@ -261,7 +261,7 @@ Mission MissionFromJson(const std::string& text, const std::string& source,
   // Backstops: the option structs' own checks (they name their field).
   if (std::string e; !t.Validate(&e)) throw MissionFormatError(source + ": " + e);
   if (m.target_orbit_file.empty())
-    if (const std::string e = m.sso.Validate(); !e.empty())
+    if (std::string e; !m.sso.Validate(&e))
       throw MissionFormatError(source + ": target_orbit.sso: " + e);
   return m;
 }

@@ -105,8 +105,8 @@ std::vector<PhaseValues> Retimed(const Solution& s, const TransferOptions& o, do
 TransferProgress StepProgressOf(const OptimizeProgress& say) {
   return [say](const TransferStepRecord& rec) {
     if (say)
-      say(rec.stage + " step " + std::to_string(rec.step) + " (" + Fixed(rec.target, 8) +
-          "): " + rec.termination + " after " + std::to_string(rec.iterations) +
+      say(ToString(rec.stage) + " step " + std::to_string(rec.step) + " (" + Fixed(rec.target, 8) +
+          "): " + ToString(rec.termination) + " after " + std::to_string(rec.iterations) +
           " iterations, max|F| " + Fixed(rec.max_constraint, 2));
   };
 }
@@ -227,7 +227,7 @@ Fold ContinueToFold(const Solution& start, const OptimizeOptions& options, const
       tr.ComputeSlacks(&Xk);
     }
     const GaussNewtonSummary sk =
-        SolveTransferStep(o.solver, tr, &Xk, "continuation", k + 1,
+        SolveTransferStep(o.solver, tr, &Xk, StepStage::kContinuation, k + 1,
                           p.min_time ? TuToDays(start.phases.back().t.back() - trial) : trial,
                           &records, step_progress);
     if (!sk.converged()) {
@@ -322,13 +322,13 @@ Finished Restore(const Solution& chosen, const RestoreContext& c) {
   Eigen::VectorXd Xf = tr->Pack(WithoutSlacks(chosen.phases));
   std::vector<TransferStepRecord> recs;
   int n = 0;
-  GaussNewtonSummary s = SolveTransferStep(o.UnretriedSolverOptions(), *tr, &Xf, "restore", ++n,
-                                           0.0, &recs, c.step_progress);
+  GaussNewtonSummary s = SolveTransferStep(o.UnretriedSolverOptions(), *tr, &Xf,
+                                           StepStage::kRestore, ++n, 0.0, &recs, c.step_progress);
   if (s.converged() && c.options.refine_mesh) {
     RefinedMesh rm = RefineSameSize(*tr, Xf, o.max_segments);
     Eigen::VectorXd Xr = rm.guess;
-    const GaussNewtonSummary sr = SolveTransferStep(o.solver, *rm.transcription, &Xr, "refine", ++n,
-                                                    0.0, &recs, c.step_progress);
+    const GaussNewtonSummary sr = SolveTransferStep(
+        o.solver, *rm.transcription, &Xr, StepStage::kRefine, ++n, 0.0, &recs, c.step_progress);
     if (sr.converged()) {
       tr = std::move(rm.transcription);
       Xf = std::move(Xr);
@@ -337,7 +337,7 @@ Finished Restore(const Solution& chosen, const RestoreContext& c) {
   }
   if (s.converged() && c.target)
     BackOffAltitudes(*c.target, o, c.target_time_offset, c.start.phi20_deg, tr.get(), &Xf, &s,
-                     "altitude", &n, &recs, c.step_progress);
+                     StepStage::kAltitude, &n, &recs, c.step_progress);
   for (const TransferStepRecord& rec : recs) f.iterations += rec.iterations;
   f.summary = s;
   if (!s.converged()) {
@@ -352,7 +352,7 @@ Finished Restore(const Solution& chosen, const RestoreContext& c) {
     VerifyOptions vo = c.options.verify;
     vo.target_time_offset = c.target_time_offset;
     const VerificationReport v = VerifyTransfer(sol, *c.target, vo);
-    f.verified = v.passed();
+    f.verified = v.ok();
     f.failure = FirstFailure(v);
   }
   f.solution = std::move(sol);
@@ -446,8 +446,8 @@ bool FromString(std::string_view text, TransferObjective* objective) {
 }
 
 bool OptimizeOptions::Validate(std::string* message) const {
-  std::string why = transfer.Validate();
-  if (why.empty()) why = nlp.Validate();
+  std::string why;
+  if (transfer.Validate(&why)) why = nlp.Validate();
   if (!why.empty()) {
   } else if (!(feasibility_tolerance > 0)) {
     why = "feasibility_tolerance: value " + Fixed(feasibility_tolerance, 6) + " must be > 0";

@@ -164,7 +164,7 @@ ContinuationResult Continue(const PeriodicOrbit& start, ContinuationParameter pa
   ContinuationResult res;
   std::string err;
   options.Validate(&err);
-  if (err.empty()) err = shooting.Validate();
+  if (err.empty()) shooting.Validate(&err);
   if (err.empty() && !std::isfinite(target)) err = "target is not finite";
   if (err.empty() && parameter == ContinuationParameter::kTipHeight && !start.problem.free_period)
     err = "z0 continuation needs a free-period problem (a0 = 0)";

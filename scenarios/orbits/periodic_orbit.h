@@ -51,13 +51,6 @@ struct ShootingOptions {
   }();  // arcs and STMs are integrated with these settings
   // True when valid, else false with *message naming the field and its value (lib/validation.h).
   bool Validate(std::string* message) const;
-  // Transitional: the same check as an error text, empty when valid, for the callers in files
-  // of other owners (scenarios/orbits/orbit_continuation.cc) until they call Validate(&message).
-  std::string Validate() const {
-    std::string message;
-    Validate(&message);
-    return message;
-  }
 };
 
 // A (candidate or converged) symmetric orbit: shooting nodes on [0, T/2).

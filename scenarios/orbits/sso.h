@@ -36,13 +36,6 @@ struct SsoOptions {
   }();  // a0 steps (the paper: 0.005-0.01)
   // True when valid, else false with *message naming the field and its value (lib/validation.h).
   bool Validate(std::string* message) const;
-  // Transitional: the same check as an error text, empty when valid, for the callers in files
-  // of other owners (scenarios/formats/mission.cc) until they call Validate(&message).
-  std::string Validate() const {
-    std::string message;
-    Validate(&message);
-    return message;
-  }
 };
 
 // Status kOk when the orbit was built; kNotConverged when the natural start or the

@@ -170,7 +170,7 @@ std::string ToString(InverseMethodStatus status) {
 
 InverseMethodResult RunInverseMethod(const HybridModel& model, const PathFunction& path,
                                      const InverseMethodOptions& options) {
-  if (const std::string msg = model.Validate(); !msg.empty()) throw std::invalid_argument(msg);
+  if (std::string msg; !model.Validate(&msg)) throw std::invalid_argument(msg);
   if (const std::string msg = options.Validate(); !msg.empty()) throw std::invalid_argument(msg);
   if (!path) throw std::invalid_argument("RunInverseMethod: the path is empty");
   InverseMethodResult result;

@@ -1,15 +1,15 @@
 #include "sailtraj/scenarios/polesitter/pole_sitter_checks.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <utility>
 
 namespace sailtraj {
 
-bool PoleSitterVerifyReport::passed() const { return AllPass(checks); }
-
 PoleSitterVerifyReport CheckPoleSitter(const PoleSitterSolution& solution,
                                        const PoleSitterVerifyOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
   PoleSitterVerifyReport rep;
   const PoleSitterVerification& v = rep.figures = VerifyPoleSitter(solution.result);
   const PoleSitterOptions& p = solution.problem;
@@ -32,6 +32,10 @@ PoleSitterVerifyReport CheckPoleSitter(const PoleSitterSolution& solution,
   add("mass_with_norm", std::abs(v.norm_mass_final - m_file), "<=", o.mass_tolerance, "m0");
   add("final_mass_kg", v.norm_mass_final * p.m0_kg, "info", 0, "kg");
   add("open_loop_position", v.open_loop_position, "info", 0, "AU");
+  const std::string failed = FailedCheckNames(rep.checks);
+  rep.status = failed.empty() ? Status::kOk : Status::kFailed;
+  rep.message = failed.empty() ? "" : "failed: " + failed;
+  rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return rep;
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sailtraj/lib/check.h"
+#include "sailtraj/lib/outcome.h"
 #include "sailtraj/scenarios/polesitter/pole_sitter_optimizer.h"
 #include "sailtraj/scenarios/polesitter/pole_sitter_solution_io.h"
 
@@ -24,10 +25,11 @@ struct PoleSitterVerifyOptions {
   // |m(tf) re-propagated with -|T| / v_e - m(tf) of the file| [m0] (D79, D85).
   double mass_tolerance = 2e-4;
 };
-struct PoleSitterVerifyReport {
+// Status kOk when every check passes, else kFailed with message "failed: " and the names of
+// the failed checks (FailedCheckNames); wall_s the time of the re-propagation and the checks.
+struct PoleSitterVerifyReport : Outcome {
   PoleSitterVerification figures;
   std::vector<PoleSitterCheck> checks;
-  bool passed() const;
 };
 PoleSitterVerifyReport CheckPoleSitter(const PoleSitterSolution& solution,
                                        const PoleSitterVerifyOptions& options = {});

@@ -113,7 +113,6 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
   };
   auto finish = [&](bool converged) {
     design.status = converged ? Status::kOk : Status::kNotConverged;
-    design.converged = converged;
     if (stopped) {
       // The last converged step's optimum is the design's last work: kept, marked partial.
       design.status = Status::kAborted;
@@ -126,7 +125,6 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
       design.result = converged ? std::move(previous) : std::move(failed);
     }
     design.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    design.seconds = design.wall_s;
     return std::move(design);
   };
 

@@ -69,9 +69,7 @@ struct PoleSitterDesignStep {
 // The shared result shape (lib/outcome.h): status kOk when every step converged (`result` is
 // then the optimum), kAborted when on_iteration stopped it, else kNotConverged; message: why
 // not, else empty; wall_s: the process.
-// `converged` and `seconds` repeat ok() and wall_s for the callers outside this file.
 struct PoleSitterDesign : Outcome {
-  bool converged = false;
   std::vector<PoleSitterDesignStep> steps;
   // The optimum when converged, else the failed solve's last iterate; when the caller stopped
   // the process (on_iteration false: status kAborted) after a converged step, that step's
@@ -79,13 +77,12 @@ struct PoleSitterDesign : Outcome {
   PoleSitterResult result;
   bool partial = false;
   int total_iterations = 0;
-  double seconds = 0;  // [s]
 };
 
 // Runs the process; `on_step` sees each finished solve (progress), `on_iteration` every IPOPT
 // iteration (returning false stops the solve, which then has not converged). Throws
 // std::invalid_argument for invalid options; a solve that does not converge ends the process
-// with converged = false and the message naming the step.
+// with ok() false and the message naming the step.
 PoleSitterDesign DesignPoleSitter(
     const PoleSitterDesignOptions& options,
     const std::function<void(const PoleSitterDesignStep&)>& on_step = {},

@@ -51,13 +51,4 @@ bool BackOffAltitudes(const OrbitTable& sso, const TransferOptions& o, double ta
   return true;
 }
 
-bool BackOffAltitudes(const OrbitTable& sso, const TransferOptions& o, double target_time_offset,
-                      double phi20_deg, Transcription* tr, Eigen::VectorXd* X,
-                      GaussNewtonSummary* summary, const std::string& stage, int* step,
-                      std::vector<TransferStepRecord>* records, const TransferProgress& progress,
-                      double* check_s) {
-  return BackOffAltitudes(sso, o, target_time_offset, phi20_deg, tr, X, summary,
-                          StepStageFromText(stage), step, records, progress, check_s);
-}
-
 }  // namespace sailtraj

@@ -26,12 +26,4 @@ bool BackOffAltitudes(const OrbitTable& sso, const TransferOptions& options,
                       std::vector<TransferStepRecord>* records, const TransferProgress& progress,
                       double* check_s = nullptr);
 
-// Transitional (scenarios/optimize names the stage as text): the stage by its text,
-// std::invalid_argument when it is none of StepStage's. Remove once the callers pass StepStage.
-bool BackOffAltitudes(const OrbitTable& sso, const TransferOptions& options,
-                      double target_time_offset, double phi20_deg, Transcription* transcription,
-                      Eigen::VectorXd* X, GaussNewtonSummary* summary, const std::string& stage,
-                      int* step, std::vector<TransferStepRecord>* records,
-                      const TransferProgress& progress, double* check_s = nullptr);
-
 }  // namespace sailtraj

@@ -80,11 +80,6 @@ bool TransferOptions::Validate(std::string* message) const {
   return false;
 }
 
-std::string TransferOptions::Validate() const {
-  std::string message;
-  return Validate(&message) ? "" : message;
-}
-
 std::pair<double, int> TransferOptions::Guess(int id) const {
   if (id < 0 || id >= NumGuesses())
     throw std::invalid_argument("guess: value " + std::to_string(id) + " is outside 0.." +

@@ -99,9 +99,6 @@ struct TransferOptions {
   double WindowTu(int window) const;
   // True when valid; else false with *message (may be null) naming the field and its value.
   bool Validate(std::string* message) const;
-  // Transitional, for callers outside scenarios/transfer (scenarios/optimize): "" when valid,
-  // else the message of Validate(std::string*). Remove once they use that form.
-  std::string Validate() const;
   // Gauss-Newton defaults for the transfer (D100): the dogleg trust region on the
   // minimum-norm step, at most 100 iterations, and a solve that creeps (||F||_2 down by less
   // than 5x in 20 iterations) ends as stalled, so that its step is retried or halved early;

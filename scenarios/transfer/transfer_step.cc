@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <stdexcept>
 
 namespace sailtraj {
 namespace {
@@ -53,12 +52,6 @@ const std::vector<StepStage>& AllStepStages() {
   return all;
 }
 
-StepStage StepStageFromText(const std::string& text) {
-  StepStage stage;
-  if (!FromString(text, &stage)) throw std::invalid_argument("step stage: unknown '" + text + "'");
-  return stage;
-}
-
 GaussNewtonSummary SolveTransferStep(const GaussNewtonOptions& options,
                                      const Transcription& transcription, Eigen::VectorXd* X,
                                      StepStage stage, int step, double target,
@@ -84,15 +77,6 @@ GaussNewtonSummary SolveTransferStep(const GaussNewtonOptions& options,
   records->push_back(rec);
   if (progress) progress(rec);
   return s;
-}
-
-GaussNewtonSummary SolveTransferStep(const GaussNewtonOptions& options,
-                                     const Transcription& transcription, Eigen::VectorXd* X,
-                                     const std::string& stage, int step, double target,
-                                     std::vector<TransferStepRecord>* records,
-                                     const TransferProgress& progress) {
-  return SolveTransferStep(options, transcription, X, StepStageFromText(stage), step, target,
-                           records, progress);
 }
 
 RefinedMesh RefineSameSize(const Transcription& transcription, const Eigen::VectorXd& X,

@@ -75,21 +75,6 @@ GaussNewtonSummary SolveTransferStep(const GaussNewtonOptions& options,
                                      std::vector<TransferStepRecord>* records,
                                      const TransferProgress& progress);
 
-// Transitional, for callers outside scenarios/transfer that still name the stage and read the
-// termination as text (scenarios/optimize): the stage by its text (std::invalid_argument when it
-// is none of StepStage's), and the record's stage and termination joined to text. Remove once
-// those callers use StepStage and ToString.
-GaussNewtonSummary SolveTransferStep(const GaussNewtonOptions& options,
-                                     const Transcription& transcription, Eigen::VectorXd* X,
-                                     const std::string& stage, int step, double target,
-                                     std::vector<TransferStepRecord>* records,
-                                     const TransferProgress& progress);
-StepStage StepStageFromText(const std::string& text);  // std::invalid_argument when unknown
-inline std::string operator+(StepStage stage, const char* text) { return ToString(stage) + text; }
-inline std::string operator+(const std::string& text, GaussNewtonTermination termination) {
-  return text + ToString(termination);
-}
-
 // Mesh refinement of the design process (paper Secs. 6, 7.2): the error equidistributed over
 // the same number of segments (capped at max_segments), at least 3 per phase. Throws what
 // RefineMesh throws.

@@ -78,8 +78,6 @@ struct VerificationReport : Outcome {
   double perigee_altitude_km = 0, apogee_altitude_km = 0;
   int segments = 0;     // segments re-propagated
   std::string failure;  // a propagation failure (empty when none)
-  // Transitional alias of ok() for callers outside scenarios/transfer (scenarios/optimize).
-  bool passed() const { return ok(); }
   const VerifyCheck* Find(const std::string& name) const;  // nullptr when absent
 };
 

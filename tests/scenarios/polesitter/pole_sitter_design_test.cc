@@ -43,7 +43,7 @@ TEST(PoleSitterDesign, ReachesTable2RowByContinuationAndVerifies) {
     ++seen;
     std::printf("%s\n", s.ToString().c_str());
   });
-  ASSERT_TRUE(design.converged) << design.message;
+  ASSERT_TRUE(design.ok()) << design.message;
   // 0.012 (the flat start) and 0.014.
   ASSERT_EQ(design.steps.size(), 2u);
   EXPECT_EQ(seen, 2);
@@ -68,7 +68,8 @@ TEST(PoleSitterDesign, ReachesTable2RowByContinuationAndVerifies) {
   for (const PoleSitterCheck& c : rep.checks)
     std::printf("  %-20s %.6g %s %.6g %s\n", c.name.c_str(), c.value, c.relation.c_str(), c.bound,
                 c.pass ? "ok" : "FAIL");
-  EXPECT_TRUE(rep.passed());
+  EXPECT_TRUE(rep.ok()) << rep.message;
+  EXPECT_EQ(rep.status, Status::kOk);
   EXPECT_NEAR(rep.figures.norm_mass_final * o.problem.m0_kg, 892.81, 0.02);
 
   // Tampered: 1 kg more at the last node breaks the dynamics of the last segment and the mass
@@ -77,7 +78,10 @@ TEST(PoleSitterDesign, ReachesTable2RowByContinuationAndVerifies) {
   heavier.result.decision[heavier.result.collocation->StateIndex(20) + 6] += 1e-3;
   DescribePoleSitter(heavier.problem, &heavier.result);
   const PoleSitterVerifyReport bad_mass = CheckPoleSitter(heavier);
-  EXPECT_FALSE(bad_mass.passed());
+  EXPECT_FALSE(bad_mass.ok());
+  EXPECT_EQ(bad_mass.status, Status::kFailed);
+  EXPECT_EQ(bad_mass.message, "failed: " + FailedCheckNames(bad_mass.checks));
+  EXPECT_NE(bad_mass.message.find("segment_mass"), std::string::npos) << bad_mass.message;
   EXPECT_FALSE(Passed(bad_mass, "segment_mass"));
   EXPECT_FALSE(Passed(bad_mass, "mass_with_norm"));
   PoleSitterSolution moved = back;
@@ -85,11 +89,12 @@ TEST(PoleSitterDesign, ReachesTable2RowByContinuationAndVerifies) {
   DescribePoleSitter(moved.problem, &moved.result);
   const PoleSitterVerifyReport bad_orbit = CheckPoleSitter(moved);
   EXPECT_FALSE(Passed(bad_orbit, "segment_position"));
-  EXPECT_FALSE(bad_orbit.passed());
+  EXPECT_FALSE(bad_orbit.ok());
 }
 
 TEST(PoleSitterDesign, ResultAndOptionsFollowTheSharedConventions) {
   static_assert(ResultShape<PoleSitterDesign>);
+  static_assert(ResultShape<PoleSitterVerifyReport>);
   PoleSitterDesignOptions o;
   std::string why;
   EXPECT_TRUE(o.Validate(&why)) << why;

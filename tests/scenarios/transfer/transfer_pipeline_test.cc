@@ -172,8 +172,8 @@ TEST(TransferPipeline, AltitudeBackOffLiftsTheArcsAboveTheBound) {
   // progress rule (D100): with the rule this solve stalls after 21 iterations.
   EXPECT_EQ(o.solver.progress_window, 20);
   EXPECT_EQ(o.UnretriedSolverOptions().progress_window, 0);
-  const bool lifted = BackOffAltitudes(Target(), o, 0.0, sol.phi20_deg, &tr, &X, &s, "altitude",
-                                       &step, &records, {});
+  const bool lifted = BackOffAltitudes(Target(), o, 0.0, sol.phi20_deg, &tr, &X, &s,
+                                       StepStage::kAltitude, &step, &records, {});
   std::string solves;
   for (const TransferStepRecord& rec : records)
     solves +=

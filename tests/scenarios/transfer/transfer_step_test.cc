@@ -37,7 +37,7 @@ TEST(StepStage, EveryValueRoundTripsThroughItsText) {
   EXPECT_FALSE(FromString("GEO", &unchanged));
   EXPECT_FALSE(FromString("", &unchanged));
   EXPECT_EQ(unchanged, StepStage::kGeo);
-  EXPECT_THROW(StepStageFromText("timeout"), std::invalid_argument);
+  EXPECT_FALSE(FromString("timeout", &unchanged));
 }
 
 TEST(StepStage, TheTextsAreTheRecordsOfBefore) {

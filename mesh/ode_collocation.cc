@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "sailtraj/mesh/gauss_lobatto7.h"
@@ -134,42 +135,34 @@ OdeCollocation::OdeCollocation(OdeCollocationSpec spec) : spec_(std::move(spec))
         b.slots.push_back(static_cast<int>(it - inner));
       }
   }
+  BuildHessianPattern();
 }
 
-Complex OdeCollocation::StartTime(const Columns& c, const Complex* in) const {
-  return c.t0_pos >= 0 ? in[c.t0_pos] : Complex(spec_.t0);
-}
-
-Complex OdeCollocation::EndTime(const Columns& c, const Complex* in) const {
-  return c.tf_pos >= 0 ? in[c.tf_pos] : Complex(spec_.tf);
-}
-
-std::vector<Complex> OdeCollocation::Gather(const Columns& c, const Eigen::VectorXd& X) {
-  std::vector<Complex> in(c.cols.size());
-  for (size_t k = 0; k < c.cols.size(); ++k) in[k] = Complex(X[c.cols[k]], 0.0);
-  return in;
-}
-
-void OdeCollocation::EvalSegment(int segment, const Complex* in, bool defect_f,
-                                 SegmentPoints* p) const {
+template <typename T>
+void OdeCollocation::EvalSegment(int segment, const T* in, bool defect_f,
+                                 SegmentPoints<T>* p) const {
   const auto& g = GaussLobatto7Constants();
   const Columns& c = segment_cols_[segment];
-  const Complex t0 = StartTime(c, in), span = EndTime(c, in) - t0;
+  const T t0 = StartTime(c, in), span = EndTime(c, in) - t0;
   const double s0 = sigma_[segment], ds = sigma_[segment + 1] - s0;
   p->dt = ds * span;
-  p->x.assign(7 * n_, Complex());
-  p->u.assign(7 * m_, Complex());
-  p->f.assign(7 * n_, Complex());
+  p->x.assign(7 * n_, T());
+  p->u.assign(7 * m_, T());
+  p->f.assign(7 * n_, T());
   // Inputs: x_i [0, n), u_i [n, n+m), x_i2, x_i3, x_i+1, u_i+1.
   const int x_off[4] = {0, n_ + m_, 2 * n_ + m_, 3 * n_ + m_};
-  const Complex* u0 = in + n_;
-  const Complex* u1 = in + 4 * n_ + m_;
+  const T* u0 = in + n_;
+  const T* u1 = in + 4 * n_ + m_;
   for (int k = 0; k < 7; ++k) {
     p->t[k] = t0 + (s0 + g.tau[k] * ds) * span;
     for (int j = 0; j < m_; ++j) p->u[k * m_ + j] = (1.0 - g.tau[k]) * u0[j] + g.tau[k] * u1[j];
   }
   auto f_at = [&](int k) {
-    spec_.dynamics(p->t[k], &p->x[k * n_], m_ > 0 ? &p->u[k * m_] : nullptr, &p->f[k * n_]);
+    const T* u = m_ > 0 ? &p->u[k * m_] : nullptr;
+    if constexpr (std::is_same_v<T, Complex>)
+      spec_.dynamics(p->t[k], &p->x[k * n_], u, &p->f[k * n_]);
+    else
+      spec_.dynamics_hd(p->t[k], &p->x[k * n_], u, &p->f[k * n_]);
   };
   for (int j = 0; j < 4; ++j) {
     const int k = GaussLobatto7::kStatePoint[j];
@@ -179,7 +172,7 @@ void OdeCollocation::EvalSegment(int segment, const Complex* in, bool defect_f,
   for (int d = 0; d < 3; ++d) {  // Eqs. 32-34
     const int k = GaussLobatto7::kDefectPoint[d];
     for (int r = 0; r < n_; ++r) {
-      Complex xd = 0.0, fsum = 0.0;
+      T xd = 0.0, fsum = 0.0;
       for (int j = 0; j < 4; ++j) {
         const int kj = GaussLobatto7::kStatePoint[j];
         xd += g.a[d][j] * p->x[kj * n_ + r];
@@ -191,24 +184,34 @@ void OdeCollocation::EvalSegment(int segment, const Complex* in, bool defect_f,
   }
 }
 
-void OdeCollocation::EvalBlock(const Block& b, const Complex* in, Complex* out) const {
+template <typename T>
+void OdeCollocation::EvalBlock(const Block& b, const T* in, T* out) const {
   const Columns& c = ColumnsOf(b);
+  constexpr bool kComplex = std::is_same_v<T, Complex>;
   if (b.kind == Kind::kBoundary) {
-    spec_.boundary_conditions[b.which].evaluate(StartTime(c, in), in, EndTime(c, in), in + n_, out);
+    const OdeBoundaryCondition& bc = spec_.boundary_conditions[b.which];
+    if constexpr (kComplex)
+      bc.evaluate(StartTime(c, in), in, EndTime(c, in), in + n_, out);
+    else
+      bc.evaluate_hd(StartTime(c, in), in, EndTime(c, in), in + n_, out);
     return;
   }
   if (b.kind == Kind::kPath) {
-    const Complex t0 = StartTime(c, in), t = t0 + sigma_[b.index] * (EndTime(c, in) - t0);
-    spec_.path_constraints[b.which].evaluate(t, in, m_ > 0 ? in + n_ : nullptr, out);
+    const T t0 = StartTime(c, in), t = t0 + sigma_[b.index] * (EndTime(c, in) - t0);
+    const OdePathConstraint& pc = spec_.path_constraints[b.which];
+    if constexpr (kComplex)
+      pc.evaluate(t, in, m_ > 0 ? in + n_ : nullptr, out);
+    else
+      pc.evaluate_hd(t, in, m_ > 0 ? in + n_ : nullptr, out);
     return;
   }
   const auto& g = GaussLobatto7Constants();
-  SegmentPoints p;
+  SegmentPoints<T> p;
   EvalSegment(b.index, in, true, &p);
   for (int d = 0; d < 3; ++d) {  // Eqs. 35-37
     const int kd = GaussLobatto7::kDefectPoint[d];
     for (int r = 0; r < n_; ++r) {
-      Complex zeta = 0.0, wsum = g.w_self[d] * p.f[kd * n_ + r];
+      T zeta = 0.0, wsum = g.w_self[d] * p.f[kd * n_ + r];
       for (int j = 0; j < 4; ++j) {
         const int kj = GaussLobatto7::kStatePoint[j];
         zeta += g.b[d][j] * p.x[kj * n_ + r];
@@ -223,7 +226,7 @@ bool OdeCollocation::EvaluateResidual(const Eigen::VectorXd& x, Eigen::VectorXd*
   residual->resize(num_constraints_);
   std::vector<Complex> out;
   for (const Block& b : blocks_) {
-    const std::vector<Complex> in = Gather(ColumnsOf(b), x);
+    const std::vector<Complex> in = Gather<Complex>(ColumnsOf(b), x);
     out.resize(b.rows);
     EvalBlock(b, in.data(), out.data());
     for (int r = 0; r < b.rows; ++r) (*residual)[b.row0 + r] = out[r].real();
@@ -239,7 +242,7 @@ bool OdeCollocation::EvaluateJacobian(const Eigen::VectorXd& x, Eigen::VectorXd*
   bool finite = true;
   std::vector<Complex> out;
   for (const Block& b : blocks_) {
-    std::vector<Complex> in = Gather(ColumnsOf(b), x);
+    std::vector<Complex> in = Gather<Complex>(ColumnsOf(b), x);
     const int nc = static_cast<int>(in.size());
     out.resize(b.rows);
     EvalBlock(b, in.data(), out.data());
@@ -297,8 +300,8 @@ int OdeCollocation::Locate(const Eigen::VectorXd& X, double t, double* tau) cons
 Eigen::VectorXd OdeCollocation::StateAt(const Eigen::VectorXd& X, double t) const {
   double tau;
   const int i = Locate(X, t, &tau);
-  const std::vector<Complex> in = Gather(segment_cols_[i], X);
-  SegmentPoints p;
+  const std::vector<Complex> in = Gather<Complex>(segment_cols_[i], X);
+  SegmentPoints<Complex> p;
   EvalSegment(i, in.data(), false, &p);
   std::array<double, 4> value, slope;
   GaussLobatto7Constants().Basis(tau, &value, &slope);
@@ -349,7 +352,15 @@ Eigen::VectorXd OdeCollocation::InitialGuess(
 // --- Objective ---------------------------------------------------------------------------
 
 OdeObjective::OdeObjective(const OdeCollocation& collocation, OdeMayer mayer, OdeLagrange lagrange)
-    : collocation_(collocation), mayer_(std::move(mayer)), lagrange_(std::move(lagrange)) {
+    : OdeObjective(collocation, std::move(mayer), std::move(lagrange), {}, {}) {}
+
+OdeObjective::OdeObjective(const OdeCollocation& collocation, OdeMayer mayer, OdeLagrange lagrange,
+                           OdeMayerOf<HyperDual> mayer_hd, OdeLagrangeOf<HyperDual> lagrange_hd)
+    : collocation_(collocation),
+      mayer_(std::move(mayer)),
+      lagrange_(std::move(lagrange)),
+      mayer_hd_(std::move(mayer_hd)),
+      lagrange_hd_(std::move(lagrange_hd)) {
   if (!mayer_ && !lagrange_)
     throw std::invalid_argument("OdeObjective: mayer and lagrange are both empty");
 }
@@ -387,7 +398,7 @@ bool OdeObjective::Evaluate(const Eigen::VectorXd& x, double* value,
   if (gradient) gradient->setZero(oc.NumVariables());
   // Adds term(in) of a column set to the value and its complex-step derivatives to the gradient.
   auto accumulate = [&](const OdeCollocation::Columns& cols, const auto& term) {
-    std::vector<Complex> in = OdeCollocation::Gather(cols, x);
+    std::vector<Complex> in = OdeCollocation::Gather<Complex>(cols, x);
     *value += term(in.data()).real();
     if (!gradient) return;
     for (size_t c = 0; c < in.size(); ++c) {
@@ -405,7 +416,7 @@ bool OdeObjective::Evaluate(const Eigen::VectorXd& x, double* value,
   }
   if (lagrange_) {
     const std::array<double, 7>& W = QuadratureWeights();
-    OdeCollocation::SegmentPoints p;
+    OdeCollocation::SegmentPoints<Complex> p;
     for (int i = 0; i < oc.NumSegments(); ++i) {
       accumulate(oc.segment_cols_[i], [&](const Complex* in) {
         oc.EvalSegment(i, in, false, &p);
@@ -418,5 +429,10 @@ bool OdeObjective::Evaluate(const Eigen::VectorXd& x, double* value,
   }
   return std::isfinite(*value) && (!gradient || gradient->allFinite());
 }
+
+template void OdeCollocation::EvalSegment<HyperDual>(int, const HyperDual*, bool,
+                                                     SegmentPoints<HyperDual>*) const;
+template void OdeCollocation::EvalBlock<HyperDual>(const Block&, const HyperDual*,
+                                                   HyperDual*) const;
 
 }  // namespace sailtraj

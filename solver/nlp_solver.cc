@@ -40,7 +40,15 @@ std::vector<std::vector<int>> NlpObjective::HessianGroups(int num_variables) con
 }
 
 std::string ToString(NlpHessian hessian) {
-  return hessian == NlpHessian::kExact ? "exact" : "limited-memory";
+  switch (hessian) {
+    case NlpHessian::kExact:
+      return "exact";
+    case NlpHessian::kDifferences:
+      return "differences";
+    case NlpHessian::kLimitedMemory:
+      break;
+  }
+  return "limited-memory";
 }
 
 bool FromString(std::string_view text, NlpHessian* hessian) {
@@ -50,6 +58,10 @@ bool FromString(std::string_view text, NlpHessian* hessian) {
   }
   if (text == "exact") {
     *hessian = NlpHessian::kExact;
+    return true;
+  }
+  if (text == "differences") {
+    *hessian = NlpHessian::kDifferences;
     return true;
   }
   return false;
@@ -66,6 +78,8 @@ std::string NlpOptions::Validate() const {
   if (!(constraint_tolerance > 0))
     return bad("constraint_tolerance", constraint_tolerance, "must be > 0");
   if (!(dual_tolerance > 0)) return bad("dual_tolerance", dual_tolerance, "must be > 0");
+  if (acceptable_iterations < 0)
+    return bad("acceptable_iterations", acceptable_iterations, "must be >= 0");
   if (limited_memory_history < 1)
     return bad("limited_memory_history", limited_memory_history, "must be >= 1");
   if (!(max_wall_s >= 0)) return bad("max_wall_s", max_wall_s, "must be >= 0");
@@ -88,7 +102,7 @@ std::string NlpSummary::ToString() const {
     << ", dual infeasibility " << dual_infeasibility << ", KKT error " << kkt_error << "\n"
     << "  evaluations: objective " << objective_evaluations << ", constraints "
     << constraint_evaluations << ", Jacobian " << jacobian_evaluations << ", Hessian "
-    << hessian_evaluations
+    << hessian_evaluations << " (" << hessian_method << ")"
     << (hessian_colours ? " (" + std::to_string(hessian_colours) + " gradient differences each)"
                         : std::string())
     << "\n"
@@ -179,8 +193,14 @@ NlpSummary SolveNlp(const NonlinearSystem& constraints, const NlpObjective& obje
   }
 
   TnlpSettings settings;
-  settings.hessian =
-      options.hessian == NlpHessian::kExact ? TnlpHessian::kByDifferences : TnlpHessian::kNone;
+  const bool analytic = options.hessian == NlpHessian::kExact &&
+                        constraints.LagrangianHessianPattern() && objective.HasHessian();
+  settings.hessian = options.hessian == NlpHessian::kLimitedMemory ? TnlpHessian::kNone
+                     : analytic                                    ? TnlpHessian::kAnalytic
+                                                                   : TnlpHessian::kByDifferences;
+  summary.hessian_method = options.hessian == NlpHessian::kLimitedMemory ? "limited-memory"
+                           : analytic                                    ? "analytic"
+                                                                         : "differences";
   settings.max_wall_s = options.max_wall_s;
   settings.progress = options.progress;
   Ipopt::SmartPtr<NlpTnlp> nlp =
@@ -190,8 +210,9 @@ NlpSummary SolveNlp(const NonlinearSystem& constraints, const NlpObjective& obje
   opt->SetIntegerValue("print_level", options.print_level);
   opt->SetStringValue("sb", "yes");
   opt->SetStringValue("hessian_approximation",
-                      options.hessian == NlpHessian::kExact ? "exact" : "limited-memory");
+                      options.hessian == NlpHessian::kLimitedMemory ? "limited-memory" : "exact");
   opt->SetIntegerValue("limited_memory_max_history", options.limited_memory_history);
+  opt->SetIntegerValue("acceptable_iter", options.acceptable_iterations);
   opt->SetNumericValue("tol", options.tolerance);
   opt->SetNumericValue("constr_viol_tol", options.constraint_tolerance);
   opt->SetNumericValue("dual_inf_tol", options.dual_tolerance);

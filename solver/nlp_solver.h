@@ -2,8 +2,10 @@
 // minimise a smooth objective phi(X) subject to f_lower <= F(X) <= f_upper and x_lower <= X <=
 // x_upper, with F a NonlinearSystem (the transcription's defects, path and point constraints) and
 // its exact sparse Jacobian. The solver is IPOPT's primal-dual interior point method with a
-// limited-memory (L-BFGS) Hessian of the Lagrangian or, on request, an exact one by finite
-// differences of the Lagrangian's gradient on the known sparsity (docs/DECISIONS.md D71).
+// limited-memory (L-BFGS) Hessian of the Lagrangian or an exact one: the problem's own second
+// derivatives where the constraints and the objective provide them (hyper-dual numbers on the
+// templated physics, D122), else finite differences of the Lagrangian's gradient on the known
+// sparsity (D71).
 // A solve that does not meet the tolerances says so (converged = false); the caller must not
 // use *x as a solution then.
 #pragma once
@@ -30,6 +32,14 @@ class NlpObjective {
   // The exact-Hessian mode's sparsity: groups of variables; the objective's Hessian is zero
   // outside the union of group x group blocks. Default: one group of all variables (dense).
   virtual std::vector<std::vector<int>> HessianGroups(int num_variables) const;
+  // Exact second derivatives (optional): true when AddHessian is implemented.
+  virtual bool HasHessian() const { return false; }
+  // Adds factor * d^2 phi / dX^2 to the lower triangle, entry by entry (row >= col), each inside
+  // a HessianGroups() block. False when phi's derivatives cannot be evaluated.
+  virtual bool AddHessian(const Eigen::VectorXd& x, double factor, const HessianSink& add) const {
+    (void)x, (void)factor, (void)add;
+    return false;
+  }
 };
 
 // phi(X) = scale * sum_k c_k X_{index_k}: a linear objective (e.g. a free time variable).
@@ -39,6 +49,10 @@ class LinearObjective final : public NlpObjective {
   void AddTerm(int index, double coefficient);
   bool Evaluate(const Eigen::VectorXd& x, double* value, Eigen::VectorXd* gradient) const override;
   std::vector<std::vector<int>> HessianGroups(int num_variables) const override;  // none
+  bool HasHessian() const override { return true; }                                // zero
+  bool AddHessian(const Eigen::VectorXd&, double, const HessianSink&) const override {
+    return true;
+  }
 
  private:
   std::vector<std::pair<int, double>> terms_;
@@ -53,9 +67,13 @@ struct NlpBounds {
 
 enum class NlpHessian {
   kLimitedMemory,  // IPOPT's L-BFGS approximation of the Lagrangian's Hessian
-  kExact,          // finite differences of the Lagrangian's gradient, coloured columns
+  // Exact second derivatives: the problem's own (NonlinearSystem::LagrangianHessianPattern and
+  // NlpObjective::HasHessian both provided), else kDifferences. NlpSummary::hessian_method
+  // says which ran.
+  kExact,
+  kDifferences,  // central differences of the Lagrangian's gradient, coloured columns (D71)
 };
-std::string ToString(NlpHessian hessian);  // "limited-memory", "exact"
+std::string ToString(NlpHessian hessian);  // "limited-memory", "exact", "differences"
 bool FromString(std::string_view text, NlpHessian* hessian);
 
 // One interior-point iteration, as the progress callback receives it.
@@ -88,6 +106,10 @@ struct NlpOptions {
   // feasible warm start go far out of the feasible region when the objective improves (D85).
   double max_infeasibility_factor = 1e4;
   int limited_memory_history = 20;  // L-BFGS pairs kept
+  // IPOPT's acceptable_iter: stop ("acceptable point only", not converged) after this many
+  // consecutive iterations at its looser acceptable level; 0: never, iterate to the
+  // tolerances or the iteration cap.
+  int acceptable_iterations = 15;
   double max_wall_s = 0;            // 0: no limit [s]
   int print_level = 0;              // IPOPT's console output, 0 (none) .. 12
   // Called after every iteration; returning false stops the solve (termination "aborted").
@@ -106,8 +128,11 @@ struct NlpSummary {
   double kkt_error = 0;             // IPOPT's scaled overall NLP error
   int objective_evaluations = 0, constraint_evaluations = 0, jacobian_evaluations = 0,
       hessian_evaluations = 0;
-  int hessian_colours = 0;  // exact mode: gradient evaluations per Hessian (column colours)
-  // Time split [s]: objective and gradient, constraints and Jacobian, Hessian (exact mode),
+  // How the Hessian was computed: "limited-memory", "analytic" (the problem's own second
+  // derivatives) or "differences".
+  std::string hessian_method;
+  int hessian_colours = 0;  // differences: gradient evaluations per Hessian (column colours)
+  // Time split [s]: objective and gradient, constraints and Jacobian, Hessian (exact modes),
   // and the rest (IPOPT's linear algebra and line search).
   double objective_s = 0, constraints_s = 0, hessian_s = 0, solver_s = 0, total_s = 0;
   std::string ToString() const;  // a few lines for the console

@@ -20,7 +20,9 @@ namespace {
 struct PoleSitterArgs {
   std::string beta0, dmax = "none", dmin = "0.002", isp = "3200", m0 = "1000", segments = "20",
                      refine, out, d_step = "0.002", warm_barrier = "1e-4", theta_max = "1e4",
-                     warm_theta_max = "1e-2", failed_out, max_iterations = "500", step_time = "600";
+                     warm_theta_max = "1e-2", failed_out, max_iterations = "500", step_time = "600",
+                     warm_max_iterations = "100", refine_max_iterations = "300",
+                     hessian = "exact";
   bool quiet = false, verbose = false;
 };
 
@@ -51,6 +53,11 @@ int RunPoleSitter(const PoleSitterArgs& a) {
   }
   if (p.d_max > 0 && p.d_max < o.d_start) o.d_start = p.d_max;
   p.max_iterations = ParseCount("--max-iterations", a.max_iterations, 1);
+  o.warm_max_iterations = ParseCount("--warm-max-iterations", a.warm_max_iterations, 1);
+  o.refine_max_iterations = ParseCount("--refine-max-iterations", a.refine_max_iterations, 1);
+  if (!FromString(a.hessian, &p.hessian))
+    throw InputError("--hessian: value '" + a.hessian +
+                     "' must be exact, differences or limited-memory");
   p.max_wall_s = ParseNumberIn("--step-time-limit", a.step_time, 1.0, 1e6);
   o.d_step = ParseNumberIn("--d-step", a.d_step, 1e-5, 0.05);
   o.warm_barrier = ParseNumberIn("--warm-barrier", a.warm_barrier, 1e-12, 1.0);
@@ -69,7 +76,7 @@ int RunPoleSitter(const PoleSitterArgs& a) {
               << " s, m0 " << p.m0_kg << " kg; continuation in d_max from " << o.d_start
               << " AU by " << o.d_step << " AU at " << p.segments << " segments"
               << (o.refine_segments.empty() ? "" : ", then refined to " + a.refine)
-              << " (each step 10-60 s)\n";
+              << " (each step 0.2-2 s at 20 segments, 1-15 s at 120)\n";
   const auto on_step = [&](const PoleSitterDesignStep& s) {
     if (!a.quiet) std::cerr << "  " << s.ToString() << "\n";
   };
@@ -144,7 +151,7 @@ void RegisterPoleSitterCommand(CLI::App& app, int* exit_code) {
       ->type_name("N");
   sub->add_option("--refine", args->refine,
                   "finer meshes after the continuation, e.g. 60,120 (each starts from the "
-                  "previous optimum; 60 segments take a few minutes)")
+                  "previous optimum; 120 segments take 5-15 s)")
       ->type_name("N,N");
   sub->add_option("--out", args->out, "solution file to write (sailtraj.polesitter.v1)")
       ->required()
@@ -165,6 +172,17 @@ void RegisterPoleSitterCommand(CLI::App& app, int* exit_code) {
   sub->add_option("--max-iterations", args->max_iterations,
                   "IPOPT iterations per solve before it counts as not converged (default 500)")
       ->type_name("N");
+  sub->add_option("--warm-max-iterations", args->warm_max_iterations,
+                  "the same for the continuation's warm-started steps (default 100)")
+      ->type_name("N");
+  sub->add_option("--refine-max-iterations", args->refine_max_iterations,
+                  "the same for the solves on the --refine meshes (default 300)")
+      ->type_name("N");
+  sub->add_option("--hessian", args->hessian,
+                  "IPOPT's Hessian of the Lagrangian: exact (hyper-dual second derivatives, the "
+                  "default), differences (central differences of the exact gradient) or "
+                  "limited-memory (L-BFGS)")
+      ->type_name("H");
   sub->add_option("--step-time-limit", args->step_time,
                   "wall time per solve before it counts as not converged [s] (default 600)")
       ->type_name("S");

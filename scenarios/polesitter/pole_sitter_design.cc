@@ -29,6 +29,8 @@ bool PoleSitterDesignOptions::Validate(std::string* message) const {
     os << "d_step " << d_step << " must be > 0";
   else if (warm_max_iterations < 1)
     os << "warm_max_iterations " << warm_max_iterations << " must be >= 1";
+  else if (refine_max_iterations < 1)
+    os << "refine_max_iterations " << refine_max_iterations << " must be >= 1";
   else if (!(warm_max_infeasibility_factor > 0.0))
     os << "warm_max_infeasibility_factor " << warm_max_infeasibility_factor << " must be > 0";
   else if (max_halvings < 0)
@@ -75,14 +77,15 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
   // on_iteration returned false: the caller stopped the process (no retry, no further step).
   bool stopped = false;
   // One solve; false ends the process.
-  auto solve = [&](double d_max, int segments, bool restrained = false) {
+  auto solve = [&](double d_max, int segments, bool restrained = false, bool refining = false) {
     PoleSitterOptions o = options.problem;
     o.d_max = d_max;
     o.segments = segments;
     o.warm_start = have_previous ? &previous : nullptr;
     if (have_previous) {
       o.initial_barrier = options.warm_barrier;
-      o.max_iterations = std::min(o.max_iterations, options.warm_max_iterations);
+      o.max_iterations = std::min(o.max_iterations, refining ? options.refine_max_iterations
+                                                             : options.warm_max_iterations);
       if (restrained) o.max_infeasibility_factor = options.warm_max_infeasibility_factor;
     }
     PoleSitterResult r = OptimizePoleSitter(o, on_iteration);
@@ -163,7 +166,7 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
     }
   }
   for (int n : options.refine_segments)
-    if (!solve(bound, n)) return finish(false);
+    if (!solve(bound, n, /*restrained=*/false, /*refining=*/true)) return finish(false);
   return finish(true);
 }
 

@@ -36,6 +36,10 @@ struct PoleSitterDesignOptions {
   // is counted as failed, and a failed continuation step is retried from the last optimum
   // with half the increment, up to max_halvings times in all.
   int warm_max_iterations = 100;
+  // The same cap for the refinements (refine_segments): a mesh three times finer needs more
+  // (120 segments from the 60-segment optimum: 119 iterations, 13.9 s with the exact Hessian,
+  // D122).
+  int refine_max_iterations = 300;
   // A failed continuation step is first retried from the same start with IPOPT's
   // theta_max_fact at this value (problem.max_infeasibility_factor otherwise): from a
   // feasible start, IPOPT's 1e4 can let the steps leave the feasible region for good (inf_pr

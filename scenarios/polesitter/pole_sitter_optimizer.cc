@@ -7,6 +7,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include "sailtraj/lib/dop853.h"
 #include "sailtraj/lib/pole_sitter_kinematics.h"
@@ -71,55 +72,62 @@ OdeCollocationSpec BuildSpec(const HybridModel& model, int segments) {
   s.num_segments = segments;
   s.t0 = 0.0;
   s.tf = kYear;
-  s.dynamics = [model](const Complex&, const Complex* x, const Complex* u, Complex* f) {
-    const HybridState<Complex> fx = TranscribedDynamics<Complex>(model, x, u);
+  // Every function generic in the scalar: complex step for the Jacobian, hyper-dual numbers for
+  // the exact Hessian (D122).
+  s.SetDynamics([model](const auto&, const auto* x, const auto* u, auto* f) {
+    using T = std::remove_cv_t<std::remove_pointer_t<decltype(x)>>;
+    const HybridState<T> fx = TranscribedDynamics<T>(model, x, u);
     for (int i = 0; i < 7; ++i) f[i] = fx(i);
     for (int i = 7; i < kStates; ++i) f[i] = 0.0;
-  };
+  });
   // 0: |n|^2 - 1, 1: |q|^2 - 1, 2: the axis (2 rows), 3: d.
   s.path_constraints.push_back(
-      {1, [](const Complex&, const Complex*, const Complex* u, Complex* c) {
-         c[0] = u[0] * u[0] + u[1] * u[1] + u[2] * u[2] - 1.0;
-       }});
+      OdePathConstraint::Of(1, [](const auto&, const auto*, const auto* u, auto* c) {
+        c[0] = u[0] * u[0] + u[1] * u[1] + u[2] * u[2] - 1.0;
+      }));
   s.path_constraints.push_back(
-      {1, [](const Complex&, const Complex*, const Complex* u, Complex* c) {
-         c[0] = u[3] * u[3] + u[4] * u[4] + u[5] * u[5] - 1.0;
-       }});
+      OdePathConstraint::Of(1, [](const auto&, const auto*, const auto* u, auto* c) {
+        c[0] = u[3] * u[3] + u[4] * u[4] + u[5] * u[5] - 1.0;
+      }));
   const double mu = model.mu;
   s.path_constraints.push_back(
-      {2, [mu](const Complex& t, const Complex* x, const Complex*, Complex* c) {
-         Vec3<Complex> p, a1, a2;
-         AxisFrame<Complex>(t, &p, &a1, &a2);
-         const Vec3<Complex> r2(x[0] - (1.0 - mu), x[1], x[2]);
-         c[0] = internal::Dot3<Complex>(r2, a1);
-         c[1] = internal::Dot3<Complex>(r2, a2);
-       }});
+      OdePathConstraint::Of(2, [mu](const auto& t, const auto* x, const auto*, auto* c) {
+        using T = std::remove_cv_t<std::remove_reference_t<decltype(t)>>;
+        Vec3<T> p, a1, a2;
+        AxisFrame<T>(t, &p, &a1, &a2);
+        const Vec3<T> r2(x[0] - (1.0 - mu), x[1], x[2]);
+        c[0] = internal::Dot3<T>(r2, a1);
+        c[1] = internal::Dot3<T>(r2, a2);
+      }));
   s.path_constraints.push_back(
-      {1, [mu](const Complex& t, const Complex* x, const Complex*, Complex* c) {
-         Vec3<Complex> p, a1, a2;
-         AxisFrame<Complex>(t, &p, &a1, &a2);
-         const Vec3<Complex> r2(x[0] - (1.0 - mu), x[1], x[2]);
-         c[0] = internal::Dot3<Complex>(r2, p);
-       }});
+      OdePathConstraint::Of(1, [mu](const auto& t, const auto* x, const auto*, auto* c) {
+        using T = std::remove_cv_t<std::remove_reference_t<decltype(t)>>;
+        Vec3<T> p, a1, a2;
+        AxisFrame<T>(t, &p, &a1, &a2);
+        const Vec3<T> r2(x[0] - (1.0 - mu), x[1], x[2]);
+        c[0] = internal::Dot3<T>(r2, p);
+      }));
   // 4: z - [T, s], bounded to 0 at t0 and tf only: the thrust is periodic (D81).
   s.path_constraints.push_back(
-      {kCarried, [](const Complex&, const Complex* x, const Complex* u, Complex* c) {
-         const Vec3<Complex> thrust = ThrustOf(u);
-         for (int k = 0; k < 3; ++k) c[k] = x[7 + k] - thrust(k);
-         c[3] = x[10] - u[6];
-       }});
+      OdePathConstraint::Of(kCarried, [](const auto&, const auto* x, const auto* u, auto* c) {
+        using T = std::remove_cv_t<std::remove_pointer_t<decltype(x)>>;
+        const Vec3<T> thrust = ThrustOf(u);
+        for (int k = 0; k < 3; ++k) c[k] = x[7 + k] - thrust(k);
+        c[3] = x[10] - u[6];
+      }));
   // m(0) = 1; d(tf) = d(0) (p(tf) = p(0)); v(tf) = v(0).
-  s.boundary_conditions.push_back(
-      {5, [mu](const Complex&, const Complex* x0, const Complex&, const Complex* xf, Complex* c) {
-         Vec3<Complex> p, a1, a2;
-         AxisFrame<Complex>(Complex(0.0), &p, &a1, &a2);
-         const Vec3<Complex> dr(xf[0] - x0[0], xf[1] - x0[1], xf[2] - x0[2]);
-         c[0] = x0[6] - 1.0;
-         c[1] = internal::Dot3<Complex>(dr, p);
-         c[2] = xf[3] - x0[3];
-         c[3] = xf[4] - x0[4];
-         c[4] = xf[5] - x0[5];
-       }});
+  s.boundary_conditions.push_back(OdeBoundaryCondition::Of(
+      5, [mu](const auto&, const auto* x0, const auto&, const auto* xf, auto* c) {
+        using T = std::remove_cv_t<std::remove_pointer_t<decltype(x0)>>;
+        Vec3<T> p, a1, a2;
+        AxisFrame<T>(T(0.0), &p, &a1, &a2);
+        const Vec3<T> dr(xf[0] - x0[0], xf[1] - x0[1], xf[2] - x0[2]);
+        c[0] = x0[6] - 1.0;
+        c[1] = internal::Dot3<T>(dr, p);
+        c[2] = xf[3] - x0[3];
+        c[3] = xf[4] - x0[4];
+        c[4] = xf[5] - x0[5];
+      }));
   return s;
 }
 
@@ -304,8 +312,8 @@ PoleSitterResult OptimizePoleSitter(const PoleSitterOptions& options,
       bounds.f_upper[oc->PathRow(i, 4) + k] = kInf;
     }
 
-  const OdeObjective objective(*oc, [](const Complex&, const Complex*, const Complex&,
-                                       const Complex* xf) { return -xf[6]; });
+  const OdeObjective objective = OdeObjective::Of(
+      *oc, [](const auto&, const auto*, const auto&, const auto* xf) { return -xf[6]; });
   NlpOptions nlp;
   nlp.hessian = options.hessian;
   nlp.max_iterations = options.max_iterations;

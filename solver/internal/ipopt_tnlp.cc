@@ -145,6 +145,74 @@ class HessianByDifferences {
   std::vector<int> lower_rows_, lower_cols_;
 };
 
+// The union of the constraints' Hessian pattern (lower triangle) and the objective's groups, and
+// the map from each into it.
+class AnalyticHessian {
+ public:
+  AnalyticHessian(const NonlinearSystem& system, const std::vector<std::vector<int>>& groups, int n)
+      : system_pattern_(*system.LagrangianHessianPattern()) {
+    std::vector<Eigen::Triplet<double>> entries;
+    for (int c = 0; c < system_pattern_.outerSize(); ++c)
+      for (int p = system_pattern_.outerIndexPtr()[c]; p < system_pattern_.outerIndexPtr()[c + 1];
+           ++p)
+        entries.emplace_back(system_pattern_.innerIndexPtr()[p], c, 1.0);
+    for (const auto& g : groups)
+      for (int a : g)
+        for (int b : g)
+          if (a >= b) entries.emplace_back(a, b, 1.0);
+    all_.resize(n, n);
+    all_.setFromTriplets(entries.begin(), entries.end());
+    all_.makeCompressed();
+    for (int c = 0; c < system_pattern_.outerSize(); ++c)
+      for (int p = system_pattern_.outerIndexPtr()[c]; p < system_pattern_.outerIndexPtr()[c + 1];
+           ++p)
+        system_slot_.push_back(Slot(system_pattern_.innerIndexPtr()[p], c));
+    system_values_ = system_pattern_;
+  }
+  int nnz() const { return static_cast<int>(all_.nonZeros()); }
+  void Structure(Index* iRow, Index* jCol) const {
+    Index k = 0;
+    for (int c = 0; c < all_.outerSize(); ++c)
+      for (int p = all_.outerIndexPtr()[c]; p < all_.outerIndexPtr()[c + 1]; ++p, ++k) {
+        iRow[k] = all_.innerIndexPtr()[p];
+        jCol[k] = c;
+      }
+  }
+  bool Values(const NonlinearSystem& system, const NlpObjective& objective,
+              const Eigen::VectorXd& x, double obj_factor, const Eigen::VectorXd& lambda,
+              Number* values) {
+    std::fill(values, values + nnz(), 0.0);
+    if (!system.EvaluateLagrangianHessian(x, lambda, &system_values_)) return false;
+    for (size_t k = 0; k < system_slot_.size(); ++k)
+      values[system_slot_[k]] += system_values_.valuePtr()[k];
+    bool inside = true;
+    const bool ok = objective.AddHessian(x, obj_factor, [&](int r, int c, double v) {
+      const int slot = Slot(r, c);
+      if (slot < 0) {
+        inside = false;
+        return;
+      }
+      values[slot] += v;
+    });
+    if (!ok || !inside) return false;
+    for (int k = 0; k < nnz(); ++k)
+      if (!std::isfinite(values[k])) return false;
+    return true;
+  }
+
+ private:
+  // The index of entry (r, c), r >= c, in all_'s values; -1 outside the pattern.
+  int Slot(int r, int c) const {
+    const int* begin = all_.innerIndexPtr() + all_.outerIndexPtr()[c];
+    const int* end = all_.innerIndexPtr() + all_.outerIndexPtr()[c + 1];
+    const int* it = std::lower_bound(begin, end, r);
+    return it != end && *it == r ? static_cast<int>(it - all_.innerIndexPtr()) : -1;
+  }
+  const SparseMatrixd& system_pattern_;
+  SparseMatrixd system_values_, all_;
+  std::vector<int> system_slot_;
+};
+
 NlpTnlp::NlpTnlp(const NonlinearSystem& system, const NlpObjective& objective,
                  const NlpBounds& bounds, TnlpSettings settings, const Eigen::VectorXd& x0,
                  NlpSummary* summary)
@@ -159,6 +227,8 @@ NlpTnlp::NlpTnlp(const NonlinearSystem& system, const NlpObjective& objective,
       m_(system.NumConstraints()) {
   if (settings_.hessian == TnlpHessian::kByDifferences)
     hessian_ = std::make_unique<HessianByDifferences>(jac_, objective.HessianGroups(n_), n_);
+  if (settings_.hessian == TnlpHessian::kAnalytic)
+    analytic_ = std::make_unique<AnalyticHessian>(system, objective.HessianGroups(n_), n_);
 }
 
 NlpTnlp::~NlpTnlp() = default;
@@ -170,7 +240,7 @@ bool NlpTnlp::get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_la
   n = n_;
   m = m_;
   nnz_jac_g = static_cast<Index>(jac_.nonZeros());
-  nnz_h_lag = hessian_ ? hessian_->nnz() : 0;
+  nnz_h_lag = hessian_ ? hessian_->nnz() : analytic_ ? analytic_->nnz() : 0;
   index_style = C_STYLE;
   return true;
 }
@@ -251,6 +321,21 @@ bool NlpTnlp::eval_h(Index n, const Number* x, bool, Number obj_factor, Index m,
                      const Number* lambda, bool, Index, Index* iRow, Index* jCol, Number* values) {
   // H = 0 has no entries: nothing to fill.
   if (settings_.hessian == TnlpHessian::kZero) return true;
+  if (analytic_) {
+    if (!values) {
+      analytic_->Structure(iRow, jCol);
+      return true;
+    }
+    const auto t0 = Clock::now();
+    ++summary_.hessian_evaluations;
+    // Copies: IPOPT's arrays have no alignment guarantee, and Eigen's vectorised kernels would
+    // round differently on differently aligned data (the same input must give the same bits).
+    const Eigen::VectorXd xv = Eigen::Map<const Eigen::VectorXd>(x, n);
+    const Eigen::VectorXd lam = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+    const bool ok = analytic_->Values(system_, objective_, xv, obj_factor, lam, values);
+    summary_.hessian_s += Seconds(t0);
+    return ok;
+  }
   if (!hessian_) return false;
   if (!values) {
     hessian_->Structure(iRow, jCol);

@@ -20,7 +20,10 @@ namespace sailtraj {
 enum class TnlpHessian {
   kNone,           // no entries and no values: IPOPT approximates it (L-BFGS)
   kZero,           // exact mode with H = 0 (no entries), e.g. a feasibility problem
-  kByDifferences,  // finite differences of the Lagrangian's gradient (NlpHessian::kExact)
+  kByDifferences,  // finite differences of the Lagrangian's gradient (NlpHessian::kDifferences)
+  // The problem's own: NonlinearSystem::EvaluateLagrangianHessian plus NlpObjective::AddHessian
+  // (NlpHessian::kExact when both provide them).
+  kAnalytic,
 };
 
 struct TnlpSettings {
@@ -31,6 +34,7 @@ struct TnlpSettings {
 };
 
 class HessianByDifferences;
+class AnalyticHessian;
 
 class NlpTnlp final : public Ipopt::TNLP {
  public:
@@ -86,6 +90,7 @@ class NlpTnlp final : public Ipopt::TNLP {
   SparseMatrixd jac_;
   int n_, m_;
   std::unique_ptr<HessianByDifferences> hessian_;
+  std::unique_ptr<AnalyticHessian> analytic_;
   Eigen::VectorXd x_final_;
   Ipopt::SolverReturn status_ = Ipopt::INTERNAL_ERROR;
   bool wall_limit_hit_ = false;

@@ -32,22 +32,37 @@ OdeCollocationSpec TestSpec(bool free_t0, bool free_tf) {
   s.tf = 1.5;
   s.free_t0 = free_t0;
   s.free_tf = free_tf;
-  s.dynamics = [](const Complex& t, const Complex* x, const Complex* u, Complex* f) {
-    f[0] = x[1] * std::sin(u[0]) + t * x[2];
+  // Generic in the scalar (complex step and hyper-dual numbers); unqualified calls find std::
+  // for Complex and lib/hyper_dual.h for HyperDual.
+  s.SetDynamics([](const auto& t, const auto* x, const auto* u, auto* f) {
+    f[0] = x[1] * sin(u[0]) + t * x[2];
     f[1] = -x[0] + u[1] * x[2] * x[2];
-    f[2] = std::exp(0.3 * x[0]) * std::cos(t) - u[0] * u[1];
-  };
-  s.boundary_conditions.push_back({2, [](const Complex& t0, const Complex* x0, const Complex& tf,
-                                         const Complex* xf, Complex* c) {
-                                     c[0] = x0[0] * xf[1] - t0;
-                                     c[1] = xf[2] * xf[2] + tf * x0[1];
-                                   }});
-  s.path_constraints.push_back({1, [](const Complex& t, const Complex* x, const Complex* u,
-                                      Complex* c) { c[0] = u[0] * x[1] - t * t; }});
-  s.boundary_conditions.push_back(
-      {1, [](const Complex& t0, const Complex* x0, const Complex& tf, const Complex* xf,
-             Complex* c) { c[0] = std::sin(x0[2]) * tf; }});
+    f[2] = exp(0.3 * x[0]) * cos(t) - u[0] * u[1] + sqrt(1.5 + x[1] * u[1]);
+  });
+  s.boundary_conditions.push_back(OdeBoundaryCondition::Of(
+      2, [](const auto& t0, const auto* x0, const auto& tf, const auto* xf, auto* c) {
+        c[0] = x0[0] * xf[1] - t0;
+        c[1] = xf[2] * xf[2] + tf * x0[1];
+      }));
+  s.path_constraints.push_back(OdePathConstraint::Of(
+      1, [](const auto& t, const auto* x, const auto* u, auto* c) { c[0] = u[0] * x[1] - t * t; }));
+  s.boundary_conditions.push_back(OdeBoundaryCondition::Of(
+      1, [](const auto&, const auto* x0, const auto& tf, const auto*, auto* c) {
+        c[0] = sin(x0[2]) * tf;
+      }));
   return s;
+}
+
+// A Mayer + Lagrange objective on TestSpec, generic in the scalar.
+OdeObjective TestObjective(const OdeCollocation& oc) {
+  return OdeObjective::Of(
+      oc,
+      [](const auto& t0, const auto* x0, const auto& tf, const auto* xf) {
+        return xf[0] * xf[0] - x0[1] * tf + cos(t0 * xf[2]);
+      },
+      [](const auto& t, const auto* x, const auto* u) {
+        return x[0] * x[1] + u[0] * u[0] * sin(t) + 0.5 * u[1] * x[2] * x[0];
+      });
 }
 
 Eigen::VectorXd RandomPoint(const OdeCollocation& oc, unsigned seed) {
@@ -106,14 +121,7 @@ TEST(OdeCollocation, JacobianWithFreeTimesMatchesCentralDifferences) {
 
 TEST(OdeObjective, GradientMatchesCentralDifferences) {
   const OdeCollocation oc(TestSpec(true, true));
-  const OdeObjective objective(
-      oc,
-      [](const Complex& t0, const Complex* x0, const Complex& tf, const Complex* xf) {
-        return xf[0] * xf[0] - x0[1] * tf + std::cos(t0 * xf[2]);
-      },
-      [](const Complex& t, const Complex* x, const Complex* u) {
-        return x[0] * x[1] + u[0] * u[0] * std::sin(t) + 0.5 * u[1] * x[2];
-      });
+  const OdeObjective objective = TestObjective(oc);
   const Eigen::VectorXd X = RandomPoint(oc, 11);
   double value = 0.0;
   Eigen::VectorXd gradient;
@@ -133,6 +141,88 @@ TEST(OdeObjective, GradientMatchesCentralDifferences) {
   }
   // Same argument as for the Jacobian: O(1e-10) expected.
   EXPECT_LT(worst, 1e-6);
+}
+
+// Central differences of an exact gradient g(X), column by column: the reference for the
+// hyper-dual Hessians. h = 1e-5 keeps truncation (h^2 times the third derivative) and rounding
+// (eps |g| / h) near 1e-10 on O(1) entries.
+template <typename Gradient>
+Eigen::MatrixXd HessianByCentralDifferences(const Eigen::VectorXd& X, const Gradient& gradient) {
+  const int n = static_cast<int>(X.size());
+  Eigen::MatrixXd H(n, n);
+  for (int j = 0; j < n; ++j) {
+    const double h = 1e-5 * std::max(1.0, std::abs(X[j]));
+    Eigen::VectorXd Xp = X, Xm = X;
+    Xp[j] += h;
+    Xm[j] -= h;
+    H.col(j) = (gradient(Xp) - gradient(Xm)) / (2 * h);
+  }
+  return H;
+}
+
+// The full symmetric matrix from a lower-triangular sparse one.
+Eigen::MatrixXd Symmetric(const SparseMatrixd& lower) {
+  const Eigen::MatrixXd L(lower);
+  Eigen::MatrixXd S = L + L.transpose();
+  S.diagonal() = L.diagonal();
+  return S;
+}
+
+TEST(OdeCollocation, LagrangianHessianMatchesDifferencesOfTheExactJacobian) {
+  for (const auto& [free_t0, free_tf] :
+       {std::pair{false, false}, {false, true}, {true, false}, {true, true}}) {
+    const OdeCollocation oc(TestSpec(free_t0, free_tf));
+    ASSERT_NE(oc.LagrangianHessianPattern(), nullptr);
+    const Eigen::VectorXd X = RandomPoint(oc, 5);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> U(-2.0, 2.0);
+    Eigen::VectorXd lambda(oc.NumConstraints());
+    for (int i = 0; i < lambda.size(); ++i) lambda[i] = U(rng);
+    SparseMatrixd H = *oc.LagrangianHessianPattern();
+    ASSERT_TRUE(oc.EvaluateLagrangianHessian(X, lambda, &H));
+    SparseMatrixd J = oc.JacobianPattern();
+    const Eigen::MatrixXd reference = HessianByCentralDifferences(X, [&](const Eigen::VectorXd& x) {
+      Eigen::VectorXd F;
+      EXPECT_TRUE(oc.EvaluateJacobian(x, &F, &J));
+      return Eigen::VectorXd(J.transpose() * lambda);
+    });
+    const Eigen::MatrixXd exact = Symmetric(H);
+    const double scale = std::max(1.0, reference.cwiseAbs().maxCoeff());
+    // Entries outside the pattern are zero in the reference too (to its noise).
+    EXPECT_LT((exact - reference).cwiseAbs().maxCoeff() / scale, 1e-7)
+        << "free t0 " << free_t0 << ", free tf " << free_tf;
+  }
+}
+
+TEST(OdeObjective, HessianMatchesDifferencesOfTheExactGradient) {
+  const OdeCollocation oc(TestSpec(true, true));
+  const OdeObjective objective = TestObjective(oc);
+  ASSERT_TRUE(objective.HasHessian());
+  const Eigen::VectorXd X = RandomPoint(oc, 13);
+  const int n = oc.NumVariables();
+  Eigen::MatrixXd lower = Eigen::MatrixXd::Zero(n, n);
+  bool above_diagonal = false;
+  ASSERT_TRUE(objective.AddHessian(X, 2.0, [&](int r, int c, double v) {
+    above_diagonal |= r < c;
+    lower(r, c) += v;
+  }));
+  EXPECT_FALSE(above_diagonal);
+  Eigen::MatrixXd exact = lower + lower.transpose();
+  exact.diagonal() = lower.diagonal();
+  const Eigen::MatrixXd reference = HessianByCentralDifferences(X, [&](const Eigen::VectorXd& x) {
+    double v;
+    Eigen::VectorXd g;
+    EXPECT_TRUE(objective.Evaluate(x, &v, &g));
+    return Eigen::VectorXd(2.0 * g);
+  });
+  const double scale = std::max(1.0, reference.cwiseAbs().maxCoeff());
+  EXPECT_LT((exact - reference).cwiseAbs().maxCoeff() / scale, 1e-7);
+}
+
+TEST(OdeCollocation, NoHessianWithoutEveryHyperDualForm) {
+  OdeCollocationSpec s = TestSpec(false, true);
+  s.path_constraints[0].evaluate_hd = nullptr;
+  EXPECT_EQ(OdeCollocation(s).LagrangianHessianPattern(), nullptr);
 }
 
 TEST(OdeObjective, LobattoWeightsSumToOneAndIntegrateDegreeEleven) {
@@ -212,8 +302,8 @@ class MaxRadiusProblem {
                                  [&](double t) { return from->oc_.ControlAt(from->X_, t); })
               : oc_.InitialGuess([](double t) { return Eigen::Vector4d(1.0, t, 0.0, 1.0).eval(); },
                                  [](double) { return Eigen::Vector2d(0.1, 1.0).eval(); });
-    const OdeObjective objective(oc_, [](const Complex&, const Complex*, const Complex&,
-                                         const Complex* xf) { return -xf[0]; });
+    const OdeObjective objective = OdeObjective::Of(
+        oc_, [](const auto&, const auto*, const auto&, const auto* xf) { return -xf[0]; });
     const Timed t = sailtraj::Solve(oc_, objective, NlpBounds(), hessian, &X_);
     std::printf("max radius N=%d %s%s: r(tf) = %.9f, %d iterations, %.2f s, violation %.1e, %s\n",
                 oc_.NumSegments(), ToString(hessian).c_str(), from ? " (from coarse)" : "", rf(),
@@ -237,25 +327,27 @@ class MaxRadiusProblem {
     s.node_fractions.push_back(1.0);
     s.t0 = 0.0;
     s.tf = kTf;
-    s.dynamics = [](const Complex& t, const Complex* x, const Complex* u, Complex* f) {
-      const Complex r = x[0], vr = x[2], vt = x[3];
-      const Complex a = kThrust / ((kM0 - kMdot * t) * std::sqrt(u[0] * u[0] + u[1] * u[1]));
+    s.SetDynamics([](const auto& t, const auto* x, const auto* u, auto* f) {
+      const auto r = x[0], vr = x[2], vt = x[3];
+      const auto a = kThrust / ((kM0 - kMdot * t) * sqrt(u[0] * u[0] + u[1] * u[1]));
       f[0] = vr;
       f[1] = vt / r;
       f[2] = vt * vt / r - kMu / (r * r) + a * u[0];
       f[3] = -vr * vt / r + a * u[1];
-    };
-    s.path_constraints.push_back({1, [](const Complex&, const Complex*, const Complex* u,
-                                        Complex* c) { c[0] = u[0] * u[0] + u[1] * u[1] - 1.0; }});
-    s.boundary_conditions.push_back(
-        {6, [](const Complex&, const Complex* x0, const Complex&, const Complex* xf, Complex* c) {
-           c[0] = x0[0] - 1.0;
-           c[1] = x0[1];
-           c[2] = x0[2];
-           c[3] = x0[3] - 1.0;
-           c[4] = xf[2];
-           c[5] = xf[3] - std::sqrt(kMu / xf[0]);
-         }});
+    });
+    s.path_constraints.push_back(
+        OdePathConstraint::Of(1, [](const auto&, const auto*, const auto* u, auto* c) {
+          c[0] = u[0] * u[0] + u[1] * u[1] - 1.0;
+        }));
+    s.boundary_conditions.push_back(OdeBoundaryCondition::Of(
+        6, [](const auto&, const auto* x0, const auto&, const auto* xf, auto* c) {
+          c[0] = x0[0] - 1.0;
+          c[1] = x0[1];
+          c[2] = x0[2];
+          c[3] = x0[3] - 1.0;
+          c[4] = xf[2];
+          c[5] = xf[3] - sqrt(kMu / xf[0]);
+        }));
     return s;
   }
 
@@ -266,14 +358,22 @@ class MaxRadiusProblem {
 TEST(OdeCollocationSolve, BrysonHoMaximumRadiusOrbitTransferReachesPublishedRadius) {
   // The exact Hessian: with the default L-BFGS one the 80-segment solve stops at IPOPT's
   // "acceptable" level (KKT error 2e-8 > tolerance 1e-8) after 74 iterations, at the same r(tf).
+  // kExact is the hyper-dual Hessian here (every function is generic in the scalar).
   const NlpHessian hessian = NlpHessian::kExact;
   MaxRadiusProblem coarse(40), fine(80);
   const Timed coarse_solve = coarse.Solve(hessian);
   const Timed fine_solve = fine.Solve(hessian, &coarse);  // mesh continuation
   for (const Timed* t : {&coarse_solve, &fine_solve}) {
     EXPECT_TRUE(t->summary.converged) << t->summary.termination;
+    EXPECT_EQ(t->summary.hessian_method, "analytic");
     EXPECT_LE(t->summary.constraint_violation, 1e-9);
   }
+  // The differenced Hessian reaches the same optimum (the two agree to its ~1e-7 error).
+  MaxRadiusProblem by_differences(40);
+  const Timed differences_solve = by_differences.Solve(NlpHessian::kDifferences);
+  EXPECT_TRUE(differences_solve.summary.converged) << differences_solve.summary.termination;
+  EXPECT_EQ(differences_solve.summary.hessian_method, "differences");
+  EXPECT_NEAR(by_differences.rf(), coarse.rf(), 1e-8);
   // Bryson & Ho (and the PSOPT, GPOPS examples) print r(tf) = 1.5252; both meshes give 1.525278.
   EXPECT_NEAR(coarse.rf(), 1.5252, 1e-4);
   EXPECT_NEAR(fine.rf(), 1.5252, 1e-4);
@@ -306,19 +406,19 @@ TEST(OdeCollocationSolve, BrachistochroneWithFreeFinalTimeFollowsTheCycloid) {
   s.t0 = 0.0;
   s.tf = 2.0;  // guess
   s.free_tf = true;
-  s.dynamics = [=](const Complex&, const Complex* x, const Complex* u, Complex* f) {
-    f[0] = x[2] * std::sin(u[0]);
-    f[1] = x[2] * std::cos(u[0]);
-    f[2] = kG * std::cos(u[0]);
-  };
-  s.boundary_conditions.push_back(
-      {5, [=](const Complex&, const Complex* x0, const Complex&, const Complex* xf, Complex* c) {
-         c[0] = x0[0];
-         c[1] = x0[1];
-         c[2] = x0[2];
-         c[3] = xf[0] - kXf;
-         c[4] = xf[1] - kYf;
-       }});
+  s.SetDynamics([=](const auto&, const auto* x, const auto* u, auto* f) {
+    f[0] = x[2] * sin(u[0]);
+    f[1] = x[2] * cos(u[0]);
+    f[2] = kG * cos(u[0]);
+  });
+  s.boundary_conditions.push_back(OdeBoundaryCondition::Of(
+      5, [=](const auto&, const auto* x0, const auto&, const auto* xf, auto* c) {
+        c[0] = x0[0];
+        c[1] = x0[1];
+        c[2] = x0[2];
+        c[3] = xf[0] - kXf;
+        c[4] = xf[1] - kYf;
+      }));
   const OdeCollocation oc(s);
   // Guess: the straight chord at constant angle, speed growing linearly.
   const double chord = std::atan2(kXf, kYf);
@@ -336,10 +436,11 @@ TEST(OdeCollocationSolve, BrachistochroneWithFreeFinalTimeFollowsTheCycloid) {
     bounds.x_upper[oc.ControlIndex(i)] = std::numbers::pi;
   }
   bounds.x_lower[oc.TfIndex()] = 0.1;
-  const OdeObjective objective(
-      oc, [](const Complex&, const Complex*, const Complex& tf, const Complex*) { return tf; });
-  // NlpOptions' default Hessian (L-BFGS) meets the tolerances here.
-  const Timed solve = Solve(oc, objective, bounds, NlpHessian::kLimitedMemory, &X);
+  const OdeObjective objective = OdeObjective::Of(
+      oc, [](const auto&, const auto*, const auto& tf, const auto*) { return tf; });
+  // The exact (hyper-dual) Hessian; L-BFGS meets the tolerances here too.
+  const Timed solve = Solve(oc, objective, bounds, NlpHessian::kExact, &X);
+  EXPECT_EQ(solve.summary.hessian_method, "analytic");
   const double tf = oc.tf(X);
   double path_error = 0.0, angle_error = 0.0;
   const std::vector<double> t = oc.NodeTimes(X);

@@ -6,8 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cstdio>
 #include <cstdlib>
+#include <random>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -35,6 +37,79 @@ TEST(PoleSitterOptimizer, RejectsInvalidOptions) {
 // Table 2's nearly flat row: beta0 = 0.05, d_max = 0.012 AU, paper m_f = 878.01 kg. The flat
 // orbit at 0.012 AU is feasible and the inverse method gives it 878.005 kg (D76); the optimum
 // may only be as good or better.
+// The hyper-dual Hessian of the transcription's Lagrangian (D122) against central differences of
+// its complex-step Jacobian, J(X)^T lambda, at a point near the Table 2 orbits with random
+// multipliers. Differences with h = 1e-6 relative err by ~1e-7 of the largest entry here (the
+// dynamics' second derivatives near the Earth reach 1e4), far below a wrong term's O(1).
+TEST(PoleSitterOptimizer, ExactHessianMatchesDifferencesOfTheJacobian) {
+  PoleSitterOptions o;
+  o.segments = 4;
+  const std::shared_ptr<const OdeCollocation> oc = PoleSitterTranscription(o);
+  ASSERT_NE(oc->LagrangianHessianPattern(), nullptr);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const double mu = PoleSitterModel(o).mu;
+  Eigen::VectorXd X(oc->NumVariables()), lambda(oc->NumConstraints());
+  for (int i = 0; i < X.size(); ++i) X[i] = 0.01 * U(rng);
+  for (int i = 0; i < oc->NumNodes(); ++i) {
+    X[oc->StateIndex(i)] += 1.0 - mu;            // near the Earth
+    X[oc->StateIndex(i) + 2] += 0.015;           // above its pole
+    X[oc->StateIndex(i) + 6] = 0.9;              // mass
+    for (int k = 0; k < 7; ++k) X[oc->ControlIndex(i) + k] += 0.5;
+  }
+  for (int s = 0; s < oc->NumSegments(); ++s)
+    for (int k = 0; k < 2; ++k) {
+      X[oc->InternalStateIndex(s, k)] += 1.0 - mu;
+      X[oc->InternalStateIndex(s, k) + 2] += 0.015;
+      X[oc->InternalStateIndex(s, k) + 6] = 0.9;
+    }
+  for (int i = 0; i < lambda.size(); ++i) lambda[i] = U(rng);
+  SparseMatrixd H = *oc->LagrangianHessianPattern();
+  ASSERT_TRUE(oc->EvaluateLagrangianHessian(X, lambda, &H));
+  const Eigen::MatrixXd L(H);
+  Eigen::MatrixXd exact = L + L.transpose();
+  exact.diagonal() = L.diagonal();
+  SparseMatrixd J = oc->JacobianPattern();
+  auto gradient = [&](const Eigen::VectorXd& x) {
+    Eigen::VectorXd F;
+    EXPECT_TRUE(oc->EvaluateJacobian(x, &F, &J));
+    return Eigen::VectorXd(J.transpose() * lambda);
+  };
+  Eigen::MatrixXd reference(X.size(), X.size());
+  for (int j = 0; j < X.size(); ++j) {
+    const double h = 1e-6 * std::max(1.0, std::abs(X[j]));
+    Eigen::VectorXd Xp = X, Xm = X;
+    Xp[j] += h;
+    Xm[j] -= h;
+    reference.col(j) = (gradient(Xp) - gradient(Xm)) / (2 * h);
+  }
+  const double scale = reference.cwiseAbs().maxCoeff();
+  std::printf("pole-sitter Hessian: max |H| %.3e, max |exact - differences| %.3e\n", scale,
+              (exact - reference).cwiseAbs().maxCoeff());
+  EXPECT_LT((exact - reference).cwiseAbs().maxCoeff(), 1e-6 * scale);
+}
+
+// With the exact Hessian (D122) the Table 2 rows no longer need the continuation in d_max: each
+// converges from the flat inverse-method guess when IPOPT's filter keeps the trial points near
+// the feasible region (theta_max_fact 1e-2; with 1e4 the 0.018 AU row diverges to 722 kg). The
+// masses are the paper's (904.45, 900.39, 892.81 kg) and the continuation's to 1 g.
+TEST(PoleSitterOptimizer, Table2RowsConvergeFromTheFlatGuessWithoutContinuation) {
+  const std::vector<std::pair<double, double>> rows = {
+      {0.014, 892.815}, {0.016, 900.386}, {0.018, 904.452}};
+  for (const auto& [d_max, mass_kg] : rows) {
+    PoleSitterOptions o;
+    o.beta0 = 0.05;
+    o.d_max = d_max;
+    o.max_infeasibility_factor = 1e-2;
+    const PoleSitterResult r = Solve(o);
+    ASSERT_TRUE(r.summary.converged) << "d_max " << d_max << ": " << r.summary.ToString();
+    EXPECT_EQ(r.summary.hessian_method, "analytic");
+    EXPECT_LE(r.summary.kkt_error, 1e-8);
+    EXPECT_NEAR(r.final_mass_kg, mass_kg, 1e-3) << "d_max " << d_max;
+    EXPECT_LE(r.max_d, d_max + 1e-9);
+  }
+}
+
 TEST(PoleSitterOptimizer, NearlyFlatTable2RowConvergesAndVerifies) {
   PoleSitterOptions o;
   o.beta0 = 0.05;

@@ -624,6 +624,12 @@ void BindDesign(py::module_& m) {
                       "A mission (sailtraj.mission.v1, docs/mission-format.md): every choice the\n"
                       "paper fixes, with the paper's values as defaults.")
       .def(py::init<>(), "The paper's mission.")
+      .def(py::init([](const py::kwargs& fields) {
+             // The keyword form is sailtraj.mission (python/sailtraj/api.py): one reader.
+             return py::module_::import("sailtraj.api").attr("mission")(**fields).cast<Mission>();
+           }),
+           "Mission(**fields): the paper's mission with the given fields, as\n"
+           "sailtraj.mission(**fields) (keywords or dotted paths; ValueError naming the field).")
       .def_static(
           "load",
           [](const py::object& path) {

@@ -151,6 +151,19 @@ def test_mission_keywords_and_paths():
             assert sailtraj.api._path_of(f["keyword"]) == f["name"]
 
 
+def test_mission_keyword_constructor():
+    # Mission(**fields) is sailtraj.mission(**fields): the same reader, the same errors.
+    m = sailtraj.Mission(name="k", perigee_altitude_km=300, **{"solver.max_iterations": 50})
+    assert m.to_json() == sailtraj.mission(name="k", perigee_altitude_km=300,
+                                           **{"solver.max_iterations": 50}).to_json()
+    assert json.loads(m.to_json())["parking_orbit"]["perigee_altitude_km"] == 300
+    assert sailtraj.Mission().to_json() == sailtraj.mission().to_json()
+    with pytest.raises(ValueError, match=r"parking_orbit\.inclination_deg: value 200"):
+        sailtraj.Mission(inclination_deg=200)
+    with pytest.raises(ValueError, match=r"parking_orbit\.perigee_altitude_km"):
+        sailtraj.Mission(perigee_altitude_km=-100)  # a perigee inside the Earth
+
+
 def test_mission_a0_moves_the_generated_orbit():
     d = json.loads(sailtraj.mission(a0=0.2).to_json())
     assert d["a0"] == 0.2 and d["target_orbit"]["sso"]["a0"] == 0.2

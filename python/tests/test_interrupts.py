@@ -61,12 +61,14 @@ def test_ctrl_c_stops_a_design_within_a_second(sso):
     assert latency < LATENCY_S, f"KeyboardInterrupt {latency:.2f} s after SIGINT"
 
 
-def test_ctrl_c_stops_the_pole_sitter_within_a_second():
+@pytest.mark.parametrize("delay_s", [0.5, 6.0])
+def test_ctrl_c_stops_the_pole_sitter_within_a_second(delay_s):
     # Before, a stopped solve counted as a failed continuation step and was retried with a
     # tighter limit and halved steps: 8 s to the interrupt. The poll is once per IPOPT
-    # iteration, so the mesh is the default 20 segments (an iteration well under a second; at
-    # 40 segments one takes about 2 s on a loaded machine, and the solver has no hook inside).
-    latency = interrupt_after(1.0, lambda: sailtraj.pole_sitter(beta0=0.05, d_max=0.016))
+    # iteration: 10-20 ms at 20 segments, about 0.1 s at 120 with the exact Hessian (2 s at 40
+    # with the differenced one, D122). 0.5 s: in the continuation; 6 s: on the 60- or
+    # 120-segment mesh (the whole call takes about 20 s).
+    latency = interrupt_after(delay_s, lambda: sailtraj.pole_sitter(beta0=0.05, refine=(60, 120)))
     assert latency < LATENCY_S, f"KeyboardInterrupt {latency:.2f} s after SIGINT"
 
 
@@ -184,3 +186,59 @@ def test_ctrl_c_stops_the_cli_transfer_and_keeps_the_converged_step(tmp_path):
         design = json.loads(partial.read_text())["design"]
         assert design["partial"] is True
         assert design["stage"] in ("rate", "geo", "perigee", "heo"), design["stage"]
+
+
+def _interrupt_cli(args, delay_s):
+    """Runs the CLI with args, sends SIGINT delay_s in; returns (exit code, seconds from the
+    signal to the exit, stderr). Skips when the command ended before the signal."""
+    import subprocess
+    sailtraj_bin = os.environ.get("SAILTRAJ_BIN", "build/sailtraj")
+    proc = subprocess.Popen([sailtraj_bin] + [str(a) for a in args], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    time.sleep(delay_s)
+    if proc.poll() is not None:
+        pytest.skip(f"the command finished within {delay_s} s on this machine")
+    sent = time.monotonic()
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=60)
+    return proc.returncode, time.monotonic() - sent, stderr
+
+
+def test_ctrl_c_stops_the_cli_pole_sitter_and_keeps_the_last_optimum(tmp_path):
+    """`sailtraj pole-sitter` on SIGINT: exit 130 within a second, OUT not written, the last
+    converged step's optimum in OUT.partial.json (marked partial), which `verify` passes: it is
+    an optimum of that step's d_max and mesh. Table 2's 0.018 AU row with two finer meshes
+    takes about 7 s: 2 s in, the continuation is over (1 s) and the 60-segment mesh is being
+    solved, so the partial file is the 20-segment optimum of the row."""
+    import json
+    import subprocess
+    out = tmp_path / "ps.json"
+    code, latency, stderr = _interrupt_cli(
+        ["pole-sitter", "--beta0", "0.05", "--dmax", "0.018", "--refine", "60,120", "--out", out],
+        2.0)
+    assert code == 130, stderr
+    assert latency < LATENCY_S, latency
+    assert not out.exists()
+    partial = tmp_path / "ps.partial.json"
+    assert "(partial)" in stderr, stderr
+    doc = json.loads(partial.read_text())
+    assert doc["partial"] is True
+    sailtraj_bin = os.environ.get("SAILTRAJ_BIN", "build/sailtraj")
+    check = subprocess.run([sailtraj_bin, "verify", str(partial)], capture_output=True, text=True)
+    assert check.returncode == 0, check.stdout + check.stderr
+
+
+def test_ctrl_c_stops_the_cli_optimize_and_writes_nothing(source_dir, tmp_path):
+    """`sailtraj optimize` on SIGINT: exit 130 within a second, nothing written. 1.5 s in, the
+    continuation to the fold or the NLP is running."""
+    mission = tmp_path / "no-rate.json"
+    mission.write_text('{"format": "sailtraj.mission.v1", "name": "no-rate",'
+                       ' "path_constraints": {"rate_limit": false}}')
+    out = tmp_path / "fast.json"
+    code, latency, stderr = _interrupt_cli(
+        ["optimize", source_dir / "tests/data/verify_heo_0125_w1.json", "--mission", mission,
+         "--sso", source_dir / "tests/data/verify_sso_theta0.json", "--out", out], 1.5)
+    assert code == 130, stderr
+    assert latency < LATENCY_S, latency
+    assert "interrupted" in stderr and "nothing written" in stderr, stderr
+    assert not out.exists()

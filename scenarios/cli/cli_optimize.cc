@@ -107,12 +107,27 @@ int RunOptimize(const OptimizeArgs& a) {
     if (!a.quiet) std::cerr << s << "\n";
   };
 
+  // Ctrl-C: the running solve stops at its next iteration; nothing is written (exit 130).
+  InstallInterruptHandler();
+  o.transfer.solver.should_abort = [outer = o.transfer.solver.should_abort] {
+    return InterruptRequested() || (outer && outer());
+  };
+  o.nlp.progress = [outer = o.nlp.progress](const NlpIterate& it) {
+    return !InterruptRequested() && (!outer || outer(it));
+  };
+  auto interrupted = [&](const Outcome& r) {
+    if (r.status != Status::kAborted || !InterruptRequested()) return false;
+    std::cerr << "optimize: interrupted (" << r.message << "); nothing written, " << a.sol
+              << " is unchanged\n";
+    return true;
+  };
   std::cerr << "optimize " << a.sol << (sc2 ? " with spacecraft 2 " + a.pair : "") << ": "
             << ToString(o.objective) << ", IPOPT with " << ToString(o.nlp.hessian)
             << " Hessian, mission '" << mission.name << "', transfer " << TransferDays(sol)
             << " days\n";
   if (sc2) {
     const PairOptimizeResult p = OptimizePair(sol, *sc2, *target, sc2_offset, o, print_progress);
+    if (interrupted(p)) return kExitInterrupted;
     if (p.bad_input())
       throw InputError("SOL '" + a.sol + "' / --pair '" + a.pair + "': " + p.message);
     PrintResult(p.sc1, o, "spacecraft 1: ");
@@ -133,6 +148,7 @@ int RunOptimize(const OptimizeArgs& a) {
     return kExitOk;
   }
   const OptimizeResult r = OptimizeTransfer(sol, &*target, offset, o, print_progress);
+  if (interrupted(r)) return kExitInterrupted;
   if (r.bad_input()) throw InputError("SOL '" + a.sol + "': " + r.message);
   PrintResult(r, o, "");
   if (!r.ok()) {

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
 #include "sailtraj/scenarios/polesitter/pole_sitter_design.h"
@@ -89,9 +91,36 @@ int RunPoleSitter(const PoleSitterArgs& a) {
                     it.dual_infeasibility, it.barrier);
       std::cerr << line;
     }
-    return true;
+    return !InterruptRequested();  // Ctrl-C: the solve stops at this iteration
   };
+  InstallInterruptHandler();
   const PoleSitterDesign design = DesignPoleSitter(o, on_step, on_iteration);
+  if (design.status == Status::kAborted) {
+    // The last converged step's optimum (an optimum of that step's d_max and mesh) goes to
+    // OUT.partial.json, marked partial; OUT itself is not written.
+    std::cerr << "pole-sitter: interrupted: " << design.message << "\n";
+    if (design.partial) {
+      PoleSitterSolution last;
+      last.problem = p;
+      last.result = design.result;
+      last.problem.segments = design.result.collocation->NumSegments();
+      for (const PoleSitterDesignStep& s : design.steps)
+        if (s.converged) last.problem.d_max = s.d_max;
+      last.steps = design.steps;
+      nlohmann::json doc = nlohmann::json::parse(PoleSitterToText(last));
+      doc["partial"] = true;
+      const std::string path = PartialPath(a.out);
+      AtomicOutputFile partial("--out", path);
+      partial.stream() << doc.dump(1) << "\n";
+      partial.Commit();
+      std::cerr << "the last converged step's optimum (d_max " << last.problem.d_max << " AU, "
+                << last.problem.segments << " segments) written to " << path
+                << " (partial); " << a.out << " not written\n";
+    } else {
+      std::cerr << "no step had converged: nothing written\n";
+    }
+    return kExitInterrupted;
+  }
   const PoleSitterResult& r = design.result;
   PoleSitterSolution sol;
   sol.problem = p;

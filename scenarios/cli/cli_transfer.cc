@@ -18,14 +18,6 @@
 namespace sailtraj::cli {
 namespace {
 
-// OUT.json -> OUT.partial.json: where a design that stopped early leaves its last stage.
-std::string PartialPath(const std::string& out) {
-  const std::string ext = ".json";
-  const bool json =
-      out.size() > ext.size() && out.compare(out.size() - ext.size(), ext.size(), ext) == 0;
-  return (json ? out.substr(0, out.size() - ext.size()) : out) + ".partial.json";
-}
-
 // The unit of a step record's target, by stage (TransferStepRecord::target).
 const char* TargetUnit(StepStage stage) {
   switch (stage) {

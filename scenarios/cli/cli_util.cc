@@ -216,4 +216,11 @@ void InstallInterruptHandler() { std::signal(SIGINT, OnInterrupt); }
 
 bool InterruptRequested() { return g_interrupted != 0; }
 
+std::string PartialPath(const std::string& out) {
+  const std::string ext = ".json";
+  const bool json =
+      out.size() > ext.size() && out.compare(out.size() - ext.size(), ext.size(), ext) == 0;
+  return (json ? out.substr(0, out.size() - ext.size()) : out) + ".partial.json";
+}
+
 }  // namespace sailtraj::cli

@@ -29,6 +29,9 @@ inline constexpr int kExitInterrupted = 130;  // stopped by Ctrl-C (128 + SIGINT
 // once with kExitInterrupted.
 void InstallInterruptHandler();
 bool InterruptRequested();
+// OUT.json -> OUT.partial.json (OUT -> OUT.partial.json): where a command that stopped early
+// leaves its last converged work.
+std::string PartialPath(const std::string& out);
 
 // Bad user input. The message names the flag and the offending value.
 class InputError : public std::runtime_error {

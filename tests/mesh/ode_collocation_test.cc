@@ -13,6 +13,7 @@
 #include <numbers>
 #include <random>
 
+#include "mesh/ode_test_problems.h"
 #include "sailtraj/mesh/gauss_lobatto7.h"
 #include "sailtraj/solver/jacobian_check.h"
 #include "sailtraj/solver/nlp_solver.h"
@@ -283,27 +284,21 @@ Timed Solve(const OdeCollocation& oc, const NlpObjective& objective, const NlpBo
   return t;
 }
 
-// Bryson & Ho Sec. 2.5, mu = 1: states (r, theta, v_r, v_theta), control the thrust direction
-// as a unit vector u = (radial, tangential) (|u_i| = 1 at the nodes, u / |u| between them). A
-// thrust angle phi instead lets IPOPT's early steps jump phi by ~2 pi within a segment, where the
-// linear control then sweeps the wrong way (measured from phi = 0.1: r(tf) = 1.43 unbounded,
-// 1.51 with phi in [-1, 2 pi + 1]).
+// Bryson & Ho's transfer (tests/mesh/ode_test_problems.h) on a graded mesh. A thrust angle
+// instead of the unit vector lets IPOPT's early steps jump the angle by ~2 pi within a segment,
+// where the linear control then sweeps the wrong way (measured from phi = 0.1: r(tf) = 1.43
+// unbounded, 1.51 with phi in [-1, 2 pi + 1]).
 class MaxRadiusProblem {
  public:
-  static constexpr double kMu = 1.0, kThrust = 0.1405, kM0 = 1.0, kMdot = 0.0749, kTf = 3.32;
-
-  // `segments` (a multiple of 4): a quarter on t/tf in [0, 0.42], half on [0.42, 0.62] (the
-  // thrust turns by ~150 deg in t = 1.6-1.9), a quarter on [0.62, 1].
-  explicit MaxRadiusProblem(int segments) : oc_(Spec(segments)) {}
+  explicit MaxRadiusProblem(int segments)
+      : oc_(test::MaxRadius::Spec(test::MaxRadius::GradedMesh(segments))) {}
 
   // From the unpowered circular orbit with thrust near v_theta, or from a coarser solution.
   Timed Solve(NlpHessian hessian, const MaxRadiusProblem* from = nullptr) {
     X_ = from ? oc_.InitialGuess([&](double t) { return from->oc_.StateAt(from->X_, t); },
                                  [&](double t) { return from->oc_.ControlAt(from->X_, t); })
-              : oc_.InitialGuess([](double t) { return Eigen::Vector4d(1.0, t, 0.0, 1.0).eval(); },
-                                 [](double) { return Eigen::Vector2d(0.1, 1.0).eval(); });
-    const OdeObjective objective = OdeObjective::Of(
-        oc_, [](const auto&, const auto*, const auto&, const auto* xf) { return -xf[0]; });
+              : test::MaxRadius::Guess(oc_);
+    const OdeObjective objective = test::MaxRadius::Objective(oc_);
     const Timed t = sailtraj::Solve(oc_, objective, NlpBounds(), hessian, &X_);
     std::printf("max radius N=%d %s%s: r(tf) = %.9f, %d iterations, %.2f s, violation %.1e, %s\n",
                 oc_.NumSegments(), ToString(hessian).c_str(), from ? " (from coarse)" : "", rf(),
@@ -314,43 +309,6 @@ class MaxRadiusProblem {
   double rf() const { return oc_.state(X_, oc_.NumSegments())[0]; }
 
  private:
-  static OdeCollocationSpec Spec(int segments) {
-    OdeCollocationSpec s;
-    s.num_states = 4;
-    s.num_controls = 2;
-    auto uniform = [&](double from, double to, int count) {
-      for (int i = 0; i < count; ++i) s.node_fractions.push_back(from + (to - from) * i / count);
-    };
-    uniform(0.0, 0.42, segments / 4);
-    uniform(0.42, 0.62, segments / 2);
-    uniform(0.62, 1.0, segments / 4);
-    s.node_fractions.push_back(1.0);
-    s.t0 = 0.0;
-    s.tf = kTf;
-    s.SetDynamics([](const auto& t, const auto* x, const auto* u, auto* f) {
-      const auto r = x[0], vr = x[2], vt = x[3];
-      const auto a = kThrust / ((kM0 - kMdot * t) * sqrt(u[0] * u[0] + u[1] * u[1]));
-      f[0] = vr;
-      f[1] = vt / r;
-      f[2] = vt * vt / r - kMu / (r * r) + a * u[0];
-      f[3] = -vr * vt / r + a * u[1];
-    });
-    s.path_constraints.push_back(
-        OdePathConstraint::Of(1, [](const auto&, const auto*, const auto* u, auto* c) {
-          c[0] = u[0] * u[0] + u[1] * u[1] - 1.0;
-        }));
-    s.boundary_conditions.push_back(OdeBoundaryCondition::Of(
-        6, [](const auto&, const auto* x0, const auto&, const auto* xf, auto* c) {
-          c[0] = x0[0] - 1.0;
-          c[1] = x0[1];
-          c[2] = x0[2];
-          c[3] = x0[3] - 1.0;
-          c[4] = xf[2];
-          c[5] = xf[3] - sqrt(kMu / xf[0]);
-        }));
-    return s;
-  }
-
   OdeCollocation oc_;
   Eigen::VectorXd X_;
 };

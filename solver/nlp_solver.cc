@@ -100,6 +100,9 @@ std::string NlpSummary::ToString() const {
     << ") after " << iterations << " iterations\n"
     << "  objective " << objective << ", constraint violation " << constraint_violation
     << ", dual infeasibility " << dual_infeasibility << ", KKT error " << kkt_error << "\n"
+    << "  second-order certified: " << (second_order_certified ? "yes" : "no")
+    << " (last step's Hessian regularisation " << last_regularization << ", "
+    << regularized_iterations << " of " << iterations << " iterations regularised)\n"
     << "  evaluations: objective " << objective_evaluations << ", constraints "
     << constraint_evaluations << ", Jacobian " << jacobian_evaluations << ", Hessian "
     << hessian_evaluations << " (" << hessian_method << ")"
@@ -226,7 +229,7 @@ NlpSummary SolveNlp(const NonlinearSystem& constraints, const NlpObjective& obje
   // IPOPT relaxes every bound by 1e-8 by default; the bounds here are the mission's limits.
   opt->SetNumericValue("bound_relax_factor", 0.0);
   opt->SetNumericValue("bound_frac", 1e-8);
-  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+  if (InitializeReproducibly(GetRawPtr(app)) != Ipopt::Solve_Succeeded) {
     summary.termination = "IPOPT failed to initialise";
     return summary;
   }
@@ -255,6 +258,12 @@ NlpSummary SolveNlp(const NonlinearSystem& constraints, const NlpObjective& obje
                       summary.dual_infeasibility <= options.dual_tolerance;
   if (nlp->status() == Ipopt::SUCCESS && !summary.converged)
     summary.termination = "IPOPT's optimum misses the unscaled tolerances";
+  // IPOPT reports, with each iterate, the regularisation of the step that reached it: the
+  // last one is the final step's, factorised at the penultimate iterate, which converged
+  // iterates differ from by far less than the tolerances (docs/DECISIONS.md D124).
+  summary.second_order_certified = summary.converged &&
+                                   options.hessian != NlpHessian::kLimitedMemory &&
+                                   summary.last_regularization == 0.0;
   return summary;
 }
 

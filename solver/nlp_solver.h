@@ -126,6 +126,15 @@ struct NlpSummary {
   double constraint_violation = 0;  // max violation of the bounds on F and X (unscaled)
   double dual_infeasibility = 0;    // unscaled, at the returned X
   double kkt_error = 0;             // IPOPT's scaled overall NLP error
+  // IPOPT's Hessian regularisation delta_w at the last iteration (0: the KKT matrix had the
+  // right inertia without correction), and the iterations that needed one.
+  double last_regularization = 0;
+  int regularized_iterations = 0;
+  // A certified local minimum: converged to the tolerances and the last iteration needed no
+  // inertia correction, so the Hessian of the Lagrangian is positive definite on the null
+  // space of the active constraints' Jacobian (second-order sufficient conditions, with the
+  // exact Hessian). Never true with the limited-memory Hessian.
+  bool second_order_certified = false;
   int objective_evaluations = 0, constraint_evaluations = 0, jacobian_evaluations = 0,
       hessian_evaluations = 0;
   // How the Hessian was computed: "limited-memory", "analytic" (the problem's own second

@@ -36,7 +36,7 @@ PeerResult SolveWithIpopt(const NonlinearSystem& system, const Eigen::VectorXd& 
   app->Options()->SetNumericValue("tol", 1e-8);
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetStringValue("mu_strategy", "adaptive");
-  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+  if (InitializeReproducibly(GetRawPtr(app)) != Ipopt::Solve_Succeeded) {
     result.message = "IPOPT failed to initialise";
     return result;
   }

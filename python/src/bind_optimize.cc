@@ -21,6 +21,9 @@ py::dict NlpDict(const NlpSummary& s) {
   d["constraint_violation"] = s.constraint_violation;
   d["dual_infeasibility"] = s.dual_infeasibility;
   d["kkt_error"] = s.kkt_error;
+  d["second_order_certified"] = s.second_order_certified;
+  d["last_regularization"] = s.last_regularization;
+  d["hessian_method"] = s.hessian_method;
   d["jacobian_evaluations"] = s.jacobian_evaluations;
   d["hessian_evaluations"] = s.hessian_evaluations;
   d["objective_s"] = s.objective_s;

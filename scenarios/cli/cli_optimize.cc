@@ -40,6 +40,9 @@ void PrintResult(const OptimizeResult& r, const OptimizeOptions& o, const std::s
             << " iterations, KKT error " << r.nlp.kkt_error << ", constraint violation "
             << r.nlp.constraint_violation << ", dual infeasibility " << r.nlp.dual_infeasibility
             << ", " << r.nlp.total_s << " s; KKT-certified: " << (r.kkt_certified ? "yes" : "no")
+            << ", second-order: " << (r.nlp.second_order_certified ? "yes" : "no") << " ("
+            << r.nlp.regularized_iterations << " of " << r.nlp.iterations
+            << " iterations needed an inertia correction)"
             << "\n"
             << who << "restore: " << r.restore_iterations << " Gauss-Newton iterations, max|F| "
             << r.restore.final_max_abs_residual << "; verify "

@@ -405,6 +405,8 @@ void Conclude(Solution sol, const Finished& done, const OptimizeOptions& options
                                 {"nlp_termination", r->nlp.termination},
                                 {"nlp_iterations", r->nlp.iterations},
                                 {"kkt_error", r->nlp.kkt_error},
+                                {"second_order_certified", r->nlp.second_order_certified},
+                                {"regularized_iterations", r->nlp.regularized_iterations},
                                 {"hessian", ToString(options.nlp.hessian)},
                                 {"restore_iterations", r->restore_iterations},
                                 {"rejected_steps", r->rejected_steps}};

@@ -59,7 +59,9 @@ std::string PoleSitterDesignStep::ToString() const {
                 "beta0 %.3f d_max %s N=%d: %s, %d it, %.1f s | m_f %.3f kg, d %.6f..%.6f AU, T_max "
                 "%.1f mN",
                 beta0, d_max > 0 ? (std::to_string(d_max).substr(0, 6) + " AU").c_str() : "none",
-                segments, converged ? "converged" : ("FAILED (" + termination + ")").c_str(),
+                segments,
+                converged ? (certified ? "converged (second-order certified)" : "converged")
+                          : ("FAILED (" + termination + ")").c_str(),
                 iterations, seconds, final_mass_kg, min_d, max_d, peak_thrust_mN);
   return buf;
 }
@@ -94,6 +96,7 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
     step.d_max = d_max;
     step.segments = segments;
     step.converged = r.summary.converged;
+    step.certified = r.summary.second_order_certified;
     step.iterations = r.summary.iterations;
     step.seconds = r.seconds;
     step.final_mass_kg = r.final_mass_kg;

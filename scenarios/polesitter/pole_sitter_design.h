@@ -63,6 +63,7 @@ struct PoleSitterDesignStep {
   double d_max = 0;  // the bound of this solve [AU]; 0 = none
   int segments = 0;
   bool converged = false;
+  bool certified = false;  // NlpSummary::second_order_certified
   int iterations = 0;
   double seconds = 0;  // [s]
   double final_mass_kg = 0, min_d = 0, max_d = 0, peak_thrust_mN = 0;

@@ -161,10 +161,11 @@ std::string PoleSitterOptions::Validate() const {
 std::string PoleSitterResult::ToString() const {
   char buf[512];
   std::snprintf(buf, sizeof buf,
-                "N=%zu %s: %s, %d it, %.1f s, KKT %.1e, viol %.1e | m_f %.3f kg (guess %.3f), "
+                "N=%zu %s: %s, %d it, %.1f s, KKT %.1e%s, viol %.1e | m_f %.3f kg (guess %.3f), "
                 "d %.6f..%.6f AU, prop %.4f, T_max %.1f mN",
                 t.empty() ? size_t{0} : t.size() - 1, summary.converged ? "converged" : "FAILED",
                 summary.termination.c_str(), summary.iterations, seconds, summary.kkt_error,
+                summary.second_order_certified ? " (second-order certified)" : "",
                 summary.constraint_violation, final_mass_kg, guess_final_mass_kg, min_d, max_d,
                 propellant_fraction, peak_thrust_mN);
   return buf;

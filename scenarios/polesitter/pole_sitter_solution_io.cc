@@ -82,6 +82,8 @@ ordered_json PoleSitterToJson(const PoleSitterSolution& solution) {
                   {"termination", r.summary.termination},
                   {"iterations", r.summary.iterations},
                   {"kkt_error", r.summary.kkt_error},
+                  {"second_order_certified", r.summary.second_order_certified},
+                  {"hessian", r.summary.hessian_method},
                   {"constraint_violation", r.summary.constraint_violation},
                   {"dual_infeasibility", r.summary.dual_infeasibility},
                   {"wall_s", r.seconds}};
@@ -171,6 +173,11 @@ PoleSitterSolution PoleSitterFromJson(const json& j, const std::string& source) 
   res.summary.termination = term.get<std::string>();
   res.summary.iterations = r.IntegerAt(sj, "iterations", "summary");
   res.summary.kkt_error = r.NumberAt(sj, "kkt_error", "summary");
+  // Written since D124; older files do not have them.
+  if (auto c = sj.find("second_order_certified"); c != sj.end() && c->is_boolean())
+    res.summary.second_order_certified = c->get<bool>();
+  if (auto h = sj.find("hessian"); h != sj.end() && h->is_string())
+    res.summary.hessian_method = h->get<std::string>();
   res.summary.constraint_violation = r.NumberAt(sj, "constraint_violation", "summary");
   res.summary.dual_infeasibility = r.NumberAt(sj, "dual_infeasibility", "summary");
   res.seconds = r.NumberAt(sj, "wall_s", "summary");

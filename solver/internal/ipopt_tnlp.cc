@@ -21,6 +21,11 @@ double Seconds(Clock::time_point since) {
 
 }  // namespace
 
+Ipopt::ApplicationReturnStatus InitializeReproducibly(Ipopt::IpoptApplication* app) {
+  app->Options()->SetIntegerValue("mumps_pivot_order", 0);  // AMD
+  return app->Initialize(std::string());  // "": no options file
+}
+
 // Lower-triangular Hessian pattern of the Lagrangian (structural J^T J plus the objective's
 // groups), its column colouring for finite differences of the gradient, and the values.
 class HessianByDifferences {
@@ -359,9 +364,13 @@ bool NlpTnlp::eval_h(Index n, const Number* x, bool, Number obj_factor, Index m,
 }
 
 bool NlpTnlp::intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj_value,
-                                    Number inf_pr, Number inf_du, Number mu, Number, Number, Number,
-                                    Number, Index, const Ipopt::IpoptData*,
-                                    Ipopt::IpoptCalculatedQuantities*) {
+                                    Number inf_pr, Number inf_du, Number mu, Number,
+                                    Number regularization_size, Number, Number, Index,
+                                    const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) {
+  // The regularisation IPOPT reports at iteration k is the one of the step that led to it;
+  // the last one seen is the final step's.
+  summary_.last_regularization = regularization_size;
+  if (regularization_size > 0) ++summary_.regularized_iterations;
   if (settings_.max_wall_s > 0 && Seconds(start_) > settings_.max_wall_s) {
     wall_limit_hit_ = true;
     return false;

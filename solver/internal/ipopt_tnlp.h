@@ -5,6 +5,7 @@
 // options; this class only answers IPOPT's callbacks and records what it saw in an NlpSummary.
 #pragma once
 
+#include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 #include <chrono>
 #include <functional>
@@ -14,6 +15,15 @@
 #include "sailtraj/solver/nonlinear_system.h"
 
 namespace sailtraj {
+
+// Initialises an IpoptApplication so that the same problem gives the same bits in every run
+// and folder (docs/DECISIONS.md D125): MUMPS's fill-reducing ordering fixed to AMD (its
+// automatic choice and METIS both gave orderings that change from run to run: `optimize` on
+// guess 52 parted at IPOPT's 10th iteration between runs of one binary, three ways in eight
+// runs; AMD: the same bits in 12 of 12), and no options file (IPOPT reads ./ipopt.opt by
+// default). Call after setting the options, instead of
+// app->Initialize().
+Ipopt::ApplicationReturnStatus InitializeReproducibly(Ipopt::IpoptApplication* app);
 
 // What the adapter tells IPOPT about the Lagrangian's Hessian. The IpoptApplication's
 // hessian_approximation must agree: "limited-memory" with kNone, "exact" with the others.

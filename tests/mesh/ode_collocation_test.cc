@@ -324,6 +324,7 @@ TEST(OdeCollocationSolve, BrysonHoMaximumRadiusOrbitTransferReachesPublishedRadi
   for (const Timed* t : {&coarse_solve, &fine_solve}) {
     EXPECT_TRUE(t->summary.converged) << t->summary.termination;
     EXPECT_EQ(t->summary.hessian_method, "analytic");
+    EXPECT_TRUE(t->summary.second_order_certified) << t->summary.ToString();
     EXPECT_LE(t->summary.constraint_violation, 1e-9);
   }
   // The differenced Hessian reaches the same optimum (the two agree to its ~1e-7 error).

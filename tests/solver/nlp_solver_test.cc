@@ -79,9 +79,16 @@ TEST(NlpSolver, FindsTheHs71OptimumWithEitherHessian) {
     EXPECT_GT(s.jacobian_evaluations, 0);
     if (h == NlpHessian::kExact) {
       EXPECT_GT(s.hessian_evaluations, 0);
-      EXPECT_EQ(s.hessian_colours, 4);  // a dense 4 x 4 Hessian: one column per difference
+      // The test problem has no second derivatives of its own: differences, one column per
+      // colour of the dense 4 x 4 Hessian.
+      EXPECT_EQ(s.hessian_method, "differences");
+      EXPECT_EQ(s.hessian_colours, 4);
+      // HS71's optimum is a strict local minimum: no inertia correction at the last step.
+      EXPECT_TRUE(s.second_order_certified) << s.ToString();
     } else {
       EXPECT_EQ(s.hessian_evaluations, 0);
+      EXPECT_EQ(s.hessian_method, "limited-memory");
+      EXPECT_FALSE(s.second_order_certified);  // L-BFGS says nothing about the curvature
     }
   }
 }
@@ -144,7 +151,7 @@ TEST(NlpSolver, RejectsBadInputNamingTheField) {
 }
 
 TEST(NlpSolver, HessianModeStringsRoundTrip) {
-  for (NlpHessian h : {NlpHessian::kLimitedMemory, NlpHessian::kExact}) {
+  for (NlpHessian h : {NlpHessian::kLimitedMemory, NlpHessian::kExact, NlpHessian::kDifferences}) {
     NlpHessian back;
     ASSERT_TRUE(FromString(ToString(h), &back));
     EXPECT_EQ(back, h);

@@ -117,6 +117,10 @@ TEST(PoleSitterOptimizer, NearlyFlatTable2RowConvergesAndVerifies) {
   o.segments = 20;
   const PoleSitterResult r = Solve(o);
   ASSERT_TRUE(r.summary.converged) << r.summary.ToString();
+  // No inertia correction at the last step: a strict local maximum of m(tf) (D124). (From
+  // the flat guess at 0.014-0.018 AU the same optima are reached by a regularised last step,
+  // which certifies nothing.)
+  EXPECT_TRUE(r.summary.second_order_certified) << r.summary.ToString();
   EXPECT_LE(r.summary.constraint_violation, 1e-9);
   EXPECT_LE(r.max_d, 0.012 + 1e-9);
   EXPECT_GT(r.min_d, 0.0);

@@ -220,7 +220,7 @@ class OdeCollocation final : public NonlinearSystem {
   Columns endpoint_cols_;
   std::vector<Block> blocks_;
   SparseMatrixd pattern_;
-  SparseMatrixd hessian_pattern_;             // lower triangle; empty without hyper-dual forms
+  SparseMatrixd hessian_pattern_;                // lower triangle; empty without hyper-dual forms
   std::vector<std::vector<int>> hessian_slots_;  // per block: k x k (col-major, lower) or -1
 };
 
@@ -255,8 +255,7 @@ class OdeObjective final : public NlpObjective {
     OdeLagrangeOf<HyperDual> l_hd;
     if constexpr (!std::is_same_v<M, std::nullptr_t>) m = mayer, m_hd = mayer;
     if constexpr (!std::is_same_v<L, std::nullptr_t>) l = lagrange, l_hd = lagrange;
-    return OdeObjective(collocation, std::move(m), std::move(l), std::move(m_hd),
-                        std::move(l_hd));
+    return OdeObjective(collocation, std::move(m), std::move(l), std::move(m_hd), std::move(l_hd));
   }
   bool Evaluate(const Eigen::VectorXd& x, double* value, Eigen::VectorXd* gradient) const override;
   // The Mayer term's columns (x_0, x_N, free times) and, with a Lagrange term, each segment's.

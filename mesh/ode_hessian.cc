@@ -267,8 +267,8 @@ bool OdeObjective::AddHessian(const Eigen::VectorXd& x, double factor,
     ForEachPair(&in, [&](int a, int c) {
       const double v = factor * term(in.data()).d;
       if (!std::isfinite(v)) finite = false;
-      if (v != 0.0) add(std::max(cols.cols[a], cols.cols[c]), std::min(cols.cols[a], cols.cols[c]),
-                        v);
+      if (v != 0.0)
+        add(std::max(cols.cols[a], cols.cols[c]), std::min(cols.cols[a], cols.cols[c]), v);
     });
   };
   if (mayer_hd_) {

@@ -31,8 +31,7 @@ double ControlJump(const OdeCollocation& oc, const Eigen::VectorXd& X, const Nlp
   for (int k = 0; k < oc.NumControls(); ++k) {
     const int a = oc.ControlIndex(i) + k, b = oc.ControlIndex(i + 1) + k;
     const double range = bounds.x_upper[a] - bounds.x_lower[a];
-    if (std::isfinite(range) && range > 0)
-      jump = std::max(jump, std::abs(X[b] - X[a]) / range);
+    if (std::isfinite(range) && range > 0) jump = std::max(jump, std::abs(X[b] - X[a]) / range);
   }
   return jump;
 }
@@ -122,9 +121,8 @@ OdeRefinementResult SolveWithMeshRefinement(
       return finish(Status::kInvalidInput, e.what());
     }
     Eigen::VectorXd X =
-        previous ? oc->InitialGuess(
-                       [&](double t) { return previous->StateAt(previous_x, t); },
-                       [&](double t) { return previous->ControlAt(previous_x, t); })
+        previous ? oc->InitialGuess([&](double t) { return previous->StateAt(previous_x, t); },
+                                    [&](double t) { return previous->ControlAt(previous_x, t); })
                  : guess(*oc);
     const std::unique_ptr<NlpObjective> objective = problem.objective(*oc);
     const NlpBounds bounds = problem.bounds(*oc);
@@ -141,11 +139,11 @@ OdeRefinementResult SolveWithMeshRefinement(
       record.seconds = Seconds(t_mesh);
       result.meshes.push_back(record);
       if (on_mesh) on_mesh(record);
-      return finish(summary.termination == "aborted" ? Status::kAborted : Status::kNotConverged,
-                    "the NLP on " + std::to_string(oc->NumSegments()) +
-                        " segments did not converge (" + summary.termination + ")" +
-                        (result.collocation ? "; the last converged mesh's optimum is kept, partial"
-                                            : ""));
+      return finish(
+          summary.termination == "aborted" ? Status::kAborted : Status::kNotConverged,
+          "the NLP on " + std::to_string(oc->NumSegments()) + " segments did not converge (" +
+              summary.termination + ")" +
+              (result.collocation ? "; the last converged mesh's optimum is kept, partial" : ""));
     }
     // Which segments fail: re-propagation, or a control switch in a long segment.
     const std::vector<double> errors = SegmentErrors(*oc, X);

@@ -35,14 +35,14 @@ struct OdeProblem {
 };
 
 struct OdeRefinementOptions {
-  double state_tolerance = 1e-9;       // re-propagation mismatch per segment [state units]
-  double objective_tolerance = 1e-7;   // relative change between two meshes [-]
-  double min_switch_fraction = 1e-6;   // a switch segment is bisected down to this [-]
-  double switch_jump = 0.25;           // a switch: a change of this fraction of the range
-  int max_meshes = 30;                 // solves in all
+  double state_tolerance = 1e-9;      // re-propagation mismatch per segment [state units]
+  double objective_tolerance = 1e-7;  // relative change between two meshes [-]
+  double min_switch_fraction = 1e-6;  // a switch segment is bisected down to this [-]
+  double switch_jump = 0.25;          // a switch: a change of this fraction of the range
+  int max_meshes = 30;                // solves in all
   int max_segments = 4000;
-  NlpOptions nlp;                      // the first mesh's solve
-  double warm_barrier = 1e-6;          // IPOPT's mu_init on the later meshes (warm starts)
+  NlpOptions nlp;              // the first mesh's solve
+  double warm_barrier = 1e-6;  // IPOPT's mu_init on the later meshes (warm starts)
   // Empty when valid, else a message naming the field and its value.
   std::string Validate() const;
 };
@@ -52,10 +52,10 @@ struct OdeMeshRecord {
   int segments = 0;
   int iterations = 0;
   bool converged = false;
-  double objective = 0;        // the NLP's objective at its optimum
-  double max_error = 0;        // the worst segment's re-propagation mismatch
-  int error_segments = 0;      // segments above state_tolerance
-  int switch_segments = 0;     // switch segments still longer than min_switch_fraction
+  double objective = 0;     // the NLP's objective at its optimum
+  double max_error = 0;     // the worst segment's re-propagation mismatch
+  int error_segments = 0;   // segments above state_tolerance
+  int switch_segments = 0;  // switch segments still longer than min_switch_fraction
   double seconds = 0;
 };
 
@@ -63,9 +63,9 @@ struct OdeMeshRecord {
 // max_segments reached first: message says which), kInvalidInput (options).
 struct OdeRefinementResult : Outcome {
   std::shared_ptr<const OdeCollocation> collocation;  // the last converged mesh
-  Eigen::VectorXd x;                                   // its optimum
-  NlpSummary nlp;                                      // its solve
-  std::vector<OdeMeshRecord> meshes;                   // every solve, in order
+  Eigen::VectorXd x;                                  // its optimum
+  NlpSummary nlp;                                     // its solve
+  std::vector<OdeMeshRecord> meshes;                  // every solve, in order
   bool partial = false;  // not ok, and x is the last converged mesh's optimum
 };
 

@@ -49,7 +49,7 @@ class LinearObjective final : public NlpObjective {
   void AddTerm(int index, double coefficient);
   bool Evaluate(const Eigen::VectorXd& x, double* value, Eigen::VectorXd* gradient) const override;
   std::vector<std::vector<int>> HessianGroups(int num_variables) const override;  // none
-  bool HasHessian() const override { return true; }                                // zero
+  bool HasHessian() const override { return true; }                               // zero
   bool AddHessian(const Eigen::VectorXd&, double, const HessianSink&) const override {
     return true;
   }
@@ -110,8 +110,8 @@ struct NlpOptions {
   // consecutive iterations at its looser acceptable level; 0: never, iterate to the
   // tolerances or the iteration cap.
   int acceptable_iterations = 15;
-  double max_wall_s = 0;            // 0: no limit [s]
-  int print_level = 0;              // IPOPT's console output, 0 (none) .. 12
+  double max_wall_s = 0;  // 0: no limit [s]
+  int print_level = 0;    // IPOPT's console output, 0 (none) .. 12
   // Called after every iteration; returning false stops the solve (termination "aborted").
   std::function<bool(const NlpIterate&)> progress;
   // Empty when valid, else a message naming the field and its value.

@@ -564,7 +564,7 @@ def pole_sitter(*, beta0, d_max=None, d_min=0.002, isp_s=3200.0, m0_kg=1000.0, s
 
     Ceriotti & McInnes (2011) in the Sun-Earth system (docs/pole-sitter.md), solved by
     continuation in d_max from the inverse method's flat orbit at 0.012 AU (a step each
-    10-60 s).
+    0.2-2 s at 20 segments, 1-15 s at 120, with exact Hessians).
 
     Parameters
     ----------

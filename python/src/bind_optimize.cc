@@ -86,11 +86,13 @@ Setup SetUp(const Solution& start, const py::object& target_arg, const std::stri
   std::optional<OrbitTable>& target = setup.target;
   if (!target_arg.is_none()) {
     target = TargetOf(target_arg, mission, "target");  // TypeError for a wrong type
-  } else if (rec && !rec->target_orbit_file.empty()) {
+  } else if (rec && (!rec->target_orbit_file.empty() || rec->target_orbit)) {
+    // The orbit the file names (its file, its SSO parameters or its embedded table), as
+    // verify() finds it.
     try {
-      target = ReadOrbitFile(rec->target_orbit_file);
-    } catch (const std::exception& e) {
-      throw py::value_error("target: the design block's orbit file: " + std::string(e.what()));
+      target = RecordedTargetOrbit(*rec);
+    } catch (const DesignRecordIncomplete& e) {
+      throw py::value_error("target: " + std::string(e.what()) + "; give the target orbit");
     }
   } else if (mission) {
     target = TargetOf(target_arg, mission);

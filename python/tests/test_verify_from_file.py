@@ -130,3 +130,28 @@ def test_the_files_of_a_dask_study_verify_with_no_arguments(tmp_path):
         assert report["passed"], (name, failed(report))
         r = cli_verify(tmp_path / name)
         assert r.returncode == 0, (name, r.stdout + r.stderr)
+
+
+def test_cli_optimize_finds_the_orbit_the_file_names_from_another_folder(tmp_path):
+    """`sailtraj optimize FILE` from another working directory: the design block names the
+    orbit file relative to the folder the design ran in; optimize resolves it against the
+    solution's folder, as verify does (before, it opened 'sso.json' in the working directory
+    and stopped with exit 2)."""
+    binary = os.environ.get("SAILTRAJ_BIN")
+    if not binary:
+        pytest.skip("SAILTRAJ_BIN not set (ctest sets it)")
+    source = os.environ.get("SAILTRAJ_SOURCE_DIR", ".")
+    design_dir, other = tmp_path / "design", tmp_path / "elsewhere"
+    design_dir.mkdir()
+    other.mkdir()
+    run = lambda args, cwd: subprocess.run([os.path.abspath(binary)] + args, cwd=cwd,
+                                           capture_output=True, text=True)
+    assert run(["sso", "--out", "sso.json"], design_dir).returncode == 0
+    r = run(["transfer", "--sso", "sso.json", "--mission",
+             os.path.abspath(os.path.join(source, "data", "paper-mission.json")), "--guess",
+             "52", "--out", "t.json"], design_dir)
+    assert r.returncode == 0, r.stdout + r.stderr
+    r = run(["optimize", str(design_dir / "t.json"), "--max-iterations", "0", "--out",
+             "fast.json"], other)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert cli_verify(other / "fast.json").returncode == 0

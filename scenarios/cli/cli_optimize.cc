@@ -2,6 +2,7 @@
 // (scenarios/optimize/transfer_optimizer.h). Exit 0 written (optimal, restored and verified),
 // 1 the solver did not converge or the result fails verification (nothing written), 2 bad
 // input (nothing written).
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -68,9 +69,24 @@ int RunOptimize(const OptimizeArgs& a) {
                               : *rec->mission;
   o.transfer = mission.transfer;
   o.verify = mission.VerifyOptionsOf();
+  // The target orbit: --sso, else the one the design block names (its file, relative to the
+  // solution's folder when not found as given, its SSO parameters or its embedded table, as
+  // `verify` finds it), else the mission's.
   std::string sso_path = a.sso;
-  if (sso_path.empty() && rec) sso_path = rec->target_orbit_file;
-  const std::optional<OrbitTable> target = DesignTarget(mission, sso_path);
+  std::optional<OrbitTable> target;
+  if (sso_path.empty() && rec && (!rec->target_orbit_file.empty() || rec->target_orbit)) {
+    std::string where;
+    try {
+      target =
+          RecordedTargetOrbit(*rec, std::filesystem::path(a.sol).parent_path().string(), &where);
+    } catch (const DesignRecordIncomplete& e) {
+      throw InputError(std::string("--sso: ") + e.what() + "; give --sso FILE");
+    }
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(where, ec)) sso_path = where;  // a file: recorded
+  } else {
+    target = DesignTarget(mission, sso_path);
+  }
   double offset = rec ? rec->target_time_offset : 0.0;
   if (!a.target_offset.empty())
     offset = a.target_offset == "P/2" ? 0.5 * target->period

@@ -5,11 +5,10 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
@@ -23,8 +22,7 @@ struct PoleSitterArgs {
   std::string beta0, dmax = "none", dmin = "0.002", isp = "3200", m0 = "1000", segments = "20",
                      refine, out, d_step = "0.002", warm_barrier = "1e-4", theta_max = "1e4",
                      warm_theta_max = "1e-2", failed_out, max_iterations = "500", step_time = "600",
-                     warm_max_iterations = "100", refine_max_iterations = "300",
-                     hessian = "exact";
+                     warm_max_iterations = "100", refine_max_iterations = "300", hessian = "exact";
   bool quiet = false, verbose = false;
 };
 
@@ -114,8 +112,8 @@ int RunPoleSitter(const PoleSitterArgs& a) {
       partial.stream() << doc.dump(1) << "\n";
       partial.Commit();
       std::cerr << "the last converged step's optimum (d_max " << last.problem.d_max << " AU, "
-                << last.problem.segments << " segments) written to " << path
-                << " (partial); " << a.out << " not written\n";
+                << last.problem.segments << " segments) written to " << path << " (partial); "
+                << a.out << " not written\n";
     } else {
       std::cerr << "no step had converged: nothing written\n";
     }

@@ -86,8 +86,8 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
     o.warm_start = have_previous ? &previous : nullptr;
     if (have_previous) {
       o.initial_barrier = options.warm_barrier;
-      o.max_iterations = std::min(o.max_iterations, refining ? options.refine_max_iterations
-                                                             : options.warm_max_iterations);
+      o.max_iterations = std::min(
+          o.max_iterations, refining ? options.refine_max_iterations : options.warm_max_iterations);
       if (restrained) o.max_infeasibility_factor = options.warm_max_infeasibility_factor;
     }
     PoleSitterResult r = OptimizePoleSitter(o, on_iteration);

@@ -22,8 +22,8 @@ double Seconds(Clock::time_point since) {
 }  // namespace
 
 Ipopt::ApplicationReturnStatus InitializeReproducibly(Ipopt::IpoptApplication* app) {
-  app->Options()->SetIntegerValue("mumps_pivot_order", 0);  // AMD
-  return app->Initialize(std::string());  // "": no options file
+  app->Options()->SetIntegerValue("mumps_pivot_order", 2);  // AMF
+  return app->Initialize(std::string());                    // "": no options file
 }
 
 // Lower-triangular Hessian pattern of the Lagrangian (structural J^T J plus the objective's

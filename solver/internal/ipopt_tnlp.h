@@ -17,10 +17,10 @@
 namespace sailtraj {
 
 // Initialises an IpoptApplication so that the same problem gives the same bits in every run
-// and folder (docs/DECISIONS.md D125): MUMPS's fill-reducing ordering fixed to AMD (its
+// and folder (docs/DECISIONS.md D125): MUMPS's fill-reducing ordering fixed to AMF (its
 // automatic choice and METIS both gave orderings that change from run to run: `optimize` on
 // guess 52 parted at IPOPT's 10th iteration between runs of one binary, three ways in eight
-// runs; AMD: the same bits in 12 of 12), and no options file (IPOPT reads ./ipopt.opt by
+// runs; AMF: the same bits in 10 of 10), and no options file (IPOPT reads ./ipopt.opt by
 // default). Call after setting the options, instead of
 // app->Initialize().
 Ipopt::ApplicationReturnStatus InitializeReproducibly(Ipopt::IpoptApplication* app);

@@ -13,10 +13,10 @@
 #include <numbers>
 #include <random>
 
-#include "mesh/ode_test_problems.h"
 #include "sailtraj/mesh/gauss_lobatto7.h"
 #include "sailtraj/solver/jacobian_check.h"
 #include "sailtraj/solver/nlp_solver.h"
+#include "support/ode_test_problems.h"
 
 namespace sailtraj {
 namespace {
@@ -47,10 +47,9 @@ OdeCollocationSpec TestSpec(bool free_t0, bool free_tf) {
       }));
   s.path_constraints.push_back(OdePathConstraint::Of(
       1, [](const auto& t, const auto* x, const auto* u, auto* c) { c[0] = u[0] * x[1] - t * t; }));
-  s.boundary_conditions.push_back(OdeBoundaryCondition::Of(
-      1, [](const auto&, const auto* x0, const auto& tf, const auto*, auto* c) {
-        c[0] = sin(x0[2]) * tf;
-      }));
+  s.boundary_conditions.push_back(
+      OdeBoundaryCondition::Of(1, [](const auto&, const auto* x0, const auto& tf, const auto*,
+                                     auto* c) { c[0] = sin(x0[2]) * tf; }));
   return s;
 }
 
@@ -284,7 +283,7 @@ Timed Solve(const OdeCollocation& oc, const NlpObjective& objective, const NlpBo
   return t;
 }
 
-// Bryson & Ho's transfer (tests/mesh/ode_test_problems.h) on a graded mesh. A thrust angle
+// Bryson & Ho's transfer (tests/support/ode_test_problems.h) on a graded mesh. A thrust angle
 // instead of the unit vector lets IPOPT's early steps jump the angle by ~2 pi within a segment,
 // where the linear control then sweeps the wrong way (measured from phi = 0.1: r(tf) = 1.43
 // unbounded, 1.51 with phi in [-1, 2 pi + 1]).

@@ -13,7 +13,7 @@
 #include <limits>
 #include <memory>
 
-#include "mesh/ode_test_problems.h"
+#include "support/ode_test_problems.h"
 
 namespace sailtraj {
 namespace {
@@ -107,10 +107,10 @@ TEST(OdeRefinement, PlacesSegmentsAtTheSwitchesOfABangOffBangOptimum) {
   // u+ falls from 1 at t1; u- rises to 1 at T - t1 (the crossing of the level 1/2).
   const double off = Crossing(oc, r.x, 0, 0.5, /*falling=*/true, 0.0);
   const double on = Crossing(oc, r.x, 1, 0.5, /*falling=*/false, 0.0);
-  std::printf("bang-off-bang: %d segments, %zu meshes, fuel %.12f (closed form %.12f), switches "
-              "%.7f / %.7f (closed form %.7f / %.7f), %.2f s\n",
-              oc.NumSegments(), r.meshes.size(), r.nlp.objective, 2 * t1, off, on, t1, kT - t1,
-              r.wall_s);
+  std::printf(
+      "bang-off-bang: %d segments, %zu meshes, fuel %.12f (closed form %.12f), switches "
+      "%.7f / %.7f (closed form %.7f / %.7f), %.2f s\n",
+      oc.NumSegments(), r.meshes.size(), r.nlp.objective, 2 * t1, off, on, t1, kT - t1, r.wall_s);
   // The switches are bracketed by segments of at most 3e-6: their times to a few of those; the
   // fuel's excess is the ramps' over such segments plus IPOPT's tolerance.
   EXPECT_NEAR(off, t1, 1e-5);

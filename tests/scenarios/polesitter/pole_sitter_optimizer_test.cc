@@ -9,8 +9,8 @@
 #include <Eigen/Dense>
 #include <cstdio>
 #include <cstdlib>
-#include <random>
 #include <memory>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -52,9 +52,9 @@ TEST(PoleSitterOptimizer, ExactHessianMatchesDifferencesOfTheJacobian) {
   Eigen::VectorXd X(oc->NumVariables()), lambda(oc->NumConstraints());
   for (int i = 0; i < X.size(); ++i) X[i] = 0.01 * U(rng);
   for (int i = 0; i < oc->NumNodes(); ++i) {
-    X[oc->StateIndex(i)] += 1.0 - mu;            // near the Earth
-    X[oc->StateIndex(i) + 2] += 0.015;           // above its pole
-    X[oc->StateIndex(i) + 6] = 0.9;              // mass
+    X[oc->StateIndex(i)] += 1.0 - mu;   // near the Earth
+    X[oc->StateIndex(i) + 2] += 0.015;  // above its pole
+    X[oc->StateIndex(i) + 6] = 0.9;     // mass
     for (int k = 0; k < 7; ++k) X[oc->ControlIndex(i) + k] += 0.5;
   }
   for (int s = 0; s < oc->NumSegments(); ++s)

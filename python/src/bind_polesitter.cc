@@ -28,36 +28,24 @@ py::dict StepDict(const PoleSitterDesignStep& s) {
   return d;
 }
 
-py::dict PoleSitterPy(double beta0, const py::object& d_max, double d_min, double isp_s,
-                      double m0_kg, int segments, const std::vector<int>& refine,
-                      const py::object& progress) {
+py::dict PoleSitterPy(const py::object& beta0, const py::object& d_max, const py::object& d_min,
+                      const py::object& isp_s, const py::object& m0_kg, const py::object& segments,
+                      const std::vector<int>& refine, const py::object& progress) {
   PoleSitterDesignOptions o;
   PoleSitterOptions& p = o.problem;
-  auto check = [](bool ok, const std::string& field, double value, const std::string& why) {
-    if (!ok) throw py::value_error(field + ": value " + ShortestText(value) + " " + why);
-  };
-  check(std::isfinite(beta0) && beta0 >= 0 && beta0 <= 1, "beta0", beta0, "must be in [0, 1]");
-  p.beta0 = beta0;
-  check(std::isfinite(d_min) && d_min > 0, "d_min", d_min, "must be > 0 [AU]");
-  p.d_min = d_min;
+  // The field table's ranges and messages (scenarios/formats/field_reader.h), as the CLI's.
+  p.beta0 = CheckPyField(Field("beta0"), beta0).get<double>();
+  p.d_min = CheckPyField(Field("d_min"), d_min).get<double>();
   if (!d_max.is_none()) {
-    double v = 0;
-    try {
-      v = d_max.cast<double>();
-    } catch (const py::cast_error&) {
-      throw py::value_error("d_max: " + std::string(py::repr(d_max)) +
-                            " must be a number [AU] or None");
-    }
-    check(std::isfinite(v) && v > d_min, "d_max", v, "must be > d_min [AU] (None: no bound)");
-    p.d_max = v;
-    o.d_start = std::min(o.d_start, v);
+    p.d_max = CheckPyField(Field("d_max"), d_max).get<double>();
+    if (!(p.d_max > p.d_min))
+      throw py::value_error("d_max: value " + ShortestText(p.d_max) + " must be > d_min " +
+                            ShortestText(p.d_min) + " AU (None: no bound)");
+    o.d_start = std::min(o.d_start, p.d_max);
   }
-  check(std::isfinite(isp_s) && isp_s > 0, "isp_s", isp_s, "must be > 0 [s]");
-  p.isp_s = isp_s;
-  check(std::isfinite(m0_kg) && m0_kg > 0, "m0_kg", m0_kg, "must be > 0 [kg]");
-  p.m0_kg = m0_kg;
-  check(segments >= 2 && segments <= 2000, "segments", segments, "must be in [2, 2000]");
-  p.segments = segments;
+  p.isp_s = CheckPyField(Field("isp_s"), isp_s).get<double>();
+  p.m0_kg = CheckPyField(Field("m0_kg"), m0_kg).get<double>();
+  p.segments = CheckPyField(Field("segments"), segments).get<int>();
   o.refine_segments = refine;
   if (const std::string e = o.Validate(); !e.empty()) throw py::value_error(e);
 

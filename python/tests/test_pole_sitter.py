@@ -32,7 +32,7 @@ def flat_row():
 @pytest.mark.parametrize("kwargs, field", [
     (dict(beta0=-0.1), "beta0"),
     (dict(beta0=0.05, d_max=0.001), "d_max"),
-    (dict(beta0=0.05, d_max="far"), "d_max"),
+    (dict(beta0=1.5), r"beta0: value 1.5 is outside \[0, 1\]"),
     (dict(beta0=0.05, isp_s=0.0), "isp_s"),
     (dict(beta0=0.05, m0_kg=-1.0), "m0_kg"),
     (dict(beta0=0.05, segments=1), "segments"),
@@ -40,6 +40,16 @@ def flat_row():
 ])
 def test_bad_input_raises_value_error_naming_the_field(kwargs, field):
     with pytest.raises(ValueError, match=field):
+        sailtraj.pole_sitter(**kwargs)
+
+
+@pytest.mark.parametrize("kwargs, field", [
+    (dict(beta0="0.05"), "beta0"),
+    (dict(beta0=0.05, d_max="far"), "d_max"),
+    (dict(beta0=0.05, segments=20.5), "segments"),
+])
+def test_a_wrong_type_raises_type_error_naming_the_field(kwargs, field):
+    with pytest.raises(TypeError, match=field):
         sailtraj.pole_sitter(**kwargs)
 
 

@@ -206,6 +206,32 @@ def test_the_mass_budget_quotes_a0_as_typed(tmp_path):
         sailtraj.mass_budget(a0=None)
 
 
+# The pole-sitter's problem: Python keyword and CLI flag, one message (the field table's).
+POLE_SITTER_CASES = [
+    ("beta0", "--beta0", 1.5, "beta0: value 1.5 is outside [0, 1]"),
+    ("d_min", "--dmin", 0, "d_min: value 0 is outside [1e-04, 0.1] AU"),
+    ("d_max", "--dmax", 0.5, "d_max: value 0.5 is outside [1e-04, 0.1] AU"),
+    ("isp_s", "--isp", 0, "isp_s: value 0 is outside [1, 1e+06] s"),
+    ("m0_kg", "--m0-kg", -1, "m0_kg: value -1 is outside [0.001, 1e+09] kg"),
+    ("segments", "--segments", 1, "segments: value 1 is outside [2, 2000]"),
+]
+
+
+@pytest.mark.parametrize("keyword, flag, value, message", POLE_SITTER_CASES,
+                         ids=[c[0] for c in POLE_SITTER_CASES])
+def test_the_pole_sitter_checks_python_and_cli_alike(keyword, flag, value, message, tmp_path):
+    kwargs = {"beta0": 0.05, keyword: value}
+    with pytest.raises(ValueError) as e:
+        sailtraj.pole_sitter(**kwargs)
+    assert str(e.value) == message
+    flags = ["--beta0", "0.05"] if keyword != "beta0" else []
+    status, output = _cli("pole-sitter", *flags, flag, json.dumps(value), "--out",
+                          str(tmp_path / "ps.json"))
+    assert status == 2, output
+    assert f"sailtraj: error: {message}" in output, output
+    assert not (tmp_path / "ps.json").exists()
+
+
 def test_missing_files_are_file_not_found(tmp_path):
     missing = str(tmp_path / "nope.json")
     for load in (sailtraj.Solution.load, sailtraj.Mission.load, sailtraj.Orbit.load):

@@ -29,15 +29,15 @@ struct PoleSitterArgs {
 int RunPoleSitter(const PoleSitterArgs& a) {
   PoleSitterDesignOptions o;
   PoleSitterOptions& p = o.problem;
-  p.beta0 = ParseNumberIn("--beta0", a.beta0, 0.0, 1.0);
-  p.d_min = ParseNumberIn("--dmin", a.dmin, 1e-4, 0.1);
-  p.d_max = a.dmax == "none" ? 0.0 : ParseNumberIn("--dmax", a.dmax, 1e-4, 0.1);
+  // The field table's ranges and messages (scenarios/formats/field_reader.h), as Python's.
+  p.beta0 = FlagField(Field("beta0"), a.beta0).get<double>();
+  p.d_min = FlagField(Field("d_min"), a.dmin).get<double>();
+  p.d_max = a.dmax == "none" ? 0.0 : FlagField(Field("d_max"), a.dmax).get<double>();
   if (p.d_max > 0 && p.d_max <= p.d_min)
-    throw InputError("--dmax: value " + a.dmax + " must be > --dmin " + a.dmin);
-  p.isp_s = ParseNumberIn("--isp", a.isp, 1.0, 1e6);
-  p.m0_kg = ParseNumberIn("--m0-kg", a.m0, 1e-3, 1e9);
-  p.segments = ParseCount("--segments", a.segments, 2);
-  if (p.segments > 2000) throw InputError("--segments: value " + a.segments + " must be <= 2000");
+    throw InputError("d_max: value " + a.dmax + " must be > d_min " + a.dmin + " AU (--dmax)");
+  p.isp_s = FlagField(Field("isp_s"), a.isp).get<double>();
+  p.m0_kg = FlagField(Field("m0_kg"), a.m0).get<double>();
+  p.segments = FlagField(Field("segments"), a.segments).get<int>();
   if (!a.refine.empty()) {
     std::stringstream ss(a.refine);
     std::string item;

@@ -117,6 +117,14 @@ std::vector<FieldSpec> MakeTable() {
       NotInMission(Bool("stop_after_perigee")),
       // The mass budget's spacecraft mass (its a0 is the sail's, above).
       NotInMission(LoOpen(Num("mass_kg", 0.0, 1e9, "kg"))),
+      // The pole-sitter's problem (sailtraj pole-sitter, sailtraj.pole_sitter); d_max above
+      // d_min is checked between the fields.
+      NotInMission(Num("beta0", 0.0, 1.0)),
+      NotInMission(Num("d_max", 1e-4, 0.1, "AU")),
+      NotInMission(Num("d_min", 1e-4, 0.1, "AU")),
+      NotInMission(Num("isp_s", 1.0, 1e6, "s")),
+      NotInMission(Num("m0_kg", 1e-3, 1e9, "kg")),
+      NotInMission(Int("segments", 2, 2000)),
   };
   for (FieldSpec& f : t)
     if (f.keyword.empty()) f.keyword = f.name.substr(f.name.rfind('.') + 1);

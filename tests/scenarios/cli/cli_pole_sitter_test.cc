@@ -19,16 +19,20 @@ using cli_test::CliRun;
 using cli_test::Has;
 using cli_test::Sailtraj;
 
-TEST(CliPoleSitter, BadInputExitsTwoNamingTheFlag) {
+TEST(CliPoleSitter, BadInputExitsTwoNamingTheField) {
   const auto dir = cli_test::FreshTestDir("cli_pole_sitter_bad");
   const std::string out = (dir / "ps.json").string();
   struct Case {
     std::string args, expected;
   };
   for (const Case& c :
-       {Case{"--beta0 -0.1", "--beta0"}, Case{"--beta0 0.05 --dmax 0.001", "--dmax"},
-        Case{"--beta0 0.05 --isp 0", "--isp"}, Case{"--beta0 0.05 --segments 1", "--segments"},
-        Case{"--beta0 0.05 --refine 10", "--refine"}, Case{"--beta0 abc", "--beta0"}}) {
+       // The field table's messages (Python's too): field, value, range.
+       {Case{"--beta0 -0.1", "beta0: value -0.1 is outside [0, 1]"},
+        Case{"--beta0 0.05 --dmax 0.001", "d_max: value 0.001 must be > d_min 0.002 AU"},
+        Case{"--beta0 0.05 --isp 0", "isp_s: value 0 is outside [1, 1e+06] s"},
+        Case{"--beta0 0.05 --segments 1", "segments: value 1 is outside [2, 2000]"},
+        Case{"--beta0 0.05 --refine 10", "--refine"},
+        Case{"--beta0 abc", "beta0: expected a number, got \"abc\""}}) {
     const CliRun r = Sailtraj("pole-sitter " + c.args + " --out " + out);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
     EXPECT_TRUE(Has(r.output, c.expected)) << c.args << "\n" << r.output;

@@ -242,3 +242,37 @@ def test_ctrl_c_stops_the_cli_optimize_and_writes_nothing(source_dir, tmp_path):
     assert latency < LATENCY_S, latency
     assert "interrupted" in stderr and "nothing written" in stderr, stderr
     assert not out.exists()
+
+
+def test_ctrl_c_stops_the_cli_pair_and_keeps_the_converged_step(tmp_path):
+    """`sailtraj pair` on SIGINT: exit 130 within a second, OUT not written, the last converged
+    departure step in OUT.partial.json (marked partial). 1000 departure steps make the design
+    take about 10 s, so a signal 2 s in lands inside the departure continuation."""
+    import json
+    sso_path, sc1 = tmp_path / "sso.json", tmp_path / "t.json"
+    sailtraj.sso().save(str(sso_path))
+    sailtraj.design_transfer(sailtraj.Orbit.load(str(sso_path)), guess=52)["solution"].save(
+        str(sc1))
+    out = tmp_path / "p.json"
+    code, latency, stderr = _interrupt_cli(
+        ["pair", "--sso", sso_path, "--sc1", sc1, "--set", "spacecraft2.departure_steps=1000",
+         "--out", out], 2.0)
+    assert code == 130, stderr
+    assert latency < LATENCY_S, latency
+    assert not out.exists()
+    partial = tmp_path / "p.partial.json"  # about 200 of the 1000 steps had converged
+    assert json.loads(partial.read_text())["design"]["partial"] is True
+
+
+def test_ctrl_c_stops_the_cli_losl_map_and_writes_nothing(tmp_path):
+    """`sailtraj losl-map` on SIGINT: exit 130 within a second, neither CSV written (a partial
+    map would read as a complete one). 2000 samples take about 30 s."""
+    sso_path = tmp_path / "sso.json"
+    sailtraj.sso().save(str(sso_path))
+    out = tmp_path / "map.csv"
+    code, latency, stderr = _interrupt_cli(
+        ["losl-map", "--sso", sso_path, "--samples", "2000", "--out", out], 1.5)
+    assert code == 130, stderr
+    assert latency < LATENCY_S, latency
+    assert "interrupted" in stderr and "nothing written" in stderr, stderr
+    assert list(tmp_path.glob("*.csv")) == []

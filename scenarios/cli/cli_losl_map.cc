@@ -97,7 +97,17 @@ int RunLoslMap(const LoslMapArgs& a) {
               << percent << "%), " << std::fixed << std::setprecision(1) << s << " s"
               << std::defaultfloat << (tty && done != total ? "" : "\n") << std::flush;
   };
+  // Ctrl-C: the samples not started are dropped; nothing is written (a partial map would
+  // read as a complete one), exit 130.
+  InstallInterruptHandler();
+  opt.should_abort = [outer = opt.should_abort] {
+    return InterruptRequested() || (outer && outer());
+  };
   const LoslMapResult map = ComputeLoslMap(orbit, opt, progress);
+  if (map.status == Status::kAborted && InterruptRequested()) {
+    std::cerr << "\nlosl-map: interrupted (" << map.message << "); nothing written\n";
+    return kExitInterrupted;
+  }
 
   WriteLoslMapCsv(map, map_file.stream());
   WriteLoslDistanceCsv(map, dist_file.stream());

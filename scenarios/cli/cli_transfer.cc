@@ -265,8 +265,40 @@ void RegisterPairCommand(CLI::App& app, int* exit_code) {
     if (*no_rate) opt.transfer.rate_limit = false;
     const OrbitTable target = DesignTarget(m, *sso);
     PrintStepHeader();
+    InstallInterruptHandler();  // Ctrl-C: the design stops at its next solver iteration
+    opt.transfer.solver.should_abort = [outer = opt.transfer.solver.should_abort] {
+      return InterruptRequested() || (outer && outer());
+    };
     const PairResult r = DesignPair(target, first, opt, PrintStep);
     std::cout << "spacecraft 2: " << r.message << " (" << r.wall_s << " s)\n";
+    Mission used = m;
+    used.transfer = opt.transfer;
+    used.pair = opt;
+    const std::optional<DesignRecord> sc1_rec = DesignRecordOf(first);
+    auto record = [&](bool partial) {
+      // Spacecraft 2 arrives half a period after spacecraft 1.
+      DesignRecord rec =
+          MakePairRecord(r, used, sso->empty() ? m.target_orbit_file : *sso, 0.5 * target.period,
+                         *sc1, sc1_rec ? &*sc1_rec : nullptr, &target);
+      rec.partial = partial;
+      return DesignRecordToJson(rec);
+    };
+    if (r.status == Status::kAborted && InterruptRequested()) {
+      // The last converged departure step in OUT.partial.json, marked partial; OUT is not
+      // written.
+      if (r.partial) {
+        Solution partial = r.solution;
+        partial.design = record(true);
+        const std::string path = PartialPath(*out);
+        WriteSolutionFile(partial, path);
+        std::cout << "interrupted: the last converged step's solution written to " << path
+                  << " (partial); " << *out << " not written\n";
+      } else {
+        std::cout << "interrupted: no step had converged; no solution written\n";
+      }
+      *exit_code = kExitInterrupted;
+      return;
+    }
     if (!r.ok()) {
       *exit_code = kExitFailure;
       return;
@@ -283,14 +315,7 @@ void RegisterPairCommand(CLI::App& app, int* exit_code) {
     line("spacecraft 1", r.sc1_departure);
     line("spacecraft 2", r.sc2_departure);
     Solution written = r.solution;
-    Mission used = m;
-    used.transfer = opt.transfer;
-    used.pair = opt;
-    const std::optional<DesignRecord> sc1_rec = DesignRecordOf(first);
-    // Spacecraft 2 arrives half a period after spacecraft 1.
-    written.design = DesignRecordToJson(
-        MakePairRecord(r, used, sso->empty() ? m.target_orbit_file : *sso, 0.5 * target.period,
-                       *sc1, sc1_rec ? &*sc1_rec : nullptr, &target));
+    written.design = record(false);
     file.stream() << SolutionToText(written);
     file.Commit();
     std::cout << "wrote " << *out << "\n";

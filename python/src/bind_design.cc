@@ -473,11 +473,15 @@ py::dict VerifyPy(const Solution& s, const py::object& target_arg, const py::obj
 py::dict LoslMapPy(const OrbitTable& orbit, const py::kwargs& kwargs) {
   LoslMapOptions o;
   Kwargs k(kwargs, "losl_map");
-  k.Set("samples", &o.samples);
-  k.Set("max_days", &o.max_days);
-  k.Set("jobs", &o.jobs);
-  k.Set("stop_earth_altitude_km", &o.stop_earth_altitude_km);
-  k.Set("max_earth_distance_du", &o.max_earth_distance_du);
+  // The field table's ranges and messages (scenarios/formats/field_reader.h), as the CLI's.
+  if (const auto v = k.Checked("samples", Field("losl_map.samples"))) o.samples = v->get<int>();
+  if (const auto v = k.Checked("max_days", Field("losl_map.max_days")))
+    o.max_days = v->get<double>();
+  if (const auto v = k.Checked("jobs", Field("losl_map.jobs"))) o.jobs = v->get<int>();
+  if (const auto v = k.Checked("stop_earth_altitude_km", Field("losl_map.stop_earth_altitude_km")))
+    o.stop_earth_altitude_km = v->get<double>();
+  if (const auto v = k.Checked("max_earth_distance_du", Field("losl_map.max_earth_distance_du")))
+    o.max_earth_distance_du = v->get<double>();
   k.RejectUnknown();
   if (const std::string e = o.Validate(); !e.empty()) throw py::value_error("losl_map: " + e);
   // Polled from this (the calling) thread while the samples run: Ctrl-C stops the map.

@@ -232,6 +232,30 @@ def test_the_pole_sitter_checks_python_and_cli_alike(keyword, flag, value, messa
     assert not (tmp_path / "ps.json").exists()
 
 
+# The LOSL map: Python keyword and CLI flag, one message.
+LOSL_MAP_CASES = [
+    ("samples", "--samples", 0, "losl_map.samples: value 0 is outside [1, 1000000]"),
+    ("max_days", "--days", -3, "losl_map.max_days: value -3 is outside (0, 10000] days"),
+    ("jobs", "--jobs", 0, "losl_map.jobs: value 0 is outside [1, 1024]"),
+]
+
+
+@pytest.mark.parametrize("keyword, flag, value, message", LOSL_MAP_CASES,
+                         ids=[c[0] for c in LOSL_MAP_CASES])
+def test_the_losl_map_checks_python_and_cli_alike(sso, keyword, flag, value, message, tmp_path):
+    with pytest.raises(ValueError) as e:
+        sailtraj.losl_map(sso, **{keyword: value})
+    assert str(e.value) == message
+    orbit = tmp_path / "sso.json"
+    sso.save(str(orbit))
+    status, output = _cli("losl-map", "--sso", str(orbit), flag, json.dumps(value), "--out",
+                          str(tmp_path / "m.csv"))
+    assert status == 2, output
+    assert f"sailtraj: error: {message}" in output, output
+    with pytest.raises(TypeError, match="losl_map.samples: expected an integer"):
+        sailtraj.losl_map(sso, samples=2.5)
+
+
 def test_missing_files_are_file_not_found(tmp_path):
     missing = str(tmp_path / "nope.json")
     for load in (sailtraj.Solution.load, sailtraj.Mission.load, sailtraj.Orbit.load):

@@ -50,10 +50,10 @@ std::string Ranges(const std::vector<PhaseRange>& ranges) {
 
 int RunLoslMap(const LoslMapArgs& a) {
   LoslMapOptions opt;
-  opt.samples = ParsePositiveInt("--samples", a.samples);
-  opt.max_days = ParseNumber("--days", a.days);
-  RequireFinite("--days", opt.max_days, true);
-  opt.jobs = ParsePositiveInt("--jobs", a.jobs);
+  // The field table's ranges and messages (scenarios/formats/field_reader.h), as Python's.
+  opt.samples = FlagField(Field("losl_map.samples"), a.samples).get<int>();
+  opt.max_days = FlagField(Field("losl_map.max_days"), a.days).get<double>();
+  opt.jobs = FlagField(Field("losl_map.jobs"), a.jobs).get<int>();
   if (!a.transfer_a0.empty()) {
     opt.transfer_a0 = ParseNumber("--transfer-a0", a.transfer_a0);
     if (opt.transfer_a0 < 0)

@@ -125,6 +125,12 @@ std::vector<FieldSpec> MakeTable() {
       NotInMission(Num("isp_s", 1.0, 1e6, "s")),
       NotInMission(Num("m0_kg", 1e-3, 1e9, "kg")),
       NotInMission(Int("segments", 2, 2000)),
+      // The LOSL map (sailtraj losl-map, sailtraj.losl_map); keywords as the Python call's.
+      NotInMission(Int("losl_map.samples", 1, 1000000)),
+      NotInMission(LoOpen(Num("losl_map.max_days", 0.0, 10000.0, "days"))),
+      NotInMission(Int("losl_map.jobs", 1, 1024)),
+      NotInMission(LoOpen(Num("losl_map.stop_earth_altitude_km", -kEarthRadiusKm, 1e6, "km"))),
+      NotInMission(LoOpen(Num("losl_map.max_earth_distance_du", 0.0, 100.0, "DU"))),
   };
   for (FieldSpec& f : t)
     if (f.keyword.empty()) f.keyword = f.name.substr(f.name.rfind('.') + 1);

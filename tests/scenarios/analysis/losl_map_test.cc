@@ -354,8 +354,11 @@ TEST(LoslMapCli, WritesBothFilesAndRejectsBadInput) {
   struct Case {
     std::string args, what;
   };
-  for (const Case& c : {Case{"--samples 0", "--samples"}, Case{"--samples 2.5", "2.5"},
-                        Case{"--days -3", "--days"}, Case{"--jobs x", "'x'"},
+  // The field table's messages (Python's losl_map gives the same).
+  for (const Case& c : {Case{"--samples 0", "losl_map.samples: value 0 is outside [1, 1000000]"},
+                        Case{"--samples 2.5", "losl_map.samples: expected an integer, got 2.5"},
+                        Case{"--days -3", "losl_map.max_days: value -3 is outside (0, 10000] days"},
+                        Case{"--jobs x", "losl_map.jobs: expected an integer, got \"x\""},
                         Case{"--transfer-a0 -1", "-1"}, Case{"--tolerance 0", "--tolerance"}}) {
     const CliRun r = Sailtraj("losl-map --sso " + orbit + " --out " + out + " " + c.args);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;

@@ -232,6 +232,20 @@ def test_the_pole_sitter_checks_python_and_cli_alike(keyword, flag, value, messa
     assert not (tmp_path / "ps.json").exists()
 
 
+@pytest.mark.parametrize("guesses, message", [
+    ("200", "guess: value 200 is outside [0, 159]"),
+    ("4,x", 'guess: expected an integer, got "x"'),
+    ("5-3", "--guesses: '5-3' runs backwards (give it as 3-5)"),
+])
+def test_batch_guesses_are_checked_as_the_guess_field(guesses, message, tmp_path):
+    """`batch --guesses` checks each number as `transfer --guess` and guess= do."""
+    status, output = _cli("batch", "--sso", str(tmp_path / "o.json"), "--guesses", guesses,
+                          "--out", str(tmp_path / "b"))
+    assert status == 2, output
+    assert f"sailtraj: error: {message}" in output, output
+    assert not (tmp_path / "b").exists()
+
+
 # The LOSL map: Python keyword and CLI flag, one message.
 LOSL_MAP_CASES = [
     ("samples", "--samples", 0, "losl_map.samples: value 0 is outside [1, 1000000]"),

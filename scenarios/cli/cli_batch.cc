@@ -30,23 +30,24 @@ int StageRank(const std::string& s) {
   return -1;
 }
 
-// "0-3,10,20-22" -> ids within 0..count-1; InputError naming --guesses otherwise.
+// "0-3,10,20-22" -> ids within 0..count-1. Each number is the field table's "guess" (the
+// message `transfer --guess` and Python's guess= give: "guess: value 200 is outside [0, 159]");
+// a range that is not one, or one that runs backwards, is an InputError naming --guesses.
 std::vector<int> ParseGuessList(const std::string& text, int count) {
+  FieldSpec guess = Field("guess");
+  guess.hi = count - 1;
   std::vector<int> ids;
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    const auto dash = item.find('-');
-    try {
-      size_t used = 0;
-      const int a = std::stoi(item.substr(0, dash), &used);
-      const int b = dash == std::string::npos ? a : std::stoi(item.substr(dash + 1));
-      if (a < 0 || b >= count || b < a) throw std::out_of_range(item);
-      for (int k = a; k <= b; ++k) ids.push_back(k);
-    } catch (const std::exception&) {
-      throw InputError("--guesses: '" + item + "' is not a guess or range within 0.." +
-                       std::to_string(count - 1));
-    }
+    const auto dash = item.find('-', 1);  // "-3" is a (bad) number, not a range
+    const int a = FlagField(guess, item.substr(0, dash)).get<int>();
+    const int b =
+        dash == std::string::npos ? a : FlagField(guess, item.substr(dash + 1)).get<int>();
+    if (b < a)
+      throw InputError("--guesses: '" + item + "' runs backwards (give it as " +
+                       item.substr(dash + 1) + "-" + item.substr(0, dash) + ")");
+    for (int k = a; k <= b; ++k) ids.push_back(k);
   }
   std::sort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());

@@ -410,18 +410,10 @@ py::dict VerifyPy(const Solution& s, const py::object& target_arg, const py::obj
   std::optional<Mission> storage;
   const Mission* mission = MissionOf(mission_arg, &storage);
   VerifyOptions o;
-  if (mission || !rec) {
-    o = mission ? mission->VerifyOptionsOf() : VerifyOptions();
-    if (rec) {
-      o.expect_heo = rec->stage == "heo" || rec->stage == "pair";
-      o.target_time_offset = rec->target_time_offset;
-    }
-  } else {
-    try {
-      o = RecordedVerifyOptions(*rec);
-    } catch (const DesignRecordIncomplete& e) {
-      throw py::value_error(std::string("verify: ") + e.what() + "; give mission=");
-    }
+  try {
+    o = VerifyOptionsFor(rec ? &*rec : nullptr, mission);
+  } catch (const DesignRecordIncomplete& e) {
+    throw py::value_error(std::string("verify: ") + e.what() + "; give mission=");
   }
   Kwargs k(kwargs, "verify");
   k.Set("target_time_offset", &o.target_time_offset);

@@ -1,4 +1,5 @@
-"""Shared fixtures of the sailtraj pytest suite: the paper's target orbit, made once."""
+"""Shared fixtures of the sailtraj pytest suite: the paper's target orbit, made once, and a
+real Dask LocalCluster of two worker processes (one per test module that asks for it)."""
 import os
 import pathlib
 
@@ -16,3 +17,18 @@ def sso():
 def source_dir():
     return pathlib.Path(os.environ.get("SAILTRAJ_SOURCE_DIR",
                                        pathlib.Path(__file__).resolve().parents[2]))
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    from sailtraj import study as st
+    c = st.embedded_cluster(2)
+    yield c
+    c.close()
+
+
+@pytest.fixture(scope="module")
+def client(cluster):
+    from distributed import Client
+    with Client(cluster) as c:
+        yield c

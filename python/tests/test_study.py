@@ -22,20 +22,6 @@ GUESSES = "12,52,53"
 SWEEP = {"path_constraints.rate_limit": [True, False]}
 
 
-@pytest.fixture(scope="module")
-def cluster():
-    c = st.embedded_cluster(2)
-    yield c
-    c.close()
-
-
-@pytest.fixture(scope="module")
-def client(cluster):
-    from distributed import Client
-    with Client(cluster) as c:
-        yield c
-
-
 def stage_rank(stage):
     return st.STAGES.index(stage) if stage in st.STAGES else -1
 

@@ -27,20 +27,6 @@ HOLD_S = {0: 1.6, 1: 12.0}  # slot 1 holds its first task while slot 0 runs the 
 KILL_AFTER_S = 0.8  # into a run's hold: surely running, surely not done
 
 
-@pytest.fixture(scope="module")
-def cluster():
-    c = st.embedded_cluster(2)
-    yield c
-    c.close()
-
-
-@pytest.fixture(scope="module")
-def client(cluster):
-    from distributed import Client
-    with Client(cluster) as c:
-        yield c
-
-
 def held_task(orbit, mission, guess, *args, marks, holds=HOLD_S):
     """run_task after a hold (by worker name), leaving a mark 'GUESS-PID-NS' when it starts:
     the killer's view of which task each worker process runs."""

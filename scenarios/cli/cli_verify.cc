@@ -129,19 +129,14 @@ int RunVerify(const VerifyArgs& a) {
       throw InputError(std::string("--sso: ") + e.what() + "; give --sso FILE");
     }
   }
+  // --mission (the paper's when neither it nor a record is there), else the record's.
+  std::optional<Mission> given;
+  if (!a.mission.empty() || !rec) given = ReadMissionFlag("--mission", a.mission);
   VerifyOptions o;
-  if (!a.mission.empty() || !rec) {
-    o = ReadMissionFlag("--mission", a.mission).VerifyOptionsOf();
-    if (rec) {
-      o.expect_heo = rec->stage == "heo" || rec->stage == "pair";
-      o.target_time_offset = rec->target_time_offset;
-    }
-  } else {
-    try {
-      o = RecordedVerifyOptions(*rec);
-    } catch (const DesignRecordIncomplete& e) {
-      throw InputError(std::string("--mission: ") + e.what() + "; give --mission FILE");
-    }
+  try {
+    o = VerifyOptionsFor(rec ? &*rec : nullptr, given ? &*given : nullptr);
+  } catch (const DesignRecordIncomplete& e) {
+    throw InputError(std::string("--mission: ") + e.what() + "; give --mission FILE");
   }
   if (a.no_rate_limit) o.rate_limit = false;
   if (a.no_heo) o.expect_heo = false;

@@ -323,6 +323,16 @@ OrbitTable RecordedTargetOrbit(const DesignRecord& d, const std::string& solutio
   return o;
 }
 
+VerifyOptions VerifyOptionsFor(const DesignRecord* record, const Mission* mission) {
+  if (record && !mission) return RecordedVerifyOptions(*record);
+  VerifyOptions o = mission ? mission->VerifyOptionsOf() : VerifyOptions();
+  if (record) {
+    o.expect_heo = record->stage == "heo" || record->stage == "pair";
+    o.target_time_offset = record->target_time_offset;
+  }
+  return o;
+}
+
 VerifyOptions RecordedVerifyOptions(const DesignRecord& d) {
   if (!d.mission)
     throw DesignRecordIncomplete(

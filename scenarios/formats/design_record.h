@@ -104,5 +104,10 @@ OrbitTable RecordedTargetOrbit(const DesignRecord& record, const std::string& so
 // checks only for heo- and pair-stage files, and the target-time offset.
 // DesignRecordIncomplete when the record has no mission.
 VerifyOptions RecordedVerifyOptions(const DesignRecord& record);
+// The options `verify` (CLI and Python) uses: the given mission's (the caller's choice, e.g.
+// --mission) with the record's stage (HEO checks) and target-time offset when there is a
+// record; with no mission, the record's (RecordedVerifyOptions, DesignRecordIncomplete when it
+// has none); with neither, VerifyOptions' defaults.
+VerifyOptions VerifyOptionsFor(const DesignRecord* record, const Mission* mission);
 
 }  // namespace sailtraj

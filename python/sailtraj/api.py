@@ -397,8 +397,9 @@ def optimize(solution, target=None, *, objective="min-time", mission=None, hessi
         objective).
     mission : Mission or str or os.PathLike, optional
         Its constraints; None: the design block's, else the paper's.
-    hessian : {'exact', 'limited-memory'}, default 'exact'
-        Central differences of the Lagrangian's gradient, or L-BFGS.
+    hessian : {'exact', 'differences', 'limited-memory'}, default 'exact'
+        'exact' is central differences of the Lagrangian's gradient here (the sail
+        transcription has no second derivatives of its own yet), as 'differences'; or L-BFGS.
     max_iterations : int, default 1000
         IPOPT iterations.
     target_time_offset : float [TU], optional

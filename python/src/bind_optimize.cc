@@ -61,7 +61,8 @@ Setup SetUp(const Solution& start, const py::object& target_arg, const std::stri
   if (!FromString(objective, &o.objective))
     throw py::value_error("objective: '" + objective + "' must be 'min-time' or 'min-apogee'");
   if (!FromString(hessian, &o.nlp.hessian))
-    throw py::value_error("hessian: '" + hessian + "' must be 'limited-memory' or 'exact'");
+    throw py::value_error("hessian: '" + hessian +
+                          "' must be 'exact', 'differences' or 'limited-memory'");
   if (max_iterations < 0)
     throw py::value_error("max_iterations: value " + std::to_string(max_iterations) +
                           " must be >= 0 (0: the continuation only)");

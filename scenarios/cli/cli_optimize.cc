@@ -57,7 +57,7 @@ int RunOptimize(const OptimizeArgs& a) {
   if (!FromString(a.objective, &o.objective))
     throw InputError("--objective: '" + a.objective + "' must be min-time or min-apogee");
   if (!FromString(a.hessian, &o.nlp.hessian))
-    throw InputError("--hessian: '" + a.hessian + "' must be limited-memory or exact");
+    throw InputError("--hessian: '" + a.hessian + "' must be exact, differences or limited-memory");
   if (!a.max_iterations.empty())
     o.nlp.max_iterations = ParseCount("--max-iterations", a.max_iterations, 0);
   o.refine_mesh = !a.no_refine;
@@ -213,8 +213,9 @@ void RegisterOptimizeCommand(CLI::App& app, int* exit_code) {
                   "design block's")
       ->type_name("TU|P/2");
   sub->add_option("--hessian", args->hessian,
-                  "exact (default: central differences of the Lagrangian's gradient on the "
-                  "known sparsity) or limited-memory (IPOPT's L-BFGS)")
+                  "exact (default; the sail transcription has no second derivatives of its own "
+                  "yet, so this is central differences of the Lagrangian's gradient on the known "
+                  "sparsity, as 'differences') or limited-memory (IPOPT's L-BFGS)")
       ->type_name("MODE");
   sub->add_option("--max-iterations", args->max_iterations,
                   "IPOPT iterations from the continuation's fold; 0: no NLP (the fold only); "

@@ -47,6 +47,11 @@ FieldSpec NotInMission(FieldSpec f) {
   f.in_mission = false;
   return f;
 }
+// A keyword other than the path's last part (one that would name another field too).
+FieldSpec WithKeyword(FieldSpec f, std::string keyword) {
+  f.keyword = std::move(keyword);
+  return f;
+}
 FieldSpec LoOpen(FieldSpec f) {
   f.lo_open = true;
   return f;
@@ -125,8 +130,9 @@ std::vector<FieldSpec> MakeTable() {
       NotInMission(Num("isp_s", 1.0, 1e6, "s")),
       NotInMission(Num("m0_kg", 1e-3, 1e9, "kg")),
       NotInMission(Int("segments", 2, 2000)),
-      // The LOSL map (sailtraj losl-map, sailtraj.losl_map); keywords as the Python call's.
-      NotInMission(Int("losl_map.samples", 1, 1000000)),
+      // The LOSL map (sailtraj losl-map, sailtraj.losl_map). Its samples keyword is the SSO's
+      // too (target_orbit.sso.samples): the table keys it by its path.
+      WithKeyword(NotInMission(Int("losl_map.samples", 1, 1000000)), "losl_map.samples"),
       NotInMission(LoOpen(Num("losl_map.max_days", 0.0, 10000.0, "days"))),
       NotInMission(Int("losl_map.jobs", 1, 1024)),
       NotInMission(LoOpen(Num("losl_map.stop_earth_altitude_km", -kEarthRadiusKm, 1e6, "km"))),

@@ -155,7 +155,9 @@ def test_a_callback_stop_of_the_pole_sitter_keeps_the_last_optimum():
 def test_ctrl_c_stops_the_cli_transfer_and_keeps_the_converged_step(tmp_path):
     """`sailtraj transfer` on SIGINT: exit 130 within a second, OUT not written, and the last
     converged step's solution in OUT.partial.json (marked partial) when a step had converged.
-    The paper's method takes several seconds on guess 52, so a signal 1.5 s in lands inside it."""
+    The paper's method with 1000 GEO steps takes about 7 s on guess 52 (1.4 s with the
+    mission's 40, too quick to interrupt on an idle machine), so a signal 1.5 s in lands
+    inside it."""
     import json
     import subprocess
     import sys
@@ -166,7 +168,8 @@ def test_ctrl_c_stops_the_cli_transfer_and_keeps_the_converged_step(tmp_path):
     out = tmp_path / "t.json"
     proc = subprocess.Popen([sailtraj_bin, "transfer", "--sso", str(sso_path), "--mission",
                              os.path.join(source, "data", "paper-mission.json"), "--guess", "52",
-                             "--out", str(out)], stdout=subprocess.PIPE,
+                             "--set", "continuation.geo_steps=1000", "--out", str(out)],
+                            stdout=subprocess.PIPE,
                             stderr=subprocess.DEVNULL, text=True)
     time.sleep(1.5)
     if proc.poll() is not None:

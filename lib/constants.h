@@ -76,6 +76,11 @@ inline constexpr double kPoleSitterStandardGravityMS2 = 9.81;  // g0 of the pape
 inline constexpr double kPoleSitterIspS = 3200.0;              // SEP specific impulse (Sec. I.B)
 inline constexpr double kPoleSitterObliquityDeg = 23.5;        // delta_eq (Sec. II; not 23.44)
 
+// Standard gravity, the g0 of a specific impulse (exact, CGPM 1901) [m/s^2].
+inline constexpr double kStandardGravityMS2 = 9.80665;
+// The Julian year: the thesis's lifetimes in years and its seasonal year [days].
+inline constexpr double kJulianYearDays = 365.25;
+
 inline constexpr double kDegToRad = std::numbers::pi / 180.0;
 inline constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 

@@ -6,6 +6,7 @@
 #   optimize/   optimal transfers and pairs from feasible ones
 #   study/      many designs: the batch runner, one guess's task, guesses sharing a problem
 #   polesitter/ the hybrid sail/SEP pole-sitter
+#   dgeo/       displaced geostationary orbits (thesis Chs. 3-4)
 # The command-line application (scenarios/cli) is a target of its own.
-sailtraj_add_layer(sailtraj_scenarios DIRS orbits analysis transfer formats optimize study polesitter
+sailtraj_add_layer(sailtraj_scenarios DIRS orbits analysis transfer formats optimize study polesitter dgeo
                    DEPS sailtraj_mesh sailtraj_solver sailtraj_lib nlohmann_json::nlohmann_json)

@@ -5,7 +5,7 @@
   prefix such as "lib/..." (the build's include root enforces this too).
 - A file includes only its own layer or layers below it:
   lib < solver < mesh < scenarios/orbits < scenarios/analysis < scenarios/transfer <
-  scenarios/formats < scenarios/optimize < scenarios/study < scenarios/polesitter < scenarios/cli.
+  scenarios/formats < scenarios/optimize < scenarios/study < scenarios/polesitter < scenarios/dgeo < scenarios/cli.
   (python/, tests/, bench/ and examples/ sit above everything.)
 - A public header (one that is installed) never includes an internal one (*/internal/*) or the
   CLI's headers, so an installed header always finds what it includes.
@@ -16,7 +16,7 @@ import sys
 
 ORDER = ["lib", "solver", "mesh", "scenarios/orbits", "scenarios/analysis", "scenarios/transfer",
          "scenarios/formats", "scenarios/optimize", "scenarios/study", "scenarios/polesitter",
-         "scenarios/cli"]
+         "scenarios/dgeo", "scenarios/cli"]
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]', re.M)
 
 

@@ -20,6 +20,7 @@ PeerResult SolveWithIpopt(const NonlinearSystem& system, const Eigen::VectorXd& 
   NlpSummary counts;  // the adapter's evaluation counts; unused here
   TnlpSettings settings;
   settings.hessian = options.hessian == "zero" ? TnlpHessian::kZero : TnlpHessian::kNone;
+  settings.max_wall_s = options.max_wall_time_s;
   Ipopt::SmartPtr<NlpTnlp> nlp =
       new NlpTnlp(system, zero_objective, free_bounds, std::move(settings), x0, &counts);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();

@@ -41,6 +41,11 @@ The second mission, the hybrid solar-sail / SEP pole-sitter of Ceriotti & McInne
 the Sun-Earth system (units AU, kg, mN): ``sailtraj.pole_sitter(beta0=0.05, d_max=0.016)``
 (docs/pole-sitter.md; tools/plot_pole_sitter.py draws a saved solution).
 
+The displaced geostationary orbits of Heiligers' thesis (Ch. 3; units km, kg, N, days):
+``sailtraj.dgeo_steady(beta0=0.05, seasonal_switch=True)`` marches the hybrid sail/SEP
+steering over a year, ``sailtraj.dgeo_budget(...)`` gives a column of its Table 3.2
+(docs/dgeo.md).
+
 Where next
 ----------
 - ``help(sailtraj.design_transfer)``, ``verify``, ``optimize``, ``design_pair``: the
@@ -78,6 +83,8 @@ from ._sailtraj import (  # noqa: F401
 )
 from .api import (  # noqa: F401  (Python signatures over the compiled functions)
     DEFAULT,
+    dgeo_budget,
+    dgeo_steady,
     design_pair,
     design_transfer,
     losl_map,
@@ -122,6 +129,8 @@ __all__ = [
     "Solution",
     "constants",
     "design_pair",
+    "dgeo_budget",
+    "dgeo_steady",
     "design_transfer",
     "elements",
     "family",

@@ -13,6 +13,8 @@ from . import _sailtraj
 
 __all__ = [
     "DEFAULT",
+    "dgeo_budget",
+    "dgeo_steady",
     "design_pair",
     "design_transfer",
     "losl_map",
@@ -704,3 +706,124 @@ def _replace(self, **fields):
     """
     doc = _with_fields(_json.loads(self.to_json()), fields)
     return _sailtraj.Mission.from_json(_json.dumps(doc))
+
+
+def dgeo_steady(*, h_km=DEFAULT, beta0=DEFAULT, m0_kg=DEFAULT, isp_s=DEFAULT, days=DEFAULT,
+                dt_days=DEFAULT, start_day=DEFAULT, seasonal_switch=DEFAULT, south=DEFAULT,
+                mass_fraction=DEFAULT, t_max_n=DEFAULT):
+    """Maintain an out-of-plane displaced GEO with SEP or a hybrid sail (thesis Ch. 3).
+
+    The Type I orbit's acceleration mu h / r_GEO^3 (Eq. 3.2) is split between an ideal
+    sail at 1 AU, steered at every instant to minimise what the SEP must add (yaw 0, the
+    pitch of Eq. 3.26, never facing away from the Sun), and the SEP; the mass is marched by
+    Eq. 3.29 from the northern winter solstice. As ``sailtraj dgeo steady``; about 0.1 s
+    for a year, plus the lifetime march (up to 50 years, under a second).
+
+    Parameters
+    ----------
+    h_km : float, default 35 [km]
+        Displacement from the equatorial plane, in (0, 10000].
+    beta0 : float, default 0.05
+        Sail lightness number at m0, in [0, 1]; 0: SEP alone.
+    m0_kg : float, default 1500 [kg]
+        Initial mass.
+    isp_s : float, default 3200 [s]
+        SEP specific impulse (g0 = 9.80665 m/s^2).
+    days : float, default 365.25 [days]
+        Mission duration.
+    dt_days : float, default 0.005 [days]
+        Time step of Eq. 3.29, in (0, 1].
+    start_day : float, default 0 [days]
+        Start, days after the northern winter solstice.
+    seasonal_switch : bool, default False
+        Switch instantly to the orbit below the equator while the Sun is north of it, and
+        back (Fig. 3.11, dashed).
+    south : bool, default False
+        The orbit below the equator all the time (not with seasonal_switch).
+    mass_fraction : float, default 0.5
+        m_f / m0 that ends the lifetime, in (0, 1).
+    t_max_n : float, default 0.2 [N]
+        Thrust limit for the maximum initial mass.
+
+    Returns
+    -------
+    dict
+        format ('sailtraj.dgeo_steady.v1'), options, orbit (Table 3.1's row: rho_km,
+        pitch_deg, acceleration_mm_s2, type_i_acceleration_mm_s2, type_i_excess_percent),
+        summary (propellant_kg, sep_propellant_kg, propellant_saved_kg, max_thrust_n,
+        max_thrust_day, cone_at_max_thrust_deg, sep_lifetime_years, lifetime_years (None
+        beyond 50 years), max_m0_kg, sep_max_m0_kg, ...) and history (numpy arrays per node:
+        t_days, chi_deg, psi_deg, side (+1 north, -1 south), sail_pitch_deg, sail_cone_deg,
+        sep_pitch_deg, sep_acceleration_mm_s2, thrust_n, mass_kg).
+
+    Raises
+    ------
+    ValueError
+        A value outside its range (the message names the field and the value).
+    TypeError
+        A value of the wrong type.
+
+    Examples
+    --------
+    >>> r = sailtraj.dgeo_steady(beta0=0.05, seasonal_switch=True)
+    >>> round(r["orbit"]["rho_km"], 3), round(r["summary"]["propellant_saved_kg"])
+    (42164.165, 129)
+    >>> sailtraj.dgeo_steady(h_km=-35)
+    Traceback (most recent call last):
+    ...
+    ValueError: dgeo.h_km: value -35 is outside (0, 10000] km
+    """
+    return _sailtraj.dgeo_steady(**_given(dict(
+        h_km=h_km, beta0=beta0, m0_kg=m0_kg, isp_s=isp_s, days=days, dt_days=dt_days,
+        start_day=start_day, seasonal_switch=seasonal_switch, south=south,
+        mass_fraction=mass_fraction, t_max_n=t_max_n)))
+
+
+def dgeo_budget(*, h_km=DEFAULT, beta0=DEFAULT, lifetime_years=DEFAULT, t_max_n=DEFAULT,
+                isp_s=DEFAULT, dt_days=DEFAULT, seasonal_switch=DEFAULT, f_other=DEFAULT,
+                eps_old=DEFAULT, eps_new=DEFAULT):
+    """The mass budget of a displaced-GEO spacecraft (thesis Sec. 3.5, Table 3.2).
+
+    m0 is the largest initial mass whose SEP thrust stays within t_max_n over the first
+    year; the propellant is marched over the lifetime; the SEP thruster, solar arrays (SEP)
+    or thin films on the sail (hybrid), gimbal, sail and payload follow Eqs. 3.31-3.36
+    (solar flux 1361 W/m^2). As one column of ``sailtraj dgeo budget``.
+
+    Parameters
+    ----------
+    h_km : float, default 35 [km]
+        Displacement, in (0, 10000].
+    beta0 : float, default 0.05
+        Lightness number at m0; 0: SEP alone.
+    lifetime_years : float, default 5 [years]
+        Mission lifetime, in (0, 100].
+    t_max_n : float, default 0.2 [N]
+        Maximum SEP thrust.
+    isp_s : float, default 3200 [s]
+        SEP specific impulse.
+    dt_days : float, default 0.005 [days]
+        Time step of the mass march.
+    seasonal_switch : bool, default True
+        The north-south switch of the thesis's budget.
+    f_other : float, default 0
+        Other subsystems as a fraction of the dry mass (Eq. 3.36), in [0, 1].
+    eps_old, eps_new : float, default 1
+        Margins on proven and on new technology (Eq. 3.36), in [1, 10].
+
+    Returns
+    -------
+    dict
+        m0_kg, m_prop_kg, m_tank_kg, m_sep_kg, m_p_kg, m_gimbal_kg, m_s_kg, m_other_kg,
+        m_pay_kg [kg], sail_side_m [m], sail_area_m2, a_tf_m2 [m^2], p_sep_max_w [W],
+        gamma_sep_max_deg [deg], feasible (payload >= 0) and message.
+
+    Examples
+    --------
+    >>> b = sailtraj.dgeo_budget(h_km=150, beta0=0.05, lifetime_years=0.5)
+    >>> round(b["m0_kg"]), round(b["m_s_kg"], 1), b["feasible"]
+    (316, 51.9, True)
+    """
+    return _sailtraj.dgeo_budget(**_given(dict(
+        h_km=h_km, beta0=beta0, lifetime_years=lifetime_years, t_max_n=t_max_n, isp_s=isp_s,
+        dt_days=dt_days, seasonal_switch=seasonal_switch, f_other=f_other, eps_old=eps_old,
+        eps_new=eps_new)))

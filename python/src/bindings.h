@@ -146,5 +146,6 @@ void BindDesign(py::module_& m);
 void BindOptimize(py::module_& m);
 void BindStudy(py::module_& m);
 void BindPoleSitter(py::module_& m);
+void BindDgeo(py::module_& m);
 
 }  // namespace sailtraj::python

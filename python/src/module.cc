@@ -35,4 +35,5 @@ PYBIND11_MODULE(_sailtraj, m) {
   python::BindOptimize(m);
   python::BindStudy(m);
   python::BindPoleSitter(m);
+  python::BindDgeo(m);
 }

@@ -13,7 +13,7 @@ import sailtraj.api
 from sailtraj import _sailtraj
 
 ENTRY_POINTS = ["design_transfer", "design_pair", "verify", "optimize", "sso", "losl_map",
-                "mass_budget", "pole_sitter"]
+                "mass_budget", "pole_sitter", "dgeo_steady", "dgeo_budget"]
 
 
 # Every docstring example of the package's modules runs (examples that take longer than
@@ -85,6 +85,8 @@ def test_keyword_options_match_the_cpp(sso):
         "design_transfer": lambda: sailtraj.design_transfer(sso, guess=0, no_such_option=1),
         "sso": lambda: sailtraj.sso(no_such_option=1),
         "losl_map": lambda: sailtraj.losl_map(sso, no_such_option=1),
+        "dgeo_steady": lambda: _sailtraj.dgeo_steady(no_such_option=1),
+        "dgeo_budget": lambda: _sailtraj.dgeo_budget(no_such_option=1),
     }
     for name, call in cases.items():
         sig = inspect.signature(getattr(sailtraj, name))

@@ -10,8 +10,6 @@
 namespace sailtraj {
 namespace {
 
-constexpr double kStandardGravityMS2 = 9.80665;  // g0 of the specific impulse (exact)
-
 std::string Str(double v) {
   std::ostringstream os;
   os.precision(10);

@@ -25,5 +25,6 @@ void RegisterVerifyCommand(CLI::App& app, int* exit_code);
 void RegisterExportCommand(CLI::App& app, int* exit_code);
 void RegisterOptimizeCommand(CLI::App& app, int* exit_code);
 void RegisterPoleSitterCommand(CLI::App& app, int* exit_code);
+void RegisterDgeoCommand(CLI::App& app, int* exit_code);
 
 }  // namespace sailtraj::cli

@@ -24,13 +24,6 @@ struct LoslMapArgs {
   bool quiet = false;
 };
 
-int ParsePositiveInt(const std::string& flag, const std::string& text) {
-  const double v = ParseNumber(flag, text);
-  if (!(v >= 1 && v == std::floor(v) && v <= 1e9))
-    throw InputError(flag + ": '" + text + "' is not a positive integer");
-  return static_cast<int>(v);
-}
-
 std::string DefaultDistancePath(const std::string& out) {
   const std::string ext = ".csv";
   if (out.size() > ext.size() && out.compare(out.size() - ext.size(), ext.size(), ext) == 0)

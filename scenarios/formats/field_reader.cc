@@ -137,6 +137,20 @@ std::vector<FieldSpec> MakeTable() {
       NotInMission(Int("losl_map.jobs", 1, 1024)),
       NotInMission(LoOpen(Num("losl_map.stop_earth_altitude_km", -kEarthRadiusKm, 1e6, "km"))),
       NotInMission(LoOpen(Num("losl_map.max_earth_distance_du", 0.0, 100.0, "DU"))),
+      // The displaced GEO (sailtraj dgeo, sailtraj.dgeo_steady / dgeo_budget); beta0, m0_kg and
+      // isp_s are the pole-sitter's fields above. h is a height, positive; the side is a flag.
+      NotInMission(LoOpen(Num("dgeo.h_km", 0.0, 10000.0, "km"))),
+      NotInMission(LoOpen(Num("dgeo.days", 0.0, 36525.0, "days"))),
+      NotInMission(LoOpen(Num("dgeo.dt_days", 0.0, 1.0, "days"))),
+      NotInMission(Num("dgeo.start_day", -36525.0, 36525.0, "days")),
+      NotInMission(Bool("dgeo.seasonal_switch")),
+      NotInMission(Bool("dgeo.south")),
+      NotInMission(HiOpen(LoOpen(Num("dgeo.mass_fraction", 0.0, 1.0)))),
+      NotInMission(LoOpen(Num("dgeo.lifetime_years", 0.0, 100.0, "years"))),
+      NotInMission(LoOpen(Num("dgeo.t_max_n", 0.0, 1000.0, "N"))),
+      NotInMission(Num("dgeo.f_other", 0.0, 1.0)),
+      NotInMission(Num("dgeo.eps_old", 1.0, 10.0)),
+      NotInMission(Num("dgeo.eps_new", 1.0, 10.0)),
   };
   for (FieldSpec& f : t)
     if (f.keyword.empty()) f.keyword = f.name.substr(f.name.rfind('.') + 1);

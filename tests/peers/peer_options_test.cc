@@ -40,7 +40,11 @@ TEST(PeerOptions, CappedRunsAreFailuresWithTheirTime) {
   ChainSystem sys(400);
   const Eigen::VectorXd x0 = Eigen::VectorXd::Constant(400, 0.3);
   IpoptPeerOptions io;
-  io.max_cpu_time_s = 1e-9;  // below the cost of any iteration: IPOPT stops at its first check
+  // Below the cost of any iteration. The wall cap is what stops it reliably: IPOPT 3.11's CPU
+  // clock moves in ticks, and under load this 3 ms solve read 0 s of CPU and converged (1 run
+  // in 11 beside another test process).
+  io.max_cpu_time_s = 1e-9;
+  io.max_wall_time_s = 1e-9;
   const PeerResult ri = SolveWithIpopt(sys, x0, io);
   EXPECT_FALSE(ri.success) << ri.message;
   EXPECT_GT(ri.max_constraint, 1e-10);  // x0 itself is far from feasible (max|F| = 0.081)

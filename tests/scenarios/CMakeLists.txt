@@ -5,6 +5,7 @@ sailtraj_add_tests(sailtraj_scenarios DIR formats)
 sailtraj_add_tests(sailtraj_scenarios DIR optimize)
 sailtraj_add_tests(sailtraj_scenarios DIR study)
 sailtraj_add_tests(sailtraj_scenarios DIR polesitter)
+sailtraj_add_tests(sailtraj_scenarios DIR dgeo)
 # CLI tests run build/sailtraj: build it first.
 sailtraj_add_tests(sailtraj_cli DIR cli)
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.cc)

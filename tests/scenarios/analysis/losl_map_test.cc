@@ -405,8 +405,11 @@ TEST(LoslMap, ACallersStopDropsTheSamplesNotStartedAndSaysSo) {
   o.should_abort = [] { return false; };
   const LoslMapResult full = ComputeLoslMap(Orbit(), o);
   EXPECT_TRUE(full.ok());
-  for (size_t i = 0; i < r.samples.size(); ++i)
-    if (r.samples[i].failure.empty()) EXPECT_EQ(r.samples[i].stop_days, full.samples[i].stop_days);
+  for (size_t i = 0; i < r.samples.size(); ++i) {
+    if (r.samples[i].failure.empty()) {
+      EXPECT_EQ(r.samples[i].stop_days, full.samples[i].stop_days);
+    }
+  }
 }
 
 }  // namespace

@@ -1,0 +1,108 @@
+#include "sailtraj/scenarios/dgeo/dgeo_io.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace sailtraj {
+
+using nlohmann::json;
+
+json DgeoSteadyJson(const DgeoSteadyReport& r) {
+  const DgeoSteadyOptions& o = r.march.options;
+  const DgeoSteadyResult& m = r.march;
+  json j;
+  j["format"] = "sailtraj.dgeo_steady.v1";
+  j["options"] = {{"h_km", o.h_km},
+                  {"south", o.south},
+                  {"seasonal_switch", o.seasonal_switch},
+                  {"beta0", o.beta0},
+                  {"m0_kg", o.m0_kg},
+                  {"isp_s", o.isp_s},
+                  {"days", o.days},
+                  {"dt_days", o.dt_days},
+                  {"start_day", o.start_day},
+                  {"obliquity_deg", o.obliquity_deg},
+                  {"year_days", o.year_days}};
+  j["orbit"] = {{"h_km", r.orbit.h_km},
+                {"rho_km", r.orbit.rho_km},
+                {"pitch_deg", r.orbit.pitch_deg},
+                {"acceleration_mm_s2", r.orbit.acceleration_mm_s2},
+                {"type_i_acceleration_mm_s2", r.orbit.type_i_acceleration_mm_s2},
+                {"type_i_excess_percent", r.orbit.type_i_excess_percent}};
+  j["summary"] = {{"final_mass_kg", m.final_mass_kg},
+                  {"propellant_kg", m.propellant_kg},
+                  {"sep_propellant_kg", r.sep.propellant_kg},
+                  {"propellant_saved_kg", r.sep.propellant_kg - m.propellant_kg},
+                  {"max_thrust_n", m.max_thrust_n},
+                  {"max_thrust_day", m.max_thrust_day},
+                  {"cone_at_max_thrust_deg", m.cone_at_max_thrust_deg},
+                  {"max_pitch_change_per_half_year_deg", m.max_pitch_change_per_half_year_deg},
+                  {"mass_fraction", r.mass_fraction},
+                  {"sep_lifetime_years", r.sep_lifetime_years},
+                  {"lifetime_years", r.lifetime_years >= 0 ? json(r.lifetime_years) : json()},
+                  {"max_lifetime_years", r.max_lifetime_years},
+                  {"t_max_n", r.t_max_n},
+                  {"max_m0_kg", r.max_m0_kg},
+                  {"sep_max_m0_kg", r.sep_max_m0_kg},
+                  {"nodes", m.nodes},
+                  {"wall_s", m.wall_s}};
+  j["history"] = {{"t_days", m.t_days},
+                  {"chi_deg", m.chi_deg},
+                  {"psi_deg", m.psi_deg},
+                  {"side", m.side},
+                  {"sail_pitch_deg", m.sail_pitch_deg},
+                  {"sail_cone_deg", m.sail_cone_deg},
+                  {"sep_pitch_deg", m.sep_pitch_deg},
+                  {"sep_acceleration_mm_s2", m.sep_acceleration_mm_s2},
+                  {"thrust_n", m.thrust_n},
+                  {"mass_kg", m.mass_kg}};
+  return j;
+}
+
+std::string DgeoHistoryCsv(const DgeoSteadyResult& m) {
+  std::ostringstream os;
+  os << "t_days,chi_deg,psi_deg,side,sail_pitch_deg,sail_cone_deg,sep_pitch_deg,"
+        "sep_acceleration_mm_s2,thrust_n,mass_kg\n";
+  char line[320];
+  for (size_t i = 0; i < m.t_days.size(); ++i) {
+    std::snprintf(line, sizeof line, "%.6f,%.12g,%.12g,%d,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g\n",
+                  m.t_days[i], m.chi_deg[i], m.psi_deg[i], m.side[i], m.sail_pitch_deg[i],
+                  m.sail_cone_deg[i], m.sep_pitch_deg[i], m.sep_acceleration_mm_s2[i],
+                  m.thrust_n[i], m.mass_kg[i]);
+    os << line;
+  }
+  return os.str();
+}
+
+json DgeoBudgetJson(const DgeoBudgetOptions& o, const DgeoBudget& b) {
+  json j;
+  j["h_km"] = o.steady.h_km;
+  j["beta0"] = o.steady.beta0;
+  j["lifetime_years"] = o.lifetime_years;
+  j["t_max_n"] = o.t_max_n;
+  j["isp_s"] = o.steady.isp_s;
+  j["seasonal_switch"] = o.steady.seasonal_switch;
+  j["hybrid"] = b.hybrid;
+  j["feasible"] = b.feasible;
+  j["message"] = b.message;
+  j["m0_kg"] = b.m0_kg;
+  j["m_prop_kg"] = b.m_prop_kg;
+  j["m_tank_kg"] = b.m_tank_kg;
+  j["m_sep_kg"] = b.m_sep_kg;
+  j["m_p_kg"] = b.m_p_kg;
+  j["m_gimbal_kg"] = b.m_gimbal_kg;
+  j["m_s_kg"] = b.m_s_kg;
+  j["m_other_kg"] = b.m_other_kg;
+  j["m_pay_kg"] = b.m_pay_kg;
+  j["sail_side_m"] = b.sail_side_m;
+  j["sail_area_m2"] = b.sail_area_m2;
+  j["a_tf_m2"] = b.a_tf_m2;
+  j["p_sep_max_w"] = b.p_sep_max_w;
+  j["gamma_sep_max_deg"] = b.gamma_sep_max_deg;
+  j["peak_thrust_day"] = b.peak_thrust_day;
+  j["wall_s"] = b.wall_s;
+  return j;
+}
+
+}  // namespace sailtraj

@@ -1,0 +1,89 @@
+// End-to-end tests of `sailtraj dgeo`: the steady-state march's printout and files (JSON and
+// CSV that a plotting script reads), Table 3.2 from `dgeo budget` with no flags, and exit 2
+// naming the field and the value on bad input with nothing written.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "support/cli_test_util.h"
+
+namespace {
+
+namespace cli_test = sailtraj::cli_test;
+using cli_test::CliRun;
+using cli_test::Has;
+using cli_test::Sailtraj;
+
+TEST(CliDgeo, SteadyWritesTheHistory) {
+  const std::filesystem::path dir = cli_test::FreshTestDir("cli_dgeo_test");
+  const std::string json = (dir / "steady.json").string(), csv = (dir / "steady.csv").string();
+  CliRun r = Sailtraj("dgeo steady --beta0 0.05 --seasonal-switch --quiet --out " + json);
+  ASSERT_EQ(r.status, 0) << r.output;
+  // Table 3.1's 35 km row and the SEP lifetime of Sec. 3.3.
+  for (const char* v : {"42164.165", "0.0476", "0.1861", "3.704 years"})
+    EXPECT_TRUE(Has(r.output, v)) << v << "\n" << r.output;
+  std::ifstream in(json);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["format"], "sailtraj.dgeo_steady.v1");
+  // 129 kg saved with the seasonal switch at beta0 = 0.05 (Fig. 3.11; 1.5 kg as in the library
+  // test).
+  EXPECT_NEAR(j["summary"]["propellant_saved_kg"].get<double>(), 129, 1.5);
+  const auto& h = j["history"];
+  ASSERT_EQ(h["t_days"].size(), 73051u);
+  EXPECT_EQ(h["mass_kg"].size(), h["t_days"].size());
+  EXPECT_DOUBLE_EQ(h["mass_kg"].back().get<double>(), j["summary"]["final_mass_kg"].get<double>());
+
+  r = Sailtraj("dgeo steady --beta0 0.1 --days 10 --quiet --out " + csv);
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream c(csv);
+  std::string header, line;
+  std::getline(c, header);
+  EXPECT_EQ(header,
+            "t_days,chi_deg,psi_deg,side,sail_pitch_deg,sail_cone_deg,sep_pitch_deg,"
+            "sep_acceleration_mm_s2,thrust_n,mass_kg");
+  int rows = 0;
+  while (std::getline(c, line)) ++rows;
+  EXPECT_EQ(rows, 2001);
+  EXPECT_NEAR(cli_test::LastCsvRow(csv)[0], 10.0, 1e-9);
+}
+
+TEST(CliDgeo, BudgetReproducesTable32) {
+  const CliRun r = Sailtraj("dgeo budget");
+  ASSERT_EQ(r.status, 0) << r.output;
+  // Rows that agree to the printed decimal with the thesis (brackets hold its values).
+  for (const char* v :
+       {"89.7 [89.7]", "26.9 [26.9]", "316.0 [316.0]", "51.9 [51.9]", "101.9 [101.9]", "3.9 [3.9]"})
+    EXPECT_TRUE(Has(r.output, v)) << v << "\n" << r.output;
+  // One column, and a payload that comes out negative: exit 1 with the reason.
+  const CliRun one = Sailtraj("dgeo budget --h-km 150 --beta0 0 --lifetime-years 15");
+  EXPECT_EQ(one.status, 1) << one.output;
+  EXPECT_TRUE(Has(one.output, "infeasible: no payload")) << one.output;
+}
+
+TEST(CliDgeo, BadInputExitsTwoNamingTheField) {
+  const std::filesystem::path dir = cli_test::FreshTestDir("cli_dgeo_test");
+  const std::string out = (dir / "never.json").string();
+  struct Case {
+    std::string args, message;
+  };
+  for (const Case& c :
+       {Case{"steady --h-km -35", "h_km: value -35"},
+        Case{"steady --beta0 1.5", "beta0: value 1.5"}, Case{"steady --beta0 x", "beta0"},
+        Case{"steady --dt-days 0", "dt_days: value 0"},
+        Case{"steady --mass-fraction 1", "mass_fraction: value 1"},
+        Case{"steady --south --seasonal-switch", "--south"},
+        Case{"budget --t-max-n 0", "t_max_n: value 0"}, Case{"budget --h-km 0", "h_km: value 0"},
+        Case{"budget --eps-old 0.5", "eps_old: value 0.5"}}) {
+    const CliRun r =
+        Sailtraj("dgeo " + c.args + " --" + (Has(c.args, "budget") ? "json " : "out ") + out);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
+    EXPECT_TRUE(Has(r.output, c.message)) << c.args << "\n" << r.output;
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
+  }
+}
+
+}  // namespace

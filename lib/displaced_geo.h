@@ -99,4 +99,36 @@ Vec3<T> HybridSepAcceleration(const T& alpha, const T& delta, double psi, double
   return a_required.cast<T>() - (sail_gravity * c * c) * n;
 }
 
+// Eq. 4.4: two-body motion in spherical coordinates x = [r, theta, phi, V_r, V_theta, V_phi]
+// (theta the in-plane angle, phi the out-of-plane angle, V the velocity components along
+// r, theta and phi) under the extra acceleration a = [a_r, a_theta, a_phi]; rates into f[0, 6).
+template <typename T>
+void SphericalTwoBodyRates(const T* x, const T* a, double mu, T* f) {
+  using std::cos;
+  using std::tan;
+  const T& r = x[0];
+  const T& phi = x[2];
+  const T &vr = x[3], &vt = x[4], &vp = x[5];
+  const T tp = tan(phi);
+  f[0] = vr;
+  f[1] = vt / (r * cos(phi));
+  f[2] = vp / r;
+  f[3] = (vt * vt + vp * vp) / r - mu / (r * r) + a[0];
+  f[4] = (-vr * vt + vt * vp * tp) / r + a[1];
+  f[5] = (-vr * vp - vt * vt * tp) / r + a[2];
+}
+
+// The Cartesian state [x, y, z, vx, vy, vz] of a spherical one (same frame: theta from x in the
+// x-y plane, phi from that plane towards z).
+inline Eigen::Matrix<double, 6, 1> SphericalToCartesian(const double* x) {
+  const double r = x[0], th = x[1], ph = x[2];
+  const Vec3d er(std::cos(ph) * std::cos(th), std::cos(ph) * std::sin(th), std::sin(ph));
+  const Vec3d et(-std::sin(th), std::cos(th), 0.0);
+  const Vec3d ep(-std::sin(ph) * std::cos(th), -std::sin(ph) * std::sin(th), std::cos(ph));
+  Eigen::Matrix<double, 6, 1> c;
+  c.head<3>() = r * er;
+  c.tail<3>() = x[3] * er + x[4] * et + x[5] * ep;
+  return c;
+}
+
 }  // namespace sailtraj

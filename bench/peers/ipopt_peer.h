@@ -14,10 +14,10 @@
 namespace sailtraj::peers {
 
 struct IpoptPeerOptions {
-  double constraint_tolerance = 1e-10;     // IPOPT constr_viol_tol; success when max|F| <= this
-  int max_iterations = 500;                // IPOPT max_iter
-  int print_level = 0;                     // IPOPT print_level (0 = silent)
-  double max_cpu_time_s = 1e6;             // IPOPT max_cpu_time [s]; hitting it is a failure
+  double constraint_tolerance = 1e-10;  // IPOPT constr_viol_tol; success when max|F| <= this
+  int max_iterations = 500;             // IPOPT max_iter
+  int print_level = 0;                  // IPOPT print_level (0 = silent)
+  double max_cpu_time_s = 1e6;          // IPOPT max_cpu_time [s]; hitting it is a failure
   // > 0: stop at the first iteration after this much wall time [s] (a failure). IPOPT 3.11
   // has no max_wall_time, and its CPU clock moves in scheduler ticks: on a loaded machine a
   // few-millisecond solve can read 0 s of CPU throughout and never see max_cpu_time.

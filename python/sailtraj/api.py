@@ -15,6 +15,7 @@ __all__ = [
     "DEFAULT",
     "dgeo_budget",
     "dgeo_steady",
+    "dgeo_transfer",
     "design_pair",
     "design_transfer",
     "losl_map",
@@ -827,3 +828,58 @@ def dgeo_budget(*, h_km=DEFAULT, beta0=DEFAULT, lifetime_years=DEFAULT, t_max_n=
         h_km=h_km, beta0=beta0, lifetime_years=lifetime_years, t_max_n=t_max_n, isp_s=isp_s,
         dt_days=dt_days, seasonal_switch=seasonal_switch, f_other=f_other, eps_old=eps_old,
         eps_new=eps_new)))
+
+
+def dgeo_transfer(*, h_km=DEFAULT, m0_kg=DEFAULT, t_max_n=DEFAULT, isp_s=DEFAULT,
+                  max_days=DEFAULT, guess_days=DEFAULT, segments=DEFAULT,
+                  objective_tolerance=DEFAULT, switch_resolution=DEFAULT):
+    """The minimum-propellant SEP transfer from GEO to a displaced GEO (thesis Sec. 4.2).
+
+    Spherical two-body dynamics (Eq. 4.4), the thrust as magnitude (<= t_max_n) and
+    direction, t0 = 0, tf <= max_days, theta within [0, 4 pi]; the thesis's straight-line
+    guess, a minimum-energy solve, then the thrust-limited solve (IPOPT, exact Hessians)
+    refined until every segment re-propagates to 1e-9, each thrust switch sits in a segment
+    shorter than switch_resolution of tf and the propellant settles. As ``sailtraj dgeo
+    transfer``; 10-100 s. Ctrl-C raises KeyboardInterrupt.
+
+    Parameters
+    ----------
+    h_km : float, default 150 [km]
+        Displacement of the target orbit, in (0, 10000].
+    m0_kg : float, default: the maximum for beta0 = 0.2 (Fig. 3.15b) [kg]
+        Initial mass.
+    t_max_n : float, default 0.2 [N]
+        Maximum SEP thrust.
+    isp_s : float, default 3200 [s]
+        SEP specific impulse.
+    max_days : float, default 10 [days]
+        Upper bound on tf.
+    guess_days : float, default 1 [days]
+        tf of the straight-line guess.
+    segments : int, default 40
+        Segments of the first mesh.
+    objective_tolerance : float, default 1e-7
+        Relative change of the objective between two meshes that ends the refinement.
+    switch_resolution : float, default 1e-4
+        Switch segments are bisected down to this fraction of tf.
+
+    Returns
+    -------
+    dict
+        converged, options, summary (propellant_g, impulsive_bound_g, tf_days, thetaf_deg,
+        segments, iterations, second_order_certified, kkt_error, max_segment_error,
+        end_position_error_km, end_velocity_error_m_s, max_thrust_n, switch_days,
+        switch_segment_days, wall_s), meshes (one dict per solve) and history (numpy arrays
+        per node: t_days, dr_km, theta_deg, phi_deg, thrust_r_n, thrust_theta_n,
+        thrust_phi_n, thrust_n, mass_kg).
+
+    Examples
+    --------
+    >>> r = sailtraj.dgeo_transfer(h_km=150)  # skipped: a minute  # doctest: +SKIP
+    >>> round(r["summary"]["propellant_g"], 1)  # doctest: +SKIP
+    157.1
+    """
+    return _sailtraj.dgeo_transfer(**_given(dict(
+        h_km=h_km, m0_kg=m0_kg, t_max_n=t_max_n, isp_s=isp_s, max_days=max_days,
+        guess_days=guess_days, segments=segments, objective_tolerance=objective_tolerance,
+        switch_resolution=switch_resolution)))

@@ -90,9 +90,50 @@ py::dict DgeoBudgetPy(const py::kwargs& kwargs) {
   return DictOf(DgeoBudgetJson(o, b));
 }
 
+py::dict DgeoTransferPy(const py::kwargs& kwargs) {
+  Kwargs k(kwargs, "dgeo_transfer");
+  DgeoTransferOptions o;
+  if (auto v = k.Checked("h_km", Field("dgeo.h_km"))) o.h_km = v->get<double>();
+  if (auto v = k.Checked("m0_kg", Field("m0_kg"))) o.m0_kg = v->get<double>();
+  if (auto v = k.Checked("t_max_n", Field("dgeo.t_max_n"))) o.t_max_n = v->get<double>();
+  if (auto v = k.Checked("isp_s", Field("isp_s"))) o.isp_s = v->get<double>();
+  if (auto v = k.Checked("max_days", Field("dgeo.days"))) o.max_days = v->get<double>();
+  if (auto v = k.Checked("guess_days", Field("dgeo.days"))) o.guess_days = v->get<double>();
+  if (auto v = k.Checked("segments", Field("segments"))) o.segments = v->get<int>();
+  k.Set("objective_tolerance", &o.refine.objective_tolerance);
+  k.Set("switch_resolution", &o.refine.min_switch_fraction);
+  k.RejectUnknown();
+  if (std::string why; !o.Validate(&why)) throw py::value_error(why);
+  InterruptibleCall call;
+  o.refine.nlp.progress = [&](const NlpIterate&) { return !call.ShouldAbort(); };
+  DgeoTransferResult r;
+  {
+    py::gil_scoped_release release;
+    r = DesignDgeoTransfer(o);
+  }
+  call.Rethrow();
+  if (r.status == Status::kInvalidInput) throw py::value_error(r.message);
+  const nlohmann::json j = DgeoTransferJson(r);
+  py::dict d;
+  d["format"] = j["format"].get<std::string>();
+  d["converged"] = r.ok();
+  d["options"] = DictOf(j["options"]);
+  d["summary"] = DictOf(j["summary"]);
+  d["meshes"] = DictOf(j["meshes"]);
+  py::dict h;
+  for (const auto& [key, values] : j["history"].items())
+    h[py::str(key)] = VectorToArray(values.get<std::vector<double>>());
+  d["history"] = h;
+  return d;
+}
+
 }  // namespace
 
 void BindDgeo(py::module_& m) {
+  m.def("dgeo_transfer", &DgeoTransferPy,
+        "The minimum-propellant SEP transfer from GEO to a displaced GEO (thesis Sec. 4.2); "
+        "python/sailtraj/api.py documents the keywords. Returns a dict: converged, options, "
+        "summary, meshes, history (numpy arrays).");
   m.def("dgeo_steady", &DgeoSteadyPy,
         "The SEP or hybrid-sail control of an out-of-plane displaced GEO over a mission (thesis "
         "Ch. 3; python/sailtraj/api.py documents the keywords). Returns a dict: format, "

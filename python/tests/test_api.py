@@ -13,7 +13,7 @@ import sailtraj.api
 from sailtraj import _sailtraj
 
 ENTRY_POINTS = ["design_transfer", "design_pair", "verify", "optimize", "sso", "losl_map",
-                "mass_budget", "pole_sitter", "dgeo_steady", "dgeo_budget"]
+                "mass_budget", "pole_sitter", "dgeo_steady", "dgeo_budget", "dgeo_transfer"]
 
 
 # Every docstring example of the package's modules runs (examples that take longer than
@@ -87,6 +87,7 @@ def test_keyword_options_match_the_cpp(sso):
         "losl_map": lambda: sailtraj.losl_map(sso, no_such_option=1),
         "dgeo_steady": lambda: _sailtraj.dgeo_steady(no_such_option=1),
         "dgeo_budget": lambda: _sailtraj.dgeo_budget(no_such_option=1),
+        "dgeo_transfer": lambda: _sailtraj.dgeo_transfer(no_such_option=1),
     }
     for name, call in cases.items():
         sig = inspect.signature(getattr(sailtraj, name))

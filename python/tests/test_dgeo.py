@@ -107,3 +107,27 @@ def test_plot_script_reads_the_python_result(tmp_path, source_dir):
     proc = subprocess.run([sys.executable, str(source_dir / "tools" / "plot_dgeo.py"), str(bad),
                            "--out", str(tmp_path / "bad")], capture_output=True, text=True)
     assert proc.returncode == 2 and "history" in proc.stderr
+
+
+def test_transfer_of_table_4_1_at_150_km():
+    # A coarse refinement (about 10 s): the two-burn optimum, below the thesis's one-burn
+    # 184.2 g and above the impulsive plane change.
+    r = sailtraj.dgeo_transfer(h_km=150, objective_tolerance=1e-4, switch_resolution=1e-2)
+    assert r["converged"], r["summary"]["message"]
+    s = r["summary"]
+    assert s["impulsive_bound_g"] < s["propellant_g"] < 184.2
+    assert s["propellant_g"] == pytest.approx(157.1, abs=0.5)
+    assert s["max_segment_error"] <= 1e-9 and s["second_order_certified"]
+    h = r["history"]
+    assert h["thrust_n"].max() <= 0.2 * (1 + 1e-8)
+    assert h["mass_kg"][0] - h["mass_kg"][-1] == pytest.approx(s["propellant_g"] * 1e-3, abs=1e-12)
+
+
+@pytest.mark.parametrize("kwargs, error, text", [
+    (dict(h_km=0), ValueError, r"dgeo\.h_km: value 0"),
+    (dict(segments=1.5), TypeError, "segments"),
+    (dict(guess_days=20), ValueError, "guess_days"),
+])
+def test_transfer_bad_input(kwargs, error, text):
+    with pytest.raises(error, match=text):
+        sailtraj.dgeo_transfer(**kwargs)

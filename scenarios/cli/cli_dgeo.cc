@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "sailtraj/lib/displaced_geo.h"
 #include "sailtraj/lib/text_file.h"
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
@@ -250,6 +251,70 @@ int RunBudget(const BudgetArgs& a, bool table) {
   return all_feasible ? kExitOk : kExitFailure;
 }
 
+struct TransferArgs {
+  std::string h_km = "150", m0 = "0", t_max = "0.2", isp = "3200", max_days = "10",
+              guess_days = "1", segments = "40", objective_tolerance = "1e-7",
+              switch_fraction = "1e-4", out;
+  bool quiet = false;
+};
+
+int RunTransfer(const TransferArgs& a) {
+  DgeoTransferOptions o;
+  o.h_km = FlagField(Field("dgeo.h_km"), a.h_km).get<double>();
+  if (a.m0 != "0") o.m0_kg = FlagField(Field("m0_kg"), a.m0).get<double>();
+  o.t_max_n = FlagField(Field("dgeo.t_max_n"), a.t_max).get<double>();
+  o.isp_s = FlagField(Field("isp_s"), a.isp).get<double>();
+  o.max_days = FlagField(Field("dgeo.days"), a.max_days).get<double>();
+  o.guess_days = FlagField(Field("dgeo.days"), a.guess_days).get<double>();
+  o.segments = FlagField(Field("segments"), a.segments).get<int>();
+  o.refine.objective_tolerance =
+      ParseNumberIn("--objective-tolerance", a.objective_tolerance, 1e-12, 1e-1);
+  o.refine.min_switch_fraction = ParseNumberIn("--switch-resolution", a.switch_fraction, 1e-7, 0.5);
+  if (std::string why; !o.Validate(&why)) throw InputError(why);
+  std::unique_ptr<AtomicOutputFile> out;
+  if (!a.out.empty()) out = std::make_unique<AtomicOutputFile>("--out", a.out);
+  if (!a.quiet)
+    std::cerr << "dgeo transfer: GEO to the " << o.h_km
+              << " km displaced GEO, minimum SEP propellant (a minimum-energy solve, then the "
+                 "thrust-limited one refined until it re-propagates and settles; 10-100 s)\n";
+  o.refine.nlp.progress = [](const NlpIterate&) { return !InterruptRequested(); };
+  InstallInterruptHandler();
+  const DgeoTransferResult r = DesignDgeoTransfer(o);
+  if (r.status == Status::kInvalidInput) throw InputError(r.message);
+  std::cout << "GEO -> displaced GEO (thesis Sec. 4.2), h = " << o.h_km << " km, m0 "
+            << Fixed(r.options.m0_kg, 1) << " kg, T_max " << o.t_max_n << " N, Isp " << o.isp_s
+            << " s\n  " << ToString(r.status) << ": " << r.message << "\n";
+  for (const OdeMeshRecord& m : r.meshes)
+    std::cout << "  mesh " << m.segments << " segments: " << (m.converged ? "converged" : "FAILED")
+              << ", " << m.iterations << " iterations, thrust-on time "
+              << Fixed(m.objective / GeoAngularVelocity() / 3600.0, 6) << " h, worst segment "
+              << Scientific(m.max_error) << ", " << Fixed(m.seconds, 2) << " s\n";
+  if (r.segments > 0) {
+    std::cout << "  propellant " << Fixed(r.propellant_g, 2) << " g (one impulsive plane change "
+              << Fixed(r.impulsive_bound_g, 2) << " g), tf " << Fixed(r.tf_days, 4)
+              << " days, theta_f " << Fixed(r.thetaf_deg, 2) << " deg, " << r.segments
+              << " segments, " << r.iterations << " IPOPT iterations, " << Fixed(r.wall_s, 1)
+              << " s\n  KKT error " << Scientific(r.kkt_error) << ", second-order certified "
+              << (r.second_order_certified ? "yes" : "no") << "; re-propagation: worst segment "
+              << Scientific(r.max_segment_error) << ", whole transfer ends "
+              << Scientific(r.end_position_error_km * 1e3) << " m and "
+              << Scientific(r.end_velocity_error_m_s) << " m/s from the displaced GEO\n"
+              << "  peak thrust " << Fixed(r.max_thrust_n, 4) << " N; switches [days]:";
+    for (size_t i = 0; i < r.switch_days.size(); ++i)
+      std::cout << " " << Fixed(r.switch_days[i], 5) << " (segment "
+                << Scientific(r.switch_segment_days[i] * 86400) << " s)";
+    std::cout << "\n";
+  }
+  if (InterruptRequested()) return kExitInterrupted;
+  if (!r.ok()) return kExitFailure;  // never a point as a solution
+  if (out) {
+    out->stream() << DgeoTransferJson(r).dump(1) << "\n";
+    out->Commit();
+    std::cout << "  wrote " << a.out << " (sailtraj.dgeo_transfer.v1)\n";
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 void RegisterDgeoCommand(CLI::App& app, int* exit_code) {
@@ -301,6 +366,44 @@ void RegisterDgeoCommand(CLI::App& app, int* exit_code) {
   b->add_option("--eps-new", budget->eps_new, "margin on the sail and thin films (default 1)")
       ->type_name("EPS");
   b->add_option("--json", budget->json_out, "write the column(s) as JSON")->type_name("FILE");
+  auto transfer = std::make_shared<TransferArgs>();
+  auto* t = dgeo->add_subcommand(
+      "transfer",
+      "Minimum-propellant SEP transfer from GEO to the displaced GEO (thesis Sec. 4.2, Table "
+      "4.1): spherical two-body dynamics, thrust <= T_max as magnitude and direction, t0 = 0, "
+      "tf <= --max-days, theta within [0, 4 pi]; the straight-line guess of Sec. 4.2.1, a "
+      "minimum-energy solve, then the thrust-limited solve with exact Hessians, refined until "
+      "every segment re-propagates to 1e-9, the bang-off-bang switches sit in short segments and "
+      "the propellant changes by less than --objective-tolerance between meshes. Exit 1 when "
+      "that fails (no file); --out FILE.json (sailtraj.dgeo_transfer.v1).");
+  t->add_option("--h-km", transfer->h_km, "displacement of the target orbit, > 0 [km] (150)")
+      ->type_name("KM");
+  t->add_option("--m0-kg", transfer->m0,
+                "initial mass [kg] (default: Fig. 3.15b's maximum for beta0 = 0.2, as the thesis)")
+      ->type_name("KG");
+  t->add_option("--t-max-n", transfer->t_max, "maximum SEP thrust [N] (default 0.2)")
+      ->type_name("N");
+  t->add_option("--isp-s", transfer->isp, "SEP specific impulse [s] (default 3200)")
+      ->type_name("S");
+  t->add_option("--max-days", transfer->max_days, "upper bound on tf [days] (default 10)")
+      ->type_name("DAYS");
+  t->add_option("--guess-days", transfer->guess_days,
+                "tf of the straight-line guess [days] (default 1)")
+      ->type_name("DAYS");
+  t->add_option("--segments", transfer->segments, "segments of the first mesh (default 40)")
+      ->type_name("N");
+  t->add_option("--objective-tolerance", transfer->objective_tolerance,
+                "relative change of the propellant between two meshes that ends the refinement "
+                "(default 1e-7)")
+      ->type_name("REL");
+  t->add_option("--switch-resolution", transfer->switch_fraction,
+                "segments holding a thrust switch are bisected down to this fraction of tf "
+                "(default 1e-4)")
+      ->type_name("FRACTION");
+  t->add_option("--out", transfer->out, "the optimum: FILE.json")->type_name("FILE");
+  t->add_flag("--quiet", transfer->quiet, "no progress line on stderr");
+  t->callback([transfer, exit_code] { *exit_code = RunTransfer(*transfer); });
+
   b->callback([budget, b, exit_code] {
     const bool table =
         b->count("--h-km") == 0 && b->count("--beta0") == 0 && b->count("--lifetime-years") == 0;

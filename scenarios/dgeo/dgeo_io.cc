@@ -105,4 +105,58 @@ json DgeoBudgetJson(const DgeoBudgetOptions& o, const DgeoBudget& b) {
   return j;
 }
 
+json DgeoTransferJson(const DgeoTransferResult& r) {
+  const DgeoTransferOptions& o = r.options;
+  json j;
+  j["format"] = "sailtraj.dgeo_transfer.v1";
+  j["options"] = {{"h_km", o.h_km},
+                  {"m0_kg", o.m0_kg},
+                  {"t_max_n", o.t_max_n},
+                  {"isp_s", o.isp_s},
+                  {"max_days", o.max_days},
+                  {"guess_days", o.guess_days},
+                  {"segments", o.segments},
+                  {"direction_regularization", o.direction_regularization},
+                  {"state_tolerance", o.refine.state_tolerance},
+                  {"objective_tolerance", o.refine.objective_tolerance},
+                  {"min_switch_fraction", o.refine.min_switch_fraction}};
+  j["summary"] = {{"status", ToString(r.status)},
+                  {"message", r.message},
+                  {"propellant_g", r.propellant_g},
+                  {"impulsive_bound_g", r.impulsive_bound_g},
+                  {"tf_days", r.tf_days},
+                  {"thetaf_deg", r.thetaf_deg},
+                  {"segments", r.segments},
+                  {"iterations", r.iterations},
+                  {"second_order_certified", r.second_order_certified},
+                  {"kkt_error", r.kkt_error},
+                  {"max_segment_error", r.max_segment_error},
+                  {"end_position_error_km", r.end_position_error_km},
+                  {"end_velocity_error_m_s", r.end_velocity_error_m_s},
+                  {"max_thrust_n", r.max_thrust_n},
+                  {"switch_days", r.switch_days},
+                  {"switch_segment_days", r.switch_segment_days},
+                  {"wall_s", r.wall_s}};
+  json meshes = json::array();
+  for (const OdeMeshRecord& m : r.meshes)
+    meshes.push_back({{"segments", m.segments},
+                      {"iterations", m.iterations},
+                      {"converged", m.converged},
+                      {"objective", m.objective},
+                      {"max_error", m.max_error},
+                      {"switch_segments", m.switch_segments},
+                      {"seconds", m.seconds}});
+  j["meshes"] = meshes;
+  j["history"] = {{"t_days", r.t_days},
+                  {"dr_km", r.dr_km},
+                  {"theta_deg", r.theta_deg},
+                  {"phi_deg", r.phi_deg},
+                  {"thrust_r_n", r.thrust_r_n},
+                  {"thrust_theta_n", r.thrust_theta_n},
+                  {"thrust_phi_n", r.thrust_phi_n},
+                  {"thrust_n", r.thrust_n},
+                  {"mass_kg", r.mass_kg}};
+  return j;
+}
+
 }  // namespace sailtraj

@@ -89,6 +89,33 @@ TEST(DisplacedGeo, SeasonalSunDirection) {
   EXPECT_EQ(r.y(), 0.0);
 }
 
+TEST(DisplacedGeo, SphericalRatesAreCartesianTwoBody) {
+  // Eq. 4.4 against Newton in Cartesian axes: the time derivative of the Cartesian state along
+  // the spherical rates (central differences of SphericalToCartesian) is [v, -mu r / r^3 + a].
+  const double mu = 1.0;
+  const double x[6] = {1.02, 0.7, 0.3, 0.01, 0.97, -0.05};
+  const double a[3] = {1e-3, -2e-3, 3e-3};
+  double f[6];
+  SphericalTwoBodyRates(x, a, mu, f);
+  const double h = 1e-6;
+  double xp[6], xm[6];
+  for (int k = 0; k < 6; ++k) xp[k] = x[k] + h * f[k], xm[k] = x[k] - h * f[k];
+  const Eigen::Matrix<double, 6, 1> d =
+      (SphericalToCartesian(xp) - SphericalToCartesian(xm)) / (2 * h);
+  const Eigen::Matrix<double, 6, 1> c = SphericalToCartesian(x);
+  const Vec3d r = c.head<3>();
+  // a in Cartesian axes: the local (r, theta, phi) basis.
+  const double th = x[1], ph = x[2];
+  const Vec3d er(std::cos(ph) * std::cos(th), std::cos(ph) * std::sin(th), std::sin(ph));
+  const Vec3d et(-std::sin(th), std::cos(th), 0.0);
+  const Vec3d ep(-std::sin(ph) * std::cos(th), -std::sin(ph) * std::sin(th), std::cos(ph));
+  const Vec3d acc = -mu * r / std::pow(r.norm(), 3) + a[0] * er + a[1] * et + a[2] * ep;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(d[k], c[3 + k], 1e-9) << k;
+    EXPECT_NEAR(d[3 + k], acc[k], 1e-9) << k;
+  }
+}
+
 TEST(DisplacedGeo, OutOfRangeHeightIsRefused) {
   EXPECT_THROW(OptimalDisplacedGeoRadiusKm(kThesisGeoRadiusKm), std::invalid_argument);
 }

@@ -64,6 +64,28 @@ TEST(CliDgeo, BudgetReproducesTable32) {
   EXPECT_TRUE(Has(one.output, "infeasible: no payload")) << one.output;
 }
 
+TEST(CliDgeo, TransferWritesAVerifiedOptimum) {
+  // The 150 km transfer of Table 4.1 with a coarse refinement (about 10 s): the thesis's
+  // 184.2 g is a one-burn local optimum; the two-burn one here needs 157.1 g.
+  const std::filesystem::path dir = cli_test::FreshTestDir("cli_dgeo_test");
+  const std::string out = (dir / "transfer.json").string();
+  const CliRun r = Sailtraj(
+      "dgeo transfer --h-km 150 --objective-tolerance 1e-4 "
+      "--switch-resolution 1e-2 --quiet --out " +
+      out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(Has(r.output, "second-order certified yes")) << r.output;
+  std::ifstream in(out);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["format"], "sailtraj.dgeo_transfer.v1");
+  const auto& s = j["summary"];
+  EXPECT_NEAR(s["propellant_g"].get<double>(), 157.1, 0.5);
+  EXPECT_GT(s["propellant_g"].get<double>(), s["impulsive_bound_g"].get<double>());
+  EXPECT_LE(s["max_segment_error"].get<double>(), 1e-9);
+  EXPECT_EQ(s["switch_days"].size(), 4u);
+  EXPECT_EQ(j["history"]["thrust_n"].size(), j["history"]["t_days"].size());
+}
+
 TEST(CliDgeo, BadInputExitsTwoNamingTheField) {
   const std::filesystem::path dir = cli_test::FreshTestDir("cli_dgeo_test");
   const std::string out = (dir / "never.json").string();

@@ -1,0 +1,213 @@
+#!/usr/bin/python3
+"""Reruns every published number sailtraj reproduces from the three seeds and writes the report.
+
+  reproduce.py --sailtraj build/sailtraj --out-dir DIR [--out-md docs/reproduction.md]
+               [--only earth-moon,pole-sitter,thesis]
+
+The seeds (../shared/seeds/):
+- van den Oever & Heiligers (2018), Earth-Moon sail transfers: the mass budget of Table 5 and
+  the 160-guess study of Fig. 13 (counts, the quickest transfer, the quickest pair; no rate
+  limit, as the paper's study), every counted transfer verified by re-propagation;
+- Ceriotti & McInnes (2011), the hybrid pole-sitter: Tables 1 (Isp 3200 s) and 2, each optimum
+  re-propagated by `sailtraj verify` (bench/pole_sitter_tables.py runs them);
+- Heiligers (2012), thesis: Table 3.1, the SEP lifetimes, the hybrid savings of Fig. 3.11, the
+  maximum masses of Fig. 3.15b, Table 3.2 and Table 4.1 (docs/dgeo.md).
+
+Each row gives the seed's value, sailtraj's, the difference, whether the number was verified
+independently (re-propagation; "n/a" for closed forms and marches that have nothing to
+re-propagate) and the wall time of the command that produced it (single runs on this shared
+machine). DIR keeps every file and log. About 6 minutes on 2 cores.
+"""
+import argparse
+import json
+import pathlib
+import re
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import pole_sitter_tables  # noqa: E402  (same folder)
+
+ROWS = []
+
+
+def add(seed, item, published, ours, verified, wall, digits=2, unit=""):
+    """One row; `published` and `ours` numbers (or text), the difference when both are numbers."""
+    if isinstance(published, (int, float)) and isinstance(ours, (int, float)):
+        diff = ours - published
+        rel = f" ({100 * diff / published:+.2f} %)" if published else ""
+        diff_text = f"{diff:+.{digits}f}{rel}"
+        ours_text = f"{ours:.{digits}f}"
+    else:
+        diff_text, ours_text = "", str(ours)
+    ROWS.append((seed, item + (f" [{unit}]" if unit else ""), str(published), ours_text, diff_text,
+                 verified, f"{wall:.1f}"))
+    print(" | ".join(ROWS[-1]), flush=True)
+
+
+def run(args, out_dir, name):
+    """`sailtraj args...`, its output in DIR/name.log; (returncode, stdout, wall)."""
+    t0 = time.monotonic()
+    r = subprocess.run(args, capture_output=True, text=True)
+    wall = time.monotonic() - t0
+    (out_dir / f"{name}.log").write_text(r.stdout + r.stderr)
+    return r.returncode, r.stdout, wall
+
+
+def earth_moon(sailtraj, out):
+    seed = "Earth-Moon 2018"
+    code, text, wall = run([sailtraj, "mass"], out, "mass")
+    rows = {m.group(1): (float(m.group(2)), float(m.group(3)))
+            for m in re.finditer(r"^(\w[\w&]*)\s+([\d.]+)\s+([\d.]+)$", text, re.M)}
+    for name, paper in (("Payload", 232.89), ("Structure", 181.04), ("Thermal", 30.60),
+                        ("ADCS", 58.65)):
+        add(seed, f"Table 5: {name}, 1160 kg spacecraft", paper, rows[name][1], "n/a", wall,
+            unit="kg")
+    side = re.search(r"Square sail side \[m\]\s+([\d.]+)\s+([\d.]+)", text)
+    add(seed, "Table 5: square sail side", 185.71, float(side.group(2)), "n/a", wall, unit="m")
+    sso = out / "sso.json"
+    run([sailtraj, "sso", "--out", str(sso)], out, "sso")
+    code, text, wall = run([sailtraj, "batch", "--sso", str(sso), "--jobs", "2",
+                            "--no-rate-limit", "--out", str(out / "study")], out, "study")
+    if code != 0:
+        add(seed, "Fig. 13 study", "36 / 24 / 8", f"failed (exit {code})", "no", wall)
+        return
+    count = lambda label: int(re.search(label + r"\s+(\d+)", text).group(1))  # noqa: E731
+    for label, paper in (("perigee-feasible", 36), ("HEO-feasible", 24),
+                         ("with spacecraft 2", 8)):
+        add(seed, f"Fig. 13: {label} transfers of 160 guesses", paper, count(label),
+            "yes (each re-propagated)", wall, digits=0)
+    q = re.search(r"quickest perigee-feasible transfer: guess (\d+), ([\d.]+) days", text)
+    add(seed, f"quickest transfer (guess {q.group(1)})", 39.6, float(q.group(2)),
+        "yes (re-propagated)", wall, unit="days")
+    p = re.search(r"quickest pair: guess (\d+), spacecraft 1 ([\d.]+) days, spacecraft 2 "
+                  r"([\d.]+) days", text)
+    add(seed, f"quickest pair, spacecraft 1 (guess {p.group(1)})", 53.0, float(p.group(2)),
+        "yes (re-propagated)", wall, unit="days")
+    add(seed, "quickest pair, spacecraft 2", 67.8, float(p.group(3)), "yes (re-propagated)",
+        wall, unit="days")
+
+
+def pole_sitter(sailtraj, out):
+    seed = "Pole-sitter 2011"
+    for paper in pole_sitter_tables.TABLE2:
+        row = pole_sitter_tables.run(sailtraj, out, f"t2_dmax{paper[1]}",
+                                     ["--beta0", str(paper[0]), "--dmax", str(paper[1])])
+        ok = row["converged"]
+        add(seed, f"Table 2: m_f, d_max {paper[1]} AU", paper[4],
+            row["final_mass_kg"] if ok else "not converged",
+            ("yes" if row.get("verified") else "NO") + " (verify)", row["wall_s"], unit="kg")
+    for paper in pole_sitter_tables.TABLE1:
+        row = pole_sitter_tables.run(sailtraj, out, f"t1_beta{paper[0]}",
+                                     ["--beta0", str(paper[0]), "--isp", "3200"])
+        ok = row["converged"]
+        add(seed, f"Table 1: m_f, beta0 {paper[0]}, Isp 3200 s", round(paper[4], 2),
+            row["final_mass_kg"] if ok else "not converged",
+            ("yes" if row.get("verified") else "NO") + " (verify)", row["wall_s"], unit="kg")
+
+
+def thesis(sailtraj, out):
+    seed = "Thesis 2012"
+
+    def steady(name, *args):
+        path = out / f"{name}.json"
+        code, _, wall = run([sailtraj, "dgeo", "steady", "--quiet", "--out", str(path), *args],
+                            out, name)
+        if code != 0:
+            raise RuntimeError(f"dgeo steady {args}: exit {code}")
+        return json.loads(path.read_text()), wall
+
+    for h, rho, pitch, acc, life in ((35, 42164.165, 0.0476, 0.1861, 3.7),
+                                     (75, 42164.147, 0.1019, 0.3988, 1.7),
+                                     (150, 42164.080, 0.2038, 0.7976, 0.9)):
+        d, wall = steady(f"steady_h{h}", "--h-km", str(h), "--beta0", "0.01", "--days", "1")
+        add(seed, f"Table 3.1: rho, h = {h} km", rho, d["orbit"]["rho_km"], "n/a", wall, 3,
+            "km")
+        add(seed, f"Table 3.1: pitch, h = {h} km", pitch, d["orbit"]["pitch_deg"], "n/a", wall,
+            4, "deg")
+        add(seed, f"Table 3.1: a, h = {h} km", acc, d["orbit"]["acceleration_mm_s2"], "n/a", wall,
+            4, "mm/s^2")
+        add(seed, f"Sec. 3.3: SEP lifetime, h = {h} km", life, d["summary"]["sep_lifetime_years"],
+            "n/a", wall, 2, "years")
+    for beta, saved, saved_switch in ((0.01, 29, 39), (0.05, 94, 129), (0.1, 130, 178),
+                                      (0.2, 161, 219)):
+        d, wall = steady(f"steady_b{beta}", "--beta0", str(beta))
+        add(seed, f"Fig. 3.11: propellant saved in a year, beta0 {beta}", saved,
+            d["summary"]["propellant_saved_kg"], "n/a", wall, 1, "kg")
+        d, wall = steady(f"steady_b{beta}_switch", "--beta0", str(beta), "--seasonal-switch")
+        add(seed, f"Fig. 3.11: the same with the seasonal switch, beta0 {beta}", saved_switch,
+            d["summary"]["propellant_saved_kg"], "n/a", wall, 1, "kg")
+    for h, beta, m0 in ((35, 0, 1075), (75, 0, 501), (150, 0, 251), (35, 0.05, 1729),
+                        (150, 0.05, 316), (35, 0.2, 2912), (75, 0.2, 1020), (150, 0.2, 436)):
+        d, wall = steady(f"m0_h{h}_b{beta}", "--h-km", str(h), "--beta0", str(beta),
+                         "--seasonal-switch")
+        add(seed, f"Fig. 3.15b: maximum m0, h = {h} km, beta0 {beta}", m0,
+            d["summary"]["max_m0_kg"], "n/a", wall, 1, "kg")
+    path = out / "budget.json"
+    code, _, wall = run([sailtraj, "dgeo", "budget", "--json", str(path)], out, "budget")
+    columns = json.loads(path.read_text())
+    published = [(1075, 654.1, 166.1), (1729, 570.8, 697.9), (1729, 1064.1, 155.3),
+                 (251, 37.7, 20.0), (316, 38.8, 99.2), (316, 86.8, 46.4)]
+    for col, (m0, prop, pay) in zip(columns, published):
+        label = (f"h = {col['h_km']:g} km, {'beta0 ' + format(col['beta0'], 'g') if col['hybrid'] else 'SEP'}"
+                 f", L = {col['lifetime_years']:g} y")
+        add(seed, f"Table 3.2: m0, {label}", m0, col["m0_kg"], "n/a", wall, 1, "kg")
+        add(seed, f"Table 3.2: m_prop, {label}", prop, col["m_prop_kg"], "n/a", wall, 1, "kg")
+        add(seed, f"Table 3.2: m_pay, {label}", pay, col["m_pay_kg"], "n/a", wall, 1, "kg")
+    for h, m0, grams in ((35, 2912, 260.5), (75, 1020, 186.8), (150, 436, 184.2)):
+        path = out / f"transfer_h{h}.json"
+        code, _, wall = run([sailtraj, "dgeo", "transfer", "--h-km", str(h), "--m0-kg", str(m0),
+                             "--quiet", "--out", str(path)], out, f"transfer_h{h}")
+        if code != 0:
+            add(seed, f"Table 4.1: GEO -> {h} km dGEO propellant", grams, f"failed (exit {code})",
+                "no", wall)
+            continue
+        s = json.loads(path.read_text())["summary"]
+        verified = (s["max_segment_error"] <= 1e-9 and s["end_position_error_km"] < 1e-3 and
+                    s["second_order_certified"])
+        add(seed, f"Table 4.1: GEO -> {h} km dGEO propellant (m0 {m0} kg, tf "
+                  f"{s['tf_days']:.3f} d)", grams, s["propellant_g"],
+            ("yes" if verified else "NO") + " (re-propagated, certified)", wall, 2, "g")
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--sailtraj", required=True)
+    p.add_argument("--out-dir", required=True, type=pathlib.Path)
+    p.add_argument("--out-md", type=pathlib.Path)
+    p.add_argument("--only", default="earth-moon,pole-sitter,thesis")
+    a = p.parse_args()
+    parts = a.only.split(",")
+    unknown = set(parts) - {"earth-moon", "pole-sitter", "thesis"}
+    if unknown:
+        print(f"reproduce.py: --only: unknown part(s) {sorted(unknown)}", file=sys.stderr)
+        return 2
+    a.out_dir.mkdir(parents=True, exist_ok=True)
+    t0 = time.monotonic()
+    for part, fn in (("earth-moon", earth_moon), ("pole-sitter", pole_sitter),
+                     ("thesis", thesis)):
+        if part in parts:
+            fn(a.sailtraj, a.out_dir)
+    total = time.monotonic() - t0
+    if a.out_md:
+        md = ["# Reproduction report (`bench/reproduce.py`)", "",
+              "Every published number sailtraj reproduces from the three seeds, rerun by "
+              "`bench/reproduce.py --sailtraj build/sailtraj --out-dir DIR --out-md "
+              "docs/reproduction.md` on this project's shared 2-core machine "
+              f"({total / 60:.1f} minutes in all). The seeds' rounding is theirs; the "
+              "differences and their reasons are discussed in docs/dgeo.md, docs/pole-sitter.md "
+              "and docs/design-process.md. \"verified\" means checked independently by "
+              "re-propagation (DOP853), and for the optimal-control results also second-order "
+              "certified; \"n/a\" marks closed forms and marches that have nothing to "
+              "re-propagate.", "",
+              "| seed | quantity | seed value | sailtraj | difference | verified | wall [s] |",
+              "|---|---|---|---|---|---|---|"]
+        md += ["| " + " | ".join(r) + " |" for r in ROWS]
+        a.out_md.write_text("\n".join(md) + "\n")
+        print(f"reproduce.py: wrote {a.out_md}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

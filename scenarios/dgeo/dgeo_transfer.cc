@@ -1,0 +1,328 @@
+#include "sailtraj/scenarios/dgeo/dgeo_transfer.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "sailtraj/lib/displaced_geo.h"
+#include "sailtraj/lib/dop853.h"
+#include "sailtraj/lib/validation.h"
+#include "sailtraj/scenarios/dgeo/dgeo_steady.h"
+
+namespace sailtraj {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = std::numbers::pi;
+constexpr int kStates = 7, kControls = 4;
+
+// The problem's constants in the units of the header (r_GEO, 1 / omega_GEO).
+struct Scales {
+  double omega = 0;       // omega_GEO [rad/s]
+  double time_days = 0;   // 1 / omega [days]
+  double speed_m_s = 0;   // r_GEO omega [m/s]
+  double accel_m_s2 = 0;  // r_GEO omega^2 [m/s^2]
+  double gmax = 0;        // T_max / m0 [r_GEO omega^2]
+  double k = 0;           // mass fraction per unit q: gmax r_GEO omega / c [-]
+  double phi_f = 0, v_f = 0;
+};
+
+Scales ScalesOf(const DgeoTransferOptions& o) {
+  Scales s;
+  s.omega = GeoAngularVelocity();
+  s.time_days = 1.0 / s.omega / kSecondsPerDay;
+  s.speed_m_s = kThesisGeoRadiusKm * 1e3 * s.omega;
+  s.accel_m_s2 = s.speed_m_s * s.omega;
+  s.gmax = o.t_max_n / o.m0_kg / s.accel_m_s2;
+  s.k = s.gmax * s.speed_m_s / (o.isp_s * kStandardGravityMS2);
+  s.phi_f = std::asin(o.h_km / kThesisGeoRadiusKm);
+  s.v_f = std::cos(s.phi_f);
+  return s;
+}
+
+// The transcription of Secs. 4.1-4.2 on `fractions`.
+OdeCollocationSpec Spec(const Scales& s, const std::vector<double>& fractions, double tf_guess) {
+  OdeCollocationSpec sp;
+  sp.num_states = kStates;
+  sp.num_controls = kControls;
+  sp.node_fractions = fractions;
+  sp.t0 = 0.0;
+  sp.tf = tf_guess;
+  sp.free_tf = true;
+  const double k = s.k, g = s.gmax;
+  sp.SetDynamics([k, g](const auto&, const auto* x, const auto* u, auto* f) {
+    using T = std::decay_t<decltype(x[0])>;
+    const T m = T(1.0) - k * x[6];  // m / m0
+    const T gm = g * u[3] / m;      // T = T_max Gamma d
+    const T a[3] = {gm * u[0], gm * u[1], gm * u[2]};
+    SphericalTwoBodyRates<T>(x, a, 1.0, f);
+    f[6] = u[3];
+  });
+  // |d|^2 = 1: d is the thrust direction.
+  sp.path_constraints.push_back(
+      OdePathConstraint::Of(1, [](const auto&, const auto*, const auto* u, auto* c) {
+        c[0] = u[0] * u[0] + u[1] * u[1] + u[2] * u[2] - 1.0;
+      }));
+  const double phi_f = s.phi_f, v_f = s.v_f;
+  sp.boundary_conditions.push_back(OdeBoundaryCondition::Of(
+      12, [phi_f, v_f](const auto&, const auto* x0, const auto&, const auto* xf, auto* c) {
+        c[11] = x0[1];       // theta0 = 0: see the header
+        c[0] = x0[0] - 1.0;  // GEO (Eq. 4.11)
+        c[1] = x0[2];
+        c[2] = x0[3];
+        c[3] = x0[4] - 1.0;
+        c[4] = x0[5];
+        c[5] = x0[6];
+        c[6] = xf[0] - 1.0;  // the displaced GEO, theta_f free
+        c[7] = xf[2] - phi_f;
+        c[8] = xf[3];
+        c[9] = xf[4] - v_f;
+        c[10] = xf[5];
+      }));
+  return sp;
+}
+
+NlpBounds Bounds(const OdeCollocation& oc, const Scales& s, const DgeoTransferOptions& o,
+                 double control_max) {
+  NlpBounds b;
+  const int nv = oc.NumVariables();
+  b.x_lower = Eigen::VectorXd::Constant(nv, -kInf);
+  b.x_upper = Eigen::VectorXd::Constant(nv, kInf);
+  // Eq. 4.9 on the node states, without the lower bounds of theta and q: theta(0) = 0 and
+  // q(0) = 0 are boundary conditions, and a bound active on a variable an equality also fixes
+  // makes the two multipliers indeterminate (IPOPT's duals grew without bound, its dual
+  // infeasibility stuck at 2e-2 of rounding); theta and q only grow.
+  const double v10 = 10e3 / s.speed_m_s;
+  const double lo[kStates] = {
+      (kEarthRadiusKm + 100) / kThesisGeoRadiusKm, -kInf, -kPi / 2, -v10, -v10, -v10, -kInf};
+  const double hi[kStates] = {
+      (kEarthRadiusKm + 100000) / kThesisGeoRadiusKm, 4 * kPi, kPi / 2, v10, v10, v10, 1.0 / s.k};
+  for (int i = 0; i < oc.NumNodes(); ++i) {
+    for (int r = 0; r < kStates; ++r) {
+      b.x_lower[oc.StateIndex(i) + r] = lo[r];
+      b.x_upper[oc.StateIndex(i) + r] = hi[r];
+    }
+    b.x_lower[oc.ControlIndex(i) + 3] = 0.0;
+    b.x_upper[oc.ControlIndex(i) + 3] = control_max;
+  }
+  b.x_lower[oc.TfIndex()] = 1e-3;
+  b.x_upper[oc.TfIndex()] = o.max_days / s.time_days;
+  b.f_lower = Eigen::VectorXd::Zero(oc.NumConstraints());
+  b.f_upper = Eigen::VectorXd::Zero(oc.NumConstraints());
+  return b;
+}
+
+// Sec. 4.2.1: a straight line from GEO to the displaced GEO in the frame rotating with GEO,
+// s(t) with a parabolic speed, and the thrust of Eq. 4.18 that flies it (m = m0).
+Eigen::VectorXd StraightLineGuess(const OdeCollocation& oc, const Scales& s, double tf) {
+  const double h = std::sin(s.phi_f);  // h / r_GEO
+  const double sf = std::sqrt(h * h + (1 - std::cos(s.phi_f)) * (1 - std::cos(s.phi_f)));
+  const double dir = 0.5 * (kPi - s.phi_f);
+  const double a1 = -6.0 * sf / (tf * tf * tf);
+  const double theta0 = 0.0;
+  auto rotating = [&](double t, Eigen::Vector3d* p, Eigen::Vector3d* v, Eigen::Vector3d* a) {
+    const double sv = a1 * t * t * (t / 3.0 - tf / 2.0), sd = a1 * t * (t - tf),
+                 sa = a1 * (2 * t - tf);
+    *p = Eigen::Vector3d(1.0 - sv * std::cos(dir), 0.0, sv * std::sin(dir));
+    *v = Eigen::Vector3d(-sd * std::cos(dir), 0.0, sd * std::sin(dir));
+    *a = Eigen::Vector3d(-sa * std::cos(dir), 0.0, sa * std::sin(dir));
+  };
+  auto state = [&](double t) {
+    Eigen::Vector3d p, v, a;
+    rotating(t, &p, &v, &a);
+    const double r = p.norm(), phi = std::atan2(p.z(), p.x());
+    Eigen::VectorXd x(kStates);
+    x << r, theta0 + t, phi, (p.x() * v.x() + p.z() * v.z()) / r, r * std::cos(phi),
+        (p.x() * v.z() - p.z() * v.x()) / r, 0.0;
+    return x;
+  };
+  auto control = [&](double t) {
+    Eigen::Vector3d p, v, a;
+    rotating(t, &p, &v, &a);
+    const double r3 = std::pow(p.norm(), 3);
+    // Eq. 4.18 (omega = 1, y_R = 0): the thrust acceleration in the rotating axes.
+    const Eigen::Vector3d acc(a.x() + p.x() / r3 - p.x(), 2.0 * v.x(), a.z() + p.z() / r3);
+    const double phi = std::atan2(p.z(), p.x());
+    const Eigen::Vector3d er(std::cos(phi), 0, std::sin(phi)), et(0, 1, 0),
+        ep(-std::sin(phi), 0, std::cos(phi));
+    Eigen::VectorXd u(kControls);
+    u << acc.dot(er), acc.dot(et), acc.dot(ep), 0.0;
+    u[3] = u.head<3>().norm() / s.gmax;
+    u.head<3>().normalize();
+    return u;
+  };
+  return oc.InitialGuess(state, control);
+}
+
+std::vector<double> Uniform(int n) {
+  std::vector<double> f;
+  for (int i = 0; i <= n; ++i) f.push_back(static_cast<double>(i) / n);
+  return f;
+}
+
+// Propagates the whole transfer from x_0 with the collocated (linear) control, segment by
+// segment without resetting to the nodes; false if a segment fails.
+bool PropagateWhole(const OdeCollocation& oc, const Eigen::VectorXd& X, Eigen::VectorXd* end) {
+  const std::vector<double> t = oc.NodeTimes(X);
+  std::vector<Complex> xc(kStates), uc(kControls), fc(kStates);
+  PropagatorOptions po;
+  po.record_steps = false;
+  Eigen::VectorXd x = oc.state(X, 0);
+  for (int i = 0; i < oc.NumSegments(); ++i) {
+    const Eigen::VectorXd u0 = oc.control(X, i), u1 = oc.control(X, i + 1);
+    const double ta = t[i], span = t[i + 1] - t[i];
+    const Rhs f = [&](double time, const Eigen::VectorXd& y, Eigen::VectorXd* dy) {
+      const double tau = (time - ta) / span;
+      for (int r = 0; r < kStates; ++r) xc[r] = y[r];
+      for (int k = 0; k < kControls; ++k) uc[k] = (1.0 - tau) * u0[k] + tau * u1[k];
+      oc.spec().dynamics(Complex(time), xc.data(), uc.data(), fc.data());
+      dy->resize(kStates);
+      for (int r = 0; r < kStates; ++r) (*dy)[r] = fc[r].real();
+    };
+    const GenericResult r = IntegrateDop853(f, ta, x, t[i + 1], {}, po);
+    if (r.status != PropagationStatus::kReachedFinalTime) return false;
+    x = r.x_final;
+  }
+  *end = x;
+  return true;
+}
+
+}  // namespace
+
+bool DgeoTransferOptions::Validate(std::string* message) const {
+  std::ostringstream os;
+  if (!(h_km > 0 && h_km <= 10000))
+    os << "h_km: value " << h_km << " is outside (0, 10000] km";
+  else if (!(m0_kg >= 0 && std::isfinite(m0_kg)))
+    os << "m0_kg: value " << m0_kg << " must be finite and >= 0 kg (0: the maximum)";
+  else if (!(t_max_n > 0 && std::isfinite(t_max_n)))
+    os << "t_max_n: value " << t_max_n << " must be finite and > 0 N";
+  else if (!(isp_s > 0 && std::isfinite(isp_s)))
+    os << "isp_s: value " << isp_s << " must be finite and > 0 s";
+  else if (!(max_days > 0 && max_days <= 100))
+    os << "max_days: value " << max_days << " is outside (0, 100] days";
+  else if (!(guess_days > 0 && guess_days <= max_days))
+    os << "guess_days: value " << guess_days << " is outside (0, max_days = " << max_days << "]";
+  else if (!(segments >= 4 && segments <= 2000))
+    os << "segments: value " << segments << " is outside [4, 2000]";
+  else if (const std::string why = refine.Validate(); !why.empty())
+    os << why;
+  return ValidIfEmpty(os.str(), message);
+}
+
+DgeoTransferResult DesignDgeoTransfer(const DgeoTransferOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  DgeoTransferResult res;
+  res.options = options;
+  auto finish = [&](Status status, std::string message) {
+    res.status = status;
+    res.message = std::move(message);
+    res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return res;
+  };
+  if (std::string why; !options.Validate(&why)) return finish(Status::kInvalidInput, why);
+  DgeoTransferOptions& o = res.options;
+  if (o.m0_kg == 0) {  // Fig. 3.15b's maximum for beta0 = 0.2 (Sec. 4.2: "conservative")
+    DgeoSteadyOptions steady;
+    steady.h_km = o.h_km;
+    steady.beta0 = 0.2;
+    steady.seasonal_switch = true;
+    o.m0_kg = MaxInitialMassKg(steady, o.t_max_n);
+  }
+  const Scales s = ScalesOf(o);
+  const double c = o.isp_s * kStandardGravityMS2;
+  res.impulsive_bound_g = 1e3 * o.m0_kg * (1 - std::exp(-s.speed_m_s * s.phi_f / c));
+
+  // 1. Minimum energy, int |T|^2 dt, without the thrust limit (Sec. 4.2.1), from the straight
+  // line.
+  const std::vector<double> first = Uniform(o.segments);
+  const double tf0 = o.guess_days / s.time_days;
+  const OdeCollocation energy_oc(Spec(s, first, tf0));
+  const OdeObjective energy = OdeObjective::Of(
+      energy_oc, nullptr, [](const auto&, const auto*, const auto* u) { return u[3] * u[3]; });
+  Eigen::VectorXd X = StraightLineGuess(energy_oc, s, tf0);
+  const NlpBounds energy_bounds = Bounds(energy_oc, s, o, 50.0);
+  const NlpSummary pre = SolveNlp(energy_oc, energy, energy_bounds, o.refine.nlp, &X);
+  res.iterations += pre.iterations;
+  if (!pre.converged)
+    return finish(Status::kNotConverged,
+                  "the minimum-energy solve did not converge (" + pre.termination + ")");
+
+  // 2. Minimum propellant with the thrust limit, refined until the optimum re-propagates.
+  const double tf_pre = energy_oc.tf(X);
+  OdeProblem problem;
+  problem.spec = [s, tf_pre](const std::vector<double>& f) { return Spec(s, f, tf_pre); };
+  const double eps = o.direction_regularization;
+  problem.objective = [eps](const OdeCollocation& oc) {
+    return std::make_unique<OdeObjective>(OdeObjective::Of(
+        oc, [](const auto&, const auto*, const auto&, const auto* xf) { return xf[6]; },
+        [eps](const auto&, const auto*, const auto* u) {
+          return eps * (1.0 - u[0] * u[0] - u[1] * u[1] - u[2] * u[2]);
+        }));
+  };
+  problem.bounds = [s, o](const OdeCollocation& oc) { return Bounds(oc, s, o, 1.0); };
+  const OdeRefinementResult r = SolveWithMeshRefinement(
+      problem, first,
+      [&](const OdeCollocation& oc) {
+        // d renormalised (the linear interpolation shortens it).
+        return oc.InitialGuess([&](double t) { return energy_oc.StateAt(X, t); },
+                               [&](double t) {
+                                 Eigen::VectorXd u = energy_oc.ControlAt(X, t);
+                                 u.head<3>().normalize();
+                                 return u;
+                               });
+      },
+      o.refine);
+  res.meshes = r.meshes;
+  for (const OdeMeshRecord& m : r.meshes) res.iterations += m.iterations;
+  if (!r.ok() && !r.partial) return finish(r.status, r.message);
+  const OdeCollocation& oc = *r.collocation;
+  const Eigen::VectorXd& Y = r.x;
+
+  // The optimum in physical units.
+  res.segments = oc.NumSegments();
+  res.second_order_certified = r.nlp.second_order_certified;
+  res.kkt_error = r.nlp.kkt_error;
+  const std::vector<double> t = oc.NodeTimes(Y);
+  res.tf_days = t.back() * s.time_days;
+  res.theta0_deg = oc.state(Y, 0)[1] * kRadToDeg;
+  res.thetaf_deg = oc.state(Y, oc.NumNodes() - 1)[1] * kRadToDeg;
+  res.propellant_g = 1e3 * o.m0_kg * s.k * oc.state(Y, oc.NumNodes() - 1)[6];
+  for (double e : SegmentErrors(oc, Y)) res.max_segment_error = std::max(res.max_segment_error, e);
+  for (int i = 0; i < oc.NumNodes(); ++i) {
+    const Eigen::VectorXd x = oc.state(Y, i), u = oc.control(Y, i);
+    res.t_days.push_back(t[i] * s.time_days);
+    res.dr_km.push_back((x[0] - 1.0) * kThesisGeoRadiusKm);
+    res.theta_deg.push_back(x[1] * kRadToDeg);
+    res.phi_deg.push_back(x[2] * kRadToDeg);
+    res.thrust_r_n.push_back(u[3] * u[0] * o.t_max_n);
+    res.thrust_theta_n.push_back(u[3] * u[1] * o.t_max_n);
+    res.thrust_phi_n.push_back(u[3] * u[2] * o.t_max_n);
+    res.thrust_n.push_back(u[3] * u.head<3>().norm() * o.t_max_n);
+    res.mass_kg.push_back(o.m0_kg * (1 - s.k * x[6]));
+    res.max_thrust_n = std::max(res.max_thrust_n, res.thrust_n.back());
+    if (i > 0) {  // Gamma's crossings of 1/2: the switches of the bang-off-bang thrust
+      const double a = oc.control(Y, i - 1)[3] - 0.5, b = u[3] - 0.5;
+      if ((a < 0) != (b < 0)) {
+        res.switch_days.push_back((t[i - 1] + (t[i] - t[i - 1]) * a / (a - b)) * s.time_days);
+        res.switch_segment_days.push_back((t[i] - t[i - 1]) * s.time_days);
+      }
+    }
+  }
+  Eigen::VectorXd end;
+  if (PropagateWhole(oc, Y, &end)) {
+    Eigen::VectorXd target = oc.state(Y, oc.NumNodes() - 1);
+    target[0] = 1.0, target[2] = s.phi_f, target[3] = 0, target[4] = s.v_f, target[5] = 0;
+    const auto ce = SphericalToCartesian(end.data()), ct = SphericalToCartesian(target.data());
+    res.end_position_error_km = (ce.head<3>() - ct.head<3>()).norm() * kThesisGeoRadiusKm;
+    res.end_velocity_error_m_s = (ce.tail<3>() - ct.tail<3>()).norm() * s.speed_m_s;
+  } else {
+    res.end_position_error_km = res.end_velocity_error_m_s = kInf;
+  }
+  if (!r.ok()) return finish(r.status, r.message);
+  return finish(Status::kOk, r.message);
+}
+
+}  // namespace sailtraj

@@ -1,0 +1,85 @@
+// The minimum-propellant SEP transfer from GEO to an out-of-plane displaced GEO (thesis Sec. 4.2,
+// Eqs. 4.1-4.12, Table 4.1) on the ODE transcription with exact Hessians and mesh refinement
+// (mesh/ode_collocation.h, mesh/ode_refinement.h).
+//
+// Units inside: r_GEO, 1 / omega_GEO and mu_E = 1. States [r, theta, phi, V_r, V_theta, V_phi, q]
+// (Eq. 4.4, spherical, frame E of Fig. 4.1), q the thrust-on time int Gamma dt [1/omega], so the
+// propellant is m0 k q with k = (T_max / m0) (r_GEO omega) / (Isp g0). Controls [w (3), Gamma]:
+// the thrust T = T_max w in (r, theta, phi) components and its magnitude bound, |w|^2 <= Gamma^2,
+// Gamma in [0, 1], w in [-1, 1] (Eqs. 4.6, 4.9); the acceleration is T / m with m = m0 (1 - k q),
+// and the mass flow Gamma (the bound is tight at the optimum: a smooth form of |T| for IPOPT).
+// Boundary conditions Eq. 4.11: from GEO (r = r_GEO, phi = 0, V = [0, V_GEO, 0], theta0 free) to
+// the displaced GEO at phi_f = asin(h / r_GEO) (V = [0, V_GEO cos phi_f, 0], theta_f free);
+// t0 = 0, tf free in (0, max_days], theta in [0, 4 pi] (Eq. 4.9). The thesis frees theta0 too,
+// but the two-body dynamics do not depend on theta: a shift of every theta is a null direction
+// of the NLP (IPOPT regularised by up to 1e13 with it free), so theta0 = 0, which loses nothing
+// (theta_f - theta0 <= 4 pi either way).
+//
+// As the thesis: the guess is the straight line of Sec. 4.2.1 in the frame rotating with GEO
+// (parabolic speed, tf = guess_days); a minimum-energy solve (min int Gamma^2 dt, no thrust
+// limit) first; then the thrust-limited minimum-propellant solve, refined until every segment
+// re-propagates to refine.state_tolerance, the bang-off-bang switches sit in short segments
+// and the objective settles.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sailtraj/lib/outcome.h"
+#include "sailtraj/mesh/ode_refinement.h"
+
+namespace sailtraj {
+
+struct DgeoTransferOptions {
+  double h_km = 150.0;      // target displacement, > 0 (the orbit above the equator) [km]
+  double m0_kg = 0.0;       // initial mass [kg]; 0: Fig. 3.15b's maximum for beta0 = 0.2
+  double t_max_n = 0.2;     // maximum SEP thrust [N]
+  double isp_s = 3200.0;    // [s]
+  double max_days = 10.0;   // upper bound on tf [days] (Eq. 4.12)
+  double guess_days = 1.0;  // tf of the straight-line guess [days] (Sec. 4.2.1)
+  int segments = 40;        // the first mesh (equal segments)
+  // eps of the term eps int (1 - |d|^2) dt added to the propellant objective: zero at the nodes
+  // (|d| = 1), positive between them where neighbouring directions differ, so it gives the
+  // direction of a coasting node (Gamma = 0, d otherwise undetermined) curvature (D128).
+  double direction_regularization = 1e-5;
+  OdeRefinementOptions refine = [] {
+    OdeRefinementOptions r;
+    r.nlp.hessian = NlpHessian::kExact;
+    r.nlp.tolerance = 1e-10;
+    r.nlp.acceptable_iterations = 0;
+    r.nlp.max_iterations = 3000;
+    r.min_switch_fraction = 1e-4;  // switch segments of 1e-4 of tf (7 s at 150 km)
+    r.max_segments = 2000;
+    return r;
+  }();
+  // True when valid, else false with *message naming the field and its value (lib/validation.h).
+  bool Validate(std::string* message) const;
+};
+
+struct DgeoTransferResult : Outcome {
+  DgeoTransferOptions options;   // as solved (m0 filled in)
+  double propellant_g = 0;       // m_prop(tf) [g]
+  double impulsive_bound_g = 0;  // m0 (1 - exp(-V_GEO phi_f / c)): one plane change [g]
+  double tf_days = 0;
+  double theta0_deg = 0, thetaf_deg = 0;
+  int iterations = 0;  // IPOPT's, both solves and every mesh
+  int segments = 0;    // of the final mesh
+  bool second_order_certified = false;
+  double kkt_error = 0;
+  double max_segment_error = 0;  // worst re-propagation mismatch of a segment [r_GEO, ...]
+  // The whole transfer propagated from x0 with the collocated control: its end against the
+  // displaced GEO [km] and [m/s].
+  double end_position_error_km = 0, end_velocity_error_m_s = 0;
+  double max_thrust_n = 0;                  // at the nodes (<= t_max_n)
+  std::vector<double> switch_days;          // where Gamma crosses 1/2 [days]
+  std::vector<double> switch_segment_days;  // the length of the segment at each switch [days]
+  std::vector<OdeMeshRecord> meshes;
+  // Per node: time [days], r - r_GEO [km], theta, phi [deg], thrust (r, theta, phi) and |T| [N],
+  // mass [kg].
+  std::vector<double> t_days, dr_km, theta_deg, phi_deg, thrust_r_n, thrust_theta_n, thrust_phi_n,
+      thrust_n, mass_kg;
+};
+
+DgeoTransferResult DesignDgeoTransfer(const DgeoTransferOptions& options);
+
+}  // namespace sailtraj

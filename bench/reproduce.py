@@ -16,7 +16,7 @@ The seeds (../shared/seeds/):
 Each row gives the seed's value, sailtraj's, the difference, whether the number was verified
 independently (re-propagation; "n/a" for closed forms and marches that have nothing to
 re-propagate) and the wall time of the command that produced it (single runs on this shared
-machine). DIR keeps every file and log. About 6 minutes on 2 cores.
+machine). DIR keeps every file and log. About 7 minutes on 2 cores.
 """
 import argparse
 import json
@@ -29,6 +29,7 @@ import time
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import pole_sitter_tables  # noqa: E402  (same folder)
 
+ROOT = pathlib.Path(__file__).resolve().parents[1]
 ROWS = []
 
 
@@ -87,6 +88,16 @@ def earth_moon(sailtraj, out):
         "yes (re-propagated)", wall, unit="days")
     add(seed, "quickest pair, spacecraft 2", 67.8, float(p.group(3)), "yes (re-propagated)",
         wall, unit="days")
+    # The same study lengthening each transfer past its fold (docs/design-process.md).
+    code, text, wall = run([sailtraj, "batch", "--sso", str(sso), "--jobs", "2",
+                            "--no-rate-limit", "--no-pair", "--mission",
+                            str(ROOT / "data" / "lengthen-mission.json"), "--out",
+                            str(out / "study_lengthen")],
+                           out, "study_lengthen")
+    q = re.search(r"quickest perigee-feasible transfer: guess (\d+), ([\d.]+) days", text)
+    if code == 0 and q:
+        add(seed, f"quickest transfer, lengthened past its fold (guess {q.group(1)})", 39.6,
+            float(q.group(2)), "yes (re-propagated)", wall, unit="days")
 
 
 def pole_sitter(sailtraj, out):
@@ -98,13 +109,20 @@ def pole_sitter(sailtraj, out):
         add(seed, f"Table 2: m_f, d_max {paper[1]} AU", paper[4],
             row["final_mass_kg"] if ok else "not converged",
             ("yes" if row.get("verified") else "NO") + " (verify)", row["wall_s"], unit="kg")
+    # Table 1's masses are those of Isp = 3000 s, not the 3200 s the paper states (D86: its
+    # pure-SEP row is our 3200 s optimum at 2998 s); its orbits are those of either.
     for paper in pole_sitter_tables.TABLE1:
         row = pole_sitter_tables.run(sailtraj, out, f"t1_beta{paper[0]}",
-                                     ["--beta0", str(paper[0]), "--isp", "3200"])
+                                     ["--beta0", str(paper[0]), "--isp", "3000"])
         ok = row["converged"]
-        add(seed, f"Table 1: m_f, beta0 {paper[0]}, Isp 3200 s", round(paper[4], 2),
+        add(seed, f"Table 1: m_f, beta0 {paper[0]} (at Isp 3000 s, D86)", round(paper[4], 2),
             row["final_mass_kg"] if ok else "not converged",
             ("yes" if row.get("verified") else "NO") + " (verify)", row["wall_s"], unit="kg")
+    # Table 3's w = 0 row is the unconstrained beta0 = 0.05 optimum at the stated 3200 s.
+    row = pole_sitter_tables.run(sailtraj, out, "t3_w0", ["--beta0", "0.05", "--isp", "3200"])
+    add(seed, "Table 3: m_f, w = 0 (beta0 0.05, Isp 3200 s)", 907.68,
+        row["final_mass_kg"] if row["converged"] else "not converged",
+        ("yes" if row.get("verified") else "NO") + " (verify)", row["wall_s"], unit="kg")
 
 
 def thesis(sailtraj, out):
@@ -155,20 +173,30 @@ def thesis(sailtraj, out):
         add(seed, f"Table 3.2: m0, {label}", m0, col["m0_kg"], "n/a", wall, 1, "kg")
         add(seed, f"Table 3.2: m_prop, {label}", prop, col["m_prop_kg"], "n/a", wall, 1, "kg")
         add(seed, f"Table 3.2: m_pay, {label}", pay, col["m_pay_kg"], "n/a", wall, 1, "kg")
-    for h, m0, grams in ((35, 2912, 260.5), (75, 1020, 186.8), (150, 436, 184.2)):
-        path = out / f"transfer_h{h}.json"
-        code, _, wall = run([sailtraj, "dgeo", "transfer", "--h-km", str(h), "--m0-kg", str(m0),
-                             "--quiet", "--out", str(path)], out, f"transfer_h{h}")
+    transfers = [("Table 4.1", "geo-to-dgeo", h, m0, 0, grams, [])
+                 for h, m0, grams in ((35, 2912, 260.5), (75, 1020, 186.8), (150, 436, 184.2))]
+    # Tables 4.2-4.3 with the coarser refinement of the tests (docs/dgeo.md).
+    coarse = ["--objective-tolerance", "1e-4", "--switch-resolution", "1e-2"]
+    transfers += [("Table 4.2", "north-to-south", h, m0, 0, grams, coarse)
+                  for h, m0, grams in ((35, 2912, 2.6), (75, 1020, 0.96), (150, 436, 0.66))]
+    transfers += [("Table 4.3", "parking-to-dgeo", h, m0, 0, grams, coarse)
+                  for h, m0, grams in ((35, 2912, 277.8), (75, 1020, 204.0), (150, 436, 173.7))]
+    transfers += [("Table 4.3", "dgeo-to-parking", 150, 436, 0, 176.2, coarse)]
+    for table, kind, h, m0, keep_out, grams, extra in transfers:
+        name = f"{kind}_h{h}_d{keep_out}"
+        path = out / f"{name}.json"
+        code, _, wall = run([sailtraj, "dgeo", "transfer", "--kind", kind, "--h-km", str(h),
+                             "--m0-kg", str(m0), "--keep-out-km", str(keep_out), *extra,
+                             "--quiet", "--out", str(path)], out, name)
+        item = f"{table}: {kind}, h = {h} km, m0 {m0} kg, Delta d {keep_out} km"
         if code != 0:
-            add(seed, f"Table 4.1: GEO -> {h} km dGEO propellant", grams, f"failed (exit {code})",
-                "no", wall)
+            add(seed, item, grams, f"not converged (exit {code})", "no", wall)
             continue
         s = json.loads(path.read_text())["summary"]
         verified = (s["max_segment_error"] <= 1e-9 and s["end_position_error_km"] < 1e-3 and
                     s["second_order_certified"])
-        add(seed, f"Table 4.1: GEO -> {h} km dGEO propellant (m0 {m0} kg, tf "
-                  f"{s['tf_days']:.3f} d)", grams, s["propellant_g"],
-            ("yes" if verified else "NO") + " (re-propagated, certified)", wall, 2, "g")
+        add(seed, f"{item} (tf {s['tf_days']:.3f} d)", grams, s["propellant_g"],
+            ("yes" if verified else "NO") + " (re-propagated, certified)", wall, 3, "g")
 
 
 def main():

@@ -55,31 +55,46 @@ std::string OdeRefinementOptions::Validate() const {
   return nlp.Validate();
 }
 
-std::vector<double> SegmentErrors(const OdeCollocation& oc, const Eigen::VectorXd& X) {
+bool PropagateSegment(const OdeCollocation& oc, const Eigen::VectorXd& X, int segment,
+                      const Eigen::VectorXd& x0, Eigen::VectorXd* x1) {
   const int n = oc.NumStates(), m = oc.NumControls();
   const std::vector<double> t = oc.NodeTimes(X);
   std::vector<Complex> xc(n), uc(m), fc(n);
-  std::vector<double> errors(oc.NumSegments(), 0.0);
+  // The collocated control of this segment: linear between its nodes.
+  const Eigen::VectorXd u0 = oc.control(X, segment), u1 = oc.control(X, segment + 1);
+  const double ta = t[segment], span = t[segment + 1] - t[segment];
+  const Rhs f = [&](double time, const Eigen::VectorXd& x, Eigen::VectorXd* dx) {
+    const double tau = (time - ta) / span;
+    for (int r = 0; r < n; ++r) xc[r] = x[r];
+    for (int k = 0; k < m; ++k) uc[k] = (1.0 - tau) * u0[k] + tau * u1[k];
+    oc.spec().dynamics(Complex(time), xc.data(), m > 0 ? uc.data() : nullptr, fc.data());
+    dx->resize(n);
+    for (int r = 0; r < n; ++r) (*dx)[r] = fc[r].real();
+  };
   PropagatorOptions po;
   po.record_steps = false;
-  for (int i = 0; i < oc.NumSegments(); ++i) {
-    // The collocated control of this segment: linear between its nodes.
-    const Eigen::VectorXd u0 = oc.control(X, i), u1 = oc.control(X, i + 1);
-    const double ta = t[i], span = t[i + 1] - t[i];
-    const Rhs f = [&](double time, const Eigen::VectorXd& x, Eigen::VectorXd* dx) {
-      const double tau = (time - ta) / span;
-      for (int r = 0; r < n; ++r) xc[r] = x[r];
-      for (int k = 0; k < m; ++k) uc[k] = (1.0 - tau) * u0[k] + tau * u1[k];
-      oc.spec().dynamics(Complex(time), xc.data(), m > 0 ? uc.data() : nullptr, fc.data());
-      dx->resize(n);
-      for (int r = 0; r < n; ++r) (*dx)[r] = fc[r].real();
-    };
-    const GenericResult r = IntegrateDop853(f, ta, oc.state(X, i), t[i + 1], {}, po);
-    errors[i] = r.status == PropagationStatus::kReachedFinalTime
-                    ? (r.x_final - oc.state(X, i + 1)).cwiseAbs().maxCoeff()
+  const GenericResult r = IntegrateDop853(f, ta, x0, t[segment + 1], {}, po);
+  if (r.status != PropagationStatus::kReachedFinalTime) return false;
+  *x1 = r.x_final;
+  return true;
+}
+
+std::vector<double> SegmentErrors(const OdeCollocation& oc, const Eigen::VectorXd& X) {
+  std::vector<double> errors(oc.NumSegments(), 0.0);
+  Eigen::VectorXd end;
+  for (int i = 0; i < oc.NumSegments(); ++i)
+    errors[i] = PropagateSegment(oc, X, i, oc.state(X, i), &end)
+                    ? (end - oc.state(X, i + 1)).cwiseAbs().maxCoeff()
                     : INFINITY;
-  }
   return errors;
+}
+
+bool PropagateTrajectory(const OdeCollocation& oc, const Eigen::VectorXd& X, Eigen::VectorXd* end) {
+  Eigen::VectorXd x = oc.state(X, 0);
+  for (int i = 0; i < oc.NumSegments(); ++i)
+    if (!PropagateSegment(oc, X, i, x, &x)) return false;
+  *end = x;
+  return true;
 }
 
 OdeRefinementResult SolveWithMeshRefinement(

@@ -72,6 +72,13 @@ struct OdeRefinementResult : Outcome {
 // The re-propagation mismatch of every segment of (oc, X): DOP853 from x_i with the collocated
 // control, compared with x_i+1 (max over the components).
 std::vector<double> SegmentErrors(const OdeCollocation& oc, const Eigen::VectorXd& X);
+// DOP853 (rtol 1e-12) over segment `segment` of (oc, X) from x0 with the collocated control;
+// false if the integration fails.
+bool PropagateSegment(const OdeCollocation& oc, const Eigen::VectorXd& X, int segment,
+                      const Eigen::VectorXd& x0, Eigen::VectorXd* x1);
+// The whole trajectory from x_0, segment after segment without resetting to the nodes: the
+// state it reaches at tf; false if a segment fails.
+bool PropagateTrajectory(const OdeCollocation& oc, const Eigen::VectorXd& X, Eigen::VectorXd* end);
 
 // initial_fractions: the first mesh; guess: the decision vector on it.
 OdeRefinementResult SolveWithMeshRefinement(

@@ -830,10 +830,10 @@ def dgeo_budget(*, h_km=DEFAULT, beta0=DEFAULT, lifetime_years=DEFAULT, t_max_n=
         eps_new=eps_new)))
 
 
-def dgeo_transfer(*, h_km=DEFAULT, m0_kg=DEFAULT, t_max_n=DEFAULT, isp_s=DEFAULT,
-                  max_days=DEFAULT, guess_days=DEFAULT, segments=DEFAULT,
-                  objective_tolerance=DEFAULT, switch_resolution=DEFAULT):
-    """The minimum-propellant SEP transfer from GEO to a displaced GEO (thesis Sec. 4.2).
+def dgeo_transfer(*, kind=DEFAULT, h_km=DEFAULT, keep_out_km=DEFAULT, m0_kg=DEFAULT,
+                  t_max_n=DEFAULT, isp_s=DEFAULT, max_days=DEFAULT, guess_days=DEFAULT,
+                  segments=DEFAULT, objective_tolerance=DEFAULT, switch_resolution=DEFAULT):
+    """A minimum-propellant SEP transfer of a displaced GEO (thesis Secs. 4.2-4.4).
 
     Spherical two-body dynamics (Eq. 4.4), the thrust as magnitude (<= t_max_n) and
     direction, t0 = 0, tf <= max_days, theta within [0, 4 pi]; the thesis's straight-line
@@ -844,15 +844,21 @@ def dgeo_transfer(*, h_km=DEFAULT, m0_kg=DEFAULT, t_max_n=DEFAULT, isp_s=DEFAULT
 
     Parameters
     ----------
+    kind : {'geo-to-dgeo', 'north-to-south', 'parking-to-dgeo', 'dgeo-to-parking'}
+        From GEO (Sec. 4.2, the default); between the north and south displaced GEOs keeping
+        the longitude (Sec. 4.3); from or to the equatorial parking orbit of radius
+        r_GEO - h (Sec. 4.4).
     h_km : float, default 150 [km]
-        Displacement of the target orbit, in (0, 10000].
+        Displacement of the displaced GEO, in (0, 10000].
+    keep_out_km : float, default 0 [km]
+        Minimum distance from GEO along the transfer (Eq. 4.23), in [0, h_km].
     m0_kg : float, default: the maximum for beta0 = 0.2 (Fig. 3.15b) [kg]
         Initial mass.
     t_max_n : float, default 0.2 [N]
         Maximum SEP thrust.
     isp_s : float, default 3200 [s]
         SEP specific impulse.
-    max_days : float, default 10 [days]
+    max_days : float, default 1 (north-to-south) or 10 [days]
         Upper bound on tf.
     guess_days : float, default 1 [days]
         tf of the straight-line guess.
@@ -880,6 +886,6 @@ def dgeo_transfer(*, h_km=DEFAULT, m0_kg=DEFAULT, t_max_n=DEFAULT, isp_s=DEFAULT
     157.1
     """
     return _sailtraj.dgeo_transfer(**_given(dict(
-        h_km=h_km, m0_kg=m0_kg, t_max_n=t_max_n, isp_s=isp_s, max_days=max_days,
+        kind=kind, h_km=h_km, keep_out_km=keep_out_km, m0_kg=m0_kg, t_max_n=t_max_n, isp_s=isp_s, max_days=max_days,
         guess_days=guess_days, segments=segments, objective_tolerance=objective_tolerance,
         switch_resolution=switch_resolution)))

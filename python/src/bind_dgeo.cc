@@ -93,7 +93,15 @@ py::dict DgeoBudgetPy(const py::kwargs& kwargs) {
 py::dict DgeoTransferPy(const py::kwargs& kwargs) {
   Kwargs k(kwargs, "dgeo_transfer");
   DgeoTransferOptions o;
+  std::string kind;
+  k.Set("kind", &kind);
+  if (!kind.empty() && !FromString(kind, &o.kind))
+    throw py::value_error("kind: value '" + kind +
+                          "' must be geo-to-dgeo, north-to-south, parking-to-dgeo or "
+                          "dgeo-to-parking");
   if (auto v = k.Checked("h_km", Field("dgeo.h_km"))) o.h_km = v->get<double>();
+  if (auto v = k.Checked("keep_out_km", Field("dgeo.keep_out_km")))
+    o.keep_out_km = v->get<double>();
   if (auto v = k.Checked("m0_kg", Field("m0_kg"))) o.m0_kg = v->get<double>();
   if (auto v = k.Checked("t_max_n", Field("dgeo.t_max_n"))) o.t_max_n = v->get<double>();
   if (auto v = k.Checked("isp_s", Field("isp_s"))) o.isp_s = v->get<double>();

@@ -4,6 +4,7 @@
 // initial mass) and writes the history as JSON or CSV; `dgeo budget` gives a column of the mass
 // budget of Table 3.2, or with no flags the whole table beside the thesis's values.
 // Exit 0 done, 2 bad input (nothing written).
+#include <cmath>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -252,19 +253,23 @@ int RunBudget(const BudgetArgs& a, bool table) {
 }
 
 struct TransferArgs {
-  std::string h_km = "150", m0 = "0", t_max = "0.2", isp = "3200", max_days = "10",
-              guess_days = "1", segments = "40", objective_tolerance = "1e-7",
-              switch_fraction = "1e-4", out;
+  std::string kind = "geo-to-dgeo", keep_out = "0";
+  std::string h_km = "150", m0 = "0", t_max = "0.2", isp = "3200", max_days = "0", guess_days = "1",
+              segments = "40", objective_tolerance = "1e-7", switch_fraction = "1e-4", out;
   bool quiet = false;
 };
 
 int RunTransfer(const TransferArgs& a) {
   DgeoTransferOptions o;
+  if (!FromString(a.kind, &o.kind))
+    throw InputError("--kind: value '" + a.kind +
+                     "' must be geo-to-dgeo, north-to-south, parking-to-dgeo or dgeo-to-parking");
   o.h_km = FlagField(Field("dgeo.h_km"), a.h_km).get<double>();
+  o.keep_out_km = FlagField(Field("dgeo.keep_out_km"), a.keep_out).get<double>();
   if (a.m0 != "0") o.m0_kg = FlagField(Field("m0_kg"), a.m0).get<double>();
   o.t_max_n = FlagField(Field("dgeo.t_max_n"), a.t_max).get<double>();
   o.isp_s = FlagField(Field("isp_s"), a.isp).get<double>();
-  o.max_days = FlagField(Field("dgeo.days"), a.max_days).get<double>();
+  if (a.max_days != "0") o.max_days = FlagField(Field("dgeo.days"), a.max_days).get<double>();
   o.guess_days = FlagField(Field("dgeo.days"), a.guess_days).get<double>();
   o.segments = FlagField(Field("segments"), a.segments).get<int>();
   o.refine.objective_tolerance =
@@ -274,30 +279,34 @@ int RunTransfer(const TransferArgs& a) {
   std::unique_ptr<AtomicOutputFile> out;
   if (!a.out.empty()) out = std::make_unique<AtomicOutputFile>("--out", a.out);
   if (!a.quiet)
-    std::cerr << "dgeo transfer: GEO to the " << o.h_km
-              << " km displaced GEO, minimum SEP propellant (a minimum-energy solve, then the "
+    std::cerr << "dgeo transfer: " << ToString(o.kind) << ", h " << o.h_km << " km, keep-out "
+              << o.keep_out_km
+              << " km, minimum SEP propellant (a minimum-energy solve, then the "
                  "thrust-limited one refined until it re-propagates and settles; 10-100 s)\n";
   o.refine.nlp.progress = [](const NlpIterate&) { return !InterruptRequested(); };
   InstallInterruptHandler();
   const DgeoTransferResult r = DesignDgeoTransfer(o);
   if (r.status == Status::kInvalidInput) throw InputError(r.message);
-  std::cout << "GEO -> displaced GEO (thesis Sec. 4.2), h = " << o.h_km << " km, m0 "
-            << Fixed(r.options.m0_kg, 1) << " kg, T_max " << o.t_max_n << " N, Isp " << o.isp_s
-            << " s\n  " << ToString(r.status) << ": " << r.message << "\n";
+  std::cout << "Displaced-GEO transfer " << ToString(o.kind)
+            << " (thesis Secs. 4.2-4.4), h = " << o.h_km << " km, keep-out " << o.keep_out_km
+            << " km, m0 " << Fixed(r.options.m0_kg, 1) << " kg, T_max " << o.t_max_n << " N, Isp "
+            << o.isp_s << " s\n  " << ToString(r.status) << ": " << r.message << "\n";
   for (const OdeMeshRecord& m : r.meshes)
     std::cout << "  mesh " << m.segments << " segments: " << (m.converged ? "converged" : "FAILED")
               << ", " << m.iterations << " iterations, thrust-on time "
               << Fixed(m.objective / GeoAngularVelocity() / 3600.0, 6) << " h, worst segment "
               << Scientific(m.max_error) << ", " << Fixed(m.seconds, 2) << " s\n";
   if (r.segments > 0) {
-    std::cout << "  propellant " << Fixed(r.propellant_g, 2) << " g (one impulsive plane change "
-              << Fixed(r.impulsive_bound_g, 2) << " g), tf " << Fixed(r.tf_days, 4)
-              << " days, theta_f " << Fixed(r.thetaf_deg, 2) << " deg, " << r.segments
-              << " segments, " << r.iterations << " IPOPT iterations, " << Fixed(r.wall_s, 1)
-              << " s\n  KKT error " << Scientific(r.kkt_error) << ", second-order certified "
-              << (r.second_order_certified ? "yes" : "no") << "; re-propagation: worst segment "
-              << Scientific(r.max_segment_error) << ", whole transfer ends "
-              << Scientific(r.end_position_error_km * 1e3) << " m and "
+    std::cout << "  propellant " << Fixed(r.propellant_g, 2) << " g"
+              << (std::isfinite(r.impulsive_bound_g)
+                      ? " (one impulsive plane change " + Fixed(r.impulsive_bound_g, 2) + " g)"
+                      : std::string())
+              << ", tf " << Fixed(r.tf_days, 4) << " days, theta_f " << Fixed(r.thetaf_deg, 2)
+              << " deg, " << r.segments << " segments, " << r.iterations << " IPOPT iterations, "
+              << Fixed(r.wall_s, 1) << " s\n  KKT error " << Scientific(r.kkt_error)
+              << ", second-order certified " << (r.second_order_certified ? "yes" : "no")
+              << "; re-propagation: worst segment " << Scientific(r.max_segment_error)
+              << ", whole transfer ends " << Scientific(r.end_position_error_km * 1e3) << " m and "
               << Scientific(r.end_velocity_error_m_s) << " m/s from the displaced GEO\n"
               << "  peak thrust " << Fixed(r.max_thrust_n, 4) << " N; switches [days]:";
     for (size_t i = 0; i < r.switch_days.size(); ++i)
@@ -306,7 +315,14 @@ int RunTransfer(const TransferArgs& a) {
     std::cout << "\n";
   }
   if (InterruptRequested()) return kExitInterrupted;
-  if (!r.ok()) return kExitFailure;  // never a point as a solution
+  if (!r.ok()) {  // never a point as a solution
+    std::cout << "  no transfer found: " << r.message
+              << (r.meshes.empty() || !r.meshes.front().converged
+                      ? " (the thesis marks such cases infeasible)"
+                      : "")
+              << "\n";
+    return kExitFailure;
+  }
   if (out) {
     out->stream() << DgeoTransferJson(r).dump(1) << "\n";
     out->Commit();
@@ -376,7 +392,15 @@ void RegisterDgeoCommand(CLI::App& app, int* exit_code) {
       "every segment re-propagates to 1e-9, the bang-off-bang switches sit in short segments and "
       "the propellant changes by less than --objective-tolerance between meshes. Exit 1 when "
       "that fails (no file); --out FILE.json (sailtraj.dgeo_transfer.v1).");
-  t->add_option("--h-km", transfer->h_km, "displacement of the target orbit, > 0 [km] (150)")
+  t->add_option("--kind", transfer->kind,
+                "geo-to-dgeo (Sec. 4.2, default), north-to-south (Sec. 4.3: the seasonal "
+                "transfer, longitude kept), parking-to-dgeo or dgeo-to-parking (Sec. 4.4: the "
+                "equatorial parking orbit of radius r_GEO - h)")
+      ->type_name("KIND");
+  t->add_option("--h-km", transfer->h_km, "displacement of the displaced GEO, > 0 [km] (150)")
+      ->type_name("KM");
+  t->add_option("--keep-out-km", transfer->keep_out,
+                "minimum distance from GEO along the transfer, Eq. 4.23 [km] (default 0)")
       ->type_name("KM");
   t->add_option("--m0-kg", transfer->m0,
                 "initial mass [kg] (default: Fig. 3.15b's maximum for beta0 = 0.2, as the thesis)")
@@ -385,7 +409,8 @@ void RegisterDgeoCommand(CLI::App& app, int* exit_code) {
       ->type_name("N");
   t->add_option("--isp-s", transfer->isp, "SEP specific impulse [s] (default 3200)")
       ->type_name("S");
-  t->add_option("--max-days", transfer->max_days, "upper bound on tf [days] (default 10)")
+  t->add_option("--max-days", transfer->max_days,
+                "upper bound on tf [days] (default: 1 north-to-south, else 10)")
       ->type_name("DAYS");
   t->add_option("--guess-days", transfer->guess_days,
                 "tf of the straight-line guess [days] (default 1)")

@@ -109,11 +109,13 @@ json DgeoTransferJson(const DgeoTransferResult& r) {
   const DgeoTransferOptions& o = r.options;
   json j;
   j["format"] = "sailtraj.dgeo_transfer.v1";
-  j["options"] = {{"h_km", o.h_km},
+  j["options"] = {{"kind", ToString(o.kind)},
+                  {"h_km", o.h_km},
+                  {"keep_out_km", o.keep_out_km},
                   {"m0_kg", o.m0_kg},
                   {"t_max_n", o.t_max_n},
                   {"isp_s", o.isp_s},
-                  {"max_days", o.max_days},
+                  {"max_days", o.MaxDays()},
                   {"guess_days", o.guess_days},
                   {"segments", o.segments},
                   {"direction_regularization", o.direction_regularization},
@@ -123,7 +125,8 @@ json DgeoTransferJson(const DgeoTransferResult& r) {
   j["summary"] = {{"status", ToString(r.status)},
                   {"message", r.message},
                   {"propellant_g", r.propellant_g},
-                  {"impulsive_bound_g", r.impulsive_bound_g},
+                  {"impulsive_bound_g",
+                   std::isfinite(r.impulsive_bound_g) ? json(r.impulsive_bound_g) : json()},
                   {"tf_days", r.tf_days},
                   {"thetaf_deg", r.thetaf_deg},
                   {"segments", r.segments},

@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include "sailtraj/lib/displaced_geo.h"
-#include "sailtraj/lib/dop853.h"
 #include "sailtraj/lib/validation.h"
 #include "sailtraj/scenarios/dgeo/dgeo_steady.h"
 
@@ -20,13 +19,18 @@ constexpr int kStates = 7, kControls = 4;
 
 // The problem's constants in the units of the header (r_GEO, 1 / omega_GEO).
 struct Scales {
-  double omega = 0;       // omega_GEO [rad/s]
-  double time_days = 0;   // 1 / omega [days]
-  double speed_m_s = 0;   // r_GEO omega [m/s]
-  double accel_m_s2 = 0;  // r_GEO omega^2 [m/s^2]
-  double gmax = 0;        // T_max / m0 [r_GEO omega^2]
-  double k = 0;           // mass fraction per unit q: gmax r_GEO omega / c [-]
-  double phi_f = 0, v_f = 0;
+  double omega = 0;           // omega_GEO [rad/s]
+  double time_days = 0;       // 1 / omega [days]
+  double speed_m_s = 0;       // r_GEO omega [m/s]
+  double accel_m_s2 = 0;      // r_GEO omega^2 [m/s^2]
+  double gmax = 0;            // T_max / m0 [r_GEO omega^2]
+  double k = 0;               // mass fraction per unit q: gmax r_GEO omega / c [-]
+  double phi_f = 0, v_f = 0;  // the displaced GEO's out-of-plane angle and speed
+  // The two ends (r, phi, V_theta; V_r = V_phi = 0) and the options that shape the problem.
+  double r0 = 1, phi0 = 0, vt0 = 1, r1 = 1, phi1 = 0, vt1 = 1;
+  bool keep_longitude = false;  // theta_f = omega tf (Eq. 4.20)
+  double keep_out = 0;          // Delta d / r_GEO (Eq. 4.23)
+  double max_tf = 0;            // [1 / omega]
 };
 
 Scales ScalesOf(const DgeoTransferOptions& o) {
@@ -39,6 +43,24 @@ Scales ScalesOf(const DgeoTransferOptions& o) {
   s.k = s.gmax * s.speed_m_s / (o.isp_s * kStandardGravityMS2);
   s.phi_f = std::asin(o.h_km / kThesisGeoRadiusKm);
   s.v_f = std::cos(s.phi_f);
+  const double rp = 1.0 - o.h_km / kThesisGeoRadiusKm;  // the parking orbit (Fig. 4.8)
+  switch (o.kind) {
+    case DgeoTransferKind::kGeoToDgeo:
+      s.phi1 = s.phi_f, s.vt1 = s.v_f;
+      break;
+    case DgeoTransferKind::kNorthToSouth:
+      s.phi0 = s.phi_f, s.vt0 = s.v_f, s.phi1 = -s.phi_f, s.vt1 = s.v_f;
+      s.keep_longitude = true;
+      break;
+    case DgeoTransferKind::kParkingToDgeo:
+      s.r0 = rp, s.vt0 = std::sqrt(1.0 / rp), s.phi1 = s.phi_f, s.vt1 = s.v_f;
+      break;
+    case DgeoTransferKind::kDgeoToParking:
+      s.phi0 = s.phi_f, s.vt0 = s.v_f, s.r1 = rp, s.vt1 = std::sqrt(1.0 / rp);
+      break;
+  }
+  s.keep_out = o.keep_out_km / kThesisGeoRadiusKm;
+  s.max_tf = o.MaxDays() / s.time_days;
   return s;
 }
 
@@ -65,21 +87,31 @@ OdeCollocationSpec Spec(const Scales& s, const std::vector<double>& fractions, d
       OdePathConstraint::Of(1, [](const auto&, const auto*, const auto* u, auto* c) {
         c[0] = u[0] * u[0] + u[1] * u[1] + u[2] * u[2] - 1.0;
       }));
-  const double phi_f = s.phi_f, v_f = s.v_f;
+  if (s.keep_out > 0) {  // Eq. 4.23: |r - r_GEO(theta)|^2 - Delta d^2 >= 0
+    const double d2 = s.keep_out * s.keep_out;
+    sp.path_constraints.push_back(
+        OdePathConstraint::Of(1, [d2](const auto&, const auto* x, const auto*, auto* c) {
+          using std::cos;
+          c[0] = x[0] * x[0] - 2.0 * x[0] * cos(x[2]) + 1.0 - d2;
+        }));
+  }
+  const Scales e = s;
+  const int rows = s.keep_longitude ? 13 : 12;
   sp.boundary_conditions.push_back(OdeBoundaryCondition::Of(
-      12, [phi_f, v_f](const auto&, const auto* x0, const auto&, const auto* xf, auto* c) {
-        c[11] = x0[1];       // theta0 = 0: see the header
-        c[0] = x0[0] - 1.0;  // GEO (Eq. 4.11)
-        c[1] = x0[2];
+      rows, [e](const auto&, const auto* x0, const auto& tf, const auto* xf, auto* c) {
+        c[0] = x0[0] - e.r0;  // Eqs. 4.11, 4.19, 4.24-4.25
+        c[1] = x0[2] - e.phi0;
         c[2] = x0[3];
-        c[3] = x0[4] - 1.0;
+        c[3] = x0[4] - e.vt0;
         c[4] = x0[5];
         c[5] = x0[6];
-        c[6] = xf[0] - 1.0;  // the displaced GEO, theta_f free
-        c[7] = xf[2] - phi_f;
+        c[6] = xf[0] - e.r1;
+        c[7] = xf[2] - e.phi1;
         c[8] = xf[3];
-        c[9] = xf[4] - v_f;
+        c[9] = xf[4] - e.vt1;
         c[10] = xf[5];
+        c[11] = x0[1];                             // theta0 = 0: see the header
+        if (e.keep_longitude) c[12] = xf[1] - tf;  // Eq. 4.20 (omega = 1)
       }));
   return sp;
 }
@@ -108,33 +140,32 @@ NlpBounds Bounds(const OdeCollocation& oc, const Scales& s, const DgeoTransferOp
     b.x_upper[oc.ControlIndex(i) + 3] = control_max;
   }
   b.x_lower[oc.TfIndex()] = 1e-3;
-  b.x_upper[oc.TfIndex()] = o.max_days / s.time_days;
+  b.x_upper[oc.TfIndex()] = s.max_tf;
   b.f_lower = Eigen::VectorXd::Zero(oc.NumConstraints());
   b.f_upper = Eigen::VectorXd::Zero(oc.NumConstraints());
+  if (s.keep_out > 0)  // the keep-out row is an inequality
+    for (int i = 0; i < oc.NumNodes(); ++i) b.f_upper[oc.PathRow(i, 1)] = kInf;
   return b;
 }
 
-// Sec. 4.2.1: a straight line from GEO to the displaced GEO in the frame rotating with GEO,
-// s(t) with a parabolic speed, and the thrust of Eq. 4.18 that flies it (m = m0).
+// Sec. 4.2.1: a straight line from the start to the end in the frame rotating with GEO, with a
+// parabolic speed (the position's fraction sigma = 3 tau^2 - 2 tau^3), and the thrust of Eq. 4.18
+// that flies it (m = m0).
 Eigen::VectorXd StraightLineGuess(const OdeCollocation& oc, const Scales& s, double tf) {
-  const double h = std::sin(s.phi_f);  // h / r_GEO
-  const double sf = std::sqrt(h * h + (1 - std::cos(s.phi_f)) * (1 - std::cos(s.phi_f)));
-  const double dir = 0.5 * (kPi - s.phi_f);
-  const double a1 = -6.0 * sf / (tf * tf * tf);
-  const double theta0 = 0.0;
+  const Eigen::Vector3d p0(s.r0 * std::cos(s.phi0), 0, s.r0 * std::sin(s.phi0));
+  const Eigen::Vector3d p1(s.r1 * std::cos(s.phi1), 0, s.r1 * std::sin(s.phi1));
   auto rotating = [&](double t, Eigen::Vector3d* p, Eigen::Vector3d* v, Eigen::Vector3d* a) {
-    const double sv = a1 * t * t * (t / 3.0 - tf / 2.0), sd = a1 * t * (t - tf),
-                 sa = a1 * (2 * t - tf);
-    *p = Eigen::Vector3d(1.0 - sv * std::cos(dir), 0.0, sv * std::sin(dir));
-    *v = Eigen::Vector3d(-sd * std::cos(dir), 0.0, sd * std::sin(dir));
-    *a = Eigen::Vector3d(-sa * std::cos(dir), 0.0, sa * std::sin(dir));
+    const double tau = t / tf;
+    *p = p0 + (p1 - p0) * (3 * tau * tau - 2 * tau * tau * tau);
+    *v = (p1 - p0) * (6 * tau - 6 * tau * tau) / tf;
+    *a = (p1 - p0) * (6 - 12 * tau) / (tf * tf);
   };
   auto state = [&](double t) {
     Eigen::Vector3d p, v, a;
     rotating(t, &p, &v, &a);
     const double r = p.norm(), phi = std::atan2(p.z(), p.x());
     Eigen::VectorXd x(kStates);
-    x << r, theta0 + t, phi, (p.x() * v.x() + p.z() * v.z()) / r, r * std::cos(phi),
+    x << r, t, phi, (p.x() * v.x() + p.z() * v.z()) / r, r * std::cos(phi),
         (p.x() * v.z() - p.z() * v.x()) / r, 0.0;
     return x;
   };
@@ -150,7 +181,10 @@ Eigen::VectorXd StraightLineGuess(const OdeCollocation& oc, const Scales& s, dou
     Eigen::VectorXd u(kControls);
     u << acc.dot(er), acc.dot(et), acc.dot(ep), 0.0;
     u[3] = u.head<3>().norm() / s.gmax;
-    u.head<3>().normalize();
+    if (u[3] > 0)
+      u.head<3>().normalize();
+    else
+      u.head<3>() << 1, 0, 0;
     return u;
   };
   return oc.InitialGuess(state, control);
@@ -162,34 +196,36 @@ std::vector<double> Uniform(int n) {
   return f;
 }
 
-// Propagates the whole transfer from x_0 with the collocated (linear) control, segment by
-// segment without resetting to the nodes; false if a segment fails.
-bool PropagateWhole(const OdeCollocation& oc, const Eigen::VectorXd& X, Eigen::VectorXd* end) {
-  const std::vector<double> t = oc.NodeTimes(X);
-  std::vector<Complex> xc(kStates), uc(kControls), fc(kStates);
-  PropagatorOptions po;
-  po.record_steps = false;
-  Eigen::VectorXd x = oc.state(X, 0);
-  for (int i = 0; i < oc.NumSegments(); ++i) {
-    const Eigen::VectorXd u0 = oc.control(X, i), u1 = oc.control(X, i + 1);
-    const double ta = t[i], span = t[i + 1] - t[i];
-    const Rhs f = [&](double time, const Eigen::VectorXd& y, Eigen::VectorXd* dy) {
-      const double tau = (time - ta) / span;
-      for (int r = 0; r < kStates; ++r) xc[r] = y[r];
-      for (int k = 0; k < kControls; ++k) uc[k] = (1.0 - tau) * u0[k] + tau * u1[k];
-      oc.spec().dynamics(Complex(time), xc.data(), uc.data(), fc.data());
-      dy->resize(kStates);
-      for (int r = 0; r < kStates; ++r) (*dy)[r] = fc[r].real();
-    };
-    const GenericResult r = IntegrateDop853(f, ta, x, t[i + 1], {}, po);
-    if (r.status != PropagationStatus::kReachedFinalTime) return false;
-    x = r.x_final;
+}  // namespace
+
+std::string ToString(DgeoTransferKind kind) {
+  switch (kind) {
+    case DgeoTransferKind::kGeoToDgeo:
+      return "geo-to-dgeo";
+    case DgeoTransferKind::kNorthToSouth:
+      return "north-to-south";
+    case DgeoTransferKind::kParkingToDgeo:
+      return "parking-to-dgeo";
+    case DgeoTransferKind::kDgeoToParking:
+      return "dgeo-to-parking";
   }
-  *end = x;
-  return true;
+  return "?";
 }
 
-}  // namespace
+bool FromString(std::string_view text, DgeoTransferKind* kind) {
+  for (DgeoTransferKind k : {DgeoTransferKind::kGeoToDgeo, DgeoTransferKind::kNorthToSouth,
+                             DgeoTransferKind::kParkingToDgeo, DgeoTransferKind::kDgeoToParking})
+    if (text == ToString(k)) {
+      *kind = k;
+      return true;
+    }
+  return false;
+}
+
+double DgeoTransferOptions::MaxDays() const {
+  if (max_days > 0) return max_days;
+  return kind == DgeoTransferKind::kNorthToSouth ? 1.0 : 10.0;  // Eqs. 4.12, 4.21, 4.26
+}
 
 bool DgeoTransferOptions::Validate(std::string* message) const {
   std::ostringstream os;
@@ -201,10 +237,13 @@ bool DgeoTransferOptions::Validate(std::string* message) const {
     os << "t_max_n: value " << t_max_n << " must be finite and > 0 N";
   else if (!(isp_s > 0 && std::isfinite(isp_s)))
     os << "isp_s: value " << isp_s << " must be finite and > 0 s";
-  else if (!(max_days > 0 && max_days <= 100))
-    os << "max_days: value " << max_days << " is outside (0, 100] days";
-  else if (!(guess_days > 0 && guess_days <= max_days))
-    os << "guess_days: value " << guess_days << " is outside (0, max_days = " << max_days << "]";
+  else if (!(max_days >= 0 && max_days <= 100))
+    os << "max_days: value " << max_days << " is outside [0, 100] days (0: the thesis's)";
+  else if (!(keep_out_km >= 0 && keep_out_km <= h_km))
+    os << "keep_out_km: value " << keep_out_km << " is outside [0, h_km = " << h_km
+       << "] km (both ends are h from GEO)";
+  else if (!(guess_days > 0 && guess_days <= MaxDays()))
+    os << "guess_days: value " << guess_days << " is outside (0, max_days = " << MaxDays() << "]";
   else if (!(segments >= 4 && segments <= 2000))
     os << "segments: value " << segments << " is outside [4, 2000]";
   else if (const std::string why = refine.Validate(); !why.empty())
@@ -233,7 +272,9 @@ DgeoTransferResult DesignDgeoTransfer(const DgeoTransferOptions& options) {
   }
   const Scales s = ScalesOf(o);
   const double c = o.isp_s * kStandardGravityMS2;
-  res.impulsive_bound_g = 1e3 * o.m0_kg * (1 - std::exp(-s.speed_m_s * s.phi_f / c));
+  res.impulsive_bound_g = o.kind == DgeoTransferKind::kGeoToDgeo
+                              ? 1e3 * o.m0_kg * (1 - std::exp(-s.speed_m_s * s.phi_f / c))
+                              : std::numeric_limits<double>::quiet_NaN();
 
   // 1. Minimum energy, int |T|^2 dt, without the thrust limit (Sec. 4.2.1), from the straight
   // line.
@@ -312,9 +353,9 @@ DgeoTransferResult DesignDgeoTransfer(const DgeoTransferOptions& options) {
     }
   }
   Eigen::VectorXd end;
-  if (PropagateWhole(oc, Y, &end)) {
+  if (PropagateTrajectory(oc, Y, &end)) {
     Eigen::VectorXd target = oc.state(Y, oc.NumNodes() - 1);
-    target[0] = 1.0, target[2] = s.phi_f, target[3] = 0, target[4] = s.v_f, target[5] = 0;
+    target[0] = s.r1, target[2] = s.phi1, target[3] = 0, target[4] = s.vt1, target[5] = 0;
     const auto ce = SphericalToCartesian(end.data()), ct = SphericalToCartesian(target.data());
     res.end_position_error_km = (ce.head<3>() - ct.head<3>()).norm() * kThesisGeoRadiusKm;
     res.end_velocity_error_m_s = (ce.tail<3>() - ct.tail<3>()).norm() * s.speed_m_s;

@@ -1,6 +1,7 @@
-// The minimum-propellant SEP transfer from GEO to an out-of-plane displaced GEO (thesis Sec. 4.2,
-// Eqs. 4.1-4.12, Table 4.1) on the ODE transcription with exact Hessians and mesh refinement
-// (mesh/ode_collocation.h, mesh/ode_refinement.h).
+// The minimum-propellant SEP transfers of an out-of-plane displaced GEO (thesis Secs. 4.1-4.4,
+// Tables 4.1-4.3): from GEO, between north and south, from and to a parking orbit, optionally
+// keeping a distance from GEO (Eq. 4.23); on the ODE transcription with exact Hessians and mesh
+// refinement (mesh/ode_collocation.h, mesh/ode_refinement.h).
 //
 // Units inside: r_GEO, 1 / omega_GEO and mu_E = 1. States [r, theta, phi, V_r, V_theta, V_phi, q]
 // (Eq. 4.4, spherical, frame E of Fig. 4.1), q the thrust-on time int Gamma dt [1/omega], so the
@@ -23,6 +24,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sailtraj/lib/outcome.h"
@@ -30,12 +32,25 @@
 
 namespace sailtraj {
 
+// The transfers of Secs. 4.2-4.4: GEO to the displaced GEO (Eq. 4.11); between the north and
+// south displaced GEOs, keeping the longitude (Eqs. 4.19-4.20); between an equatorial parking
+// orbit of radius r_GEO - h and the displaced GEO, both ways (Eqs. 4.24-4.25).
+enum class DgeoTransferKind { kGeoToDgeo, kNorthToSouth, kParkingToDgeo, kDgeoToParking };
+std::string ToString(DgeoTransferKind kind);  // "geo-to-dgeo", "north-to-south", ...
+bool FromString(std::string_view text, DgeoTransferKind* kind);
+
 struct DgeoTransferOptions {
-  double h_km = 150.0;      // target displacement, > 0 (the orbit above the equator) [km]
-  double m0_kg = 0.0;       // initial mass [kg]; 0: Fig. 3.15b's maximum for beta0 = 0.2
-  double t_max_n = 0.2;     // maximum SEP thrust [N]
-  double isp_s = 3200.0;    // [s]
-  double max_days = 10.0;   // upper bound on tf [days] (Eq. 4.12)
+  DgeoTransferKind kind = DgeoTransferKind::kGeoToDgeo;
+  double h_km = 150.0;  // displacement of the displaced GEO, > 0 [km]
+  // Delta d of Eq. 4.23: the transfer keeps at least this far from GEO [km], in [0, h_km].
+  double keep_out_km = 0.0;
+  double m0_kg = 0.0;     // initial mass [kg]; 0: Fig. 3.15b's maximum for beta0 = 0.2
+  double t_max_n = 0.2;   // maximum SEP thrust [N]
+  double isp_s = 3200.0;  // [s]
+  // Upper bound on tf [days]; 0: the thesis's (1 day north-to-south, Eq. 4.21; else 10, Eqs.
+  // 4.12, 4.26).
+  double max_days = 0.0;
+  double MaxDays() const;
   double guess_days = 1.0;  // tf of the straight-line guess [days] (Sec. 4.2.1)
   int segments = 40;        // the first mesh (equal segments)
   // eps of the term eps int (1 - |d|^2) dt added to the propellant objective: zero at the nodes
@@ -57,9 +72,11 @@ struct DgeoTransferOptions {
 };
 
 struct DgeoTransferResult : Outcome {
-  DgeoTransferOptions options;   // as solved (m0 filled in)
-  double propellant_g = 0;       // m_prop(tf) [g]
-  double impulsive_bound_g = 0;  // m0 (1 - exp(-V_GEO phi_f / c)): one plane change [g]
+  DgeoTransferOptions options;  // as solved (m0 filled in)
+  double propellant_g = 0;      // m_prop(tf) [g]
+  // m0 (1 - exp(-V_GEO phi_f / c)), one impulsive plane change, a lower bound of the
+  // GEO to displaced-GEO transfer [g]; NaN for the other kinds.
+  double impulsive_bound_g = 0;
   double tf_days = 0;
   double theta0_deg = 0, thetaf_deg = 0;
   int iterations = 0;  // IPOPT's, both solves and every mesh

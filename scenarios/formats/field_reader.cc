@@ -143,6 +143,7 @@ std::vector<FieldSpec> MakeTable() {
       NotInMission(LoOpen(Num("dgeo.days", 0.0, 36525.0, "days"))),
       NotInMission(LoOpen(Num("dgeo.dt_days", 0.0, 1.0, "days"))),
       NotInMission(Num("dgeo.start_day", -36525.0, 36525.0, "days")),
+      NotInMission(Num("dgeo.keep_out_km", 0.0, 10000.0, "km")),
       NotInMission(Bool("dgeo.seasonal_switch")),
       NotInMission(Bool("dgeo.south")),
       NotInMission(HiOpen(LoOpen(Num("dgeo.mass_fraction", 0.0, 1.0)))),

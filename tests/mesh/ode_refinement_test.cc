@@ -120,6 +120,11 @@ TEST(OdeRefinement, PlacesSegmentsAtTheSwitchesOfABangOffBangOptimum) {
   EXPECT_LT(oc.NumSegments(), 200);
   // The re-propagation of every segment (exact here: the dynamics are linear).
   for (double e : SegmentErrors(oc, r.x)) EXPECT_LE(e, 1e-9);
+  // And of the whole trajectory from x(0): it reaches the boundary condition x = 1, v = 0.
+  Eigen::VectorXd end;
+  ASSERT_TRUE(PropagateTrajectory(oc, r.x, &end));
+  EXPECT_NEAR(end[0], 1.0, 1e-9);
+  EXPECT_NEAR(end[1], 0.0, 1e-9);
 }
 
 // A smooth problem: no switches, every segment re-propagates from the first mesh, so the

@@ -9,6 +9,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+
+#include "sailtraj/lib/constants.h"
 
 namespace sailtraj {
 namespace {
@@ -65,10 +68,37 @@ TEST(DgeoTransfer, SeventyFiveKilometresOfTable41) {
   EXPECT_NEAR(r.mass_kg.front() - r.mass_kg.back(), r.propellant_g * 1e-3, 1e-12);
 }
 
+TEST(DgeoTransfer, SeasonalNorthToSouthIsNearlyFree) {
+  // Table 4.2's first row (Delta d = 0, 150 km, m0 436 kg): 0.66 g. The displaced GEO's state is
+  // nearly that of a Keplerian orbit inclined by phi_f at its apex (Eq. 4.22), which coasts to
+  // the south displaced GEO in half a sidereal day: a few tenths of a gram correct the rest.
+  DgeoTransferOptions o = Quick(150);
+  o.kind = DgeoTransferKind::kNorthToSouth;
+  o.m0_kg = 436;
+  const DgeoTransferResult r = DesignDgeoTransfer(o);
+  ASSERT_TRUE(r.ok()) << r.message;
+  std::printf("north-to-south 150 km: %.3f g, tf %.4f d, %d segments, %.1f s\n", r.propellant_g,
+              r.tf_days, r.segments, r.wall_s);
+  EXPECT_GT(r.propellant_g, 0.0);
+  EXPECT_LT(r.propellant_g, 0.66);  // no worse than the thesis's PSOPT optimum
+  // The longitude is kept (Eq. 4.20): theta_f = omega tf, here half a sidereal day.
+  EXPECT_NEAR(r.thetaf_deg, 180.0, 1.0);
+  EXPECT_NEAR(r.thetaf_deg * kDegToRad, r.tf_days * kSecondsPerDay * 7.292115e-5, 1e-6);
+  EXPECT_LE(r.max_segment_error, 1e-9);
+  EXPECT_LT(r.end_position_error_km, 1e-3);
+  EXPECT_TRUE(r.second_order_certified);
+  EXPECT_TRUE(std::isnan(r.impulsive_bound_g));  // defined for GEO to displaced GEO only
+  EXPECT_NEAR(r.phi_deg.front(), std::asin(150 / 42164.1696) * kRadToDeg, 1e-12);
+  EXPECT_NEAR(r.phi_deg.back(), -std::asin(150 / 42164.1696) * kRadToDeg, 1e-9);
+}
+
 TEST(DgeoTransfer, BadOptionsNameTheField) {
   DgeoTransferOptions o;
   o.h_km = -10;
   EXPECT_NE(DesignDgeoTransfer(o).message.find("h_km: value -10"), std::string::npos);
+  o = DgeoTransferOptions();
+  o.keep_out_km = 200;  // more than h: neither end satisfies it
+  EXPECT_NE(DesignDgeoTransfer(o).message.find("keep_out_km: value 200"), std::string::npos);
   o = DgeoTransferOptions();
   o.guess_days = 20;
   const DgeoTransferResult r = DesignDgeoTransfer(o);

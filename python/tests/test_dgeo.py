@@ -134,3 +134,26 @@ def test_transfer_of_table_4_1_at_150_km():
 def test_transfer_bad_input(kwargs, error, text):
     with pytest.raises(error, match=text):
         sailtraj.dgeo_transfer(**kwargs)
+
+
+def test_plot_script_draws_a_transfer(tmp_path, source_dir):
+    pytest.importorskip("matplotlib")
+    n = 5
+    history = {k: [0.0] * n for k in ("dr_km", "theta_deg", "phi_deg", "thrust_r_n",
+                                      "thrust_theta_n", "thrust_phi_n", "thrust_n")}
+    history["t_days"] = [0.1 * i for i in range(n)]
+    history["mass_kg"] = [436.0 - 0.01 * i for i in range(n)]
+    doc = {"format": "sailtraj.dgeo_transfer.v1", "options": {"kind": "geo-to-dgeo", "h_km": 150},
+           "summary": {"switch_days": [0.15]}, "history": history}
+    path = tmp_path / "t.json"
+    path.write_text(json.dumps(doc))
+    script = str(source_dir / "tools" / "plot_dgeo.py")
+    proc = subprocess.run([sys.executable, script, str(path), "--out", str(tmp_path / "t")],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "t.png").read_bytes().startswith(b"\x89PNG")
+    history.pop("thrust_n")
+    path.write_text(json.dumps(doc))
+    proc = subprocess.run([sys.executable, script, str(path), "--out", str(tmp_path / "u")],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and "history.thrust_n" in proc.stderr

@@ -5,22 +5,25 @@
 //
 // Units inside: r_GEO, 1 / omega_GEO and mu_E = 1. States [r, theta, phi, V_r, V_theta, V_phi, q]
 // (Eq. 4.4, spherical, frame E of Fig. 4.1), q the thrust-on time int Gamma dt [1/omega], so the
-// propellant is m0 k q with k = (T_max / m0) (r_GEO omega) / (Isp g0). Controls [w (3), Gamma]:
-// the thrust T = T_max w in (r, theta, phi) components and its magnitude bound, |w|^2 <= Gamma^2,
-// Gamma in [0, 1], w in [-1, 1] (Eqs. 4.6, 4.9); the acceleration is T / m with m = m0 (1 - k q),
-// and the mass flow Gamma (the bound is tight at the optimum: a smooth form of |T| for IPOPT).
-// Boundary conditions Eq. 4.11: from GEO (r = r_GEO, phi = 0, V = [0, V_GEO, 0], theta0 free) to
-// the displaced GEO at phi_f = asin(h / r_GEO) (V = [0, V_GEO cos phi_f, 0], theta_f free);
-// t0 = 0, tf free in (0, max_days], theta in [0, 4 pi] (Eq. 4.9). The thesis frees theta0 too,
-// but the two-body dynamics do not depend on theta: a shift of every theta is a null direction
-// of the NLP (IPOPT regularised by up to 1e13 with it free), so theta0 = 0, which loses nothing
-// (theta_f - theta0 <= 4 pi either way).
+// propellant is m0 k q with k = (T_max / m0) (r_GEO omega) / (Isp g0). Controls [d (3), Gamma]:
+// the thrust T = T_max Gamma d in (r, theta, phi) components, Gamma in [0, 1], |d|^2 = 1 at the
+// nodes (Eq. 4.6 as magnitude and direction, D128; the thesis's Cartesian components with
+// |T| <= T_max stalled IPOPT on refined meshes). The acceleration is T / m with
+// m = m0 (1 - k q) and the mass flow Gamma: between the nodes the linear d is a chord
+// (|d| <= 1), so the thrust there is at most Gamma T_max, never more than what is paid for.
+// Boundary conditions (Eqs. 4.11, 4.19-4.20, 4.24-4.25): r, phi and V = [0, V_theta, 0] at both
+// ends, theta0 = 0, theta_f free (or omega tf north-to-south); t0 = 0, tf free in
+// (0, MaxDays()], theta <= 4 pi (Eq. 4.9). The thesis frees theta0 too, but the two-body
+// dynamics do not depend on theta: a shift of every theta is a null direction of the NLP (IPOPT
+// regularised by up to 1e13 with it free), so theta0 = 0, which loses nothing (theta_f - theta0
+// <= 4 pi either way). The propellant objective carries direction_regularization (below).
 //
 // As the thesis: the guess is the straight line of Sec. 4.2.1 in the frame rotating with GEO
 // (parabolic speed, tf = guess_days); a minimum-energy solve (min int Gamma^2 dt, no thrust
 // limit) first; then the thrust-limited minimum-propellant solve, refined until every segment
 // re-propagates to refine.state_tolerance, the bang-off-bang switches sit in short segments
-// and the objective settles.
+// and the objective settles. A refinement that fails is the result's status (never a
+// solution); IPOPT's "locally infeasible" on the first mesh is the thesis's "infeasible".
 #pragma once
 
 #include <string>

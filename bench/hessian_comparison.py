@@ -8,9 +8,9 @@ run, through the CLI.
 
 Pole-sitter rows (`sailtraj pole-sitter`): Table 2's d_max = 0.012 AU (one solve from the flat
 guess) and 0.018 AU (the continuation), each with --hessian exact, differences, limited-memory.
-Transfer row (`sailtraj optimize T --max-iterations 100`): the sail transcription has no
-second derivatives of its own yet, so its "exact" Hessian is the differenced one; the row gives
-the Hessian's share of the NLP's time against L-BFGS. Each case runs --repeats times (default
+Transfer row (`sailtraj optimize T --max-iterations 100`): the sail transcription's own exact
+Hessian (D131) against its differenced one and L-BFGS, with the Hessian's share of the NLP's time
+and its cost per evaluation (100 iterations do not converge: "converged" is "no" by design). Each case runs --repeats times (default
 3), alternating the modes, and the median wall time is reported.
 """
 import argparse
@@ -58,18 +58,26 @@ def main():
             rows.append((name, m, statistics.median(times[m]), code == 0,
                          its.group(2) if its else "-", mass.group(1) if mass else "-", ""))
     if a.transfer:
-        for m in ["exact", "limited-memory"]:
-            walls, log = [], ""
-            for _ in range(a.repeats):
+        walls = {m: [] for m in MODES}
+        logs = {}
+        for _ in range(a.repeats):
+            for m in MODES:
                 code, wall, log = run([a.sailtraj, "optimize", a.transfer, "--max-iterations",
-                                       "100", "--hessian", m, "--out", str(out / "t.json")])
-                walls.append(wall)
+                                       "100", "--hessian", m, "--out", str(out / f"t_{m}.json")])
+                walls[m].append(wall)
+                logs[m] = log
+        for m in MODES:
+            log = logs[m]
             split = re.search(r"time \[s\]: total ([0-9.]+) = .* Hessian ([0-9.e-]+) \+", log)
-            share = (f"Hessian {float(split.group(2)):.1f} of {float(split.group(1)):.1f} s"
-                     if split else "")
-            its = re.search(r"after (\d+) iterations", log)
-            rows.append(("optimize (100 NLP iterations)",
-                         "differences" if m == "exact" else m, statistics.median(walls), True,
+            evals = re.search(r"Hessian (\d+) \((analytic|differences)\)", log)
+            share = ""
+            if split:
+                share = f"Hessian {float(split.group(2)):.1f} of {float(split.group(1)):.1f} s"
+                if evals and int(evals.group(1)) > 0:
+                    share += (f", {1e3 * float(split.group(2)) / int(evals.group(1)):.1f} ms "
+                              f"per Hessian ({evals.group(2)})")
+            its = re.search(r"NLP \(IPOPT\): .* after (\d+) iterations", log)
+            rows.append(("optimize (100 NLP iterations)", m, statistics.median(walls[m]), False,
                          its.group(1) if its else "-", "-", share))
     lines = ["| problem | Hessian | median wall [s] | converged | iterations | final mass [kg] "
              "| NLP time split |", "|---|---|---|---|---|---|---|"]

@@ -15,6 +15,7 @@
 
 #include "sailtraj/lib/constants.h"
 #include "sailtraj/lib/frames.h"
+#include "sailtraj/lib/hyper_dual.h"
 
 namespace sailtraj {
 
@@ -52,6 +53,7 @@ inline std::complex<double> Atan2(const std::complex<double>& y, const std::comp
   const double d = x.real() * x.real() + y.real() * y.real();
   return {re, (x.real() * y.imag() - y.real() * x.imag()) / d};
 }
+inline HyperDual Atan2(const HyperDual& y, const HyperDual& x) { return atan2(y, x); }
 }  // namespace internal
 
 // Scalar-generic inclination, argument of perigee and perigee radius from an ECI state,

@@ -1,45 +1,17 @@
-// Exact second derivatives of OdeCollocation's constraints and of OdeObjective (D122).
-//
-// A defect block's Lagrangian part is L(z) = sum_d lambda_d . zeta_d(z) with (Eqs. 32-37)
-//   zeta_d = sum_j b_dj x_j + dt (sum_j w_dj f_j + w_self,d f_d),
-//   f_j = f(p_j) at the 4 state points, p_j = (x_j, u_j, t_j) affine in z,
-//   f_d = f(p_d) at the 3 defect points, p_d = (y_d, u_d, t_d), y_d = sum_j a_dj x_j
-//         + dt sum_j v_dj f_j, and dt = ds (tf - t0) affine in z (slope delta).
-// With nu_j = sum_d w_dj lambda_d, rho_d = w_self,d lambda_d, P_k = d p_k / d z, J_k = df/dp at
-// point k, sigma_d = (d f_d / d y_d)^T rho_d and g = sum_j nu_j . f_j + sum_d rho_d . f_d:
-//   grad g = sum_j P_j^T J_j^T nu_j + sum_d P_d^T J_d^T rho_d,
-//   d2L = dt [sum_j P_j^T H_j(mu_j) P_j + sum_d P_d^T H_d(rho_d) P_d + sum_d (delta a_d^T + a_d
-//         delta^T)] + delta grad g^T + grad g delta^T,
-//   mu_j = nu_j + dt sum_d v_dj sigma_d, a_d = sum_j v_dj P_j^T J_j^T sigma_d,
-// where H_k(w) = sum_r w_r d^2 f_r / dp^2 at point k comes from hyper-dual pairs over the point's
-// n + m (+1 with free times) inputs: 7 small Hessians of f per segment instead of pairs over the
-// segment's 4n + 2m inputs.
+// Exact second derivatives of OdeCollocation's constraints and of OdeObjective (D122): a defect
+// block by the chain rule through its 7 points (mesh/internal/lobatto_hessian.h), the point
+// inputs p = (x, u, t) with u linear and t affine in the block's columns; the other blocks and
+// the objective's terms by hyper-dual pairs over their columns.
 #include <Eigen/Dense>
 #include <algorithm>
 #include <vector>
 
 #include "sailtraj/mesh/gauss_lobatto7.h"
+#include "sailtraj/mesh/internal/lobatto_hessian.h"
 #include "sailtraj/mesh/ode_collocation.h"
 
 namespace sailtraj {
-namespace {
-
-// Calls eval() for every pair a <= c of the k inputs with in[a].b = 1 and in[c].c = 1 (both on
-// in[a] when a == c), the other derivative parts zero, and gives it (a, c).
-template <typename Eval>
-void ForEachPair(std::vector<HyperDual>* in, const Eval& eval) {
-  const int k = static_cast<int>(in->size());
-  for (int a = 0; a < k; ++a)
-    for (int c = a; c < k; ++c) {
-      (*in)[a].b = 1.0;
-      (*in)[c].c = 1.0;
-      eval(a, c);
-      (*in)[a].b = 0.0;
-      (*in)[c].c = 0.0;
-    }
-}
-
-}  // namespace
+using internal::ForEachPair;
 
 void OdeCollocation::BuildHessianPattern() {
   if (!spec_.dynamics_hd) return;
@@ -103,21 +75,10 @@ void OdeCollocation::DefectHessian(const Block& b, const Eigen::VectorXd& X, con
   Eigen::VectorXd delta = Eigen::VectorXd::Zero(k);
   if (cols.t0_pos >= 0) delta[cols.t0_pos] = -ds;
   if (cols.tf_pos >= 0) delta[cols.tf_pos] = ds;
-  const int x_off[4] = {0, n + m, 2 * n + m, 3 * n + m};
+  const std::array<int, 4> x_off = {0, n + m, 2 * n + m, 3 * n + m};
   const int u0 = n, u1 = 4 * n + m;
-
-  struct Point {
-    Eigen::VectorXd p;               // q inputs
-    Eigen::MatrixXd P;               // d p / d z, q x k
-    Eigen::VectorXd f;               // n
-    Eigen::MatrixXd J;               // d f / d p, n x q
-    std::vector<Eigen::MatrixXd> D;  // d^2 f_r / dp^2, n of q x q
-  };
-  std::array<Point, 7> pts;
-  // The control and time rows of p_k and P_k (the state rows are the caller's).
-  auto set_control_and_time = [&](int kp, Point* pt) {
-    pt->p.setZero(q);
-    pt->P.setZero(q, k);
+  // The control and time rows of p_k and P_k: u linear in tau, t affine in t0 and tf.
+  auto set_rows = [&](int kp, internal::LobattoPoint* pt) {
     const double tau = g.tau[kp];
     for (int r = 0; r < m; ++r) {
       pt->p[n + r] = (1.0 - tau) * in[u0 + r] + tau * in[u1 + r];
@@ -133,7 +94,7 @@ void OdeCollocation::DefectHessian(const Block& b, const Eigen::VectorXd& X, con
   };
   // f, J and D at a point by hyper-dual pairs over its q inputs.
   std::vector<HyperDual> pin(q), fout(n), uin(m), xin(n);
-  auto evaluate = [&](int kp, Point* pt) {
+  auto evaluate = [&](int kp, internal::LobattoPoint* pt) {
     for (int i = 0; i < q; ++i) pin[i] = HyperDual(pt->p[i]);
     const double t_fixed = t0 + (s0 + g.tau[kp] * ds) * span;
     pt->f.resize(n);
@@ -151,77 +112,8 @@ void OdeCollocation::DefectHessian(const Block& b, const Eigen::VectorXd& X, con
       }
     });
   };
-  for (int j = 0; j < 4; ++j) {
-    Point& pt = pts[GaussLobatto7::kStatePoint[j]];
-    set_control_and_time(GaussLobatto7::kStatePoint[j], &pt);
-    for (int r = 0; r < n; ++r) {
-      pt.p[r] = in[x_off[j] + r];
-      pt.P(r, x_off[j] + r) = 1.0;
-    }
-    evaluate(GaussLobatto7::kStatePoint[j], &pt);
-  }
-  for (int d = 0; d < 3; ++d) {  // y_d and its derivative (Eqs. 32-34)
-    const int kd = GaussLobatto7::kDefectPoint[d];
-    Point& pt = pts[kd];
-    set_control_and_time(kd, &pt);
-    Eigen::VectorXd fsum = Eigen::VectorXd::Zero(n);
-    Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(n, k);
-    for (int j = 0; j < 4; ++j) {
-      const Point& sj = pts[GaussLobatto7::kStatePoint[j]];
-      pt.p.head(n) += g.a[d][j] * sj.p.head(n);
-      Y += g.a[d][j] * sj.P.topRows(n);
-      fsum += g.v[d][j] * sj.f;
-      Y += (dt * g.v[d][j]) * (sj.J * sj.P);
-    }
-    pt.p.head(n) += dt * fsum;
-    Y += fsum * delta.transpose();
-    pt.P.topRows(n) = Y;
-    evaluate(kd, &pt);
-  }
-
-  // The weights and the terms of the module comment.
-  std::array<Eigen::VectorXd, 3> rho, sigma;
-  std::array<Eigen::VectorXd, 4> nu, mu;
-  for (int d = 0; d < 3; ++d) {
-    rho[d] = g.w_self[d] * Eigen::Map<const Eigen::VectorXd>(lambda + d * n, n);
-    sigma[d] = pts[GaussLobatto7::kDefectPoint[d]].J.leftCols(n).transpose() * rho[d];
-  }
-  for (int j = 0; j < 4; ++j) {
-    nu[j] = Eigen::VectorXd::Zero(n);
-    mu[j] = Eigen::VectorXd::Zero(n);
-    for (int d = 0; d < 3; ++d) {
-      nu[j] += g.w[d][j] * Eigen::Map<const Eigen::VectorXd>(lambda + d * n, n);
-      mu[j] += (dt * g.v[d][j]) * sigma[d];
-    }
-    mu[j] += nu[j];
-  }
-  auto weighted = [&](const Point& pt, const Eigen::VectorXd& w) {
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(q, q);
-    for (int r = 0; r < n; ++r)
-      if (w[r] != 0.0) H += w[r] * pt.D[r];
-    return H;
-  };
-  Eigen::VectorXd grad_g = Eigen::VectorXd::Zero(k);
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(k, k);
-  for (int j = 0; j < 4; ++j) {
-    const Point& pt = pts[GaussLobatto7::kStatePoint[j]];
-    grad_g += pt.P.transpose() * (pt.J.transpose() * nu[j]);
-    H += pt.P.transpose() * weighted(pt, mu[j]) * pt.P;
-  }
-  Eigen::VectorXd cross = Eigen::VectorXd::Zero(k);  // sum_d a_d
-  for (int d = 0; d < 3; ++d) {
-    const Point& pt = pts[GaussLobatto7::kDefectPoint[d]];
-    grad_g += pt.P.transpose() * (pt.J.transpose() * rho[d]);
-    H += pt.P.transpose() * weighted(pt, rho[d]) * pt.P;
-    for (int j = 0; j < 4; ++j) {
-      const Point& sj = pts[GaussLobatto7::kStatePoint[j]];
-      cross += g.v[d][j] * (sj.P.transpose() * (sj.J.transpose() * sigma[d]));
-    }
-  }
-  H += delta * cross.transpose() + cross * delta.transpose();
-  H *= dt;
-  H += delta * grad_g.transpose() + grad_g * delta.transpose();
-  *h = H;
+  *h = internal::LobattoDefectHessian(n, q, k, in.data(), x_off, dt, delta, lambda, set_rows,
+                                      evaluate);
 }
 
 bool OdeCollocation::EvaluateLagrangianHessian(const Eigen::VectorXd& x,

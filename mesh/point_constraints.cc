@@ -12,6 +12,7 @@ namespace {
 
 double RealPart(double v) { return v; }
 double RealPart(const Complex& v) { return v.real(); }
+double RealPart(const HyperDual& v) { return v.a; }
 
 }  // namespace
 
@@ -94,6 +95,7 @@ void ApogeeAltitudeConstraint::Eval(const SailModel& m, const T& t, const State<
                                                   const Vec3<T>&, T*) const;
 SAILTRAJ_INSTANTIATE(double)
 SAILTRAJ_INSTANTIATE(Complex)
+SAILTRAJ_INSTANTIATE(HyperDual)
 #undef SAILTRAJ_INSTANTIATE
 
 }  // namespace sailtraj

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sailtraj/lib/constants.h"
+#include "sailtraj/lib/hyper_dual.h"
 #include "sailtraj/lib/sail_model.h"
 
 namespace sailtraj {
@@ -30,6 +31,9 @@ class PointConstraint {
   // Complex t: the complex step in a free node time (mesh/free_time.cc).
   virtual void Evaluate(const SailModel& m, const Complex& t, const State<Complex>& x,
                         const Vec3<Complex>& u, Complex* c) const = 0;
+  // Hyper-dual numbers: exact second derivatives (mesh/transcription_hessian.cc).
+  virtual void Evaluate(const SailModel& m, const HyperDual& t, const State<HyperDual>& x,
+                        const Vec3<HyperDual>& u, HyperDual* c) const = 0;
 };
 
 // Implements both Evaluate overloads with Derived::Eval<T>.
@@ -43,6 +47,10 @@ class PointConstraintT : public PointConstraint {
   void Evaluate(const SailModel& m, const Complex& t, const State<Complex>& x,
                 const Vec3<Complex>& u, Complex* c) const final {
     static_cast<const Derived*>(this)->template Eval<Complex>(m, t, x, u, c);
+  }
+  void Evaluate(const SailModel& m, const HyperDual& t, const State<HyperDual>& x,
+                const Vec3<HyperDual>& u, HyperDual* c) const final {
+    static_cast<const Derived*>(this)->template Eval<HyperDual>(m, t, x, u, c);
   }
 };
 

@@ -114,6 +114,7 @@ Transcription::Transcription(TranscriptionSpec spec) : spec_(std::move(spec)) {
   BuildLayout();
   BuildTimeMap();
   BuildBlocks();
+  BuildHessianPattern();
 }
 
 void Transcription::BuildLayout() {
@@ -523,11 +524,16 @@ void Transcription::EvalBlock(const BlockInfo& b, const T* in, T* out) const {
       return;
     }
     case BlockKind::kRotationRate: {  // Eq. 45
-      const T rate = Sqrt(in[0] * in[0] + in[1] * in[1] + in[2] * in[2]);
+      const T rate2 = in[0] * in[0] + in[1] * in[1] + in[2] * in[2];
       const T rmax(DegPerDayToRadPerTu(ph.path.max_rotation_rate_deg_per_day));
-      out[0] = T(ph.path.rotation_rate_scale) * (rmax - rate);
-      if (ph.path.slack_form)
-        out[0] -= T(ph.path.rotation_rate_scale) * in[3] * in[3];  // else >= 0
+      if (!ph.path.slack_form) {
+        // The NLP's inequality >= 0 on |udot|^2 (D131): the same set, smooth at udot = 0 where
+        // |udot| is not, scaled to the same slope at the bound.
+        out[0] = T(ph.path.rotation_rate_scale) * (rmax * rmax - rate2) / (T(2) * rmax);
+        return;
+      }
+      out[0] = T(ph.path.rotation_rate_scale) * (rmax - Sqrt(rate2));
+      out[0] -= T(ph.path.rotation_rate_scale) * in[3] * in[3];
       return;
     }
     case BlockKind::kPoint: {
@@ -893,6 +899,9 @@ std::string Transcription::RowLabel(int row) const {
   return os.str();
 }
 
+// mesh/transcription_hessian.cc evaluates the path and point blocks on hyper-dual numbers.
+template void Transcription::EvalBlock<HyperDual>(const BlockInfo&, const HyperDual*,
+                                                  HyperDual*) const;
 // mesh/free_time.cc evaluates the defects with complex times.
 template void Transcription::EvalDefect<Complex>(const BlockInfo&, const Complex*, Complex*,
                                                  const std::array<State<Complex>, 4>*, int,

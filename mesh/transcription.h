@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "sailtraj/lib/constants.h"
+#include "sailtraj/lib/hyper_dual.h"
 #include "sailtraj/lib/sail_model.h"
 #include "sailtraj/mesh/point_constraints.h"
 #include "sailtraj/solver/nonlinear_system.h"
@@ -153,6 +154,16 @@ class Transcription final : public NonlinearSystem {
   // (same pattern and values to rounding), 6-9x slower (D67).
   bool EvaluateJacobianByComplexStep(const Eigen::VectorXd& x, Eigen::VectorXd* residual,
                                      SparseMatrixd* jacobian) const;
+
+  // Exact second derivatives of the constraints (issue 34, docs/DECISIONS.md D131,
+  // mesh/transcription_hessian.cc): a defect block by the chain rule through its 7 points
+  // (mesh/internal/lobatto_hessian.h) with hyper-dual Hessians of the gravity and of the sail
+  // term at each point, the control-continuity rows in closed form, the other blocks by
+  // hyper-dual pairs over their columns; free times included. The pattern: the lower triangle
+  // of every nonlinear block's columns.
+  const SparseMatrixd* LagrangianHessianPattern() const override { return &hessian_pattern_; }
+  bool EvaluateLagrangianHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda,
+                                 SparseMatrixd* hessian) const override;
 
   const TranscriptionSpec& spec() const { return spec_; }
   const SailModel& model() const { return spec_.model; }
@@ -294,6 +305,15 @@ class Transcription final : public NonlinearSystem {
   bool FillJacobian(const Eigen::VectorXd& x, bool closed_form_defects, Eigen::VectorXd* residual,
                     SparseMatrixd* jacobian) const;
   Vec3d NodeControlConstant(int phase, int node) const;
+  // mesh/transcription_hessian.cc: the pattern and, per block, sum_r w_r d^2 F_r / d in^2
+  // (dense, k x k for the block's k columns).
+  void BuildHessianPattern();
+  Eigen::MatrixXd DefectHessian(const BlockInfo& b, const double* in, const double* w) const;
+  Eigen::MatrixXd ContinuityHessian(const BlockInfo& b, const double* w) const;
+  Eigen::MatrixXd BlockHessianByPairs(const BlockInfo& b, const double* in, const double* w) const;
+  // The node time of (phase, node) on hyper-dual numbers: its value plus the time variables'
+  // seeds in[time columns of b] times d t / d (start, end).
+  HyperDual NodeTimeHd(const BlockInfo& b, int node, const HyperDual* in) const;
 
   // Mutable for free times only: SyncTimes moves the node times and frames (see there).
   mutable TranscriptionSpec spec_;
@@ -307,6 +327,8 @@ class Transcription final : public NonlinearSystem {
   int num_variables_ = 0;
   int num_constraints_ = 0;
   SparseMatrixd pattern_;
+  SparseMatrixd hessian_pattern_;                // lower triangle
+  std::vector<std::vector<int>> hessian_slots_;  // per block: k x k (a <= c) or empty
 };
 
 }  // namespace sailtraj

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sailtraj/mesh/internal/lobatto_hessian.h"
+
 namespace sailtraj {
 
 void TranscriptionObjective::AddStartTime(double weight) {
@@ -123,6 +125,53 @@ std::vector<std::vector<int>> TranscriptionObjective::HessianGroups(int) const {
     }
   }
   return groups;  // the linear terms add nothing
+}
+
+bool TranscriptionObjective::AddHessian(const Eigen::VectorXd& x, double factor,
+                                        const HessianSink& add) const {
+  const Transcription& tr = transcription_;
+  if (!tr.SyncTimes(x)) return false;
+  for (int p = 0; rate_weight_ != 0 && p < tr.NumPhases(); ++p) {
+    if (!tr.HasControlVariables(p)) continue;
+    for (int i = 0; i < tr.NumSegments(p); ++i) {
+      const int k = tr.ControlRateIndex(p, i);
+      for (int c = 0; c < 3; ++c) add(k + c, k + c, 2.0 * rate_weight_ * factor);
+    }
+  }
+  bool finite = true;
+  for (const NodeTerm& term : nodes_) {
+    // The term's inputs: x (6), u (3, when it uses the control), the free time variables.
+    std::vector<int> cols;
+    const int xi = tr.StateIndex(term.phase, term.node);
+    for (int c = 0; c < 6; ++c) cols.push_back(xi + c);
+    const bool uses_u = term.f->UsesControl();
+    if (uses_u)
+      for (int c = 0; c < 3; ++c) cols.push_back(tr.ControlIndex(term.phase, term.node) + c);
+    const auto s = tr.TimeSensitivity(term.phase, term.node);
+    std::vector<double> slope;
+    if (term.f->UsesTime() && tr.HasFreeTimes()) {
+      if (tr.StartTimeIndex() >= 0) cols.push_back(tr.StartTimeIndex()), slope.push_back(s[0]);
+      if (tr.EndTimeIndex() >= 0) cols.push_back(tr.EndTimeIndex()), slope.push_back(s[1]);
+    }
+    const int nx = uses_u ? 9 : 6, k = static_cast<int>(cols.size());
+    std::vector<HyperDual> in(k);
+    for (int c = 0; c < k; ++c) in[c] = HyperDual(x[cols[c]]);
+    const Vec3d u_fixed = tr.control(x, term.phase, term.node);
+    internal::ForEachPair(&in, [&](int a, int c) {
+      State<HyperDual> xs;
+      for (int r = 0; r < 6; ++r) xs(r) = in[r];
+      Vec3<HyperDual> us =
+          uses_u ? Vec3<HyperDual>(in[6], in[7], in[8]) : u_fixed.cast<HyperDual>();
+      HyperDual t(tr.time(term.phase, term.node));
+      for (int v = nx; v < k; ++v) t += slope[v - nx] * (in[v] - HyperDual(in[v].a));
+      HyperDual out;
+      term.f->Evaluate(tr.model(), t, xs, us, &out);
+      const double value = factor * term.weight * out.d;
+      finite &= std::isfinite(value);
+      if (value != 0.0) add(std::max(cols[a], cols[c]), std::min(cols[a], cols[c]), value);
+    });
+  }
+  return finite;
 }
 
 }  // namespace sailtraj

@@ -39,6 +39,10 @@ class TranscriptionObjective final : public NlpObjective {
 
   bool Evaluate(const Eigen::VectorXd& x, double* value, Eigen::VectorXd* gradient) const override;
   std::vector<std::vector<int>> HessianGroups(int num_variables) const override;
+  // Exact second derivatives (D131): the linear terms have none, the rate squares 2 weight on
+  // the diagonal, a node function by hyper-dual pairs over its state, control and time inputs.
+  bool HasHessian() const override { return true; }
+  bool AddHessian(const Eigen::VectorXd& x, double factor, const HessianSink& add) const override;
 
  private:
   struct NodeTerm {

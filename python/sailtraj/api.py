@@ -383,10 +383,13 @@ def optimize(solution, target=None, *, objective="min-time", mission=None, hessi
     """The optimal version of a feasible transfer, solved by IPOPT.
 
     On the same Gauss-Lobatto transcription, for a transfer's HEO-stage solution or a
-    pair's spacecraft 2. Every constraint of the mission holds as an inequality; the
-    optimum is re-solved by Gauss-Newton on an equidistributed mesh and, with a target
-    orbit, the altitude back-off runs and the result is verified. Takes tens of seconds
-    to minutes.
+    pair's spacecraft 2. Every constraint of the mission holds as an inequality. IPOPT
+    starts from the last continuation point that re-propagates; where its optimum does not
+    re-propagate to 1e-9 DU, those segments are bisected and IPOPT runs again (mesh
+    refinement). The optimum is re-solved by Gauss-Newton and, with a target orbit, the
+    altitude back-off runs and the result is verified. Without a verified optimum the call
+    is not ok, and the verified continuation point is returned as ``partial``. Takes tens
+    of seconds to minutes.
 
     Parameters
     ----------
@@ -401,8 +404,8 @@ def optimize(solution, target=None, *, objective="min-time", mission=None, hessi
     mission : Mission or str or os.PathLike, optional
         Its constraints; None: the design block's, else the paper's.
     hessian : {'exact', 'differences', 'limited-memory'}, default 'exact'
-        'exact' is central differences of the Lagrangian's gradient here (the sail
-        transcription has no second derivatives of its own yet), as 'differences'; or L-BFGS.
+        The transcription's own second derivatives, central differences of the
+        Lagrangian's gradient, or IPOPT's L-BFGS.
     max_iterations : int, default 1000
         IPOPT iterations.
     target_time_offset : float [TU], optional
@@ -416,7 +419,10 @@ def optimize(solution, target=None, *, objective="min-time", mission=None, hessi
     Returns
     -------
     dict
-        ok, reason, solution (None unless ok), days_before, days_after [days],
+        ok, reason, solution (None unless ok), partial (the verified continuation
+        point when the NLP gave no verified optimum, else None), meshes (per NLP solve:
+        segments, iterations, converged, objective, max_mismatch_du [DU],
+        flagged_segments, seconds), days_before, days_after [days],
         apogee_altitude_before_km, apogee_altitude_after_km [km], objective_before,
         objective_after [TU or DU], nlp (iterations, kkt_error, constraint_violation,
         dual_infeasibility, time split [s]), restore_iterations, verified, wall_s [s].

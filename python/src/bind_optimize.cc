@@ -137,6 +137,22 @@ py::dict ResultDict(const OptimizeResult& r, TransferObjective objective) {
   d["verify_failure"] = r.verify_failure;
   d["wall_s"] = r.wall_s;
   d["solution"] = r.solution ? py::cast(*r.solution) : py::none();
+  // No verified optimum after the NLP: the verified continuation point it started from.
+  d["partial"] = r.partial ? py::cast(*r.partial) : py::none();
+  py::list meshes;
+  for (const NlpMeshRecord& m : r.meshes) {
+    py::dict md;
+    md["segments"] = m.segments;
+    md["iterations"] = m.iterations;
+    md["converged"] = m.converged;
+    md["second_order_certified"] = m.second_order_certified;
+    md["objective"] = m.objective;
+    md["max_mismatch_du"] = m.max_mismatch;
+    md["flagged_segments"] = m.flagged;
+    md["seconds"] = m.seconds;
+    meshes.append(md);
+  }
+  d["meshes"] = meshes;
   return d;
 }
 
@@ -221,11 +237,16 @@ void BindOptimize(py::module_& m) {
         "objective 'min-time' (transfer time; the departure epoch free, the one-day ballistic\n"
         "phase and the arrival fixed) or 'min-apogee' (the departure orbit's apogee, the\n"
         "launcher-mass objective). Every constraint of the mission (a Mission or a file path;\n"
-        "None: the paper's) holds as an inequality; the optimum is re-solved by Gauss-Newton on\n"
-        "an equidistributed mesh and, with a target orbit (`target`, or the mission's), the\n"
-        "altitude back-off runs and the result is verified. hessian: 'exact' (central differences\n"
-        "of the Lagrangian's gradient, default) or 'limited-memory' (L-BFGS). Returns a dict: ok,\n"
-        "reason, solution (None unless ok), days_before/after, apogee_altitude_before/after_km,\n"
+        "None: the paper's) holds as an inequality. IPOPT starts from the last continuation point\n"
+        "that re-propagates; segments where its optimum does not re-propagate to 1e-9 DU are\n"
+        "bisected and IPOPT runs again (mesh refinement, D130). The optimum is re-solved by\n"
+        "Gauss-Newton and, with a target orbit (`target`, or the mission's), the altitude\n"
+        "back-off runs and the result is verified. hessian: 'exact' (the transcription's own\n"
+        "second derivatives, default), 'differences' or 'limited-memory' (L-BFGS). Returns a\n"
+        "dict: ok, reason, solution (None unless ok), partial (when the NLP gave no verified\n"
+        "optimum: the verified continuation point, else None), meshes (one dict per NLP solve:\n"
+        "segments, iterations, converged, objective, max_mismatch_du, flagged_segments,\n"
+        "seconds), days_before/after, apogee_altitude_before/after_km,\n"
         "objective_before/after [TU or DU], nlp (iterations, kkt_error, constraint_violation,\n"
         "dual_infeasibility, time split [s]), restore_iterations, verified, wall_s. An unusable\n"
         "start (not a transfer, not feasible for the mission) raises ValueError. The mission,\n"

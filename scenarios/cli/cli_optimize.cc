@@ -45,10 +45,16 @@ void PrintResult(const OptimizeResult& r, const OptimizeOptions& o, const std::s
             << r.nlp.regularized_iterations << " of " << r.nlp.iterations
             << " iterations needed an inertia correction)"
             << "\n"
-            << who << "restore: " << r.restore_iterations << " Gauss-Newton iterations, max|F| "
-            << r.restore.final_max_abs_residual << "; verify "
-            << (r.verified ? "passed" : "FAILED " + r.verify_failure) << "; " << r.wall_s
-            << " s in all\n"
+            << who << "NLP meshes (D130):";
+  for (const NlpMeshRecord& m : r.meshes)
+    std::cout << " [" << m.segments << " segments, " << m.iterations << " iterations, "
+              << (m.converged ? "worst re-propagation " + std::to_string(m.max_mismatch) + " DU"
+                              : std::string("not converged"))
+              << "]";
+  std::cout << (r.meshes.empty() ? " none\n" : "\n") << who << "restore: " << r.restore_iterations
+            << " Gauss-Newton iterations, max|F| " << r.restore.final_max_abs_residual
+            << "; verify " << (r.verified ? "passed" : "FAILED " + r.verify_failure) << "; "
+            << r.wall_s << " s in all\n"
             << who << r.message << "\n";
 }
 
@@ -171,7 +177,16 @@ int RunOptimize(const OptimizeArgs& a) {
   if (r.bad_input()) throw InputError("SOL '" + a.sol + "': " + r.message);
   PrintResult(r, o, "");
   if (!r.ok()) {
-    std::cerr << "optimize: " << r.message << "; nothing written\n";
+    if (!r.partial) {
+      std::cerr << "optimize: " << r.message << "; nothing written\n";
+      return kExitFailure;
+    }
+    // No verified optimum: the verified continuation point it started from, marked partial.
+    const std::string partial_path = PartialPath(a.out);
+    AtomicOutputFile partial("--out", partial_path);
+    write(*r.partial, offset, &partial, partial_path);
+    std::cerr << "optimize: " << r.message << "; " << a.out << " not written, the verified point "
+              << "is in " << partial_path << "\n";
     return kExitFailure;
   }
   write(*r.solution, offset, &out, a.out);
@@ -189,9 +204,13 @@ void RegisterOptimizeCommand(CLI::App& app, int* exit_code) {
       "IPOPT from there (KKT-certified when it converges): min-time (the transfer time, the "
       "departure epoch free, the ballistic day and the arrival fixed) or min-apogee (the "
       "departure orbit's apogee: the launcher-mass objective, `sailtraj mass`). All of the "
-      "mission's constraints hold as inequalities; the optimum is then re-solved by Gauss-Newton "
-      "on an equidistributed mesh and verified. Exit 0 written, 1 no convergence or failed "
-      "verification (nothing written), 2 bad input (nothing written). With --pair SC2, the "
+      "mission's constraints hold as inequalities. IPOPT starts from the last continuation point "
+      "that re-propagates; where its optimum does not re-propagate to 1e-9 DU, those segments "
+      "are bisected and IPOPT runs again, until it does (mesh refinement). The optimum is then "
+      "re-solved by Gauss-Newton and verified. Exit 0 written (the NLP's verified optimum, or "
+      "with --max-iterations 0 the continuation's verified point), 1 no verified optimum (the "
+      "verified continuation point in OUT.partial.json, OUT not written) or failed "
+      "verification, 2 bad input (nothing written). With --pair SC2, the "
       "quickest pair with one launch: both depart at one epoch, the later of the two single "
       "optima bounded by the earlier; both files are written, or neither.");
   sub->add_option("SOL", args->sol, "feasible solution file (sailtraj.solution.v1)")
@@ -213,9 +232,9 @@ void RegisterOptimizeCommand(CLI::App& app, int* exit_code) {
                   "design block's")
       ->type_name("TU|P/2");
   sub->add_option("--hessian", args->hessian,
-                  "exact (default; the sail transcription has no second derivatives of its own "
-                  "yet, so this is central differences of the Lagrangian's gradient on the known "
-                  "sparsity, as 'differences') or limited-memory (IPOPT's L-BFGS)")
+                  "exact (default: the transcription's own second derivatives, D131), "
+                  "differences (central differences of the Lagrangian's gradient on the known "
+                  "sparsity) or limited-memory (IPOPT's L-BFGS)")
       ->type_name("MODE");
   sub->add_option("--max-iterations", args->max_iterations,
                   "IPOPT iterations from the continuation's fold; 0: no NLP (the fold only); "

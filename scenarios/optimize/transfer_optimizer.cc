@@ -8,7 +8,9 @@
 
 #include "sailtraj/lib/constants.h"
 #include "sailtraj/lib/continuation_step.h"
+#include "sailtraj/mesh/mesh_refiner.h"
 #include "sailtraj/mesh/point_constraints.h"
+#include "sailtraj/mesh/segment_bisection.h"
 #include "sailtraj/mesh/transcription_objective.h"
 #include "sailtraj/scenarios/formats/elements_json.h"
 #include "sailtraj/scenarios/transfer/verify.h"
@@ -252,39 +254,114 @@ Fold ContinueToFold(const Solution& start, const OptimizeOptions& options, const
 }
 
 // 2. The NLP from the fold: a KKT point certifies the optimum (and may improve on the fold).
-// Returns the point chosen (the fold, or the KKT point when it is no worse); sets r->nlp and
-// r->kkt_certified.
+// Mesh refinement inside the optimisation (D130): when the KKT point does not re-propagate to
+// options.nlp_mesh_tolerance in some segments, those are bisected, the point is re-interpolated
+// onto the finer mesh and the NLP solved again from it, until every segment re-propagates and
+// the objective moved by at most options.nlp_objective_tolerance (relative) from the previous
+// mesh. Returns the point chosen (the fold, or the last mesh's KKT point when it is no worse);
+// sets r->nlp, r->meshes and r->kkt_certified.
 Solution SolveFromFold(const Solution& fold, double fold_objective, const OptimizeOptions& options,
                        double latest_t0, const OptimizeProgress& say, OptimizeResult* r) {
   if (options.nlp.max_iterations <= 0) return fold;
-  const Transcription nlp_tr(ProblemSpec(fold, options.transfer, true));
-  Eigen::VectorXd Y = nlp_tr.Pack(WithoutSlacks(fold.phases));
-  TranscriptionObjective objective(nlp_tr);
-  AddObjective(options, fold.phi20_deg * kDegToRad, &objective);
-  if (options.rate_regularization > 0) objective.AddControlRateSquares(options.rate_regularization);
-  NlpBounds bounds;
-  nlp_tr.ConstraintBounds(&bounds.f_lower, &bounds.f_upper);
-  const double inf = std::numeric_limits<double>::infinity();
-  bounds.x_lower = Eigen::VectorXd::Constant(Y.size(), -inf);
-  bounds.x_upper = Eigen::VectorXd::Constant(Y.size(), inf);
-  bounds.x_upper[nlp_tr.StartTimeIndex()] = latest_t0;
-  NlpOptions nlp = options.nlp;
-  auto user_progress = nlp.progress;
-  nlp.progress = [&](const NlpIterate& it) {
-    if (it.iteration % 10 == 0 && say)
-      say("NLP iteration " + std::to_string(it.iteration) + ": objective " +
-          Fixed(it.objective, 10) + ", inf_pr " + Fixed(it.constraint_violation, 2) + ", inf_du " +
-          Fixed(it.dual_infeasibility, 2));
-    return user_progress ? user_progress(it) : true;
-  };
-  r->nlp = SolveNlp(nlp_tr, objective, bounds, nlp, &Y);
-  if (say) say(r->nlp.ToString());
-  if (!r->nlp.converged) return fold;
-  Solution at_kkt = fold;
-  at_kkt.phases = nlp_tr.Unpack(Y);
-  if (ObjectiveOf(at_kkt, options) > fold_objective + 1e-9 * std::abs(fold_objective)) return fold;
-  r->kkt_certified = true;
-  return at_kkt;
+  Solution base = fold;  // the start on the current mesh
+  auto tr = std::make_unique<Transcription>(ProblemSpec(base, options.transfer, true));
+  Eigen::VectorXd Y = tr->Pack(WithoutSlacks(base.phases));
+  double previous = std::numeric_limits<double>::quiet_NaN();
+  for (int mesh = 1;; ++mesh) {
+    TranscriptionObjective objective(*tr);
+    AddObjective(options, fold.phi20_deg * kDegToRad, &objective);
+    if (options.rate_regularization > 0)
+      objective.AddControlRateSquares(options.rate_regularization);
+    NlpBounds bounds;
+    tr->ConstraintBounds(&bounds.f_lower, &bounds.f_upper);
+    const double inf = std::numeric_limits<double>::infinity();
+    bounds.x_lower = Eigen::VectorXd::Constant(Y.size(), -inf);
+    bounds.x_upper = Eigen::VectorXd::Constant(Y.size(), inf);
+    bounds.x_upper[tr->StartTimeIndex()] = latest_t0;
+    // Min-time: no earlier than the verified start (an earlier departure is a longer transfer
+    // than a feasible one; without the bound IPOPT can wander to departures hundreds of TU
+    // earlier, D130).
+    if (options.objective == TransferObjective::kMinTime)
+      bounds.x_lower[tr->StartTimeIndex()] = fold.phases.front().t.front();
+    NlpOptions nlp = options.nlp;
+    auto user_progress = nlp.progress;
+    nlp.progress = [&](const NlpIterate& it) {
+      if (it.iteration % 10 == 0 && say)
+        say("NLP iteration " + std::to_string(it.iteration) + ": objective " +
+            Fixed(it.objective, 10) + ", inf_pr " + Fixed(it.constraint_violation, 2) +
+            ", inf_du " + Fixed(it.dual_infeasibility, 2));
+      return user_progress ? user_progress(it) : true;
+    };
+    const auto t_mesh = Clock::now();
+    r->nlp = SolveNlp(*tr, objective, bounds, nlp, &Y);
+    if (say) say(r->nlp.ToString());
+    NlpMeshRecord rec;
+    rec.segments = 0;
+    for (int p = 0; p < tr->NumPhases(); ++p) rec.segments += tr->NumSegments(p);
+    rec.iterations = r->nlp.iterations;
+    rec.converged = r->nlp.converged;
+    rec.second_order_certified = r->nlp.second_order_certified;
+    if (!r->nlp.converged) {
+      rec.seconds = Seconds(t_mesh);
+      r->meshes.push_back(rec);
+      return fold;
+    }
+    Solution at_kkt = fold;
+    at_kkt.phases = tr->Unpack(Y);
+    const SegmentMismatch m = PhaseSegmentMismatch(fold.model, at_kkt.phases);
+    const double tol = options.nlp_mesh_tolerance;
+    rec.flagged = m.CountAbove(tol);
+    rec.max_mismatch = m.max;
+    rec.objective = ObjectiveOf(at_kkt, options);
+    rec.seconds = Seconds(t_mesh);
+    r->meshes.push_back(rec);
+    const bool settled = std::abs(rec.objective - previous) <=
+                         options.nlp_objective_tolerance * std::max(1.0, std::abs(rec.objective));
+    if (say)
+      say("mesh " + std::to_string(mesh) + ": " + std::to_string(rec.segments) +
+          " segments, objective " + Fixed(rec.objective, 12) + ", worst re-propagation " +
+          Fixed(m.max, 3) + " at phase " + std::to_string(m.worst_phase) + " segment " +
+          std::to_string(m.worst_segment) + ", " + std::to_string(rec.flagged) +
+          " segments above " + Fixed(tol, 2));
+    if (rec.flagged == 0 && (settled || !options.nlp_objective_check)) {
+      if (rec.objective > fold_objective + 1e-9 * std::abs(fold_objective)) return fold;
+      r->kkt_certified = true;
+      return at_kkt;
+    }
+    if (mesh >= options.nlp_max_meshes) {
+      r->nlp_refine_failure = "the optimum did not re-propagate to " + Fixed(tol, 2) + " after " +
+                              std::to_string(mesh) + " meshes (worst " + Fixed(m.max, 3) + ")";
+      if (say) say(r->nlp_refine_failure);
+      return fold;
+    }
+    previous = rec.objective;
+    // The next mesh: the start's (the fold's, physically accurate) with the same segments
+    // bisected (the KKT point has the start's mesh, scaled in time); the start re-interpolated
+    // onto it and re-converged by Gauss-Newton at its own times, so that IPOPT starts again from
+    // a point that re-propagates rather than from the flagged one (D130). Nothing flagged but
+    // the objective still moved: every segment is bisected.
+    std::vector<std::vector<double>> times =
+        BisectedNodeTimes(base.phases, m, rec.flagged ? tol : -1.0);
+    Solution grid = base;
+    for (size_t p = 0; p < grid.phases.size(); ++p) grid.phases[p].t = times[p];
+    const Transcription base_tr(ProblemSpec(base, options.transfer, false));
+    const Transcription gn(ProblemSpec(grid, options.transfer, false));
+    Eigen::VectorXd Xg = ResampleSolution(base_tr, base_tr.Pack(WithoutSlacks(base.phases)), gn);
+    std::vector<TransferStepRecord> recs;
+    const GaussNewtonSummary sg =
+        SolveTransferStep(options.transfer.UnretriedSolverOptions(), gn, &Xg, StepStage::kRestore,
+                          mesh, 0.0, &recs, StepProgressOf(say));
+    if (!sg.converged()) {
+      r->nlp_refine_failure =
+          "the start could not be re-converged on the refined mesh: " + sg.message;
+      if (say) say(r->nlp_refine_failure);
+      return fold;
+    }
+    base = MakeSolution(gn, Xg, fold.phi20_deg);
+    base.design = fold.design;
+    tr = std::make_unique<Transcription>(ProblemSpec(base, options.transfer, true));
+    Y = tr->Pack(WithoutSlacks(base.phases));
+  }
 }
 
 // A point restored to the Gauss-Newton form, and whether it verifies.
@@ -462,6 +539,12 @@ bool OptimizeOptions::Validate(std::string* message) const {
           " must be a number or +inf";
   } else if (latest_departure_tu != HUGE_VAL && objective != TransferObjective::kMinTime) {
     why = "latest_departure_tu: a departure bound needs objective min-time";
+  } else if (!(nlp_mesh_tolerance > 0) || !std::isfinite(nlp_mesh_tolerance)) {
+    why = "nlp_mesh_tolerance: value " + Fixed(nlp_mesh_tolerance, 6) + " must be > 0";
+  } else if (!(nlp_objective_tolerance > 0) || !std::isfinite(nlp_objective_tolerance)) {
+    why = "nlp_objective_tolerance: value " + Fixed(nlp_objective_tolerance, 6) + " must be > 0";
+  } else if (nlp_max_meshes < 1) {
+    why = "nlp_max_meshes: value " + std::to_string(nlp_max_meshes) + " must be >= 1";
   }
   if (message) *message = why;
   return why.empty();
@@ -508,31 +591,62 @@ OptimizeResult OptimizeTransfer(const Solution& start, const OrbitTable* target,
     progress("continuation: " + std::to_string(fold.steps) + " steps, " +
              std::to_string(fold.iterations) + " Gauss-Newton iterations, objective " +
              Fixed(r.objective_before, 10) + " -> " + Fixed(fold_objective, 10));
-  const Solution chosen =
-      SolveFromFold(fold.current, fold_objective, options, parameter.latest_t0, progress, &r);
-  if (stopped("during the NLP from the fold")) return r;
-
+  // The NLP starts from a point that re-propagates (D130): the fold when it does, else the last
+  // point of the continuation's path that does (a continuation step can converge to a
+  // collocation solution that does not re-propagate).
   const RestoreContext context{start, target, target_time_offset, options, step_progress};
-  const bool nlp_chosen = r.kkt_certified;
-  Finished done = Restore(chosen, context);
-  if (stopped("while the result was restored")) return r;
-  if (!done.verified) {
+  Finished verified_start = Restore(fold.current, context);
+  if (stopped("while the fold was restored")) return r;
+  if (!verified_start.verified) {
     if (progress)
-      progress("the result does not verify (" + done.failure +
-               "): searching the continuation's path for the last point that does");
-    r.kkt_certified = false;
+      progress("the continuation's end does not verify (" + verified_start.failure +
+               "): searching its path for the last point that does");
     std::optional<Finished> best =
-        LastVerifiedOnPath(fold.path, /*tried_end=*/!nlp_chosen, context, &r.rejected_steps);
-    if (best) done = std::move(*best);
+        LastVerifiedOnPath(fold.path, /*tried_end=*/true, context, &r.rejected_steps);
+    if (best) verified_start = std::move(*best);
   }
-  r.restore = done.summary;
-  r.restore_iterations = done.iterations;
-  r.verified = done.verified && target;
-  r.verify_failure = done.verified ? "" : done.failure;
-  if (!done.solution) return finish(Status::kFailed, done.failure);
-  Conclude(std::move(*done.solution), done, options, &r);
-  r.wall_s = Seconds(t_start);
-  return r;
+  if (stopped("while the continuation's path was verified")) return r;
+  auto conclude_with = [&](Finished done) {
+    r.restore = done.summary;
+    r.restore_iterations = done.iterations;
+    r.verified = done.verified && target;
+    r.verify_failure = done.verified ? "" : done.failure;
+    if (!done.solution) return finish(Status::kFailed, done.failure);
+    Conclude(std::move(*done.solution), done, options, &r);
+    r.wall_s = Seconds(t_start);
+    return r;
+  };
+  // The fold only (no NLP asked for): the verified continuation point is the result.
+  if (options.nlp.max_iterations <= 0 || !verified_start.verified)
+    return conclude_with(std::move(verified_start));
+
+  const Solution& nlp_start = *verified_start.solution;
+  const double start_objective = ObjectiveOf(nlp_start, options);
+  if (progress) progress("NLP from the verified point at objective " + Fixed(start_objective, 10));
+  const Solution chosen =
+      SolveFromFold(nlp_start, start_objective, options, parameter.latest_t0, progress, &r);
+  if (stopped("during the NLP")) return r;
+  Finished done;
+  if (r.kkt_certified) {
+    done = Restore(chosen, context);
+    if (stopped("while the result was restored")) return r;
+    if (!done.verified) r.kkt_certified = false;
+  }
+  if (r.kkt_certified) return conclude_with(std::move(done));
+  // A fallback to the continuation's point is a failure that says so, never a success: the
+  // verified point is kept as the partial result (OUT.partial.json on the command line).
+  Finished partial = std::move(verified_start);
+  conclude_with(std::move(partial));
+  r.partial = std::move(r.solution);
+  r.solution.reset();
+  const std::string why =
+      !r.nlp.converged ? "IPOPT: " + r.nlp.termination
+      : !r.nlp_refine_failure.empty()
+          ? r.nlp_refine_failure
+          : "the NLP's optimum did not verify after the Gauss-Newton restoration: " + done.failure;
+  return finish(Status::kNotConverged,
+                "no verified optimum (" + why +
+                    "); the best verified point is the continuation's, kept as partial");
 }
 
 }  // namespace sailtraj

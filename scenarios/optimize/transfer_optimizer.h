@@ -75,6 +75,15 @@ struct OptimizeOptions {
   // Weight of the control-rate regularisation, sum |udot_i|^2, added to the objective
   // (TranscriptionObjective::AddControlRateSquares) [objective unit * TU^2]; 0: none.
   double rate_regularization = 1e-6;
+  // Mesh refinement inside the optimisation (D130): the NLP is solved again on a mesh with the
+  // segments bisected whose re-propagation misses their end node by more than
+  // nlp_mesh_tolerance [DU, DU/TU], until none does and (nlp_objective_check) the objective
+  // moved by at most nlp_objective_tolerance (relative) from the previous mesh; at most
+  // nlp_max_meshes solves.
+  double nlp_mesh_tolerance = 1e-9;
+  double nlp_objective_tolerance = 1e-7;
+  bool nlp_objective_check = true;
+  int nlp_max_meshes = 8;
   // After the NLP: equidistribute the mesh and re-solve (false: keep the NLP's mesh).
   bool refine_mesh = true;
   // True when valid; else false, and *message (when given) names the field and its value.
@@ -95,16 +104,31 @@ struct OptimizeOptions {
 // max|F| <= 1e-10 and (with a target) verified; kInvalidInput when the start or the options
 // were unusable (the CLI's exit 2); kFailed otherwise. message: "optimal ..." or why not (the
 // records' and the Python dict's "reason"). wall_s: the whole call.
+// One NLP solve of the mesh refinement (D130).
+struct NlpMeshRecord {
+  int segments = 0, iterations = 0;
+  bool converged = false, second_order_certified = false;
+  double objective = 0;     // at the KKT point, without the regularisation [objective unit]
+  double max_mismatch = 0;  // the worst segment's re-propagation [DU, DU/TU]
+  int flagged = 0;          // segments above nlp_mesh_tolerance
+  double seconds = 0;
+};
+
 struct OptimizeResult : Outcome {
   bool bad_input() const { return status == Status::kInvalidInput; }
   int continuation_steps = 0, continuation_iterations = 0;  // the fold's Gauss-Newton work
-  bool kkt_certified = false;  // IPOPT converged from the fold (a KKT point, not worse)
-  NlpSummary nlp;              // IPOPT from the fold
-  GaussNewtonSummary restore;  // the last Gauss-Newton solve at the optimal times
-  int restore_iterations = 0;  // every Gauss-Newton iteration after the NLP
+  bool kkt_certified = false;         // IPOPT converged from the fold (a KKT point, not worse)
+  NlpSummary nlp;                     // IPOPT from the fold (the last mesh's solve)
+  std::vector<NlpMeshRecord> meshes;  // every NLP solve, in order (D130)
+  std::string nlp_refine_failure;     // why the refinement stopped short ("" when it did not)
+  GaussNewtonSummary restore;         // the last Gauss-Newton solve at the optimal times
+  int restore_iterations = 0;         // every Gauss-Newton iteration after the NLP
   // Accepted continuation steps dropped because the restored file did not verify.
   int rejected_steps = 0;
-  std::optional<Solution> solution;                  // only when ok
+  std::optional<Solution> solution;  // only when ok
+  // Not ok after an NLP that gave no verified optimum: the verified continuation point it
+  // started from (what the command line writes to OUT.partial.json); never a solution.
+  std::optional<Solution> partial;
   double days_before = 0, days_after = 0;            // transfer time [days]
   double apogee_before_km = 0, apogee_after_km = 0;  // departure apogee altitude [km]
   double objective_before = 0, objective_after = 0;  // in the objective's unit

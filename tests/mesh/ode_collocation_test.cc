@@ -16,10 +16,14 @@
 #include "sailtraj/mesh/gauss_lobatto7.h"
 #include "sailtraj/solver/jacobian_check.h"
 #include "sailtraj/solver/nlp_solver.h"
+#include "support/hessian_check.h"
 #include "support/ode_test_problems.h"
 
 namespace sailtraj {
 namespace {
+
+using testing::HessianByCentralDifferences;
+using testing::Symmetric;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -141,31 +145,6 @@ TEST(OdeObjective, GradientMatchesCentralDifferences) {
   }
   // Same argument as for the Jacobian: O(1e-10) expected.
   EXPECT_LT(worst, 1e-6);
-}
-
-// Central differences of an exact gradient g(X), column by column: the reference for the
-// hyper-dual Hessians. h = 1e-5 keeps truncation (h^2 times the third derivative) and rounding
-// (eps |g| / h) near 1e-10 on O(1) entries.
-template <typename Gradient>
-Eigen::MatrixXd HessianByCentralDifferences(const Eigen::VectorXd& X, const Gradient& gradient) {
-  const int n = static_cast<int>(X.size());
-  Eigen::MatrixXd H(n, n);
-  for (int j = 0; j < n; ++j) {
-    const double h = 1e-5 * std::max(1.0, std::abs(X[j]));
-    Eigen::VectorXd Xp = X, Xm = X;
-    Xp[j] += h;
-    Xm[j] -= h;
-    H.col(j) = (gradient(Xp) - gradient(Xm)) / (2 * h);
-  }
-  return H;
-}
-
-// The full symmetric matrix from a lower-triangular sparse one.
-Eigen::MatrixXd Symmetric(const SparseMatrixd& lower) {
-  const Eigen::MatrixXd L(lower);
-  Eigen::MatrixXd S = L + L.transpose();
-  S.diagonal() = L.diagonal();
-  return S;
 }
 
 TEST(OdeCollocation, LagrangianHessianMatchesDifferencesOfTheExactJacobian) {

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "sailtraj/lib/constants.h"
 #include "sailtraj/mesh/solution_io.h"
 #include "support/cli_test_util.h"
 
@@ -91,6 +92,34 @@ TEST(CliOptimize, PairInputErrorsExitTwoNamingTheFlag) {
   EXPECT_TRUE(Has(r.output, "not one launch")) << r.output;
   EXPECT_FALSE(Has(r.output, "min-time alone")) << r.output;  // nothing ran
   for (const std::string& f : {out, out2}) EXPECT_FALSE(std::filesystem::exists(f)) << f;
+}
+
+// The contract of a run with the NLP (issue 34 goal 2, D130): either OUT is written and
+// verifies, or the exit is 1, OUT is absent and OUT.partial.json holds the continuation's
+// verified point. 30 IPOPT iterations do not reach a certified optimum of this transfer, so
+// this run takes the partial branch (and checks its file).
+TEST(CliOptimize, WithoutAVerifiedOptimumTheVerifiedStartIsPartial) {
+  const auto dir = cli_test::FreshTestDir("cli_optimize_partial");
+  const std::string out = (dir / "out.json").string();
+  const std::string partial = (dir / "out.partial.json").string();
+  const std::string mission = NoRateMission(dir);
+  const CliRun r = Sailtraj("optimize " + kSol + " --sso " + kSso + " --mission " + mission +
+                            " --max-iterations 30 --out " + out);
+  ASSERT_TRUE(r.status == 0 || r.status == 1) << r.output;
+  const std::string written = r.status == 0 ? out : partial;
+  EXPECT_TRUE(std::filesystem::exists(written)) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(r.status == 0 ? partial : out)) << r.output;
+  if (r.status == 1) {
+    EXPECT_TRUE(Has(r.output, "no verified optimum")) << r.output;
+    EXPECT_TRUE(Has(r.output, "kept as partial")) << r.output;
+  }
+  // Shorter than the start (53.69 days), and it re-propagates.
+  const sailtraj::Solution s = sailtraj::ReadSolutionFile(written);
+  const double days =
+      (s.phases.back().t.back() - s.phases.front().t.front()) * sailtraj::kTimeUnitDays;
+  EXPECT_LT(days, 53.0) << r.output;
+  const CliRun v = Sailtraj("verify " + written + " --sso " + kSso + " --mission " + mission);
+  EXPECT_EQ(v.status, 0) << v.output;
 }
 
 TEST(CliOptimize, HelpNamesBothObjectives) {

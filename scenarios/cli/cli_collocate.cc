@@ -23,25 +23,17 @@ struct CollocateArgs {
   bool verbose = false;
 };
 
-int ParseCount(const std::string& flag, const std::string& text, int lo, int hi) {
-  const double v = ParseNumber(flag, text);
-  if (v != std::floor(v) || v < lo || v > hi)
-    throw InputError(flag + ": value '" + text + "' must be an integer in [" + std::to_string(lo) +
-                     ", " + std::to_string(hi) + "]");
-  return static_cast<int>(v);
-}
-
 int RunCollocate(const CollocateArgs& a) {
   // --- Validate everything and open the output before any work. -----------------------
   IvpCollocationOptions o;
   const std::vector<double> s = ParseNumberList("--state", a.state, 6);
   for (int i = 0; i < 6; ++i) o.x0(i) = s[i];
-  o.t0 = ParseNumber("--t0", a.t0);
-  o.tf = ParseNumber("--tf", a.tf);
+  // The field table's ranges and messages (scenarios/formats/field_reader.h).
+  o.t0 = FlagField(Field("t0"), a.t0).get<double>();
+  o.tf = FlagField(Field("tf"), a.tf).get<double>();
   if (!(o.tf > o.t0))
     throw InputError("--tf: value '" + a.tf + "' must be greater than --t0 '" + a.t0 + "'");
-  o.model.a0 = ParseNumber("--a0", a.a0);
-  if (!(o.model.a0 >= 0)) throw InputError("--a0: value '" + a.a0 + "' must be non-negative");
+  o.model.a0 = FlagField(Field("a0"), a.a0).get<double>();
   o.model.theta_s0 = ParseSunPhase("--theta-s0", a.theta_s0);
   try {
     const auto law = ParseSteeringLaw(a.steering);
@@ -53,14 +45,13 @@ int RunCollocate(const CollocateArgs& a) {
     throw InputError(std::string("--steering: ") + e.what());
   }
   o.steering = a.steering;
-  o.segments = ParseCount("--segments", a.segments, 1, 100000);
-  o.refine = ParseCount("--refine", a.refine, 0, 100);
+  o.segments = FlagField(Field("collocate.segments"), a.segments).get<int>();
+  o.refine = FlagField(Field("collocate.refine"), a.refine).get<int>();
   if (!FromString(a.linear_solver, &o.solver.linear_solver_type))
     throw InputError("--linear-solver: value '" + a.linear_solver +
                      "' is not one of umfpack, cholmod, spqr, envelope, dense");
-  o.solver.constraint_tolerance = ParseNumber("--tolerance", a.tolerance);
-  if (!(o.solver.constraint_tolerance > 0))
-    throw InputError("--tolerance: value '" + a.tolerance + "' must be positive");
+  o.solver.constraint_tolerance =
+      FlagField(Field("collocate.tolerance"), a.tolerance).get<double>();
   AtomicOutputFile out("--out", a.out);
 
   const IvpCollocationResult r = CollocateIvp(o);

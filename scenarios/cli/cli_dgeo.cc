@@ -273,8 +273,9 @@ int RunTransfer(const TransferArgs& a) {
   o.guess_days = FlagField(Field("dgeo.days"), a.guess_days).get<double>();
   o.segments = FlagField(Field("segments"), a.segments).get<int>();
   o.refine.objective_tolerance =
-      ParseNumberIn("--objective-tolerance", a.objective_tolerance, 1e-12, 1e-1);
-  o.refine.min_switch_fraction = ParseNumberIn("--switch-resolution", a.switch_fraction, 1e-7, 0.5);
+      FlagField(Field("dgeo.objective_tolerance"), a.objective_tolerance).get<double>();
+  o.refine.min_switch_fraction =
+      FlagField(Field("dgeo.switch_resolution"), a.switch_fraction).get<double>();
   if (std::string why; !o.Validate(&why)) throw InputError(why);
   std::unique_ptr<AtomicOutputFile> out;
   if (!a.out.empty()) out = std::make_unique<AtomicOutputFile>("--out", a.out);

@@ -31,12 +31,13 @@ int RunElements(const ElementsArgs& a) {
   const std::optional<OrbitStart> start = ReadOrbitStart(a.state, a.from_orbit, a.phase);
   const std::vector<double> s = start ? std::vector<double>(start->x.data(), start->x.data() + 6)
                                       : ParseNumberList("--state", a.state, 6);
-  const double t = start && !a.t_given ? start->t : ParseNumber("--t", a.t);
+  const double t =
+      start && !a.t_given ? start->t : FlagField(Field("elements.t"), a.t).get<double>();
   const double mu = start ? start->orbit.model.mu : kMuEarthMoon;
   const std::string state_flag =
       start ? "--from-orbit '" + a.from_orbit + "' at --phase " + std::to_string(start->phase)
             : "--state '" + a.state + "'";
-  const double phi20_deg = ParseNumber("--phi20", a.phi20);
+  const double phi20_deg = FlagField(Field("elements.phi20_deg"), a.phi20).get<double>();
   State6d x;
   for (int i = 0; i < 6; ++i) x(i) = s[i];
   if (EarthDistance<double>(mu, x.head<3>()) == 0.0)

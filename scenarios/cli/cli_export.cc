@@ -32,9 +32,8 @@ int RunExport(const ExportArgs& a) {
   if (!FromString(a.frame, &o.frame))
     throw InputError("--frame: '" + a.frame + "' must be synodic or eci");
   if (!a.step_days.empty()) {
-    const double d = ParseNumber("--step-days", a.step_days);
-    if (!(d > 0)) throw InputError("--step-days: '" + a.step_days + "' must be > 0");
-    o.step_tu = DaysToTu(d);
+    // The field table's range and message (scenarios/formats/field_reader.h), as Python's.
+    o.step_tu = DaysToTu(FlagField(Field("export.step_days"), a.step_days).get<double>());
   }
   const Solution sol = ReadSolutionArg("SOL", a.sol);
   AtomicOutputFile out("--out", a.out);

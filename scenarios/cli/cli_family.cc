@@ -47,29 +47,26 @@ int RunFamily(const FamilyArgs& args) {
     throw InputError("--point: '" + args.point + "' must be L1 or L2");
   }
   const bool sail = !args.a0_max.empty();
-  if (!args.steps.empty()) o.steps = ParseCount("--steps", args.steps, 1);
+  // The field table's ranges and messages (scenarios/formats/field_reader.h), as Python's.
+  if (!args.steps.empty()) o.steps = FlagField(Field("family.steps"), args.steps).get<int>();
   if (sail) {
     if (o.point != CollinearPoint::kL2)
       throw InputError("--a0-max: the sail family is available at L2 only (--point " + args.point +
                        ")");
-    o.a0_max = ParseNumber("--a0-max", args.a0_max);
-    if (!(o.a0_max > 0.0)) throw InputError("--a0-max: '" + args.a0_max + "' must be > 0");
-    o.alpha_deg = ParseNumberIn("--alpha-deg", args.alpha_deg, -90.0, 90.0);
+    o.a0_max = FlagField(Field("family.a0_max"), args.a0_max).get<double>();
+    o.alpha_deg = FlagField(Field("family.alpha_deg"), args.alpha_deg).get<double>();
     o.theta_s0 = ParseSymmetricSunPhase("--theta-s0", args.theta_s0);
   } else {
-    o.z0_min = ParseNumber("--z0-min", args.z0_min);
-    o.z0_max = ParseNumber("--z0-max", args.z0_max);
-    if (!(o.z0_min > 0.0)) throw InputError("--z0-min: '" + args.z0_min + "' must be > 0");
+    o.z0_min = FlagField(Field("family.z0_min"), args.z0_min).get<double>();
+    o.z0_max = FlagField(Field("family.z0_max"), args.z0_max).get<double>();
     if (!(o.z0_max > o.z0_min))
       throw InputError("--z0-max: '" + args.z0_max + "' must exceed --z0-min " + args.z0_min);
   }
   if (!args.max_step.empty()) {
-    o.max_step = ParseNumber("--max-step", args.max_step);
-    if (!(o.max_step > 0.0)) throw InputError("--max-step: '" + args.max_step + "' must be > 0");
+    o.max_step = FlagField(Field("family.max_step"), args.max_step).get<double>();
   }
   if (!args.min_step.empty()) {
-    o.min_step = ParseNumber("--min-step", args.min_step);
-    if (!(o.min_step > 0.0)) throw InputError("--min-step: '" + args.min_step + "' must be > 0");
+    o.min_step = FlagField(Field("family.min_step"), args.min_step).get<double>();
   }
   // --member K --orbit-out FILE: member K (0 = the first CSV row) also as an orbit file.
   int member = -1;
@@ -77,7 +74,7 @@ int RunFamily(const FamilyArgs& args) {
     throw InputError("--member, --orbit-out: give both or neither (--member '" + args.member +
                      "', --orbit-out '" + args.orbit_out + "')");
   if (!args.member.empty()) {
-    member = ParseCount("--member", args.member, 0);
+    member = FlagField(Field("family.member"), args.member).get<int>();
     const int members = (o.steps > 0 ? o.steps : (sail ? 10 : 20)) + 1;
     if (member >= members)
       throw InputError("--member: '" + args.member + "' must be below the number of members " +

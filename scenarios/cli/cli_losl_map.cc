@@ -47,14 +47,9 @@ int RunLoslMap(const LoslMapArgs& a) {
   opt.samples = FlagField(Field("losl_map.samples"), a.samples).get<int>();
   opt.max_days = FlagField(Field("losl_map.max_days"), a.days).get<double>();
   opt.jobs = FlagField(Field("losl_map.jobs"), a.jobs).get<int>();
-  if (!a.transfer_a0.empty()) {
-    opt.transfer_a0 = ParseNumber("--transfer-a0", a.transfer_a0);
-    if (opt.transfer_a0 < 0)
-      throw InputError("--transfer-a0: value " + a.transfer_a0 + " must be >= 0");
-  }
-  const double tol = ParseNumber("--tolerance", a.tolerance);
-  if (!(tol > 0 && tol < 1e-3))
-    throw InputError("--tolerance: value " + a.tolerance + " must be in (0, 1e-3)");
+  if (!a.transfer_a0.empty())
+    opt.transfer_a0 = FlagField(Field("losl_map.transfer_a0"), a.transfer_a0).get<double>();
+  const double tol = FlagField(Field("losl_map.tolerance"), a.tolerance).get<double>();
   opt.propagator.rtol = opt.propagator.atol = tol;
 
   OrbitTable orbit;

@@ -80,12 +80,10 @@ SolutionDeparture ReadDeparture(const std::string& path) {
 int RunMass(const MassArgs& a) {
   MassBudgetOptions opt;
   if (!a.sigma_star.empty()) {
-    opt.critical_loading_g_m2 = ParseNumber("--sigma-star", a.sigma_star);
-    RequireFinite("--sigma-star", opt.critical_loading_g_m2, true);
+    opt.critical_loading_g_m2 = FlagField(Field("mass.sigma_star"), a.sigma_star).get<double>();
   }
   if (!a.sail_loading.empty()) {
-    opt.sail_loading_g_m2 = ParseNumber("--sail-loading", a.sail_loading);
-    RequireFinite("--sail-loading", opt.sail_loading_g_m2, true);
+    opt.sail_loading_g_m2 = FlagField(Field("mass.sail_loading"), a.sail_loading).get<double>();
   }
   SolutionDeparture dep;
   const bool from_sol = !a.sol.empty();
@@ -99,8 +97,7 @@ int RunMass(const MassArgs& a) {
   const double a0 = from_sol       ? dep.a0
                     : a.a0.empty() ? kDefaultA0
                                    : FlagField(Field("a0"), a.a0).get<double>();
-  const double cubesat = ParseNumber("--cubesat-kg", a.cubesat_kg);
-  RequireFinite("--cubesat-kg", cubesat, true);
+  const double cubesat = FlagField(Field("mass.cubesat_kg"), a.cubesat_kg).get<double>();
 
   // Spacecraft mass: given directly, or from the launcher table at the apogee.
   std::ostringstream source;
@@ -115,15 +112,13 @@ int RunMass(const MassArgs& a) {
              << " km)\n  ";
     source << "spacecraft mass " << Fixed(mass, 2) << " kg given by --mass-kg";
   } else {
-    const double apogee = from_sol              ? dep.apogee_km
-                          : a.apogee_km.empty() ? 335200.0
-                                                : ParseNumber("--apogee-km", a.apogee_km);
-    RequireFinite("--apogee-km", apogee, true);
-    const double tol = ParseNumber("--apogee-tolerance-km", a.tolerance_km);
-    if (tol < 0) throw InputError("--apogee-tolerance-km: value " + a.tolerance_km + " < 0");
-    const double per = ParseNumber("--spacecraft-per-launch", a.per_launch);
-    if (!(per >= 1 && per == static_cast<int>(per)))
-      throw InputError("--spacecraft-per-launch: '" + a.per_launch + "' is not a positive integer");
+    const double apogee = from_sol ? dep.apogee_km
+                          : a.apogee_km.empty()
+                              ? 335200.0
+                              : FlagField(Field("mass.apogee_km"), a.apogee_km).get<double>();
+    RequireFinite("--apogee-km", apogee, true);  // the solution's apogee
+    const double tol = FlagField(Field("mass.apogee_tolerance_km"), a.tolerance_km).get<double>();
+    const int per = FlagField(Field("mass.spacecraft_per_launch"), a.per_launch).get<int>();
     std::unique_ptr<LauncherPerformance> table;
     try {
       table = std::make_unique<LauncherPerformance>(
@@ -138,8 +133,10 @@ int RunMass(const MassArgs& a) {
       if (comma == std::string::npos)
         throw InputError("--upper-stage: '" + a.upper_stage + "' must be ISP_S,DRY_KG");
       stage.emplace();
-      stage->isp_s = ParseNumber("--upper-stage", a.upper_stage.substr(0, comma));
-      stage->dry_mass_kg = ParseNumber("--upper-stage", a.upper_stage.substr(comma + 1));
+      stage->isp_s = FlagField(Field("isp_s"), a.upper_stage.substr(0, comma)).get<double>();
+      stage->dry_mass_kg =
+          FlagField(Field("mass.upper_stage_dry_kg"), a.upper_stage.substr(comma + 1))
+              .get<double>();
       if (std::string why; !stage->Validate(&why))
         throw InputError("--upper-stage: '" + a.upper_stage + "': " + why);
     }
@@ -172,7 +169,7 @@ int RunMass(const MassArgs& a) {
            << (table->apogee_km().size() == 1 ? " point" : " points") << ")\n  HEO apogee altitude "
            << Fixed(apogee, 1) << " km"
            << (a.apogee_km.empty() && !from_sol ? " (paper, Sec. 9.3)" : "") << " -> "
-           << Fixed(per_launch_kg, 2) << " kg per launch / " << static_cast<int>(per)
+           << Fixed(per_launch_kg, 2) << " kg per launch / " << per
            << " spacecraft = " << Fixed(mass, 2) << " kg each";
     const bool outside = apogee < table->apogee_km().front() || apogee > table->apogee_km().back();
     if (outside && stage) {

@@ -59,7 +59,7 @@ int RunOptimize(const OptimizeArgs& a) {
   if (!FromString(a.hessian, &o.nlp.hessian))
     throw InputError("--hessian: '" + a.hessian + "' must be exact, differences or limited-memory");
   if (!a.max_iterations.empty())
-    o.nlp.max_iterations = ParseCount("--max-iterations", a.max_iterations, 0);
+    o.nlp.max_iterations = FlagField(Field("optimize.max_iterations"), a.max_iterations).get<int>();
   o.refine_mesh = !a.no_refine;
   std::optional<DesignRecord> rec;
   const Solution sol = ReadSolutionArg("SOL", a.sol, &rec);
@@ -89,8 +89,9 @@ int RunOptimize(const OptimizeArgs& a) {
   }
   double offset = rec ? rec->target_time_offset : 0.0;
   if (!a.target_offset.empty())
-    offset = a.target_offset == "P/2" ? 0.5 * target->period
-                                      : ParseNumber("--target-offset", a.target_offset);
+    offset = a.target_offset == "P/2"
+                 ? 0.5 * target->period
+                 : FlagField(Field("target_time_offset"), a.target_offset).get<double>();
   // Spacecraft 2 of the same launch: its file, its arrival offset (its design block's, else
   // half the target orbit's period) and its output.
   std::optional<Solution> sc2;

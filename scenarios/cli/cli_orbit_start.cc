@@ -22,10 +22,7 @@ std::optional<OrbitStart> ReadOrbitStart(const std::string& state_text,
   }
   OrbitStart s;
   if (!phase_text.empty()) {
-    s.phase = ParseNumber("--phase", phase_text);
-    if (!(s.phase >= 0.0 && s.phase < 1.0))
-      throw InputError("--phase: '" + phase_text +
-                       "' must be in [0, 1) (a fraction of the period)");
+    s.phase = FlagField(Field("orbit_start.phase"), phase_text).get<double>();
   }
   s.orbit = ReadOrbitFlag("--from-orbit", orbit_path);
   s.t = s.phase * s.orbit.period;

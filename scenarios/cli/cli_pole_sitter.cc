@@ -43,27 +43,30 @@ int RunPoleSitter(const PoleSitterArgs& a) {
     std::string item;
     int previous = p.segments;
     while (std::getline(ss, item, ',')) {
-      const int n = ParseCount("--refine", item, 2);
-      if (n <= previous || n > 2000)
-        throw InputError("--refine: value " + item + " must be > the previous mesh's " +
-                         std::to_string(previous) + " segments and <= 2000");
+      const int n = FlagField(Field("pole_sitter.refine"), item).get<int>();
+      if (n <= previous)
+        throw InputError("pole_sitter.refine: value " + item + " must be > the previous mesh's " +
+                         std::to_string(previous) + " segments");
       o.refine_segments.push_back(n);
       previous = n;
     }
   }
   if (p.d_max > 0 && p.d_max < o.d_start) o.d_start = p.d_max;
-  p.max_iterations = ParseCount("--max-iterations", a.max_iterations, 1);
-  o.warm_max_iterations = ParseCount("--warm-max-iterations", a.warm_max_iterations, 1);
-  o.refine_max_iterations = ParseCount("--refine-max-iterations", a.refine_max_iterations, 1);
+  p.max_iterations = FlagField(Field("pole_sitter.max_iterations"), a.max_iterations).get<int>();
+  o.warm_max_iterations =
+      FlagField(Field("pole_sitter.warm_max_iterations"), a.warm_max_iterations).get<int>();
+  o.refine_max_iterations =
+      FlagField(Field("pole_sitter.refine_max_iterations"), a.refine_max_iterations).get<int>();
   if (!FromString(a.hessian, &p.hessian))
     throw InputError("--hessian: value '" + a.hessian +
                      "' must be exact, differences or limited-memory");
-  p.max_wall_s = ParseNumberIn("--step-time-limit", a.step_time, 1.0, 1e6);
-  o.d_step = ParseNumberIn("--d-step", a.d_step, 1e-5, 0.05);
-  o.warm_barrier = ParseNumberIn("--warm-barrier", a.warm_barrier, 1e-12, 1.0);
-  p.max_infeasibility_factor = ParseNumberIn("--max-infeasibility", a.theta_max, 1e-8, 1e8);
+  p.max_wall_s = FlagField(Field("pole_sitter.step_time_limit"), a.step_time).get<double>();
+  o.d_step = FlagField(Field("pole_sitter.d_step"), a.d_step).get<double>();
+  o.warm_barrier = FlagField(Field("pole_sitter.warm_barrier"), a.warm_barrier).get<double>();
+  p.max_infeasibility_factor =
+      FlagField(Field("pole_sitter.max_infeasibility"), a.theta_max).get<double>();
   o.warm_max_infeasibility_factor =
-      ParseNumberIn("--warm-max-infeasibility", a.warm_theta_max, 1e-8, 1e8);
+      FlagField(Field("pole_sitter.warm_max_infeasibility"), a.warm_theta_max).get<double>();
   if (const std::string e = o.Validate(); !e.empty()) throw InputError("pole-sitter: " + e);
   AtomicOutputFile out("--out", a.out);  // a bad folder fails before the solve
   std::unique_ptr<AtomicOutputFile> failed;

@@ -29,16 +29,10 @@ struct PropagateArgs {
   bool t0_given = false, a0_given = false, theta_s0_given = false, steering_given = false;
 };
 
-// Parses an optional non-negative (or positive) number flag; empty = not given.
-std::optional<double> OptionalNumber(const std::string& flag, const std::string& text,
-                                     bool strictly_positive) {
+// An optional number flag checked against its field of the table; empty = not given.
+std::optional<double> OptionalNumber(const char* field, const std::string& text) {
   if (text.empty()) return std::nullopt;
-  const double v = ParseNumber(flag, text);
-  if (strictly_positive ? !(v > 0) : !(v >= 0)) {
-    throw InputError(flag + ": value '" + text + "' must be " +
-                     (strictly_positive ? "positive" : "non-negative"));
-  }
-  return v;
+  return FlagField(Field(field), text).get<double>();
 }
 
 int RunPropagate(const PropagateArgs& a) {
@@ -47,12 +41,12 @@ int RunPropagate(const PropagateArgs& a) {
   const std::vector<double> s = start ? std::vector<double>(start->x.data(), start->x.data() + 6)
                                       : ParseNumberList("--state", a.state, 6);
   if (!start && !a.t0_given) throw InputError("--t0: required with --state");
-  const double t0 = start && !a.t0_given ? start->t : ParseNumber("--t0", a.t0);
-  const double tf = ParseNumber("--tf", a.tf);
+  // The field table's ranges and messages (scenarios/formats/field_reader.h), as Python's.
+  const double t0 = start && !a.t0_given ? start->t : FlagField(Field("t0"), a.t0).get<double>();
+  const double tf = FlagField(Field("tf"), a.tf).get<double>();
   if (tf == t0) throw InputError("--tf: value '" + a.tf + "' equals --t0 (nothing to propagate)");
   SailModel model;
-  model.a0 = ParseNumber("--a0", a.a0);
-  if (!(model.a0 >= 0)) throw InputError("--a0: value '" + a.a0 + "' must be non-negative");
+  model.a0 = FlagField(Field("a0"), a.a0).get<double>();
   model.theta_s0 = ParseSunPhase("--theta-s0", a.theta_s0);
   std::unique_ptr<SteeringLaw> steering;
   try {
@@ -69,27 +63,20 @@ int RunPropagate(const PropagateArgs& a) {
       steering = std::make_unique<ConeClockSteering>(start->orbit.cone, start->orbit.clock);
   }
   PropagatorOptions options;
-  options.rtol = ParseNumber("--rtol", a.rtol);
-  if (!(options.rtol > 0)) throw InputError("--rtol: value '" + a.rtol + "' must be positive");
+  options.rtol = FlagField(Field("propagate.rtol"), a.rtol).get<double>();
   options.atol = options.rtol;
-  {
-    const double m = ParseNumber("--max-steps", a.max_steps);
-    if (!(m >= 1) || m != std::floor(m) || m > 2e9)
-      throw InputError("--max-steps: value '" + a.max_steps +
-                       "' must be a positive integer (at most 2e9)");
-    options.max_steps = static_cast<int>(m);
-  }
+  options.max_steps = FlagField(Field("propagate.max_steps"), a.max_steps).get<int>();
   std::vector<StopEvent> events;
   std::vector<std::string> event_names;
-  if (auto v = OptionalNumber("--stop-earth-altitude", a.stop_earth_altitude, false)) {
+  if (auto v = OptionalNumber("propagate.stop_earth_altitude_km", a.stop_earth_altitude)) {
     events.push_back({StopEventKind::kEarthAltitudeBelow, *v});
     event_names.push_back("Earth altitude below " + a.stop_earth_altitude + " km");
   }
-  if (auto v = OptionalNumber("--stop-moon-altitude", a.stop_moon_altitude, false)) {
+  if (auto v = OptionalNumber("propagate.stop_moon_altitude_km", a.stop_moon_altitude)) {
     events.push_back({StopEventKind::kMoonAltitudeBelow, *v});
     event_names.push_back("Moon altitude below " + a.stop_moon_altitude + " km");
   }
-  if (auto v = OptionalNumber("--max-earth-distance", a.max_earth_distance, true)) {
+  if (auto v = OptionalNumber("propagate.max_earth_distance", a.max_earth_distance)) {
     events.push_back({StopEventKind::kEarthDistanceAbove, *v});
     event_names.push_back("Earth distance above " + a.max_earth_distance + " DU");
   }

@@ -26,15 +26,17 @@ struct SsoArgs {
 
 int RunSso(const SsoArgs& args) {
   SsoOptions opt;
-  opt.a0 = ParseNumber("--a0", args.a0);
-  if (opt.a0 < 0.0) throw InputError("--a0: '" + args.a0 + "' must be >= 0");
-  const double alpha = ParseNumberIn("--alpha-deg", args.alpha_deg, -90.0, 90.0);
+  // The field table's ranges and messages (scenarios/formats/field_reader.h): the mission's
+  // target_orbit.sso fields, as sailtraj.sso and a mission file check them.
+  opt.a0 = FlagField(Field("a0"), args.a0).get<double>();
+  const double alpha = FlagField(Field("target_orbit.sso.pitch_deg"), args.alpha_deg).get<double>();
   opt.pitch = alpha * kDegToRad;
-  opt.synodic_periods = ParseCount("--periods", args.periods, 1);
-  opt.revolutions = ParseCount("--revolutions", args.revolutions, 0);
+  opt.synodic_periods =
+      FlagField(Field("target_orbit.sso.synodic_periods"), args.periods).get<int>();
+  opt.revolutions = FlagField(Field("sso.revolutions"), args.revolutions).get<int>();
   opt.theta_s0 = ParseSymmetricSunPhase("--theta-s0", args.theta_s0);
-  opt.samples = ParseCount("--samples", args.samples, 199);
-  opt.shooting.arcs_per_revolution = ParseCount("--arcs-per-rev", args.arcs, 2);
+  opt.samples = FlagField(Field("target_orbit.sso.samples"), args.samples).get<int>();
+  opt.shooting.arcs_per_revolution = FlagField(Field("sso.arcs_per_rev"), args.arcs).get<int>();
   AtomicOutputFile out("--out", args.out);  // fails now on an unwritable path
 
   const auto t_start = std::chrono::steady_clock::now();

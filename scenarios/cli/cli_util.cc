@@ -51,26 +51,6 @@ void RequireFinite(const std::string& flag, double value, bool positive) {
   }
 }
 
-int ParseCount(const std::string& flag, const std::string& text, int min_value) {
-  const double v = ParseNumber(flag, text);
-  if (v != std::floor(v) || v < min_value || v > 1e6) {
-    std::ostringstream os;
-    os << flag << ": '" << text << "' must be an integer >= " << min_value;
-    throw InputError(os.str());
-  }
-  return static_cast<int>(v);
-}
-
-double ParseNumberIn(const std::string& flag, const std::string& text, double lo, double hi) {
-  const double v = ParseNumber(flag, text);
-  if (v < lo || v > hi) {
-    std::ostringstream os;
-    os << flag << ": '" << text << "' must lie in [" << lo << ", " << hi << "]";
-    throw InputError(os.str());
-  }
-  return v;
-}
-
 double ParseSunPhase(const std::string& flag, const std::string& text) {
   if (text == "pi") return std::numbers::pi;
   try {

@@ -45,12 +45,9 @@ std::vector<double> ParseNumberList(const std::string& flag, const std::string& 
 double ParseNumber(const std::string& flag, const std::string& text);
 // Throws InputError unless value is finite (and > 0 when positive is set).
 void RequireFinite(const std::string& flag, double value, bool positive = false);
-// A whole number in [min_value, 1e6] or InputError naming `flag` and the text.
-int ParseCount(const std::string& flag, const std::string& text, int min_value);
-// One finite number in [lo, hi] or InputError naming `flag` and the text.
-double ParseNumberIn(const std::string& flag, const std::string& text, double lo, double hi);
 // A flag's text checked against a field of the one table (field_reader.h); InputError with
-// the field's message ("guess: value 200 is outside [0, 159]") otherwise.
+// the field's message ("guess: value 200 is outside [0, 159]") otherwise. Every flag that takes
+// one number goes through it (ParseNumber is left for lists and texts like "pi" and "P/2").
 nlohmann::json FlagField(const FieldSpec& field, const std::string& text);
 // `--set KEY=VALUE` items applied to *mission in order: KEY is a mission field's dotted path
 // (docs/mission-format.md) or its keyword ("perigee_altitude_km"), VALUE as for a flag.

@@ -141,9 +141,10 @@ int RunVerify(const VerifyArgs& a) {
   if (a.no_rate_limit) o.rate_limit = false;
   if (a.no_heo) o.expect_heo = false;
   if (!a.target_offset.empty())
-    o.target_time_offset = a.target_offset == "P/2"
-                               ? 0.5 * sso.period
-                               : ParseNumber("--target-offset", a.target_offset);
+    o.target_time_offset =
+        a.target_offset == "P/2"
+            ? 0.5 * sso.period
+            : FlagField(Field("target_time_offset"), a.target_offset).get<double>();
   if (rec)
     std::cerr << "from the solution's design block: " << rec->command << " " << rec->stage
               << (rec->partial ? " (partial)" : "") << ", target orbit " << sso_path

@@ -355,11 +355,14 @@ TEST(LoslMapCli, WritesBothFilesAndRejectsBadInput) {
     std::string args, what;
   };
   // The field table's messages (Python's losl_map gives the same).
-  for (const Case& c : {Case{"--samples 0", "losl_map.samples: value 0 is outside [1, 1000000]"},
-                        Case{"--samples 2.5", "losl_map.samples: expected an integer, got 2.5"},
-                        Case{"--days -3", "losl_map.max_days: value -3 is outside (0, 10000] days"},
-                        Case{"--jobs x", "losl_map.jobs: expected an integer, got \"x\""},
-                        Case{"--transfer-a0 -1", "-1"}, Case{"--tolerance 0", "--tolerance"}}) {
+  for (const Case& c :
+       {Case{"--samples 0", "losl_map.samples: value 0 is outside [1, 1000000]"},
+        Case{"--samples 2.5", "losl_map.samples: expected an integer, got 2.5"},
+        Case{"--days -3", "losl_map.max_days: value -3 is outside (0, 10000] days"},
+        Case{"--jobs x", "losl_map.jobs: expected an integer, got \"x\""},
+        Case{"--transfer-a0 -1", "losl_map.transfer_a0: value -1 is outside [0, 10] DU/TU^2"},
+        Case{"--tolerance 0", "losl_map.tolerance: value 0 is outside (0, 0.001)"},
+        Case{"--tolerance 1e-3", "losl_map.tolerance: value 1e-3 is outside (0, 0.001)"}}) {
     const CliRun r = Sailtraj("losl-map --sso " + orbit + " --out " + out + " " + c.args);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
     EXPECT_NE(r.output.find(c.what), std::string::npos) << c.args << "\n" << r.output;

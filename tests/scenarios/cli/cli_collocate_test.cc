@@ -111,12 +111,15 @@ TEST(CliCollocate, BadInputExitsTwoNamingTheFlag) {
   struct Case {
     std::string args, needle;
   } cases[] = {
-      {base + " --segments 0", "--segments"},
-      {base + " --segments 2.5", "--segments"},
-      {base + " --segments 10 --refine -1", "--refine"},
+      {base + " --segments 0", "collocate.segments: value 0 is outside [1, 100000]"},
+      {base + " --segments 2.5", "collocate.segments: expected an integer, got 2.5"},
+      {base + " --segments 10 --refine -1", "collocate.refine: value -1 is outside [0, 100]"},
+      {base + " --segments 10 --tolerance 0", "collocate.tolerance: value 0 is outside (0, 1)"},
+      {std::string("--state ") + kStateFlag + " --t0 x --tf 1 --segments 4 --out " + path,
+       "t0: expected a number, got \"x\""},
       {base + " --segments 10 --steering losl", "--steering"},
       {base + " --segments 10 --steering cone-clock:35", "--steering"},
-      {base + " --segments 10 --a0 -0.1", "--a0"},
+      {base + " --segments 10 --a0 -0.1", "a0: value -0.1 is outside [0, 10] DU/TU^2"},
       {base + " --segments 10 --tf -1", "--tf"},
       {"--state 1,2,3 --t0 0 --tf 1 --segments 4 --out " + path, "--state"},
       {base + " --segments 10 --linear-solver lapack", "--linear-solver"},

@@ -85,8 +85,10 @@ TEST(CliElements, BadInputExitsTwo) {
   for (const Case& c :
        std::initializer_list<Case>{{"elements --state 0.1,0,0,0,2.9", "--state"},
                                    {"elements --state 0.1,0,0,0,2.9,nan", "nan"},
-                                   {"elements --state 0.1,0,0,0,2.9,0 --t abc", "abc"},
-                                   {"elements --state 0.1,0,0,0,2.9,0 --phi20 inf", "--phi20"},
+                                   {"elements --state 0.1,0,0,0,2.9,0 --t abc",
+                                    "elements.t: expected a number, got \"abc\""},
+                                   {"elements --state 0.1,0,0,0,2.9,0 --phi20 inf",
+                                    "elements.phi20_deg: value inf is outside [-360, 360] deg"},
                                    {"elements --state -0.01215,0,0,0,1,0", "Earth's centre"},
                                    {"elements --t 0", "--state"}}) {
     const CliRun r = Sailtraj(c.args);
@@ -135,7 +137,8 @@ TEST(CliElements, FromOrbitAndStateAreExclusive) {
   for (const Case& c : std::initializer_list<Case>{
            {"elements --state 0.1,0,0,0,2.9,0 --from-orbit " + file, "--state, --from-orbit"},
            {"elements --phase 0.5", "--state, --from-orbit"},
-           {"elements --from-orbit " + file + " --phase 1.5", "--phase: '1.5'"},
+           {"elements --from-orbit " + file + " --phase 1.5",
+            "orbit_start.phase: value 1.5 is outside [0, 1)"},
            {"elements --state 0.1,0,0,0,2.9,0 --phase 0.5", "--phase"},
            {"elements --from-orbit /nonexistent/orbit.json", "--from-orbit"}}) {
     const CliRun r = Sailtraj(c.args);

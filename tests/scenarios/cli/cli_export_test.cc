@@ -303,10 +303,14 @@ TEST_F(CliExport, BadInputExitsTwoNamingTheFlagAndWritesNothing) {
            {"export /nonexistent/sol.json", "/nonexistent/sol.json"},
            {"export " + bad, "phases[1].x[3]"},
            {"export " + kSol + " --frame ecliptic", "--frame: 'ecliptic'"},
-           {"export " + kSol + " --step-days 0", "--step-days: '0'"},
-           {"export " + kSol + " --step-days -2", "--step-days: '-2'"},
-           {"export " + kSol + " --step-days abc", "--step-days: 'abc'"},
-           {"export " + kSol + " --step-days nan", "--step-days: 'nan'"},
+           {"export " + kSol + " --step-days 0",
+            "export.step_days: value 0 is outside (0, 36525] days"},
+           {"export " + kSol + " --step-days -2",
+            "export.step_days: value -2 is outside (0, 36525] days"},
+           {"export " + kSol + " --step-days abc",
+            "export.step_days: expected a number, got \"abc\""},
+           {"export " + kSol + " --step-days nan",
+            "export.step_days: value nan is outside (0, 36525] days"},
            {"export " + kSol + " --step-days 1e-12", "--step-days '1e-12'"},
        }) {
     const CliRun r = Sailtraj(k.args + " --out " + Out());

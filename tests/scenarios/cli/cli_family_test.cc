@@ -109,8 +109,10 @@ TEST_F(CliFamilyMember, BadMemberInputExitsTwoAndWritesNothing) {
            {" --member 2", "--member, --orbit-out"},
            {" --orbit-out " + Path("m.json"), "--member, --orbit-out"},
            {" --member 5 --orbit-out " + Path("m.json"), "--member: '5'"},
-           {" --member -1 --orbit-out " + Path("m.json"), "--member"},
-           {" --member two --orbit-out " + Path("m.json"), "two"},
+           {" --member -1 --orbit-out " + Path("m.json"),
+            "family.member: value -1 is outside [0, 100000]"},
+           {" --member two --orbit-out " + Path("m.json"),
+            "family.member: expected an integer, got \"two\""},
            {" --member 1 --orbit-out " + Path("no/such/dir/m.json"), "--orbit-out"},
        }) {
     const CliRun r = Sailtraj(base + c.args);

@@ -53,13 +53,18 @@ TEST(CliMass, BadInputExitsTwoNamingFlagAndValue) {
   struct Case {
     std::string args, flag, value;
   };
-  for (const Case& c : {Case{"--a0 abc", "a0: expected a number, got \"abc\"", "abc"},
-                        Case{"--a0 -0.1", "a0: value -0.1 is outside [0, 10] DU/TU^2", "-0.1"},
-                        Case{"--apogee-km 5e5", "--apogee-km", "500000"},
-                        Case{"--mass-kg 0", "mass_kg: value 0 is outside (0, 1e+09] kg", "0"},
-                        Case{"--spacecraft-per-launch 1.5", "--spacecraft-per-launch", "1.5"},
-                        Case{"--launcher /nonexistent.csv", "--launcher", "/nonexistent.csv"},
-                        Case{"--cubesat-kg nan", "--cubesat-kg", "nan"}}) {
+  for (const Case& c :
+       {Case{"--a0 abc", "a0: expected a number, got \"abc\"", "abc"},
+        Case{"--a0 -0.1", "a0: value -0.1 is outside [0, 10] DU/TU^2", "-0.1"},
+        Case{"--apogee-km 5e5", "--apogee-km", "500000"},  // off the table
+        Case{"--apogee-km 0", "mass.apogee_km: value 0 is outside (0, 1e+07] km", "0"},
+        Case{"--mass-kg 0", "mass_kg: value 0 is outside (0, 1e+09] kg", "0"},
+        Case{"--spacecraft-per-launch 1.5",
+             "mass.spacecraft_per_launch: expected an integer, got 1.5", "1.5"},
+        Case{"--sigma-star 0", "mass.sigma_star: value 0 is outside (0, 1e+06] g/m^2", "0"},
+        Case{"--upper-stage 0,930", "isp_s: value 0 is outside [1, 1e+06] s", "0"},
+        Case{"--launcher /nonexistent.csv", "--launcher", "/nonexistent.csv"},
+        Case{"--cubesat-kg nan", "mass.cubesat_kg: value nan is outside (0, 1e+09] kg", "nan"}}) {
     const CliRun r = Sailtraj("mass " + c.args);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
     EXPECT_TRUE(Has(r.output, c.flag)) << c.args << "\n" << r.output;

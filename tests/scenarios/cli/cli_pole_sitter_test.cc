@@ -31,7 +31,16 @@ TEST(CliPoleSitter, BadInputExitsTwoNamingTheField) {
         Case{"--beta0 0.05 --dmax 0.001", "d_max: value 0.001 must be > d_min 0.002 AU"},
         Case{"--beta0 0.05 --isp 0", "isp_s: value 0 is outside [1, 1e+06] s"},
         Case{"--beta0 0.05 --segments 1", "segments: value 1 is outside [2, 2000]"},
-        Case{"--beta0 0.05 --refine 10", "--refine"},
+        Case{"--beta0 0.05 --refine 10",
+             "pole_sitter.refine: value 10 must be > the previous mesh's 20 segments"},
+        Case{"--beta0 0.05 --refine 60,3000",
+             "pole_sitter.refine: value 3000 is outside [2, 2000]"},
+        Case{"--beta0 0.05 --max-iterations 0",
+             "pole_sitter.max_iterations: value 0 is outside [1, 1000000]"},
+        Case{"--beta0 0.05 --d-step 0.1",
+             "pole_sitter.d_step: value 0.1 is outside [1e-05, 0.05] AU"},
+        Case{"--beta0 0.05 --step-time-limit x",
+             "pole_sitter.step_time_limit: expected a number, got \"x\""},
         Case{"--beta0 abc", "beta0: expected a number, got \"abc\""}}) {
     const CliRun r = Sailtraj("pole-sitter " + c.args + " --out " + out);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;

@@ -62,9 +62,15 @@ TEST(CliSso, BadInputExits2NamingTheFlag) {
     const char* flag;
   };
   for (const Case& c :
-       {Case{"--a0 -0.1", "--a0"}, Case{"--a0 abc", "--a0"}, Case{"--theta-s0 1.0", "--theta-s0"},
-        Case{"--alpha-deg 120", "--alpha-deg"}, Case{"--periods 1.5", "--periods"},
-        Case{"--samples 10", "--samples"}}) {
+       // The field table's messages (sailtraj.sso's and a mission file's alike).
+       {Case{"--a0 -0.1", "a0: value -0.1 is outside [0, 10] DU/TU^2"},
+        Case{"--a0 abc", "a0: expected a number, got \"abc\""},
+        Case{"--theta-s0 1.0", "--theta-s0"},
+        Case{"--alpha-deg 120", "target_orbit.sso.pitch_deg: value 120 is outside [-90, 90] deg"},
+        Case{"--periods 1.5", "target_orbit.sso.synodic_periods: expected an integer, got 1.5"},
+        Case{"--revolutions 13", "sso.revolutions: value 13 is outside [0, 12]"},
+        Case{"--arcs-per-rev 1", "sso.arcs_per_rev: value 1 is outside [2, 1000]"},
+        Case{"--samples 10", "target_orbit.sso.samples: value 10 is outside [200, 100000]"}}) {
     const CliRun r = Sailtraj(std::string("sso ") + c.args + " --out " + path);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;
     EXPECT_TRUE(Has(r.output, c.flag)) << r.output;

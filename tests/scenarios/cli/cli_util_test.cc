@@ -39,22 +39,18 @@ TEST(CliUtil, SunPhaseAcceptsPiAsTextAndSnaps) {
   }
 }
 
-TEST(CliUtil, CountIsAWholeNumberInRange) {
-  EXPECT_EQ(ParseCount("--steps", "1", 1), 1);
-  EXPECT_EQ(ParseCount("--steps", "1e6", 1), 1000000);
-  EXPECT_EQ(ParseCount("--revolutions", "0", 0), 0);
-  for (const char* bad : {"0", "2.5", "1e7", "-3", "two"}) {
-    const std::string msg = InputErrorText([&] { ParseCount("--steps", bad, 1); });
-    EXPECT_TRUE(Has(msg, "--steps")) << bad << ": " << msg;
-    EXPECT_TRUE(Has(msg, bad)) << bad << ": " << msg;
-  }
-}
-
-TEST(CliUtil, NumberInRangeNamesTheBounds) {
-  EXPECT_EQ(ParseNumberIn("--alpha-deg", "-35.26", -90.0, 90.0), -35.26);
-  EXPECT_EQ(ParseNumberIn("--alpha-deg", "90", -90.0, 90.0), 90.0);
-  const std::string msg = InputErrorText([] { ParseNumberIn("--alpha-deg", "91", -90.0, 90.0); });
-  EXPECT_EQ(msg, "--alpha-deg: '91' must lie in [-90, 90]");
+// A flag of the table: the field's message, the value as typed.
+TEST(CliUtil, FlagFieldGivesTheTablesMessage) {
+  EXPECT_EQ(FlagField(Field("family.steps"), "1").get<int>(), 1);
+  EXPECT_EQ(FlagField(Field("sso.revolutions"), "0").get<int>(), 0);
+  EXPECT_EQ(FlagField(Field("family.alpha_deg"), "-35.26").get<double>(), -35.26);
+  EXPECT_EQ(FlagField(Field("family.alpha_deg"), "90").get<double>(), 90.0);
+  EXPECT_EQ(InputErrorText([] { FlagField(Field("family.alpha_deg"), "91"); }),
+            "family.alpha_deg: value 91 is outside [-90, 90] deg");
+  EXPECT_EQ(InputErrorText([] { FlagField(Field("family.steps"), "1e7"); }),
+            "family.steps: expected an integer, got 1e7");
+  EXPECT_EQ(InputErrorText([] { FlagField(Field("family.steps"), "two"); }),
+            "family.steps: expected an integer, got \"two\"");
 }
 
 }  // namespace

@@ -104,8 +104,10 @@ TEST(CliVerify, BadInputExitsTwoNamingFlagAndValue) {
         Case{"verify " + garbage + " --sso " + kSso, "SOL", garbage},
         Case{"verify " + kSol + " --sso " + garbage, "--sso", garbage},
         Case{"verify " + kSol + " --sso " + kSol, "--sso", kSol},  // a solution is no orbit
-        Case{"verify " + kSol + " --sso " + kSso + " --target-offset abc", "--target-offset",
-             "abc"},
+        Case{"verify " + kSol + " --sso " + kSso + " --target-offset abc",
+             "target_time_offset: expected a number, got \"abc\"", "abc"},
+        Case{"verify " + kSol + " --sso " + kSso + " --target-offset -2e6",
+             "target_time_offset: value -2e6 is outside [-1e+06, 1e+06] TU", "-2e6"},
         Case{"verify " + kSol, "--sso", ""}}) {
     const CliRun r = Sailtraj(c.args);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;

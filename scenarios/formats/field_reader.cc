@@ -61,6 +61,89 @@ FieldSpec HiOpen(FieldSpec f) {
   return f;
 }
 
+// The other commands' one-number flags and their Python keywords (issue 33): not mission
+// fields, each keeping the range its command enforced before.
+std::vector<FieldSpec> CommandFields() {
+  return {
+      NotInMission(Num("dgeo.objective_tolerance", 1e-12, 1e-1)),
+      NotInMission(Num("dgeo.switch_resolution", 1e-7, 0.5)),
+      // Times and the arrival's offset on the target orbit (sailtraj propagate, collocate,
+      // elements, verify, optimize; Python alike): any finite time is a time, so the range
+      // only bounds them to +-11,900 years.
+      NotInMission(Num("t0", -1e6, 1e6, "TU")),
+      NotInMission(Num("tf", -1e6, 1e6, "TU")),
+      NotInMission(Num("target_time_offset", -1e6, 1e6, "TU")),
+      // The vertical Lyapunov family (sailtraj family, sailtraj.family). a0_max, steps, max_step
+      // and
+      // min_step are > 0 as the command line always had them (0 was the Python default's
+      // stand-in: omit the keyword); z0 and the steps are bounded by 10 DU, far beyond it.
+      NotInMission(Int("family.steps", 1, 100000)),
+      NotInMission(LoOpen(Num("family.a0_max", 0.0, 10.0, "DU/TU^2"))),
+      WithKeyword(NotInMission(Num("family.alpha_deg", -90.0, 90.0, "deg")), "family.alpha_deg"),
+      NotInMission(LoOpen(Num("family.z0_min", 0.0, 10.0, "DU"))),
+      NotInMission(LoOpen(Num("family.z0_max", 0.0, 10.0, "DU"))),
+      NotInMission(LoOpen(Num("family.max_step", 0.0, 10.0))),
+      NotInMission(LoOpen(Num("family.min_step", 0.0, 10.0))),
+      NotInMission(Int("family.member", 0, 100000)),
+      WithKeyword(NotInMission(Int("family.samples", kMinOrbitSamples, 100000)), "family.samples"),
+      // sailtraj sso's own (its a0, pitch, periods and samples are target_orbit.sso's): 0
+      // revolutions = the fewest that fit; arcs per revolution of the shooting.
+      WithKeyword(NotInMission(Int("sso.revolutions", 0, 12)), "sso.revolutions"),
+      NotInMission(Int("sso.arcs_per_rev", 2, 1000)),
+      // The pole-sitter's process (sailtraj pole-sitter; refine: each mesh of the list).
+      WithKeyword(NotInMission(Int("pole_sitter.refine", 2, 2000)), "pole_sitter.refine"),
+      WithKeyword(NotInMission(Int("pole_sitter.max_iterations", 1, 1000000)),
+                  "pole_sitter.max_iterations"),
+      NotInMission(Int("pole_sitter.warm_max_iterations", 1, 1000000)),
+      NotInMission(Int("pole_sitter.refine_max_iterations", 1, 1000000)),
+      NotInMission(Num("pole_sitter.step_time_limit", 1.0, 1e6, "s")),
+      NotInMission(Num("pole_sitter.d_step", 1e-5, 0.05, "AU")),
+      NotInMission(Num("pole_sitter.warm_barrier", 1e-12, 1.0)),
+      NotInMission(Num("pole_sitter.max_infeasibility", 1e-8, 1e8)),
+      NotInMission(Num("pole_sitter.warm_max_infeasibility", 1e-8, 1e8)),
+      // The NLP (sailtraj optimize, sailtraj.optimize / optimize_pair): 0 = the continuation
+      // only.
+      WithKeyword(NotInMission(Int("optimize.max_iterations", 0, 1000000)),
+                  "optimize.max_iterations"),
+      // verify's re-propagation tolerance (Python's verify keyword).
+      NotInMission(LoOpen(Num("verify.propagation_tolerance", 0.0, 1.0, "DU"))),
+      // sailtraj export / Solution.export: the sampling step (100 years at most).
+      NotInMission(LoOpen(Num("export.step_days", 0.0, 36525.0, "days"))),
+      // sailtraj propagate / sailtraj.propagate: DOP853's tolerances (rtol = atol on the
+      // command line), its step budget and the stop events (Python: negative or 0 = off).
+      NotInMission(HiOpen(LoOpen(Num("propagate.rtol", 0.0, 1.0)))),
+      NotInMission(HiOpen(LoOpen(Num("propagate.atol", 0.0, 1.0)))),
+      NotInMission(Int("propagate.max_steps", 1, 2000000000)),
+      WithKeyword(NotInMission(Num("propagate.stop_earth_altitude_km", 0.0, 1e6, "km")),
+                  "propagate.stop_earth_altitude_km"),
+      NotInMission(Num("propagate.stop_moon_altitude_km", 0.0, 1e6, "km")),
+      NotInMission(LoOpen(Num("propagate.max_earth_distance", 0.0, 1000.0, "DU"))),
+      // sailtraj collocate: the mesh, its refinements and the solver's tolerance.
+      WithKeyword(NotInMission(Int("collocate.segments", 1, 100000)), "collocate.segments"),
+      WithKeyword(NotInMission(Int("collocate.refine", 0, 100)), "collocate.refine"),
+      WithKeyword(NotInMission(HiOpen(LoOpen(Num("collocate.tolerance", 0.0, 1.0)))),
+                  "collocate.tolerance"),
+      // The LOSL map's extras: the transfer's a0 (default: the orbit's) and DOP853's tolerance.
+      NotInMission(Num("losl_map.transfer_a0", 0.0, 10.0, "DU/TU^2")),
+      WithKeyword(NotInMission(HiOpen(LoOpen(Num("losl_map.tolerance", 0.0, 1e-3)))),
+                  "losl_map.tolerance"),
+      // --from-orbit FILE --phase F (propagate, elements): the start's fraction of the period.
+      NotInMission(HiOpen(Num("orbit_start.phase", 0.0, 1.0))),
+      // sailtraj elements / sailtraj.elements: the time of the state and the Moon's longitude.
+      NotInMission(Num("elements.t", -1e6, 1e6, "TU")),
+      NotInMission(Num("elements.phi20_deg", -360.0, 360.0, "deg")),
+      // sailtraj mass: the budget's loadings, the CubeSat column, the launcher's apogee and
+      // count (the upper stage's Isp is isp_s); all > 0 as before, bounded far beyond use.
+      NotInMission(LoOpen(Num("mass.sigma_star", 0.0, 1e6, "g/m^2"))),
+      NotInMission(LoOpen(Num("mass.sail_loading", 0.0, 1e6, "g/m^2"))),
+      NotInMission(LoOpen(Num("mass.cubesat_kg", 0.0, 1e9, "kg"))),
+      NotInMission(LoOpen(Num("mass.apogee_km", 0.0, 1e7, "km"))),
+      NotInMission(Num("mass.apogee_tolerance_km", 0.0, 1e7, "km")),
+      NotInMission(Int("mass.spacecraft_per_launch", 1, 100000)),
+      NotInMission(Num("mass.upper_stage_dry_kg", 0.0, 1e9, "kg")),
+  };
+}
+
 std::vector<FieldSpec> MakeTable() {
   std::vector<FieldSpec> t = {
       // The sail (and the generated target orbit).
@@ -152,83 +235,9 @@ std::vector<FieldSpec> MakeTable() {
       NotInMission(Num("dgeo.f_other", 0.0, 1.0)),
       NotInMission(Num("dgeo.eps_old", 1.0, 10.0)),
       NotInMission(Num("dgeo.eps_new", 1.0, 10.0)),
-      NotInMission(Num("dgeo.objective_tolerance", 1e-12, 1e-1)),
-      NotInMission(Num("dgeo.switch_resolution", 1e-7, 0.5)),
-      // Times and the arrival's offset on the target orbit (sailtraj propagate, collocate,
-      // elements, verify, optimize; Python alike): any finite time is a time, so the range
-      // only bounds them to +-11,900 years.
-      NotInMission(Num("t0", -1e6, 1e6, "TU")),
-      NotInMission(Num("tf", -1e6, 1e6, "TU")),
-      NotInMission(Num("target_time_offset", -1e6, 1e6, "TU")),
-      // The vertical Lyapunov family (sailtraj family, sailtraj.family). a0_max, steps, max_step
-      // and
-      // min_step are > 0 as the command line always had them (0 was the Python default's
-      // stand-in: omit the keyword); z0 and the steps are bounded by 10 DU, far beyond it.
-      NotInMission(Int("family.steps", 1, 100000)),
-      NotInMission(LoOpen(Num("family.a0_max", 0.0, 10.0, "DU/TU^2"))),
-      WithKeyword(NotInMission(Num("family.alpha_deg", -90.0, 90.0, "deg")), "family.alpha_deg"),
-      NotInMission(LoOpen(Num("family.z0_min", 0.0, 10.0, "DU"))),
-      NotInMission(LoOpen(Num("family.z0_max", 0.0, 10.0, "DU"))),
-      NotInMission(LoOpen(Num("family.max_step", 0.0, 10.0))),
-      NotInMission(LoOpen(Num("family.min_step", 0.0, 10.0))),
-      NotInMission(Int("family.member", 0, 100000)),
-      WithKeyword(NotInMission(Int("family.samples", kMinOrbitSamples, 100000)), "family.samples"),
-      // sailtraj sso's own (its a0, pitch, periods and samples are target_orbit.sso's): 0
-      // revolutions = the fewest that fit; arcs per revolution of the shooting.
-      WithKeyword(NotInMission(Int("sso.revolutions", 0, 12)), "sso.revolutions"),
-      NotInMission(Int("sso.arcs_per_rev", 2, 1000)),
-      // The pole-sitter's process (sailtraj pole-sitter; refine: each mesh of the list).
-      WithKeyword(NotInMission(Int("pole_sitter.refine", 2, 2000)), "pole_sitter.refine"),
-      WithKeyword(NotInMission(Int("pole_sitter.max_iterations", 1, 1000000)),
-                  "pole_sitter.max_iterations"),
-      NotInMission(Int("pole_sitter.warm_max_iterations", 1, 1000000)),
-      NotInMission(Int("pole_sitter.refine_max_iterations", 1, 1000000)),
-      NotInMission(Num("pole_sitter.step_time_limit", 1.0, 1e6, "s")),
-      NotInMission(Num("pole_sitter.d_step", 1e-5, 0.05, "AU")),
-      NotInMission(Num("pole_sitter.warm_barrier", 1e-12, 1.0)),
-      NotInMission(Num("pole_sitter.max_infeasibility", 1e-8, 1e8)),
-      NotInMission(Num("pole_sitter.warm_max_infeasibility", 1e-8, 1e8)),
-      // The NLP (sailtraj optimize, sailtraj.optimize / optimize_pair): 0 = the continuation
-      // only.
-      WithKeyword(NotInMission(Int("optimize.max_iterations", 0, 1000000)),
-                  "optimize.max_iterations"),
-      // verify's re-propagation tolerance (Python's verify keyword).
-      NotInMission(LoOpen(Num("verify.propagation_tolerance", 0.0, 1.0, "DU"))),
-      // sailtraj export / Solution.export: the sampling step (100 years at most).
-      NotInMission(LoOpen(Num("export.step_days", 0.0, 36525.0, "days"))),
-      // sailtraj propagate / sailtraj.propagate: DOP853's tolerances (rtol = atol on the
-      // command line), its step budget and the stop events (Python: negative or 0 = off).
-      NotInMission(HiOpen(LoOpen(Num("propagate.rtol", 0.0, 1.0)))),
-      NotInMission(HiOpen(LoOpen(Num("propagate.atol", 0.0, 1.0)))),
-      NotInMission(Int("propagate.max_steps", 1, 2000000000)),
-      WithKeyword(NotInMission(Num("propagate.stop_earth_altitude_km", 0.0, 1e6, "km")),
-                  "propagate.stop_earth_altitude_km"),
-      NotInMission(Num("propagate.stop_moon_altitude_km", 0.0, 1e6, "km")),
-      NotInMission(LoOpen(Num("propagate.max_earth_distance", 0.0, 1000.0, "DU"))),
-      // sailtraj collocate: the mesh, its refinements and the solver's tolerance.
-      WithKeyword(NotInMission(Int("collocate.segments", 1, 100000)), "collocate.segments"),
-      WithKeyword(NotInMission(Int("collocate.refine", 0, 100)), "collocate.refine"),
-      WithKeyword(NotInMission(HiOpen(LoOpen(Num("collocate.tolerance", 0.0, 1.0)))),
-                  "collocate.tolerance"),
-      // The LOSL map's extras: the transfer's a0 (default: the orbit's) and DOP853's tolerance.
-      NotInMission(Num("losl_map.transfer_a0", 0.0, 10.0, "DU/TU^2")),
-      WithKeyword(NotInMission(HiOpen(LoOpen(Num("losl_map.tolerance", 0.0, 1e-3)))),
-                  "losl_map.tolerance"),
-      // --from-orbit FILE --phase F (propagate, elements): the start's fraction of the period.
-      NotInMission(HiOpen(Num("orbit_start.phase", 0.0, 1.0))),
-      // sailtraj elements / sailtraj.elements: the time of the state and the Moon's longitude.
-      NotInMission(Num("elements.t", -1e6, 1e6, "TU")),
-      NotInMission(Num("elements.phi20_deg", -360.0, 360.0, "deg")),
-      // sailtraj mass: the budget's loadings, the CubeSat column, the launcher's apogee and
-      // count (the upper stage's Isp is isp_s); all > 0 as before, bounded far beyond use.
-      NotInMission(LoOpen(Num("mass.sigma_star", 0.0, 1e6, "g/m^2"))),
-      NotInMission(LoOpen(Num("mass.sail_loading", 0.0, 1e6, "g/m^2"))),
-      NotInMission(LoOpen(Num("mass.cubesat_kg", 0.0, 1e9, "kg"))),
-      NotInMission(LoOpen(Num("mass.apogee_km", 0.0, 1e7, "km"))),
-      NotInMission(Num("mass.apogee_tolerance_km", 0.0, 1e7, "km")),
-      NotInMission(Int("mass.spacecraft_per_launch", 1, 100000)),
-      NotInMission(Num("mass.upper_stage_dry_kg", 0.0, 1e9, "kg")),
   };
+  const std::vector<FieldSpec> commands = CommandFields();
+  t.insert(t.end(), commands.begin(), commands.end());
   for (FieldSpec& f : t)
     if (f.keyword.empty()) f.keyword = f.name.substr(f.name.rfind('.') + 1);
   return t;

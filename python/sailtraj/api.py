@@ -404,9 +404,9 @@ def optimize(solution, target=None, *, objective="min-time", mission=None, hessi
         'exact' is central differences of the Lagrangian's gradient here (the sail
         transcription has no second derivatives of its own yet), as 'differences'; or L-BFGS.
     max_iterations : int, default 1000
-        IPOPT iterations.
+        IPOPT iterations, in [0, 1000000] (0: the continuation only).
     target_time_offset : float [TU], optional
-        None: the design block's (0 for spacecraft 1).
+        None: the design block's (0 for spacecraft 1); else in [-1e+06, 1e+06].
     refine_mesh : bool, default True
         Re-solve on an equidistributed mesh.
     progress : callable, optional
@@ -460,7 +460,8 @@ def sso(*, a0=DEFAULT, pitch_deg=DEFAULT, theta_s0=DEFAULT, synodic_periods=DEFA
     synodic_periods : int, default 2
         Period in synodic periods, in [1, 12].
     revolutions : int, default 3
-        Revolutions of the natural start, in [1, 12].
+        Revolutions of the natural start, in [0, 12] (0: the fewest that fit, as
+        ``sailtraj sso --revolutions 0``).
     samples : int, default 400
         Table intervals, in [200, 100000].
     **other_options
@@ -494,7 +495,8 @@ def sso(*, a0=DEFAULT, pitch_deg=DEFAULT, theta_s0=DEFAULT, synodic_periods=DEFA
 
 
 def losl_map(orbit, *, samples=DEFAULT, max_days=DEFAULT, jobs=DEFAULT,
-             stop_earth_altitude_km=DEFAULT, max_earth_distance_du=DEFAULT, **other_options):
+             stop_earth_altitude_km=DEFAULT, max_earth_distance_du=DEFAULT, transfer_a0=DEFAULT,
+             tolerance=DEFAULT, **other_options):
     """The LOSL map (paper Fig. 11): backward locally-optimal steering arcs.
 
     Arcs from ``samples`` arrival phases of the orbit, integrated backward up to
@@ -514,6 +516,10 @@ def losl_map(orbit, *, samples=DEFAULT, max_days=DEFAULT, jobs=DEFAULT,
         An arc stops when it reaches this altitude above the Earth.
     max_earth_distance_du : float, default 2 [DU]
         An arc stops beyond this distance from the Earth.
+    transfer_a0 : float, default the orbit's a0 [DU/TU^2]
+        The transfer's characteristic acceleration (``sailtraj losl-map --transfer-a0``).
+    tolerance : float, default 1e-12
+        DOP853's relative and absolute tolerance (``--tolerance``), in (0, 1e-3).
     **other_options
         Rejected by the C++ side: ValueError "unknown option ...".
 
@@ -585,7 +591,7 @@ def pole_sitter(*, beta0, d_max=None, d_min=0.002, isp_s=3200.0, m0_kg=1000.0, s
     segments : int, default 20
         Segments of the GL7 mesh.
     refine : sequence of int, default ()
-        Finer meshes solved after it.
+        Finer meshes solved after it, each in [2, 2000] and above the one before.
     progress : callable, optional
         ``progress(step: dict)`` sees each solve; returning False stops after it.
 

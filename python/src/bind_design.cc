@@ -39,17 +39,9 @@ py::dict ExportPy(const Solution& s, const std::string& frame, const py::object&
   ExportOptions o;
   if (!FromString(frame, &o.frame))
     throw py::value_error("frame: '" + frame + "' must be 'synodic' or 'eci'");
-  if (!step_days.is_none()) {
-    double d = 0;
-    try {
-      d = step_days.cast<double>();
-    } catch (const py::cast_error&) {
-      throw py::value_error("step_days: " + std::string(py::repr(step_days)) + " is not a number");
-    }
-    if (!(d > 0) || !std::isfinite(d))
-      throw py::value_error("step_days: " + std::to_string(d) + " must be > 0 (None = the nodes)");
-    o.step_tu = DaysToTu(d);
-  }
+  // The field table's range and message (scenarios/formats/field_reader.h), as the CLI's.
+  if (!step_days.is_none())
+    o.step_tu = DaysToTu(CheckPyField(Field("export.step_days"), step_days).get<double>());
   std::vector<ExportRow> rows;
   try {
     rows = SampleSolution(s, o);
@@ -416,16 +408,26 @@ py::dict VerifyPy(const Solution& s, const py::object& target_arg, const py::obj
     throw py::value_error(std::string("verify: ") + e.what() + "; give mission=");
   }
   Kwargs k(kwargs, "verify");
-  k.Set("target_time_offset", &o.target_time_offset);
+  // The field table's ranges and messages (scenarios/formats/field_reader.h): the mission's
+  // fields of the same name, the arrival's offset as `sailtraj verify --target-offset`.
+  auto number = [&k](const char* keyword, const char* field, double* value) {
+    if (const auto v = k.Checked(keyword, Field(field))) *value = v->get<double>();
+  };
+  auto flag = [&k](const char* keyword, const char* field, bool* value) {
+    if (const auto v = k.Checked(keyword, Field(field))) *value = v->get<bool>();
+  };
+  number("target_time_offset", "target_time_offset", &o.target_time_offset);
   k.Set("expect_heo", &o.expect_heo);
-  k.Set("rate_limit", &o.rate_limit);
-  k.Set("propagation_tolerance", &o.propagation_tolerance);
-  k.Set("min_earth_altitude_km", &o.min_earth_altitude_km);
-  k.Set("min_moon_altitude_km", &o.min_moon_altitude_km);
-  k.Set("max_rotation_rate_deg_per_day", &o.max_rotation_rate_deg_per_day);
-  k.Set("perigee_altitude_km", &o.perigee_altitude_km);
-  k.Set("inclination_deg", &o.inclination_deg);
-  k.Set("argp_deg", &o.argp_deg);
+  flag("rate_limit", "path_constraints.rate_limit", &o.rate_limit);
+  number("propagation_tolerance", "verify.propagation_tolerance", &o.propagation_tolerance);
+  number("min_earth_altitude_km", "path_constraints.min_earth_altitude_km",
+         &o.min_earth_altitude_km);
+  number("min_moon_altitude_km", "path_constraints.min_moon_altitude_km", &o.min_moon_altitude_km);
+  number("max_rotation_rate_deg_per_day", "path_constraints.max_rotation_rate_deg_per_day",
+         &o.max_rotation_rate_deg_per_day);
+  number("perigee_altitude_km", "parking_orbit.perigee_altitude_km", &o.perigee_altitude_km);
+  number("inclination_deg", "parking_orbit.inclination_deg", &o.inclination_deg);
+  number("argp_deg", "parking_orbit.argp_deg", &o.argp_deg);
   k.RejectUnknown();
   if (std::string e; !o.Validate(&e)) throw py::value_error("verify: " + e);
   VerificationReport r;
@@ -474,6 +476,10 @@ py::dict LoslMapPy(const OrbitTable& orbit, const py::kwargs& kwargs) {
     o.stop_earth_altitude_km = v->get<double>();
   if (const auto v = k.Checked("max_earth_distance_du", Field("losl_map.max_earth_distance_du")))
     o.max_earth_distance_du = v->get<double>();
+  if (const auto v = k.Checked("transfer_a0", Field("losl_map.transfer_a0")))
+    o.transfer_a0 = v->get<double>();
+  if (const auto v = k.Checked("tolerance", Field("losl_map.tolerance")))
+    o.propagator.rtol = o.propagator.atol = v->get<double>();
   k.RejectUnknown();
   if (const std::string e = o.Validate(); !e.empty()) throw py::value_error("losl_map: " + e);
   // Polled from this (the calling) thread while the samples run: Ctrl-C stops the map.
@@ -719,8 +725,9 @@ void BindDesign(py::module_& m) {
   m.def("losl_map", &LoslMapPy,
         "The LOSL map (paper Fig. 11): backward LOSL arcs from `samples` arrival phases of the\n"
         "orbit, up to max_days. Keywords: samples = 2000, max_days = 365, jobs = 2,\n"
-        "stop_earth_altitude_km = 250, max_earth_distance_du = 2. Returns arrays per sample and\n"
-        "the quickest transfer reaching the altitude (quickest_phase [P], quickest_days).",
+        "stop_earth_altitude_km = 250, max_earth_distance_du = 2, transfer_a0 [DU/TU^2] (default\n"
+        "the orbit's a0), tolerance = 1e-12 (DOP853's rtol = atol). Returns arrays per sample\n"
+        "and the quickest transfer reaching the altitude (quickest_phase [P], quickest_days).",
         "orbit"_a);
   m.def(
       "_field_table",

@@ -108,8 +108,10 @@ py::dict DgeoTransferPy(const py::kwargs& kwargs) {
   if (auto v = k.Checked("max_days", Field("dgeo.days"))) o.max_days = v->get<double>();
   if (auto v = k.Checked("guess_days", Field("dgeo.days"))) o.guess_days = v->get<double>();
   if (auto v = k.Checked("segments", Field("segments"))) o.segments = v->get<int>();
-  k.Set("objective_tolerance", &o.refine.objective_tolerance);
-  k.Set("switch_resolution", &o.refine.min_switch_fraction);
+  if (auto v = k.Checked("objective_tolerance", Field("dgeo.objective_tolerance")))
+    o.refine.objective_tolerance = v->get<double>();
+  if (auto v = k.Checked("switch_resolution", Field("dgeo.switch_resolution")))
+    o.refine.min_switch_fraction = v->get<double>();
   k.RejectUnknown();
   if (std::string why; !o.Validate(&why)) throw py::value_error(why);
   InterruptibleCall call;

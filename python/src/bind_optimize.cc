@@ -54,8 +54,9 @@ struct Setup {
 };
 
 Setup SetUp(const Solution& start, const py::object& target_arg, const std::string& objective,
-            const py::object& mission_arg, const std::string& hessian, int max_iterations,
-            const py::object& target_time_offset, bool refine_mesh) {
+            const py::object& mission_arg, const std::string& hessian,
+            const py::object& max_iterations, const py::object& target_time_offset,
+            bool refine_mesh) {
   Setup setup;
   OptimizeOptions& o = setup.o;
   if (!FromString(objective, &o.objective))
@@ -63,10 +64,8 @@ Setup SetUp(const Solution& start, const py::object& target_arg, const std::stri
   if (!FromString(hessian, &o.nlp.hessian))
     throw py::value_error("hessian: '" + hessian +
                           "' must be 'exact', 'differences' or 'limited-memory'");
-  if (max_iterations < 0)
-    throw py::value_error("max_iterations: value " + std::to_string(max_iterations) +
-                          " must be >= 0 (0: the continuation only)");
-  o.nlp.max_iterations = max_iterations;
+  // The field table's ranges and messages (scenarios/formats/field_reader.h), as the CLI's.
+  o.nlp.max_iterations = CheckPyField(Field("optimize.max_iterations"), max_iterations).get<int>();
   o.refine_mesh = refine_mesh;
   // Defaults from the file's design block, as the CLI takes them: its mission, its target
   // orbit file and the arrival's offset on it (spacecraft 2: half a period).
@@ -98,8 +97,9 @@ Setup SetUp(const Solution& start, const py::object& target_arg, const std::stri
   } else if (mission) {
     target = TargetOf(target_arg, mission);
   }
-  setup.offset =
-      OffsetArg(target_time_offset, "target_time_offset", rec ? rec->target_time_offset : 0.0);
+  setup.offset = target_time_offset.is_none()
+                     ? (rec ? rec->target_time_offset : 0.0)
+                     : CheckPyField(Field("target_time_offset"), target_time_offset).get<double>();
   return setup;
 }
 
@@ -142,7 +142,7 @@ py::dict ResultDict(const OptimizeResult& r, TransferObjective objective) {
 
 py::dict OptimizePy(const Solution& start, const py::object& target_arg,
                     const std::string& objective, const py::object& mission_arg,
-                    const std::string& hessian, int max_iterations,
+                    const std::string& hessian, const py::object& max_iterations,
                     const py::object& target_time_offset, bool refine_mesh,
                     const py::object& progress) {
   Setup setup = SetUp(start, target_arg, objective, mission_arg, hessian, max_iterations,
@@ -165,8 +165,8 @@ py::dict OptimizePy(const Solution& start, const py::object& target_arg,
 
 py::dict OptimizePairPy(const Solution& sc1, const Solution& sc2, const py::object& target_arg,
                         const py::object& mission_arg, const std::string& hessian,
-                        int max_iterations, const py::object& sc2_time_offset, bool refine_mesh,
-                        const py::object& progress) {
+                        const py::object& max_iterations, const py::object& sc2_time_offset,
+                        bool refine_mesh, const py::object& progress) {
   // The mission, target orbit and options from spacecraft 1's file; spacecraft 2's arrival
   // offset from its own design block, else half the target orbit's period.
   Setup setup = SetUp(sc1, target_arg, "min-time", mission_arg, hessian, max_iterations, py::none(),

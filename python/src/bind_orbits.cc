@@ -19,7 +19,9 @@ OrbitTable GenerateSsoPy(const py::kwargs& kwargs) {
     pitch_deg = v->get<double>();
   k.Set("theta_s0", &m.sso.theta_s0);
   k.Field("synodic_periods", &m);
-  k.Field("revolutions", &m);
+  // 0 = the fewest revolutions that fit, as `sailtraj sso --revolutions` takes it.
+  if (const auto v = k.Checked("revolutions", Field("sso.revolutions")))
+    m.sso.revolutions = v->get<int>();
   k.Field("samples", &m);
   SsoOptions o = m.sso;
   k.RejectUnknown();
@@ -40,24 +42,23 @@ py::dict FamilyPy(const py::kwargs& kwargs) {
   int samples = 400;
   Kwargs k(kwargs, "family");
   k.Set("point", &point);
-  k.Set("a0_max", &o.a0_max);
-  k.Set("z0_min", &o.z0_min);
-  k.Set("z0_max", &o.z0_max);
-  k.Set("alpha_deg", &o.alpha_deg);
+  // The field table's ranges and messages (scenarios/formats/field_reader.h), as the CLI's.
+  if (const auto v = k.Checked("a0_max", Field("family.a0_max"))) o.a0_max = v->get<double>();
+  if (const auto v = k.Checked("z0_min", Field("family.z0_min"))) o.z0_min = v->get<double>();
+  if (const auto v = k.Checked("z0_max", Field("family.z0_max"))) o.z0_max = v->get<double>();
+  if (const auto v = k.Checked("alpha_deg", Field("family.alpha_deg")))
+    o.alpha_deg = v->get<double>();
   k.Set("theta_s0", &o.theta_s0);
-  k.Set("steps", &o.steps);
-  k.Set("max_step", &o.max_step);
-  k.Set("min_step", &o.min_step);
-  k.Set("samples", &samples);
+  if (const auto v = k.Checked("steps", Field("family.steps"))) o.steps = v->get<int>();
+  if (const auto v = k.Checked("max_step", Field("family.max_step"))) o.max_step = v->get<double>();
+  if (const auto v = k.Checked("min_step", Field("family.min_step"))) o.min_step = v->get<double>();
+  if (const auto v = k.Checked("samples", Field("family.samples"))) samples = v->get<int>();
   k.RejectUnknown();
   if (point == "L1")
     o.point = CollinearPoint::kL1;
   else if (point != "L2")
     throw py::value_error("family: point = '" + point + "' must be L1 or L2");
   if (std::string e; !o.Validate(&e)) throw py::value_error("family: " + e);
-  if (samples < kMinOrbitSamples)
-    throw py::value_error("family: samples = " + std::to_string(samples) + " must be at least " +
-                          std::to_string(kMinOrbitSamples));
   FamilyResult r;
   std::vector<OrbitTable> tables;
   {
@@ -169,8 +170,9 @@ void BindOrbits(py::module_& m) {
         "Generates the paper's target orbit (Sec. 3.1): the two-synodic-period sail-displaced\n"
         "L2 vertical Lyapunov orbit, continued in a0 from the natural three-revolution orbit.\n"
         "Keywords: a0 [DU/TU^2] = 0.1, pitch_deg = -35.26, theta_s0 [rad] = pi (0 or pi),\n"
-        "synodic_periods = 2, revolutions = 3, samples = 400. Returns an Orbit; RuntimeError\n"
-        "when the continuation fails, ValueError for bad options. Takes a few seconds.");
+        "synodic_periods = 2, revolutions = 3 (0: the fewest that fit), samples = 400. Returns an\n"
+        "Orbit; RuntimeError when the continuation fails, ValueError for bad options. Takes a\n"
+        "few seconds.");
 }
 
 }  // namespace sailtraj::python

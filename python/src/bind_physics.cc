@@ -1,5 +1,6 @@
 // Propagation under a steering law and osculating elements.
 #include <numbers>
+#include <optional>
 
 #include "bindings.h"
 #include "sailtraj/lib/constants.h"
@@ -11,11 +12,10 @@
 namespace sailtraj::python {
 namespace {
 
-SailModel ModelFrom(double a0, double theta_s0, double mu) {
-  CheckPyField(Field("a0"), py::float_(a0));  // the mission's a0 range and message
-  if (!std::isfinite(theta_s0)) throw py::value_error("theta_s0 is not finite");
+SailModel ModelFrom(const py::object& a0, double theta_s0, double mu) {
   SailModel m;
-  m.a0 = a0;
+  m.a0 = CheckPyField(Field("a0"), a0).get<double>();  // the mission's a0 range and message
+  if (!std::isfinite(theta_s0)) throw py::value_error("theta_s0 is not finite");
   m.theta_s0 = theta_s0;
   m.mu = mu;
   return m;
@@ -40,24 +40,41 @@ std::unique_ptr<SteeringLaw> SteeringFrom(const std::string& steering, const py:
   return ParseSteeringLaw(steering);  // ValueError (std::invalid_argument) on a bad text
 }
 
-py::dict Propagate(const Array& state, double t0, double tf, double a0, double theta_s0,
-                   const std::string& steering, const py::object& table,
-                   double stop_earth_altitude_km, double stop_moon_altitude_km,
-                   double max_earth_distance, double rtol, double atol) {
+// A stop event's value checked against its field of the table; nullopt when it is off: a
+// number below `off_below` (negative altitudes), or equal to it when `off_at` (a distance 0).
+std::optional<double> StopValue(const char* field, const py::object& value, double off_below,
+                                bool off_at) {
+  const nlohmann::json j = JsonOf(value);
+  if (j.is_number() && !PyBool_Check(value.ptr())) {
+    const double x = j.get<double>();
+    if (x < off_below || (off_at && x == off_below)) return std::nullopt;
+  }
+  return CheckPyField(Field(field), value).get<double>();
+}
+
+py::dict Propagate(const Array& state, const py::object& t0_arg, const py::object& tf_arg,
+                   const py::object& a0, double theta_s0, const std::string& steering,
+                   const py::object& table, const py::object& stop_earth_altitude_km,
+                   const py::object& stop_moon_altitude_km, const py::object& max_earth_distance,
+                   const py::object& rtol, const py::object& atol) {
   const State6d x0 = StateFromArray(state, "state");
-  if (!std::isfinite(t0) || !std::isfinite(tf)) throw py::value_error("t0, tf must be finite");
+  // The field table's ranges and messages (scenarios/formats/field_reader.h), as the CLI's.
+  const double t0 = CheckPyField(Field("t0"), t0_arg).get<double>();
+  const double tf = CheckPyField(Field("tf"), tf_arg).get<double>();
   const SailModel model = ModelFrom(a0, theta_s0, kMuEarthMoon);
   const std::unique_ptr<SteeringLaw> law = SteeringFrom(steering, table);
   std::vector<StopEvent> events;
-  if (stop_earth_altitude_km >= 0)
-    events.push_back({StopEventKind::kEarthAltitudeBelow, stop_earth_altitude_km});
-  if (stop_moon_altitude_km >= 0)
-    events.push_back({StopEventKind::kMoonAltitudeBelow, stop_moon_altitude_km});
-  if (max_earth_distance > 0)
-    events.push_back({StopEventKind::kEarthDistanceAbove, max_earth_distance});
+  if (const auto v =
+          StopValue("propagate.stop_earth_altitude_km", stop_earth_altitude_km, 0.0, false))
+    events.push_back({StopEventKind::kEarthAltitudeBelow, *v});
+  if (const auto v =
+          StopValue("propagate.stop_moon_altitude_km", stop_moon_altitude_km, 0.0, false))
+    events.push_back({StopEventKind::kMoonAltitudeBelow, *v});
+  if (const auto v = StopValue("propagate.max_earth_distance", max_earth_distance, 0.0, true))
+    events.push_back({StopEventKind::kEarthDistanceAbove, *v});
   PropagatorOptions po;
-  po.rtol = rtol;
-  po.atol = atol;
+  po.rtol = CheckPyField(Field("propagate.rtol"), rtol).get<double>();
+  po.atol = CheckPyField(Field("propagate.atol"), atol).get<double>();
   if (const std::string e = po.Validate(); !e.empty()) throw py::value_error(e);
   SailTrajectory r;
   {
@@ -74,8 +91,11 @@ py::dict Propagate(const Array& state, double t0, double tf, double a0, double t
   return d;
 }
 
-py::dict Elements(const Array& state, double t, double phi20_deg, bool standard_gm) {
+py::dict Elements(const Array& state, const py::object& t_arg, const py::object& phi20_arg,
+                  bool standard_gm) {
   const State6d x = StateFromArray(state, "state");
+  const double t = CheckPyField(Field("elements.t"), t_arg).get<double>();
+  const double phi20_deg = CheckPyField(Field("elements.phi20_deg"), phi20_arg).get<double>();
   const CartesianKm eci = SynodicToEci(kMuEarthMoon, t, phi20_deg * kDegToRad, x);
   const double gm = standard_gm ? kMuEarthStandardKm3S2 : kMuEarthCr3bpKm3S2;
   py::dict d = ElementsDict(CartesianToElements(eci, gm));

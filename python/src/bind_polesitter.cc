@@ -30,7 +30,7 @@ py::dict StepDict(const PoleSitterDesignStep& s) {
 
 py::dict PoleSitterPy(const py::object& beta0, const py::object& d_max, const py::object& d_min,
                       const py::object& isp_s, const py::object& m0_kg, const py::object& segments,
-                      const std::vector<int>& refine, const py::object& progress) {
+                      const py::object& refine, const py::object& progress) {
   PoleSitterDesignOptions o;
   PoleSitterOptions& p = o.problem;
   // The field table's ranges and messages (scenarios/formats/field_reader.h), as the CLI's.
@@ -46,7 +46,20 @@ py::dict PoleSitterPy(const py::object& beta0, const py::object& d_max, const py
   p.isp_s = CheckPyField(Field("isp_s"), isp_s).get<double>();
   p.m0_kg = CheckPyField(Field("m0_kg"), m0_kg).get<double>();
   p.segments = CheckPyField(Field("segments"), segments).get<int>();
-  o.refine_segments = refine;
+  // Each mesh of the list as the CLI's --refine checks it.
+  if (!py::isinstance<py::sequence>(refine) || py::isinstance<py::str>(refine))
+    throw py::type_error("pole_sitter.refine: expected a list of integers, got " +
+                         std::string(py::repr(refine)));
+  int previous = p.segments;
+  for (const py::handle item : refine) {
+    const int n = CheckPyField(Field("pole_sitter.refine"), item).get<int>();
+    if (n <= previous)
+      throw py::value_error("pole_sitter.refine: value " + std::to_string(n) +
+                            " must be > the previous mesh's " + std::to_string(previous) +
+                            " segments");
+    o.refine_segments.push_back(n);
+    previous = n;
+  }
   if (const std::string e = o.Validate(); !e.empty()) throw py::value_error(e);
 
   InterruptibleCall call;
@@ -208,8 +221,7 @@ void BindPoleSitter(py::module_& m) {
         "optimum, for its d_max). Bad input raises ValueError naming the field; Ctrl-C raises\n"
         "KeyboardInterrupt.",
         py::kw_only(), "beta0"_a, "d_max"_a = py::none(), "d_min"_a = 0.002, "isp_s"_a = 3200.0,
-        "m0_kg"_a = 1000.0, "segments"_a = 20, "refine"_a = std::vector<int>{},
-        "progress"_a = py::none());
+        "m0_kg"_a = 1000.0, "segments"_a = 20, "refine"_a = py::list(), "progress"_a = py::none());
 }
 
 }  // namespace sailtraj::python

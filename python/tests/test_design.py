@@ -250,7 +250,10 @@ def test_solution_export_gives_the_cli_rows_as_arrays(source_dir):
     assert np.all(np.diff(u["t_days"]) <= 0.5 + 1e-12) and np.all(np.diff(u["t_days"]) > 0)
     assert u["t"][0] == phases[0]["t"][0] and u["t"][-1] == phases[1]["t"][-1]
     assert np.count_nonzero(u["t"] == phases[1]["t"][0]) == 1
-    for kwargs, what in [({"frame": "ecliptic"}, "frame"), ({"step_days": 0}, "step_days"),
-                         ({"step_days": "x"}, "step_days"), ({"step_days": 1e-13}, "step_days")]:
+    for kwargs, what in [({"frame": "ecliptic"}, "frame"),
+                         ({"step_days": 0}, r"export\.step_days: value 0 is outside"),
+                         ({"step_days": 1e-13}, "step_days")]:
         with pytest.raises(ValueError, match=what):
             s.export(**kwargs)
+    with pytest.raises(TypeError, match='export.step_days: expected a number, got "x"'):
+        s.export(step_days="x")

@@ -36,7 +36,9 @@ def flat_row():
     (dict(beta0=0.05, isp_s=0.0), "isp_s"),
     (dict(beta0=0.05, m0_kg=-1.0), "m0_kg"),
     (dict(beta0=0.05, segments=1), "segments"),
-    (dict(beta0=0.05, refine=[10]), "refine_segments"),
+    (dict(beta0=0.05, refine=[10]),
+     "pole_sitter.refine: value 10 must be > the previous mesh's 20 segments"),
+    (dict(beta0=0.05, refine=[60, 3000]), r"pole_sitter.refine: value 3000 is outside \[2, 2000\]"),
 ])
 def test_bad_input_raises_value_error_naming_the_field(kwargs, field):
     with pytest.raises(ValueError, match=field):

@@ -291,13 +291,12 @@ def test_state_at_a_non_finite_time_is_a_value_error(sso):
 
 
 def test_the_docs_give_every_fields_range(source_dir):
-    """docs/mission-format.md lists each mission field with the range the reader checks."""
+    """docs/mission-format.md lists each field of the table, the mission's and the flags' and
+    keywords' that are not (its last section), with the range the entries check."""
     text = (source_dir / "docs" / "mission-format.md").read_text()
     rows = {line.split("|")[1].strip().strip("`"): line for line in text.splitlines()
             if line.startswith("| `")}
     for f in sailtraj._sailtraj._field_table():
-        if not f["in_mission"]:
-            continue
         assert f["name"] in rows, f["name"]
         assert f"`{f['allowed']}`" in rows[f["name"]], (f["name"], f["allowed"])
 
@@ -309,3 +308,245 @@ def test_valid_keywords_still_reach_the_design(sso):
     r = sailtraj.design_transfer(sso, guess=np.int64(52), perigee_altitude_km=np.float64(250),
                                  max_iterations=100, progress=lambda s: (steps.append(s), False)[1])
     assert r["stopped_by_callback"] and steps
+
+
+# Issue 33: the flags and keywords that are not mission fields. Each row: the table's field,
+# its kind ("number" / "integer", for the wrong-type message), the command line (ARGS with
+# "{v}" for the value and "{out}" for the output file; None: no flag), the Python call
+# (call(ctx, v); None: no keyword), the bad value and the message both entries give.
+STATE = "1.132718797987354,0,0,0,-0.063655747270531,0.30"
+STATE_ARRAY = [1.132718797987354, 0, 0, 0, -0.063655747270531, 0.30]
+OFF_TABLE_CASES = [
+    ("family.steps", "integer", ["family", "--steps", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.family(steps=v), 0, "family.steps: value 0 is outside [1, 100000]"),
+    ("family.a0_max", "number", ["family", "--a0-max", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.family(a0_max=v), -1,
+     "family.a0_max: value -1 is outside (0, 10] DU/TU^2"),
+    ("family.alpha_deg", "number", ["family", "--a0-max", "0.02", "--alpha-deg", "{v}", "--out",
+                                    "{out}"],
+     lambda c, v: sailtraj.family(a0_max=0.02, alpha_deg=v), 95,
+     "family.alpha_deg: value 95 is outside [-90, 90] deg"),
+    ("family.z0_min", "number", ["family", "--z0-min", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.family(z0_min=v), 0, "family.z0_min: value 0 is outside (0, 10] DU"),
+    ("family.z0_max", "number", ["family", "--z0-max", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.family(z0_max=v), 11, "family.z0_max: value 11 is outside (0, 10] DU"),
+    ("family.max_step", "number", ["family", "--max-step", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.family(max_step=v), 0, "family.max_step: value 0 is outside (0, 10]"),
+    ("family.min_step", "number", ["family", "--min-step", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.family(min_step=v), -1,
+     "family.min_step: value -1 is outside (0, 10]"),
+    ("family.member", "integer", ["family", "--member", "{v}", "--orbit-out", "{out}.orbit",
+                                  "--out", "{out}"],
+     None, -1, "family.member: value -1 is outside [0, 100000]"),
+    ("family.samples", "integer", None, lambda c, v: sailtraj.family(samples=v), 10,
+     "family.samples: value 10 is outside [200, 100000]"),
+    ("a0", "number", ["sso", "--a0", "{v}", "--out", "{out}"], lambda c, v: sailtraj.sso(a0=v),
+     -0.5, "a0: value -0.5 is outside [0, 10] DU/TU^2"),
+    ("target_orbit.sso.pitch_deg", "number", ["sso", "--alpha-deg", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.sso(pitch_deg=v), 91,
+     "target_orbit.sso.pitch_deg: value 91 is outside [-90, 90] deg"),
+    ("target_orbit.sso.synodic_periods", "integer", ["sso", "--periods", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.sso(synodic_periods=v), 13,
+     "target_orbit.sso.synodic_periods: value 13 is outside [1, 12]"),
+    ("sso.revolutions", "integer", ["sso", "--revolutions", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.sso(revolutions=v), -1, "sso.revolutions: value -1 is outside [0, 12]"),
+    ("target_orbit.sso.samples", "integer", ["sso", "--samples", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.sso(samples=v), 199,
+     "target_orbit.sso.samples: value 199 is outside [200, 100000]"),
+    ("sso.arcs_per_rev", "integer", ["sso", "--arcs-per-rev", "{v}", "--out", "{out}"], None, 1,
+     "sso.arcs_per_rev: value 1 is outside [2, 1000]"),
+    ("pole_sitter.refine", "integer", ["pole-sitter", "--beta0", "0.05", "--refine", "{v}",
+                                       "--out", "{out}"],
+     lambda c, v: sailtraj.pole_sitter(beta0=0.05, refine=[v]), 3000,
+     "pole_sitter.refine: value 3000 is outside [2, 2000]"),
+    ("pole_sitter.max_iterations", "integer", ["pole-sitter", "--beta0", "0.05",
+                                               "--max-iterations", "{v}", "--out", "{out}"],
+     None, 0, "pole_sitter.max_iterations: value 0 is outside [1, 1000000]"),
+    ("pole_sitter.warm_max_iterations", "integer",
+     ["pole-sitter", "--beta0", "0.05", "--warm-max-iterations", "{v}", "--out", "{out}"], None,
+     0, "pole_sitter.warm_max_iterations: value 0 is outside [1, 1000000]"),
+    ("pole_sitter.refine_max_iterations", "integer",
+     ["pole-sitter", "--beta0", "0.05", "--refine-max-iterations", "{v}", "--out", "{out}"],
+     None, 0, "pole_sitter.refine_max_iterations: value 0 is outside [1, 1000000]"),
+    ("pole_sitter.step_time_limit", "number",
+     ["pole-sitter", "--beta0", "0.05", "--step-time-limit", "{v}", "--out", "{out}"], None, 0.5,
+     "pole_sitter.step_time_limit: value 0.5 is outside [1, 1e+06] s"),
+    ("pole_sitter.d_step", "number",
+     ["pole-sitter", "--beta0", "0.05", "--d-step", "{v}", "--out", "{out}"], None, 0.1,
+     "pole_sitter.d_step: value 0.1 is outside [1e-05, 0.05] AU"),
+    ("pole_sitter.warm_barrier", "number",
+     ["pole-sitter", "--beta0", "0.05", "--warm-barrier", "{v}", "--out", "{out}"], None, 2,
+     "pole_sitter.warm_barrier: value 2 is outside [1e-12, 1]"),
+    ("pole_sitter.max_infeasibility", "number",
+     ["pole-sitter", "--beta0", "0.05", "--max-infeasibility", "{v}", "--out", "{out}"], None, 0,
+     "pole_sitter.max_infeasibility: value 0 is outside [1e-08, 1e+08]"),
+    ("pole_sitter.warm_max_infeasibility", "number",
+     ["pole-sitter", "--beta0", "0.05", "--warm-max-infeasibility", "{v}", "--out", "{out}"],
+     None, 0, "pole_sitter.warm_max_infeasibility: value 0 is outside [1e-08, 1e+08]"),
+    ("optimize.max_iterations", "integer",
+     ["optimize", "{sol}", "--sso", "{orbit}", "--max-iterations", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.optimize(c["sol"], c["orbit"], max_iterations=v), -1,
+     "optimize.max_iterations: value -1 is outside [0, 1000000]"),
+    ("target_time_offset", "number",
+     ["optimize", "{sol}", "--sso", "{orbit}", "--target-offset", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.optimize(c["sol"], c["orbit"], target_time_offset=v), -2000000,
+     "target_time_offset: value -2000000 is outside [-1e+06, 1e+06] TU"),
+    ("target_time_offset", "number",
+     ["verify", "{sol}", "--sso", "{orbit}", "--target-offset", "{v}", "--json"],
+     lambda c, v: sailtraj.verify(c["sol"], c["orbit"], target_time_offset=v), 2000000,
+     "target_time_offset: value 2000000 is outside [-1e+06, 1e+06] TU"),
+    ("verify.propagation_tolerance", "number", None,
+     lambda c, v: sailtraj.verify(c["sol"], c["orbit"], propagation_tolerance=v), 0,
+     "verify.propagation_tolerance: value 0 is outside (0, 1] DU"),
+    ("parking_orbit.perigee_altitude_km", "number", None,
+     lambda c, v: sailtraj.verify(c["sol"], c["orbit"], perigee_altitude_km=v), -300,
+     "parking_orbit.perigee_altitude_km: value -300 is outside [100, 1e+06] km"),
+    ("export.step_days", "number", ["export", "{sol}", "--step-days", "{v}", "--out", "{out}"],
+     lambda c, v: c["sol"].export(step_days=v), -2,
+     "export.step_days: value -2 is outside (0, 36525] days"),
+    ("propagate.rtol", "number",
+     ["propagate", "--state", STATE, "--t0", "0", "--tf", "1", "--rtol", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.propagate(STATE_ARRAY, 0, 1, rtol=v), 0,
+     "propagate.rtol: value 0 is outside (0, 1)"),
+    ("propagate.max_steps", "integer",
+     ["propagate", "--state", STATE, "--t0", "0", "--tf", "1", "--max-steps", "{v}", "--out",
+      "{out}"], None, 0, "propagate.max_steps: value 0 is outside [1, 2000000000]"),
+    ("propagate.stop_earth_altitude_km", "number",
+     ["propagate", "--state", STATE, "--t0", "0", "--tf", "1", "--stop-earth-altitude", "{v}",
+      "--out", "{out}"],
+     lambda c, v: sailtraj.propagate(STATE_ARRAY, 0, 1, stop_earth_altitude_km=v), 2000000,
+     "propagate.stop_earth_altitude_km: value 2000000 is outside [0, 1e+06] km"),
+    ("propagate.max_earth_distance", "number",
+     ["propagate", "--state", STATE, "--t0", "0", "--tf", "1", "--max-earth-distance", "{v}",
+      "--out", "{out}"],
+     lambda c, v: sailtraj.propagate(STATE_ARRAY, 0, 1, max_earth_distance=v), 5000,
+     "propagate.max_earth_distance: value 5000 is outside (0, 1000] DU"),
+    ("tf", "number", ["propagate", "--state", STATE, "--t0", "0", "--tf", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.propagate(STATE_ARRAY, 0, v), 2000000,
+     "tf: value 2000000 is outside [-1e+06, 1e+06] TU"),
+    ("a0", "number",
+     ["propagate", "--state", STATE, "--t0", "0", "--tf", "1", "--a0", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.propagate(STATE_ARRAY, 0, 1, a0=v), 11,
+     "a0: value 11 is outside [0, 10] DU/TU^2"),
+    ("collocate.segments", "integer",
+     ["collocate", "--state", STATE, "--t0", "0", "--tf", "1", "--segments", "{v}", "--out",
+      "{out}"], None, 0, "collocate.segments: value 0 is outside [1, 100000]"),
+    ("collocate.refine", "integer",
+     ["collocate", "--state", STATE, "--t0", "0", "--tf", "1", "--segments", "4", "--refine",
+      "{v}", "--out", "{out}"], None, 101, "collocate.refine: value 101 is outside [0, 100]"),
+    ("collocate.tolerance", "number",
+     ["collocate", "--state", STATE, "--t0", "0", "--tf", "1", "--segments", "4", "--tolerance",
+      "{v}", "--out", "{out}"], None, 0, "collocate.tolerance: value 0 is outside (0, 1)"),
+    ("losl_map.transfer_a0", "number",
+     ["losl-map", "--sso", "{orbit_file}", "--transfer-a0", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.losl_map(c["orbit"], transfer_a0=v), -1,
+     "losl_map.transfer_a0: value -1 is outside [0, 10] DU/TU^2"),
+    ("losl_map.tolerance", "number",
+     ["losl-map", "--sso", "{orbit_file}", "--tolerance", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.losl_map(c["orbit"], tolerance=v), 0.001,
+     "losl_map.tolerance: value 0.001 is outside (0, 0.001)"),
+    ("elements.t", "number", ["elements", "--state", STATE, "--t", "{v}"],
+     lambda c, v: sailtraj.elements(STATE_ARRAY, t=v), -2000000,
+     "elements.t: value -2000000 is outside [-1e+06, 1e+06] TU"),
+    ("elements.phi20_deg", "number", ["elements", "--state", STATE, "--phi20", "{v}"],
+     lambda c, v: sailtraj.elements(STATE_ARRAY, phi20_deg=v), 400,
+     "elements.phi20_deg: value 400 is outside [-360, 360] deg"),
+    ("orbit_start.phase", "number",
+     ["propagate", "--from-orbit", "{orbit_file}", "--phase", "{v}", "--tf", "1", "--out",
+      "{out}"], None, 1, "orbit_start.phase: value 1 is outside [0, 1)"),
+    ("mass.sigma_star", "number", ["mass", "--sigma-star", "{v}"], None, 0,
+     "mass.sigma_star: value 0 is outside (0, 1e+06] g/m^2"),
+    ("mass.sail_loading", "number", ["mass", "--sail-loading", "{v}"], None, -1,
+     "mass.sail_loading: value -1 is outside (0, 1e+06] g/m^2"),
+    ("mass.cubesat_kg", "number", ["mass", "--cubesat-kg", "{v}"], None, 0,
+     "mass.cubesat_kg: value 0 is outside (0, 1e+09] kg"),
+    ("mass.apogee_km", "number", ["mass", "--apogee-km", "{v}"], None, -5,
+     "mass.apogee_km: value -5 is outside (0, 1e+07] km"),
+    ("mass.apogee_tolerance_km", "number", ["mass", "--apogee-tolerance-km", "{v}"], None, -1,
+     "mass.apogee_tolerance_km: value -1 is outside [0, 1e+07] km"),
+    ("mass.spacecraft_per_launch", "integer", ["mass", "--spacecraft-per-launch", "{v}"], None, 0,
+     "mass.spacecraft_per_launch: value 0 is outside [1, 100000]"),
+    ("mass.upper_stage_dry_kg", "number", ["mass", "--upper-stage", "333.2,{v}"], None, -1,
+     "mass.upper_stage_dry_kg: value -1 is outside [0, 1e+09] kg"),
+    ("dgeo.objective_tolerance", "number",
+     ["dgeo", "transfer", "--objective-tolerance", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.dgeo_transfer(objective_tolerance=v), 1,
+     "dgeo.objective_tolerance: value 1 is outside [1e-12, 0.1]"),
+    ("dgeo.switch_resolution", "number",
+     ["dgeo", "transfer", "--switch-resolution", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.dgeo_transfer(switch_resolution=v), 0.6,
+     "dgeo.switch_resolution: value 0.6 is outside [1e-07, 0.5]"),
+]
+OFF_TABLE_IDS = [f"{c[0]}:{(c[2] or ['python'])[0]}" for c in OFF_TABLE_CASES]
+
+
+@pytest.fixture(scope="module")
+def off_table(sso, source_dir, tmp_path_factory):
+    """The files the rows name: a solution with its target orbit, and an orbit file."""
+    d = tmp_path_factory.mktemp("off_table")
+    orbit_file = str(d / "sso.json")
+    sso.save(orbit_file)
+    data = source_dir / "tests" / "data"
+    return {"sol": sailtraj.Solution.load(str(data / "verify_heo_0125_w1.json")),
+            "sol_file": str(data / "verify_heo_0125_w1.json"),
+            "orbit": sailtraj.Orbit.load(str(data / "verify_sso_theta0.json")),
+            "orbit_file_sso": str(data / "verify_sso_theta0.json"), "orbit_file": orbit_file}
+
+
+def _off_table_cli(args, value, ctx, out):
+    subs = {"{v}": _text(value), "{out}": out, "{sol}": ctx["sol_file"],
+            "{orbit}": ctx["orbit_file_sso"], "{orbit_file}": ctx["orbit_file"]}
+    line = []
+    for a in args:
+        for k, s in subs.items():
+            a = a.replace(k, s)
+        line.append(a)
+    return _cli(*line)
+
+
+@pytest.mark.parametrize("field, kind, args, call, value, message", OFF_TABLE_CASES,
+                         ids=OFF_TABLE_IDS)
+def test_flags_and_keywords_off_the_mission_check_through_the_table(
+        field, kind, args, call, value, message, off_table, tmp_path):
+    assert message.startswith(field + ": ")
+    assert sailtraj._sailtraj._field_table()  # the row's field is in the table:
+    assert field in {f["name"] for f in sailtraj._sailtraj._field_table()}
+    wrong = f'{field}: expected {"an integer" if kind == "integer" else "a number"}, got "x"'
+    if args is not None:
+        out = str(tmp_path / "out")
+        status, output = _off_table_cli(args, value, off_table, out)
+        assert status == 2, output
+        assert f"sailtraj: error: {message}\n" in output, output
+        status, output = _off_table_cli(args, "x", off_table, out)
+        assert status == 2, output
+        assert f"sailtraj: error: {wrong}\n" in output, output
+        assert not list(tmp_path.iterdir()), list(tmp_path.iterdir())  # nothing written
+    if call is not None:
+        with pytest.raises(ValueError) as e:
+            call(off_table, value)
+        assert str(e.value) == message
+        with pytest.raises(TypeError) as e:
+            call(off_table, "x")
+        assert str(e.value) == wrong
+
+
+def test_checks_between_off_table_fields_agree(off_table, tmp_path):
+    # A finer mesh must be finer than the one before: the same words from both entries.
+    message = "pole_sitter.refine: value 40 must be > the previous mesh's 60 segments"
+    with pytest.raises(ValueError) as e:
+        sailtraj.pole_sitter(beta0=0.05, refine=[60, 40])
+    assert str(e.value) == message
+    status, output = _cli("pole-sitter", "--beta0", "0.05", "--refine", "60,40", "--out",
+                          str(tmp_path / "ps.json"))
+    assert status == 2 and f"sailtraj: error: {message}\n" in output, output
+    assert not (tmp_path / "ps.json").exists()
+
+
+def test_valid_off_table_values_still_work(off_table):
+    # The Python sentinels that stay: negative altitudes and a distance of 0 turn the stop off.
+    r = sailtraj.propagate(STATE_ARRAY, 0, 0.1, stop_earth_altitude_km=-1,
+                           max_earth_distance=0, rtol=1e-10, atol=1e-10)
+    assert r["status"] == "reached-final-time"
+    assert sailtraj.elements(STATE_ARRAY, t=0.5, phi20_deg=-360)["a_km"] > 0
+    rows = off_table["sol"].export(step_days=1)
+    assert len(rows["t"]) > 2

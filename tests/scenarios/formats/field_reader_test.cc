@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -60,6 +61,44 @@ TEST(FieldReader, MessagesGiveTheFieldTheValueAsTypedAndTheRange) {
   } catch (const FieldError& e) {
     EXPECT_TRUE(e.wrong_type());
   }
+}
+
+// Every range of the table (the mission's and the commands' flags and keywords): its closed
+// ends are taken, its open ends, what lies beyond and NaN are refused with the one message.
+TEST(FieldReader, EveryRangeTakesItsEndsAndRefusesWhatLiesBeyond) {
+  int ranges = 0;
+  for (const FieldSpec& f : FieldTable()) {
+    if (f.kind != FieldKind::kNumber && f.kind != FieldKind::kInteger) continue;
+    ++ranges;
+    const bool integer = f.kind == FieldKind::kInteger;
+    const auto value = [integer](double x) {
+      return integer ? json(static_cast<long long>(x)) : json(x);
+    };
+    const std::string refused = " is outside " + f.AllowedText();
+    const auto expect_refused = [&](const json& v) {
+      const std::string m = MessageOf(f, v);
+      EXPECT_EQ(m.rfind(f.name + ": value ", 0), 0u) << f.name << " " << v << ": " << m;
+      EXPECT_NE(m.find(refused), std::string::npos) << f.name << " " << v << ": " << m;
+    };
+    if (f.lo_open)
+      expect_refused(value(f.lo));
+    else
+      EXPECT_EQ(MessageOf(f, value(f.lo)), "") << f.name;
+    if (f.hi_open)
+      expect_refused(value(f.hi));
+    else
+      EXPECT_EQ(MessageOf(f, value(f.hi)), "") << f.name;
+    expect_refused(integer ? value(f.lo - 1) : value(std::nextafter(f.lo, -HUGE_VAL)));
+    expect_refused(integer ? value(f.hi + 1) : value(std::nextafter(f.hi, HUGE_VAL)));
+    if (!integer) expect_refused(json(std::nan("")));
+    EXPECT_TRUE(MessageOf(f, "x").find(f.name + ": expected ") == 0) << f.name;
+  }
+  EXPECT_GT(ranges, 100);
+  // A command's field keyed by its path where its keyword names another field too.
+  EXPECT_EQ(FindKeyword("max_iterations")->name, "solver.max_iterations");
+  EXPECT_EQ(FindKeyword("optimize.max_iterations")->name, "optimize.max_iterations");
+  EXPECT_EQ(FindKeyword("samples")->name, "target_orbit.sso.samples");
+  EXPECT_FALSE(Field("family.steps").in_mission);
 }
 
 TEST(FieldReader, FlagTextBecomesTheFieldsJson) {

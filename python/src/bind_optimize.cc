@@ -34,15 +34,11 @@ py::dict NlpDict(const NlpSummary& s) {
   return d;
 }
 
-// An arrival offset argument [TU]: `fallback` when None, ValueError naming `name` when it is not
-// a number.
-double OffsetArg(const py::object& value, const std::string& name, double fallback) {
+// An arrival offset argument [TU]: `fallback` when None, else checked against `field` of the
+// table (TypeError / ValueError with its message).
+double OffsetArg(const py::object& value, const char* field, double fallback) {
   if (value.is_none()) return fallback;
-  const nlohmann::json v = JsonOf(value);
-  if (!v.is_number() || PyBool_Check(value.ptr()))
-    throw py::type_error(name + ": expected a number [TU] or None, got " +
-                         std::string(py::repr(value)));
-  return v.get<double>();
+  return CheckPyField(Field(field), value).get<double>();
 }
 
 // The options, target orbit and arrival offset of one call, from its arguments and the
@@ -97,9 +93,8 @@ Setup SetUp(const Solution& start, const py::object& target_arg, const std::stri
   } else if (mission) {
     target = TargetOf(target_arg, mission);
   }
-  setup.offset = target_time_offset.is_none()
-                     ? (rec ? rec->target_time_offset : 0.0)
-                     : CheckPyField(Field("target_time_offset"), target_time_offset).get<double>();
+  setup.offset =
+      OffsetArg(target_time_offset, "target_time_offset", rec ? rec->target_time_offset : 0.0);
   return setup;
 }
 

@@ -73,6 +73,7 @@ std::vector<FieldSpec> CommandFields() {
       NotInMission(Num("t0", -1e6, 1e6, "TU")),
       NotInMission(Num("tf", -1e6, 1e6, "TU")),
       NotInMission(Num("target_time_offset", -1e6, 1e6, "TU")),
+      NotInMission(Num("sc2_time_offset", -1e6, 1e6, "TU")),  // sailtraj.optimize_pair's
       // The vertical Lyapunov family (sailtraj family, sailtraj.family). a0_max, steps, max_step
       // and
       // min_step are > 0 as the command line always had them (0 was the Python default's

@@ -168,7 +168,7 @@ void RegisterPropagateCommand(CLI::App& app, int* exit_code) {
                   "stop when the distance from the Earth's centre crosses this value [DU]")
       ->type_name("DU");
   sub->add_option("--rtol", args->rtol,
-                  "relative integration tolerance (> 0); the absolute tolerance equals it; "
+                  "relative integration tolerance, in (0, 1); the absolute tolerance equals it; "
                   "default 1e-12")
       ->capture_default_str()
       ->type_name("TOL");

@@ -19,30 +19,9 @@ void OdeCollocation::BuildHessianPattern() {
     if (!pc.evaluate_hd) return;
   for (const OdeBoundaryCondition& bc : spec_.boundary_conditions)
     if (!bc.evaluate_hd) return;
-  std::vector<Eigen::Triplet<double>> entries;
-  for (const Block& b : blocks_) {
-    const std::vector<int>& cols = ColumnsOf(b).cols;
-    for (int a : cols)
-      for (int c : cols)
-        if (a >= c) entries.emplace_back(a, c, 1.0);
-  }
-  hessian_pattern_.resize(num_variables_, num_variables_);
-  hessian_pattern_.setFromTriplets(entries.begin(), entries.end());
-  hessian_pattern_.makeCompressed();
-  const int* outer = hessian_pattern_.outerIndexPtr();
-  const int* inner = hessian_pattern_.innerIndexPtr();
-  hessian_slots_.resize(blocks_.size());
-  for (size_t i = 0; i < blocks_.size(); ++i) {
-    const std::vector<int>& cols = ColumnsOf(blocks_[i]).cols;
-    const int k = static_cast<int>(cols.size());
-    hessian_slots_[i].assign(static_cast<size_t>(k) * k, -1);
-    for (int a = 0; a < k; ++a)
-      for (int c = a; c < k; ++c) {
-        const int row = std::max(cols[a], cols[c]), col = std::min(cols[a], cols[c]);
-        const int* it = std::lower_bound(inner + outer[col], inner + outer[col + 1], row);
-        hessian_slots_[i][static_cast<size_t>(a) * k + c] = static_cast<int>(it - inner);
-      }
-  }
+  std::vector<const std::vector<int>*> cols;
+  for (const Block& b : blocks_) cols.push_back(&ColumnsOf(b).cols);
+  internal::BlockHessianPattern(num_variables_, cols, &hessian_pattern_, &hessian_slots_);
 }
 
 void OdeCollocation::BlockHessianByPairs(const Block& b, const Eigen::VectorXd& X,

@@ -41,31 +41,9 @@ bool LinearBlock(const BlockInfo& b) {
 }  // namespace
 
 void Transcription::BuildHessianPattern() {
-  std::vector<Eigen::Triplet<double>> entries;
-  for (const BlockInfo& b : blocks_) {
-    if (LinearBlock(b)) continue;
-    for (int a : b.cols)
-      for (int c : b.cols)
-        if (a >= c) entries.emplace_back(a, c, 1.0);
-  }
-  hessian_pattern_.resize(num_variables_, num_variables_);
-  hessian_pattern_.setFromTriplets(entries.begin(), entries.end());
-  hessian_pattern_.makeCompressed();
-  const int* outer = hessian_pattern_.outerIndexPtr();
-  const int* inner = hessian_pattern_.innerIndexPtr();
-  hessian_slots_.assign(blocks_.size(), {});
-  for (size_t i = 0; i < blocks_.size(); ++i) {
-    const BlockInfo& b = blocks_[i];
-    if (LinearBlock(b)) continue;
-    const int k = static_cast<int>(b.cols.size());
-    hessian_slots_[i].assign(static_cast<size_t>(k) * k, -1);
-    for (int a = 0; a < k; ++a)
-      for (int c = a; c < k; ++c) {
-        const int row = std::max(b.cols[a], b.cols[c]), col = std::min(b.cols[a], b.cols[c]);
-        const int* it = std::lower_bound(inner + outer[col], inner + outer[col + 1], row);
-        hessian_slots_[i][static_cast<size_t>(a) * k + c] = static_cast<int>(it - inner);
-      }
-  }
+  std::vector<const std::vector<int>*> cols;
+  for (const BlockInfo& b : blocks_) cols.push_back(LinearBlock(b) ? nullptr : &b.cols);
+  internal::BlockHessianPattern(num_variables_, cols, &hessian_pattern_, &hessian_slots_);
 }
 
 HyperDual Transcription::NodeTimeHd(const BlockInfo& b, int node, const HyperDual* in) const {

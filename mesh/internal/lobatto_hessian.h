@@ -19,11 +19,14 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
+#include <algorithm>
 #include <array>
 #include <vector>
 
 #include "sailtraj/lib/hyper_dual.h"
 #include "sailtraj/mesh/gauss_lobatto7.h"
+#include "sailtraj/solver/nonlinear_system.h"
 
 namespace sailtraj::internal {
 
@@ -47,6 +50,38 @@ void ForEachPair(std::vector<HyperDual>* in, const Eval& eval) {
   std::vector<int> idx(in->size());
   for (size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<int>(i);
   ForEachPairOf(in, idx, eval);
+}
+
+// The lower triangle of the union of dense blocks, one per column list (nullptr: a block with no
+// second derivatives), into *pattern (n x n), and per block the index of entry (a, c), a <= c,
+// of its k x k lower triangle in the pattern's values (slots[i][a k + c]; empty for nullptr).
+inline void BlockHessianPattern(int n, const std::vector<const std::vector<int>*>& blocks,
+                                SparseMatrixd* pattern, std::vector<std::vector<int>>* slots) {
+  std::vector<Eigen::Triplet<double>> entries;
+  for (const std::vector<int>* cols : blocks) {
+    if (!cols) continue;
+    for (int a : *cols)
+      for (int c : *cols)
+        if (a >= c) entries.emplace_back(a, c, 1.0);
+  }
+  pattern->resize(n, n);
+  pattern->setFromTriplets(entries.begin(), entries.end());
+  pattern->makeCompressed();
+  const int* outer = pattern->outerIndexPtr();
+  const int* inner = pattern->innerIndexPtr();
+  slots->assign(blocks.size(), {});
+  for (size_t i = 0; i < blocks.size(); ++i) {
+    if (!blocks[i]) continue;
+    const std::vector<int>& cols = *blocks[i];
+    const int k = static_cast<int>(cols.size());
+    (*slots)[i].assign(static_cast<size_t>(k) * k, -1);
+    for (int a = 0; a < k; ++a)
+      for (int c = a; c < k; ++c) {
+        const int row = std::max(cols[a], cols[c]), col = std::min(cols[a], cols[c]);
+        const int* it = std::lower_bound(inner + outer[col], inner + outer[col + 1], row);
+        (*slots)[i][static_cast<size_t>(a) * k + c] = static_cast<int>(it - inner);
+      }
+  }
 }
 
 // One of the 7 points: its inputs (the state first, n rows) and f's derivatives there.

@@ -3,8 +3,8 @@
 exact hyper-dual Hessian against its finite-difference Hessian and L-BFGS, side by side in one
 run, through the CLI.
 
-  hessian_comparison.py --sailtraj build/sailtraj --transfer T.json --out-dir DIR
-                        [--out-md F] [--repeats N]
+  hessian_comparison.py --sailtraj build/sailtraj --transfer T.json [--sso SSO.json]
+                        --out-dir DIR [--out-md F] [--repeats N] [--no-pole-sitter]
 
 Pole-sitter rows (`sailtraj pole-sitter`): Table 2's d_max = 0.012 AU (one solve from the flat
 guess) and 0.018 AU (the continuation), each with --hessian exact, differences, limited-memory.
@@ -33,6 +33,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--sailtraj", default="build/sailtraj")
     ap.add_argument("--transfer", help="a transfer file for the optimize row (optional)")
+    ap.add_argument("--sso", help="its target orbit file (default: the one its design names)")
+    ap.add_argument("--no-pole-sitter", action="store_true", help="the optimize row only")
     ap.add_argument("--out-dir", required=True)
     ap.add_argument("--out-md")
     ap.add_argument("--repeats", type=int, default=3)
@@ -42,7 +44,7 @@ def main():
     rows = []
     cases = [("pole-sitter d_max 0.012", ["pole-sitter", "--beta0", "0.05", "--dmax", "0.012"]),
              ("pole-sitter d_max 0.018", ["pole-sitter", "--beta0", "0.05", "--dmax", "0.018"])]
-    for name, args in cases:
+    for name, args in [] if a.no_pole_sitter else cases:
         times = {m: [] for m in MODES}
         text = {}
         for _ in range(a.repeats):
@@ -63,7 +65,8 @@ def main():
         for _ in range(a.repeats):
             for m in MODES:
                 code, wall, log = run([a.sailtraj, "optimize", a.transfer, "--max-iterations",
-                                       "100", "--hessian", m, "--out", str(out / f"t_{m}.json")])
+                                       "100", "--hessian", m, "--out", str(out / f"t_{m}.json")]
+                                      + (["--sso", a.sso] if a.sso else []))
                 walls[m].append(wall)
                 logs[m] = log
         for m in MODES:

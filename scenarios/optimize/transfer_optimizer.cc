@@ -253,23 +253,25 @@ Fold ContinueToFold(const Solution& start, const OptimizeOptions& options, const
   return fold;
 }
 
-// 2. The NLP from the fold: a KKT point certifies the optimum (and may improve on the fold).
-// Mesh refinement inside the optimisation (D130): when the KKT point does not re-propagate to
-// options.nlp_mesh_tolerance in some segments, those are bisected, the point is re-interpolated
-// onto the finer mesh and the NLP solved again from it, until every segment re-propagates and
-// the objective moved by at most options.nlp_objective_tolerance (relative) from the previous
-// mesh. Returns the point chosen (the fold, or the last mesh's KKT point when it is no worse);
-// sets r->nlp, r->meshes and r->kkt_certified.
-Solution SolveFromFold(const Solution& fold, double fold_objective, const OptimizeOptions& options,
-                       double latest_t0, const OptimizeProgress& say, OptimizeResult* r) {
-  if (options.nlp.max_iterations <= 0) return fold;
-  Solution base = fold;  // the start on the current mesh
+// 3. The NLP from a verified start (the continuation's last point that re-propagates): a KKT
+// point certifies the optimum (and may improve on the start). Mesh refinement inside the
+// optimisation (D130): when the KKT point does not re-propagate to options.nlp_mesh_tolerance in
+// some segments, those segments of the start's mesh are bisected, the start is re-converged on
+// the finer mesh and the NLP solved again from it, until every segment re-propagates and the
+// objective moved by at most options.nlp_objective_tolerance (relative) from the previous mesh.
+// Returns the point chosen (the start, or the last mesh's KKT point when it is no worse); sets
+// r->nlp, r->meshes, r->nlp_refine_failure and r->kkt_certified.
+Solution SolveNlpWithRefinement(const Solution& start, double start_objective,
+                                const OptimizeOptions& options, double latest_t0,
+                                const OptimizeProgress& say, OptimizeResult* r) {
+  if (options.nlp.max_iterations <= 0) return start;
+  Solution base = start;  // the start on the current mesh
   auto tr = std::make_unique<Transcription>(ProblemSpec(base, options.transfer, true));
   Eigen::VectorXd Y = tr->Pack(WithoutSlacks(base.phases));
   double previous = std::numeric_limits<double>::quiet_NaN();
   for (int mesh = 1;; ++mesh) {
     TranscriptionObjective objective(*tr);
-    AddObjective(options, fold.phi20_deg * kDegToRad, &objective);
+    AddObjective(options, start.phi20_deg * kDegToRad, &objective);
     if (options.rate_regularization > 0)
       objective.AddControlRateSquares(options.rate_regularization);
     NlpBounds bounds;
@@ -282,7 +284,7 @@ Solution SolveFromFold(const Solution& fold, double fold_objective, const Optimi
     // than a feasible one; without the bound IPOPT can wander to departures hundreds of TU
     // earlier, D130).
     if (options.objective == TransferObjective::kMinTime)
-      bounds.x_lower[tr->StartTimeIndex()] = fold.phases.front().t.front();
+      bounds.x_lower[tr->StartTimeIndex()] = start.phases.front().t.front();
     NlpOptions nlp = options.nlp;
     auto user_progress = nlp.progress;
     nlp.progress = [&](const NlpIterate& it) {
@@ -304,11 +306,11 @@ Solution SolveFromFold(const Solution& fold, double fold_objective, const Optimi
     if (!r->nlp.converged) {
       rec.seconds = Seconds(t_mesh);
       r->meshes.push_back(rec);
-      return fold;
+      return start;
     }
-    Solution at_kkt = fold;
+    Solution at_kkt = start;
     at_kkt.phases = tr->Unpack(Y);
-    const SegmentMismatch m = PhaseSegmentMismatch(fold.model, at_kkt.phases);
+    const SegmentMismatch m = PhaseSegmentMismatch(start.model, at_kkt.phases);
     const double tol = options.nlp_mesh_tolerance;
     rec.flagged = m.CountAbove(tol);
     rec.max_mismatch = m.max;
@@ -324,7 +326,7 @@ Solution SolveFromFold(const Solution& fold, double fold_objective, const Optimi
           std::to_string(m.worst_segment) + ", " + std::to_string(rec.flagged) +
           " segments above " + Fixed(tol, 2));
     if (rec.flagged == 0 && (settled || !options.nlp_objective_check)) {
-      if (rec.objective > fold_objective + 1e-9 * std::abs(fold_objective)) return fold;
+      if (rec.objective > start_objective + 1e-9 * std::abs(start_objective)) return start;
       r->kkt_certified = true;
       return at_kkt;
     }
@@ -332,10 +334,10 @@ Solution SolveFromFold(const Solution& fold, double fold_objective, const Optimi
       r->nlp_refine_failure = "the optimum did not re-propagate to " + Fixed(tol, 2) + " after " +
                               std::to_string(mesh) + " meshes (worst " + Fixed(m.max, 3) + ")";
       if (say) say(r->nlp_refine_failure);
-      return fold;
+      return start;
     }
     previous = rec.objective;
-    // The next mesh: the start's (the fold's, physically accurate) with the same segments
+    // The next mesh: the start's (physically accurate) with the same segments
     // bisected (the KKT point has the start's mesh, scaled in time); the start re-interpolated
     // onto it and re-converged by Gauss-Newton at its own times, so that IPOPT starts again from
     // a point that re-propagates rather than from the flagged one (D130). Nothing flagged but
@@ -355,10 +357,10 @@ Solution SolveFromFold(const Solution& fold, double fold_objective, const Optimi
       r->nlp_refine_failure =
           "the start could not be re-converged on the refined mesh: " + sg.message;
       if (say) say(r->nlp_refine_failure);
-      return fold;
+      return start;
     }
-    base = MakeSolution(gn, Xg, fold.phi20_deg);
-    base.design = fold.design;
+    base = MakeSolution(gn, Xg, start.phi20_deg);
+    base.design = start.design;
     tr = std::make_unique<Transcription>(ProblemSpec(base, options.transfer, true));
     Y = tr->Pack(WithoutSlacks(base.phases));
   }
@@ -390,8 +392,8 @@ std::string FirstFailure(const VerificationReport& v) {
   return v.failure;
 }
 
-// 3. Back to the Gauss-Newton form: slacks from the margins, a solve, the mesh equidistributed
-// and solved again, the altitude back-off between nodes, `verify`.
+// 2. and 3.: back to the Gauss-Newton form: slacks from the margins, a solve, the mesh
+// equidistributed and solved again, the altitude back-off between nodes, `verify`.
 Finished Restore(const Solution& chosen, const RestoreContext& c) {
   const TransferOptions& o = c.options.transfer;
   Finished f;
@@ -623,8 +625,8 @@ OptimizeResult OptimizeTransfer(const Solution& start, const OrbitTable* target,
   const Solution& nlp_start = *verified_start.solution;
   const double start_objective = ObjectiveOf(nlp_start, options);
   if (progress) progress("NLP from the verified point at objective " + Fixed(start_objective, 10));
-  const Solution chosen =
-      SolveFromFold(nlp_start, start_objective, options, parameter.latest_t0, progress, &r);
+  const Solution chosen = SolveNlpWithRefinement(nlp_start, start_objective, options,
+                                                 parameter.latest_t0, progress, &r);
   if (stopped("during the NLP")) return r;
   Finished done;
   if (r.kkt_certified) {

@@ -1,16 +1,20 @@
-// Optimal transfers (D71, docs/optimization.md): from a feasible transfer solution (a design's HEO
-// stage, or a pair's spacecraft 2), the minimum-time or minimum-apogee transfer on the same
-// Gauss-Lobatto transcription, in three steps:
+// Optimal transfers (D71, D130, docs/optimization.md): from a feasible transfer solution (a
+// design's HEO stage, or a pair's spacecraft 2), the minimum-time or minimum-apogee transfer on
+// the same Gauss-Lobatto transcription, in three steps:
 //  1. Continuation to the fold: the departure epoch moved later (min-time) or an apogee target
 //     lowered (min-apogee) in adaptive steps, each solved by Gauss-Newton from the last
 //     feasible point, until no step of min_step converges. Where the feasible set ends in the
 //     objective's direction, its Jacobian loses rank: the fold is the local optimum, found to
 //     the step's resolution (docs/DECISIONS.md D72).
-//  2. The NLP from the fold (solver/nlp_solver.h, IPOPT): when it converges to a KKT point no
-//     worse than the fold, that point is taken and the result is KKT-certified.
-//  3. Back to the Gauss-Newton form: slacks recomputed, the mesh equidistributed and re-solved
-//     to max|F| <= 1e-10 at the final times, the altitude back-off and `verify` when a target
-//     orbit is given, so the file re-propagates as the design process's files do.
+//  2. A verified start: the fold restored to the Gauss-Newton form (slacks recomputed, the mesh
+//     equidistributed and re-solved to max|F| <= 1e-10 at the final times, the altitude
+//     back-off) and verified against the target orbit; when it does not re-propagate, the last
+//     point of the continuation's path that does. With nlp.max_iterations = 0 it is the result.
+//  3. The NLP from there (solver/nlp_solver.h, IPOPT, the transcription's exact Hessian) with
+//     mesh refinement: segments where its optimum does not re-propagate are bisected and the NLP
+//     solved again, until it does; a converged, verifying optimum no worse than the start is
+//     KKT-certified and is the result, restored and verified as in step 2. Otherwise the call is
+//     kNotConverged, and the verified start is OptimizeResult::partial, never the solution.
 //
 // The problem: the solution's phases with the mission's path constraints (Eqs. 38, 43-45:
 // slacks for Gauss-Newton, inequalities for the NLP); at the first node the HEO departure set
@@ -100,10 +104,6 @@ struct OptimizeOptions {
   }
 };
 
-// The shared result shape (lib/outcome.h). status: kOk when improved or not, restored to
-// max|F| <= 1e-10 and (with a target) verified; kInvalidInput when the start or the options
-// were unusable (the CLI's exit 2); kFailed otherwise. message: "optimal ..." or why not (the
-// records' and the Python dict's "reason"). wall_s: the whole call.
 // One NLP solve of the mesh refinement (D130).
 struct NlpMeshRecord {
   int segments = 0, iterations = 0;
@@ -114,11 +114,17 @@ struct NlpMeshRecord {
   double seconds = 0;
 };
 
+// The shared result shape (lib/outcome.h). status: kOk when the NLP's optimum (or, with
+// nlp.max_iterations = 0, the verified continuation point) is restored to max|F| <= 1e-10 and
+// (with a target) verified; kNotConverged when the NLP gave no verified optimum (partial holds
+// the verified start); kInvalidInput when the start or the options were unusable (the CLI's
+// exit 2); kFailed otherwise (no point verifies). message: "optimal ..." or why not (the
+// records' and the Python dict's "reason"). wall_s: the whole call.
 struct OptimizeResult : Outcome {
   bool bad_input() const { return status == Status::kInvalidInput; }
   int continuation_steps = 0, continuation_iterations = 0;  // the fold's Gauss-Newton work
-  bool kkt_certified = false;         // IPOPT converged from the fold (a KKT point, not worse)
-  NlpSummary nlp;                     // IPOPT from the fold (the last mesh's solve)
+  bool kkt_certified = false;  // IPOPT converged from the verified start (a KKT point, no worse)
+  NlpSummary nlp;              // IPOPT from the verified start (the last mesh's solve)
   std::vector<NlpMeshRecord> meshes;  // every NLP solve, in order (D130)
   std::string nlp_refine_failure;     // why the refinement stopped short ("" when it did not)
   GaussNewtonSummary restore;         // the last Gauss-Newton solve at the optimal times

@@ -114,7 +114,6 @@ Transcription::Transcription(TranscriptionSpec spec) : spec_(std::move(spec)) {
   BuildLayout();
   BuildTimeMap();
   BuildBlocks();
-  BuildHessianPattern();
 }
 
 void Transcription::BuildLayout() {

@@ -161,7 +161,8 @@ class Transcription final : public NonlinearSystem {
   // term at each point, the control-continuity rows in closed form, the other blocks by
   // hyper-dual pairs over their columns; free times included. The pattern: the lower triangle
   // of every nonlinear block's columns.
-  const SparseMatrixd* LagrangianHessianPattern() const override { return &hessian_pattern_; }
+  // Built on the first call (the Gauss-Newton solves never ask for it).
+  const SparseMatrixd* LagrangianHessianPattern() const override;
   bool EvaluateLagrangianHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda,
                                  SparseMatrixd* hessian) const override;
 
@@ -307,7 +308,7 @@ class Transcription final : public NonlinearSystem {
   Vec3d NodeControlConstant(int phase, int node) const;
   // mesh/transcription_hessian.cc: the pattern and, per block, sum_r w_r d^2 F_r / d in^2
   // (dense, k x k for the block's k columns).
-  void BuildHessianPattern();
+  void BuildHessianPattern() const;
   Eigen::MatrixXd DefectHessian(const BlockInfo& b, const double* in, const double* w) const;
   Eigen::MatrixXd ContinuityHessian(const BlockInfo& b, const double* w) const;
   Eigen::MatrixXd BlockHessianByPairs(const BlockInfo& b, const double* in, const double* w) const;
@@ -327,8 +328,11 @@ class Transcription final : public NonlinearSystem {
   int num_variables_ = 0;
   int num_constraints_ = 0;
   SparseMatrixd pattern_;
-  SparseMatrixd hessian_pattern_;                // lower triangle
-  std::vector<std::vector<int>> hessian_slots_;  // per block: k x k (a <= c) or empty
+  // Lazily built (LagrangianHessianPattern): the lower triangle, and per block the k x k
+  // (a <= c) slots into it, or empty.
+  mutable SparseMatrixd hessian_pattern_;
+  mutable std::vector<std::vector<int>> hessian_slots_;
+  mutable bool hessian_built_ = false;
 };
 
 }  // namespace sailtraj

@@ -40,7 +40,13 @@ bool LinearBlock(const BlockInfo& b) {
 
 }  // namespace
 
-void Transcription::BuildHessianPattern() {
+const SparseMatrixd* Transcription::LagrangianHessianPattern() const {
+  if (!hessian_built_) BuildHessianPattern();
+  return &hessian_pattern_;
+}
+
+void Transcription::BuildHessianPattern() const {
+  hessian_built_ = true;
   std::vector<const std::vector<int>*> cols;
   for (const BlockInfo& b : blocks_) cols.push_back(LinearBlock(b) ? nullptr : &b.cols);
   internal::BlockHessianPattern(num_variables_, cols, &hessian_pattern_, &hessian_slots_);
@@ -190,6 +196,7 @@ bool Transcription::EvaluateLagrangianHessian(const Eigen::VectorXd& x,
                                               const Eigen::VectorXd& lambda,
                                               SparseMatrixd* hessian) const {
   if (lambda.size() != num_constraints_ || !SyncTimes(x)) return false;
+  if (!hessian_built_) BuildHessianPattern();
   double* values = hessian->valuePtr();
   std::fill(values, values + hessian->nonZeros(), 0.0);
   std::vector<double> in;

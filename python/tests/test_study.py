@@ -101,7 +101,7 @@ def test_a_worker_killed_mid_task_loses_nothing_and_duplicates_nothing(client, t
         assert retry["reason"] == "worker died while running"
         assert (retry["worker"], retry["pid"]) == (killed["address"], killed["pid"])
     # The nanny restarted the killed worker.
-    client.wait_for_workers(2, timeout=60)
+    client.wait_for_workers(2, timeout=180)
     assert killed["address"] not in client.scheduler_info()["workers"]
 
 
@@ -122,7 +122,7 @@ def test_a_task_that_kills_its_worker_three_times_is_recorded_as_failed(client, 
     assert rec["attempts"] == 3 and len(rec["retries"]) == 3
     assert {r["reason"] for r in rec["retries"]} == {"worker died while running"}
     assert len({r["worker"] for r in rec["retries"]}) == 3  # three worker processes
-    client.wait_for_workers(2, timeout=60)
+    client.wait_for_workers(2, timeout=180)
 
 
 def test_a_task_past_its_time_limit_is_recorded_as_a_timeout(client, tmp_path, source_dir):

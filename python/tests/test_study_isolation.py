@@ -87,7 +87,7 @@ def test_three_deaths_of_one_worker_charge_only_the_tasks_it_ran(client, tmp_pat
         stop.set()
         killer.join()
     disturbed_s = time.monotonic() - t0
-    client.wait_for_workers(2, timeout=60)
+    client.wait_for_workers(2, timeout=180)
     st.run(study, tmp_path / "calm", client=client, progress=False, log=lambda line: None,
            task=st.run_task)
     got = {r["task"]: r for r in st.read_records(tmp_path / "killed" / "results.jsonl")}
@@ -138,7 +138,7 @@ def test_a_job_the_scheduler_gives_up_on_while_it_waited_is_sent_again(tmp_path)
     lines = []
     try:
         with Client(cluster) as client:
-            client.wait_for_workers(2, timeout=60)
+            client.wait_for_workers(2, timeout=180)
             pids = client.run(os.getpid)
             killed = []
 

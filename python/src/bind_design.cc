@@ -35,11 +35,11 @@ py::dict PhaseDict(const PhaseValues& p) {
 }
 
 // Solution.export: the rows of SampleSolution (docs/solution-format.md, "Export") as arrays.
-py::dict ExportPy(const Solution& s, const std::string& frame, const py::object& step_days) {
+py::dict ExportPy(const Solution& s, const py::object& frame, const py::object& step_days) {
   ExportOptions o;
-  if (!FromString(frame, &o.frame))
-    throw py::value_error("frame: '" + frame + "' must be 'synodic' or 'eci'");
-  // The field table's range and message (scenarios/formats/field_reader.h), as the CLI's.
+  // The field table's choices, range and messages (scenarios/formats/field_reader.h), as the
+  // CLI's.
+  FromString(CheckPyField(Field("export.frame"), frame).get<std::string>(), &o.frame);
   if (!step_days.is_none())
     o.step_tu = DaysToTu(CheckPyField(Field("export.step_days"), step_days).get<double>());
   std::vector<ExportRow> rows;

@@ -93,12 +93,12 @@ py::dict DgeoBudgetPy(const py::kwargs& kwargs) {
 py::dict DgeoTransferPy(const py::kwargs& kwargs) {
   Kwargs k(kwargs, "dgeo_transfer");
   DgeoTransferOptions o;
-  std::string kind;
+  // The field table's choices and messages (scenarios/formats/field_reader.h), as the CLI's;
+  // kind="" is the default kind, as it always was.
+  py::object kind = py::str("");
   k.Set("kind", &kind);
-  if (!kind.empty() && !FromString(kind, &o.kind))
-    throw py::value_error("kind: value '" + kind +
-                          "' must be geo-to-dgeo, north-to-south, parking-to-dgeo or "
-                          "dgeo-to-parking");
+  if (!(py::isinstance<py::str>(kind) && kind.cast<std::string>().empty()))
+    FromString(CheckPyField(Field("dgeo.kind"), kind).get<std::string>(), &o.kind);
   if (auto v = k.Checked("h_km", Field("dgeo.h_km"))) o.h_km = v->get<double>();
   if (auto v = k.Checked("keep_out_km", Field("dgeo.keep_out_km")))
     o.keep_out_km = v->get<double>();

@@ -49,18 +49,16 @@ struct Setup {
   double offset = 0;
 };
 
-Setup SetUp(const Solution& start, const py::object& target_arg, const std::string& objective,
-            const py::object& mission_arg, const std::string& hessian,
+Setup SetUp(const Solution& start, const py::object& target_arg, const py::object& objective,
+            const py::object& mission_arg, const py::object& hessian,
             const py::object& max_iterations, const py::object& target_time_offset,
             bool refine_mesh) {
   Setup setup;
   OptimizeOptions& o = setup.o;
-  if (!FromString(objective, &o.objective))
-    throw py::value_error("objective: '" + objective + "' must be 'min-time' or 'min-apogee'");
-  if (!FromString(hessian, &o.nlp.hessian))
-    throw py::value_error("hessian: '" + hessian +
-                          "' must be 'exact', 'differences' or 'limited-memory'");
-  // The field table's ranges and messages (scenarios/formats/field_reader.h), as the CLI's.
+  // The field table's choices, ranges and messages (scenarios/formats/field_reader.h), as the
+  // CLI's.
+  FromString(CheckPyField(Field("optimize.objective"), objective).get<std::string>(), &o.objective);
+  FromString(CheckPyField(Field("hessian"), hessian).get<std::string>(), &o.nlp.hessian);
   o.nlp.max_iterations = CheckPyField(Field("optimize.max_iterations"), max_iterations).get<int>();
   o.refine_mesh = refine_mesh;
   // Defaults from the file's design block, as the CLI takes them: its mission, its target
@@ -152,8 +150,8 @@ py::dict ResultDict(const OptimizeResult& r, TransferObjective objective) {
 }
 
 py::dict OptimizePy(const Solution& start, const py::object& target_arg,
-                    const std::string& objective, const py::object& mission_arg,
-                    const std::string& hessian, const py::object& max_iterations,
+                    const py::object& objective, const py::object& mission_arg,
+                    const py::object& hessian, const py::object& max_iterations,
                     const py::object& target_time_offset, bool refine_mesh,
                     const py::object& progress) {
   Setup setup = SetUp(start, target_arg, objective, mission_arg, hessian, max_iterations,
@@ -175,13 +173,13 @@ py::dict OptimizePy(const Solution& start, const py::object& target_arg,
 }
 
 py::dict OptimizePairPy(const Solution& sc1, const Solution& sc2, const py::object& target_arg,
-                        const py::object& mission_arg, const std::string& hessian,
+                        const py::object& mission_arg, const py::object& hessian,
                         const py::object& max_iterations, const py::object& sc2_time_offset,
                         bool refine_mesh, const py::object& progress) {
   // The mission, target orbit and options from spacecraft 1's file; spacecraft 2's arrival
   // offset from its own design block, else half the target orbit's period.
-  Setup setup = SetUp(sc1, target_arg, "min-time", mission_arg, hessian, max_iterations, py::none(),
-                      refine_mesh);
+  Setup setup = SetUp(sc1, target_arg, py::str("min-time"), mission_arg, hessian, max_iterations,
+                      py::none(), refine_mesh);
   ValidateSolution(sc2, "sc2");
   if (!setup.target)
     throw py::value_error(

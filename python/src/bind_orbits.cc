@@ -38,10 +38,12 @@ OrbitTable GenerateSsoPy(const py::kwargs& kwargs) {
 
 py::dict FamilyPy(const py::kwargs& kwargs) {
   FamilyOptions o;
-  std::string point = "L2";
   int samples = 400;
   Kwargs k(kwargs, "family");
-  k.Set("point", &point);
+  // The field table's choices, ranges and messages (scenarios/formats/field_reader.h), as the
+  // CLI's (which also takes l1, l2).
+  if (const auto v = k.Checked("point", Field("family.point")))
+    o.point = v->get<std::string>() == "L1" ? CollinearPoint::kL1 : CollinearPoint::kL2;
   // The field table's ranges and messages (scenarios/formats/field_reader.h), as the CLI's.
   if (const auto v = k.Checked("a0_max", Field("family.a0_max"))) o.a0_max = v->get<double>();
   if (const auto v = k.Checked("z0_min", Field("family.z0_min"))) o.z0_min = v->get<double>();
@@ -54,10 +56,6 @@ py::dict FamilyPy(const py::kwargs& kwargs) {
   if (const auto v = k.Checked("min_step", Field("family.min_step"))) o.min_step = v->get<double>();
   if (const auto v = k.Checked("samples", Field("family.samples"))) samples = v->get<int>();
   k.RejectUnknown();
-  if (point == "L1")
-    o.point = CollinearPoint::kL1;
-  else if (point != "L2")
-    throw py::value_error("family: point = '" + point + "' must be L1 or L2");
   if (std::string e; !o.Validate(&e)) throw py::value_error("family: " + e);
   FamilyResult r;
   std::vector<OrbitTable> tables;

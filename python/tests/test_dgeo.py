@@ -127,8 +127,8 @@ def test_transfer_of_table_4_1_at_150_km():
     (dict(h_km=0), ValueError, r"dgeo\.h_km: value 0"),
     (dict(segments=1.5), TypeError, "segments"),
     (dict(guess_days=20), ValueError, "guess_days"),
-    (dict(kind="sideways"), ValueError, "kind: value 'sideways'"),
-    (dict(kind=3), TypeError, "kind"),
+    (dict(kind="sideways"), ValueError, r'dgeo\.kind: value "sideways" is not one of geo-to-dgeo'),
+    (dict(kind=3), TypeError, r"dgeo\.kind: value 3 is not one of"),
     (dict(keep_out_km=200), ValueError, "keep_out_km: value 200"),
 ])
 def test_transfer_bad_input(kwargs, error, text):

@@ -54,9 +54,9 @@ def test_min_time_shortens_the_transfer_and_it_still_verifies(min_time, target, 
 
 
 def test_unusable_inputs_raise_value_error(transfer, target, no_rate):
-    with pytest.raises(ValueError, match="objective: 'fastest'"):
+    with pytest.raises(ValueError, match='optimize.objective: value "fastest" is not one of'):
         sailtraj.optimize(transfer, target, objective="fastest", mission=no_rate)
-    with pytest.raises(ValueError, match="hessian: 'bfgs'"):
+    with pytest.raises(ValueError, match='hessian: value "bfgs" is not one of'):
         sailtraj.optimize(transfer, target, hessian="bfgs", mission=no_rate)
     with pytest.raises(ValueError, match="max_iterations: value -1"):
         sailtraj.optimize(transfer, target, max_iterations=-1, mission=no_rate)
@@ -99,7 +99,7 @@ def test_the_pair_departs_at_one_epoch_no_later_than_either_alone(transfer, targ
 
 
 def test_pair_inputs_raise_value_error(transfer, target, no_rate):
-    with pytest.raises(ValueError, match="hessian: 'bfgs'"):
+    with pytest.raises(ValueError, match='hessian: value "bfgs" is not one of'):
         sailtraj.optimize_pair(transfer, transfer, target, hessian="bfgs", mission=no_rate)
     with pytest.raises(TypeError, match="sc2_time_offset: expected a number"):
         sailtraj.optimize_pair(transfer, transfer, target, mission=no_rate,

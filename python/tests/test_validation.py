@@ -311,9 +311,10 @@ def test_valid_keywords_still_reach_the_design(sso):
 
 
 # Issue 33: the flags and keywords that are not mission fields. Each row: the table's field,
-# its kind ("number" / "integer", for the wrong-type message), the command line (ARGS with
-# "{v}" for the value and "{out}" for the output file; None: no flag), the Python call
-# (call(ctx, v); None: no keyword), the bad value and the message both entries give.
+# its kind ("number" / "integer", for the wrong-type message; "choice": a word it does not
+# list), the command line (ARGS with "{v}" for the value and "{out}" for the output file; None:
+# no flag), the Python call (call(ctx, v); None: no keyword), the bad value and the message
+# both entries give.
 STATE = "1.132718797987354,0,0,0,-0.063655747270531,0.30"
 STATE_ARRAY = [1.132718797987354, 0, 0, 0, -0.063655747270531, 0.30]
 OFF_TABLE_CASES = [
@@ -479,6 +480,36 @@ OFF_TABLE_CASES = [
      ["dgeo", "transfer", "--switch-resolution", "{v}", "--out", "{out}"],
      lambda c, v: sailtraj.dgeo_transfer(switch_resolution=v), 0.6,
      "dgeo.switch_resolution: value 0.6 is outside [1e-07, 0.5]"),
+    # The commands' choices (D132): a word the table does not list; Python's wrong type is 3.
+    ("hessian", "choice",
+     ["optimize", "{sol}", "--sso", "{orbit}", "--hessian", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.optimize(c["sol"], c["orbit"], hessian=v), "bfgs",
+     'hessian: value "bfgs" is not one of exact, differences, limited-memory'),
+    ("hessian", "choice",
+     ["pole-sitter", "--beta0", "0.05", "--hessian", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.optimize_pair(c["sol"], c["sol"], c["orbit"], hessian=v), "bfgs",
+     'hessian: value "bfgs" is not one of exact, differences, limited-memory'),
+    ("optimize.objective", "choice",
+     ["optimize", "{sol}", "--sso", "{orbit}", "--objective", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.optimize(c["sol"], c["orbit"], objective=v), "min-fuel",
+     'optimize.objective: value "min-fuel" is not one of min-time, min-apogee'),
+    ("export.frame", "choice", ["export", "{sol}", "--frame", "{v}", "--out", "{out}"],
+     lambda c, v: c["sol"].export(frame=v), "ecef",
+     'export.frame: value "ecef" is not one of synodic, eci'),
+    ("family.point", "choice", ["family", "--point", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.family(point=v), "L3",
+     'family.point: value "L3" is not one of L1, L2'),
+    ("family.kind", "choice", ["family", "--kind", "{v}", "--out", "{out}"], None, "halo",
+     'family.kind: value "halo" is not one of vertical-lyapunov'),
+    ("dgeo.kind", "choice", ["dgeo", "transfer", "--kind", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.dgeo_transfer(kind=v), "up",
+     'dgeo.kind: value "up" is not one of geo-to-dgeo, north-to-south, parking-to-dgeo, '
+     'dgeo-to-parking'),
+    ("collocate.linear_solver", "choice",
+     ["collocate", "--state", STATE, "--t0", "0", "--tf", "1", "--segments", "4",
+      "--linear-solver", "{v}", "--out", "{out}"], None, "qr",
+     'collocate.linear_solver: value "qr" is not one of umfpack, cholmod, spqr, envelope, '
+     'dense'),
 ]
 OFF_TABLE_IDS = [f"{c[0]}:{(c[2] or ['python'])[0]}" for c in OFF_TABLE_CASES]
 
@@ -515,21 +546,27 @@ def test_flags_and_keywords_off_the_mission_check_through_the_table(
     assert sailtraj._sailtraj._field_table()  # the row's field is in the table:
     assert field in {f["name"] for f in sailtraj._sailtraj._field_table()}
     wrong = f'{field}: expected {"an integer" if kind == "integer" else "a number"}, got "x"'
+    wrong_value = "x"
+    if kind == "choice":  # any word is a string: the wrong type is Python's 3
+        allowed = message.split(" is not ", 1)[1]
+        wrong = f"{field}: value 3 is not {allowed}"
+        wrong_value = 3
     if args is not None:
         out = str(tmp_path / "out")
         status, output = _off_table_cli(args, value, off_table, out)
         assert status == 2, output
         assert f"sailtraj: error: {message}\n" in output, output
-        status, output = _off_table_cli(args, "x", off_table, out)
-        assert status == 2, output
-        assert f"sailtraj: error: {wrong}\n" in output, output
+        if kind != "choice":
+            status, output = _off_table_cli(args, "x", off_table, out)
+            assert status == 2, output
+            assert f"sailtraj: error: {wrong}\n" in output, output
         assert not list(tmp_path.iterdir()), list(tmp_path.iterdir())  # nothing written
     if call is not None:
         with pytest.raises(ValueError) as e:
             call(off_table, value)
         assert str(e.value) == message
         with pytest.raises(TypeError) as e:
-            call(off_table, "x")
+            call(off_table, wrong_value)
         assert str(e.value) == wrong
 
 
@@ -553,3 +590,12 @@ def test_valid_off_table_values_still_work(off_table):
     assert sailtraj.elements(STATE_ARRAY, t=0.5, phi20_deg=-360)["a_km"] > 0
     rows = off_table["sol"].export(step_days=1)
     assert len(rows["t"]) > 2
+    # The choices' words as before: the default written out, and --linear-solver in any case.
+    assert len(off_table["sol"].export(frame="eci")["t"]) == len(off_table["sol"].export()["t"])
+
+
+def test_choice_flags_keep_their_words(tmp_path):
+    out = tmp_path / "c.json"
+    status, output = _cli("collocate", "--state", STATE, "--t0", "0", "--tf", "0.1", "--segments",
+                          "4", "--linear-solver", "SPQR", "--out", str(out))
+    assert status == 0 and out.exists(), output

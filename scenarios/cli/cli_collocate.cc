@@ -47,9 +47,8 @@ int RunCollocate(const CollocateArgs& a) {
   o.steering = a.steering;
   o.segments = FlagField(Field("collocate.segments"), a.segments).get<int>();
   o.refine = FlagField(Field("collocate.refine"), a.refine).get<int>();
-  if (!FromString(a.linear_solver, &o.solver.linear_solver_type))
-    throw InputError("--linear-solver: value '" + a.linear_solver +
-                     "' is not one of umfpack, cholmod, spqr, envelope, dense");
+  FromString(FlagFieldAnyCase(Field("collocate.linear_solver"), a.linear_solver).get<std::string>(),
+             &o.solver.linear_solver_type);
   o.solver.constraint_tolerance =
       FlagField(Field("collocate.tolerance"), a.tolerance).get<double>();
   AtomicOutputFile out("--out", a.out);

@@ -261,9 +261,8 @@ struct TransferArgs {
 
 int RunTransfer(const TransferArgs& a) {
   DgeoTransferOptions o;
-  if (!FromString(a.kind, &o.kind))
-    throw InputError("--kind: value '" + a.kind +
-                     "' must be geo-to-dgeo, north-to-south, parking-to-dgeo or dgeo-to-parking");
+  // The field table's choices and messages (scenarios/formats/field_reader.h), as Python's.
+  FromString(FlagField(Field("dgeo.kind"), a.kind).get<std::string>(), &o.kind);
   o.h_km = FlagField(Field("dgeo.h_km"), a.h_km).get<double>();
   o.keep_out_km = FlagField(Field("dgeo.keep_out_km"), a.keep_out).get<double>();
   if (a.m0 != "0") o.m0_kg = FlagField(Field("m0_kg"), a.m0).get<double>();

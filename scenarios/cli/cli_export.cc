@@ -29,8 +29,8 @@ void WriteOptional(std::ostream& csv, double v) {
 
 int RunExport(const ExportArgs& a) {
   ExportOptions o;
-  if (!FromString(a.frame, &o.frame))
-    throw InputError("--frame: '" + a.frame + "' must be synodic or eci");
+  // The field table's choices and messages (scenarios/formats/field_reader.h), as Python's.
+  FromString(FlagField(Field("export.frame"), a.frame).get<std::string>(), &o.frame);
   if (!a.step_days.empty()) {
     // The field table's range and message (scenarios/formats/field_reader.h), as Python's.
     o.step_tu = DaysToTu(FlagField(Field("export.step_days"), a.step_days).get<double>());

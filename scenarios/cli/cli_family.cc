@@ -36,16 +36,13 @@ struct FamilyArgs {
 };
 
 int RunFamily(const FamilyArgs& args) {
-  if (args.kind != "vertical-lyapunov")
-    throw InputError("--kind: '" + args.kind + "' is not supported (only vertical-lyapunov)");
+  // The field table's choices and messages (scenarios/formats/field_reader.h), as Python's
+  // (--point also in lower case, as it always was).
+  FlagField(Field("family.kind"), args.kind);
   FamilyOptions o;
-  if (args.point == "L1" || args.point == "l1") {
-    o.point = CollinearPoint::kL1;
-  } else if (args.point == "L2" || args.point == "l2") {
-    o.point = CollinearPoint::kL2;
-  } else {
-    throw InputError("--point: '" + args.point + "' must be L1 or L2");
-  }
+  o.point = FlagFieldAnyCase(Field("family.point"), args.point).get<std::string>() == "L1"
+                ? CollinearPoint::kL1
+                : CollinearPoint::kL2;
   const bool sail = !args.a0_max.empty();
   // The field table's ranges and messages (scenarios/formats/field_reader.h), as Python's.
   if (!args.steps.empty()) o.steps = FlagField(Field("family.steps"), args.steps).get<int>();

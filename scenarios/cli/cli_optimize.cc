@@ -60,10 +60,9 @@ void PrintResult(const OptimizeResult& r, const OptimizeOptions& o, const std::s
 
 int RunOptimize(const OptimizeArgs& a) {
   OptimizeOptions o;
-  if (!FromString(a.objective, &o.objective))
-    throw InputError("--objective: '" + a.objective + "' must be min-time or min-apogee");
-  if (!FromString(a.hessian, &o.nlp.hessian))
-    throw InputError("--hessian: '" + a.hessian + "' must be exact, differences or limited-memory");
+  // The field table's choices and messages (scenarios/formats/field_reader.h), as Python's.
+  FromString(FlagField(Field("optimize.objective"), a.objective).get<std::string>(), &o.objective);
+  FromString(FlagField(Field("hessian"), a.hessian).get<std::string>(), &o.nlp.hessian);
   if (!a.max_iterations.empty())
     o.nlp.max_iterations = FlagField(Field("optimize.max_iterations"), a.max_iterations).get<int>();
   o.refine_mesh = !a.no_refine;

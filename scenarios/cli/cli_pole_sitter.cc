@@ -57,9 +57,7 @@ int RunPoleSitter(const PoleSitterArgs& a) {
       FlagField(Field("pole_sitter.warm_max_iterations"), a.warm_max_iterations).get<int>();
   o.refine_max_iterations =
       FlagField(Field("pole_sitter.refine_max_iterations"), a.refine_max_iterations).get<int>();
-  if (!FromString(a.hessian, &p.hessian))
-    throw InputError("--hessian: value '" + a.hessian +
-                     "' must be exact, differences or limited-memory");
+  FromString(FlagField(Field("hessian"), a.hessian).get<std::string>(), &p.hessian);
   p.max_wall_s = FlagField(Field("pole_sitter.step_time_limit"), a.step_time).get<double>();
   o.d_step = FlagField(Field("pole_sitter.d_step"), a.d_step).get<double>();
   o.warm_barrier = FlagField(Field("pole_sitter.warm_barrier"), a.warm_barrier).get<double>();

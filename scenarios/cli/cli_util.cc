@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -77,6 +78,16 @@ nlohmann::json FlagField(const FieldSpec& field, const std::string& text) {
   } catch (const FieldError& e) {
     throw InputError(e.what());
   }
+}
+
+nlohmann::json FlagFieldAnyCase(const FieldSpec& field, const std::string& text) {
+  auto lower = [](std::string s) {
+    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return s;
+  };
+  for (const std::string& choice : field.choices)
+    if (lower(choice) == lower(text)) return FlagField(field, choice);
+  return FlagField(field, text);
 }
 
 void ApplySetFlags(const std::vector<std::string>& items, Mission* mission) {

@@ -49,6 +49,9 @@ void RequireFinite(const std::string& flag, double value, bool positive = false)
 // the field's message ("guess: value 200 is outside [0, 159]") otherwise. Every flag that takes
 // one number goes through it (ParseNumber is left for lists and texts like "pi" and "P/2").
 nlohmann::json FlagField(const FieldSpec& field, const std::string& text);
+// A choice flag that takes its words in any case ("SPQR", "l1"), as its parser always did: the
+// text checked as the choice it names (a bad one quoted as typed).
+nlohmann::json FlagFieldAnyCase(const FieldSpec& field, const std::string& text);
 // `--set KEY=VALUE` items applied to *mission in order: KEY is a mission field's dotted path
 // (docs/mission-format.md) or its keyword ("perigee_altitude_km"), VALUE as for a flag.
 // InputError naming the item or the field otherwise.

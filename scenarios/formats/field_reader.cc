@@ -142,6 +142,19 @@ std::vector<FieldSpec> CommandFields() {
       NotInMission(Num("mass.apogee_tolerance_km", 0.0, 1e7, "km")),
       NotInMission(Int("mass.spacecraft_per_launch", 1, 100000)),
       NotInMission(Num("mass.upper_stage_dry_kg", 0.0, 1e9, "kg")),
+      // The choices of the commands (D132): each maps to its enum by the library's FromString
+      // once the table has checked it. IPOPT's Hessian (optimize, optimize_pair, pole-sitter).
+      NotInMission(Choice("hessian", {"exact", "differences", "limited-memory"})),
+      NotInMission(Choice("optimize.objective", {"min-time", "min-apogee"})),
+      NotInMission(Choice("export.frame", {"synodic", "eci"})),
+      NotInMission(Choice("family.point", {"L1", "L2"})),
+      WithKeyword(NotInMission(Choice("family.kind", {"vertical-lyapunov"})), "family.kind"),
+      NotInMission(Choice("dgeo.kind",
+                          {"geo-to-dgeo", "north-to-south", "parking-to-dgeo", "dgeo-to-parking"})),
+      // collocate --linear-solver (in any case, as it always was; the mission's is lower case).
+      WithKeyword(NotInMission(Choice("collocate.linear_solver",
+                                      {"umfpack", "cholmod", "spqr", "envelope", "dense"})),
+                  "collocate.linear_solver"),
   };
 }
 

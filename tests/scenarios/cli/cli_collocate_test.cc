@@ -122,7 +122,9 @@ TEST(CliCollocate, BadInputExitsTwoNamingTheFlag) {
       {base + " --segments 10 --a0 -0.1", "a0: value -0.1 is outside [0, 10] DU/TU^2"},
       {base + " --segments 10 --tf -1", "--tf"},
       {"--state 1,2,3 --t0 0 --tf 1 --segments 4 --out " + path, "--state"},
-      {base + " --segments 10 --linear-solver lapack", "--linear-solver"},
+      {base + " --segments 10 --linear-solver lapack",
+       "collocate.linear_solver: value \"lapack\" is not one of umfpack, cholmod, spqr, "
+       "envelope, dense"},
   };
   for (const Case& c : cases) {
     const CliRun r = Sailtraj("collocate " + c.args);

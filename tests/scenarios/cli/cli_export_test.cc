@@ -302,7 +302,8 @@ TEST_F(CliExport, BadInputExitsTwoNamingTheFlagAndWritesNothing) {
   for (const Case& k : std::vector<Case>{
            {"export /nonexistent/sol.json", "/nonexistent/sol.json"},
            {"export " + bad, "phases[1].x[3]"},
-           {"export " + kSol + " --frame ecliptic", "--frame: 'ecliptic'"},
+           {"export " + kSol + " --frame ecliptic",
+            "export.frame: value \"ecliptic\" is not one of synodic, eci"},
            {"export " + kSol + " --step-days 0",
             "export.step_days: value 0 is outside (0, 36525] days"},
            {"export " + kSol + " --step-days -2",

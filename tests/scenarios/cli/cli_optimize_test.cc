@@ -36,7 +36,10 @@ TEST(CliOptimize, BadObjectiveExitsTwoNamingTheFlag) {
   const CliRun r =
       Sailtraj("optimize " + kSol + " --sso " + kSso + " --objective fastest --out " + out);
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_TRUE(Has(r.output, "--objective: 'fastest'")) << r.output;
+  EXPECT_TRUE(Has(r.output,
+                  "optimize.objective: value \"fastest\" is not one of min-time, "
+                  "min-apogee"))
+      << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 

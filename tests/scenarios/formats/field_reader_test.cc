@@ -9,7 +9,12 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "sailtraj/mesh/solution_export.h"
+#include "sailtraj/scenarios/dgeo/dgeo_transfer.h"
 #include "sailtraj/scenarios/formats/mission.h"
+#include "sailtraj/scenarios/optimize/transfer_optimizer.h"
+#include "sailtraj/solver/nlp_solver.h"
+#include "sailtraj/solver/sparse_linear_solver.h"
 
 namespace sailtraj {
 namespace {
@@ -35,6 +40,28 @@ TEST(FieldReader, KeywordsNameOneFieldEach) {
   EXPECT_EQ(FindKeyword("solver.max_iterations")->name, "solver.max_iterations");
   EXPECT_EQ(FindKeyword("a0")->name, "a0");
   EXPECT_EQ(FindKeyword("nope"), nullptr);
+}
+
+// The commands' choices (D132): the table checks the word, the library's FromString maps it,
+// so every choice of the table must name one of the enum's values.
+template <typename E>
+void ExpectChoicesParse(const char* field) {
+  for (const std::string& c : Field(field).choices) {
+    E e{};
+    EXPECT_TRUE(FromString(c, &e)) << field << ": " << c;
+  }
+}
+
+TEST(FieldReader, EveryCommandChoiceNamesItsEnum) {
+  ExpectChoicesParse<NlpHessian>("hessian");
+  ExpectChoicesParse<TransferObjective>("optimize.objective");
+  ExpectChoicesParse<ExportFrame>("export.frame");
+  ExpectChoicesParse<DgeoTransferKind>("dgeo.kind");
+  ExpectChoicesParse<LinearSolverType>("collocate.linear_solver");
+  EXPECT_EQ(MessageOf(Field("hessian"), "bfgs"),
+            "hessian: value \"bfgs\" is not one of exact, differences, limited-memory");
+  EXPECT_EQ(MessageOf(Field("optimize.objective"), 3),
+            "optimize.objective: value 3 is not one of min-time, min-apogee");
 }
 
 TEST(FieldReader, MessagesGiveTheFieldTheValueAsTypedAndTheRange) {

@@ -168,7 +168,7 @@ void Transcription::ConstraintBounds(Eigen::VectorXd* lower, Eigen::VectorXd* up
     if (spec_.phases[b.phase].path.slack_form) continue;
     switch (b.kind) {
       case BlockKind::kCone:          // u_x >= 0
-      case BlockKind::kRotationRate:  // udot_max - |udot| >= 0
+      case BlockKind::kRotationRate:  // (udot_max^2 - |udot|^2) / (2 udot_max) >= 0 (D131)
         (*upper)[b.row0] = inf;
         break;
       case BlockKind::kEarthAltitude:  // R + h - r <= 0

@@ -161,7 +161,8 @@ class Transcription final : public NonlinearSystem {
   // term at each point, the control-continuity rows in closed form, the other blocks by
   // hyper-dual pairs over their columns; free times included. The pattern: the lower triangle
   // of every nonlinear block's columns.
-  // Built on the first call (the Gauss-Newton solves never ask for it).
+  // Built on the first call (the Gauss-Newton solves never ask for it), like SyncTimes a
+  // change of mutable state: one Transcription must not be used from two threads at once.
   const SparseMatrixd* LagrangianHessianPattern() const override;
   bool EvaluateLagrangianHessian(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda,
                                  SparseMatrixd* hessian) const override;

@@ -197,6 +197,7 @@ bool Transcription::EvaluateLagrangianHessian(const Eigen::VectorXd& x,
                                               SparseMatrixd* hessian) const {
   if (lambda.size() != num_constraints_ || !SyncTimes(x)) return false;
   if (!hessian_built_) BuildHessianPattern();
+  if (hessian->nonZeros() != hessian_pattern_.nonZeros()) return false;  // not our pattern
   double* values = hessian->valuePtr();
   std::fill(values, values + hessian->nonZeros(), 0.0);
   std::vector<double> in;

@@ -388,8 +388,8 @@ def optimize(solution, target=None, *, objective="min-time", mission=None, hessi
     re-propagate to 1e-9 DU, those segments are bisected and IPOPT runs again (mesh
     refinement). The optimum is re-solved by Gauss-Newton and, with a target orbit, the
     altitude back-off runs and the result is verified. Without a verified optimum the call
-    is not ok, and the verified continuation point is returned as ``partial``. Takes tens
-    of seconds to minutes.
+    is not ok, ``partial`` is True and ``solution`` is the verified continuation point (as
+    ``design_transfer`` returns its last converged step). Takes tens of seconds to minutes.
 
     Parameters
     ----------
@@ -419,8 +419,8 @@ def optimize(solution, target=None, *, objective="min-time", mission=None, hessi
     Returns
     -------
     dict
-        ok, reason, solution (None unless ok), partial (the verified continuation
-        point when the NLP gave no verified optimum, else None), meshes (per NLP solve:
+        ok, reason, solution (the result when ok; the verified continuation point when
+        partial; else None), partial (bool), meshes (per NLP solve:
         segments, iterations, converged, objective, max_mismatch_du [DU],
         flagged_segments, seconds), days_before, days_after [days],
         apogee_altitude_before_km, apogee_altitude_after_km [km], objective_before,

@@ -129,9 +129,12 @@ py::dict ResultDict(const OptimizeResult& r, TransferObjective objective) {
   d["verified"] = r.verified;
   d["verify_failure"] = r.verify_failure;
   d["wall_s"] = r.wall_s;
-  d["solution"] = r.solution ? py::cast(*r.solution) : py::none();
-  // No verified optimum after the NLP: the verified continuation point it started from.
-  d["partial"] = r.partial ? py::cast(*r.partial) : py::none();
+  // As design_transfer's: without a verified optimum, solution is the verified continuation
+  // point the NLP started from, and partial is True.
+  d["solution"] = r.solution  ? py::cast(*r.solution)
+                  : r.partial ? py::cast(*r.partial)
+                              : py::none();
+  d["partial"] = !r.ok() && r.partial.has_value();
   py::list meshes;
   for (const NlpMeshRecord& m : r.meshes) {
     py::dict md;
@@ -236,8 +239,9 @@ void BindOptimize(py::module_& m) {
         "Gauss-Newton and, with a target orbit (`target`, or the mission's), the altitude\n"
         "back-off runs and the result is verified. hessian: 'exact' (the transcription's own\n"
         "second derivatives, default), 'differences' or 'limited-memory' (L-BFGS). Returns a\n"
-        "dict: ok, reason, solution (None unless ok), partial (when the NLP gave no verified\n"
-        "optimum: the verified continuation point, else None), meshes (one dict per NLP solve:\n"
+        "dict: ok, reason, solution (the result when ok; when the NLP gave no verified optimum,\n"
+        "the verified continuation point, with partial True; else None), partial, meshes (one\n"
+        "dict per NLP solve:\n"
         "segments, iterations, converged, objective, max_mismatch_du, flagged_segments,\n"
         "seconds), days_before/after, apogee_altitude_before/after_km,\n"
         "objective_before/after [TU or DU], nlp (iterations, kkt_error, constraint_violation,\n"
@@ -258,7 +262,7 @@ void BindOptimize(py::module_& m) {
         "departure epoch). Mission, target orbit and options as for optimize (from sc1's design\n"
         "block by default); sc2_time_offset: spacecraft 2's arrival offset [TU] (default: its\n"
         "design block's, else half the orbit's period). Returns a dict: ok, reason, sc1 and sc2\n"
-        "(each as optimize returns it; solutions None unless ok), bounded_runs,\n"
+        "(each as optimize returns it: a solution only when ok, or partial), bounded_runs,\n"
         "departure_shift_days, sc1/sc2_alone_days and sc1/sc2_alone_shift_days (each\n"
         "spacecraft's own optimum before the other bounded it), wall_s. Files that are not one\n"
         "launch raise ValueError.",

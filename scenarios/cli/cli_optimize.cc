@@ -37,10 +37,11 @@ void PrintResult(const OptimizeResult& r, const OptimizeOptions& o, const std::s
             << r.apogee_after_km << " km\n"
             << who << "continuation: " << r.continuation_steps << " steps, "
             << r.continuation_iterations << " Gauss-Newton iterations\n"
-            << who << "NLP from the fold: " << r.nlp.termination << ", " << r.nlp.iterations
-            << " iterations, KKT error " << r.nlp.kkt_error << ", constraint violation "
-            << r.nlp.constraint_violation << ", dual infeasibility " << r.nlp.dual_infeasibility
-            << ", " << r.nlp.total_s << " s; KKT-certified: " << (r.kkt_certified ? "yes" : "no")
+            << who << "NLP from the verified start: " << r.nlp.termination << ", "
+            << r.nlp.iterations << " iterations, KKT error " << r.nlp.kkt_error
+            << ", constraint violation " << r.nlp.constraint_violation << ", dual infeasibility "
+            << r.nlp.dual_infeasibility << ", " << r.nlp.total_s
+            << " s; KKT-certified: " << (r.kkt_certified ? "yes" : "no")
             << ", second-order: " << (r.nlp.second_order_certified ? "yes" : "no") << " ("
             << r.nlp.regularized_iterations << " of " << r.nlp.iterations
             << " iterations needed an inertia correction)"
@@ -236,9 +237,11 @@ void RegisterOptimizeCommand(CLI::App& app, int* exit_code) {
                   "differences (central differences of the Lagrangian's gradient on the known "
                   "sparsity) or limited-memory (IPOPT's L-BFGS)")
       ->type_name("MODE");
-  sub->add_option("--max-iterations", args->max_iterations,
-                  "IPOPT iterations from the continuation's fold; 0: no NLP (the fold only); "
-                  "default 1000")
+  sub->add_option(
+         "--max-iterations", args->max_iterations,
+         "IPOPT iterations per mesh from the continuation's last verified point; 0: no NLP "
+         "(that point is the result); "
+         "default 1000")
       ->type_name("N");
   sub->add_option("--pair", args->pair,
                   "spacecraft 2 of the same launch (the `pair` file of SOL): the quickest pair "

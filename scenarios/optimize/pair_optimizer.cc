@@ -28,6 +28,14 @@ std::string Days(double days) {
   return text;
 }
 
+// A single run without a verified optimum ends the pair (both files or neither; D130): the hint
+// to the continuation-only pair.
+std::string NoPairHint(const OptimizeResult& r) {
+  return r.status == Status::kNotConverged
+             ? "; no pair is written (max_iterations 0 gives the continuation-only pair)"
+             : "";
+}
+
 }  // namespace
 
 PairOptimizeResult OptimizePair(const Solution& sc1, const Solution& sc2, const OrbitTable& target,
@@ -81,7 +89,9 @@ PairOptimizeResult OptimizePair(const Solution& sc1, const Solution& sc2, const 
     say(std::string(names[k]) + ": min-time alone");
     if (!run(k, HUGE_VAL)) {
       if (results[k]->bad_input()) return bad(std::string(names[k]) + ": " + results[k]->message);
-      return done(false, std::string(names[k]) + " alone: " + results[k]->message);
+      return done(
+          false, std::string(names[k]) + " alone: " + results[k]->message + NoPairHint(*results[k]),
+          results[k]->status == Status::kNotConverged ? Status::kNotConverged : Status::kFailed);
     }
   }
   r.sc1_alone_days = r.sc1.days_after;
@@ -104,8 +114,11 @@ PairOptimizeResult OptimizePair(const Solution& sc1, const Solution& sc2, const 
     if (!run(later, bound)) {
       if (results[later]->bad_input())
         return bad(std::string(names[later]) + ": " + results[later]->message);
-      return done(false, std::string(names[later]) +
-                             " at the shared departure: " + results[later]->message);
+      return done(false,
+                  std::string(names[later]) + " at the shared departure: " +
+                      results[later]->message + NoPairHint(*results[later]),
+                  results[later]->status == Status::kNotConverged ? Status::kNotConverged
+                                                                  : Status::kFailed);
     }
   }
   r.departure_shift_days = TuToDays(DepartureTu(*r.sc1.solution) - DepartureTu(sc1));

@@ -326,13 +326,25 @@ Solution SolveNlpWithRefinement(const Solution& start, double start_objective,
           std::to_string(m.worst_segment) + ", " + std::to_string(rec.flagged) +
           " segments above " + Fixed(tol, 2));
     if (rec.flagged == 0 && (settled || !options.nlp_objective_check)) {
-      if (rec.objective > start_objective + 1e-9 * std::abs(start_objective)) return start;
+      if (rec.objective > start_objective + 1e-9 * std::abs(start_objective)) {
+        r->nlp_refine_failure = "IPOPT's optimum " + Fixed(rec.objective, 12) +
+                                " is worse than the verified start's " + Fixed(start_objective, 12);
+        return start;
+      }
       r->kkt_certified = true;
       return at_kkt;
     }
-    if (mesh >= options.nlp_max_meshes) {
-      r->nlp_refine_failure = "the optimum did not re-propagate to " + Fixed(tol, 2) + " after " +
-                              std::to_string(mesh) + " meshes (worst " + Fixed(m.max, 3) + ")";
+    // The next mesh's size: the flagged segments bisected, or (nothing flagged, the objective
+    // not yet compared between two meshes) every segment.
+    const int next_segments = rec.segments + (rec.flagged ? rec.flagged : rec.segments);
+    if (mesh >= options.nlp_max_meshes || next_segments > options.transfer.max_segments) {
+      r->nlp_refine_failure =
+          (rec.flagged ? "the optimum did not re-propagate to " + Fixed(tol, 2) + " (worst " +
+                             Fixed(m.max, 3) + ")"
+                       : "the objective was not yet compared between two meshes") +
+          " after " + std::to_string(mesh) + " meshes (at most " +
+          std::to_string(options.nlp_max_meshes) + ", and " +
+          std::to_string(options.transfer.max_segments) + " segments)";
       if (say) say(r->nlp_refine_failure);
       return start;
     }
@@ -619,10 +631,14 @@ OptimizeResult OptimizeTransfer(const Solution& start, const OrbitTable* target,
     return r;
   };
   // The fold only (no NLP asked for): the verified continuation point is the result.
-  if (options.nlp.max_iterations <= 0 || !verified_start.verified)
-    return conclude_with(std::move(verified_start));
+  if (options.nlp.max_iterations <= 0) return conclude_with(std::move(verified_start));
+  if (!verified_start.verified) {
+    conclude_with(std::move(verified_start));
+    return finish(Status::kFailed,
+                  "no point of the continuation verifies, so no NLP ran: " + r.verify_failure);
+  }
 
-  const Solution& nlp_start = *verified_start.solution;
+  const Solution nlp_start = *verified_start.solution;
   const double start_objective = ObjectiveOf(nlp_start, options);
   if (progress) progress("NLP from the verified point at objective " + Fixed(start_objective, 10));
   const Solution chosen = SolveNlpWithRefinement(nlp_start, start_objective, options,
@@ -641,6 +657,8 @@ OptimizeResult OptimizeTransfer(const Solution& start, const OrbitTable* target,
   conclude_with(std::move(partial));
   r.partial = std::move(r.solution);
   r.solution.reset();
+  r.partial->design["partial"] = true;
+  if (!done.failure.empty()) r.verify_failure = done.failure;  // the NLP optimum's failed check
   const std::string why =
       !r.nlp.converged ? "IPOPT: " + r.nlp.termination
       : !r.nlp_refine_failure.empty()

@@ -133,7 +133,10 @@ struct OptimizeResult : Outcome {
   int rejected_steps = 0;
   std::optional<Solution> solution;  // only when ok
   // Not ok after an NLP that gave no verified optimum: the verified continuation point it
-  // started from (what the command line writes to OUT.partial.json); never a solution.
+  // started from, its design block marked "partial" (what the command line writes to
+  // OUT.partial.json); never a solution. days_after, apogee_after_km, objective_after,
+  // restore and `verified` then describe this point; verify_failure is the NLP optimum's failed
+  // check when its restoration ran.
   std::optional<Solution> partial;
   double days_before = 0, days_after = 0;            // transfer time [days]
   double apogee_before_km = 0, apogee_after_km = 0;  // departure apogee altitude [km]

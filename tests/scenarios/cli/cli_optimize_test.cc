@@ -118,6 +118,7 @@ TEST(CliOptimize, WithoutAVerifiedOptimumTheVerifiedStartIsPartial) {
   }
   // Shorter than the start (53.69 days), and it re-propagates.
   const sailtraj::Solution s = sailtraj::ReadSolutionFile(written);
+  EXPECT_EQ(s.design.value("partial", false), r.status == 1) << s.design.dump();
   const double days =
       (s.phases.back().t.back() - s.phases.front().t.front()) * sailtraj::kTimeUnitDays;
   EXPECT_LT(days, 53.0) << r.output;

@@ -110,14 +110,9 @@ bool OdeCollocation::EvaluateLagrangianHessian(const Eigen::VectorXd& x,
       DefectHessian(b, x, w, &h);
     else
       BlockHessianByPairs(b, x, w, &h);
-    const int k = static_cast<int>(h.rows());
-    for (int a = 0; a < k; ++a)
-      for (int c = a; c < k; ++c)
-        values[hessian_slots_[i][static_cast<size_t>(a) * k + c]] += h(c, a);
+    internal::ScatterBlockHessian(h, hessian_slots_[i], values);
   }
-  for (int p = 0; p < hessian->nonZeros(); ++p)
-    if (!std::isfinite(values[p])) return false;
-  return true;
+  return internal::AllFinite(values, static_cast<int>(hessian->nonZeros()));
 }
 
 // --- Objective ---------------------------------------------------------------------------

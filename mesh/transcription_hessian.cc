@@ -213,13 +213,9 @@ bool Transcription::EvaluateLagrangianHessian(const Eigen::VectorXd& x,
                               : b.kind == BlockKind::kContinuity
                                   ? ContinuityHessian(b, w)
                                   : BlockHessianByPairs(b, in.data(), w);
-    for (int a = 0; a < k; ++a)
-      for (int c = a; c < k; ++c)
-        values[hessian_slots_[i][static_cast<size_t>(a) * k + c]] += h(c, a);
+    internal::ScatterBlockHessian(h, hessian_slots_[i], values);
   }
-  for (int p = 0; p < hessian->nonZeros(); ++p)
-    if (!std::isfinite(values[p])) return false;
-  return true;
+  return internal::AllFinite(values, static_cast<int>(hessian->nonZeros()));
 }
 
 }  // namespace sailtraj

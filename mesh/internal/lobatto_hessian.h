@@ -22,6 +22,7 @@
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include "sailtraj/lib/hyper_dual.h"
@@ -82,6 +83,18 @@ inline void BlockHessianPattern(int n, const std::vector<const std::vector<int>*
         (*slots)[i][static_cast<size_t>(a) * k + c] = static_cast<int>(it - inner);
       }
   }
+}
+
+// Adds the lower triangle of a block's dense k x k Hessian h to values through the block's
+// slots (BlockHessianPattern).
+inline void ScatterBlockHessian(const Eigen::MatrixXd& h, const std::vector<int>& slots,
+                                double* values) {
+  const int k = static_cast<int>(h.rows());
+  for (int a = 0; a < k; ++a)
+    for (int c = a; c < k; ++c) values[slots[static_cast<size_t>(a) * k + c]] += h(c, a);
+}
+inline bool AllFinite(const double* values, int n) {
+  return std::all_of(values, values + n, [](double v) { return std::isfinite(v); });
 }
 
 // One of the 7 points: its inputs (the state first, n rows) and f's derivatives there.

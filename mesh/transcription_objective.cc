@@ -46,7 +46,29 @@ void TranscriptionObjective::AddNodeFunction(NodeRef where,
   nodes_.push_back({where.phase, node, std::move(f), weight});
 }
 
-void TranscriptionObjective::AddControlRateSquares(double weight) { rate_weight_ += weight; }
+void TranscriptionObjective::AddControlRateSquares(double weight) {
+  AddRateTerms(weight, /*by_duration=*/false);
+}
+
+void TranscriptionObjective::AddControlRateIntegral(double weight) {
+  AddRateTerms(weight, /*by_duration=*/true);
+}
+
+void TranscriptionObjective::AddRateTerms(double weight, bool by_duration) {
+  const Transcription& tr = transcription_;
+  const bool first = rate_terms_.empty();  // later calls add to the same terms, in order
+  size_t n = 0;
+  for (int p = 0; p < tr.NumPhases(); ++p) {
+    if (!tr.HasControlVariables(p)) continue;
+    for (int i = 0; i < tr.NumSegments(p); ++i, ++n) {
+      const double w = by_duration ? weight * (tr.time(p, i + 1) - tr.time(p, i)) : weight;
+      if (first)
+        rate_terms_.push_back({tr.ControlRateIndex(p, i), w});
+      else
+        rate_terms_[n].weight += w;
+    }
+  }
+}
 
 bool TranscriptionObjective::Evaluate(const Eigen::VectorXd& x, double* value,
                                       Eigen::VectorXd* gradient) const {
@@ -58,14 +80,10 @@ bool TranscriptionObjective::Evaluate(const Eigen::VectorXd& x, double* value,
     v += w * x[index];
     if (gradient) (*gradient)[index] += w;
   }
-  for (int p = 0; rate_weight_ != 0 && p < tr.NumPhases(); ++p) {
-    if (!tr.HasControlVariables(p)) continue;
-    for (int i = 0; i < tr.NumSegments(p); ++i) {
-      const int k = tr.ControlRateIndex(p, i);
-      const Eigen::Vector3d w = x.segment<3>(k);
-      v += rate_weight_ * w.squaredNorm();
-      if (gradient) gradient->segment<3>(k) += (2.0 * rate_weight_) * w;
-    }
+  for (const RateTerm& term : rate_terms_) {
+    const Eigen::Vector3d w = x.segment<3>(term.index);
+    v += term.weight * w.squaredNorm();
+    if (gradient) gradient->segment<3>(term.index) += (2.0 * term.weight) * w;
   }
   const double h = Transcription::kComplexStep;
   for (const NodeTerm& term : nodes_) {
@@ -117,13 +135,8 @@ std::vector<std::vector<int>> TranscriptionObjective::HessianGroups(int) const {
     if (transcription_.EndTimeIndex() >= 0) g.push_back(transcription_.EndTimeIndex());
     groups.push_back(g);
   }
-  for (int p = 0; rate_weight_ != 0 && p < transcription_.NumPhases(); ++p) {
-    if (!transcription_.HasControlVariables(p)) continue;
-    for (int i = 0; i < transcription_.NumSegments(p); ++i) {
-      const int k = transcription_.ControlRateIndex(p, i);
-      groups.push_back({k, k + 1, k + 2});
-    }
-  }
+  for (const RateTerm& term : rate_terms_)
+    groups.push_back({term.index, term.index + 1, term.index + 2});
   return groups;  // the linear terms add nothing
 }
 
@@ -131,13 +144,8 @@ bool TranscriptionObjective::AddHessian(const Eigen::VectorXd& x, double factor,
                                         const HessianSink& add) const {
   const Transcription& tr = transcription_;
   if (!tr.SyncTimes(x)) return false;
-  for (int p = 0; rate_weight_ != 0 && p < tr.NumPhases(); ++p) {
-    if (!tr.HasControlVariables(p)) continue;
-    for (int i = 0; i < tr.NumSegments(p); ++i) {
-      const int k = tr.ControlRateIndex(p, i);
-      for (int c = 0; c < 3; ++c) add(k + c, k + c, 2.0 * rate_weight_ * factor);
-    }
-  }
+  for (const RateTerm& term : rate_terms_)
+    for (int c = 0; c < 3; ++c) add(term.index + c, term.index + c, 2.0 * term.weight * factor);
   bool finite = true;
   for (const NodeTerm& term : nodes_) {
     // The term's inputs: x (6), u (3, when it uses the control), the free time variables.

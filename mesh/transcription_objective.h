@@ -36,6 +36,11 @@ class TranscriptionObjective final : public NlpObjective {
   // regularise its Hessian at every step; this term gives those directions curvature
   // (docs/DECISIONS.md D71).
   void AddControlRateSquares(double weight);
+  // + weight * sum |udot_i|^2 Delta t_i, the segments' durations [TU] taken when the term is
+  // added (they stay fixed when the times are free, so the term stays quadratic): the integral
+  // of |udot|^2 over the free-control phases, so the same weight means the same term on every
+  // mesh [objective unit * TU] (D133).
+  void AddControlRateIntegral(double weight);
 
   bool Evaluate(const Eigen::VectorXd& x, double* value, Eigen::VectorXd* gradient) const override;
   std::vector<std::vector<int>> HessianGroups(int num_variables) const override;
@@ -54,7 +59,12 @@ class TranscriptionObjective final : public NlpObjective {
   std::vector<std::pair<int, double>> linear_;  // variable index, weight
   std::vector<NodeTerm> nodes_;
   double constant_ = 0;  // the fixed time of AddDuration
-  double rate_weight_ = 0;
+  struct RateTerm {
+    int index = 0;  // udot_i's first column
+    double weight = 0;
+  };
+  void AddRateTerms(double weight, bool by_duration);
+  std::vector<RateTerm> rate_terms_;  // one per segment of the free-control phases
 };
 
 }  // namespace sailtraj

@@ -3,9 +3,11 @@
 // 1 the solver did not converge or the result fails verification (nothing written), 2 bad
 // input (nothing written).
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "sailtraj/lib/constants.h"
@@ -47,11 +49,18 @@ void PrintResult(const OptimizeResult& r, const OptimizeOptions& o, const std::s
             << " iterations needed an inertia correction)"
             << "\n"
             << who << "NLP meshes (D130):";
-  for (const NlpMeshRecord& m : r.meshes)
-    std::cout << " [" << m.segments << " segments, " << m.iterations << " iterations, "
-              << (m.converged ? "worst re-propagation " + std::to_string(m.max_mismatch) + " DU"
-                              : std::string("not converged"))
-              << "]";
+  for (const NlpMeshRecord& m : r.meshes) {
+    std::ostringstream mesh;
+    mesh.precision(3);
+    mesh << " [" << m.segments << " segments, " << m.iterations << " iterations, ";
+    if (m.converged)
+      mesh << std::setprecision(12) << "objective " << m.objective << std::setprecision(3)
+           << ", worst re-propagation " << m.max_mismatch << " DU"
+           << (m.second_order_certified ? ", second-order certified" : "");
+    else
+      mesh << "not converged";
+    std::cout << mesh.str() << "]";
+  }
   std::cout << (r.meshes.empty() ? " none\n" : "\n") << who << "restore: " << r.restore_iterations
             << " Gauss-Newton iterations, max|F| " << r.restore.final_max_abs_residual
             << "; verify " << (r.verified ? "passed" : "FAILED " + r.verify_failure) << "; "

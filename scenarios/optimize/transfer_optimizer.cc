@@ -14,6 +14,7 @@
 #include "sailtraj/mesh/transcription_objective.h"
 #include "sailtraj/scenarios/formats/elements_json.h"
 #include "sailtraj/scenarios/transfer/verify.h"
+#include "sailtraj/solver/nlp_trust_box.h"
 
 namespace sailtraj {
 namespace {
@@ -259,12 +260,18 @@ Fold ContinueToFold(const Solution& start, const OptimizeOptions& options, const
 // some segments, those segments of the start's mesh are bisected, the start is re-converged on
 // the finer mesh and the NLP solved again from it, until every segment re-propagates and the
 // objective moved by at most options.nlp_objective_tolerance (relative) from the previous mesh.
-// Returns the point chosen (the start, or the last mesh's KKT point when it is no worse); sets
-// r->nlp, r->meshes, r->nlp_refine_failure and r->kkt_certified.
+// Returns the point chosen: the last mesh's KKT point when it is certified (kkt_certified);
+// else the last earlier mesh's KKT point that re-propagated and was no worse than the start, or
+// the start when there is none. Sets r->nlp, r->meshes, r->nlp_refine_failure and
+// r->kkt_certified.
 Solution SolveNlpWithRefinement(const Solution& start, double start_objective,
                                 const OptimizeOptions& options, double latest_t0,
                                 const OptimizeProgress& say, OptimizeResult* r) {
   if (options.nlp.max_iterations <= 0) return start;
+  // The last mesh's optimum that re-propagates and is no worse than the start: what a
+  // refinement that stops short returns (not certified: the objective had not settled).
+  std::optional<Solution> best;
+  auto fail = [&]() { return best ? *best : start; };
   Solution base = start;  // the start on the current mesh
   auto tr = std::make_unique<Transcription>(ProblemSpec(base, options.transfer, true));
   Eigen::VectorXd Y = tr->Pack(WithoutSlacks(base.phases));
@@ -273,7 +280,7 @@ Solution SolveNlpWithRefinement(const Solution& start, double start_objective,
     TranscriptionObjective objective(*tr);
     AddObjective(options, start.phi20_deg * kDegToRad, &objective);
     if (options.rate_regularization > 0)
-      objective.AddControlRateSquares(options.rate_regularization);
+      objective.AddControlRateIntegral(options.rate_regularization);
     NlpBounds bounds;
     tr->ConstraintBounds(&bounds.f_lower, &bounds.f_upper);
     const double inf = std::numeric_limits<double>::infinity();
@@ -295,18 +302,32 @@ Solution SolveNlpWithRefinement(const Solution& start, double start_objective,
       return user_progress ? user_progress(it) : true;
     };
     const auto t_mesh = Clock::now();
-    r->nlp = SolveNlp(*tr, objective, bounds, nlp, &Y);
+    int iterations = 0;
+    if (options.nlp_trust_radius > 0) {
+      TrustBoxOptions box;
+      box.radius = options.nlp_trust_radius;
+      const TrustBoxSummary tb = SolveNlpInTrustBox(*tr, objective, bounds, nlp, box, &Y, say);
+      r->nlp = tb.last;
+      r->nlp.converged = tb.converged();  // a box side still active is no optimum
+      if (tb.last.converged && !tb.converged())
+        r->nlp.termination =
+            "the optimum still touches the trust box after " + std::to_string(tb.boxes) + " boxes";
+      iterations = tb.iterations;
+    } else {
+      r->nlp = SolveNlp(*tr, objective, bounds, nlp, &Y);
+      iterations = r->nlp.iterations;
+    }
     if (say) say(r->nlp.ToString());
     NlpMeshRecord rec;
     rec.segments = 0;
     for (int p = 0; p < tr->NumPhases(); ++p) rec.segments += tr->NumSegments(p);
-    rec.iterations = r->nlp.iterations;
+    rec.iterations = iterations;
     rec.converged = r->nlp.converged;
     rec.second_order_certified = r->nlp.second_order_certified;
     if (!r->nlp.converged) {
       rec.seconds = Seconds(t_mesh);
       r->meshes.push_back(rec);
-      return start;
+      return fail();
     }
     Solution at_kkt = start;
     at_kkt.phases = tr->Unpack(Y);
@@ -329,7 +350,7 @@ Solution SolveNlpWithRefinement(const Solution& start, double start_objective,
       if (rec.objective > start_objective + 1e-9 * std::abs(start_objective)) {
         r->nlp_refine_failure = "IPOPT's optimum " + Fixed(rec.objective, 12) +
                                 " is worse than the verified start's " + Fixed(start_objective, 12);
-        return start;
+        return fail();
       }
       r->kkt_certified = true;
       return at_kkt;
@@ -346,14 +367,18 @@ Solution SolveNlpWithRefinement(const Solution& start, double start_objective,
           std::to_string(options.nlp_max_meshes) + ", and " +
           std::to_string(options.transfer.max_segments) + " segments)";
       if (say) say(r->nlp_refine_failure);
-      return start;
+      return fail();
     }
     previous = rec.objective;
-    // The next mesh: the start's (physically accurate) with the same segments
-    // bisected (the KKT point has the start's mesh, scaled in time); the start re-interpolated
-    // onto it and re-converged by Gauss-Newton at its own times, so that IPOPT starts again from
-    // a point that re-propagates rather than from the flagged one (D130). Nothing flagged but
-    // the objective still moved: every segment is bisected.
+    if (rec.flagged == 0 && rec.objective <= start_objective + 1e-9 * std::abs(start_objective))
+      best = at_kkt;
+    // The next mesh. Flagged segments: the start's (physically accurate) mesh with the same
+    // segments bisected (the KKT point has the start's mesh, scaled in time), the start
+    // re-interpolated onto it and re-converged by Gauss-Newton at its own times, so that IPOPT
+    // starts again from a point that re-propagates rather than from the flagged one (D130).
+    // Nothing flagged but the objective not yet settled: the KKT point itself, which
+    // re-propagates, with every segment bisected (D133).
+    if (rec.flagged == 0) base = at_kkt;
     std::vector<std::vector<double>> times =
         BisectedNodeTimes(base.phases, m, rec.flagged ? tol : -1.0);
     Solution grid = base;
@@ -369,7 +394,7 @@ Solution SolveNlpWithRefinement(const Solution& start, double start_objective,
       r->nlp_refine_failure =
           "the start could not be re-converged on the refined mesh: " + sg.message;
       if (say) say(r->nlp_refine_failure);
-      return start;
+      return fail();
     }
     base = MakeSolution(gn, Xg, start.phi20_deg);
     base.design = start.design;
@@ -559,6 +584,8 @@ bool OptimizeOptions::Validate(std::string* message) const {
     why = "nlp_objective_tolerance: value " + Fixed(nlp_objective_tolerance, 6) + " must be > 0";
   } else if (nlp_max_meshes < 1) {
     why = "nlp_max_meshes: value " + std::to_string(nlp_max_meshes) + " must be >= 1";
+  } else if (!(nlp_trust_radius >= 0) || !std::isfinite(nlp_trust_radius)) {
+    why = "nlp_trust_radius: value " + Fixed(nlp_trust_radius, 6) + " must be >= 0";
   }
   if (message) *message = why;
   return why.empty();
@@ -653,7 +680,14 @@ OptimizeResult OptimizeTransfer(const Solution& start, const OrbitTable* target,
   if (r.kkt_certified) return conclude_with(std::move(done));
   // A fallback to the continuation's point is a failure that says so, never a success: the
   // verified point is kept as the partial result (OUT.partial.json on the command line).
+  // The partial point: a coarser mesh's optimum that re-propagates when the refinement gave
+  // one and it still verifies after restoration, else the verified start.
   Finished partial = std::move(verified_start);
+  if (!r.kkt_certified && done.failure.empty() && !r.meshes.empty() &&
+      ObjectiveOf(chosen, options) < ObjectiveOf(*partial.solution, options)) {
+    Finished coarser = Restore(chosen, context);
+    if (coarser.verified) partial = std::move(coarser);
+  }
   conclude_with(std::move(partial));
   r.partial = std::move(r.solution);
   r.solution.reset();

@@ -10,11 +10,14 @@
 //     equidistributed and re-solved to max|F| <= 1e-10 at the final times, the altitude
 //     back-off) and verified against the target orbit; when it does not re-propagate, the last
 //     point of the continuation's path that does. With nlp.max_iterations = 0 it is the result.
-//  3. The NLP from there (solver/nlp_solver.h, IPOPT, the transcription's exact Hessian) with
-//     mesh refinement: segments where its optimum does not re-propagate are bisected and the NLP
-//     solved again, until it does; a converged, verifying optimum no worse than the start is
-//     KKT-certified and is the result, restored and verified as in step 2. Otherwise the call is
-//     kNotConverged, and the verified start is OptimizeResult::partial, never the solution.
+//  3. The NLP from there (solver/nlp_solver.h, IPOPT, the transcription's exact Hessian) inside
+//     a moving trust box (solver/nlp_trust_box.h, D133) with mesh refinement: segments where its
+//     optimum does not re-propagate are bisected and the NLP solved again, until it does and the
+//     objective settles between two meshes (the second from the first's optimum, every segment
+//     bisected); a converged, verifying optimum no worse than the start is KKT-certified and is
+//     the result, restored and verified as in step 2. Otherwise the call is kNotConverged, and
+//     OptimizeResult::partial is the last mesh optimum that re-propagated and verifies, else the
+//     verified start; never the solution.
 //
 // The problem: the solution's phases with the mission's path constraints (Eqs. 38, 43-45:
 // slacks for Gauss-Newton, inequalities for the NLP); at the first node the HEO departure set
@@ -76,18 +79,25 @@ struct OptimizeOptions {
   double min_step_km = 10.0;
   int fast_step_iterations = 8;
   int max_continuation_steps = 80;
-  // Weight of the control-rate regularisation, sum |udot_i|^2, added to the objective
-  // (TranscriptionObjective::AddControlRateSquares) [objective unit * TU^2]; 0: none.
-  double rate_regularization = 1e-6;
+  // Weight of the control-rate regularisation, the integral of |udot|^2 over the sail phases,
+  // added to the objective (TranscriptionObjective::AddControlRateIntegral, the same term on
+  // every mesh) [objective unit * TU]; 0: none.
+  double rate_regularization = 2e-5;
   // Mesh refinement inside the optimisation (D130): the NLP is solved again on a mesh with the
   // segments bisected whose re-propagation misses their end node by more than
   // nlp_mesh_tolerance [DU, DU/TU], until none does and (nlp_objective_check) the objective
   // moved by at most nlp_objective_tolerance (relative) from the previous mesh; at most
-  // nlp_max_meshes solves.
+  // nlp_max_meshes solves. The objective tolerance is 1e-3, not 1e-7 (D133): with the rate
+  // limit active on most segments the piecewise-linear control converges slowly on uniformly
+  // bisected meshes (guess 52: 2.0e-4 from 193 to 386 segments, 1.7e-5 from 386 to 772).
   double nlp_mesh_tolerance = 1e-9;
-  double nlp_objective_tolerance = 1e-7;
+  double nlp_objective_tolerance = 1e-3;
   bool nlp_objective_check = true;
   int nlp_max_meshes = 8;
+  // The NLP inside a moving trust box of this half-width about its start, in every variable's
+  // own unit (DU, DU/TU, the normal's components, 1/TU, TU); the box moves to each optimum
+  // that touches it, until one does not (solver/nlp_trust_box.h, D133); 0: no box.
+  double nlp_trust_radius = 0.05;
   // After the NLP: equidistribute the mesh and re-solve (false: keep the NLP's mesh).
   bool refine_mesh = true;
   // True when valid; else false, and *message (when given) names the field and its value.

@@ -161,6 +161,7 @@ TEST(FreeTime, ObjectiveGradientMatchesDifferences) {
   f.AddDuration(1.0);
   f.AddNodeFunction({0, 0}, std::make_shared<ApogeeAltitudeConstraint>(0.0, 0.7), 0.5);
   f.AddControlRateSquares(1e-2);
+  f.AddControlRateIntegral(3e-2);
   double v = 0;
   Eigen::VectorXd g;
   ASSERT_TRUE(f.Evaluate(pb.x, &v, &g));
@@ -190,6 +191,40 @@ TEST(FreeTime, ObjectiveGradientMatchesDifferences) {
   d.AddDuration(1.0);
   ASSERT_TRUE(d.Evaluate(pb.x, &v, nullptr));
   EXPECT_DOUBLE_EQ(v, pb.x[pb.tr->EndTimeIndex()] - pb.x[pb.tr->StartTimeIndex()]);
+}
+
+}  // namespace
+}  // namespace sailtraj
+
+namespace sailtraj {
+namespace {
+
+// The rate integral (D133) is sum weight |udot_i|^2 dt_i at the times when it was added, summed
+// here segment by segment from the transcription's own accessors; moving the free times later
+// leaves it unchanged (the weights stay those of the reference times).
+TEST(FreeTime, RateIntegralIsTheDurationWeightedSumAndIgnoresTheTimes) {
+  Problem pb = Make(true, true, false);
+  const Transcription& tr = *pb.tr;
+  TranscriptionObjective f(tr);
+  f.AddControlRateIntegral(0.25);
+  double expected = 0;
+  int segments = 0;
+  for (int p = 0; p < tr.NumPhases(); ++p) {
+    if (!tr.HasControlVariables(p)) continue;
+    for (int i = 0; i < tr.NumSegments(p); ++i, ++segments)
+      expected +=
+          0.25 * (tr.time(p, i + 1) - tr.time(p, i)) * tr.control_rate(pb.x, p, i).squaredNorm();
+  }
+  ASSERT_GT(segments, 0);
+  ASSERT_GT(expected, 0);
+  double v = 0;
+  ASSERT_TRUE(f.Evaluate(pb.x, &v, nullptr));
+  EXPECT_NEAR(v, expected, 1e-14 * expected);
+  Eigen::VectorXd moved = pb.x;
+  moved[tr.StartTimeIndex()] += 0.01;
+  double w = 0;
+  ASSERT_TRUE(f.Evaluate(moved, &w, nullptr));
+  EXPECT_EQ(w, v);
 }
 
 }  // namespace

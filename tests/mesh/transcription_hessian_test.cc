@@ -72,6 +72,7 @@ TEST(TranscriptionObjectiveHessian, MatchesDifferencesOfTheExactGradient) {
   TranscriptionObjective objective(tr);
   objective.AddDuration(1.0);
   objective.AddControlRateSquares(0.3);
+  objective.AddControlRateIntegral(0.2);
   objective.AddNodeFunction({0, 0}, std::make_shared<ApogeeAltitudeConstraint>(0.0, 0.7), 2.0);
   objective.AddNodeFunction({0, 0}, std::make_shared<InclinationConstraint>(0.1, 0.7), 0.5);
   ASSERT_TRUE(objective.HasHessian());

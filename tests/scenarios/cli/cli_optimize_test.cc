@@ -126,6 +126,29 @@ TEST(CliOptimize, WithoutAVerifiedOptimumTheVerifiedStartIsPartial) {
   EXPECT_EQ(v.status, 0) << v.output;
 }
 
+// The default path (D133): IPOPT in a moving trust box from the verified start, two meshes
+// compared, gives an optimum that is KKT- and second-order certified and verifies (53.69 ->
+// 51.50 days, measured; before D133 IPOPT ended "locally infeasible" on this transfer).
+TEST(CliOptimize, TheDefaultGivesACertifiedOptimumThatVerifies) {
+  const auto dir = cli_test::FreshTestDir("cli_optimize_certified");
+  const std::string out = (dir / "out.json").string();
+  const std::string mission = NoRateMission(dir);
+  const CliRun r =
+      Sailtraj("optimize " + kSol + " --sso " + kSso + " --mission " + mission + " --out " + out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(Has(r.output, "mesh 2:")) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.partial.json"));
+  const sailtraj::Solution s = sailtraj::ReadSolutionFile(out);
+  const auto& o = s.design.at("optimization");
+  EXPECT_TRUE(o.at("kkt_certified").get<bool>()) << o.dump();
+  EXPECT_TRUE(o.at("second_order_certified").get<bool>()) << o.dump();
+  EXPECT_LE(o.at("kkt_error").get<double>(), 1e-8) << o.dump();
+  // At least 2 days quicker than the start's 53.69 days (the optimum: 51.50).
+  EXPECT_LT(o.at("days_after").get<double>(), 51.69) << o.dump();
+  const CliRun v = Sailtraj("verify " + out + " --sso " + kSso + " --mission " + mission);
+  EXPECT_EQ(v.status, 0) << v.output;
+}
+
 TEST(CliOptimize, HelpNamesBothObjectives) {
   const CliRun r = Sailtraj("optimize --help");
   EXPECT_EQ(r.status, 0);

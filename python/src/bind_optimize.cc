@@ -227,32 +227,35 @@ py::dict OptimizePairPy(const Solution& sc1, const Solution& sc2, const py::obje
 
 void BindOptimize(py::module_& m) {
   using namespace pybind11::literals;
-  m.def("optimize", &OptimizePy,
-        "The optimal version of a feasible transfer (a transfer's HEO-stage solution or a\n"
-        "pair's spacecraft 2) on the same Gauss-Lobatto transcription, solved by IPOPT:\n"
-        "objective 'min-time' (transfer time; the departure epoch free, the one-day ballistic\n"
-        "phase and the arrival fixed) or 'min-apogee' (the departure orbit's apogee, the\n"
-        "launcher-mass objective). Every constraint of the mission (a Mission or a file path;\n"
-        "None: the paper's) holds as an inequality. IPOPT starts from the last continuation point\n"
-        "that re-propagates; segments where its optimum does not re-propagate to 1e-9 DU are\n"
-        "bisected and IPOPT runs again (mesh refinement, D130). The optimum is re-solved by\n"
-        "Gauss-Newton and, with a target orbit (`target`, or the mission's), the altitude\n"
-        "back-off runs and the result is verified. hessian: 'exact' (the transcription's own\n"
-        "second derivatives, default), 'differences' or 'limited-memory' (L-BFGS). Returns a\n"
-        "dict: ok, reason, solution (the result when ok; when the NLP gave no verified optimum,\n"
-        "the verified continuation point, with partial True; else None), partial, meshes (one\n"
-        "dict per NLP solve:\n"
-        "segments, iterations, converged, objective, max_mismatch_du, flagged_segments,\n"
-        "seconds), days_before/after, apogee_altitude_before/after_km,\n"
-        "objective_before/after [TU or DU], nlp (iterations, kkt_error, constraint_violation,\n"
-        "dual_infeasibility, time split [s]), restore_iterations, verified, wall_s. An unusable\n"
-        "start (not a transfer, not feasible for the mission) raises ValueError. The mission,\n"
-        "target orbit and target_time_offset default to the file's design block. progress(it:\n"
-        "dict) is called every NLP iteration; returning False stops the whole call (ok False,\n"
-        "no solution); Ctrl-C raises KeyboardInterrupt.",
-        "solution"_a, "target"_a = py::none(), py::kw_only(), "objective"_a = "min-time",
-        "mission"_a = py::none(), "hessian"_a = "exact", "max_iterations"_a = 1000,
-        "target_time_offset"_a = py::none(), "refine_mesh"_a = true, "progress"_a = py::none());
+  m.def(
+      "optimize", &OptimizePy,
+      "The optimal version of a feasible transfer (a transfer's HEO-stage solution or a\n"
+      "pair's spacecraft 2) on the same Gauss-Lobatto transcription, solved by IPOPT:\n"
+      "objective 'min-time' (transfer time; the departure epoch free, the one-day ballistic\n"
+      "phase and the arrival fixed) or 'min-apogee' (the departure orbit's apogee, the\n"
+      "launcher-mass objective). Every constraint of the mission (a Mission or a file path;\n"
+      "None: the paper's) holds as an inequality. IPOPT starts from the last continuation point\n"
+      "that re-propagates, inside a moving trust box (D133); segments where its optimum does\n"
+      "not re-propagate to 1e-9 DU are bisected and IPOPT runs again, and a mesh with every\n"
+      "segment bisected checks the objective (mesh refinement, D130). The optimum is re-solved by\n"
+      "Gauss-Newton and, with a target orbit (`target`, or the mission's), the altitude\n"
+      "back-off runs and the result is verified. hessian: 'exact' (the transcription's own\n"
+      "second derivatives, default), 'differences' or 'limited-memory' (L-BFGS). Returns a\n"
+      "dict: ok, reason, solution (the result when ok; when the NLP gave no verified optimum,\n"
+      "the best verified point, a coarser mesh's optimum or the continuation's, with partial\n"
+      "True; else None), partial, meshes (one\n"
+      "dict per NLP solve:\n"
+      "segments, iterations, converged, objective, max_mismatch_du, flagged_segments,\n"
+      "seconds), days_before/after, apogee_altitude_before/after_km,\n"
+      "objective_before/after [TU or DU], nlp (iterations, kkt_error, constraint_violation,\n"
+      "dual_infeasibility, time split [s]), restore_iterations, verified, wall_s. An unusable\n"
+      "start (not a transfer, not feasible for the mission) raises ValueError. The mission,\n"
+      "target orbit and target_time_offset default to the file's design block. progress(it:\n"
+      "dict) is called every NLP iteration; returning False stops the whole call (ok False,\n"
+      "no solution); Ctrl-C raises KeyboardInterrupt.",
+      "solution"_a, "target"_a = py::none(), py::kw_only(), "objective"_a = "min-time",
+      "mission"_a = py::none(), "hessian"_a = "exact", "max_iterations"_a = 1000,
+      "target_time_offset"_a = py::none(), "refine_mesh"_a = true, "progress"_a = py::none());
   m.def("optimize_pair", &OptimizePairPy,
         "The quickest spacecraft-1 / spacecraft-2 pair with one launch: both depart at one\n"
         "epoch (the same perigee, inclination and argument of perigee, paper Sec. 7.4) and\n"

@@ -108,13 +108,15 @@ def test_pair_inputs_raise_value_error(transfer, target, no_rate):
 
 def test_without_a_verified_optimum_the_verified_start_is_partial(transfer, target, no_rate):
     """The NLP's contract (D130): ok with a verified optimum, or not ok with partial True and
-    the verified continuation point as the solution. 30 IPOPT iterations do not certify an
-    optimum of this transfer, so the partial branch runs (and its solution is checked)."""
+    the best verified point as the solution. 30 IPOPT iterations per trust box (the optimum
+    needs 67 in one box, D133) do not certify an optimum of this transfer, so the partial
+    branch runs (and its solution is checked)."""
     r = sailtraj.optimize(transfer, target, mission=no_rate, max_iterations=30)
     assert r["partial"] == (not r["ok"])
     if not r["ok"]:
         assert "no verified optimum" in r["reason"]
-        assert r["meshes"] and r["meshes"][0]["iterations"] == 30
+        # Every trust box's solve stopped at 30 iterations (the radius halved after each).
+        assert r["meshes"] and r["meshes"][0]["iterations"] >= 30
     sol = r["solution"]
     assert sol is not None
     assert sol.design.get("partial", False) == r["partial"]

@@ -191,7 +191,8 @@ int RunOptimize(const OptimizeArgs& a) {
       std::cerr << "optimize: " << r.message << "; nothing written\n";
       return kExitFailure;
     }
-    // No verified optimum: the verified continuation point it started from, marked partial.
+    // No verified optimum: the best verified point (a coarser mesh's optimum or the
+    // continuation's), marked partial.
     const std::string partial_path = PartialPath(a.out);
     AtomicOutputFile partial("--out", partial_path);
     write(*r.partial, offset, &partial, partial_path);
@@ -215,11 +216,14 @@ void RegisterOptimizeCommand(CLI::App& app, int* exit_code) {
       "departure epoch free, the ballistic day and the arrival fixed) or min-apogee (the "
       "departure orbit's apogee: the launcher-mass objective, `sailtraj mass`). All of the "
       "mission's constraints hold as inequalities. IPOPT starts from the last continuation point "
-      "that re-propagates; where its optimum does not re-propagate to 1e-9 DU, those segments "
-      "are bisected and IPOPT runs again, until it does (mesh refinement). The optimum is then "
-      "re-solved by Gauss-Newton and verified. Exit 0 written (the NLP's verified optimum, or "
-      "with --max-iterations 0 the continuation's verified point), 1 no verified optimum (the "
-      "verified continuation point in OUT.partial.json, OUT not written) or failed "
+      "that re-propagates, inside a moving trust box (each variable within 0.05 of the box's "
+      "centre; the box moves until the optimum touches no side); where its optimum does not "
+      "re-propagate to 1e-9 DU, those segments are bisected and IPOPT runs again, until it does, "
+      "and a mesh with every segment bisected checks that the objective settled (mesh "
+      "refinement). The optimum is then re-solved by Gauss-Newton and verified. Exit 0 written "
+      "(the NLP's verified optimum, or with --max-iterations 0 the continuation's verified "
+      "point), 1 no verified optimum (the best verified point, a coarser mesh's optimum or the "
+      "continuation's, in OUT.partial.json, OUT not written) or failed "
       "verification, 2 bad input (nothing written). With --pair SC2, the "
       "quickest pair with one launch: both depart at one epoch, the later of the two single "
       "optima bounded by the earlier; both files are written, or neither.");

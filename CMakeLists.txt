@@ -38,6 +38,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(SailtrajSuiteSparse REQUIRED)
 find_package(SailtrajIpopt REQUIRED)
+find_package(SailtrajErfa REQUIRED)
 
 include(sailtraj_helpers)
 sailtraj_make_include_root()

@@ -34,6 +34,7 @@ install(FILES ${PROJECT_BINARY_DIR}/sailtrajConfig.cmake
               ${PROJECT_BINARY_DIR}/sailtrajConfigVersion.cmake
               ${PROJECT_SOURCE_DIR}/cmake/FindSailtrajSuiteSparse.cmake
               ${PROJECT_SOURCE_DIR}/cmake/FindSailtrajIpopt.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/FindSailtrajErfa.cmake
         DESTINATION ${_cmakedir})
 install(FILES ${PROJECT_SOURCE_DIR}/data/soyuz_heo_performance.csv
         DESTINATION ${CMAKE_INSTALL_DATADIR}/sailtraj)

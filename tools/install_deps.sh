@@ -5,7 +5,7 @@ set -euo pipefail
 pkgs=(g++ cmake make libeigen3-dev libsuitesparse-dev libcli11-dev nlohmann-json3-dev
       libgtest-dev libbenchmark-dev python3-matplotlib pkg-config libceres-dev coinor-libipopt-dev
       clang-format python3 python3-dev python3-numpy python3-pybind11 pybind11-dev python3-pytest
-      python3-distributed python3-tqdm)
+      python3-distributed python3-tqdm liberfa-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

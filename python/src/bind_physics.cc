@@ -8,6 +8,7 @@
 #include "sailtraj/lib/kepler_elements.h"
 #include "sailtraj/lib/propagator.h"
 #include "sailtraj/lib/steering_law.h"
+#include "sailtraj/scenarios/analysis/ephemeris_table.h"
 
 namespace sailtraj::python {
 namespace {
@@ -105,6 +106,41 @@ py::dict Elements(const Array& state, const py::object& t_arg, const py::object&
   return d;
 }
 
+// The geocentric Sun and Moon over a span (sailtraj ephemeris): the same checks and messages.
+py::dict Ephemeris(const py::object& epoch_arg, const py::object& days_arg,
+                   const py::object& step_arg) {
+  const std::string epoch = CheckPyField(Field("ephemeris.epoch"), epoch_arg).get<std::string>();
+  const double days = CheckPyField(Field("ephemeris.days"), days_arg).get<double>();
+  const double step = CheckPyField(Field("ephemeris.step_hours"), step_arg).get<double>();
+  std::vector<EphemerisRow> rows;
+  try {
+    rows = TabulateEphemeris(epoch, days, step);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+  std::vector<double> tt(rows.size()), em(rows.size()), au(rows.size());
+  std::vector<Vec3d> sr(rows.size()), sv(rows.size()), mr(rows.size()), mv(rows.size());
+  py::list utc;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const SunMoonState& s = rows[i].state;
+    tt[i] = rows[i].tt.Days();
+    sr[i] = s.sun_r_km, sv[i] = s.sun_v_kms, mr[i] = s.moon_r_km, mv[i] = s.moon_v_kms;
+    em[i] = s.moon_r_km.norm();
+    au[i] = s.sun_r_km.norm() / kAuKm;
+    utc.append(rows[i].utc);
+  }
+  py::dict d;
+  d["utc"] = utc;
+  d["tt_jd"] = VectorToArray(tt);
+  d["sun_r_km"] = RowsToArray(sr, 3);
+  d["sun_v_km_s"] = RowsToArray(sv, 3);
+  d["moon_r_km"] = RowsToArray(mr, 3);
+  d["moon_v_km_s"] = RowsToArray(mv, 3);
+  d["earth_moon_km"] = VectorToArray(em);
+  d["sun_distance_au"] = VectorToArray(au);
+  return d;
+}
+
 }  // namespace
 
 void BindPhysics(py::module_& m) {
@@ -127,6 +163,15 @@ void BindPhysics(py::module_& m) {
         "standard_gm=True uses 398,600.4418 km^3/s^2; the default is the CR3BP-consistent GM.\n"
         "Angles in degrees, distances in km.",
         "state"_a, py::kw_only(), "t"_a = 0.0, "phi20_deg"_a = 0.0, "standard_gm"_a = false);
+  m.def("ephemeris", &Ephemeris,
+        "The geocentric Sun and Moon from ERFA (eraEpv00, eraMoon98; docs/ephemeris.md) every\n"
+        "step_hours [h] from epoch (a UTC date 'YYYY-MM-DDThh:mm:ss[.fff]', read as UTC and\n"
+        "converted to TT) for `days` [days], as `sailtraj ephemeris` prints them. GCRS axes,\n"
+        "km and km/s. Returns a dict: utc (list of str), tt_jd (n,), sun_r_km, sun_v_km_s,\n"
+        "moon_r_km, moon_v_km_s (n,3), earth_moon_km (n,), sun_distance_au (n,). ValueError\n"
+        "naming the field for a malformed date, an epoch outside 1960-2100, days <= 0 or\n"
+        "step_hours <= 0.",
+        "epoch"_a, py::kw_only(), "days"_a = 1.0, "step_hours"_a = 6.0);
 }
 
 }  // namespace sailtraj::python

@@ -505,6 +505,14 @@ OFF_TABLE_CASES = [
      lambda c, v: sailtraj.dgeo_transfer(kind=v), "up",
      'dgeo.kind: value "up" is not one of geo-to-dgeo, north-to-south, parking-to-dgeo, '
      'dgeo-to-parking'),
+    ("ephemeris.days", "number",
+     ["ephemeris", "--epoch", "2027-03-15T00:00:00", "--days", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.ephemeris("2027-03-15T00:00:00", days=v), 0,
+     "ephemeris.days: value 0 is outside (0, 36525] days"),
+    ("ephemeris.step_hours", "number",
+     ["ephemeris", "--epoch", "2027-03-15T00:00:00", "--step-hours", "{v}", "--out", "{out}"],
+     lambda c, v: sailtraj.ephemeris("2027-03-15T00:00:00", step_hours=v), -1,
+     "ephemeris.step_hours: value -1 is outside (0, 8784] h"),
     ("collocate.linear_solver", "choice",
      ["collocate", "--state", STATE, "--t0", "0", "--tf", "1", "--segments", "4",
       "--linear-solver", "{v}", "--out", "{out}"], None, "qr",
@@ -599,3 +607,53 @@ def test_choice_flags_keep_their_words(tmp_path):
     status, output = _cli("collocate", "--state", STATE, "--t0", "0", "--tf", "0.1", "--segments",
                           "4", "--linear-solver", "SPQR", "--out", str(out))
     assert status == 0 and out.exists(), output
+
+
+# Issue 36: the ephemeris's epoch (a text the table checks as a string, lib/ephemeris.h reads)
+# and the span's end: the same message from `sailtraj ephemeris` (exit 2, nothing written) and
+# sailtraj.ephemeris (ValueError).
+EPOCH_CASES = [
+    ("2027-13-01T00:00:00", 1,
+     'ephemeris.epoch: value "2027-13-01T00:00:00" has month 13 outside [1, 12]'),
+    ("2027-02-29T00:00:00", 1,
+     'ephemeris.epoch: value "2027-02-29T00:00:00" has day 29 outside [1, 28]'),
+    ("15/03/2027", 1, 'ephemeris.epoch: value "15/03/2027" is not a UTC date '
+     'YYYY-MM-DDThh:mm:ss[.fff] (e.g. 2027-03-15T00:00:00)'),
+    ("1959-12-31T00:00:00", 1, 'ephemeris.epoch: value "1959-12-31T00:00:00" is outside the '
+     'ephemeris range [1960-01-01T00:00:00, 2100-01-01T00:00:00) UTC'),
+    ("2099-12-31T00:00:00", 2, "ephemeris.days: value 2 ends the table at "
+     "2100-01-02T00:00:00.000 UTC, outside the ephemeris range [1960-01-01T00:00:00, "
+     "2100-01-01T00:00:00) UTC"),
+]
+
+
+@pytest.mark.parametrize("epoch, days, message", EPOCH_CASES, ids=[c[0] for c in EPOCH_CASES])
+def test_ephemeris_epoch_and_span_from_both_entries(epoch, days, message, tmp_path):
+    out = tmp_path / "e.csv"
+    status, output = _cli("ephemeris", "--epoch", epoch, "--days", str(days), "--out", str(out))
+    assert status == 2, output
+    assert f"sailtraj: error: {message}\n" in output, output
+    assert not list(tmp_path.iterdir())
+    with pytest.raises(ValueError) as e:
+        sailtraj.ephemeris(epoch, days=days)
+    assert str(e.value) == message
+    with pytest.raises(TypeError) as e:
+        sailtraj.ephemeris(2027)
+    assert str(e.value) == "ephemeris.epoch: expected a string, got 2027"
+
+
+def test_ephemeris_returns_arrays():
+    np = pytest.importorskip("numpy")
+    r = sailtraj.ephemeris("2027-03-15T00:00:00", days=1, step_hours=6)
+    assert r["utc"] == ["2027-03-15T00:00:00.000", "2027-03-15T06:00:00.000",
+                        "2027-03-15T12:00:00.000", "2027-03-15T18:00:00.000",
+                        "2027-03-16T00:00:00.000"]
+    assert r["sun_r_km"].shape == (5, 3) and r["moon_v_km_s"].shape == (5, 3)
+    assert np.allclose(np.linalg.norm(r["moon_r_km"], axis=1), r["earth_moon_km"], rtol=1e-14)
+    assert np.all((r["sun_distance_au"] > 0.99) & (r["sun_distance_au"] < 1.0))
+    # The same numbers as the CLI's CSV (printed to the metre and the micrometre per second).
+    status, output = _cli("ephemeris", "--epoch", "2027-03-15T00:00:00", "--days", "1")
+    assert status == 0, output
+    last = output.strip().splitlines()[-1].split(",")
+    assert last[0] == r["utc"][-1]
+    assert np.allclose([float(v) for v in last[8:11]], r["moon_r_km"][-1], atol=1e-3)

@@ -43,6 +43,12 @@ FieldSpec Choice(std::string name, std::vector<std::string> choices) {
   f.choices = std::move(choices);
   return f;
 }
+FieldSpec Text(std::string name) {
+  FieldSpec f;
+  f.name = std::move(name);
+  f.kind = FieldKind::kText;
+  return f;
+}
 FieldSpec NotInMission(FieldSpec f) {
   f.in_mission = false;
   return f;
@@ -142,6 +148,14 @@ std::vector<FieldSpec> CommandFields() {
       NotInMission(Num("mass.apogee_tolerance_km", 0.0, 1e7, "km")),
       NotInMission(Int("mass.spacecraft_per_launch", 1, 100000)),
       NotInMission(Num("mass.upper_stage_dry_kg", 0.0, 1e9, "kg")),
+      // sailtraj ephemeris / sailtraj.ephemeris (issue 36): the first epoch (a UTC date, read by
+      // lib/ephemeris.h's ParseIsoEpoch), the span (100 years at most; its end must lie in the
+      // ephemeris range, scenarios/analysis/ephemeris_table.h) and the step (a leap year at most).
+      WithKeyword(NotInMission(Text("ephemeris.epoch")), "ephemeris.epoch"),
+      WithKeyword(NotInMission(LoOpen(Num("ephemeris.days", 0.0, 36525.0, "days"))),
+                  "ephemeris.days"),
+      WithKeyword(NotInMission(LoOpen(Num("ephemeris.step_hours", 0.0, 8784.0, "h"))),
+                  "ephemeris.step_hours"),
       // The choices of the commands (D132): each maps to its enum by the library's FromString
       // once the table has checked it. IPOPT's Hessian (optimize, optimize_pair, pole-sitter).
       NotInMission(Choice("hessian", {"exact", "differences", "limited-memory"})),

@@ -133,15 +133,17 @@ TEST(Ephemeris, SunDeclinationAtTheJuneSolsticeAndTheMarchEquinox2027) {
   // equinox has precessed 0.375 deg along the ecliptic (50.3 arcsec/yr x 27.2 yr), which the Sun
   // covers in 9.2 hours (0.98 deg/day), so in GCRS axes the Sun's declination peaks about 9 h
   // after the solstice, and crosses zero about 9 h after the equinox. The peak is the
-  // inclination of the ecliptic to the J2000 equator: the obliquity at J2000, 23.4393 deg, to
-  // within the ecliptic's own motion since J2000 (47 arcsec/century: < 0.004 deg) and the
-  // Sun's ecliptic latitude (< 1 arcsec).
+  // inclination of the ecliptic of date to the J2000 equator: the obliquity at J2000,
+  // 23.43928 deg, less the ecliptic's turning since then (47 arcsec/century about a node near
+  // longitude 174 deg: -12.7 arcsec by 2027), 23.4358 deg, the mean obliquity of date
+  // (IAU 2006: 23.43928 - 0.01301 T = 23.4357 deg), to within 0.001 deg (the Sun's ecliptic
+  // latitude < 1 arcsec, the 15-minute sampling < 0.1 arcsec, ERFA's 11 km ~ 0.015 arcsec).
   auto dec_deg = [](const SunMoonState& s) {
     return std::asin(s.sun_r_km(2) / s.sun_r_km.norm()) * kRadToDeg;
   };
   TtJulianDate at;
   const double dec = Extreme(ParseIsoEpoch("2027-06-15T00:00:00"), 12, 0.25, true, dec_deg, &at);
-  EXPECT_NEAR(dec, 23.4393, 0.004);
+  EXPECT_NEAR(dec, 23.4357, 0.001);
   EXPECT_GE(FormatUtcEpoch(at), "2027-06-21T12");
   EXPECT_LT(FormatUtcEpoch(at), "2027-06-22T12");
   const SunMoonState eq0 = SunMoonEphemeris(ParseIsoEpoch("2027-03-21T00:00:00"));

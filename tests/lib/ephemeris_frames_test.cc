@@ -124,5 +124,31 @@ TEST(EphemerisFrames, WithErfasMoonTheDerivativeHoldsToItsVelocitysAccuracy) {
   EXPECT_LT((fd - now.tail<3>()).norm(), 1e-5 * now.tail<3>().norm());
 }
 
+TEST(EphemerisFrames, JacobiansOfBothDirectionsAreInverses) {
+  // The maps are affine in the state: their complex-step Jacobians (h = 1e-30, exact) must be
+  // inverse matrices, and HyperDual's first derivatives the same numbers.
+  using C = std::complex<double>;
+  const EarthMoonFrame f = EarthMoonFrameAt(ParseIsoEpoch("2027-03-15T00:00:00"));
+  State6d x;
+  x << 1e5, -2e5, 3e4, 0.5, 0.2, -0.1;
+  const State6d rho = InertialToSynodic<double>(f, x);
+  Eigen::Matrix<double, 6, 6> J, K;
+  for (int j = 0; j < 6; ++j) {
+    State<C> xc = x.cast<C>(), rc = rho.cast<C>();
+    xc(j) += C(0, 1e-30);
+    rc(j) += C(0, 1e-30);
+    J.col(j) = InertialToSynodic<C>(f, xc).imag() / 1e-30;
+    K.col(j) = SynodicToInertial<C>(f, rc).imag() / 1e-30;
+    State<HyperDual> xh = x.cast<HyperDual>();
+    xh(j) = HyperDual(x(j), 1, 1, 0);
+    const State<HyperDual> rh = InertialToSynodic<HyperDual>(f, xh);
+    for (int i = 0; i < 6; ++i) {
+      EXPECT_NEAR(rh(i).b, J(i, j), 1e-15 * J.col(j).cwiseAbs().maxCoeff()) << i << " " << j;
+      EXPECT_EQ(rh(i).d, 0.0);  // affine: no second derivative
+    }
+  }
+  EXPECT_LT((J * K - Eigen::Matrix<double, 6, 6>::Identity()).cwiseAbs().maxCoeff(), 1e-12);
+}
+
 }  // namespace
 }  // namespace sailtraj

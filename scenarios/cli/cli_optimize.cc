@@ -201,6 +201,10 @@ int RunOptimize(const OptimizeArgs& a) {
     return kExitFailure;
   }
   write(*r.solution, offset, &out, a.out);
+  // A partial file of an earlier run of the same OUT would now contradict it.
+  std::error_code ec;
+  if (std::filesystem::remove(PartialPath(a.out), ec))
+    std::cout << "removed " << PartialPath(a.out) << " (an earlier run's partial point)\n";
   return kExitOk;
 }
 

@@ -133,11 +133,14 @@ TEST(CliOptimize, TheDefaultGivesACertifiedOptimumThatVerifies) {
   const auto dir = cli_test::FreshTestDir("cli_optimize_certified");
   const std::string out = (dir / "out.json").string();
   const std::string mission = NoRateMission(dir);
+  // An earlier run's partial file of the same OUT is removed with the optimum written.
+  std::ofstream(dir / "out.partial.json") << "{}";
   const CliRun r =
       Sailtraj("optimize " + kSol + " --sso " + kSso + " --mission " + mission + " --out " + out);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(Has(r.output, "mesh 2:")) << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "out.partial.json"));
+  EXPECT_TRUE(Has(r.output, "an earlier run's partial point")) << r.output;
   const sailtraj::Solution s = sailtraj::ReadSolutionFile(out);
   const auto& o = s.design.at("optimization");
   EXPECT_TRUE(o.at("kkt_certified").get<bool>()) << o.dump();

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "sailtraj/lib/dop853.h"
+#include "sailtraj/mesh/ode_multipliers.h"
 
 namespace sailtraj {
 namespace {
@@ -119,6 +120,7 @@ OdeRefinementResult SolveWithMeshRefinement(
   std::vector<double> fractions = initial_fractions;
   std::shared_ptr<const OdeCollocation> previous;  // the last converged mesh and its optimum
   Eigen::VectorXd previous_x;
+  NlpMultipliers previous_multipliers;
   double previous_objective = NAN;
   for (int mesh = 0; mesh < options.max_meshes; ++mesh) {
     const auto t_mesh = Clock::now();
@@ -143,7 +145,10 @@ OdeRefinementResult SolveWithMeshRefinement(
     const NlpBounds bounds = problem.bounds(*oc);
     NlpOptions nlp = options.nlp;
     if (previous) nlp.initial_barrier = options.warm_barrier;
-    const NlpSummary summary = SolveNlp(*oc, *objective, bounds, nlp, &X);
+    NlpMultipliers multipliers;
+    if (previous && options.carry_multipliers)
+      multipliers = TransferMultipliers(*previous, previous_multipliers, *oc);
+    const NlpSummary summary = SolveNlp(*oc, *objective, bounds, nlp, &X, &multipliers);
 
     OdeMeshRecord record;
     record.segments = oc->NumSegments();
@@ -186,6 +191,7 @@ OdeRefinementResult SolveWithMeshRefinement(
     result.collocation = oc;
     result.x = X;
     result.nlp = summary;
+    result.multipliers = multipliers;
     const bool none_flagged = std::none_of(flag.begin(), flag.end(), [](char f) { return f; });
     if (none_flagged && objective_settled)
       return finish(Status::kOk, "converged on " + std::to_string(oc->NumSegments()) +
@@ -210,6 +216,7 @@ OdeRefinementResult SolveWithMeshRefinement(
                         "is kept, partial");
     previous = oc;
     previous_x = X;
+    previous_multipliers = multipliers;
     previous_objective = summary.objective;
     fractions = std::move(next);
   }

@@ -43,6 +43,9 @@ struct OdeRefinementOptions {
   int max_segments = 4000;
   NlpOptions nlp;              // the first mesh's solve
   double warm_barrier = 1e-6;  // IPOPT's mu_init on the later meshes (warm starts)
+  // The later meshes start from the previous optimum's multipliers too (TransferMultipliers,
+  // mesh/ode_multipliers.h; IPOPT's warm start, D160), not only its primal point.
+  bool carry_multipliers = false;
   // Empty when valid, else a message naming the field and its value.
   std::string Validate() const;
 };
@@ -65,6 +68,7 @@ struct OdeRefinementResult : Outcome {
   std::shared_ptr<const OdeCollocation> collocation;  // the last converged mesh
   Eigen::VectorXd x;                                  // its optimum
   NlpSummary nlp;                                     // its solve
+  NlpMultipliers multipliers;                         // its multipliers at x
   std::vector<OdeMeshRecord> meshes;                  // every solve, in order
   bool partial = false;  // not ok, and x is the last converged mesh's optimum
 };

@@ -89,6 +89,10 @@ std::string NlpOptions::Validate() const {
     return bad("max_infeasibility_factor", max_infeasibility_factor, "must be finite and > 0");
   if (!(initial_barrier > 0) || !std::isfinite(initial_barrier))
     return bad("initial_barrier", initial_barrier, "must be finite and > 0");
+  if (!(warm_start_push > 0 && warm_start_push < 0.5))
+    return bad("warm_start_push", warm_start_push, "must be in (0, 0.5)");
+  if (!(warm_start_multiplier_push > 0) || !std::isfinite(warm_start_multiplier_push))
+    return bad("warm_start_multiplier_push", warm_start_multiplier_push, "must be finite and > 0");
   if (print_level < 0 || print_level > 12) return bad("print_level", print_level, "is not 0..12");
   return "";
 }
@@ -171,6 +175,12 @@ double Violation(const Eigen::VectorXd& v, const Eigen::VectorXd& lo, const Eige
 
 NlpSummary SolveNlp(const NonlinearSystem& constraints, const NlpObjective& objective,
                     const NlpBounds& bounds, const NlpOptions& options, Eigen::VectorXd* x) {
+  return SolveNlp(constraints, objective, bounds, options, x, nullptr);
+}
+
+NlpSummary SolveNlp(const NonlinearSystem& constraints, const NlpObjective& objective,
+                    const NlpBounds& bounds, const NlpOptions& options, Eigen::VectorXd* x,
+                    NlpMultipliers* multipliers) {
   NlpSummary summary;
   const auto start = Clock::now();
   const int n = constraints.NumVariables(), m = constraints.NumConstraints();
@@ -190,6 +200,22 @@ NlpSummary SolveNlp(const NonlinearSystem& constraints, const NlpObjective& obje
     why = size_error("f_lower", bounds.f_lower.size(), m);
   if (why.empty() && bounds.f_upper.size() && bounds.f_upper.size() != m)
     why = size_error("f_upper", bounds.f_upper.size(), m);
+  const bool warm = multipliers && !multipliers->empty();
+  if (why.empty() && warm) {
+    auto dual_error = [](const char* field, Eigen::Index got, int want) {
+      return std::string("NlpMultipliers: ") + field + " has " + std::to_string(got) +
+             " entries, not " + std::to_string(want);
+    };
+    if (multipliers->constraints.size() != m)
+      why = dual_error("constraints", multipliers->constraints.size(), m);
+    else if (multipliers->lower.size() != n)
+      why = dual_error("lower", multipliers->lower.size(), n);
+    else if (multipliers->upper.size() != n)
+      why = dual_error("upper", multipliers->upper.size(), n);
+    else if (!multipliers->constraints.allFinite() || !multipliers->lower.allFinite() ||
+             !multipliers->upper.allFinite())
+      why = "NlpMultipliers: non-finite entries";
+  }
   if (!why.empty()) {
     summary.termination = "invalid input: " + why;
     return summary;
@@ -206,6 +232,7 @@ NlpSummary SolveNlp(const NonlinearSystem& constraints, const NlpObjective& obje
                                                                          : "differences";
   settings.max_wall_s = options.max_wall_s;
   settings.progress = options.progress;
+  if (warm) settings.initial_multipliers = multipliers;
   Ipopt::SmartPtr<NlpTnlp> nlp =
       new NlpTnlp(constraints, objective, bounds, std::move(settings), *x, &summary);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
@@ -229,6 +256,14 @@ NlpSummary SolveNlp(const NonlinearSystem& constraints, const NlpObjective& obje
   // IPOPT relaxes every bound by 1e-8 by default; the bounds here are the mission's limits.
   opt->SetNumericValue("bound_relax_factor", 0.0);
   opt->SetNumericValue("bound_frac", 1e-8);
+  if (warm) {  // the dual point too (D160); without multipliers IPOPT's defaults as before
+    opt->SetStringValue("warm_start_init_point", "yes");
+    opt->SetNumericValue("warm_start_bound_push", options.warm_start_push);
+    opt->SetNumericValue("warm_start_bound_frac", options.warm_start_push);
+    opt->SetNumericValue("warm_start_slack_bound_push", options.warm_start_push);
+    opt->SetNumericValue("warm_start_slack_bound_frac", options.warm_start_push);
+    opt->SetNumericValue("warm_start_mult_bound_push", options.warm_start_multiplier_push);
+  }
   if (InitializeReproducibly(GetRawPtr(app)) != Ipopt::Solve_Succeeded) {
     summary.termination = "IPOPT failed to initialise";
     return summary;
@@ -244,6 +279,7 @@ NlpSummary SolveNlp(const NonlinearSystem& constraints, const NlpObjective& obje
       nlp->wall_limit_hit() ? std::string("time limit") : StatusText(nlp->status());
   if (nlp->x_final().size() != n) return summary;
   *x = nlp->x_final();
+  if (multipliers) *multipliers = nlp->multipliers_final();
   Eigen::VectorXd F(m);
   double phi = NAN;
   const bool evaluated =
@@ -264,6 +300,9 @@ NlpSummary SolveNlp(const NonlinearSystem& constraints, const NlpObjective& obje
   summary.second_order_certified = summary.converged &&
                                    options.hessian != NlpHessian::kLimitedMemory &&
                                    summary.last_regularization == 0.0;
+  // From a warm-started optimum IPOPT may stop at its start: no step, no factorisation, so no
+  // inertia was seen (D161). (Without multipliers unchanged, as the sail optimiser records it.)
+  if (warm && summary.iterations == 0) summary.second_order_certified = false;
   return summary;
 }
 

@@ -85,6 +85,16 @@ struct NlpIterate {
   double barrier = 0;               // log10 of IPOPT's barrier parameter mu
 };
 
+// The multipliers of a solve, in IPOPT's convention: the Lagrangian is
+// phi(X) + constraints . F(X) - lower . (X - x_lower) + upper . (X - x_upper) with lower, upper
+// >= 0 (entries of infinite bounds are 0). SolveNlp returns them at its last iterate; given to
+// it (every vector of the right size) they warm-start IPOPT's dual point (D160).
+struct NlpMultipliers {
+  Eigen::VectorXd constraints;   // NumConstraints() entries (IPOPT's lambda)
+  Eigen::VectorXd lower, upper;  // NumVariables() entries each (IPOPT's z_L, z_U)
+  bool empty() const { return constraints.size() == 0; }
+};
+
 struct NlpOptions {
   int max_iterations = 1000;
   // Converged when the scaled KKT error is <= tolerance and, unscaled, the constraint
@@ -106,6 +116,14 @@ struct NlpOptions {
   // feasible warm start go far out of the feasible region when the objective improves (D85).
   double max_infeasibility_factor = 1e4;
   int limited_memory_history = 20;  // L-BFGS pairs kept
+  // With initial multipliers (SolveNlp's `multipliers` not empty): IPOPT's warm start
+  // (warm_start_init_point): the primal point is pushed this far inside its bounds
+  // (warm_start_bound_push, _bound_frac, _slack_bound_push, _slack_bound_frac) and every bound
+  // multiplier to at least warm_start_multiplier_push (warm_start_mult_bound_push). IPOPT's
+  // 1e-3 defaults would move an optimum's active bounds and zero multipliers by far more than
+  // the tolerances. Unused without initial multipliers.
+  double warm_start_push = 1e-9;
+  double warm_start_multiplier_push = 1e-9;
   // IPOPT's acceptable_iter: stop ("acceptable point only", not converged) after this many
   // consecutive iterations at its looser acceptable level; 0: never, iterate to the
   // tolerances or the iteration cap.
@@ -133,7 +151,8 @@ struct NlpSummary {
   // A certified local minimum: converged to the tolerances and the last iteration needed no
   // inertia correction, so the Hessian of the Lagrangian is positive definite on the null
   // space of the active constraints' Jacobian (second-order sufficient conditions, with the
-  // exact Hessian). Never true with the limited-memory Hessian.
+  // exact Hessian). Never true with the limited-memory Hessian, nor after a warm start from
+  // multipliers that stopped at its start (0 iterations: no KKT matrix factorised).
   bool second_order_certified = false;
   int objective_evaluations = 0, constraint_evaluations = 0, jacobian_evaluations = 0,
       hessian_evaluations = 0;
@@ -152,5 +171,13 @@ struct NlpSummary {
 // *x untouched. Never throws for numerical failure.
 NlpSummary SolveNlp(const NonlinearSystem& constraints, const NlpObjective& objective,
                     const NlpBounds& bounds, const NlpOptions& options, Eigen::VectorXd* x);
+// The same, with the multipliers: *multipliers not empty warm-starts IPOPT's dual point from it
+// (constraints NumConstraints(), lower and upper NumVariables() entries, else invalid input;
+// negative bound multipliers are taken as 0); empty, the solve is the one above. Either way the
+// last iterate's multipliers are written into *multipliers (left as they were when IPOPT
+// returns no point). nullptr: the overload above.
+NlpSummary SolveNlp(const NonlinearSystem& constraints, const NlpObjective& objective,
+                    const NlpBounds& bounds, const NlpOptions& options, Eigen::VectorXd* x,
+                    NlpMultipliers* multipliers);
 
 }  // namespace sailtraj

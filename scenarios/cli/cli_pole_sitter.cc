@@ -21,8 +21,10 @@ namespace {
 struct PoleSitterArgs {
   std::string beta0, dmax = "none", dmin = "0.002", isp = "3200", m0 = "1000", segments = "20",
                      refine, out, d_step = "0.002", warm_barrier = "1e-4", theta_max = "1e4",
-                     warm_theta_max = "1e-2", failed_out, max_iterations = "500", step_time = "600",
-                     warm_max_iterations = "100", refine_max_iterations = "300", hessian = "exact";
+                     warm_theta_max = "1e-2", first_theta_max = "1e-2", failed_out,
+                     max_iterations = "500", step_time = "600", warm_max_iterations = "100",
+                     refine_max_iterations = "300", hessian = "exact", refine_start = "duals",
+                     refine_barrier = "1e-8", d_start = "0.012";
   bool quiet = false, verbose = false;
 };
 
@@ -51,6 +53,10 @@ int RunPoleSitter(const PoleSitterArgs& a) {
       previous = n;
     }
   }
+  o.d_start = FlagField(Field("pole_sitter.d_start"), a.d_start).get<double>();
+  if (!(o.d_start > p.d_min))
+    throw InputError("pole_sitter.d_start: value " + a.d_start + " must be > d_min " + a.dmin +
+                     " AU (--d-start)");
   if (p.d_max > 0 && p.d_max < o.d_start) o.d_start = p.d_max;
   p.max_iterations = FlagField(Field("pole_sitter.max_iterations"), a.max_iterations).get<int>();
   o.warm_max_iterations =
@@ -58,6 +64,9 @@ int RunPoleSitter(const PoleSitterArgs& a) {
   o.refine_max_iterations =
       FlagField(Field("pole_sitter.refine_max_iterations"), a.refine_max_iterations).get<int>();
   FromString(FlagField(Field("hessian"), a.hessian).get<std::string>(), &p.hessian);
+  o.refine_multipliers =
+      FlagField(Field("pole_sitter.refine_start"), a.refine_start).get<std::string>() == "duals";
+  o.refine_barrier = FlagField(Field("pole_sitter.refine_barrier"), a.refine_barrier).get<double>();
   p.max_wall_s = FlagField(Field("pole_sitter.step_time_limit"), a.step_time).get<double>();
   o.d_step = FlagField(Field("pole_sitter.d_step"), a.d_step).get<double>();
   o.warm_barrier = FlagField(Field("pole_sitter.warm_barrier"), a.warm_barrier).get<double>();
@@ -65,6 +74,8 @@ int RunPoleSitter(const PoleSitterArgs& a) {
       FlagField(Field("pole_sitter.max_infeasibility"), a.theta_max).get<double>();
   o.warm_max_infeasibility_factor =
       FlagField(Field("pole_sitter.warm_max_infeasibility"), a.warm_theta_max).get<double>();
+  o.first_max_infeasibility_factor =
+      FlagField(Field("pole_sitter.first_max_infeasibility"), a.first_theta_max).get<double>();
   if (const std::string e = o.Validate(); !e.empty()) throw InputError("pole-sitter: " + e);
   AtomicOutputFile out("--out", a.out);  // a bad folder fails before the solve
   std::unique_ptr<AtomicOutputFile> failed;
@@ -187,12 +198,21 @@ void RegisterPoleSitterCommand(CLI::App& app, int* exit_code) {
   sub->add_option("--d-step", args->d_step,
                   "the continuation's increment of d_max [AU] (default 0.002)")
       ->type_name("AU");
+  sub->add_option("--d-start", args->d_start,
+                  "the continuation's first bound, solved from the flat inverse-method orbit "
+                  "[AU] (default 0.012; at or above --dmax: no continuation, the flat start "
+                  "solved at --dmax directly)")
+      ->type_name("AU");
   sub->add_option("--warm-barrier", args->warm_barrier,
                   "IPOPT's initial barrier parameter for the warm-started steps (default 1e-4)")
       ->type_name("MU");
   sub->add_option("--max-infeasibility", args->theta_max,
                   "IPOPT's theta_max_fact: trial points more infeasible than this times "
-                  "max(1, the start's) are rejected, first solve (default 1e4)")
+                  "max(1, the start's) are rejected; the warm-started steps (default 1e4)")
+      ->type_name("F");
+  sub->add_option("--first-max-infeasibility", args->first_theta_max,
+                  "the same for the first solve, from the flat inverse-method orbit (default "
+                  "1e-2; with 1e4 the flat start at d_max 0.018 AU diverges, D161)")
       ->type_name("F");
   sub->add_option("--warm-max-infeasibility", args->warm_theta_max,
                   "the same for the retry of a failed continuation step (default 1e-2)")
@@ -206,6 +226,15 @@ void RegisterPoleSitterCommand(CLI::App& app, int* exit_code) {
   sub->add_option("--refine-max-iterations", args->refine_max_iterations,
                   "the same for the solves on the --refine meshes (default 300)")
       ->type_name("N");
+  sub->add_option("--refine-start", args->refine_start,
+                  "how each --refine mesh starts from the previous optimum: duals (its primal "
+                  "point and its multipliers moved to the new mesh, IPOPT's warm start; the "
+                  "default) or primal (the point only)")
+      ->type_name("HOW");
+  sub->add_option("--refine-barrier", args->refine_barrier,
+                  "IPOPT's initial barrier parameter on the --refine meshes (default 1e-8: the "
+                  "previous optimum and its multipliers are already close, D160)")
+      ->type_name("MU");
   sub->add_option("--hessian", args->hessian,
                   "IPOPT's Hessian of the Lagrangian: exact (hyper-dual second derivatives, the "
                   "default), differences (central differences of the exact gradient) or "

@@ -102,6 +102,9 @@ std::vector<FieldSpec> CommandFields() {
       NotInMission(Num("pole_sitter.warm_barrier", 1e-12, 1.0)),
       NotInMission(Num("pole_sitter.max_infeasibility", 1e-8, 1e8)),
       NotInMission(Num("pole_sitter.warm_max_infeasibility", 1e-8, 1e8)),
+      NotInMission(Num("pole_sitter.refine_barrier", 1e-12, 1.0)),
+      NotInMission(Num("pole_sitter.first_max_infeasibility", 1e-8, 1e8)),
+      NotInMission(Num("pole_sitter.d_start", 0.002, 0.05, "AU")),
       // The NLP (sailtraj optimize, sailtraj.optimize / optimize_pair): 0 = the continuation
       // only.
       WithKeyword(NotInMission(Int("optimize.max_iterations", 0, 1000000)),
@@ -146,6 +149,7 @@ std::vector<FieldSpec> CommandFields() {
       // once the table has checked it. IPOPT's Hessian (optimize, optimize_pair, pole-sitter).
       NotInMission(Choice("hessian", {"exact", "differences", "limited-memory"})),
       NotInMission(Choice("optimize.objective", {"min-time", "min-apogee"})),
+      NotInMission(Choice("pole_sitter.refine_start", {"duals", "primal"})),
       NotInMission(Choice("export.frame", {"synodic", "eci"})),
       NotInMission(Choice("family.point", {"L1", "L2"})),
       WithKeyword(NotInMission(Choice("family.kind", {"vertical-lyapunov"})), "family.kind"),

@@ -35,6 +35,10 @@ bool PoleSitterDesignOptions::Validate(std::string* message) const {
     os << "warm_max_infeasibility_factor " << warm_max_infeasibility_factor << " must be > 0";
   else if (max_halvings < 0)
     os << "max_halvings " << max_halvings << " must be >= 0";
+  else if (!(first_max_infeasibility_factor > 0.0))
+    os << "first_max_infeasibility_factor " << first_max_infeasibility_factor << " must be > 0";
+  else if (!(refine_barrier > 0.0))
+    os << "refine_barrier " << refine_barrier << " must be > 0";
   else if (!(warm_barrier > 0.0))
     os << "warm_barrier " << warm_barrier << " must be > 0";
   else if (!(d_cap > d_start))
@@ -84,11 +88,16 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
     o.d_max = d_max;
     o.segments = segments;
     o.warm_start = have_previous ? &previous : nullptr;
+    if (!have_previous) o.max_infeasibility_factor = options.first_max_infeasibility_factor;
     if (have_previous) {
       o.initial_barrier = options.warm_barrier;
       o.max_iterations = std::min(
           o.max_iterations, refining ? options.refine_max_iterations : options.warm_max_iterations);
       if (restrained) o.max_infeasibility_factor = options.warm_max_infeasibility_factor;
+      if (refining) {
+        o.initial_barrier = options.refine_barrier;
+        o.warm_multipliers = options.refine_multipliers;
+      }
     }
     PoleSitterResult r = OptimizePoleSitter(o, on_iteration);
     PoleSitterDesignStep step;

@@ -40,12 +40,24 @@ struct PoleSitterDesignOptions {
   // (120 segments from the 60-segment optimum: 119 iterations, 13.9 s with the exact Hessian,
   // D122).
   int refine_max_iterations = 300;
+  // The refinements' warm start: the previous optimum's multipliers moved to the new mesh
+  // (true) or the primal point only (false; before D160), and IPOPT's mu_init there. The
+  // monotone barrier's first subproblem at mu_init is solved before mu falls: at 1e-4 its
+  // optimum is 6-14 kg below the optimum (Table 2's 0.018 AU row on 120 and 240 segments went
+  // to 890-898 kg first, and 240 segments did not come back in 300 iterations, D160).
+  bool refine_multipliers = true;
+  double refine_barrier = 1e-8;
   // A failed continuation step is first retried from the same start with IPOPT's
   // theta_max_fact at this value (problem.max_infeasibility_factor otherwise): from a
   // feasible start, IPOPT's 1e4 can let the steps leave the feasible region for good (inf_pr
   // 5e3 at Isp 3000 s, beta0 = 0.05, d_max 0.018 -> 0.020), while 1e-2 on every step makes
   // some converge 3-4x slower (D85). Then the increment is halved.
   double warm_max_infeasibility_factor = 1e-2;
+  // IPOPT's theta_max_fact for the first solve, from the flat inverse-method orbit (the later
+  // ones use problem.max_infeasibility_factor): with 1e4 the flat start at d_max = 0.018 AU
+  // (d_start = d_max, no continuation) wanders to d = 0.003 AU and 1.2 N and does not come
+  // back (500 iterations, 722 kg); with 1e-2 every Table 2 row converges from it (D161).
+  double first_max_infeasibility_factor = 1e-2;
   int max_halvings = 3;
   // True when valid; else false, and *message (when given) names the field and its value.
   bool Validate(std::string* message) const;

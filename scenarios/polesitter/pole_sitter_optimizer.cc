@@ -11,6 +11,7 @@
 
 #include "sailtraj/lib/dop853.h"
 #include "sailtraj/lib/pole_sitter_kinematics.h"
+#include "sailtraj/mesh/ode_multipliers.h"
 #include "sailtraj/scenarios/polesitter/distance_shapes.h"
 #include "sailtraj/scenarios/polesitter/inverse_method.h"
 
@@ -327,7 +328,11 @@ PoleSitterResult OptimizePoleSitter(const PoleSitterOptions& options,
   nlp.print_level = options.print_level;
   nlp.progress = std::move(progress);
   const auto start = std::chrono::steady_clock::now();
-  result.summary = SolveNlp(*oc, objective, bounds, nlp, &X);
+  NlpMultipliers& multipliers = result.multipliers;
+  if (options.warm_start && options.warm_multipliers)
+    multipliers =
+        TransferMultipliers(*options.warm_start->collocation, options.warm_start->multipliers, *oc);
+  result.summary = SolveNlp(*oc, objective, bounds, nlp, &X, &multipliers);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.decision = X;
   DescribePoleSitter(options, &result);

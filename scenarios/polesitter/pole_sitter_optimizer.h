@@ -69,6 +69,9 @@ struct PoleSitterOptions {
   int inverse_steps = 2000;  // N of Algorithm 1 for the guess
   // Mesh continuation: the guess is this solution interpolated (StateAt / ControlAt) instead.
   const PoleSitterResult* warm_start = nullptr;
+  // With warm_start: its multipliers moved to this mesh too (TransferMultipliers,
+  // mesh/ode_multipliers.h), IPOPT's warm start of the dual point (D160).
+  bool warm_multipliers = false;
   // Empty when valid, else a message naming the field and its value.
   std::string Validate() const;
 };
@@ -88,6 +91,7 @@ struct PoleSitterResult {
   // The transcription and its decision vector (StateAt / ControlAt between nodes).
   std::shared_ptr<const OdeCollocation> collocation;
   Eigen::VectorXd decision;
+  NlpMultipliers multipliers;  // IPOPT's at decision (empty when it returned no point)
   HybridModel model;
   std::string ToString() const;  // one line
 };

@@ -265,9 +265,17 @@ bool NlpTnlp::get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number
   return true;
 }
 
-bool NlpTnlp::get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index,
-                                 bool, Number*) {
+bool NlpTnlp::get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L,
+                                 Number* z_U, Index m, bool init_lambda, Number* lambda) {
   if (init_x) std::memcpy(x, x0_.data(), sizeof(double) * n);
+  const NlpMultipliers* w = settings_.initial_multipliers;
+  if ((init_z || init_lambda) && !w) return false;  // IPOPT asks only when warm-starting
+  if (init_z)
+    for (Index i = 0; i < n; ++i) {
+      z_L[i] = std::max(0.0, w->lower[i]);
+      z_U[i] = std::max(0.0, w->upper[i]);
+    }
+  if (init_lambda) std::memcpy(lambda, w->constraints.data(), sizeof(double) * m);
   return true;
 }
 
@@ -385,10 +393,14 @@ bool NlpTnlp::intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj
   return settings_.progress(it);
 }
 
-void NlpTnlp::finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number*,
-                                const Number*, Index, const Number*, const Number*, Number,
-                                const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities* cq) {
+void NlpTnlp::finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x,
+                                const Number* z_L, const Number* z_U, Index m, const Number*,
+                                const Number* lambda, Number, const Ipopt::IpoptData*,
+                                Ipopt::IpoptCalculatedQuantities* cq) {
   x_final_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+  multipliers_final_.lower = Eigen::Map<const Eigen::VectorXd>(z_L, n);
+  multipliers_final_.upper = Eigen::Map<const Eigen::VectorXd>(z_U, n);
+  multipliers_final_.constraints = Eigen::Map<const Eigen::VectorXd>(lambda, m);
   status_ = status;
   if (cq) {
     summary_.dual_infeasibility = cq->unscaled_curr_dual_infeasibility(Ipopt::NORM_MAX);

@@ -41,6 +41,9 @@ struct TnlpSettings {
   double max_wall_s = 0;  // > 0: stop at the first iteration after this many seconds [s]
   // Called after every iteration; returning false stops the solve.
   std::function<bool(const NlpIterate&)> progress;
+  // Not null: the dual starting point (sizes checked by the caller); IPOPT asks for it only
+  // with warm_start_init_point.
+  const NlpMultipliers* initial_multipliers = nullptr;
 };
 
 class HessianByDifferences;
@@ -86,6 +89,7 @@ class NlpTnlp final : public Ipopt::TNLP {
   // After the solve: IPOPT's last point (empty if finalize_solution was not reached), its
   // status, whether max_wall_s stopped it, and the exact Hessian's colours (0 otherwise).
   const Eigen::VectorXd& x_final() const { return x_final_; }
+  const NlpMultipliers& multipliers_final() const { return multipliers_final_; }
   Ipopt::SolverReturn status() const { return status_; }
   bool wall_limit_hit() const { return wall_limit_hit_; }
   int num_colours() const;
@@ -102,6 +106,7 @@ class NlpTnlp final : public Ipopt::TNLP {
   std::unique_ptr<HessianByDifferences> hessian_;
   std::unique_ptr<AnalyticHessian> analytic_;
   Eigen::VectorXd x_final_;
+  NlpMultipliers multipliers_final_;
   Ipopt::SolverReturn status_ = Ipopt::INTERNAL_ERROR;
   bool wall_limit_hit_ = false;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();

@@ -155,6 +155,38 @@ TEST(OdeRefinement, BrysonHoRefinesUntilTheObjectiveSettles) {
   EXPECT_EQ(r.nlp.hessian_method, "analytic");
 }
 
+// The later meshes warm-started from the moved multipliers too (carry_multipliers, D160), on
+// the bang-off-bang problem, whose control bounds' multipliers are what a primal-only warm
+// start loses: fewer iterations on the refined meshes, to the same fuel.
+TEST(OdeRefinement, CarryingTheMultipliersSavesIterations) {
+  OdeRefinementResult r[2];
+  int refined_iterations[2] = {0, 0};
+  for (int carry = 0; carry < 2; ++carry) {
+    OdeRefinementOptions o;
+    o.nlp.tolerance = 1e-10;  // as PlacesSegmentsAtTheSwitchesOfABangOffBangOptimum
+    o.nlp.acceptable_iterations = 0;
+    o.carry_multipliers = carry;
+    r[carry] = SolveWithMeshRefinement(
+        MinimumFuelDoubleIntegrator(), Uniform(10), StraightLine, o, [](const OdeMeshRecord& m) {
+          std::printf("    %d segments: %d it, J %.12f\n", m.segments, m.iterations, m.objective);
+        });
+    ASSERT_TRUE(r[carry].ok()) << r[carry].message;
+    for (size_t k = 1; k < r[carry].meshes.size(); ++k)
+      refined_iterations[carry] += r[carry].meshes[k].iterations;
+    std::printf(
+        "  carry_multipliers %d: %zu meshes, %d segments, %d iterations after the first "
+        "mesh, fuel %.12f\n",
+        carry, r[carry].meshes.size(), r[carry].collocation->NumSegments(),
+        refined_iterations[carry], r[carry].nlp.objective);
+  }
+  EXPECT_LT(refined_iterations[1], refined_iterations[0]);
+  // Both at the closed form within PlacesSegmentsAtTheSwitchesOfABangOffBangOptimum's 1e-7.
+  const double t1 = (kT - std::sqrt(kT * kT - 4.0)) / 2.0;
+  EXPECT_NEAR(r[1].nlp.objective, 2 * t1, 1e-7);
+  EXPECT_NEAR(r[1].nlp.objective, r[0].nlp.objective, 1e-7);
+  EXPECT_EQ(r[1].multipliers.constraints.size(), r[1].collocation->NumConstraints());
+}
+
 TEST(OdeRefinement, AFailedSolveIsNotASolution) {
   OdeRefinementOptions o;
   o.nlp.max_iterations = 2;

@@ -108,6 +108,71 @@ TEST(NlpSolver, ExactHessianTakesFewerIterations) {
   EXPECT_LT(its[1], its[0]);
 }
 
+// The multipliers out and in (D160). Out: IPOPT's own HS71 example prints lambda =
+// (-0.5522937, 0.1614686) and z_L[0] = 1.087871 (the other bounds inactive) at the optimum.
+// In: re-solved from its own optimum and multipliers, IPOPT starts at a KKT point (the warm
+// start moves x and z by 1e-9, complementarity ~1e-9 against the tolerance 1e-8), so a few
+// Newton steps at most finish it; from the same point without multipliers IPOPT has to
+// estimate them and recentre on the barrier, which takes more iterations.
+TEST(NlpSolver, ReturnsAndWarmStartsFromTheMultipliers) {
+  const FunctionSystem g = Hs71Constraints();
+  const Hs71Objective f;
+  NlpOptions o;
+  o.hessian = NlpHessian::kExact;
+  Eigen::VectorXd x(4);
+  x << 1, 5, 5, 1;
+  NlpMultipliers mult;
+  const NlpSummary first = SolveNlp(g, f, Hs71Bounds(), o, &x, &mult);
+  ASSERT_TRUE(first.converged) << first.ToString();
+  ASSERT_EQ(mult.constraints.size(), 2);
+  ASSERT_EQ(mult.lower.size(), 4);
+  ASSERT_EQ(mult.upper.size(), 4);
+  EXPECT_NEAR(mult.constraints[0], -0.5522937, 1e-6);
+  EXPECT_NEAR(mult.constraints[1], 0.1614686, 1e-6);
+  EXPECT_NEAR(mult.lower[0], 1.087871, 1e-6);
+  for (int i = 1; i < 4; ++i) EXPECT_LT(mult.lower[i], 1e-6) << i;
+  for (int i = 0; i < 4; ++i) EXPECT_LT(mult.upper[i], 1e-6) << i;
+
+  const Eigen::VectorXd optimum = x;
+  NlpOptions warm = o;
+  warm.initial_barrier = 1e-9;
+  Eigen::VectorXd xw = optimum;
+  NlpMultipliers mw = mult;
+  const NlpSummary ws = SolveNlp(g, f, Hs71Bounds(), warm, &xw, &mw);
+  ASSERT_TRUE(ws.converged) << ws.ToString();
+  EXPECT_LE(ws.iterations, 5) << ws.ToString();
+  EXPECT_NEAR(ws.objective, 17.0140173, 1e-6);
+  EXPECT_LE((xw - optimum).lpNorm<Eigen::Infinity>(), 1e-6);
+  EXPECT_NEAR(mw.constraints[0], mult.constraints[0], 1e-6);
+
+  Eigen::VectorXd xc = optimum;
+  NlpMultipliers none;  // empty: the cold start, multipliers out only
+  const NlpSummary cs = SolveNlp(g, f, Hs71Bounds(), warm, &xc, &none);
+  ASSERT_TRUE(cs.converged) << cs.ToString();
+  EXPECT_GT(cs.iterations, ws.iterations) << cs.ToString();
+  EXPECT_EQ(none.constraints.size(), 2);
+
+  // Without multipliers the overloads are one solve: the same iterates, bit for bit.
+  Eigen::VectorXd a(4), b(4);
+  a << 1, 5, 5, 1;
+  b = a;
+  NlpMultipliers out;
+  const NlpSummary sa = SolveNlp(g, f, Hs71Bounds(), o, &a);
+  const NlpSummary sb = SolveNlp(g, f, Hs71Bounds(), o, &b, &out);
+  EXPECT_EQ(sa.iterations, sb.iterations);
+  EXPECT_EQ(a, b);
+
+  // Multipliers of the wrong size are invalid input, naming the member.
+  NlpMultipliers bad = mult;
+  bad.lower.resize(3);
+  Eigen::VectorXd xb = optimum;
+  const NlpSummary sbad = SolveNlp(g, f, Hs71Bounds(), o, &xb, &bad);
+  EXPECT_FALSE(sbad.converged);
+  EXPECT_NE(sbad.termination.find("NlpMultipliers: lower has 3 entries, not 4"), std::string::npos)
+      << sbad.termination;
+  EXPECT_EQ(xb, optimum);
+}
+
 TEST(NlpSolver, ReportsWhatStoppedIt) {
   const FunctionSystem g = Hs71Constraints();
   const Hs71Objective f;

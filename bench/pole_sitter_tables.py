@@ -3,8 +3,14 @@
 every optimum checked by `sailtraj verify`. Writes a JSON and a Markdown table next to the
 paper's figures.
 
-  pole_sitter_tables.py --sailtraj build/sailtraj --out-dir DIR [--only table2,table1,mesh]
-                        [--out-json F] [--out-md F]
+  pole_sitter_tables.py --sailtraj build/sailtraj --out-dir DIR
+                        [--only table2,table1,flat,mesh] [--out-json F] [--out-md F]
+
+`flat` solves each Table 2 row from the flat inverse-method orbit without a continuation
+(`--d-start` at d_max), before (IPOPT's theta_max_fact 1e4 on that solve) and after (the
+default 1e-2, D161). `mesh` refines to 60, 120 and 240 segments, before (the primal point
+only, mu_init 1e-4) and after (the multipliers moved too, mu_init 1e-8: the defaults, D160),
+side by side in one run; each mesh's figures come from the log's step lines.
 
 DIR keeps each row's solution (sailtraj.polesitter.v1) and log. The masses reported are the
 re-propagated ones (`verify`'s final_mass_kg: DOP853 under the solution's own controls with
@@ -14,6 +20,7 @@ single runs on a shared machine.
 import argparse
 import json
 import pathlib
+import re
 import subprocess
 import sys
 import time
@@ -36,7 +43,8 @@ def run(sailtraj, out_dir, name, args):
         r = subprocess.run([sailtraj, "pole-sitter", *args, "--out", str(sol)], stdout=f,
                            stderr=subprocess.STDOUT)
     wall = time.monotonic() - t0
-    row = {"name": name, "args": args, "wall_s": wall, "converged": r.returncode == 0}
+    row = {"name": name, "args": args, "wall_s": wall, "converged": r.returncode == 0,
+           "meshes": mesh_steps(log.read_text())}
     if r.returncode != 0:
         row["log"] = log.read_text()[-2000:]
         return row
@@ -59,6 +67,27 @@ def run(sailtraj, out_dir, name, args):
     return row
 
 
+STEP = re.compile(r"^  beta0 \S+ d_max (\S+)(?: AU)? N=(\d+): (converged(?: \(second-order certified\))?|FAILED \(([^)]*)\)), "
+                  r"(\d+) it, ([\d.]+) s \| m_f ([\d.]+) kg", re.M)
+
+
+def mesh_steps(log):
+    """Every solve's line of a pole-sitter log: d_max, segments, converged, certified,
+    iterations, wall time, final mass."""
+    steps = []
+    for m in STEP.finditer(log):
+        steps.append({"d_max": m.group(1), "segments": int(m.group(2)),
+                      "converged": m.group(3).startswith("converged"),
+                      "certified": "certified" in m.group(3), "termination": m.group(4),
+                      "iterations": int(m.group(5)), "wall_s": float(m.group(6)),
+                      "final_mass_kg": float(m.group(7))})
+    return steps
+
+
+def yes(b):
+    return "yes" if b else "no"
+
+
 def md_row(label, paper, row):
     if not row["converged"]:
         return f"| {label} | not converged | | | | | | | |"
@@ -79,18 +108,21 @@ def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--sailtraj", required=True)
     p.add_argument("--out-dir", required=True, type=pathlib.Path)
-    p.add_argument("--only", default="table2,table1,mesh")
-    p.add_argument("--mesh-dmax", default="none",
-                   help="d_max of the mesh study [AU] or none (default: the unconstrained optimum, "
-                        "whose short summer thrust arc 20 segments resolve worst)")
+    p.add_argument("--only", default="table2,table1,flat,mesh")
+    p.add_argument("--mesh-dmax", default="0.018,none",
+                   help="d_max of the mesh studies [AU] or none, comma-separated (default: Table "
+                        "2's 0.018 AU row and the unconstrained optimum, whose short summer "
+                        "thrust arc 20 segments resolve worst)")
+    p.add_argument("--mesh-refine", default="60,120,240")
     p.add_argument("--out-json", type=pathlib.Path)
     p.add_argument("--out-md", type=pathlib.Path)
     a = p.parse_args()
     parts = set(a.only.split(","))
-    if parts - {"table2", "table1", "mesh"}:
-        sys.exit(f"pole_sitter_tables.py: --only: unknown part(s) {parts - {'table2', 'table1', 'mesh'}}")
+    known = {"table2", "table1", "flat", "mesh"}
+    if parts - known:
+        sys.exit(f"pole_sitter_tables.py: --only: unknown part(s) {parts - known}")
     a.out_dir.mkdir(parents=True, exist_ok=True)
-    results = {"table2": [], "table1": [], "mesh": []}
+    results = {"table2": [], "table1": [], "flat": [], "mesh": []}
     md = ["# Ceriotti & McInnes (2011) pole-sitter tables (`bench/pole_sitter_tables.py`)", "",
           "20 GL7 segments unless stated; the paper's figures in parentheses (60 PSOPT nodes).",
           "Masses re-propagated by `sailtraj verify` (DOP853, -|T| / v_e); the transcription's "
@@ -114,33 +146,86 @@ def main():
                 md.append(md_row(f"beta0 {paper[0]}", paper, row))
                 print(md[-1], flush=True)
             md.append("")
-    if "mesh" in parts:
-        label = "no d_max" if a.mesh_dmax == "none" else f"d_max = {a.mesh_dmax} AU"
-        md += [f"## Mesh (beta0 = 0.05, {label}): 20, then 60, then 120 segments", "",
-               "Each mesh starts from the previous optimum (`--refine 60,120`).", "",
-               "| segments | m_f [kg] | iterations | time [s] |", "|---|---|---|---|"]
-        args = ["--beta0", "0.05", "--refine", "60,120"]
-        if a.mesh_dmax != "none":
-            args += ["--dmax", a.mesh_dmax]
-        row = run(a.sailtraj, a.out_dir, f"mesh_dmax{a.mesh_dmax}", args)
-        results["mesh"].append(row)
-        if row["converged"]:
-            last = {}
-            for s_ in row["steps"]:
-                last[s_["segments"]] = s_
-            for n, s_ in sorted(last.items()):
-                md.append(f"| {n} | {s_['final_mass_kg']:.3f} | {s_['iterations']} | "
-                          f"{s_['wall_s']:.0f} |")
-            md.append("")
-            md.append(f"Final ({row['segments']} segments): re-propagated m_f "
-                      f"{row['final_mass_kg']:.3f} kg, d {row['min_d_au']:.6f}..."
-                      f"{row['max_d_au']:.6f} AU, peak thrust {row['peak_thrust_mN']:.1f} mN, "
-                      f"verified: {row['verified']}.")
-        else:
-            md.append("| not converged | | | |")
-            md.append("")
-            md.append("```\n" + row.get("log", "")[-1500:] + "\n```")
+    if "flat" in parts:
+        md += ["## Table 2 from the flat orbit, no continuation (`--d-start` = d_max)", "",
+               "Before: `--direct-max-infeasibility 1e4` (IPOPT's theta_max_fact on the first "
+               "solve, the old default); after: the default 1e-2 (D161).", "",
+               "| d_max [AU] | before: iterations / time / m_f / certified | after: iterations / "
+               "time / m_f / certified | verified (after) |", "|---|---|---|---|"]
+        for paper in TABLE2:
+            cells = []
+            pair = {}
+            for label, extra in (("before", ["--direct-max-infeasibility", "1e4"]),
+                                 ("after", [])):
+                row = run(a.sailtraj, a.out_dir, f"flat_dmax{paper[1]}_{label}",
+                          ["--beta0", str(paper[0]), "--dmax", str(paper[1]), "--d-start",
+                           str(paper[1]), *extra])
+                pair[label] = row
+                st = row["meshes"][-1] if row["meshes"] else None
+                if st is None:
+                    cells.append("no solve")
+                elif not st["converged"]:
+                    cells.append(f"not converged ({st['termination']}): {st['iterations']} / "
+                                 f"{st['wall_s']:.1f} s / {st['final_mass_kg']:.3f} kg")
+                else:
+                    cells.append(f"{st['iterations']} / {st['wall_s']:.1f} s / "
+                                 f"{st['final_mass_kg']:.3f} kg / {yes(st['certified'])}")
+            results["flat"].append({"d_max": paper[1], **pair})
+            verified = pair["after"].get("verified")
+            md.append(f"| {paper[1]} | {cells[0]} | {cells[1]} | "
+                      f"{'yes' if verified else 'NO' if verified is not None else '-'} |")
+            print(md[-1], flush=True)
         md.append("")
+    if "mesh" in parts:
+        for dmax in a.mesh_dmax.split(","):
+            label = "no d_max" if dmax == "none" else f"d_max = {dmax} AU"
+            md += [f"## Mesh (beta0 = 0.05, {label}): 20, then {a.mesh_refine} segments", "",
+                   "Each mesh starts from the previous optimum (`--refine "
+                   f"{a.mesh_refine}`). Before: the primal point only at mu_init 1e-4 "
+                   "(`--refine-start primal --refine-barrier 1e-4`); after: its multipliers "
+                   "moved too, mu_init 1e-8 (the defaults, D160).", "",
+                   "| segments | before: iterations / time / m_f / certified | after: "
+                   "iterations / time / m_f / certified |", "|---|---|---|"]
+            pair = {}
+            for how, extra in (("before", ["--refine-start", "primal", "--refine-barrier",
+                                           "1e-4"]), ("after", [])):
+                args = ["--beta0", "0.05", "--refine", a.mesh_refine, *extra]
+                if dmax != "none":
+                    args += ["--dmax", dmax]
+                pair[how] = run(a.sailtraj, a.out_dir, f"mesh_dmax{dmax}_{how}", args)
+            results["mesh"].append({"d_max": dmax, **pair})
+            segs = [20] + [int(n) for n in a.mesh_refine.split(",")]
+
+            def cell(row, n):
+                st = [s_ for s_ in row["meshes"] if s_["segments"] == n]
+                if not st:
+                    return "-"
+                st = st[-1]
+                if not st["converged"]:
+                    return (f"not converged ({st['termination']}): {st['iterations']} / "
+                            f"{st['wall_s']:.1f} s / {st['final_mass_kg']:.3f} kg")
+                # The file's steps carry the mass to every digit (the log's line to 1 g).
+                full = [s_ for s_ in row.get("steps", []) if s_["segments"] == n]
+                mass = (f"{full[-1]['final_mass_kg']:.6f}" if full
+                        else f"{st['final_mass_kg']:.3f}")
+                return (f"{st['iterations']} / {st['wall_s']:.1f} s / {mass} kg / "
+                        f"{yes(st['certified'])}")
+            for n in segs:
+                md.append(f"| {n} | {cell(pair['before'], n)} | {cell(pair['after'], n)} |")
+            md.append("")
+            for how in ("before", "after"):
+                row = pair[how]
+                if row["converged"]:
+                    md.append(f"{how}: final ({row['segments']} segments) re-propagated m_f "
+                              f"{row['final_mass_kg']:.4f} kg, d {row['min_d_au']:.6f}..."
+                              f"{row['max_d_au']:.6f} AU, peak thrust "
+                              f"{row['peak_thrust_mN']:.1f} mN, {row['iterations']} iterations "
+                              f"in all, {row['wall_s']:.1f} s wall, verified: "
+                              f"{yes(row['verified'])}.")
+                else:
+                    md.append(f"{how}: not converged ({row['wall_s']:.1f} s wall).")
+                md.append("")
+            print("\n".join(md[-12:]), flush=True)
     text = "\n".join(md) + "\n"
     print(text)
     if a.out_json:

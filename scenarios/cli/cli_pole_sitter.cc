@@ -21,7 +21,7 @@ namespace {
 struct PoleSitterArgs {
   std::string beta0, dmax = "none", dmin = "0.002", isp = "3200", m0 = "1000", segments = "20",
                      refine, out, d_step = "0.002", warm_barrier = "1e-4", theta_max = "1e4",
-                     warm_theta_max = "1e-2", first_theta_max = "1e-2", failed_out,
+                     warm_theta_max = "1e-2", direct_theta_max = "1e-2", failed_out,
                      max_iterations = "500", step_time = "600", warm_max_iterations = "100",
                      refine_max_iterations = "300", hessian = "exact", refine_start = "duals",
                      refine_barrier = "1e-8", d_start = "0.012";
@@ -74,8 +74,8 @@ int RunPoleSitter(const PoleSitterArgs& a) {
       FlagField(Field("pole_sitter.max_infeasibility"), a.theta_max).get<double>();
   o.warm_max_infeasibility_factor =
       FlagField(Field("pole_sitter.warm_max_infeasibility"), a.warm_theta_max).get<double>();
-  o.first_max_infeasibility_factor =
-      FlagField(Field("pole_sitter.first_max_infeasibility"), a.first_theta_max).get<double>();
+  o.direct_max_infeasibility_factor =
+      FlagField(Field("pole_sitter.direct_max_infeasibility"), a.direct_theta_max).get<double>();
   if (const std::string e = o.Validate(); !e.empty()) throw InputError("pole-sitter: " + e);
   AtomicOutputFile out("--out", a.out);  // a bad folder fails before the solve
   std::unique_ptr<AtomicOutputFile> failed;
@@ -210,9 +210,10 @@ void RegisterPoleSitterCommand(CLI::App& app, int* exit_code) {
                   "IPOPT's theta_max_fact: trial points more infeasible than this times "
                   "max(1, the start's) are rejected; the warm-started steps (default 1e4)")
       ->type_name("F");
-  sub->add_option("--first-max-infeasibility", args->first_theta_max,
-                  "the same for the first solve, from the flat inverse-method orbit (default "
-                  "1e-2; with 1e4 the flat start at d_max 0.018 AU diverges, D161)")
+  sub->add_option("--direct-max-infeasibility", args->direct_theta_max,
+                  "the same for a first solve at --dmax (--d-start at or above it: the flat "
+                  "orbit solved directly; default 1e-2: with 1e4 the 0.018 AU row diverges, "
+                  "D161)")
       ->type_name("F");
   sub->add_option("--warm-max-infeasibility", args->warm_theta_max,
                   "the same for the retry of a failed continuation step (default 1e-2)")

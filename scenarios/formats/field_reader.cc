@@ -103,7 +103,7 @@ std::vector<FieldSpec> CommandFields() {
       NotInMission(Num("pole_sitter.max_infeasibility", 1e-8, 1e8)),
       NotInMission(Num("pole_sitter.warm_max_infeasibility", 1e-8, 1e8)),
       NotInMission(Num("pole_sitter.refine_barrier", 1e-12, 1.0)),
-      NotInMission(Num("pole_sitter.first_max_infeasibility", 1e-8, 1e8)),
+      NotInMission(Num("pole_sitter.direct_max_infeasibility", 1e-8, 1e8)),
       NotInMission(Num("pole_sitter.d_start", 0.002, 0.05, "AU")),
       // The NLP (sailtraj optimize, sailtraj.optimize / optimize_pair): 0 = the continuation
       // only.

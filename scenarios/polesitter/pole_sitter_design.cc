@@ -35,8 +35,8 @@ bool PoleSitterDesignOptions::Validate(std::string* message) const {
     os << "warm_max_infeasibility_factor " << warm_max_infeasibility_factor << " must be > 0";
   else if (max_halvings < 0)
     os << "max_halvings " << max_halvings << " must be >= 0";
-  else if (!(first_max_infeasibility_factor > 0.0))
-    os << "first_max_infeasibility_factor " << first_max_infeasibility_factor << " must be > 0";
+  else if (!(direct_max_infeasibility_factor > 0.0))
+    os << "direct_max_infeasibility_factor " << direct_max_infeasibility_factor << " must be > 0";
   else if (!(refine_barrier > 0.0))
     os << "refine_barrier " << refine_barrier << " must be > 0";
   else if (!(warm_barrier > 0.0))
@@ -88,7 +88,8 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
     o.d_max = d_max;
     o.segments = segments;
     o.warm_start = have_previous ? &previous : nullptr;
-    if (!have_previous) o.max_infeasibility_factor = options.first_max_infeasibility_factor;
+    if (!have_previous && target > 0.0 && d_max >= target)
+      o.max_infeasibility_factor = options.direct_max_infeasibility_factor;
     if (have_previous) {
       o.initial_barrier = options.warm_barrier;
       o.max_iterations = std::min(

@@ -53,11 +53,15 @@ struct PoleSitterDesignOptions {
   // 5e3 at Isp 3000 s, beta0 = 0.05, d_max 0.018 -> 0.020), while 1e-2 on every step makes
   // some converge 3-4x slower (D85). Then the increment is halved.
   double warm_max_infeasibility_factor = 1e-2;
-  // IPOPT's theta_max_fact for the first solve, from the flat inverse-method orbit (the later
-  // ones use problem.max_infeasibility_factor): with 1e4 the flat start at d_max = 0.018 AU
-  // (d_start = d_max, no continuation) wanders to d = 0.003 AU and 1.2 N and does not come
-  // back (500 iterations, 722 kg); with 1e-2 every Table 2 row converges from it (D161).
-  double first_max_infeasibility_factor = 1e-2;
+  // IPOPT's theta_max_fact for a first solve at the target bound (d_start >= d_max > 0: the
+  // flat inverse-method orbit solved directly, no continuation); a continuation's first solve
+  // (at d_start < the target, or without a target) and the later ones use
+  // problem.max_infeasibility_factor. With IPOPT's 1e4 the flat start at d_max = 0.018 AU
+  // wanders to d = 0.003 AU and 1.2 N and does not come back (500 iterations, 722 kg); with
+  // 1e-2 every Table 2 row converges from it. On every first solve 1e-2 would change the
+  // continuations' paths (Isp 3000 s, beta0 = 0: the 0.012 AU start stalls at inf_pr 5e-4;
+  // beta0 = 0.1: 18 solves instead of 10), so it is the direct start's only (D161).
+  double direct_max_infeasibility_factor = 1e-2;
   int max_halvings = 3;
   // True when valid; else false, and *message (when given) names the field and its value.
   bool Validate(std::string* message) const;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "support/test_systems.h"
@@ -150,6 +151,8 @@ TEST(NlpSolver, ReturnsAndWarmStartsFromTheMultipliers) {
   const NlpSummary cs = SolveNlp(g, f, Hs71Bounds(), warm, &xc, &none);
   ASSERT_TRUE(cs.converged) << cs.ToString();
   EXPECT_GT(cs.iterations, ws.iterations) << cs.ToString();
+  std::printf("HS71 from its optimum: %d iterations with its multipliers, %d without\n",
+              ws.iterations, cs.iterations);
   EXPECT_EQ(none.constraints.size(), 2);
 
   // Without multipliers the overloads are one solve: the same iterates, bit for bit.

@@ -41,6 +41,16 @@ TEST(CliPoleSitter, BadInputExitsTwoNamingTheField) {
              "pole_sitter.d_step: value 0.1 is outside [1e-05, 0.05] AU"},
         Case{"--beta0 0.05 --step-time-limit x",
              "pole_sitter.step_time_limit: expected a number, got \"x\""},
+        Case{"--beta0 0.05 --refine-start both",
+             "pole_sitter.refine_start: value \"both\" is not one of duals, primal"},
+        Case{"--beta0 0.05 --refine-barrier 0",
+             "pole_sitter.refine_barrier: value 0 is outside [1e-12, 1]"},
+        Case{"--beta0 0.05 --d-start 0.06",
+             "pole_sitter.d_start: value 0.06 is outside [0.002, 0.05] AU"},
+        Case{"--beta0 0.05 --dmin 0.005 --d-start 0.004",
+             "pole_sitter.d_start: value 0.004 must be > d_min 0.005 AU (--d-start)"},
+        Case{"--beta0 0.05 --direct-max-infeasibility 0",
+             "pole_sitter.direct_max_infeasibility: value 0 is outside [1e-08, 1e+08]"},
         Case{"--beta0 abc", "beta0: expected a number, got \"abc\""}}) {
     const CliRun r = Sailtraj("pole-sitter " + c.args + " --out " + out);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;

@@ -92,6 +92,44 @@ TEST(PoleSitterDesign, ReachesTable2RowByContinuationAndVerifies) {
   EXPECT_FALSE(bad_orbit.ok());
 }
 
+// D161: the flat orbit solved at Table 2's loosest bound directly (d_start = d_max, one solve)
+// converges to the row's optimum (904.45 kg, printed to 0.01 kg) at the direct start's
+// theta_max_fact 1e-2; at IPOPT's 1e4 it did not (500 iterations, 722 kg).
+TEST(PoleSitterDesign, SolvesTheLoosestTable2RowFromTheFlatOrbitDirectly) {
+  PoleSitterDesignOptions o;
+  o.problem.beta0 = 0.05;
+  o.problem.d_max = 0.018;
+  o.d_start = 0.018;
+  const PoleSitterDesign design = DesignPoleSitter(o);
+  ASSERT_TRUE(design.ok()) << design.message;
+  ASSERT_EQ(design.steps.size(), 1u);
+  EXPECT_NEAR(design.result.final_mass_kg, 904.45, 0.01);
+  EXPECT_NEAR(design.result.max_d, 0.018, 1e-7);
+  EXPECT_NEAR(design.result.min_d, 0.013184, 2e-5);
+}
+
+// D160: a refinement from the previous optimum and its moved multipliers takes fewer IPOPT
+// iterations than from the primal point alone (same barrier), to the same optimum: two KKT
+// points of one NLP to IPOPT's 1e-8, so the masses agree to ~1e-8 m0 (1e-5 kg at 1000 kg).
+TEST(PoleSitterDesign, RefinesFromTheMovedMultipliersInFewerIterations) {
+  PoleSitterDesign d[2];
+  for (int duals = 0; duals < 2; ++duals) {
+    PoleSitterDesignOptions o;
+    o.problem.beta0 = 0.05;
+    o.problem.d_max = 0.014;
+    o.refine_segments = {40};
+    o.refine_multipliers = duals;
+    d[duals] = DesignPoleSitter(o);
+    ASSERT_TRUE(d[duals].ok()) << d[duals].message;
+    std::printf("%s: %s\n", duals ? "with multipliers" : "primal only",
+                d[duals].steps.back().ToString().c_str());
+  }
+  EXPECT_EQ(d[1].steps.back().segments, 40);
+  EXPECT_LT(d[1].steps.back().iterations, d[0].steps.back().iterations);
+  EXPECT_NEAR(d[1].result.final_mass_kg, d[0].result.final_mass_kg, 1e-5);
+  EXPECT_EQ(d[1].result.multipliers.constraints.size(), d[1].result.collocation->NumConstraints());
+}
+
 TEST(PoleSitterDesign, ResultAndOptionsFollowTheSharedConventions) {
   static_assert(ResultShape<PoleSitterDesign>);
   static_assert(ResultShape<PoleSitterVerifyReport>);

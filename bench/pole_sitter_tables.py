@@ -7,8 +7,8 @@ paper's figures.
                         [--only table2,table1,flat,mesh] [--out-json F] [--out-md F]
 
 `flat` solves each Table 2 row from the flat inverse-method orbit without a continuation
-(`--d-start` at d_max), before (IPOPT's theta_max_fact 1e4 on that solve) and after (the
-default 1e-2, D161). `mesh` refines to 60, 120 and 240 segments, before (the primal point
+(`--d-start` at d_max), before (IPOPT's theta_max_fact 1e4 on that solve, no re-solve) and
+after (the defaults: 1e-2, and an uncertified optimum re-solved once from itself, D161). `mesh` refines to 60, 120 and 240 segments, before (the primal point
 only, mu_init 1e-4) and after (the multipliers moved too, mu_init 1e-8: the defaults, D160),
 side by side in one run; each mesh's figures come from the log's step lines.
 
@@ -148,20 +148,29 @@ def main():
             md.append("")
     if "flat" in parts:
         md += ["## Table 2 from the flat orbit, no continuation (`--d-start` = d_max)", "",
-               "Before: `--direct-max-infeasibility 1e4` (IPOPT's theta_max_fact on the first "
-               "solve, the old default); after: the default 1e-2 (D161).", "",
+               "Before: `--direct-max-infeasibility 1e4 --recertify off` (IPOPT's "
+               "theta_max_fact on the first solve, the old default, and no re-solve); after: "
+               "the defaults, 1e-2 and an uncertified optimum re-solved once from itself "
+               "(D161). Iterations and time of all solves.", "",
                "| d_max [AU] | before: iterations / time / m_f / certified | after: iterations / "
                "time / m_f / certified | verified (after) |", "|---|---|---|---|"]
         for paper in TABLE2:
             cells = []
             pair = {}
-            for label, extra in (("before", ["--direct-max-infeasibility", "1e4"]),
+            for label, extra in (("before", ["--direct-max-infeasibility", "1e4",
+                                             "--recertify", "off"]),
                                  ("after", [])):
                 row = run(a.sailtraj, a.out_dir, f"flat_dmax{paper[1]}_{label}",
                           ["--beta0", str(paper[0]), "--dmax", str(paper[1]), "--d-start",
                            str(paper[1]), *extra])
                 pair[label] = row
-                st = row["meshes"][-1] if row["meshes"] else None
+                # A converged run's result is its last converged solve (a failed re-solve of
+                # the direct start's optimum leaves the first one standing, D161).
+                ok = [s_ for s_ in row["meshes"] if s_["converged"]] if row["converged"] else []
+                st = ok[-1] if ok else row["meshes"][-1] if row["meshes"] else None
+                if st is not None:
+                    st = dict(st, iterations=sum(s_["iterations"] for s_ in row["meshes"]),
+                              wall_s=sum(s_["wall_s"] for s_ in row["meshes"]))
                 if st is None:
                     cells.append("no solve")
                 elif not st["converged"]:

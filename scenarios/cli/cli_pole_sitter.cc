@@ -24,7 +24,7 @@ struct PoleSitterArgs {
                      warm_theta_max = "1e-2", direct_theta_max = "1e-2", failed_out,
                      max_iterations = "500", step_time = "600", warm_max_iterations = "100",
                      refine_max_iterations = "300", hessian = "exact", refine_start = "duals",
-                     refine_barrier = "1e-8", d_start = "0.012";
+                     refine_barrier = "1e-8", d_start = "0.012", recertify = "on";
   bool quiet = false, verbose = false;
 };
 
@@ -64,6 +64,8 @@ int RunPoleSitter(const PoleSitterArgs& a) {
   o.refine_max_iterations =
       FlagField(Field("pole_sitter.refine_max_iterations"), a.refine_max_iterations).get<int>();
   FromString(FlagField(Field("hessian"), a.hessian).get<std::string>(), &p.hessian);
+  o.recertify_direct =
+      FlagField(Field("pole_sitter.recertify"), a.recertify).get<std::string>() == "on";
   o.refine_multipliers =
       FlagField(Field("pole_sitter.refine_start"), a.refine_start).get<std::string>() == "duals";
   o.refine_barrier = FlagField(Field("pole_sitter.refine_barrier"), a.refine_barrier).get<double>();
@@ -203,6 +205,11 @@ void RegisterPoleSitterCommand(CLI::App& app, int* exit_code) {
                   "[AU] (default 0.012; at or above --dmax: no continuation, the flat start "
                   "solved at --dmax directly)")
       ->type_name("AU");
+  sub->add_option("--recertify", args->recertify,
+                  "on (default) or off: a direct start's optimum whose last step was "
+                  "regularised is solved once more from itself at the same bound (at most 30 "
+                  "iterations; the first optimum stands if that fails, D161)")
+      ->type_name("ON|OFF");
   sub->add_option("--warm-barrier", args->warm_barrier,
                   "IPOPT's initial barrier parameter for the warm-started steps (default 1e-4)")
       ->type_name("MU");

@@ -150,6 +150,7 @@ std::vector<FieldSpec> CommandFields() {
       NotInMission(Choice("hessian", {"exact", "differences", "limited-memory"})),
       NotInMission(Choice("optimize.objective", {"min-time", "min-apogee"})),
       NotInMission(Choice("pole_sitter.refine_start", {"duals", "primal"})),
+      NotInMission(Choice("pole_sitter.recertify", {"on", "off"})),
       NotInMission(Choice("export.frame", {"synodic", "eci"})),
       NotInMission(Choice("family.point", {"L1", "L2"})),
       WithKeyword(NotInMission(Choice("family.kind", {"vertical-lyapunov"})), "family.kind"),

@@ -14,6 +14,10 @@ namespace {
 // A bound counts as inactive when every node is this far inside it [AU] (1500 km; an active
 // bound ends within 1e-7 AU of it, the interior point's distance).
 constexpr double kInactiveMargin = 1e-5;
+// The re-solve of a direct start's uncertified optimum (D161) gets this many iterations: it
+// starts at an optimum (0.016 AU: certified after 12); at 0.014 AU it does not settle, and the
+// first optimum stands.
+constexpr int kRecertifyIterations = 30;
 
 }  // namespace
 
@@ -83,7 +87,8 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
   // on_iteration returned false: the caller stopped the process (no retry, no further step).
   bool stopped = false;
   // One solve; false ends the process.
-  auto solve = [&](double d_max, int segments, bool restrained = false, bool refining = false) {
+  auto solve = [&](double d_max, int segments, bool restrained = false, bool refining = false,
+                   int cap = 0) {
     PoleSitterOptions o = options.problem;
     o.d_max = d_max;
     o.segments = segments;
@@ -95,6 +100,7 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
       o.max_iterations = std::min(
           o.max_iterations, refining ? options.refine_max_iterations : options.warm_max_iterations);
       if (restrained) o.max_infeasibility_factor = options.warm_max_infeasibility_factor;
+      if (cap > 0) o.max_iterations = std::min(o.max_iterations, cap);
       if (refining) {
         o.initial_barrier = options.refine_barrier;
         o.warm_multipliers = options.refine_multipliers;
@@ -149,6 +155,15 @@ PoleSitterDesign DesignPoleSitter(const PoleSitterDesignOptions& options,
   // optimum with half the increment, up to max_halvings times in all.
   double bound = target > 0.0 ? std::min(target, options.d_start) : options.d_start;
   if (!solve(bound, n0)) return finish(false);
+  // A direct start's optimum whose last step was regularised: solved once more at the same
+  // bound from itself, as a continuation step of zero increment (D161). If that solve fails,
+  // the first optimum stands (recorded as the step before it), not certified.
+  if (options.recertify_direct && target > 0.0 && bound >= target &&
+      !design.steps.back().certified &&
+      !solve(bound, n0, /*restrained=*/false, /*refining=*/false, kRecertifyIterations)) {
+    if (stopped) return finish(false);
+    design.message.clear();
+  }
   // The one step controller (lib/continuation_step.h): halving within the budget, no regrowth.
   ContinuationStep::Options rule;
   rule.max_halvings = options.max_halvings;

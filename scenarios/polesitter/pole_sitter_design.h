@@ -62,6 +62,10 @@ struct PoleSitterDesignOptions {
   // continuations' paths (Isp 3000 s, beta0 = 0: the 0.012 AU start stalls at inf_pr 5e-4;
   // beta0 = 0.1: 18 solves instead of 10), so it is the direct start's only (D161).
   double direct_max_infeasibility_factor = 1e-2;
+  // A direct start's converged but uncertified optimum is solved again from itself at the same
+  // bound (a warm step at warm_barrier, at most 30 iterations), so that its last step is a warm
+  // step's; if that does not converge the first optimum stands, not certified (D161).
+  bool recertify_direct = true;
   int max_halvings = 3;
   // True when valid; else false, and *message (when given) names the field and its value.
   bool Validate(std::string* message) const;

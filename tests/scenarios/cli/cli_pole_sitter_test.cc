@@ -43,6 +43,8 @@ TEST(CliPoleSitter, BadInputExitsTwoNamingTheField) {
              "pole_sitter.step_time_limit: expected a number, got \"x\""},
         Case{"--beta0 0.05 --refine-start both",
              "pole_sitter.refine_start: value \"both\" is not one of duals, primal"},
+        Case{"--beta0 0.05 --recertify yes",
+             "pole_sitter.recertify: value \"yes\" is not one of on, off"},
         Case{"--beta0 0.05 --refine-barrier 0",
              "pole_sitter.refine_barrier: value 0 is outside [1e-12, 1]"},
         Case{"--beta0 0.05 --d-start 0.06",

@@ -108,6 +108,26 @@ TEST(PoleSitterDesign, SolvesTheLoosestTable2RowFromTheFlatOrbitDirectly) {
   EXPECT_NEAR(design.result.min_d, 0.013184, 2e-5);
 }
 
+// D161: from the flat orbit at 0.016 AU the first optimum's last step is regularised; solved
+// once more from itself at the same bound it is certified (Table 2: 900.39 kg). Without the
+// re-solve, one step, not certified.
+TEST(PoleSitterDesign, ReSolvesAnUncertifiedDirectStartUntilCertified) {
+  for (bool recertify : {false, true}) {
+    PoleSitterDesignOptions o;
+    o.problem.beta0 = 0.05;
+    o.problem.d_max = 0.016;
+    o.d_start = 0.016;
+    o.recertify_direct = recertify;
+    const PoleSitterDesign design = DesignPoleSitter(o);
+    ASSERT_TRUE(design.ok()) << design.message;
+    ASSERT_EQ(design.steps.size(), recertify ? 2u : 1u);
+    EXPECT_FALSE(design.steps.front().certified);
+    EXPECT_EQ(design.steps.back().certified, recertify);
+    EXPECT_EQ(design.result.summary.second_order_certified, recertify);
+    EXPECT_NEAR(design.result.final_mass_kg, 900.39, 0.01);
+  }
+}
+
 // D160: a refinement from the previous optimum and its moved multipliers takes fewer IPOPT
 // iterations than from the primal point alone (same barrier), to the same optimum: two KKT
 // points of one NLP to IPOPT's 1e-8, so the masses agree to ~1e-8 m0 (1e-5 kg at 1000 kg).

@@ -26,5 +26,6 @@ void RegisterExportCommand(CLI::App& app, int* exit_code);
 void RegisterOptimizeCommand(CLI::App& app, int* exit_code);
 void RegisterPoleSitterCommand(CLI::App& app, int* exit_code);
 void RegisterDgeoCommand(CLI::App& app, int* exit_code);
+void RegisterPoleSitterTransferCommand(CLI::App& app, int* exit_code);
 
 }  // namespace sailtraj::cli

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   sailtraj::cli::RegisterOptimizeCommand(app, &exit_code);
   sailtraj::cli::RegisterPoleSitterCommand(app, &exit_code);
   sailtraj::cli::RegisterDgeoCommand(app, &exit_code);
+  sailtraj::cli::RegisterPoleSitterTransferCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -151,6 +151,14 @@ std::vector<FieldSpec> CommandFields() {
       WithKeyword(NotInMission(Choice("family.kind", {"vertical-lyapunov"})), "family.kind"),
       NotInMission(Choice("dgeo.kind",
                           {"geo-to-dgeo", "north-to-south", "parking-to-dgeo", "dgeo-to-parking"})),
+      // The north-south pole-sitter transfers (sailtraj pole-sitter-transfer,
+      // sailtraj.pole_sitter_transfer; thesis Ch. 7): the window of Eq. 7.7, the weight of
+      // Eq. 7.14 and the thrust limit (beta0 and segments are the pole-sitter's fields).
+      WithKeyword(NotInMission(Choice("pole_sitter_transfer.window", {"short", "long"})),
+                  "pole_sitter_transfer.window"),
+      NotInMission(Num("pole_sitter_transfer.weight", 0.0, 100.0)),
+      WithKeyword(NotInMission(LoOpen(Num("pole_sitter_transfer.t_max_n", 0.0, 1000.0, "N"))),
+                  "pole_sitter_transfer.t_max_n"),
       // collocate --linear-solver (in any case, as it always was; the mission's is lower case).
       WithKeyword(NotInMission(Choice("collocate.linear_solver",
                                       {"umfpack", "cholmod", "spqr", "envelope", "dense"})),

@@ -11,7 +11,8 @@ The seeds (../shared/seeds/):
 - Ceriotti & McInnes (2011), the hybrid pole-sitter: Tables 1 (Isp 3200 s) and 2, each optimum
   re-propagated by `sailtraj verify` (bench/pole_sitter_tables.py runs them);
 - Heiligers (2012), thesis: Table 3.1, the SEP lifetimes, the hybrid savings of Fig. 3.11, the
-  maximum masses of Fig. 3.15b, Table 3.2 and Table 4.1 (docs/dgeo.md).
+  maximum masses of Fig. 3.15b, Table 3.2 and Table 4.1 (docs/dgeo.md), the north-south
+  pole-sitter transfers of Sec. 7.4 (docs/pole-sitter-transfer.md).
 
 Each row gives the seed's value, sailtraj's, the difference, whether the number was verified
 independently (re-propagation; "n/a" for closed forms and marches that have nothing to
@@ -197,6 +198,24 @@ def thesis(sailtraj, out):
                     s["second_order_certified"])
         add(seed, f"{item} (tf {s['tf_days']:.3f} d)", grams, s["propellant_g"],
             ("yes" if verified else "NO") + " (re-propagated, certified)", wall, 3, "g")
+    # Ch. 7: the north-south pole-sitter transfers (SEP, w = 0 and the short one at w = 1.5;
+    # docs/pole-sitter-transfer.md, where the differences are discussed).
+    for window, weight, kg, days in (("short", 0, 21.9, 91.9), ("long", 0, 30.1, 239.2),
+                                     ("short", 1.5, 21.9 + 16.0, 125.3)):
+        name = f"ns_{window}_w{weight}"
+        path = out / f"{name}.json"
+        code, _, wall = run([sailtraj, "pole-sitter-transfer", "--window", window, "--weight",
+                             str(weight), "--quiet", "--out", str(path)], out, name)
+        item = f"Sec. 7.4: {window} north-south pole-sitter transfer, w = {weight}"
+        if code != 0:
+            add(seed, item, kg, f"not converged (exit {code})", "no", wall)
+            continue
+        s = json.loads(path.read_text())["summary"]
+        verified = ("yes" if s["verified"] and s["second_order_certified"] else "NO") + \
+            " (re-propagated, certified)"
+        add(seed, f"{item}: propellant", kg, s["propellant_kg"], verified, wall, 2, "kg")
+        add(seed, f"{item}: observation per pole", days, s["observation_days"], verified, wall,
+            1, "days")
 
 
 def main():

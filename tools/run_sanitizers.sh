@@ -18,7 +18,7 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Asan -DSAILTRAJ_BUILD_TESTS=ON \
   -DSAILTRAJ_BUILD_BENCH=OFF -DSAILTRAJ_BUILD_PYTHON=OFF -DSAILTRAJ_INSTALL=OFF >/dev/null
 cmake --build build-asan -j"$jobs"
 # The full designs (a complete transfer, spacecraft 2, the perigee-stage CLI designs, the
-# pole-sitter optima: 10-30 s each in Release, 4-10 min under ASan+UBSan) are left out; the same library code is
+# pole-sitter optima and north-south transfers: 10-30 s each in Release, 4-10 min under ASan+UBSan) are left out; the same library code is
 # reached by the cheaper pipeline tests (a failing guess, the caller's stop, a starved
 # spacecraft-2 solve) and the CLI tests. README.md lists them.
 # Five LOSL-map tests that only check other properties of the same 16-sample map (20-60 s each
@@ -33,7 +33,7 @@ cmake --build build-asan -j"$jobs"
 # 19 s there; the sparse backends run the same test). The same-problem grid of 160 initial
 # guesses (40 s there; it runs under ThreadSanitizer below) and the batch CLI's repeat test
 # (100 s; its library code runs under ASan through SameProblem.SharedDesigns...).
-slow='^(TransferPipeline\.(OneGuessReachesTheHeo|RateStageTightens|AltitudeBackOffLifts|LengtheningsCarry)|Spacecraft2\.(PairWithTheSameHeo|SecantPredictorPair)|CliMission\.(TheDefaultMissionFileGives|ThePaperMissionFileDesigns)|CliDesignBlock\.|GuessTask\.TheRecordNamesItsVerifiedFiles|SameProblem\.(ARepeatRecords|RepeatsOfThePaperGrid)|CliBatch\.|PoleSitterOptimizer\.NearlyFlatTable2Row|PoleSitterDesign\.ReachesTable2Row|CliPoleSitter\.SolvesTheFlatRow|DgeoTransfer\.(SeventyFiveKilometresOfTable41|SeasonalNorthToSouthIsNearlyFree)|CliDgeo\.TransferWritesAVerifiedOptimum|InverseMethod\.SailAttitudeMatchesABruteForceGridSearch|LoslMap\.(A250KmStop|MirrorSymmetry|CutoffsAreTheFlyby|DailyDistances|SummaryAndEnums)|.*SsoPhaseTest\.(EveryTabulatedState|DisplacedSouth|MonodromyIsSymplectic)|Sso\.(IdenticalFromRunToRun|MinimumMoonDistance|TheTwoSunPhasesGiveDistinctOrbits)|.*BackendTest\.AllBackendsAgreeOnLargerTranscriptionShape/dense)'
+slow='^(TransferPipeline\.(OneGuessReachesTheHeo|RateStageTightens|AltitudeBackOffLifts|LengtheningsCarry)|Spacecraft2\.(PairWithTheSameHeo|SecantPredictorPair)|CliMission\.(TheDefaultMissionFileGives|ThePaperMissionFileDesigns)|CliDesignBlock\.|GuessTask\.TheRecordNamesItsVerifiedFiles|SameProblem\.(ARepeatRecords|RepeatsOfThePaperGrid)|CliBatch\.|PoleSitterOptimizer\.NearlyFlatTable2Row|PoleSitterDesign\.ReachesTable2Row|CliPoleSitter\.SolvesTheFlatRow|DgeoTransfer\.(SeventyFiveKilometresOfTable41|SeasonalNorthToSouthIsNearlyFree)|CliDgeo\.TransferWritesAVerifiedOptimum|PoleSitterTransfer\.ShortTransferOfSection741|CliPoleSitterTransfer\.ShortTransferWritesAVerifiedFile|InverseMethod\.SailAttitudeMatchesABruteForceGridSearch|LoslMap\.(A250KmStop|MirrorSymmetry|CutoffsAreTheFlyby|DailyDistances|SummaryAndEnums)|.*SsoPhaseTest\.(EveryTabulatedState|DisplacedSouth|MonodromyIsSymplectic)|Sso\.(IdenticalFromRunToRun|MinimumMoonDistance|TheTwoSunPhasesGiveDistinctOrbits)|.*BackendTest\.AllBackendsAgreeOnLargerTranscriptionShape/dense)'
 ctest --test-dir build-asan -j"$jobs" --output-on-failure --timeout 1500 -E "$slow"
 
 echo "== ThreadSanitizer: the tests that run in parallel (build-tsan/; $SECONDS s into the sanitizer runs)"

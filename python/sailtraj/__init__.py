@@ -93,6 +93,7 @@ from .api import (  # noqa: F401  (Python signatures over the compiled functions
     mission,
     optimize,
     pole_sitter,
+    pole_sitter_transfer,
     sso,
     verify,
 )
@@ -142,6 +143,7 @@ __all__ = [
     "optimize",
     "optimize_pair",
     "pole_sitter",
+    "pole_sitter_transfer",
     "propagate",
     "run_guess_task",
     "same_problem_representatives",

@@ -23,6 +23,7 @@ __all__ = [
     "mission",
     "optimize",
     "pole_sitter",
+    "pole_sitter_transfer",
     "sso",
     "verify",
 ]
@@ -901,3 +902,61 @@ def dgeo_transfer(*, kind=DEFAULT, h_km=DEFAULT, keep_out_km=DEFAULT, m0_kg=DEFA
         kind=kind, h_km=h_km, keep_out_km=keep_out_km, m0_kg=m0_kg, t_max_n=t_max_n, isp_s=isp_s, max_days=max_days,
         guess_days=guess_days, segments=segments, objective_tolerance=objective_tolerance,
         switch_resolution=switch_resolution)))
+
+
+def pole_sitter_transfer(*, window=DEFAULT, beta0=DEFAULT, weight=DEFAULT, segments=DEFAULT,
+                         t_max_n=DEFAULT, isp_s=DEFAULT, m0_kg=DEFAULT,
+                         min_earth_distance_au=DEFAULT, objective_tolerance=DEFAULT,
+                         switch_resolution=DEFAULT):
+    """The minimum-propellant SEP transfer from the North to the South pole-sitter (thesis Ch. 7).
+
+    Sun-Earth CR3BP, constant-altitude pole-sitters at 0.01 AU, the spacecraft injected into the
+    North one at the winter solstice; t0 and tf free in the windows of Eq. 7.7; the cubic
+    Hermite guess of Sec. 7.3, a minimum-energy solve, then the thrust-limited solve (IPOPT,
+    exact Hessians) refined until every segment re-propagates to 1e-9 and each thrust switch
+    sits in a short segment. As ``sailtraj pole-sitter-transfer``; 20-120 s. Ctrl-C raises
+    KeyboardInterrupt. docs/pole-sitter-transfer.md has the figures.
+
+    Parameters
+    ----------
+    window : {'short', 'long'}, default 'short'
+        Eq. 7.7: short (pi <= t0 <= 3/2 pi, 3/2 pi <= tf <= 2 pi) or long (3/2 pi <= t0 <=
+        2 pi, 3 pi <= tf <= 7/2 pi) [TU; 2 pi = one year].
+    beta0 : float, default 0
+        Sail lightness number, in [0, 1]; only 0 (SEP) is solved so far (ValueError otherwise).
+    weight : float, default 0
+        w of Eq. 7.14: J = (m_inj - m_f) / m_inj + w (tf - t0) / 2 pi, in [0, 100].
+    segments : int, default 40
+        Segments of the first mesh.
+    t_max_n : float, default 0.240 [N]
+        Maximum SEP thrust, > 0.
+    isp_s : float, default 3200 [s]
+        SEP specific impulse (g0 = 9.80665 m/s^2).
+    m0_kg : float, default 1000 [kg]
+        Mass injected into the North pole-sitter at the winter solstice.
+    min_earth_distance_au : float, default 0.001 [AU]
+        The transfer keeps this far from the Earth at the nodes (0: none, as the thesis).
+    objective_tolerance : float, default 1e-7
+        Relative change of J between two meshes that ends the refinement.
+    switch_resolution : float, default 1e-4
+        Switch segments are bisected down to this fraction of the transfer.
+
+    Returns
+    -------
+    dict
+        converged, problem, summary (propellant_kg, start_mass_kg, final_mass_kg, t0_tu,
+        tf_tu, t0_days, tf_days, transfer_days, observation_days, verified,
+        second_order_certified, segments, iterations, switch_days, wall_s, ...), meshes and
+        history (numpy arrays per node: t_days, x_au, y_au, z_au, vx, vy, vz, mass_kg,
+        thrust_x_n, thrust_y_n, thrust_z_n, thrust_n).
+
+    Examples
+    --------
+    >>> r = sailtraj.pole_sitter_transfer(window="short")  # skipped: a minute  # doctest: +SKIP
+    >>> round(r["summary"]["propellant_kg"], 1)  # doctest: +SKIP
+    25.2
+    """
+    return _sailtraj.pole_sitter_transfer(**_given(dict(
+        window=window, beta0=beta0, weight=weight, segments=segments, t_max_n=t_max_n,
+        isp_s=isp_s, m0_kg=m0_kg, min_earth_distance_au=min_earth_distance_au,
+        objective_tolerance=objective_tolerance, switch_resolution=switch_resolution)))

@@ -147,5 +147,6 @@ void BindOptimize(py::module_& m);
 void BindStudy(py::module_& m);
 void BindPoleSitter(py::module_& m);
 void BindDgeo(py::module_& m);
+void BindPoleSitterTransfer(py::module_& m);
 
 }  // namespace sailtraj::python

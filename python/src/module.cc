@@ -36,4 +36,5 @@ PYBIND11_MODULE(_sailtraj, m) {
   python::BindStudy(m);
   python::BindPoleSitter(m);
   python::BindDgeo(m);
+  python::BindPoleSitterTransfer(m);
 }

@@ -13,7 +13,8 @@ import sailtraj.api
 from sailtraj import _sailtraj
 
 ENTRY_POINTS = ["design_transfer", "design_pair", "verify", "optimize", "sso", "losl_map",
-                "mass_budget", "pole_sitter", "dgeo_steady", "dgeo_budget", "dgeo_transfer"]
+                "mass_budget", "pole_sitter", "dgeo_steady", "dgeo_budget", "dgeo_transfer",
+                "pole_sitter_transfer"]
 
 
 # Every docstring example of the package's modules runs (examples that take longer than
@@ -88,6 +89,7 @@ def test_keyword_options_match_the_cpp(sso):
         "dgeo_steady": lambda: _sailtraj.dgeo_steady(no_such_option=1),
         "dgeo_budget": lambda: _sailtraj.dgeo_budget(no_such_option=1),
         "dgeo_transfer": lambda: _sailtraj.dgeo_transfer(no_such_option=1),
+        "pole_sitter_transfer": lambda: _sailtraj.pole_sitter_transfer(no_such_option=1),
     }
     for name, call in cases.items():
         sig = inspect.signature(getattr(sailtraj, name))

@@ -35,8 +35,8 @@ std::string Scientific(double v) {
 
 struct TransferArgs {
   std::string window = "short", beta0 = "0", weight = "0", segments = "40", t_max = "0.240",
-              isp = "3200", m_inj = "1000", objective_tolerance = "1e-7", switch_fraction = "1e-4",
-              out;
+              isp = "3200", m_inj = "1000", keep_out = "", objective_tolerance = "1e-7",
+              switch_fraction = "1e-4", out;
   bool quiet = false;
 };
 
@@ -55,6 +55,9 @@ int Run(const TransferArgs& a) {
   o.t_max_n = FlagField(Field("pole_sitter_transfer.t_max_n"), a.t_max).get<double>();
   o.isp_s = FlagField(Field("isp_s"), a.isp).get<double>();
   o.m_inj_kg = FlagField(Field("m0_kg"), a.m_inj).get<double>();
+  if (!a.keep_out.empty())
+    o.min_earth_distance_au =
+        FlagField(Field("pole_sitter_transfer.min_earth_distance_au"), a.keep_out).get<double>();
   o.refine.objective_tolerance =
       FlagField(Field("dgeo.objective_tolerance"), a.objective_tolerance).get<double>();
   o.refine.min_switch_fraction =
@@ -97,7 +100,8 @@ int Run(const TransferArgs& a) {
               << "; ends on the pole-sitters to "
               << Scientific(std::max(r.start_error, r.end_error)) << ")"
               << ", second-order certified " << (r.second_order_certified ? "yes" : "no")
-              << "\n  peak thrust " << Fixed(r.max_thrust_n, 4) << " N; switches [days]:";
+              << "\n  closest to the Earth " << Fixed(r.min_earth_distance_au, 5)
+              << " AU; peak thrust " << Fixed(r.max_thrust_n, 4) << " N; switches [days]:";
     for (size_t i = 0; i < r.switch_days.size(); ++i)
       std::cout << " " << Fixed(r.switch_days[i], 3);
     std::cout << "\n";
@@ -144,6 +148,10 @@ void RegisterPoleSitterTransferCommand(CLI::App& app, int* exit_code) {
       ->type_name("S");
   c->add_option("--m0-kg", args->m_inj, "mass injected at the winter solstice [kg] (1000)")
       ->type_name("KG");
+  c->add_option("--min-earth-distance-au", args->keep_out,
+                "the transfer keeps this far from the Earth at the nodes [AU] (default "
+                "0.001; 0: none, as the thesis; D152)")
+      ->type_name("AU");
   c->add_option("--objective-tolerance", args->objective_tolerance,
                 "relative change of J between two meshes that ends the refinement (1e-7)")
       ->type_name("REL");

@@ -157,6 +157,7 @@ std::vector<FieldSpec> CommandFields() {
       WithKeyword(NotInMission(Choice("pole_sitter_transfer.window", {"short", "long"})),
                   "pole_sitter_transfer.window"),
       NotInMission(Num("pole_sitter_transfer.weight", 0.0, 100.0)),
+      NotInMission(Num("pole_sitter_transfer.min_earth_distance_au", 0.0, 0.009, "AU")),
       WithKeyword(NotInMission(LoOpen(Num("pole_sitter_transfer.t_max_n", 0.0, 1000.0, "N"))),
                   "pole_sitter_transfer.t_max_n"),
       // collocate --linear-solver (in any case, as it always was; the mission's is lower case).

@@ -309,11 +309,12 @@ PoleSitterTransferResult DesignPoleSitterTransfer(const PoleSitterTransferOption
     return Spec(s, f, t0_pre, tf_pre);
   };
   const double w = s.w / (2 * kPi), eps = s.eps;
-  problem.objective = [w, eps](const OdeCollocation& oc) {
+  const bool all = o.count_pole_sitting;
+  problem.objective = [w, eps, all](const OdeCollocation& oc) {
     return std::make_unique<OdeObjective>(OdeObjective::Of(
         oc,
-        [w](const auto& t0, const auto*, const auto& tf, const auto* xf) {
-          return 1.0 - xf[6] + w * (tf - t0);
+        [w, all](const auto& t0, const auto* x0, const auto& tf, const auto* xf) {
+          return (all ? 1.0 - xf[6] : x0[6] - xf[6]) + w * (tf - t0);
         },
         [eps](const auto&, const auto*, const auto* u) {
           return eps * (1.0 - u[0] * u[0] - u[1] * u[1] - u[2] * u[2]);
@@ -377,8 +378,11 @@ PoleSitterTransferResult DesignPoleSitterTransfer(const PoleSitterTransferOption
   } else {
     res.end_propagated_error = kInf;
   }
+  res.min_earth_distance_au = kInf;
   for (int i = 0; i < oc.NumNodes(); ++i) {
     const Eigen::VectorXd x = oc.state(Y, i), u = oc.control(Y, i);
+    res.min_earth_distance_au = std::min(
+        res.min_earth_distance_au, Eigen::Vector3d(x[0] - (1.0 - kMuSunEarth), x[1], x[2]).norm());
     res.states.emplace_back(x.data(), x.data() + kStates);
     const Eigen::Vector3d thrust = o.t_max_n * u[3] * u.head<3>();
     res.thrust_n.push_back({thrust[0], thrust[1], thrust[2]});

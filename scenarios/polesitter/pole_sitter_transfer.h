@@ -56,11 +56,16 @@ struct PoleSitterTransferOptions {
   double isp_s = 3200.0;     // [s] (Sec. 2.2.1)
   double g0_m_s2 = 9.80665;  // the thesis's g0 (nomenclature)
   double weight = 0.0;       // w of Eq. 7.14 [-], >= 0
+  // false: J's first term is the transfer's own propellant (m(t0) - m(tf)) / m_inj instead of
+  // Eq. 7.1's (m_inj - m(tf)) / m_inj, which also counts the North pole-sitter's propellant
+  // before t0 (D153).
+  bool count_pole_sitting = true;
   // The transfer keeps at least this far from the Earth [AU] (a path constraint at the nodes;
-  // 0: none). The thesis has none; the CR3BP lumps the Moon into the Earth, so inside the Moon's
-  // orbit (0.00257 AU) it is not the physics, and there the long transfer's collocation found
-  // spurious optima that do not re-propagate (D152).
-  double min_earth_distance_au = 0.003;
+  // 0: none, as the thesis). The CR3BP lumps the Moon into the Earth, so well inside the Moon's
+  // orbit (0.00257 AU) it is not the physics, and there the long transfer's refinement found
+  // spurious optima that do not re-propagate (D152). Inactive at the optima of docs/
+  // pole-sitter-transfer.md (they stay beyond 0.006 AU).
+  double min_earth_distance_au = 0.001;
   int segments = 40;  // the first mesh (equal segments)
   // The guess's times [TU]; < 0: the thesis's (Sec. 7.3: xi = 0, t0 = pi, tf = 2 pi for the
   // short window; a 294-day transfer symmetric about 5/2 pi for the long one).
@@ -132,6 +137,7 @@ struct PoleSitterTransferResult : Outcome {
   double start_error = 0, end_error = 0;  // |x - pole-sitter| at t0 and tf, max component
   double end_propagated_error = 0;        // the whole transfer propagated from x(t0)
   double max_thrust_n = 0;
+  double min_earth_distance_au = 0;         // the closest node to the Earth [AU]
   std::vector<double> switch_days;          // where G crosses 1/2 [days after the solstice]
   std::vector<double> switch_segment_days;  // the length of the segment at each switch [days]
   std::vector<OdeMeshRecord> meshes;

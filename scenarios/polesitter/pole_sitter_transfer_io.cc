@@ -21,6 +21,8 @@ nlohmann::ordered_json PoleSitterTransferToJson(const PoleSitterTransferResult& 
                   {"isp_s", o.isp_s},
                   {"g0_m_s2", o.g0_m_s2},
                   {"weight", o.weight},
+                  {"count_pole_sitting", o.count_pole_sitting},
+                  {"min_earth_distance_au", o.min_earth_distance_au},
                   {"segments", o.segments},
                   {"t0_guess_tu", o.t0_guess},
                   {"tf_guess_tu", o.tf_guess},
@@ -56,6 +58,7 @@ nlohmann::ordered_json PoleSitterTransferToJson(const PoleSitterTransferResult& 
                   {"end_error", r.end_error},
                   {"end_propagated_error", r.end_propagated_error},
                   {"max_thrust_n", r.max_thrust_n},
+                  {"min_earth_distance_au", r.min_earth_distance_au},
                   {"switch_days", r.switch_days},
                   {"switch_segment_days", r.switch_segment_days},
                   {"wall_s", r.wall_s}};

@@ -936,10 +936,11 @@ def pole_sitter_transfer(*, window=DEFAULT, beta0=DEFAULT, weight=DEFAULT, segme
         Mass injected into the North pole-sitter at the winter solstice.
     min_earth_distance_au : float, default 0.001 [AU]
         The transfer keeps this far from the Earth at the nodes (0: none, as the thesis).
-    objective_tolerance : float, default 1e-7
+    objective_tolerance : float, default 1e-7 (short), 1e-4 (long)
         Relative change of J between two meshes that ends the refinement.
-    switch_resolution : float, default 1e-4
-        Switch segments are bisected down to this fraction of the transfer.
+    switch_resolution : float, default 1e-4 (short), 1e-2 (long)
+        Switch segments are bisected down to this fraction of the transfer (the long window's
+        finer refinement leaves its optimum for a worse one: docs/pole-sitter-transfer.md).
 
     Returns
     -------

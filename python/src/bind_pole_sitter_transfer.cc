@@ -33,6 +33,10 @@ py::dict PoleSitterTransferPy(const py::kwargs& kwargs) {
   if (auto v =
           k.Checked("min_earth_distance_au", Field("pole_sitter_transfer.min_earth_distance_au")))
     o.min_earth_distance_au = v->get<double>();
+  if (o.window == PoleSitterTransferWindow::kLong) {  // as the CLI's defaults
+    o.refine.objective_tolerance = 1e-4;
+    o.refine.min_switch_fraction = 1e-2;
+  }
   if (auto v = k.Checked("objective_tolerance", Field("dgeo.objective_tolerance")))
     o.refine.objective_tolerance = v->get<double>();
   if (auto v = k.Checked("switch_resolution", Field("dgeo.switch_resolution")))

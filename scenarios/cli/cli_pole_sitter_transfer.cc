@@ -58,10 +58,17 @@ int Run(const TransferArgs& a) {
   if (!a.keep_out.empty())
     o.min_earth_distance_au =
         FlagField(Field("pole_sitter_transfer.min_earth_distance_au"), a.keep_out).get<double>();
+  // The long window's default refinement is coarser: finer, its warm starts leave the optimum
+  // for a worse one (docs/pole-sitter-transfer.md, "Refinement").
+  const bool coarse = o.window == PoleSitterTransferWindow::kLong;
   o.refine.objective_tolerance =
-      FlagField(Field("dgeo.objective_tolerance"), a.objective_tolerance).get<double>();
+      FlagField(Field("dgeo.objective_tolerance"),
+                a.objective_tolerance.empty() ? (coarse ? "1e-4" : "1e-7") : a.objective_tolerance)
+          .get<double>();
   o.refine.min_switch_fraction =
-      FlagField(Field("dgeo.switch_resolution"), a.switch_fraction).get<double>();
+      FlagField(Field("dgeo.switch_resolution"),
+                a.switch_fraction.empty() ? (coarse ? "1e-2" : "1e-4") : a.switch_fraction)
+          .get<double>();
   if (std::string why; !o.Validate(&why)) throw InputError(why);
   AtomicOutputFile out("--out", a.out);  // a bad folder fails before the solve
   const bool quiet = a.quiet;
@@ -153,11 +160,12 @@ void RegisterPoleSitterTransferCommand(CLI::App& app, int* exit_code) {
                 "0.001; 0: none, as the thesis; D152)")
       ->type_name("AU");
   c->add_option("--objective-tolerance", args->objective_tolerance,
-                "relative change of J between two meshes that ends the refinement (1e-7)")
+                "relative change of J between two meshes that ends the refinement (1e-7 short, "
+                "1e-4 long)")
       ->type_name("REL");
   c->add_option("--switch-resolution", args->switch_fraction,
                 "segments holding a thrust switch are bisected down to this fraction of the "
-                "transfer (default 1e-4)")
+                "transfer (default 1e-4 short, 1e-2 long)")
       ->type_name("FRACTION");
   c->add_option("--out", args->out, "the optimum: FILE.json")->type_name("FILE")->required();
   c->add_flag("--quiet", args->quiet, "no progress lines on stderr");

@@ -8,10 +8,12 @@ run, through the CLI.
 
 Pole-sitter rows (`sailtraj pole-sitter`): Table 2's d_max = 0.012 AU (one solve from the flat
 guess) and 0.018 AU (the continuation), each with --hessian exact, differences, limited-memory.
-Transfer row (`sailtraj optimize T --max-iterations 100`): the sail transcription's own exact
-Hessian (D131) against its differenced one and L-BFGS, with the Hessian's share of the NLP's time
-and its cost per evaluation (100 iterations do not converge: "converged" is "no" by design). Each case runs --repeats times (default
-3), alternating the modes, and the median wall time is reported.
+Transfer row (`sailtraj optimize T`, the default path: IPOPT in the moving trust box with two
+meshes, D133): the sail transcription's own exact Hessian (D131) against its differenced one and
+L-BFGS, with the transfer time reached, whether the optimum is certified (exit 0: KKT-certified
+and verified), every mesh's IPOPT iterations, and the last mesh's Hessian share and cost per
+evaluation. Each case runs --repeats times (default 3), alternating the modes, and the median
+wall time is reported.
 """
 import argparse
 import pathlib
@@ -64,24 +66,31 @@ def main():
         logs = {}
         for _ in range(a.repeats):
             for m in MODES:
-                code, wall, log = run([a.sailtraj, "optimize", a.transfer, "--max-iterations",
-                                       "100", "--hessian", m, "--out", str(out / f"t_{m}.json")]
+                code, wall, log = run([a.sailtraj, "optimize", a.transfer, "--hessian", m,
+                                       "--out", str(out / f"t_{m}.json")]
                                       + (["--sso", a.sso] if a.sso else []))
                 walls[m].append(wall)
-                logs[m] = log
+                logs[m] = (code, log)
         for m in MODES:
-            log = logs[m]
-            split = re.search(r"time \[s\]: total ([0-9.]+) = .* Hessian ([0-9.e-]+) \+", log)
-            evals = re.search(r"Hessian (\d+) \((analytic|differences)\)", log)
+            code, log = logs[m]
+            split = None
+            for split in re.finditer(r"time \[s\]: total ([0-9.]+) = .* Hessian ([0-9.e-]+) \+",
+                                     log):
+                pass  # the last mesh's
+            evals = None
+            for evals in re.finditer(r"Hessian (\d+) \((analytic|differences)\)", log):
+                pass
             share = ""
             if split:
                 share = f"Hessian {float(split.group(2)):.1f} of {float(split.group(1)):.1f} s"
                 if evals and int(evals.group(1)) > 0:
                     share += (f", {1e3 * float(split.group(2)) / int(evals.group(1)):.1f} ms "
                               f"per Hessian ({evals.group(2)})")
-            its = re.search(r"NLP \(IPOPT\): .* after (\d+) iterations", log)
-            rows.append(("optimize (100 NLP iterations)", m, statistics.median(walls[m]), False,
-                         its.group(1) if its else "-", "-", share))
+            meshes = re.findall(r"\[(\d+) segments, (\d+) iterations", log)
+            its = " + ".join(f"{i} ({n} seg)" for n, i in meshes) or "-"
+            days = re.search(r"transfer time [0-9.]+ -> ([0-9.]+) days", log)
+            rows.append(("optimize, min-time (default)", m, statistics.median(walls[m]),
+                         code == 0, its, "-", (f"{days.group(1)} days; " if days else "") + share))
     lines = ["| problem | Hessian | median wall [s] | converged | iterations | final mass [kg] "
              "| NLP time split |", "|---|---|---|---|---|---|---|"]
     for r in rows:

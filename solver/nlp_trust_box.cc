@@ -72,7 +72,10 @@ TrustBoxSummary SolveNlpInTrustBox(const NonlinearSystem& constraints,
   for (; s.boxes < options.max_boxes; ++s.boxes) {
     const NlpBounds box = BoxAbout(bounds, centre, radius);
     Eigen::VectorXd trial = centre;
-    NlpSummary solve = SolveNlp(constraints, objective, box, nlp, &trial);
+    NlpOptions budget = nlp;
+    budget.max_iterations = nlp.max_iterations - s.iterations;
+    if (budget.max_iterations <= 0) break;  // the caller's budget is spent
+    NlpSummary solve = SolveNlp(constraints, objective, box, budget, &trial);
     s.iterations += solve.iterations;
     s.final_radius = radius;
     const bool aborted = solve.termination == "aborted";

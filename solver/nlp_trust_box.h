@@ -21,7 +21,10 @@ namespace sailtraj {
 struct TrustBoxOptions {
   double radius = 0.05;      // the box's half-width, in every variable's own unit (> 0)
   double min_radius = 1e-3;  // a failed solve with the radius below this ends the search
-  int max_boxes = 20;        // solves at most, successful or not (>= 1)
+  // Solves at most, successful or not (>= 1). All of them together get
+  // NlpOptions::max_iterations: each solve gets what the earlier ones left, so the box never
+  // multiplies the caller's iteration budget.
+  int max_boxes = 20;
   // A side counts as active when the optimum is within active_fraction * radius of it.
   double active_fraction = 1e-6;
   // True when valid; else false, and *message names the field and its value.

@@ -96,7 +96,8 @@ struct OptimizeOptions {
   int nlp_max_meshes = 8;
   // The NLP inside a moving trust box of this half-width about its start, in every variable's
   // own unit (DU, DU/TU, the normal's components, 1/TU, TU); the box moves to each optimum
-  // that touches it, until one does not (solver/nlp_trust_box.h, D133); 0: no box.
+  // that touches it, until one does not (solver/nlp_trust_box.h, D133); 0: no box. The boxes
+  // of one mesh share nlp.max_iterations.
   double nlp_trust_radius = 0.05;
   // After the NLP: equidistribute the mesh and re-solve (false: keep the NLP's mesh).
   bool refine_mesh = true;

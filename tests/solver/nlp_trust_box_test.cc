@@ -95,6 +95,20 @@ TEST(NlpTrustBox, OneBoxOnlyLeavesTheOptimumOnTheBox) {
   EXPECT_GT(s.last.objective, 17.0140173 + 1e-3);
 }
 
+// The boxes share the caller's iteration budget: a budget the first box spends ends the search.
+TEST(NlpTrustBox, TheBoxesShareTheIterationBudget) {
+  Eigen::VectorXd x = Start();
+  TrustBoxOptions o;
+  o.radius = 0.5;
+  NlpOptions nlp;
+  nlp.max_iterations = 3;
+  const TrustBoxSummary s =
+      SolveNlpInTrustBox(Hs71Constraints(), Hs71Objective(), Hs71Bounds(), nlp, o, &x);
+  EXPECT_FALSE(s.converged());
+  EXPECT_LE(s.iterations, 3);
+  EXPECT_GE(s.boxes, 1);
+}
+
 TEST(NlpTrustBox, ABoxWiderThanTheWayIsOneSolve) {
   Eigen::VectorXd x = Start();
   TrustBoxOptions o;

@@ -380,7 +380,8 @@ def verify(solution, target=None, *, mission=None, target_time_offset=DEFAULT,
 
 
 def optimize(solution, target=None, *, objective="min-time", mission=None, hessian="exact",
-             max_iterations=1000, target_time_offset=None, refine_mesh=True, progress=None):
+             max_iterations=1000, max_meshes=8, target_time_offset=None, refine_mesh=True,
+             progress=None):
     """The optimal version of a feasible transfer, solved by IPOPT.
 
     On the same Gauss-Lobatto transcription, for a transfer's HEO-stage solution or a
@@ -412,6 +413,9 @@ def optimize(solution, target=None, *, objective="min-time", mission=None, hessi
         Lagrangian's gradient, or IPOPT's L-BFGS.
     max_iterations : int, default 1000
         IPOPT iterations, in [0, 1000000] (0: the continuation only).
+    max_meshes : int, default 8
+        Meshes the refinement may solve, in [1, 100]; one stopped there is not ok, and
+        ``solution`` is its last optimum that re-propagates (partial).
     target_time_offset : float [TU], optional
         None: the design block's (0 for spacecraft 1); else in [-1e+06, 1e+06].
     refine_mesh : bool, default True
@@ -446,7 +450,7 @@ def optimize(solution, target=None, *, objective="min-time", mission=None, hessi
     """
     return _sailtraj.optimize(solution, target, objective=objective, mission=mission,
                               hessian=hessian, max_iterations=max_iterations,
-                              target_time_offset=target_time_offset, refine_mesh=refine_mesh,
+                              max_meshes=max_meshes, target_time_offset=target_time_offset, refine_mesh=refine_mesh,
                               progress=progress)
 
 

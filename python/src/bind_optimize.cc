@@ -51,8 +51,8 @@ struct Setup {
 
 Setup SetUp(const Solution& start, const py::object& target_arg, const py::object& objective,
             const py::object& mission_arg, const py::object& hessian,
-            const py::object& max_iterations, const py::object& target_time_offset,
-            bool refine_mesh) {
+            const py::object& max_iterations, const py::object& max_meshes,
+            const py::object& target_time_offset, bool refine_mesh) {
   Setup setup;
   OptimizeOptions& o = setup.o;
   // The field table's choices, ranges and messages (scenarios/formats/field_reader.h), as the
@@ -60,6 +60,7 @@ Setup SetUp(const Solution& start, const py::object& target_arg, const py::objec
   FromString(CheckPyField(Field("optimize.objective"), objective).get<std::string>(), &o.objective);
   FromString(CheckPyField(Field("hessian"), hessian).get<std::string>(), &o.nlp.hessian);
   o.nlp.max_iterations = CheckPyField(Field("optimize.max_iterations"), max_iterations).get<int>();
+  o.nlp_max_meshes = CheckPyField(Field("optimize.max_meshes"), max_meshes).get<int>();
   o.refine_mesh = refine_mesh;
   // Defaults from the file's design block, as the CLI takes them: its mission, its target
   // orbit file and the arrival's offset on it (spacecraft 2: half a period).
@@ -155,10 +156,10 @@ py::dict ResultDict(const OptimizeResult& r, TransferObjective objective) {
 py::dict OptimizePy(const Solution& start, const py::object& target_arg,
                     const py::object& objective, const py::object& mission_arg,
                     const py::object& hessian, const py::object& max_iterations,
-                    const py::object& target_time_offset, bool refine_mesh,
-                    const py::object& progress) {
+                    const py::object& max_meshes, const py::object& target_time_offset,
+                    bool refine_mesh, const py::object& progress) {
   Setup setup = SetUp(start, target_arg, objective, mission_arg, hessian, max_iterations,
-                      target_time_offset, refine_mesh);
+                      max_meshes, target_time_offset, refine_mesh);
   OptimizeOptions& o = setup.o;
   const std::optional<OrbitTable>& target = setup.target;
   InterruptibleCall call;
@@ -177,12 +178,13 @@ py::dict OptimizePy(const Solution& start, const py::object& target_arg,
 
 py::dict OptimizePairPy(const Solution& sc1, const Solution& sc2, const py::object& target_arg,
                         const py::object& mission_arg, const py::object& hessian,
-                        const py::object& max_iterations, const py::object& sc2_time_offset,
-                        bool refine_mesh, const py::object& progress) {
+                        const py::object& max_iterations, const py::object& max_meshes,
+                        const py::object& sc2_time_offset, bool refine_mesh,
+                        const py::object& progress) {
   // The mission, target orbit and options from spacecraft 1's file; spacecraft 2's arrival
   // offset from its own design block, else half the target orbit's period.
   Setup setup = SetUp(sc1, target_arg, py::str("min-time"), mission_arg, hessian, max_iterations,
-                      py::none(), refine_mesh);
+                      max_meshes, py::none(), refine_mesh);
   ValidateSolution(sc2, "sc2");
   if (!setup.target)
     throw py::value_error(
@@ -255,7 +257,8 @@ void BindOptimize(py::module_& m) {
       "no solution); Ctrl-C raises KeyboardInterrupt.",
       "solution"_a, "target"_a = py::none(), py::kw_only(), "objective"_a = "min-time",
       "mission"_a = py::none(), "hessian"_a = "exact", "max_iterations"_a = 1000,
-      "target_time_offset"_a = py::none(), "refine_mesh"_a = true, "progress"_a = py::none());
+      "max_meshes"_a = 8, "target_time_offset"_a = py::none(), "refine_mesh"_a = true,
+      "progress"_a = py::none());
   m.def("optimize_pair", &OptimizePairPy,
         "The quickest spacecraft-1 / spacecraft-2 pair with one launch: both depart at one\n"
         "epoch (the same perigee, inclination and argument of perigee, paper Sec. 7.4) and\n"
@@ -270,8 +273,8 @@ void BindOptimize(py::module_& m) {
         "spacecraft's own optimum before the other bounded it), wall_s. Files that are not one\n"
         "launch raise ValueError.",
         "sc1"_a, "sc2"_a, "target"_a = py::none(), py::kw_only(), "mission"_a = py::none(),
-        "hessian"_a = "exact", "max_iterations"_a = 1000, "sc2_time_offset"_a = py::none(),
-        "refine_mesh"_a = true, "progress"_a = py::none());
+        "hessian"_a = "exact", "max_iterations"_a = 1000, "max_meshes"_a = 8,
+        "sc2_time_offset"_a = py::none(), "refine_mesh"_a = true, "progress"_a = py::none());
 }
 
 }  // namespace sailtraj::python

@@ -25,7 +25,7 @@ namespace {
 struct OptimizeArgs {
   std::string sol, out, objective = "min-time", mission, sso, hessian = "exact";
   std::string pair, pair_out;  // spacecraft 2 of the same launch, and its output
-  std::string max_iterations, target_offset;
+  std::string max_iterations, max_meshes, target_offset;
   bool no_refine = false, quiet = false;
 };
 
@@ -75,6 +75,8 @@ int RunOptimize(const OptimizeArgs& a) {
   FromString(FlagField(Field("hessian"), a.hessian).get<std::string>(), &o.nlp.hessian);
   if (!a.max_iterations.empty())
     o.nlp.max_iterations = FlagField(Field("optimize.max_iterations"), a.max_iterations).get<int>();
+  if (!a.max_meshes.empty())
+    o.nlp_max_meshes = FlagField(Field("optimize.max_meshes"), a.max_meshes).get<int>();
   o.refine_mesh = !a.no_refine;
   std::optional<DesignRecord> rec;
   const Solution sol = ReadSolutionArg("SOL", a.sol, &rec);
@@ -259,6 +261,11 @@ void RegisterOptimizeCommand(CLI::App& app, int* exit_code) {
          "IPOPT iterations per mesh from the continuation's last verified point; 0: no NLP "
          "(that point is the result); "
          "default 1000")
+      ->type_name("N");
+  sub->add_option("--max-meshes", args->max_meshes,
+                  "meshes the NLP may solve, each refined from the one before, in [1, 100]; "
+                  "a refinement stopped there exits 1, its last optimum that re-propagates as "
+                  "the partial file; default 8")
       ->type_name("N");
   sub->add_option("--pair", args->pair,
                   "spacecraft 2 of the same launch (the `pair` file of SOL): the quickest pair "

@@ -115,6 +115,8 @@ std::vector<FieldSpec> CommandFields() {
       // only.
       WithKeyword(NotInMission(Int("optimize.max_iterations", 0, 1000000)),
                   "optimize.max_iterations"),
+      // How many meshes the NLP's refinement may solve (D134).
+      WithKeyword(NotInMission(Int("optimize.max_meshes", 1, 100)), "optimize.max_meshes"),
       // verify's re-propagation tolerance (Python's verify keyword).
       NotInMission(LoOpen(Num("verify.propagation_tolerance", 0.0, 1.0, "DU"))),
       // sailtraj export / Solution.export: the sampling step (100 years at most).

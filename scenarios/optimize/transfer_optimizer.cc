@@ -346,6 +346,10 @@ Solution SolveNlpWithRefinement(const Solution& start, double start_objective,
           Fixed(m.max, 3) + " at phase " + std::to_string(m.worst_phase) + " segment " +
           std::to_string(m.worst_segment) + ", " + std::to_string(rec.flagged) +
           " segments above " + Fixed(tol, 2));
+    // Kept before the mesh-limit check, so that a refinement stopped there returns this mesh's
+    // optimum rather than the previous one's.
+    if (rec.flagged == 0 && rec.objective <= start_objective + 1e-9 * std::abs(start_objective))
+      best = at_kkt;
     if (rec.flagged == 0 && (settled || !options.nlp_objective_check)) {
       if (rec.objective > start_objective + 1e-9 * std::abs(start_objective)) {
         r->nlp_refine_failure = "IPOPT's optimum " + Fixed(rec.objective, 12) +
@@ -370,8 +374,6 @@ Solution SolveNlpWithRefinement(const Solution& start, double start_objective,
       return fail();
     }
     previous = rec.objective;
-    if (rec.flagged == 0 && rec.objective <= start_objective + 1e-9 * std::abs(start_objective))
-      best = at_kkt;
     // The next mesh. Flagged segments: the start's (physically accurate) mesh with the same
     // segments bisected (the KKT point has the start's mesh, scaled in time), the start
     // re-interpolated onto it and re-converged by Gauss-Newton at its own times, so that IPOPT

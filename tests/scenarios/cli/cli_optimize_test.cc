@@ -152,6 +152,37 @@ TEST(CliOptimize, TheDefaultGivesACertifiedOptimumThatVerifies) {
   EXPECT_EQ(v.status, 0) << v.output;
 }
 
+// A refinement stopped by --max-meshes 1 (nothing flagged, the objective not yet compared
+// between two meshes) exits 1 and keeps that mesh's optimum, which re-propagates, as the
+// partial file (D134): 11.786799 TU (51.4990 days), not the continuation's verified point
+// 11.787667 TU (51.5036 days) which it was before, the previous mesh's optimum (none here).
+TEST(CliOptimize, AStopAtTheMeshLimitKeepsThatMeshsOptimum) {
+  const auto dir = cli_test::FreshTestDir("cli_optimize_mesh_limit");
+  const std::string out = (dir / "out.json").string();
+  const std::string partial = (dir / "out.partial.json").string();
+  const std::string mission = NoRateMission(dir);
+  const CliRun r = Sailtraj("optimize " + kSol + " --sso " + kSso + " --mission " + mission +
+                            " --max-meshes 1 --out " + out);
+  ASSERT_EQ(r.status, 1) << r.output;
+  EXPECT_TRUE(Has(r.output, "not yet compared between two meshes after 1 meshes")) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // The mesh's optimum as printed: "mesh 1: N segments, objective X, ...".
+  const std::string key = "mesh 1: ";
+  const size_t at = r.output.find(key);
+  ASSERT_NE(at, std::string::npos) << r.output;
+  const size_t obj = r.output.find("objective ", at);
+  ASSERT_NE(obj, std::string::npos) << r.output;
+  const double mesh_objective = std::stod(r.output.substr(obj + 10));
+  const sailtraj::Solution s = sailtraj::ReadSolutionFile(partial);
+  EXPECT_TRUE(s.design.value("partial", false)) << s.design.dump();
+  const double tu = s.phases.back().t.back() - s.phases.front().t.front();
+  // The Gauss-Newton restoration moves the optimum by ~1e-10 TU; the continuation's point is
+  // 9e-4 TU longer.
+  EXPECT_NEAR(tu, mesh_objective, 1e-6) << r.output;
+  const CliRun v = Sailtraj("verify " + partial + " --sso " + kSso + " --mission " + mission);
+  EXPECT_EQ(v.status, 0) << v.output;
+}
+
 TEST(CliOptimize, HelpNamesBothObjectives) {
   const CliRun r = Sailtraj("optimize --help");
   EXPECT_EQ(r.status, 0);

@@ -7,7 +7,8 @@
 The seeds (../shared/seeds/):
 - van den Oever & Heiligers (2018), Earth-Moon sail transfers: the mass budget of Table 5 and
   the 160-guess study of Fig. 13 (counts, the quickest transfer, the quickest pair; no rate
-  limit, as the paper's study), every counted transfer verified by re-propagation;
+  limit, as the paper's study), every counted transfer verified by re-propagation; the default
+  case's pair (guess 52, rate limit) optimised with one launch (`optimize --pair`);
 - Ceriotti & McInnes (2011), the hybrid pole-sitter: Tables 1 (Isp 3200 s) and 2, each optimum
   re-propagated by `sailtraj verify` (bench/pole_sitter_tables.py runs them);
 - Heiligers (2012), thesis: Table 3.1, the SEP lifetimes, the hybrid savings of Fig. 3.11, the
@@ -89,6 +90,29 @@ def earth_moon(sailtraj, out):
         "yes (re-propagated)", wall, unit="days")
     add(seed, "quickest pair, spacecraft 2", 67.8, float(p.group(3)), "yes (re-propagated)",
         wall, unit="days")
+    # The default case's pair (guess 52, the paper's mission with its rate limit) optimised with
+    # one launch (issue 34 goal 5, docs/optimization.md): both optima KKT-certified, verified.
+    t52, sc2 = out / "transfer_52.json", out / "transfer_52_sc2.json"
+    o1, o2 = out / "transfer_52_opt.json", out / "transfer_52_sc2_opt.json"
+    code, _, w1 = run([sailtraj, "transfer", "--sso", str(sso), "--mission",
+                       str(ROOT / "data" / "paper-mission.json"), "--guess", "52", "--out",
+                       str(t52)], out, "transfer_52")
+    if code == 0:
+        code, _, w2 = run([sailtraj, "pair", "--sso", str(sso), "--sc1", str(t52), "--out",
+                           str(sc2)], out, "pair_52")
+        w1 += w2
+    if code == 0:
+        code, _, w3 = run([sailtraj, "optimize", str(t52), "--sso", str(sso), "--pair", str(sc2),
+                           "--pair-out", str(o2), "--out", str(o1)], out, "optimize_pair_52")
+        w1 += w3
+    for label, paper, path in (("spacecraft 1", 53.0, o1), ("spacecraft 2", 67.8, o2)):
+        item = f"default pair (guess 52, rate limit) optimised with one launch, {label}"
+        if code != 0 or not path.exists():
+            add(seed, item, paper, f"not converged (exit {code})", "no", w1)
+            continue
+        o = json.loads(path.read_text())["design"]["optimization"]
+        verified = ("yes" if o["kkt_certified"] else "NO") + " (re-propagated, KKT-certified)"
+        add(seed, item, paper, o["days_after"], verified, w1, unit="days")
     # The same study lengthening each transfer past its fold (docs/design-process.md).
     code, text, wall = run([sailtraj, "batch", "--sso", str(sso), "--jobs", "2",
                             "--no-rate-limit", "--no-pair", "--mission",

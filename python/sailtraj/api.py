@@ -388,8 +388,8 @@ def optimize(solution, target=None, *, objective="min-time", mission=None, hessi
     pair's spacecraft 2. Every constraint of the mission holds as an inequality. IPOPT
     starts from the last continuation point that re-propagates, inside a moving trust box
     (every variable within 0.05 of the box's centre, the box moved until the optimum touches
-    no side); where its optimum does not re-propagate to 1e-9 DU, those segments are bisected
-    and IPOPT runs again, and a second mesh with every segment bisected checks that the
+    no side); where its optimum does not re-propagate to 1e-9 DU, or its arcs dip below an
+    altitude bound between the nodes, those segments are bisected and IPOPT runs again, and a second mesh with every segment bisected checks that the
     objective settled (mesh refinement). The optimum is re-solved by Gauss-Newton and, with a
     target orbit, the altitude back-off runs and the result is verified. Without a verified
     optimum the call is not ok, ``partial`` is True and ``solution`` is the best verified

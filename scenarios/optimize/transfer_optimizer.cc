@@ -331,8 +331,22 @@ Solution SolveNlpWithRefinement(const Solution& start, double start_objective,
     }
     Solution at_kkt = start;
     at_kkt.phases = tr->Unpack(Y);
-    const SegmentMismatch m = PhaseSegmentMismatch(start.model, at_kkt.phases);
+    SegmentMismatch m = PhaseSegmentMismatch(start.model, at_kkt.phases);
     const double tol = options.nlp_mesh_tolerance;
+    // The altitude bounds hold at the nodes; a segment whose re-propagated arc dips below one by
+    // more than half verify's tolerance is flagged too, so that the next mesh has a node at the
+    // dip (D135).
+    const std::vector<std::vector<double>> margins = SegmentAltitudeMargins(at_kkt, options.verify);
+    int dips = 0;
+    double lowest = std::numeric_limits<double>::infinity();
+    for (size_t p = 0; p < margins.size(); ++p)
+      for (size_t i = 0; i < margins[p].size(); ++i) {
+        lowest = std::min(lowest, margins[p][i]);
+        if (margins[p][i] < -0.5 * options.verify.altitude_tolerance_km && m.error[p][i] <= tol) {
+          m.error[p][i] = std::numeric_limits<double>::infinity();
+          ++dips;
+        }
+      }
     rec.flagged = m.CountAbove(tol);
     rec.max_mismatch = m.max;
     rec.objective = ObjectiveOf(at_kkt, options);
@@ -344,8 +358,10 @@ Solution SolveNlpWithRefinement(const Solution& start, double start_objective,
       say("mesh " + std::to_string(mesh) + ": " + std::to_string(rec.segments) +
           " segments, objective " + Fixed(rec.objective, 12) + ", worst re-propagation " +
           Fixed(m.max, 3) + " at phase " + std::to_string(m.worst_phase) + " segment " +
-          std::to_string(m.worst_segment) + ", " + std::to_string(rec.flagged) +
-          " segments above " + Fixed(tol, 2));
+          std::to_string(m.worst_segment) + ", " + std::to_string(rec.flagged - dips) +
+          " segments above " + Fixed(tol, 2) + ", lowest arc " + Fixed(lowest, 3) +
+          " km from an altitude bound" +
+          (dips ? " (" + std::to_string(dips) + " segments below it flagged)" : std::string()));
     // Kept before the mesh-limit check, so that a refinement stopped there returns this mesh's
     // optimum rather than the previous one's.
     if (rec.flagged == 0 && rec.objective <= start_objective + 1e-9 * std::abs(start_objective))
@@ -364,9 +380,11 @@ Solution SolveNlpWithRefinement(const Solution& start, double start_objective,
     const int next_segments = rec.segments + (rec.flagged ? rec.flagged : rec.segments);
     if (mesh >= options.nlp_max_meshes || next_segments > options.transfer.max_segments) {
       r->nlp_refine_failure =
-          (rec.flagged ? "the optimum did not re-propagate to " + Fixed(tol, 2) + " (worst " +
-                             Fixed(m.max, 3) + ")"
-                       : "the objective was not yet compared between two meshes") +
+          (rec.flagged > dips ? "the optimum did not re-propagate to " + Fixed(tol, 2) +
+                                    " (worst " + Fixed(m.max, 3) + ")"
+           : rec.flagged ? "the optimum's arcs dipped below an altitude bound (lowest " +
+                               Fixed(lowest, 3) + " km)"
+                         : "the objective was not yet compared between two meshes") +
           " after " + std::to_string(mesh) + " meshes (at most " +
           std::to_string(options.nlp_max_meshes) + ", and " +
           std::to_string(options.transfer.max_segments) + " segments)";
@@ -432,8 +450,9 @@ std::string FirstFailure(const VerificationReport& v) {
 }
 
 // 2. and 3.: back to the Gauss-Newton form: slacks from the margins, a solve, the mesh
-// equidistributed and solved again, the altitude back-off between nodes, `verify`.
-Finished Restore(const Solution& chosen, const RestoreContext& c) {
+// equidistributed (unless `equidistribute` is false or the options say not to) and solved
+// again, the altitude back-off between nodes, `verify`.
+Finished Restore(const Solution& chosen, const RestoreContext& c, bool equidistribute = true) {
   const TransferOptions& o = c.options.transfer;
   Finished f;
   auto tr = std::make_unique<Transcription>(ProblemSpec(chosen, o, false));
@@ -442,7 +461,7 @@ Finished Restore(const Solution& chosen, const RestoreContext& c) {
   int n = 0;
   GaussNewtonSummary s = SolveTransferStep(o.UnretriedSolverOptions(), *tr, &Xf,
                                            StepStage::kRestore, ++n, 0.0, &recs, c.step_progress);
-  if (s.converged() && c.options.refine_mesh) {
+  if (s.converged() && c.options.refine_mesh && equidistribute) {
     RefinedMesh rm = RefineSameSize(*tr, Xf, o.max_segments);
     Eigen::VectorXd Xr = rm.guess;
     const GaussNewtonSummary sr = SolveTransferStep(
@@ -677,6 +696,17 @@ OptimizeResult OptimizeTransfer(const Solution& start, const OrbitTable* target,
   if (r.kkt_certified) {
     done = Restore(chosen, context);
     if (stopped("while the result was restored")) return r;
+    // The equidistributed mesh moves the nodes: its arcs can dip below an altitude bound that
+    // the optimum's own mesh keeps (guess 152 of the no-rate study, D135). Then the NLP's own
+    // mesh is restored instead, and taken when it verifies.
+    if (!done.verified && options.refine_mesh && target) {
+      if (progress)
+        progress("the optimum on the equidistributed mesh fails verification (" + done.failure +
+                 "); restoring it on the NLP's own mesh");
+      Finished own = Restore(chosen, context, /*equidistribute=*/false);
+      if (stopped("while the result was restored")) return r;
+      if (own.verified) done = std::move(own);
+    }
     if (!done.verified) r.kkt_certified = false;
   }
   if (r.kkt_certified) return conclude_with(std::move(done));
@@ -685,10 +715,11 @@ OptimizeResult OptimizeTransfer(const Solution& start, const OrbitTable* target,
   // The partial point: a coarser mesh's optimum that re-propagates when the refinement gave
   // one and it still verifies after restoration, else the verified start.
   Finished partial = std::move(verified_start);
+  bool kept_mesh_optimum = false;
   if (!r.kkt_certified && done.failure.empty() && !r.meshes.empty() &&
       ObjectiveOf(chosen, options) < ObjectiveOf(*partial.solution, options)) {
     Finished coarser = Restore(chosen, context);
-    if (coarser.verified) partial = std::move(coarser);
+    if (coarser.verified) partial = std::move(coarser), kept_mesh_optimum = true;
   }
   conclude_with(std::move(partial));
   r.partial = std::move(r.solution);
@@ -700,9 +731,11 @@ OptimizeResult OptimizeTransfer(const Solution& start, const OrbitTable* target,
       : !r.nlp_refine_failure.empty()
           ? r.nlp_refine_failure
           : "the NLP's optimum did not verify after the Gauss-Newton restoration: " + done.failure;
-  return finish(Status::kNotConverged,
-                "no verified optimum (" + why +
-                    "); the best verified point is the continuation's, kept as partial");
+  return finish(
+      Status::kNotConverged,
+      "no verified optimum (" + why + "); the best verified point is " +
+          (kept_mesh_optimum ? "the last mesh optimum that re-propagated" : "the continuation's") +
+          ", kept as partial");
 }
 
 }  // namespace sailtraj

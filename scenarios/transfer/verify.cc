@@ -337,6 +337,33 @@ void AddDeparture(const Solution& sol, const VerifyOptions& o, VerificationRepor
 
 }  // namespace
 
+std::vector<std::vector<double>> SegmentAltitudeMargins(const Solution& sol,
+                                                        const VerifyOptions& o) {
+  PropagatorOptions po;
+  po.rtol = o.rtol;
+  po.atol = o.rtol;
+  po.record_steps = true;
+  std::vector<std::vector<double>> margins(sol.phases.size());
+  for (int p = 0; p < static_cast<int>(sol.phases.size()); ++p) {
+    const PhaseValues& ph = sol.phases[p];
+    const int n = static_cast<int>(ph.t.size());
+    std::unique_ptr<SteeringLaw> law;
+    if (ph.sail_on())
+      law = std::make_unique<TabulatedSteering>(ph.t, ph.u, ph.udot);
+    else
+      law = std::make_unique<SailOffSteering>();
+    for (int i = 0; i + 1 < n; ++i) {
+      SegmentSweep s;
+      VerificationReport ignored;
+      margins[p].push_back(
+          SweepPropagation(sol.model, *law, ph, p, i, po, &s, &ignored)
+              ? std::min(s.min_re - o.min_earth_altitude_km, s.min_rm - o.min_moon_altitude_km)
+              : -kInf);
+    }
+  }
+  return margins;
+}
+
 VerificationReport VerifyTransfer(const Solution& sol, const OrbitTable& target,
                                   const VerifyOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();

@@ -86,4 +86,12 @@ struct VerificationReport : Outcome {
 VerificationReport VerifyTransfer(const Solution& solution, const OrbitTable& target,
                                   const VerifyOptions& options = VerifyOptions());
 
+// Per phase and segment, how far the re-propagated arc (verify's propagation and its dense
+// minimum search) stays above the altitude bounds: min over the arc of the Earth altitude minus
+// min_earth_altitude_km and of the Moon altitude minus min_moon_altitude_km [km]; negative where
+// the arc dips below a bound, -infinity where the propagation fails. The mesh refinement of
+// `optimize` bisects the segments that verify's altitude checks would fail.
+std::vector<std::vector<double>> SegmentAltitudeMargins(const Solution& solution,
+                                                        const VerifyOptions& options);
+
 }  // namespace sailtraj

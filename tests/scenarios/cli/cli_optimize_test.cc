@@ -165,6 +165,8 @@ TEST(CliOptimize, AStopAtTheMeshLimitKeepsThatMeshsOptimum) {
                             " --max-meshes 1 --out " + out);
   ASSERT_EQ(r.status, 1) << r.output;
   EXPECT_TRUE(Has(r.output, "not yet compared between two meshes after 1 meshes")) << r.output;
+  EXPECT_TRUE(Has(r.output, "the best verified point is the last mesh optimum that re-propagated"))
+      << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));
   // The mesh's optimum as printed: "mesh 1: N segments, objective X, ...".
   const std::string key = "mesh 1: ";

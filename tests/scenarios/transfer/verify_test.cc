@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "sailtraj/lib/constants.h"
 #include "sailtraj/lib/propagator.h"
@@ -137,6 +138,36 @@ TEST_F(VerifyTest, DenseMinimumAgreesWithBruteForceSampling) {
   // ~0.06 TU segments they agree to within 10% at the peak.
   const double turn = r.Find("max_turn_rate")->value;
   EXPECT_NEAR(turn, r.max_rate_deg_per_day, 0.1 * r.max_rate_deg_per_day);
+}
+
+// The per-segment altitude margins of the optimiser's refinement (D135) are verify's dense
+// minima: their least is the report's lowest altitude over its bound, and a bound moved from
+// 1 km below that lowest point to 1 km above it turns at least one segment negative.
+TEST_F(VerifyTest, SegmentAltitudeMarginsAreVerifysDenseMinima) {
+  const VerifyOptions o = Opts();
+  const VerificationReport r = VerifyTransfer(*sol_, *sso_, o);
+  const std::vector<std::vector<double>> m = SegmentAltitudeMargins(*sol_, o);
+  ASSERT_EQ(m.size(), sol_->phases.size());
+  double least = 1e300;
+  for (size_t p = 0; p < m.size(); ++p) {
+    ASSERT_EQ(m[p].size() + 1, sol_->phases[p].t.size());
+    for (double v : m[p]) least = std::min(least, v);
+  }
+  EXPECT_DOUBLE_EQ(least, std::min(r.min_earth_altitude_km - o.min_earth_altitude_km,
+                                   r.min_moon_altitude_km - o.min_moon_altitude_km));
+  // A bound 1 km below the Earth's dense minimum, then 1 km above it: no segment below it,
+  // then at least one.
+  VerifyOptions lo = o, hi = o;
+  lo.min_moon_altitude_km = hi.min_moon_altitude_km = 0;
+  lo.min_earth_altitude_km = r.min_earth_altitude_km - 1.0;
+  hi.min_earth_altitude_km = r.min_earth_altitude_km + 1.0;
+  int below_lo = 0, below_hi = 0;
+  for (const auto& phase : SegmentAltitudeMargins(*sol_, lo))
+    for (double v : phase) below_lo += v < 0;
+  for (const auto& phase : SegmentAltitudeMargins(*sol_, hi))
+    for (double v : phase) below_hi += v < 0;
+  EXPECT_EQ(below_lo, 0);
+  EXPECT_GE(below_hi, 1);
 }
 
 TEST_F(VerifyTest, PerturbedNodeStateFailsThePropagationCheck) {

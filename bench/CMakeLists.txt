@@ -27,3 +27,8 @@ target_include_directories(sailtraj_bench_problems PUBLIC ${PROJECT_SOURCE_DIR}/
 target_link_libraries(sailtraj_bench_problems PUBLIC sailtraj_scenarios)
 add_executable(solver_comparison solver_comparison.cc)
 target_link_libraries(solver_comparison PRIVATE sailtraj_bench_problems sailtraj_peers)
+
+# The per-feature open-loop effects of the ephemeris model on a CR3BP transfer (issue 36,
+# docs/ephemeris.md): a plain program, its output in bench/results/ephemeris_features.md.
+add_executable(ephemeris_features ephemeris_features.cc)
+target_link_libraries(ephemeris_features PRIVATE sailtraj_scenarios)

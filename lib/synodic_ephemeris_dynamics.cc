@@ -36,9 +36,9 @@ bool InUnitInterval(double v) { return std::isfinite(v) && v >= 0.0 && v <= 1.0;
 }  // namespace
 
 bool EphemerisHomotopy::Validate(std::string* message) const {
-  const double values[4] = {moon, sun, eclipses, optics};
-  const char* names[4] = {"moon", "sun", "eclipses", "optics"};
-  for (int i = 0; i < 4; ++i) {
+  const double values[5] = {moon, gravity, sun, eclipses, optics};
+  const char* names[5] = {"moon", "gravity", "sun", "eclipses", "optics"};
+  for (int i = 0; i < 5; ++i) {
     if (!InUnitInterval(values[i])) {
       std::ostringstream os;
       os.precision(17);
@@ -256,7 +256,7 @@ State<T> SynodicEphemerisDynamics(const SynodicEphemerisModel& m, const T& t_tu,
   const double tu = kTimeUnitS;
   const Light<T> L = LightAt<T>(m, f, t_tu, p);
   // Gravity [km/s^2] at the sail's GCRS position, minus the barycentre's acceleration.
-  const double sm = m.homotopy.moon;
+  const double sm = m.homotopy.gravity;
   const double gm_sum0 = kLengthUnitKm * kLengthUnitKm * kLengthUnitKm / (tu * tu);
   const T gm_e = T((1.0 - sm) * (1.0 - m.mu) * gm_sum0 + sm * m.mu_earth);
   const T gm_m = T((1.0 - sm) * m.mu * gm_sum0 + sm * m.mu_moon);

@@ -24,8 +24,11 @@
 // version of it, 1 the ephemeris model's:
 //   moon      the Moon's path r_M = (1 - s) r_circ + s r_ERFA, r_circ the circular Moon of radius
 //             1 DU turning at 1 rad/TU in the true Moon's plane of the reference date (through
-//             the true Moon's direction there), and the GMs blended from the CR3BP's
-//             (GM_E + GM_M = DU^3 / TU^2, GM_M / (GM_E + GM_M) = mu) to the true ones;
+//             the true Moon's direction there);
+//   gravity   the GMs blended from the CR3BP's (GM_E + GM_M = DU^3 / TU^2 = 398,580.6 km^3/s^2
+//             with the paper's units, GM_M / (GM_E + GM_M) = mu) to the true ones (403,503.2):
+//             the paper's TU is 0.6 % longer than sqrt(DU^3 / (GM_E + GM_M)), so the CR3BP's
+//             Earth pulls 1.2 % less than the true one (D173);
 //   sun       the incoming light's direction blended (then normalised) from the CR3BP's Sun
 //             (Eq. 13, omega_s and theta_s0 of the SailModel, parallel light) to the true
 //             Sun-sail direction, the Sun's distance from the sail blended from 1 AU to the true
@@ -58,10 +61,13 @@ namespace sailtraj {
 // The homotopy parameters (header comment), each in [0, 1].
 struct EphemerisHomotopy {
   double moon = 1.0;
+  double gravity = 1.0;
   double sun = 1.0;
   double eclipses = 1.0;
   double optics = 1.0;
-  static EphemerisHomotopy Uniform(double lambda) { return {lambda, lambda, lambda, lambda}; }
+  static EphemerisHomotopy Uniform(double lambda) {
+    return {lambda, lambda, lambda, lambda, lambda};
+  }
   // True when valid, else false with *message naming the field and its value.
   bool Validate(std::string* message) const;
 };

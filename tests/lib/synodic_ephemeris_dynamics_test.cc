@@ -175,7 +175,7 @@ State<T> F(const SynodicEphemerisModel& m, const Eigen::Matrix<T, 10, 1>& v) {
 
 TEST(SynodicEphemerisDynamics, DerivativesIncludingTimeMatchDifferences) {
   SynodicEphemerisModel m = Model();
-  m.homotopy = {0.5, 0.4, 0.6, 0.3};
+  m.homotopy = {0.5, 0.7, 0.4, 0.6, 0.3};
   m.optics.model = SailOpticsModel::kParametric;
   Eigen::Matrix<double, 10, 1> v;
   const Vec3d n = ConeClockToSsf(0.4, -0.8);
@@ -224,18 +224,50 @@ TEST(SynodicEphemerisDynamics, EachFeatureMovesTheRightHandSide) {
   const Vec3d n = ConeClockToSsf(0.5, 1.2);
   m.homotopy = EphemerisHomotopy::Uniform(0.0);
   const State6d f0 = SynodicEphemerisDynamics<double>(m, 1.0, x, n);
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < 5; ++k) {
     EphemerisHomotopy h = EphemerisHomotopy::Uniform(0.0);
-    (k == 0 ? h.moon : k == 1 ? h.sun : k == 2 ? h.eclipses : h.optics) = 1.0;
+    (k == 0 ? h.moon : k == 1 ? h.gravity : k == 2 ? h.sun : k == 3 ? h.eclipses : h.optics) = 1.0;
     m.homotopy = h;
     const double d = (SynodicEphemerisDynamics<double>(m, 1.0, x, n) - f0).norm();
     std::printf("feature %d alone: |f - f_CR3BP| = %.3g DU/TU^2\n", k, d);
-    if (k == 2) {
+    if (k == 3) {
       EXPECT_EQ(d, 0.0);  // the point is lit: no change
     } else {
       EXPECT_GT(d, 1e-4);
     }
   }
+}
+
+TEST(SynodicEphemerisDynamics, TheShadowFollowsTheHomotopysSun) {
+  // Eclipses on with the CR3BP's Sun: 20,000 km downstream of the Earth along Eq. 13's light is
+  // the umbra (1.38e6 km long), upstream is lit; with the true Sun the same holds along the
+  // true light direction.
+  SynodicEphemerisModel m = Model();
+  m.shadow_width = 0.0;
+  const double t = 0.3, ang = m.omega_s * t + m.theta_s0;
+  const Vec3d earth(-m.mu, 0, 0), u0(-std::cos(ang), std::sin(ang), 0);
+  const double d = 2e4 / kLengthUnitKm;
+  auto lit = [&](const Vec3d& r) {
+    State6d x = State6d::Zero();
+    x.head<3>() = r;
+    return SynodicEphemerisLitFraction<double>(m, t, x);
+  };
+  m.homotopy = EphemerisHomotopy::Uniform(0.0);
+  EXPECT_EQ(lit(earth + d * u0), 1.0);  // eclipses off
+  m.homotopy.eclipses = 1.0;
+  EXPECT_EQ(lit(earth + d * u0), 0.0);
+  EXPECT_EQ(lit(earth - d * u0), 1.0);
+  m.homotopy = EphemerisHomotopy::Uniform(1.0);
+  const double ts = m.t_ref_s + (t - m.t_ref_tu) * kTimeUnitS;
+  const State6d e = GcrsToSynodic<double>(m, t, State6d::Zero());
+  const Vec3d sun_syn =
+      GcrsToSynodic<double>(m, t,
+                            (State6d() << m.bodies->SunPosition(ts), Vec3d::Zero()).finished())
+          .head<3>();
+  const Vec3d u1 = (e.head<3>() - sun_syn).normalized();
+  EXPECT_EQ(lit(Vec3d(e.head<3>()) + d * u1), 0.0);
+  EXPECT_EQ(lit(Vec3d(e.head<3>()) - d * u1), 1.0);
+  EXPECT_GT((u1 - u0).norm(), 0.1);  // the test model's theta_s0 is not the date's
 }
 
 TEST(SynodicEphemerisDynamics, BadHomotopyNamesTheField) {

@@ -14,6 +14,7 @@
 #include <numbers>
 #include <string>
 
+#include "sailtraj/lib/kepler_elements.h"
 #include "sailtraj/lib/sun_phase_epoch.h"
 #include "sailtraj/mesh/ephemeris_repropagation.h"
 #include "sailtraj/mesh/solution_io.h"
@@ -49,6 +50,21 @@ int main(int argc, char** argv) {
         "arrival %s UTC (first date after %s with that true synodic Sun angle), "
         "departure %s UTC\n\n",
         FormatUtcEpoch(arrival).c_str(), after.c_str(), FormatUtcEpoch(EpochOf(m, t0)).c_str());
+    // The departure state in GCRS (J2000 equator; the equator of date is within 0.2 deg) with the
+    // frame of the CR3BP end (circular Moon in the true plane) and the true frame.
+    for (double lambda : {0.0, 1.0}) {
+      m.homotopy = EphemerisHomotopy::Uniform(lambda);
+      const State6d x = SynodicToGcrs<double>(m, t0, s.phases.front().x.front());
+      const KeplerElements k = CartesianToElements({x.head<3>(), x.tail<3>()},
+                                                   lambda == 0.0 ? kMuEarthCr3bpKm3S2 : m.mu_earth);
+      std::printf(
+          "departure in GCRS, %s frame: perigee altitude %.1f km, apogee radius %.0f km, "
+          "i %.3f deg, argp %.3f deg, RAAN %.3f deg\n",
+          lambda == 0.0 ? "CR3BP-end" : "true", k.PerigeeRadiusKm() - kEarthRadiusKm,
+          k.ApogeeRadiusKm(), k.i * 180 / std::numbers::pi, k.argp * 180 / std::numbers::pi,
+          k.raan * 180 / std::numbers::pi);
+    }
+    std::printf("\n");
     std::printf(
         "| model | max segment mismatch [DU] | open-loop arrival miss [km] | [m/s] | "
         "full-shadow time [min] | reached [days of the transfer] |\n|---|---|---|---|---|---|\n");

@@ -213,6 +213,29 @@ TEST(SynodicEphemerisDynamics, DerivativesIncludingTimeMatchDifferences) {
   EXPECT_LT(worst_cs, 1e-7);  // central difference, h = 1e-6: h^2 f''' ~ 1e-12, rounding 1e-10
   EXPECT_LT(worst_hd, 1e-12);
   EXPECT_LT(worst_2, 1e-6);
+  // Every second derivative d^2 f / dv_j dv_k (the collocation's exact Hessians take them from
+  // HyperDual) against a central difference in v_k of the complex-step derivative in v_j.
+  double worst_all = 0;
+  for (int j = 0; j < 10; ++j) {
+    for (int k = j; k < 10; ++k) {
+      Eigen::Matrix<HyperDual, 10, 1> vh = v.cast<HyperDual>();
+      vh(j).b = 1;
+      vh(k).c = 1;
+      const State<HyperDual> fh = F<HyperDual>(m, vh);
+      Eigen::Matrix<C, 10, 1> vp = v.cast<C>(), vm = v.cast<C>();
+      vp(j) += C(0, 1e-20);
+      vm(j) += C(0, 1e-20);
+      vp(k) += h;
+      vm(k) -= h;
+      const State<C> fp = F<C>(m, vp), fm = F<C>(m, vm);
+      for (int i = 0; i < 6; ++i) {
+        const double d2 = (fp(i).imag() - fm(i).imag()) / 1e-20 / (2 * h);
+        worst_all = std::max(worst_all, std::abs(fh(i).d - d2) / std::max(1.0, std::abs(d2)));
+      }
+    }
+  }
+  std::printf("all second derivatives: |hd2 - d(cs)| %.3g\n", worst_all);
+  EXPECT_LT(worst_all, 1e-6);
 }
 
 TEST(SynodicEphemerisDynamics, EachFeatureMovesTheRightHandSide) {

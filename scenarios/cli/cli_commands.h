@@ -27,6 +27,7 @@ void RegisterOptimizeCommand(CLI::App& app, int* exit_code);
 void RegisterPoleSitterCommand(CLI::App& app, int* exit_code);
 void RegisterDgeoCommand(CLI::App& app, int* exit_code);
 void RegisterEphemerisCommand(CLI::App& app, int* exit_code);
+void RegisterEphemerisOrbitCommand(CLI::App& app, int* exit_code);
 void RegisterPoleSitterTransferCommand(CLI::App& app, int* exit_code);
 
 }  // namespace sailtraj::cli

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   sailtraj::cli::RegisterPoleSitterCommand(app, &exit_code);
   sailtraj::cli::RegisterDgeoCommand(app, &exit_code);
   sailtraj::cli::RegisterEphemerisCommand(app, &exit_code);
+  sailtraj::cli::RegisterEphemerisOrbitCommand(app, &exit_code);
   sailtraj::cli::RegisterPoleSitterTransferCommand(app, &exit_code);
   try {
     app.parse(argc, argv);

@@ -159,6 +159,14 @@ std::vector<FieldSpec> CommandFields() {
                   "ephemeris.days"),
       WithKeyword(NotInMission(LoOpen(Num("ephemeris.step_hours", 0.0, 8784.0, "h"))),
                   "ephemeris.step_hours"),
+      // sailtraj ephemeris-orbit / sailtraj.ephemeris_orbit (issue 36): the SSO's counterpart in
+      // the ephemeris model (scenarios/orbits/ephemeris_sso.h): the date searched from, the
+      // synodic periods spanned, the patch points per period and the sampling of the output.
+      WithKeyword(NotInMission(Text("ephemeris_orbit.epoch")), "ephemeris_orbit.epoch"),
+      WithKeyword(NotInMission(Int("ephemeris_orbit.periods", 4, 36)), "ephemeris_orbit.periods"),
+      WithKeyword(NotInMission(Int("ephemeris_orbit.patches", 4, 64)), "ephemeris_orbit.patches"),
+      WithKeyword(NotInMission(LoOpen(Num("ephemeris_orbit.step_hours", 0.0, 24.0, "h"))),
+                  "ephemeris_orbit.step_hours"),
       // The choices of the commands (D132): each maps to its enum by the library's FromString
       // once the table has checked it. IPOPT's Hessian (optimize, optimize_pair, pole-sitter).
       NotInMission(Choice("hessian", {"exact", "differences", "limited-memory"})),

@@ -9,6 +9,7 @@
 #include "sailtraj/lib/propagator.h"
 #include "sailtraj/lib/steering_law.h"
 #include "sailtraj/scenarios/analysis/ephemeris_table.h"
+#include "sailtraj/scenarios/orbits/ephemeris_sso.h"
 
 namespace sailtraj::python {
 namespace {
@@ -141,6 +142,69 @@ py::dict Ephemeris(const py::object& epoch_arg, const py::object& days_arg,
   return d;
 }
 
+// The SSO's counterpart in the ephemeris model (sailtraj ephemeris-orbit): the same checks.
+py::dict EphemerisOrbit(const OrbitTable& orbit, const py::object& epoch_arg,
+                        const py::object& periods_arg, const py::object& patches_arg,
+                        const py::object& step_arg) {
+  EphemerisSsoOptions o;
+  o.epoch = CheckPyField(Field("ephemeris_orbit.epoch"), epoch_arg).get<std::string>();
+  o.periods = CheckPyField(Field("ephemeris_orbit.periods"), periods_arg).get<int>();
+  o.patches = CheckPyField(Field("ephemeris_orbit.patches"), patches_arg).get<int>();
+  o.step_hours = CheckPyField(Field("ephemeris_orbit.step_hours"), step_arg).get<double>();
+  EphemerisSsoResult r;
+  try {
+    py::gil_scoped_release release;
+    r = BuildEphemerisSso(orbit, o);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+  const size_t n = r.samples.size();
+  std::vector<double> t(n), patch(n), adv(n), ct(n), dev(n), em(n), md(n), el(n), ml(n);
+  std::vector<State6d> x(n), rho(n);
+  std::vector<Vec3d> cr(n);
+  for (size_t i = 0; i < n; ++i) {
+    const EphemerisSsoSample& q = r.samples[i];
+    t[i] = q.t_s, patch[i] = q.patch, x[i] = q.x, rho[i] = q.rho;
+    adv[i] = q.sun_advance * 180.0 / std::numbers::pi, ct[i] = q.cr3bp_t;
+    cr[i] = q.cr3bp.head<3>(), dev[i] = q.deviation_km, em[i] = q.earth_moon_km;
+    md[i] = q.moon_distance_km, el[i] = q.earth_lit, ml[i] = q.moon_lit;
+  }
+  std::vector<double> pmax, prms;
+  for (const EphemerisSsoPeriodStats& p : r.per_period)
+    pmax.push_back(p.max_deviation_km), prms.push_back(p.rms_deviation_km);
+  py::dict d;
+  d["converged"] = r.ok();
+  d["message"] = r.message;
+  d["epoch_utc"] = r.epoch_utc;
+  d["epoch_tt_jd"] = r.epoch.Days();
+  d["search_days"] = r.search_days;
+  d["cone_deg"] = r.cone * 180.0 / std::numbers::pi;
+  d["clock_deg"] = r.clock * 180.0 / std::numbers::pi;
+  d["iterations"] = r.solve.num_iterations;
+  d["patch_t_s"] = VectorToArray(r.patch_t_s);
+  d["patches_km_s"] = RowsToArray(r.patches, 6);
+  d["initial_patches_km_s"] = RowsToArray(r.initial_patches, 6);
+  d["max_position_defect_km"] = r.max_position_defect_km;
+  d["max_velocity_defect_km_s"] = r.max_velocity_defect_kms;
+  d["t_s"] = VectorToArray(t);
+  d["patch"] = VectorToArray(patch);
+  d["x_km_s"] = RowsToArray(x, 6);
+  d["synodic"] = RowsToArray(rho, 6);
+  d["sun_advance_deg"] = VectorToArray(adv);
+  d["cr3bp_t"] = VectorToArray(ct);
+  d["cr3bp_r"] = RowsToArray(cr, 3);
+  d["deviation_km"] = VectorToArray(dev);
+  d["earth_moon_km"] = VectorToArray(em);
+  d["moon_distance_km"] = VectorToArray(md);
+  d["earth_lit"] = VectorToArray(el);
+  d["moon_lit"] = VectorToArray(ml);
+  d["period_max_deviation_km"] = VectorToArray(pmax);
+  d["period_rms_deviation_km"] = VectorToArray(prms);
+  d["earth_shadow_hours"] = r.earth_shadow_hours;
+  d["moon_shadow_hours"] = r.moon_shadow_hours;
+  return d;
+}
+
 }  // namespace
 
 void BindPhysics(py::module_& m) {
@@ -172,6 +236,21 @@ void BindPhysics(py::module_& m) {
         "naming the field for a malformed date, an epoch outside 1960-2100, days <= 0 or\n"
         "step_hours <= 0.",
         "epoch"_a, py::kw_only(), "days"_a = 1.0, "step_hours"_a = 6.0);
+  m.def(
+      "ephemeris_orbit", &EphemerisOrbit,
+      "The target orbit's counterpart in the Sun-Earth-Moon ephemeris model, as `sailtraj\n"
+      "ephemeris-orbit` (docs/ephemeris.md): the Sun-locked CR3BP orbit continued by multiple\n"
+      "shooting over `periods` synodic periods from the first date on or after `epoch` (UTC)\n"
+      "whose true synodic Sun angle is the orbit's theta_s0, `patches` patch points per\n"
+      "period, the same cone/clock in the true Sun-sail frame. Returns a dict: converged,\n"
+      "epoch_utc, the patch points (patch_t_s [s since the epoch], patches_km_s (m,6) GCRS),\n"
+      "the defects re-propagated [km, km/s], and every step_hours [h] the samples t_s, patch\n"
+      "(index or -1), x_km_s (n,6) GCRS, synodic (n,6) [Earth-Moon distance of the date, /TU],\n"
+      "cr3bp_r (n,3) the CR3BP orbit at the same Sun angle [DU], deviation_km, moon_distance_km,\n"
+      "earth_lit, moon_lit; per period the max and rms deviation [km]. ValueError naming the\n"
+      "field for a malformed or out-of-range epoch or an option out of range.",
+      "orbit"_a, py::kw_only(), "epoch"_a = "2027-03-01T00:00:00", "periods"_a = 4, "patches"_a = 8,
+      "step_hours"_a = 1.0);
 }
 
 }  // namespace sailtraj::python

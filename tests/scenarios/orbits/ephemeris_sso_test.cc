@@ -90,8 +90,14 @@ TEST(EphemerisSso, ReducesToTheCr3bpOrbitInTheCr3bp) {
   // closure (its file's states and DOP853 at 1e-12) and the Sun's parallax (3e-9 rad).
   EXPECT_LT(r.initial_max_defect, 1e-8);
   EXPECT_LT(r.max_patch_correction_km, 1e-2);
-  for (const EphemerisSsoSample& q : r.samples) ASSERT_LT(q.deviation_km, 1e-2) << q.t_s;
+  double worst = 0.0;
+  for (const EphemerisSsoSample& q : r.samples) worst = std::max(worst, q.deviation_km);
+  EXPECT_LT(worst, 1e-2);
   EXPECT_LT(r.max_position_defect_km, 1e-4);
+  std::printf(
+      "CR3BP limit: initial max defect %.3g, %d iterations, correction %.3g km, "
+      "deviation %.3g km\n",
+      r.initial_max_defect, r.solve.num_iterations, r.max_patch_correction_km, worst);
 }
 
 TEST(EphemerisSso, ConvergesInTheErfaModelAndClosesUnderAnIndependentPropagation) {
@@ -143,6 +149,29 @@ TEST(EphemerisSso, ConvergesInTheErfaModelAndClosesUnderAnIndependentPropagation
   std::printf("  Moon distance %.0f..%.0f km, shadow Earth %.1f h Moon %.1f h\n",
               r.min_moon_distance_km, r.max_moon_distance_km, r.earth_shadow_hours,
               r.moon_shadow_hours);
+}
+
+// theta_s = pi (the Sun on the frame's -x axis) is the full Moon: the published full Moons of
+// 2011-03-19 18:10 UT and 2021-03-28 18:48 UT (NASA). Full Moon is defined by the apparent
+// ecliptic longitudes; the angle here is geometric and in the Moon's orbital plane. Reducing a
+// longitude from one plane to the other moves it by up to i^2 / 4 = 0.12 deg (i = 5.14 deg),
+// for the Moon and for the Sun: 0.23 deg, and the Sun's aberration 20 arcsec, 0.24 deg, 32 min
+// at the slowest relative motion (11 deg/day): 0.6 h.
+TEST(EphemerisSso, TheTrueSunAngleIsPiAtThePublishedFullMoons) {
+  for (const char* utc : {"2011-03-19T18:10:00", "2021-03-28T18:48:00"}) {
+    const TtJulianDate t = ParseIsoEpoch(utc);
+    auto g = [&](double hours) {
+      const TtJulianDate d = AddDays(t, hours / 24.0);
+      const double a = TrueSunAngle(EarthMoonFrameAt(d), SunMoonEphemeris(d).sun_r_km);
+      return std::remainder(a - std::numbers::pi, 2.0 * std::numbers::pi);
+    };
+    double lo = -24.0, hi = 24.0;
+    ASSERT_LT(g(lo), 0.0) << utc;
+    ASSERT_GT(g(hi), 0.0) << utc;
+    for (int i = 0; i < 40; ++i) (g(0.5 * (lo + hi)) < 0.0 ? lo : hi) = 0.5 * (lo + hi);
+    EXPECT_NEAR(lo, 0.0, 0.6) << utc;
+    std::printf("%s: theta_s = pi %+.2f h from the published full Moon\n", utc, lo);
+  }
 }
 
 TEST(EphemerisSso, BadOptionsNameTheField) {

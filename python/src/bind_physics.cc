@@ -161,13 +161,16 @@ py::dict EphemerisOrbit(const OrbitTable& orbit, const py::object& epoch_arg,
   const size_t n = r.samples.size();
   std::vector<double> t(n), patch(n), adv(n), ct(n), dev(n), em(n), md(n), el(n), ml(n);
   std::vector<State6d> x(n), rho(n);
-  std::vector<Vec3d> cr(n);
+  std::vector<Vec3d> cr(n), nsyn(n);
+  std::vector<double> noff(n), slat(n);
   for (size_t i = 0; i < n; ++i) {
     const EphemerisSsoSample& q = r.samples[i];
     t[i] = q.t_s, patch[i] = q.patch, x[i] = q.x, rho[i] = q.rho;
     adv[i] = q.sun_advance * 180.0 / std::numbers::pi, ct[i] = q.cr3bp_t;
     cr[i] = q.cr3bp.head<3>(), dev[i] = q.deviation_km, em[i] = q.earth_moon_km;
     md[i] = q.moon_distance_km, el[i] = q.earth_lit, ml[i] = q.moon_lit;
+    nsyn[i] = q.normal_syn, noff[i] = q.normal_offset * 180.0 / std::numbers::pi;
+    slat[i] = q.sun_latitude * 180.0 / std::numbers::pi;
   }
   std::vector<double> pmax, prms;
   for (const EphemerisSsoPeriodStats& p : r.per_period)
@@ -198,6 +201,9 @@ py::dict EphemerisOrbit(const OrbitTable& orbit, const py::object& epoch_arg,
   d["moon_distance_km"] = VectorToArray(md);
   d["earth_lit"] = VectorToArray(el);
   d["moon_lit"] = VectorToArray(ml);
+  d["normal_syn"] = RowsToArray(nsyn, 3);
+  d["normal_offset_deg"] = VectorToArray(noff);
+  d["sun_latitude_deg"] = VectorToArray(slat);
   d["period_max_deviation_km"] = VectorToArray(pmax);
   d["period_rms_deviation_km"] = VectorToArray(prms);
   d["earth_shadow_hours"] = r.earth_shadow_hours;
@@ -247,7 +253,9 @@ void BindPhysics(py::module_& m) {
       "the defects re-propagated [km, km/s], and every step_hours [h] the samples t_s, patch\n"
       "(index or -1), x_km_s (n,6) GCRS, synodic (n,6) [Earth-Moon distance of the date, /TU],\n"
       "cr3bp_r (n,3) the CR3BP orbit at the same Sun angle [DU], deviation_km, moon_distance_km,\n"
-      "earth_lit, moon_lit; per period the max and rms deviation [km]. ValueError naming the\n"
+      "earth_lit, moon_lit, normal_syn (n,3) the sail normal in the frame of the date,\n"
+      "normal_offset_deg from the CR3BP orbit's normal, sun_latitude_deg; per period the max\n"
+      "and rms deviation [km]. ValueError naming the\n"
       "field for a malformed or out-of-range epoch or an option out of range.",
       "orbit"_a, py::kw_only(), "epoch"_a = "2027-03-01T00:00:00", "periods"_a = 4, "patches"_a = 8,
       "step_hours"_a = 1.0);

@@ -36,6 +36,10 @@ def test_converges_from_the_first_full_sun_angle_after_the_date(eph):
     assert np.all(np.diff(eph["t_s"]) > 0)
     assert np.all(np.diff(eph["sun_advance_deg"]) > 0)  # the true Sun angle only advances
     assert len(eph["period_max_deviation_km"]) == 4
+    # The same cone and clock: the normal turns only with the Sun's latitude (D183), up to the
+    # Sun's parallax between the barycentre and the sail (< 3.2e-3 rad = 0.19 deg).
+    assert np.allclose(eph["normal_offset_deg"], np.abs(eph["sun_latitude_deg"]), atol=0.19)
+    assert np.allclose(np.linalg.norm(eph["normal_syn"], axis=1), 1.0, atol=1e-12)
 
 
 def test_the_first_sample_in_the_frame_of_the_date(eph):

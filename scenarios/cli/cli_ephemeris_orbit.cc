@@ -28,6 +28,10 @@ void PrintSummary(const EphemerisSsoResult& r) {
       "steering: cone %.2f deg, clock %.2f deg in the true Sun-sail frame; a0 %.4g km/s^2 "
       "at 1 AU\n",
       r.cone * kDeg, r.clock * kDeg, r.a0_kms2);
+  std::printf(
+      "the sail normal in the frame of the date is within %.2f deg of the CR3BP orbit's at "
+      "the same Sun angle (the Sun up to %.2f deg out of the Moon's plane)\n",
+      r.max_normal_offset * kDeg, r.max_sun_latitude * kDeg);
   std::printf("shooting: %zu patch points, %s\n", r.patches.size(), r.solve.BriefReport().c_str());
   std::printf("defects (re-propagated): %.3g km, %.3g km/s; largest patch correction %.1f km\n",
               r.max_position_defect_km, r.max_velocity_defect_kms, r.max_patch_correction_km);
@@ -86,7 +90,9 @@ void RegisterEphemerisOrbitCommand(CLI::App& app, int* exit_code) {
       "(km), the Moon distance (km) and the time in shadow (h). --out: CSV of the orbit every "
       "--step-hours (utc, t_s [s of TT since the epoch], patch, GCRS x..vz [km, km/s], syn_x.."
       "syn_vz [Earth-Moon distance of the date, and per TU], sun_advance_deg, cr3bp_t [TU], "
-      "cr3bp_x..z [DU], deviation_km, earth_moon_km, moon_distance_km, earth_lit, moon_lit).");
+      "cr3bp_x..z [DU], deviation_km, earth_moon_km, moon_distance_km, earth_lit, moon_lit, "
+      "nx_syn..nz_syn the sail normal in the frame of the date, normal_offset_deg from the CR3BP "
+      "orbit's normal, sun_latitude_deg above the Moon's plane).");
   sub->add_option("--sso", args->sso, "the CR3BP target orbit file (sailtraj.orbit.v1)")
       ->type_name("ORBIT.json")
       ->required();

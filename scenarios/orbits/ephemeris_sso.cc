@@ -1,5 +1,6 @@
 #include "sailtraj/scenarios/orbits/ephemeris_sso.h"
 
+#include <Eigen/Geometry>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <chrono>
@@ -205,6 +206,23 @@ void CheckSunLocked(const OrbitTable& orbit) {
   }
 }
 
+// The sail normal of the sample in the frame of its date against the CR3BP's at the same Sun
+// angle, and the Sun's latitude above the Moon's plane.
+void SteeringOf(const OrbitTable& orbit, const ArcModel& m, const SunMoonState& b,
+                EphemerisSsoSample* q) {
+  const ThirdBodies tb{b.sun_r_km, b.moon_r_km, b.moon_v_kms};
+  const Vec3d n_gcrs = EphemerisSunSailFrame<double>(tb, Vec3d(q->x.head<3>())) * m.n_ssf;
+  Mat3d C;  // the frame's axes (lib/ephemeris_frames.h)
+  C.col(0) = b.moon_r_km.normalized();
+  C.col(2) = b.moon_r_km.cross(b.moon_v_kms).normalized();
+  C.col(1) = C.col(2).cross(C.col(0));
+  q->normal_syn = C.transpose() * n_gcrs;
+  const Vec3d n_cr3bp = SunSailFrame(orbit.model, q->cr3bp_t) * m.n_ssf;
+  q->normal_offset = std::acos(std::clamp(q->normal_syn.dot(n_cr3bp), -1.0, 1.0));
+  const Vec3d s = C.transpose() * (b.sun_r_km - orbit.model.mu * b.moon_r_km);
+  q->sun_latitude = std::asin(s(2) / s.norm());
+}
+
 // Samples of the converged orbit: every step from each patch epoch, the arc's dense output.
 void Sample(const OrbitTable& orbit, const ArcModel& m, const std::vector<double>& tau,
             double tau_epoch, int patches, const EphemerisSsoOptions& o, EphemerisSsoResult* r) {
@@ -254,6 +272,7 @@ void Sample(const OrbitTable& orbit, const ArcModel& m, const std::vector<double
           ShadowGeometryOf<double>(rr, b.sun_r_km, Vec3d::Zero(), kEarthRadiusKm));
       q.moon_lit =
           LitFractionBehind(ShadowGeometryOf<double>(rr, b.sun_r_km, b.moon_r_km, kMoonRadiusKm));
+      SteeringOf(orbit, m, b, &q);
       r->samples.push_back(q);
     }
   }
@@ -270,6 +289,8 @@ void Sample(const OrbitTable& orbit, const ArcModel& m, const std::vector<double
     ++count[p];
     r->min_moon_distance_km = std::min(r->min_moon_distance_km, q.moon_distance_km);
     r->max_moon_distance_km = std::max(r->max_moon_distance_km, q.moon_distance_km);
+    r->max_normal_offset = std::max(r->max_normal_offset, q.normal_offset);
+    r->max_sun_latitude = std::max(r->max_sun_latitude, std::abs(q.sun_latitude));
     if (i + 1 < r->samples.size()) {
       const double dt_h = (r->samples[i + 1].t_s - q.t_s) / 3600.0;
       if (q.earth_lit < 1.0) r->earth_shadow_hours += dt_h;
@@ -419,7 +440,8 @@ EphemerisSsoResult BuildEphemerisSso(const OrbitTable& orbit, const EphemerisSso
 void WriteEphemerisSsoCsv(const EphemerisSsoResult& r, std::ostream& out) {
   out << "utc,t_s,patch,x_km,y_km,z_km,vx_km_s,vy_km_s,vz_km_s,syn_x,syn_y,syn_z,syn_vx,syn_vy,"
          "syn_vz,sun_advance_deg,cr3bp_t,cr3bp_x,cr3bp_y,cr3bp_z,deviation_km,earth_moon_km,"
-         "moon_distance_km,earth_lit,moon_lit\n";
+         "moon_distance_km,earth_lit,moon_lit,nx_syn,ny_syn,nz_syn,normal_offset_deg,sun_latitude_"
+         "deg\n";
   std::ostringstream row;
   row.precision(17);
   for (const EphemerisSsoSample& q : r.samples) {
@@ -431,7 +453,10 @@ void WriteEphemerisSsoCsv(const EphemerisSsoResult& r, std::ostream& out) {
     row << ',' << q.sun_advance * 180.0 / std::numbers::pi << ',' << q.cr3bp_t;
     for (int i = 0; i < 3; ++i) row << ',' << q.cr3bp(i);
     row << ',' << q.deviation_km << ',' << q.earth_moon_km << ',' << q.moon_distance_km << ','
-        << q.earth_lit << ',' << q.moon_lit << '\n';
+        << q.earth_lit << ',' << q.moon_lit;
+    for (int i = 0; i < 3; ++i) row << ',' << q.normal_syn(i);
+    row << ',' << q.normal_offset * 180.0 / std::numbers::pi << ','
+        << q.sun_latitude * 180.0 / std::numbers::pi << '\n';
     out << row.str();
   }
 }

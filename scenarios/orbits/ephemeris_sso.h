@@ -90,6 +90,12 @@ struct EphemerisSsoSample {
   double earth_moon_km = 0.0;       // l
   double moon_distance_km = 0.0;
   double earth_lit = 1.0, moon_lit = 1.0;  // exact conical lit fractions behind each body
+  // The steering: the sail normal in the axes of the frame of the date, its angle from the
+  // CR3BP orbit's normal at the same Sun angle [rad], and the Sun's latitude above the Moon's
+  // orbital plane [rad] (the cone and clock are the orbit file's by construction).
+  Vec3d normal_syn = Vec3d::Zero();
+  double normal_offset = 0.0;
+  double sun_latitude = 0.0;
 };
 
 struct EphemerisSsoPeriodStats {
@@ -119,6 +125,8 @@ struct EphemerisSsoResult : Outcome {
   std::vector<EphemerisSsoPeriodStats> per_period;  // per synodic period of the span
   double min_moon_distance_km = 0.0, max_moon_distance_km = 0.0;
   double earth_shadow_hours = 0.0, moon_shadow_hours = 0.0;  // lit < 1, by the samples
+  double max_normal_offset = 0.0;                            // max over the samples [rad]
+  double max_sun_latitude = 0.0;                             // max |sun_latitude| [rad]
 };
 
 // Builds the counterpart of the CR3BP orbit (its period a whole number of synodic periods, its

@@ -116,6 +116,17 @@ TEST(EphemerisSso, ConvergesInTheErfaModelAndClosesUnderAnIndependentPropagation
       std::remainder(TrueSunAngle(EarthMoonFrameAt(r.epoch), b0.sun_r_km) - o.model.theta_s0,
                      2.0 * std::numbers::pi),
       0.0, 1e-9);
+  // The steering: at the same true Sun angle the in-plane Sun directions from the barycentre
+  // agree, so the normal (clock 0: in the plane of u and phi) is the CR3BP's turned about theta
+  // by the Sun's latitude above the Moon's plane, up to the Sun's parallax between the
+  // barycentre and the sail (|r - b| / |s| with |s| > 1.47e8 km, the perihelion: < 3.2e-3 rad).
+  for (const EphemerisSsoSample& q : r.samples) {
+    const double parallax = (q.x.head<3>().norm() + 5000.0) / 1.47e8;
+    ASSERT_NEAR(q.normal_offset, std::abs(q.sun_latitude), parallax) << q.t_s;
+    ASSERT_NEAR(q.normal_syn.norm(), 1.0, 1e-12);
+  }
+  EXPECT_LT(r.max_sun_latitude, 5.4 * kDegToRad);
+  EXPECT_GT(r.max_sun_latitude, 0.1 * kDegToRad);
   // Every arc again: GCRS km, km/s, seconds; ERFA at every evaluation.
   const EphemerisModel model = EphemerisSsoModel(o);
   const Vec3d n = ConeClockToSsf(o.cone, o.clock);
@@ -146,6 +157,8 @@ TEST(EphemerisSso, ConvergesInTheErfaModelAndClosesUnderAnIndependentPropagation
   for (size_t p = 0; p < r.per_period.size(); ++p)
     std::printf("  period %zu: deviation max %.1f km rms %.1f km\n", p,
                 r.per_period[p].max_deviation_km, r.per_period[p].rms_deviation_km);
+  std::printf("  normal offset max %.3f deg, Sun latitude max %.3f deg\n",
+              r.max_normal_offset / kDegToRad, r.max_sun_latitude / kDegToRad);
   std::printf("  Moon distance %.0f..%.0f km, shadow Earth %.1f h Moon %.1f h\n",
               r.min_moon_distance_km, r.max_moon_distance_km, r.earth_shadow_hours,
               r.moon_shadow_hours);

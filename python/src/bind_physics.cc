@@ -145,12 +145,14 @@ py::dict Ephemeris(const py::object& epoch_arg, const py::object& days_arg,
 // The SSO's counterpart in the ephemeris model (sailtraj ephemeris-orbit): the same checks.
 py::dict EphemerisOrbit(const OrbitTable& orbit, const py::object& epoch_arg,
                         const py::object& periods_arg, const py::object& patches_arg,
-                        const py::object& step_arg) {
+                        const py::object& step_arg, const py::object& epochs_arg) {
   EphemerisSsoOptions o;
   o.epoch = CheckPyField(Field("ephemeris_orbit.epoch"), epoch_arg).get<std::string>();
   o.periods = CheckPyField(Field("ephemeris_orbit.periods"), periods_arg).get<int>();
   o.patches = CheckPyField(Field("ephemeris_orbit.patches"), patches_arg).get<int>();
   o.step_hours = CheckPyField(Field("ephemeris_orbit.step_hours"), step_arg).get<double>();
+  o.patches_at_cr3bp_times =
+      CheckPyField(Field("ephemeris_orbit.patch_epochs"), epochs_arg).get<std::string>() == "time";
   EphemerisSsoResult r;
   try {
     py::gil_scoped_release release;
@@ -248,7 +250,8 @@ void BindPhysics(py::module_& m) {
       "ephemeris-orbit` (docs/ephemeris.md): the Sun-locked CR3BP orbit continued by multiple\n"
       "shooting over `periods` synodic periods from the first date on or after `epoch` (UTC)\n"
       "whose true synodic Sun angle is the orbit's theta_s0, `patches` patch points per\n"
-      "period, the same cone/clock in the true Sun-sail frame. Returns a dict: converged,\n"
+      "period (patch_epochs 'sun-angle': at equal steps of the true Sun angle; 'time': of the\n"
+      "CR3BP's time), the same cone/clock in the true Sun-sail frame. Returns a dict: converged,\n"
       "epoch_utc, the patch points (patch_t_s [s since the epoch], patches_km_s (m,6) GCRS),\n"
       "the defects re-propagated [km, km/s], and every step_hours [h] the samples t_s, patch\n"
       "(index or -1), x_km_s (n,6) GCRS, synodic (n,6) [Earth-Moon distance of the date, /TU],\n"
@@ -258,7 +261,7 @@ void BindPhysics(py::module_& m) {
       "and rms deviation [km]. ValueError naming the\n"
       "field for a malformed or out-of-range epoch or an option out of range.",
       "orbit"_a, py::kw_only(), "epoch"_a = "2027-03-01T00:00:00", "periods"_a = 4, "patches"_a = 8,
-      "step_hours"_a = 1.0);
+      "step_hours"_a = 1.0, "patch_epochs"_a = "sun-angle");
 }
 
 }  // namespace sailtraj::python

@@ -95,3 +95,11 @@ def test_the_plot_script_draws_the_csv(sso, tmp_path, source_dir):
     p = subprocess.run([sys.executable, str(tool), str(bad), "--out", str(png)],
                        capture_output=True, text=True, timeout=300)
     assert p.returncode == 2 and "bad.csv" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_patch_epochs_at_the_cr3bp_times(sso):
+    e = sailtraj.ephemeris_orbit(sso, patch_epochs="time", step_hours=6)
+    assert e["converged"], e["message"]
+    p_syn_s = 2 * math.pi / 0.9252 * 377500.0
+    assert np.allclose(e["patch_t_s"], np.arange(33) * p_syn_s / 8, rtol=0, atol=1e-6)
+    assert e["max_position_defect_km"] < 1e-3

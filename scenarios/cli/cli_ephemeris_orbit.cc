@@ -17,7 +17,7 @@ namespace {
 
 struct EphemerisOrbitArgs {
   std::string sso, epoch = "2027-03-01T00:00:00", periods = "4", patches = "8", step_hours = "1",
-                   out;
+                   patch_epochs = "sun-angle", out;
 };
 
 void PrintSummary(const EphemerisSsoResult& r) {
@@ -52,6 +52,8 @@ int RunEphemerisOrbit(const EphemerisOrbitArgs& a) {
   opt.periods = FlagField(Field("ephemeris_orbit.periods"), a.periods).get<int>();
   opt.patches = FlagField(Field("ephemeris_orbit.patches"), a.patches).get<int>();
   opt.step_hours = FlagField(Field("ephemeris_orbit.step_hours"), a.step_hours).get<double>();
+  opt.patches_at_cr3bp_times =
+      FlagField(Field("ephemeris_orbit.patch_epochs"), a.patch_epochs).get<std::string>() == "time";
   const OrbitTable orbit = ReadOrbitFlag("--sso", a.sso);
   std::unique_ptr<AtomicOutputFile> file;
   if (!a.out.empty()) file = std::make_unique<AtomicOutputFile>("--out", a.out);
@@ -108,6 +110,10 @@ void RegisterEphemerisOrbitCommand(CLI::App& app, int* exit_code) {
   sub->add_option("--step-hours", args->step_hours,
                   "sampling of the CSV [hours], (0, 24] (default 1)")
       ->type_name("HOURS");
+  sub->add_option("--patch-epochs", args->patch_epochs,
+                  "sun-angle (default): the patch points at equal steps of the true Sun angle; "
+                  "time: at the CR3BP's times, every P_syn / --patches")
+      ->type_name("sun-angle|time");
   sub->add_option("--out", args->out, "write the sampled orbit as CSV")->type_name("FILE.csv");
   sub->callback([args, exit_code] { *exit_code = RunEphemerisOrbit(*args); });
 }

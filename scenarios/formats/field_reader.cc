@@ -167,6 +167,8 @@ std::vector<FieldSpec> CommandFields() {
       WithKeyword(NotInMission(Int("ephemeris_orbit.patches", 4, 64)), "ephemeris_orbit.patches"),
       WithKeyword(NotInMission(LoOpen(Num("ephemeris_orbit.step_hours", 0.0, 24.0, "h"))),
                   "ephemeris_orbit.step_hours"),
+      WithKeyword(NotInMission(Choice("ephemeris_orbit.patch_epochs", {"sun-angle", "time"})),
+                  "ephemeris_orbit.patch_epochs"),
       // The choices of the commands (D132): each maps to its enum by the library's FromString
       // once the table has checked it. IPOPT's Hessian (optimize, optimize_pair, pole-sitter).
       NotInMission(Choice("hessian", {"exact", "differences", "limited-memory"})),

@@ -388,8 +388,10 @@ EphemerisSsoResult BuildEphemerisSso(const OrbitTable& orbit, const EphemerisSso
   const double p_syn = kTwoPi / orbit.model.omega_s;
   std::vector<double> t_s{t_epoch};
   for (int j = 1; j <= M; ++j)
-    t_s.push_back(NextSunAngleCrossing(*source, orbit.model.theta_s0 + kTwoPi * j / K,
-                                       t_s.back() + 1.0, 10.0 * kSecondsPerDay));
+    t_s.push_back(options.patches_at_cr3bp_times
+                      ? t_epoch + j * p_syn / K * kTu
+                      : NextSunAngleCrossing(*source, orbit.model.theta_s0 + kTwoPi * j / K,
+                                             t_s.back() + 1.0, 10.0 * kSecondsPerDay));
   std::vector<double> tau(t_s.size());
   Eigen::VectorXd X(6 * (M + 1));
   for (int j = 0; j <= M; ++j) {

@@ -63,7 +63,10 @@ struct EphemerisSsoOptions {
   int periods = 4;                            // synodic periods spanned, [4, 36]
   int patches = 8;                            // patch points per synodic period, [4, 64]
   double step_hours = 1.0;                    // sampling of the reported orbit, (0, 24] [h]
-  double tolerance = 1e-10;                   // max |defect| [DU, DU/TU]
+  // Patch epochs: false (the default) where the true Sun angle has advanced by 2 pi j /
+  // patches; true at the CR3BP's times, epoch + j P_syn / patches (D181).
+  bool patches_at_cr3bp_times = false;
+  double tolerance = 1e-10;  // max |defect| [DU, DU/TU]
   int max_iterations = 30;
   PropagatorOptions propagator = [] {
     PropagatorOptions p;

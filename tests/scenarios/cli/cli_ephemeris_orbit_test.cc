@@ -74,6 +74,8 @@ TEST(CliEphemerisOrbit, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
       {"--periods x", "ephemeris_orbit.periods: expected an integer, got \"x\""},
       {"--patches 2", "ephemeris_orbit.patches: value 2 is outside [4, 64]"},
       {"--step-hours 0", "ephemeris_orbit.step_hours: value 0 is outside (0, 24] h"},
+      {"--patch-epochs moon",
+       "ephemeris_orbit.patch_epochs: value \"moon\" is not one of sun-angle, time"},
   };
   for (const auto& row : rows) {
     const CliRun r = Sailtraj("ephemeris-orbit --sso " + sso + " " + row.args + " --out " + out);

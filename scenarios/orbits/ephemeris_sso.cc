@@ -364,6 +364,18 @@ EphemerisSsoResult BuildEphemerisSso(const OrbitTable& orbit, const EphemerisSso
       (options.periods * std::max(30.0, 1.05 * p_syn_days) + 2.0) * kSecondsPerDay;
   SunMoonSource erfa;
   if (!source) {
+    // The frames take the Moon's acceleration by ERFA's velocities 600 s either side.
+    if (!EpochInEphemerisRange(AddDays(start, -700.0 / kSecondsPerDay)) ||
+        !EpochInEphemerisRange(AddDays(start, (span_s + 700.0) / kSecondsPerDay))) {
+      std::ostringstream os;
+      os.precision(4);
+      os << "ephemeris_orbit.epoch: value \"" << options.epoch
+         << "\" needs the ephemeris from 600 s before it to " << span_s / kSecondsPerDay
+         << " days after it (the Moon's acceleration, a 31-day search and " << options.periods
+         << " synodic periods), which leaves the ephemeris range [" << kEphemerisFirstEpoch << ", "
+         << kEphemerisEndEpoch << ") UTC";
+      throw std::invalid_argument(os.str());
+    }
     erfa = ErfaSunMoonSource(start, span_s, "ephemeris_orbit.epoch");
     source = &erfa;
   }

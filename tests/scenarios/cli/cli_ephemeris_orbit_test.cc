@@ -69,7 +69,14 @@ TEST(CliEphemerisOrbit, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
       {"--epoch 2027-03-01", "ephemeris_orbit.epoch: value \"2027-03-01\" is not a UTC date"},
       {"--epoch 2150-01-01T00:00:00",
        "ephemeris_orbit.epoch: value \"2150-01-01T00:00:00\" is outside the ephemeris range"},
-      {"--epoch 2099-11-01T00:00:00", "ephemeris_orbit.epoch: "},  // the span ends after 2100
+      {"--epoch 2099-11-01T00:00:00",
+       "ephemeris_orbit.epoch: value \"2099-11-01T00:00:00\" needs the ephemeris from 600 s "
+       "before it to 157.6 days after it (the Moon's acceleration, a 31-day search and 4 "
+       "synodic periods), which leaves the ephemeris range [1960-01-01T00:00:00, "
+       "2100-01-01T00:00:00) UTC"},
+      {"--epoch 1960-01-01T00:00:00",
+       "ephemeris_orbit.epoch: value \"1960-01-01T00:00:00\" needs the ephemeris from 600 s "
+       "before it"},
       {"--periods 3", "ephemeris_orbit.periods: value 3 is outside [4, 36]"},
       {"--periods x", "ephemeris_orbit.periods: expected an integer, got \"x\""},
       {"--patches 2", "ephemeris_orbit.patches: value 2 is outside [4, 64]"},

@@ -145,7 +145,8 @@ py::dict Ephemeris(const py::object& epoch_arg, const py::object& days_arg,
 // The SSO's counterpart in the ephemeris model (sailtraj ephemeris-orbit): the same checks.
 py::dict EphemerisOrbit(const OrbitTable& orbit, const py::object& epoch_arg,
                         const py::object& periods_arg, const py::object& patches_arg,
-                        const py::object& step_arg, const py::object& epochs_arg) {
+                        const py::object& step_arg, const py::object& epochs_arg,
+                        const py::object& member_arg) {
   EphemerisSsoOptions o;
   o.epoch = CheckPyField(Field("ephemeris_orbit.epoch"), epoch_arg).get<std::string>();
   o.periods = CheckPyField(Field("ephemeris_orbit.periods"), periods_arg).get<int>();
@@ -153,6 +154,8 @@ py::dict EphemerisOrbit(const OrbitTable& orbit, const py::object& epoch_arg,
   o.step_hours = CheckPyField(Field("ephemeris_orbit.step_hours"), step_arg).get<double>();
   o.patches_at_cr3bp_times =
       CheckPyField(Field("ephemeris_orbit.patch_epochs"), epochs_arg).get<std::string>() == "time";
+  o.nearest_member =
+      CheckPyField(Field("ephemeris_orbit.member"), member_arg).get<std::string>() == "nearest";
   EphemerisSsoResult r;
   try {
     py::gil_scoped_release release;
@@ -186,6 +189,9 @@ py::dict EphemerisOrbit(const OrbitTable& orbit, const py::object& epoch_arg,
   d["cone_deg"] = r.cone * 180.0 / std::numbers::pi;
   d["clock_deg"] = r.clock * 180.0 / std::numbers::pi;
   d["iterations"] = r.solve.num_iterations;
+  d["projection_iterations"] = r.projection_iterations;
+  d["distance_solved"] = r.distance_solved;
+  d["distance"] = r.distance;
   d["patch_t_s"] = VectorToArray(r.patch_t_s);
   d["patches_km_s"] = RowsToArray(r.patches, 6);
   d["initial_patches_km_s"] = RowsToArray(r.initial_patches, 6);
@@ -251,7 +257,9 @@ void BindPhysics(py::module_& m) {
       "shooting over `periods` synodic periods from the first date on or after `epoch` (UTC)\n"
       "whose true synodic Sun angle is the orbit's theta_s0, `patches` patch points per\n"
       "period (patch_epochs 'sun-angle': at equal steps of the true Sun angle; 'time': of the\n"
-      "CR3BP's time), the same cone/clock in the true Sun-sail frame. Returns a dict: converged,\n"
+      "CR3BP's time), the same cone/clock in the true Sun-sail frame; member 'min-norm' where\n"
+      "the minimum-norm Gauss-Newton steps end, 'nearest' the solution nearest to the CR3BP\n"
+      "patch points (distance, scaled). Returns a dict: converged,\n"
       "epoch_utc, the patch points (patch_t_s [s since the epoch], patches_km_s (m,6) GCRS),\n"
       "the defects re-propagated [km, km/s], and every step_hours [h] the samples t_s, patch\n"
       "(index or -1), x_km_s (n,6) GCRS, synodic (n,6) [Earth-Moon distance of the date, /TU],\n"
@@ -261,7 +269,7 @@ void BindPhysics(py::module_& m) {
       "and rms deviation [km]. ValueError naming the\n"
       "field for a malformed or out-of-range epoch or an option out of range.",
       "orbit"_a, py::kw_only(), "epoch"_a = "2027-03-01T00:00:00", "periods"_a = 4, "patches"_a = 8,
-      "step_hours"_a = 1.0, "patch_epochs"_a = "sun-angle");
+      "step_hours"_a = 1.0, "patch_epochs"_a = "sun-angle", "member"_a = "min-norm");
 }
 
 }  // namespace sailtraj::python

@@ -17,7 +17,7 @@ namespace {
 
 struct EphemerisOrbitArgs {
   std::string sso, epoch = "2027-03-01T00:00:00", periods = "4", patches = "8", step_hours = "1",
-                   patch_epochs = "sun-angle", out;
+                   patch_epochs = "sun-angle", member = "min-norm", out;
 };
 
 void PrintSummary(const EphemerisSsoResult& r) {
@@ -33,6 +33,11 @@ void PrintSummary(const EphemerisSsoResult& r) {
       "the same Sun angle (the Sun up to %.2f deg out of the Moon's plane)\n",
       r.max_normal_offset * kDeg, r.max_sun_latitude * kDeg);
   std::printf("shooting: %zu patch points, %s\n", r.patches.size(), r.solve.BriefReport().c_str());
+  if (r.projection_iterations >= 0)
+    std::printf(
+        "nearest member: %d projection iterations, distance to the CR3BP points %.6g -> "
+        "%.6g (scaled)\n",
+        r.projection_iterations, r.distance_solved, r.distance);
   std::printf("defects (re-propagated): %.3g km, %.3g km/s; largest patch correction %.1f km\n",
               r.max_position_defect_km, r.max_velocity_defect_kms, r.max_patch_correction_km);
   std::printf(
@@ -54,6 +59,8 @@ int RunEphemerisOrbit(const EphemerisOrbitArgs& a) {
   opt.step_hours = FlagField(Field("ephemeris_orbit.step_hours"), a.step_hours).get<double>();
   opt.patches_at_cr3bp_times =
       FlagField(Field("ephemeris_orbit.patch_epochs"), a.patch_epochs).get<std::string>() == "time";
+  opt.nearest_member =
+      FlagField(Field("ephemeris_orbit.member"), a.member).get<std::string>() == "nearest";
   const OrbitTable orbit = ReadOrbitFlag("--sso", a.sso);
   std::unique_ptr<AtomicOutputFile> file;
   if (!a.out.empty()) file = std::make_unique<AtomicOutputFile>("--out", a.out);
@@ -114,6 +121,11 @@ void RegisterEphemerisOrbitCommand(CLI::App& app, int* exit_code) {
                   "sun-angle (default): the patch points at equal steps of the true Sun angle; "
                   "time: at the CR3BP's times, every P_syn / --patches")
       ->type_name("sun-angle|time");
+  sub->add_option("--member", args->member,
+                  "min-norm (default): the solution where the minimum-norm Gauss-Newton steps "
+                  "end; nearest: then projected to the one nearest to the CR3BP patch points "
+                  "(scaled norm)")
+      ->type_name("min-norm|nearest");
   sub->add_option("--out", args->out, "write the sampled orbit as CSV")->type_name("FILE.csv");
   sub->callback([args, exit_code] { *exit_code = RunEphemerisOrbit(*args); });
 }

@@ -169,6 +169,8 @@ std::vector<FieldSpec> CommandFields() {
                   "ephemeris_orbit.step_hours"),
       WithKeyword(NotInMission(Choice("ephemeris_orbit.patch_epochs", {"sun-angle", "time"})),
                   "ephemeris_orbit.patch_epochs"),
+      WithKeyword(NotInMission(Choice("ephemeris_orbit.member", {"min-norm", "nearest"})),
+                  "ephemeris_orbit.member"),
       // The choices of the commands (D132): each maps to its enum by the library's FromString
       // once the table has checked it. IPOPT's Hessian (optimize, optimize_pair, pole-sitter).
       NotInMission(Choice("hessian", {"exact", "differences", "limited-memory"})),

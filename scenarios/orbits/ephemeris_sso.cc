@@ -1,6 +1,7 @@
 #include "sailtraj/scenarios/orbits/ephemeris_sso.h"
 
 #include <Eigen/Geometry>
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <chrono>
@@ -176,6 +177,30 @@ class ShootingSystem : public NonlinearSystem {
   PropagatorOptions options_;
   SparseMatrixd pattern_;
 };
+
+// From a solution X of F = 0, the nearest one to X0: Newton on the optimality conditions of
+// min ||X - X0||^2 s.t. F = 0, each step the minimum-distance step of the linearisation,
+// dX = -(X - X0) + J^T (J J^T)^{-1} (J (X - X0) - F) (J J^T by sparse LDL^T: it is block
+// tridiagonal). Returns the iterations, or -1 when it did not settle.
+int ProjectToNearest(const ShootingSystem& system, const Eigen::VectorXd& X0, double tolerance,
+                     int max_iterations, Eigen::VectorXd* X) {
+  SparseMatrixd J = system.JacobianPattern();
+  Eigen::VectorXd F;
+  for (int it = 0; it < max_iterations; ++it) {
+    if (!system.EvaluateJacobian(*X, &F, &J)) return -1;
+    const Eigen::VectorXd d = *X - X0;
+    const SparseMatrixd JJt = J * J.transpose();
+    Eigen::SimplicialLDLT<SparseMatrixd> ldlt(JJt);
+    if (ldlt.info() != Eigen::Success) return -1;
+    const Eigen::VectorXd dx = -d + J.transpose() * ldlt.solve(J * d - F);
+    *X += dx;
+    if (dx.cwiseAbs().maxCoeff() <= tolerance) {
+      if (!system.EvaluateResidual(*X, &F)) return -1;
+      if (F.cwiseAbs().maxCoeff() <= tolerance) return it + 1;
+    }
+  }
+  return -1;
+}
 
 State6d ToScaled(const State6d& x) {
   State6d s;
@@ -424,15 +449,28 @@ EphemerisSsoResult BuildEphemerisSso(const OrbitTable& orbit, const EphemerisSso
   gn.constraint_tolerance = options.tolerance;
   gn.max_iterations = options.max_iterations;
   r.solve = Solve(system, gn, &X);
+  Eigen::VectorXd X0(X.size());
+  for (int j = 0; j <= M; ++j) X0.segment<6>(6 * j) = ToScaled(r.initial_patches[j]);
+  r.distance_solved = r.distance = (X - X0).norm();
+  bool projected = true;
+  if (options.nearest_member && r.solve.converged()) {
+    r.projection_iterations =
+        ProjectToNearest(system, X0, options.tolerance, options.max_iterations, &X);
+    projected = r.projection_iterations >= 0;
+    r.distance = (X - X0).norm();
+  }
   for (int j = 0; j <= M; ++j) {
     r.patches.push_back(FromScaled(X.segment<6>(6 * j)));
     r.max_patch_correction_km =
         std::max(r.max_patch_correction_km,
                  (r.patches[j].head<3>() - r.initial_patches[j].head<3>()).norm());
   }
-  if (!r.solve.converged()) {
+  if (!r.solve.converged() || !projected) {
     r.status = Status::kNotConverged;
-    r.message = "the multiple shooting did not converge: " + r.solve.BriefReport();
+    r.message = !r.solve.converged()
+                    ? "the multiple shooting did not converge: " + r.solve.BriefReport()
+                    : "the projection to the nearest member did not settle in " +
+                          std::to_string(options.max_iterations) + " iterations";
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return r;
   }

@@ -66,6 +66,10 @@ struct EphemerisSsoOptions {
   // Patch epochs: false (the default) where the true Sun angle has advanced by 2 pi j /
   // patches; true at the CR3BP's times, epoch + j P_syn / patches (D181).
   bool patches_at_cr3bp_times = false;
+  // The member of the six-parameter family: false (the default) where the minimum-norm
+  // Gauss-Newton steps end; true: then projected to the member nearest to the CR3BP patch
+  // points in the scaled norm (stationary ||X - X_CR3BP|| on F(X) = 0; D186).
+  bool nearest_member = false;
   double tolerance = 1e-10;  // max |defect| [DU, DU/TU]
   int max_iterations = 30;
   PropagatorOptions propagator = [] {
@@ -119,6 +123,10 @@ struct EphemerisSsoResult : Outcome {
   std::vector<State6d> patches;          // GCRS [km, km/s], converged
   GaussNewtonSummary solve;
   double initial_max_defect = 0.0;  // [DU, DU/TU] scaled, before the solve
+  // ||X - X_CR3BP|| (scaled) where the Gauss-Newton solve ended and, with nearest_member, after
+  // the projection (its iterations: -1 when not asked).
+  double distance_solved = 0.0, distance = 0.0;
+  int projection_iterations = -1;
   // The converged defects re-propagated (a fresh propagation of every arc without the
   // variational equations): max over the arcs [km], [km/s].
   double max_position_defect_km = 0.0;

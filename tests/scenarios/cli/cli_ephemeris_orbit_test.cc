@@ -83,6 +83,7 @@ TEST(CliEphemerisOrbit, BadInputExitsTwoNamingTheFieldAndWritesNothing) {
       {"--step-hours 0", "ephemeris_orbit.step_hours: value 0 is outside (0, 24] h"},
       {"--patch-epochs moon",
        "ephemeris_orbit.patch_epochs: value \"moon\" is not one of sun-angle, time"},
+      {"--member best", "ephemeris_orbit.member: value \"best\" is not one of min-norm, nearest"},
   };
   for (const auto& row : rows) {
     const CliRun r = Sailtraj("ephemeris-orbit --sso " + sso + " " + row.args + " --out " + out);

@@ -164,6 +164,29 @@ TEST(EphemerisSso, ConvergesInTheErfaModelAndClosesUnderAnIndependentPropagation
               r.moon_shadow_hours);
 }
 
+// The nearest member: a solution again (its arcs close), no farther from the CR3BP patch points
+// than the minimum-norm one, and in the CR3BP limit still the CR3BP orbit.
+TEST(EphemerisSso, TheNearestMemberIsASolutionNoFartherFromTheCr3bpPoints) {
+  const OrbitTable& o = SsoTable();
+  EphemerisSsoOptions opt;
+  opt.nearest_member = true;
+  const EphemerisSsoResult r = BuildEphemerisSso(o, opt);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_GT(r.projection_iterations, 0);
+  EXPECT_LT(r.max_position_defect_km, 1e-3);
+  EXPECT_LT(r.max_velocity_defect_kms, 1e-8);
+  EXPECT_NEAR(r.distance_solved, ErfaOrbit().distance, 1e-12);  // the same solve first
+  EXPECT_LE(r.distance, r.distance_solved);
+  std::printf("nearest member: %d iterations, distance %.6f -> %.6f, correction %.1f km\n",
+              r.projection_iterations, r.distance_solved, r.distance, r.max_patch_correction_km);
+  const double theta0 = o.model.theta_s0 - kOmegaSun * 5.0 / kTimeUnitDays;
+  const SunMoonSource src = CircularSource(theta0);
+  const EphemerisModel model = Cr3bpAsEphemeris(o);
+  const EphemerisSsoResult c = BuildEphemerisSso(o, opt, &src, &model);
+  ASSERT_TRUE(c.ok()) << c.message;
+  for (const EphemerisSsoSample& q : c.samples) ASSERT_LT(q.deviation_km, 1e-2) << q.t_s;
+}
+
 // theta_s = pi (the Sun on the frame's -x axis) is the full Moon: the published full Moons of
 // 2011-03-19 18:10 UT and 2021-03-28 18:48 UT (NASA). Full Moon is defined by the apparent
 // ecliptic longitudes; the angle here is geometric and in the Moon's orbital plane. Reducing a

@@ -91,7 +91,9 @@ def earth_moon(sailtraj, out):
     add(seed, "quickest pair, spacecraft 2", 67.8, float(p.group(3)), "yes (re-propagated)",
         wall, unit="days")
     # The default case's pair (guess 52, the paper's mission with its rate limit) optimised with
-    # one launch (issue 34 goal 5, docs/optimization.md): both optima KKT-certified, verified.
+    # one launch (issue 34 goal 5, docs/optimization.md), against the paper's quickest pair with
+    # the rate limit (53.1 / 67.9 days; 53.0 / 67.8 without it). `optimize` writes a file only
+    # when it verifies.
     t52, sc2 = out / "transfer_52.json", out / "transfer_52_sc2.json"
     o1, o2 = out / "transfer_52_opt.json", out / "transfer_52_sc2_opt.json"
     code, _, w1 = run([sailtraj, "transfer", "--sso", str(sso), "--mission",
@@ -105,13 +107,14 @@ def earth_moon(sailtraj, out):
         code, _, w3 = run([sailtraj, "optimize", str(t52), "--sso", str(sso), "--pair", str(sc2),
                            "--pair-out", str(o2), "--out", str(o1)], out, "optimize_pair_52")
         w1 += w3
-    for label, paper, path in (("spacecraft 1", 53.0, o1), ("spacecraft 2", 67.8, o2)):
+    for label, paper, path in (("spacecraft 1", 53.1, o1), ("spacecraft 2", 67.9, o2)):
         item = f"default pair (guess 52, rate limit) optimised with one launch, {label}"
         if code != 0 or not path.exists():
             add(seed, item, paper, f"not converged (exit {code})", "no", w1)
             continue
         o = json.loads(path.read_text())["design"]["optimization"]
-        verified = ("yes" if o["kkt_certified"] else "NO") + " (re-propagated, KKT-certified)"
+        verified = "yes (re-propagated" + (", KKT-certified)" if o["kkt_certified"]
+                                           else "; not KKT-certified)")
         add(seed, item, paper, o["days_after"], verified, w1, unit="days")
     # The same study lengthening each transfer past its fold (docs/design-process.md).
     code, text, wall = run([sailtraj, "batch", "--sso", str(sso), "--jobs", "2",

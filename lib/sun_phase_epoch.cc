@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 namespace sailtraj {
 namespace {
@@ -24,7 +25,8 @@ double TrueSunAngleAt(const TtJulianDate& epoch, double mu, const std::string& f
 
 TtJulianDate FirstEpochOfSunAngle(double angle, const TtJulianDate& after, double mu,
                                   const std::string& field) {
-  if (!std::isfinite(angle)) throw std::invalid_argument("angle: must be finite");
+  if (!std::isfinite(angle))
+    throw std::invalid_argument("angle: value " + std::to_string(angle) + " must be finite");
   // The angle grows by 2 pi per synodic month (0.2128 rad/day) and never turns back, so the
   // wrapped difference crosses zero upwards once a month; step half a day and bisect.
   auto g = [&](double days) {
@@ -47,7 +49,9 @@ TtJulianDate FirstEpochOfSunAngle(double angle, const TtJulianDate& after, doubl
     lo = hi;
     g_lo = g_hi;
   }
-  throw std::invalid_argument(field + ": no date with that Sun angle within 40 days");
+  throw std::invalid_argument(field + ": no date with the Sun angle " + std::to_string(angle) +
+                              " rad within 40 days of TT JD " +
+                              std::to_string(after.jd1 + after.jd2));
 }
 
 }  // namespace sailtraj

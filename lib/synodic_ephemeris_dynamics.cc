@@ -5,6 +5,7 @@
 #include <complex>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "sailtraj/lib/hyper_dual.h"
 #include "sailtraj/lib/validation.h"
@@ -72,7 +73,9 @@ SynodicEphemerisModel MakeSynodicEphemerisModel(const SailModel& cr3bp,
                                                 double t_begin_tu, double t_end_tu,
                                                 const std::string& field) {
   if (!(std::isfinite(t_begin_tu) && std::isfinite(t_end_tu) && t_end_tu > t_begin_tu))
-    throw std::invalid_argument(field + ": the CR3BP time span must be finite and increasing");
+    throw std::invalid_argument(field + ": the CR3BP time span [" + std::to_string(t_begin_tu) +
+                                ", " + std::to_string(t_end_tu) +
+                                "] TU must be finite and increasing");
   const double margin_days = 1.0;
   const double begin_days = std::min(t_begin_tu, t_ref_tu) - t_ref_tu;  // <= 0, in TU
   const double end_days = std::max(t_end_tu, t_ref_tu) - t_ref_tu;

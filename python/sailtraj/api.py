@@ -388,8 +388,8 @@ def optimize(solution, target=None, *, objective="min-time", mission=None, hessi
     pair's spacecraft 2. Every constraint of the mission holds as an inequality. IPOPT
     starts from the last continuation point that re-propagates, inside a moving trust box
     (every variable within 0.05 of the box's centre, the box moved until the optimum touches
-    no side); where its optimum does not re-propagate to 1e-9 DU, or its arcs dip below an
-    altitude bound between the nodes, those segments are bisected and IPOPT runs again, and a second mesh with every segment bisected checks that the
+    no side); where its optimum does not re-propagate to 1e-9 DU, those segments are bisected
+    and IPOPT runs again, and a second mesh with every segment bisected checks that the
     objective settled (mesh refinement). The optimum is re-solved by Gauss-Newton and, with a
     target orbit, the altitude back-off runs and the result is verified. Without a verified
     optimum the call is not ok, ``partial`` is True and ``solution`` is the best verified
@@ -414,8 +414,9 @@ def optimize(solution, target=None, *, objective="min-time", mission=None, hessi
     max_iterations : int, default 1000
         IPOPT iterations, in [0, 1000000] (0: the continuation only).
     max_meshes : int, default 8
-        Meshes the refinement may solve, in [1, 100]; one stopped there is not ok, and
-        ``solution`` is its last optimum that re-propagates (partial).
+        Meshes the refinement may solve, in [1, 100]; one stopped there is not ok, and the
+        partial ``solution`` is its last optimum that re-propagated when that verifies and
+        beats the continuation's point, else the continuation's.
     target_time_offset : float [TU], optional
         None: the design block's (0 for spacecraft 1); else in [-1e+06, 1e+06].
     refine_mesh : bool, default True
@@ -450,8 +451,8 @@ def optimize(solution, target=None, *, objective="min-time", mission=None, hessi
     """
     return _sailtraj.optimize(solution, target, objective=objective, mission=mission,
                               hessian=hessian, max_iterations=max_iterations,
-                              max_meshes=max_meshes, target_time_offset=target_time_offset, refine_mesh=refine_mesh,
-                              progress=progress)
+                              max_meshes=max_meshes, target_time_offset=target_time_offset,
+                              refine_mesh=refine_mesh, progress=progress)
 
 
 def sso(*, a0=DEFAULT, pitch_deg=DEFAULT, theta_s0=DEFAULT, synodic_periods=DEFAULT,

@@ -104,6 +104,8 @@ def test_pair_inputs_raise_value_error(transfer, target, no_rate):
     with pytest.raises(TypeError, match="sc2_time_offset: expected a number"):
         sailtraj.optimize_pair(transfer, transfer, target, mission=no_rate,
                                sc2_time_offset="half")
+    with pytest.raises(ValueError, match=r"optimize.max_meshes: value 101 is outside \[1, 100\]"):
+        sailtraj.optimize_pair(transfer, transfer, target, mission=no_rate, max_meshes=101)
 
 
 def test_without_a_verified_optimum_the_verified_start_is_partial(transfer, target, no_rate):

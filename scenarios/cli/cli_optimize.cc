@@ -264,8 +264,8 @@ void RegisterOptimizeCommand(CLI::App& app, int* exit_code) {
       ->type_name("N");
   sub->add_option("--max-meshes", args->max_meshes,
                   "meshes the NLP may solve, each refined from the one before, in [1, 100]; "
-                  "a refinement stopped there exits 1, its last optimum that re-propagates as "
-                  "the partial file; default 8")
+                  "a refinement stopped there exits 1 (its last optimum that re-propagated is the "
+                  "partial file when it verifies and beats the continuation's point); default 8")
       ->type_name("N");
   sub->add_option("--pair", args->pair,
                   "spacecraft 2 of the same launch (the `pair` file of SOL): the quickest pair "

@@ -331,22 +331,13 @@ Solution SolveNlpWithRefinement(const Solution& start, double start_objective,
     }
     Solution at_kkt = start;
     at_kkt.phases = tr->Unpack(Y);
-    SegmentMismatch m = PhaseSegmentMismatch(start.model, at_kkt.phases);
+    const SegmentMismatch m = PhaseSegmentMismatch(start.model, at_kkt.phases);
     const double tol = options.nlp_mesh_tolerance;
-    // The altitude bounds hold at the nodes; a segment whose re-propagated arc dips below one by
-    // more than half verify's tolerance is flagged too, so that the next mesh has a node at the
-    // dip (D135).
-    const std::vector<std::vector<double>> margins = SegmentAltitudeMargins(at_kkt, options.verify);
-    int dips = 0;
+    // The altitude bounds hold at the nodes: the lowest point of the re-propagated arcs against
+    // them, printed (a dip is lifted, after the NLP, by the restoration's altitude back-off).
     double lowest = std::numeric_limits<double>::infinity();
-    for (size_t p = 0; p < margins.size(); ++p)
-      for (size_t i = 0; i < margins[p].size(); ++i) {
-        lowest = std::min(lowest, margins[p][i]);
-        if (margins[p][i] < -0.5 * options.verify.altitude_tolerance_km && m.error[p][i] <= tol) {
-          m.error[p][i] = std::numeric_limits<double>::infinity();
-          ++dips;
-        }
-      }
+    for (const std::vector<double>& phase : SegmentAltitudeMargins(at_kkt, options.verify))
+      for (double v : phase) lowest = std::min(lowest, v);
     rec.flagged = m.CountAbove(tol);
     rec.max_mismatch = m.max;
     rec.objective = ObjectiveOf(at_kkt, options);
@@ -358,10 +349,11 @@ Solution SolveNlpWithRefinement(const Solution& start, double start_objective,
       say("mesh " + std::to_string(mesh) + ": " + std::to_string(rec.segments) +
           " segments, objective " + Fixed(rec.objective, 12) + ", worst re-propagation " +
           Fixed(m.max, 3) + " at phase " + std::to_string(m.worst_phase) + " segment " +
-          std::to_string(m.worst_segment) + ", " + std::to_string(rec.flagged - dips) +
-          " segments above " + Fixed(tol, 2) + ", lowest arc " + Fixed(lowest, 3) +
-          " km from an altitude bound" +
-          (dips ? " (" + std::to_string(dips) + " segments below it flagged)" : std::string()));
+          std::to_string(m.worst_segment) + ", " + std::to_string(rec.flagged) +
+          " segments above " + Fixed(tol, 2) +
+          (std::isfinite(lowest)
+               ? ", lowest arc " + Fixed(lowest, 3) + " km above an altitude bound"
+               : std::string(", an arc's altitude unknown (its propagation failed)")));
     // Kept before the mesh-limit check, so that a refinement stopped there returns this mesh's
     // optimum rather than the previous one's.
     if (rec.flagged == 0 && rec.objective <= start_objective + 1e-9 * std::abs(start_objective))
@@ -380,11 +372,9 @@ Solution SolveNlpWithRefinement(const Solution& start, double start_objective,
     const int next_segments = rec.segments + (rec.flagged ? rec.flagged : rec.segments);
     if (mesh >= options.nlp_max_meshes || next_segments > options.transfer.max_segments) {
       r->nlp_refine_failure =
-          (rec.flagged > dips ? "the optimum did not re-propagate to " + Fixed(tol, 2) +
-                                    " (worst " + Fixed(m.max, 3) + ")"
-           : rec.flagged ? "the optimum's arcs dipped below an altitude bound (lowest " +
-                               Fixed(lowest, 3) + " km)"
-                         : "the objective was not yet compared between two meshes") +
+          (rec.flagged ? "the optimum did not re-propagate to " + Fixed(tol, 2) + " (worst " +
+                             Fixed(m.max, 3) + ")"
+                       : "the objective was not yet compared between two meshes") +
           " after " + std::to_string(mesh) + " meshes (at most " +
           std::to_string(options.nlp_max_meshes) + ", and " +
           std::to_string(options.transfer.max_segments) + " segments)";
@@ -426,6 +416,7 @@ Solution SolveNlpWithRefinement(const Solution& start, double start_objective,
 // A point restored to the Gauss-Newton form, and whether it verifies.
 struct Finished {
   bool verified = false;
+  bool equidistributed = false;  // restored on an equidistributed mesh (not the point's own)
   std::string failure;
   GaussNewtonSummary summary;
   int iterations = 0;
@@ -470,6 +461,7 @@ Finished Restore(const Solution& chosen, const RestoreContext& c, bool equidistr
       tr = std::move(rm.transcription);
       Xf = std::move(Xr);
       s = sr;
+      f.equidistributed = true;
     }
   }
   if (s.converged() && c.target)
@@ -493,6 +485,24 @@ Finished Restore(const Solution& chosen, const RestoreContext& c, bool equidistr
     f.failure = FirstFailure(v);
   }
   f.solution = std::move(sol);
+  return f;
+}
+
+// Restore, and when the point restored on an equidistributed mesh fails verification, the
+// point on its own mesh (D135: the equidistributed mesh moves the nodes, and its arcs can dip
+// below an altitude bound that the NLP's own mesh keeps, as on guess 152 of the no-rate study),
+// taken when that verifies. The iterations of both count.
+Finished RestoreVerified(const Solution& chosen, const RestoreContext& c,
+                         const OptimizeProgress& say) {
+  Finished f = Restore(chosen, c);
+  if (f.verified || !f.equidistributed || !c.target) return f;
+  if (say)
+    say("restored on the equidistributed mesh it fails verification (" + f.failure +
+        "); restoring it on its own mesh");
+  Finished own = Restore(chosen, c, /*equidistribute=*/false);
+  own.iterations += f.iterations;
+  if (own.verified) return own;
+  f.iterations = own.iterations;
   return f;
 }
 
@@ -694,19 +704,8 @@ OptimizeResult OptimizeTransfer(const Solution& start, const OrbitTable* target,
   if (stopped("during the NLP")) return r;
   Finished done;
   if (r.kkt_certified) {
-    done = Restore(chosen, context);
+    done = RestoreVerified(chosen, context, progress);
     if (stopped("while the result was restored")) return r;
-    // The equidistributed mesh moves the nodes: its arcs can dip below an altitude bound that
-    // the optimum's own mesh keeps (guess 152 of the no-rate study, D135). Then the NLP's own
-    // mesh is restored instead, and taken when it verifies.
-    if (!done.verified && options.refine_mesh && target) {
-      if (progress)
-        progress("the optimum on the equidistributed mesh fails verification (" + done.failure +
-                 "); restoring it on the NLP's own mesh");
-      Finished own = Restore(chosen, context, /*equidistribute=*/false);
-      if (stopped("while the result was restored")) return r;
-      if (own.verified) done = std::move(own);
-    }
     if (!done.verified) r.kkt_certified = false;
   }
   if (r.kkt_certified) return conclude_with(std::move(done));
@@ -718,7 +717,7 @@ OptimizeResult OptimizeTransfer(const Solution& start, const OrbitTable* target,
   bool kept_mesh_optimum = false;
   if (!r.kkt_certified && done.failure.empty() && !r.meshes.empty() &&
       ObjectiveOf(chosen, options) < ObjectiveOf(*partial.solution, options)) {
-    Finished coarser = Restore(chosen, context);
+    Finished coarser = RestoreVerified(chosen, context, progress);
     if (coarser.verified) partial = std::move(coarser), kept_mesh_optimum = true;
   }
   conclude_with(std::move(partial));

@@ -89,8 +89,8 @@ VerificationReport VerifyTransfer(const Solution& solution, const OrbitTable& ta
 // Per phase and segment, how far the re-propagated arc (verify's propagation and its dense
 // minimum search) stays above the altitude bounds: min over the arc of the Earth altitude minus
 // min_earth_altitude_km and of the Moon altitude minus min_moon_altitude_km [km]; negative where
-// the arc dips below a bound, -infinity where the propagation fails. The mesh refinement of
-// `optimize` bisects the segments that verify's altitude checks would fail.
+// the arc dips below a bound, -infinity where the propagation fails. `optimize` prints the least
+// of them for each mesh's optimum.
 std::vector<std::vector<double>> SegmentAltitudeMargins(const Solution& solution,
                                                         const VerifyOptions& options);
 

@@ -19,15 +19,18 @@ TEST(SunPhaseEpoch, FullAndNewMoonsOf2027) {
   // Eq. 13's Sun direction [cos a, -sin a, 0] from the barycentre: a = 0 puts the Sun on the
   // Moon's side (new Moon), a = pi behind the Earth (full Moon). Published phase tables: new
   // Moon 2027-03-08 09:29 UT, full Moon 2027-03-22 10:44 UT. The phases are defined by ecliptic
-  // longitudes, this angle in the Moon's plane (up to 5.1 deg from the ecliptic): 1 day
-  // (0.21 rad of the angle) covers the difference.
+  // longitudes, this angle in the Moon's plane (inclined up to 5.1 deg to the ecliptic): the two
+  // differ at second order, at most i^2 / 2 = 4.0e-3 rad, 27 min of the angle's 0.2128 rad/day
+  // (measured 23 and 25 min); 40 min, which a TT/UTC mix-up (69 s) would not break but an hour's
+  // error would.
   const TtJulianDate newm = FirstEpochOfSunAngle(0.0, ParseIsoEpoch("2027-03-01T00:00:00"));
   const TtJulianDate full =
       FirstEpochOfSunAngle(std::numbers::pi, ParseIsoEpoch("2027-03-10T00:00:00"));
   std::printf("angle 0 at %s, pi at %s\n", FormatUtcEpoch(newm).c_str(),
               FormatUtcEpoch(full).c_str());
-  EXPECT_LT(std::abs(DaysBetween(full, ParseIsoEpoch("2027-03-22T10:44:00"))), 1.0);
-  EXPECT_LT(std::abs(DaysBetween(newm, ParseIsoEpoch("2027-03-08T09:29:00"))), 1.0);
+  const double tolerance_days = 40.0 / 1440.0;
+  EXPECT_LT(std::abs(DaysBetween(full, ParseIsoEpoch("2027-03-22T10:44:00"))), tolerance_days);
+  EXPECT_LT(std::abs(DaysBetween(newm, ParseIsoEpoch("2027-03-08T09:29:00"))), tolerance_days);
 }
 
 TEST(SunPhaseEpoch, TheDateHasTheAngle) {

@@ -123,6 +123,7 @@ TEST(SynodicEphemerisDynamics, AgreesWithTheGcrsPropagationAtLambdaOne) {
     State6d rho0;
     double t0, t1;
     bool sail;
+    double tolerance;  // measured 9.7e-14 / 2.7e-11 / 4.8e-13, ten times that
   };
   // Near L2 for 5 days with the sail (the SSO's region), a GEO-radius orbit with the sail for
   // 2 days (it crosses the Earth's shadow twice a day), and a ballistic lunar-distance arc.
@@ -133,9 +134,9 @@ TEST(SynodicEphemerisDynamics, AgreesWithTheGcrsPropagationAtLambdaOne) {
   geo << -kMuEarthMoon + rg, 0.0, 0.0, 0.0, vg - rg, 0.0;  // inertial speed minus the frame's
   bal << 0.5, 0.4, 0.1, 0.2, -0.3, 0.05;
   const Case cases[] = {
-      {"L2, sail", l2, 0.0, 5.0 / kTimeUnitDays, true},
-      {"GEO radius, sail, eclipses", geo, -10.0, -10.0 + 2.0 / kTimeUnitDays, true},
-      {"ballistic", bal, -5.0, -5.0 + 4.0 / kTimeUnitDays, false}};
+      {"L2, sail", l2, 0.0, 5.0 / kTimeUnitDays, true, 1e-12},
+      {"GEO radius, sail, eclipses", geo, -10.0, -10.0 + 2.0 / kTimeUnitDays, true, 3e-10},
+      {"ballistic", bal, -5.0, -5.0 + 4.0 / kTimeUnitDays, false, 5e-12}};
   for (const Case& c : cases) {
     const State6d a = InSynodic(m, c.t0, c.t1, c.rho0, n, c.sail);
     const State6d b = ThroughGcrs(m, gm, c.t0, c.t1, c.rho0, n, c.sail);
@@ -144,7 +145,7 @@ TEST(SynodicEphemerisDynamics, AgreesWithTheGcrsPropagationAtLambdaOne) {
     // DOP853 at 1e-13 in two sets of coordinates: 1e-13 near L2 and on the ballistic arc; the
     // GEO orbit's 2.4 revolutions and five shadow passages (the smoothed lit fraction changes
     // in ~70 s) give ~1e-11.
-    EXPECT_LT(err, 1e-10) << c.name;
+    EXPECT_LT(err, c.tolerance) << c.name;
   }
 }
 

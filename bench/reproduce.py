@@ -2,7 +2,7 @@
 """Reruns every published number sailtraj reproduces from the three seeds and writes the report.
 
   reproduce.py --sailtraj build/sailtraj --out-dir DIR [--out-md docs/reproduction.md]
-               [--only earth-moon,pole-sitter,thesis]
+               [--only earth-moon,pole-sitter,thesis,thesis-hybrid]
 
 The seeds (../shared/seeds/):
 - van den Oever & Heiligers (2018), Earth-Moon sail transfers: the mass budget of Table 5 and
@@ -12,7 +12,8 @@ The seeds (../shared/seeds/):
   re-propagated by `sailtraj verify` (bench/pole_sitter_tables.py runs them);
 - Heiligers (2012), thesis: Table 3.1, the SEP lifetimes, the hybrid savings of Fig. 3.11, the
   maximum masses of Fig. 3.15b, Table 3.2 and Table 4.1 (docs/dgeo.md), the north-south
-  pole-sitter transfers of Sec. 7.4 (docs/pole-sitter-transfer.md).
+  pole-sitter transfers of Sec. 7.4 (docs/pole-sitter-transfer.md); and (thesis-hybrid) Fig.
+  4.10's propellant-free hybrid transfer from GEO to 35 km at beta0 = 0.04 (about 1 minute).
 
 Each row gives the seed's value, sailtraj's, the difference, whether the number was verified
 independently (re-propagation; "n/a" for closed forms and marches that have nothing to
@@ -218,22 +219,49 @@ def thesis(sailtraj, out):
             1, "days")
 
 
+def thesis_hybrid(sailtraj, out):
+    """Heiligers (2012) Fig. 4.10: the hybrid GEO to 35 km displaced-GEO transfer (winter, the
+    Sun line fixed, m0 2912 kg) by continuation in beta0 from the SEP optimum; the thesis's
+    claim is no SEP propellant for beta0 >= 0.04 (docs/dgeo.md, D192)."""
+    seed = "Heiligers 2012"
+    name = "hybrid_geo_to_dgeo_h35"
+    path = out / f"{name}.json"
+    code, stdout, wall = run([sailtraj, "dgeo", "transfer", "--h-km", "35", "--m0-kg", "2912",
+                              "--beta0", "0.04", "--beta0-step", "0.04",
+                              "--objective-tolerance", "1e-3", "--switch-resolution", "1e-2",
+                              "--quiet", "--out", str(path)], out, name)
+    item = "Fig. 4.10: GEO to 35 km dGEO, SEP propellant at beta0 = 0.04"
+    if code != 0:
+        add(seed, item, 0.0, f"not converged (exit {code})", "no", wall)
+        return
+    j = json.loads(path.read_text())
+    vcode, _, vwall = run([sailtraj, "verify", str(path)], out, name + "_verify")
+    verified = ("yes" if vcode == 0 and j["summary"]["second_order_certified"] else "NO") + \
+        " (sailtraj verify, certified)"
+    for step in j["continuation"]:  # the SEP start (Table 4.1's 260.5 g), then beta0 = 0.04
+        start = step["beta0"] == 0
+        add(seed, f"Fig. 4.10: GEO to 35 km dGEO, m0 2912 kg, SEP propellant at beta0 = "
+            f"{step['beta0']:g}{' (the continuation starts from SEP)' if start else ''}"
+            f" (tf {step['tf_days']:.3f} d)", 260.5 if start else 0.0, step["propellant_g"],
+            "re-propagated, certified" if start else verified, wall + vwall, 3, "g")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--sailtraj", required=True)
     p.add_argument("--out-dir", required=True, type=pathlib.Path)
     p.add_argument("--out-md", type=pathlib.Path)
-    p.add_argument("--only", default="earth-moon,pole-sitter,thesis")
+    p.add_argument("--only", default="earth-moon,pole-sitter,thesis,thesis-hybrid")
     a = p.parse_args()
     parts = a.only.split(",")
-    unknown = set(parts) - {"earth-moon", "pole-sitter", "thesis"}
+    unknown = set(parts) - {"earth-moon", "pole-sitter", "thesis", "thesis-hybrid"}
     if unknown:
         print(f"reproduce.py: --only: unknown part(s) {sorted(unknown)}", file=sys.stderr)
         return 2
     a.out_dir.mkdir(parents=True, exist_ok=True)
     t0 = time.monotonic()
     for part, fn in (("earth-moon", earth_moon), ("pole-sitter", pole_sitter),
-                     ("thesis", thesis)):
+                     ("thesis", thesis), ("thesis-hybrid", thesis_hybrid)):
         if part in parts:
             fn(a.sailtraj, a.out_dir)
     total = time.monotonic() - t0

@@ -99,6 +99,30 @@ Vec3<T> HybridSepAcceleration(const T& alpha, const T& delta, double psi, double
   return a_required.cast<T>() - (sail_gravity * c * c) * n;
 }
 
+// The Sun-sail unit vector [cos psi, 0, sin psi] of frame E in the local (r, theta, phi) basis
+// of the spherical state (theta from x_E in the equatorial plane, phi from it towards z_E), for
+// the Sun line held fixed in E (the thesis's Sec. 4.5: a transfer of about a day) into rs[0, 3).
+template <typename T>
+void SunSailDirectionSpherical(const T& theta, const T& phi, double psi, T* rs) {
+  using std::cos;
+  using std::sin;
+  const double cp = std::cos(psi), sp = std::sin(psi);
+  const T ct = cos(theta), st = sin(theta), cf = cos(phi), sf = sin(phi);
+  rs[0] = cp * cf * ct + sp * sf;   // e_r = [cf ct, cf st, sf]
+  rs[1] = -cp * st;                 // e_theta = [-st, ct, 0]
+  rs[2] = -cp * sf * ct + sp * cf;  // e_phi = [-sf ct, -sf st, cf]
+}
+
+// Eq. 4.5's sail term: the ideal sail's acceleration sail_gravity (n.r_s)^2 n for the normal n
+// and the Sun-sail unit vector r_s (any common basis), sail_gravity = beta mu_sun / r_s^2 with
+// beta = beta0 m0 / m (Eq. 2.43); added into a[0, 3). n.r_s >= 0 is the caller's constraint.
+template <typename T>
+void AddIdealSailAcceleration(const T* n, const T* rs, const T& sail_gravity, T* a) {
+  const T c = n[0] * rs[0] + n[1] * rs[1] + n[2] * rs[2];
+  const T g = sail_gravity * c * c;
+  for (int i = 0; i < 3; ++i) a[i] += g * n[i];
+}
+
 // Eq. 4.4: two-body motion in spherical coordinates x = [r, theta, phi, V_r, V_theta, V_phi]
 // (theta the in-plane angle, phi the out-of-plane angle, V the velocity components along
 // r, theta and phi) under the extra acceleration a = [a_r, a_theta, a_phi]; rates into f[0, 6).

@@ -848,8 +848,10 @@ def dgeo_budget(*, h_km=DEFAULT, beta0=DEFAULT, lifetime_years=DEFAULT, t_max_n=
 
 def dgeo_transfer(*, kind=DEFAULT, h_km=DEFAULT, keep_out_km=DEFAULT, m0_kg=DEFAULT,
                   t_max_n=DEFAULT, isp_s=DEFAULT, max_days=DEFAULT, guess_days=DEFAULT,
-                  segments=DEFAULT, objective_tolerance=DEFAULT, switch_resolution=DEFAULT):
-    """A minimum-propellant SEP transfer of a displaced GEO (thesis Secs. 4.2-4.4).
+                  segments=DEFAULT, objective_tolerance=DEFAULT, switch_resolution=DEFAULT,
+                  beta0=DEFAULT, sun_elevation_deg=DEFAULT, beta0_step=DEFAULT):
+    """A minimum-propellant SEP or hybrid sail + SEP transfer of a displaced GEO (thesis
+    Secs. 4.2-4.5).
 
     Spherical two-body dynamics (Eq. 4.4), the thrust as magnitude (<= t_max_n) and
     direction, t0 = 0, tf <= max_days, theta within [0, 4 pi]; the thesis's straight-line
@@ -884,6 +886,17 @@ def dgeo_transfer(*, kind=DEFAULT, h_km=DEFAULT, keep_out_km=DEFAULT, m0_kg=DEFA
         Relative change of the objective between two meshes that ends the refinement.
     switch_resolution : float, default 1e-4
         Switch segments are bisected down to this fraction of tf.
+    beta0 : float, default 0 [-]
+        Hybrid sail + SEP (Sec. 4.5, Fig. 4.10): the ideal sail's lightness number at m0, in
+        [0, 1]; 0 is SEP alone. Solved by a continuation in beta0 from the SEP optimum; the
+        result then has ``continuation`` (one dict per step: beta0, propellant_g, tf_days, ...)
+        and the history the sail columns (sail_r, sail_theta, sail_phi, sail_cone_deg,
+        sail_accel_mm_s2). Not for kind='north-to-south'.
+    sun_elevation_deg : float, default: the thesis's season [deg]
+        Hybrid: the Sun line's elevation above the equator, fixed during the transfer, in
+        [-90, 90] (23.5, winter, for geo-to-dgeo; 0 for the parking-orbit kinds).
+    beta0_step : float, default 0.01 [-]
+        Hybrid: the continuation's step in beta0, in (0, 1].
 
     Returns
     -------
@@ -904,7 +917,8 @@ def dgeo_transfer(*, kind=DEFAULT, h_km=DEFAULT, keep_out_km=DEFAULT, m0_kg=DEFA
     return _sailtraj.dgeo_transfer(**_given(dict(
         kind=kind, h_km=h_km, keep_out_km=keep_out_km, m0_kg=m0_kg, t_max_n=t_max_n, isp_s=isp_s, max_days=max_days,
         guess_days=guess_days, segments=segments, objective_tolerance=objective_tolerance,
-        switch_resolution=switch_resolution)))
+        switch_resolution=switch_resolution, beta0=beta0, sun_elevation_deg=sun_elevation_deg,
+        beta0_step=beta0_step)))
 
 
 def pole_sitter_transfer(*, window=DEFAULT, beta0=DEFAULT, weight=DEFAULT, segments=DEFAULT,

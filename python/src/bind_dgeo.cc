@@ -112,6 +112,10 @@ py::dict DgeoTransferPy(const py::kwargs& kwargs) {
     o.refine.objective_tolerance = v->get<double>();
   if (auto v = k.Checked("switch_resolution", Field("dgeo.switch_resolution")))
     o.refine.min_switch_fraction = v->get<double>();
+  if (auto v = k.Checked("beta0", Field("beta0"))) o.beta0 = v->get<double>();
+  if (auto v = k.Checked("sun_elevation_deg", Field("dgeo.sun_elevation_deg")))
+    o.sun_elevation_deg = v->get<double>();
+  if (auto v = k.Checked("beta0_step", Field("dgeo.beta0_step"))) o.beta0_step = v->get<double>();
   k.RejectUnknown();
   if (std::string why; !o.Validate(&why)) throw py::value_error(why);
   InterruptibleCall call;
@@ -134,6 +138,7 @@ py::dict DgeoTransferPy(const py::kwargs& kwargs) {
   for (const auto& [key, values] : j["history"].items())
     h[py::str(key)] = VectorToArray(values.get<std::vector<double>>());
   d["history"] = h;
+  if (j.contains("continuation")) d["continuation"] = DictOf(j["continuation"]);
   return d;
 }
 

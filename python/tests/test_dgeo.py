@@ -130,6 +130,12 @@ def test_transfer_of_table_4_1_at_150_km():
     (dict(kind="sideways"), ValueError, r'dgeo\.kind: value "sideways" is not one of geo-to-dgeo'),
     (dict(kind=3), TypeError, r"dgeo\.kind: value 3 is not one of"),
     (dict(keep_out_km=200), ValueError, "keep_out_km: value 200"),
+    (dict(beta0=1.5), ValueError, r"beta0: value 1\.5 is outside \[0, 1\]"),
+    (dict(beta0="0.02"), TypeError, "beta0"),
+    (dict(beta0=0.02, kind="north-to-south"), ValueError, "not solved for north-to-south"),
+    (dict(beta0=0.02, sun_elevation_deg=100), ValueError,
+     r"dgeo\.sun_elevation_deg: value 100"),
+    (dict(beta0=0.02, beta0_step=0), ValueError, r"dgeo\.beta0_step: value 0"),
 ])
 def test_transfer_bad_input(kwargs, error, text):
     with pytest.raises(error, match=text):

@@ -256,6 +256,7 @@ struct TransferArgs {
   std::string kind = "geo-to-dgeo", keep_out = "0";
   std::string h_km = "150", m0 = "0", t_max = "0.2", isp = "3200", max_days = "0", guess_days = "1",
               segments = "40", objective_tolerance = "1e-7", switch_fraction = "1e-4", out;
+  std::string beta0 = "0", sun_elevation, beta0_step = "0.01";
   bool quiet = false;
 };
 
@@ -275,9 +276,17 @@ int RunTransfer(const TransferArgs& a) {
       FlagField(Field("dgeo.objective_tolerance"), a.objective_tolerance).get<double>();
   o.refine.min_switch_fraction =
       FlagField(Field("dgeo.switch_resolution"), a.switch_fraction).get<double>();
+  o.beta0 = FlagField(Field("beta0"), a.beta0).get<double>();
+  if (!a.sun_elevation.empty())
+    o.sun_elevation_deg = FlagField(Field("dgeo.sun_elevation_deg"), a.sun_elevation).get<double>();
+  o.beta0_step = FlagField(Field("dgeo.beta0_step"), a.beta0_step).get<double>();
   if (std::string why; !o.Validate(&why)) throw InputError(why);
   std::unique_ptr<AtomicOutputFile> out;
   if (!a.out.empty()) out = std::make_unique<AtomicOutputFile>("--out", a.out);
+  if (!a.quiet && o.beta0 > 0)
+    std::cerr << "dgeo transfer: hybrid, beta0 " << o.beta0 << " by steps of " << o.beta0_step
+              << " from the SEP optimum, Sun line fixed at " << o.SunElevationDeg()
+              << " deg elevation (each step a refined solve; minutes)\n";
   if (!a.quiet)
     std::cerr << "dgeo transfer: " << ToString(o.kind) << ", h " << o.h_km << " km, keep-out "
               << o.keep_out_km
@@ -296,6 +305,16 @@ int RunTransfer(const TransferArgs& a) {
               << ", " << m.iterations << " iterations, thrust-on time "
               << Fixed(m.objective / GeoAngularVelocity() / 3600.0, 6) << " h, worst segment "
               << Scientific(m.max_error) << ", " << Fixed(m.seconds, 2) << " s\n";
+  if (!r.continuation.empty()) {
+    std::cout << "  hybrid continuation (Fig. 4.10): beta0, SEP propellant [g], tf [days], "
+                 "segments, meshes, IPOPT iterations, certified, worst segment, time [s]\n";
+    for (const DgeoHybridStep& h : r.continuation)
+      std::cout << "    " << Fixed(h.beta0, 4) << "  " << (h.converged ? "" : "NOT CONVERGED ")
+                << Scientific(h.propellant_g) << "  " << Fixed(h.tf_days, 4) << "  " << h.segments
+                << "  " << h.meshes << "  " << h.iterations << "  "
+                << (h.second_order_certified ? "yes" : "no") << "  "
+                << Scientific(h.max_segment_error) << "  " << Fixed(h.seconds, 1) << "\n";
+  }
   if (r.segments > 0) {
     std::cout << "  propellant " << Fixed(r.propellant_g, 2) << " g"
               << (std::isfinite(r.impulsive_bound_g)
@@ -425,6 +444,19 @@ void RegisterDgeoCommand(CLI::App& app, int* exit_code) {
                 "segments holding a thrust switch are bisected down to this fraction of tf "
                 "(default 1e-4)")
       ->type_name("FRACTION");
+  t->add_option("--beta0", transfer->beta0,
+                "hybrid sail + SEP (Sec. 4.5, Fig. 4.10): the ideal sail's lightness number at "
+                "m0, in [0, 1] (default 0: SEP alone); solved by a continuation in beta0 from the "
+                "SEP optimum; the file then records its solution for `sailtraj verify`")
+      ->type_name("B");
+  t->add_option("--sun-elevation-deg", transfer->sun_elevation,
+                "hybrid: the Sun line's elevation above the equator, fixed during the transfer "
+                "[deg] (default: the thesis's season, 23.5 winter for geo-to-dgeo, 0 for the "
+                "parking-orbit kinds)")
+      ->type_name("DEG");
+  t->add_option("--beta0-step", transfer->beta0_step,
+                "hybrid: the continuation's step in beta0 (default 0.01)")
+      ->type_name("B");
   t->add_option("--out", transfer->out, "the optimum: FILE.json")->type_name("FILE");
   t->add_flag("--quiet", transfer->quiet, "no progress line on stderr");
   t->callback([transfer, exit_code] { *exit_code = RunTransfer(*transfer); });

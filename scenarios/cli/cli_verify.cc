@@ -15,6 +15,8 @@
 #include "sailtraj/mesh/solution_io.h"
 #include "sailtraj/scenarios/cli/cli_commands.h"
 #include "sailtraj/scenarios/cli/cli_util.h"
+#include "sailtraj/scenarios/dgeo/dgeo_io.h"
+#include "sailtraj/scenarios/dgeo/dgeo_transfer_checks.h"
 #include "sailtraj/scenarios/formats/design_record.h"
 #include "sailtraj/scenarios/orbits/orbit_io.h"
 #include "sailtraj/scenarios/polesitter/pole_sitter_checks.h"
@@ -92,19 +94,85 @@ int RunVerifyPoleSitter(const VerifyArgs& a) {
   return r.ok() ? kExitOk : kExitFailure;
 }
 
-bool IsPoleSitterFile(const std::string& path) {
+// The file's "format" ("" when it is not a JSON object with one; ReadSolutionArg reports it).
+std::string FileFormat(const std::string& path) {
   std::string text;
   try {
     text = ReadTextFile(path);
   } catch (const std::exception&) {
-    return false;  // ReadSolutionArg reports it
+    return "";
   }
   const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  return j.is_object() && j.contains("format") && j["format"] == kPoleSitterFormatV1;
+  if (!j.is_object() || !j.contains("format") || !j["format"].is_string()) return "";
+  return j["format"].get<std::string>();
+}
+
+void PrintChecks(const std::vector<Check>& checks) {
+  std::cout << std::left << std::setw(32) << "check" << std::right << std::setw(15) << "value"
+            << std::setw(4) << "" << std::left << std::setw(18) << "bound" << std::setw(8) << "unit"
+            << "pass\n";
+  for (const Check& c : checks)
+    std::cout << std::left << std::setw(32) << c.name << std::right << std::setw(15)
+              << Short(c.value) << std::setw(4) << "" << std::left << std::setw(18)
+              << (c.relation == "info" ? std::string("-")
+                  : c.relation == "="  ? "= " + Short(c.bound) + " +- " + Short(c.tolerance)
+                                       : c.relation + " " + Short(c.bound))
+              << std::setw(8) << c.unit
+              << (c.relation == "info" ? ""
+                  : c.pass             ? "ok"
+                                       : "FAIL")
+              << "\n";
+}
+
+// A sailtraj.dgeo_transfer.v1 file with its solution block (hybrid transfers): the checks of
+// CheckDgeoTransfer (scenarios/dgeo/dgeo_transfer_checks.h).
+int RunVerifyDgeoTransfer(const VerifyArgs& a) {
+  if (!a.sso.empty() || !a.mission.empty() || !a.target_offset.empty() || a.no_rate_limit ||
+      a.no_heo)
+    throw InputError("SOL '" + a.sol +
+                     "' is a displaced-GEO transfer: --sso, --mission, --target-offset, "
+                     "--no-rate-limit and --no-heo do not apply");
+  DgeoTransferSolution sol;
+  try {
+    sol = ReadDgeoTransferJson(nlohmann::json::parse(ReadTextFile(a.sol)));
+  } catch (const std::exception& e) {
+    throw InputError("SOL '" + a.sol + "': " + e.what());
+  }
+  const DgeoTransferVerifyReport r = CheckDgeoTransfer(sol);
+  if (r.status == Status::kInvalidInput) throw InputError("SOL '" + a.sol + "': " + r.message);
+  if (a.json) {
+    nlohmann::json j;
+    j["format"] = "sailtraj.verify.v1";
+    j["solution"] = a.sol;
+    j["kind"] = "dgeo-transfer";
+    j["passed"] = r.ok();
+    j["segments"] = r.segments;
+    nlohmann::json checks = nlohmann::json::array();
+    for (const Check& c : r.checks)
+      checks.push_back({{"name", c.name},
+                        {"value", Num(c.value)},
+                        {"relation", c.relation},
+                        {"bound", Num(c.bound)},
+                        {"tolerance", c.tolerance},
+                        {"unit", c.unit},
+                        {"pass", c.pass}});
+    j["checks"] = checks;
+    std::cout << j.dump(1) << "\n";
+  } else {
+    std::cout << "Verification of displaced-GEO transfer " << a.sol << " (beta0 "
+              << sol.options.beta0 << ", " << r.segments
+              << " segments re-propagated from every node and over the transfer from x(0), DOP853 "
+                 "rtol 1e-12)\n";
+    PrintChecks(r.checks);
+    std::cout << (r.ok() ? "PASSED" : "FAILED") << "\n";
+  }
+  return r.ok() ? kExitOk : kExitFailure;
 }
 
 int RunVerify(const VerifyArgs& a) {
-  if (IsPoleSitterFile(a.sol)) return RunVerifyPoleSitter(a);
+  const std::string format = FileFormat(a.sol);
+  if (format == kPoleSitterFormatV1) return RunVerifyPoleSitter(a);
+  if (format == kDgeoTransferFormatV1) return RunVerifyDgeoTransfer(a);
   // Defaults from the file's design block (what made it); flags override them.
   std::optional<DesignRecord> rec;
   const Solution sol = ReadSolutionArg("SOL", a.sol, &rec);
@@ -230,10 +298,14 @@ void RegisterVerifyCommand(CLI::App& app, int* exit_code) {
       "cone angle (Eq. 38), arrival on the target orbit (Eq. 46) and the departure HEO "
       "(Eq. 47, Sec. 7.3). A pole-sitter solution (sailtraj.polesitter.v1, sailtraj "
       "pole-sitter) is re-propagated under its own controls and checked for the dynamics, the "
-      "polar axis, d_max / d_min, the cone limit 0..90 deg and the final mass. Exit 0 all checks "
-      "pass, 1 a check fails, 2 bad input.");
+      "polar axis, d_max / d_min, the cone limit 0..90 deg and the final mass. A hybrid "
+      "displaced-GEO transfer (sailtraj.dgeo_transfer.v1 with beta0 > 0, sailtraj dgeo "
+      "transfer) is re-propagated segment by segment and from its start, and checked for its "
+      "ends, |d| = 1, the thrust limit, |n| = 1, n.r_s >= 0, tf and the propellant. Exit 0 all "
+      "checks pass, 1 a check fails, 2 bad input.");
   sub->add_option("SOL", args->sol,
-                  "solution file (sailtraj.solution.v1 or sailtraj.polesitter.v1)")
+                  "solution file (sailtraj.solution.v1, sailtraj.polesitter.v1 or a hybrid "
+                  "sailtraj.dgeo_transfer.v1)")
       ->required()
       ->type_name("FILE");
   sub->add_option("--sso", args->sso,

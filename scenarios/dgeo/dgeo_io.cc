@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
 
 namespace sailtraj {
 
@@ -108,7 +109,7 @@ json DgeoBudgetJson(const DgeoBudgetOptions& o, const DgeoBudget& b) {
 json DgeoTransferJson(const DgeoTransferResult& r) {
   const DgeoTransferOptions& o = r.options;
   json j;
-  j["format"] = "sailtraj.dgeo_transfer.v1";
+  j["format"] = kDgeoTransferFormatV1;
   j["options"] = {{"kind", ToString(o.kind)},
                   {"h_km", o.h_km},
                   {"keep_out_km", o.keep_out_km},
@@ -122,6 +123,12 @@ json DgeoTransferJson(const DgeoTransferResult& r) {
                   {"state_tolerance", o.refine.state_tolerance},
                   {"objective_tolerance", o.refine.objective_tolerance},
                   {"min_switch_fraction", o.refine.min_switch_fraction}};
+  const bool hybrid = o.beta0 > 0;  // SEP files stay as they were (D191)
+  if (hybrid) {
+    j["options"]["beta0"] = o.beta0;
+    j["options"]["sun_elevation_deg"] = o.SunElevationDeg();
+    j["options"]["beta0_step"] = o.beta0_step;
+  }
   j["summary"] = {{"status", ToString(r.status)},
                   {"message", r.message},
                   {"propellant_g", r.propellant_g},
@@ -159,7 +166,61 @@ json DgeoTransferJson(const DgeoTransferResult& r) {
                   {"thrust_phi_n", r.thrust_phi_n},
                   {"thrust_n", r.thrust_n},
                   {"mass_kg", r.mass_kg}};
+  if (hybrid) {
+    json steps = json::array();
+    for (const DgeoHybridStep& h : r.continuation)
+      steps.push_back({{"beta0", h.beta0},
+                       {"converged", h.converged},
+                       {"propellant_g", h.propellant_g},
+                       {"tf_days", h.tf_days},
+                       {"segments", h.segments},
+                       {"meshes", h.meshes},
+                       {"iterations", h.iterations},
+                       {"second_order_certified", h.second_order_certified},
+                       {"max_segment_error", h.max_segment_error},
+                       {"seconds", h.seconds}});
+    j["continuation"] = steps;
+    j["history"]["sail_r"] = r.sail_r;
+    j["history"]["sail_theta"] = r.sail_theta;
+    j["history"]["sail_phi"] = r.sail_phi;
+    j["history"]["sail_cone_deg"] = r.sail_cone_deg;
+    j["history"]["sail_accel_mm_s2"] = r.sail_accel_mm_s2;
+    j["solution"] = {{"node_fractions", r.node_fractions},
+                     {"x", std::vector<double>(r.x.data(), r.x.data() + r.x.size())}};
+  }
   return j;
+}
+
+}  // namespace sailtraj
+
+namespace sailtraj {
+
+DgeoTransferSolution ReadDgeoTransferJson(const json& j) {
+  if (!j.is_object() || j.value("format", "") != std::string(kDgeoTransferFormatV1))
+    throw std::runtime_error(std::string("not a ") + kDgeoTransferFormatV1 + " file");
+  if (!j.contains("solution"))
+    throw std::runtime_error(
+        "it has no \"solution\" block (node fractions and decision vector): only hybrid "
+        "transfers (beta0 > 0) record one (D191)");
+  DgeoTransferSolution s;
+  const json& o = j.at("options");
+  if (!FromString(o.at("kind").get<std::string>(), &s.options.kind))
+    throw std::runtime_error("options.kind: unknown value " + o.at("kind").dump());
+  s.options.h_km = o.at("h_km").get<double>();
+  s.options.keep_out_km = o.at("keep_out_km").get<double>();
+  s.options.m0_kg = o.at("m0_kg").get<double>();
+  s.options.t_max_n = o.at("t_max_n").get<double>();
+  s.options.isp_s = o.at("isp_s").get<double>();
+  s.options.max_days = o.at("max_days").get<double>();
+  s.options.beta0 = o.at("beta0").get<double>();
+  s.options.sun_elevation_deg = o.at("sun_elevation_deg").get<double>();
+  if (std::string why; !s.options.Validate(&why) || !(s.options.m0_kg > 0))
+    throw std::runtime_error("options: " + (why.empty() ? "m0_kg must be > 0" : why));
+  s.propellant_g = j.at("summary").at("propellant_g").get<double>();
+  s.node_fractions = j.at("solution").at("node_fractions").get<std::vector<double>>();
+  const std::vector<double> x = j.at("solution").at("x").get<std::vector<double>>();
+  s.x = Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size()));
+  return s;
 }
 
 }  // namespace sailtraj

@@ -24,8 +24,21 @@
 // re-propagates to refine.state_tolerance, the bang-off-bang switches sit in short segments
 // and the objective settles. A refinement that fails is the result's status (never a
 // solution); IPOPT's "locally infeasible" on the first mesh is the thesis's "infeasible".
+//
+// Hybrid sail + SEP (Sec. 4.5, Fig. 4.10; beta0 > 0): the controls gain the sail normal n in
+// (r, theta, phi) components, [d (3), Gamma, n (3)], with |n|^2 = 1 and n.r_s >= 0 at the
+// nodes (Eqs. 4.7-4.8), and the acceleration gains the ideal sail's beta0 (m0 / m) mu_sun / AU^2
+// (n.r_s)^2 n (Eqs. 4.5, 2.42-2.43; r_s = 1 AU). The Sun line is fixed in frame E during the
+// transfer at the elevation psi (Sec. 4.5: winter for GEO to a north displaced GEO, spring or
+// autumn for the parking-orbit transfers). theta0 is then free (the Sun breaks the symmetry that
+// fixed it), with every node's theta in Eq. 4.9's [0, 4 pi]. As the thesis, the SEP optimum is
+// the first guess (its n the normal that pushes hardest along the thrust direction, by a
+// brute-force search); then a continuation in beta0 of steps beta0_step, each from the last
+// step's optimum on its mesh and refined again (D190).
 #pragma once
 
+#include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -70,8 +83,31 @@ struct DgeoTransferOptions {
     r.max_segments = 2000;
     return r;
   }();
+  // Hybrid sail + SEP (header): the sail lightness number at m0, in [0, 1]; 0 is pure SEP (the
+  // problem and the results of before, bit for bit).
+  double beta0 = 0.0;
+  // The fixed Sun line's elevation psi above the equatorial plane [deg], in [-90, 90]; NaN: the
+  // thesis's season (Sec. 4.5: +23.5, winter, for geo-to-dgeo; 0, spring/autumn, for the
+  // parking-orbit transfers). Only with beta0 > 0.
+  double sun_elevation_deg = std::numeric_limits<double>::quiet_NaN();
+  double SunElevationDeg() const;
+  // The continuation's step in beta0 from the SEP optimum, in (0, 1]; the last step ends on
+  // beta0 exactly.
+  double beta0_step = 0.01;
   // True when valid, else false with *message naming the field and its value (lib/validation.h).
   bool Validate(std::string* message) const;
+};
+
+// One step of the hybrid continuation in beta0 (beta0 = 0: the SEP optimum it starts from).
+struct DgeoHybridStep {
+  double beta0 = 0;
+  bool converged = false;
+  double propellant_g = 0;
+  double tf_days = 0;
+  int segments = 0, meshes = 0, iterations = 0;
+  bool second_order_certified = false;
+  double max_segment_error = 0;
+  double seconds = 0;
 };
 
 struct DgeoTransferResult : Outcome {
@@ -98,8 +134,23 @@ struct DgeoTransferResult : Outcome {
   // mass [kg].
   std::vector<double> t_days, dr_km, theta_deg, phi_deg, thrust_r_n, thrust_theta_n, thrust_phi_n,
       thrust_n, mass_kg;
+  // Hybrid only (beta0 > 0): the continuation's steps, and per node the sail normal (r, theta,
+  // phi), its cone angle acos(n.r_s) [deg] and the sail's acceleration [mm/s^2].
+  std::vector<DgeoHybridStep> continuation;
+  std::vector<double> sail_r, sail_theta, sail_phi, sail_cone_deg, sail_accel_mm_s2;
+  // The final mesh and its optimum: what `sailtraj verify` re-propagates (written to the file
+  // for hybrid transfers).
+  std::vector<double> node_fractions;
+  Eigen::VectorXd x;
 };
 
 DgeoTransferResult DesignDgeoTransfer(const DgeoTransferOptions& options);
+
+// The transcription the design solves, for options (m0 filled in, as in a result's options) on
+// the node fractions, with tf_guess [1 / omega_GEO]: what verification rebuilds. Also the
+// unit of q: the propellant is m0 k q(tf) [kg] with k = PropellantPerThrustTime(options).
+OdeCollocationSpec DgeoTransferSpec(const DgeoTransferOptions& options,
+                                    const std::vector<double>& node_fractions, double tf_guess);
+double PropellantPerThrustTime(const DgeoTransferOptions& options);
 
 }  // namespace sailtraj

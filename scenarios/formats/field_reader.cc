@@ -277,6 +277,8 @@ std::vector<FieldSpec> MakeTable() {
       NotInMission(Num("dgeo.f_other", 0.0, 1.0)),
       NotInMission(Num("dgeo.eps_old", 1.0, 10.0)),
       NotInMission(Num("dgeo.eps_new", 1.0, 10.0)),
+      NotInMission(Num("dgeo.sun_elevation_deg", -90.0, 90.0, "deg")),
+      NotInMission(LoOpen(Num("dgeo.beta0_step", 0.0, 1.0))),
   };
   const std::vector<FieldSpec> commands = CommandFields();
   t.insert(t.end(), commands.begin(), commands.end());

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 namespace sailtraj {
@@ -114,6 +115,41 @@ TEST(DisplacedGeo, SphericalRatesAreCartesianTwoBody) {
     EXPECT_NEAR(d[k], c[3 + k], 1e-9) << k;
     EXPECT_NEAR(d[3 + k], acc[k], 1e-9) << k;
   }
+}
+
+// The hybrid transfer's sail term (Eq. 4.5) in the local (r, theta, phi) basis against the
+// ideal sail written in frame E's Cartesian axes: beta mu_sun / AU^2 (n.r_s)^2 n with r_s =
+// [cos psi, 0, sin psi] (Fig. 3.8). Both are the same vector in two bases, to rounding.
+TEST(DisplacedGeo, SphericalSailTermIsTheCartesianIdealSail) {
+  const double g = 0.05 * kSunGravityAt1AuKmS2;
+  for (double theta : {0.0, 0.7, 2.9, 4.4})
+    for (double phi : {-0.01, 0.0, 0.2})
+      for (double psi : {23.5 * kDegToRad, 0.0, -0.3}) {
+        const Vec3d er(std::cos(phi) * std::cos(theta), std::cos(phi) * std::sin(theta),
+                       std::sin(phi));
+        const Vec3d et(-std::sin(theta), std::cos(theta), 0.0);
+        const Vec3d ep(-std::sin(phi) * std::cos(theta), -std::sin(phi) * std::sin(theta),
+                       std::cos(phi));
+        const Vec3d rs_e = SunSailDirection(psi);
+        double rs[3];
+        SunSailDirectionSpherical<double>(theta, phi, psi, rs);
+        EXPECT_NEAR(rs[0], rs_e.dot(er), 1e-15);
+        EXPECT_NEAR(rs[1], rs_e.dot(et), 1e-15);
+        EXPECT_NEAR(rs[2], rs_e.dot(ep), 1e-15);
+        // A normal 40 deg off the Sun line, in E, and its local components.
+        const Vec3d n_e = (rs_e * std::cos(0.7) + rs_e.unitOrthogonal() * std::sin(0.7));
+        const double n[3] = {n_e.dot(er), n_e.dot(et), n_e.dot(ep)};
+        double a[3] = {0.0, 0.0, 0.0};
+        AddIdealSailAcceleration<double>(n, rs, g, a);
+        const Vec3d expected = g * std::pow(n_e.dot(rs_e), 2) * n_e;
+        // g is 3e-7 km/s^2: 1e-20 is 3e-14 of it, a few roundings of the basis change.
+        EXPECT_NEAR(a[0], expected.dot(er), 1e-20);
+        EXPECT_NEAR(a[1], expected.dot(et), 1e-20);
+        EXPECT_NEAR(a[2], expected.dot(ep), 1e-20);
+        // |a_s| = g cos^2(cone) at the 40 deg cone.
+        EXPECT_NEAR(std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]),
+                    g * std::pow(std::cos(0.7), 2), 1e-20);
+      }
 }
 
 TEST(DisplacedGeo, OutOfRangeHeightIsRefused) {

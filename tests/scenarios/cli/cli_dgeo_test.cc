@@ -84,6 +84,11 @@ TEST(CliDgeo, TransferWritesAVerifiedOptimum) {
   EXPECT_LE(s["max_segment_error"].get<double>(), 1e-9);
   EXPECT_EQ(s["switch_days"].size(), 4u);
   EXPECT_EQ(j["history"]["thrust_n"].size(), j["history"]["t_days"].size());
+  // An SEP file records no solution block (D191): verify says so, exit 2.
+  EXPECT_FALSE(j.contains("solution"));
+  const CliRun v = Sailtraj("verify " + out);
+  EXPECT_EQ(v.status, 2) << v.output;
+  EXPECT_TRUE(Has(v.output, "has no \"solution\" block")) << v.output;
 }
 
 TEST(CliDgeo, BadInputExitsTwoNamingTheField) {
@@ -99,7 +104,13 @@ TEST(CliDgeo, BadInputExitsTwoNamingTheField) {
         Case{"steady --mass-fraction 1", "mass_fraction: value 1"},
         Case{"steady --south --seasonal-switch", "--south"},
         Case{"budget --t-max-n 0", "t_max_n: value 0"}, Case{"budget --h-km 0", "h_km: value 0"},
-        Case{"budget --eps-old 0.5", "eps_old: value 0.5"}}) {
+        Case{"budget --eps-old 0.5", "eps_old: value 0.5"},
+        Case{"transfer --beta0 1.5", "beta0: value 1.5 is outside [0, 1]"},
+        Case{"transfer --beta0 -0.01", "beta0: value -0.01"},
+        Case{"transfer --beta0 0.02 --kind north-to-south",
+             "beta0: value 0.02 is not solved for north-to-south"},
+        Case{"transfer --beta0 0.02 --sun-elevation-deg 100", "sun_elevation_deg: value 100"},
+        Case{"transfer --beta0 0.02 --beta0-step 0", "beta0_step: value 0"}}) {
     const CliRun r =
         Sailtraj("dgeo " + c.args + " --" + (Has(c.args, "budget") ? "json " : "out ") + out);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.output;

@@ -19,8 +19,11 @@ For transfers (`sailtraj dgeo transfer --out T.json`) PREFIX.png has, per transf
   (b) r - r_GEO [km];
   (c) the thrust magnitude [N] and its (r, theta, phi) components (dotted; Figs. 4.5b, 4.7,
       4.9b), with the switches marked;
-  (d) the propellant used, m0 - m [g].
-The abscissa of (b)-(d) is the time [days]. Labels default to "KIND, h = H km".
+  (d) the propellant used, m0 - m [g];
+and for hybrid transfers (`--beta0`, Fig. 4.10) a third row:
+  (e) the sail's cone angle acos(n.r_s) [deg] (its attitude against the fixed Sun line);
+  (f) the sail's acceleration [mm/s^2].
+The abscissa of (b)-(f) is the time [days]. Labels default to "KIND, h = H km".
 
 Run with Debian's /usr/bin/python3 (python3-matplotlib). Input files are written by `sailtraj
 dgeo steady|transfer --out F.json` or by json.dump of sailtraj.dgeo_steady(...) /
@@ -84,7 +87,9 @@ def save(fig, out):
 
 
 def plot_transfers(runs, labels, out):
-    fig, ax = plt.subplots(2, 2, figsize=(11, 8))
+    # Hybrid files (beta0 > 0) carry the sail's attitude: a third row of panels for them.
+    hybrid = any("sail_cone_deg" in run["history"] for run in runs)
+    fig, ax = plt.subplots(3 if hybrid else 2, 2, figsize=(11, 12 if hybrid else 8))
     for i, run in enumerate(runs):
         o, h = run["options"], run["history"]
         label = labels[i] if labels else f"{o.get('kind', 'transfer')}, h = {o['h_km']:g} km"
@@ -99,14 +104,18 @@ def plot_transfers(runs, labels, out):
             ax[1, 0].axvline(t, color=line.get_color(), alpha=0.3, linewidth=0.6)
         ax[1, 1].plot(h["t_days"], [1e3 * (h["mass_kg"][0] - m) for m in h["mass_kg"]],
                       label=label)
+        if hybrid and "sail_cone_deg" in h:
+            ax[2, 0].plot(h["t_days"], h["sail_cone_deg"], label=label)
+            ax[2, 1].plot(h["t_days"], h["sail_accel_mm_s2"], label=label)
     titles = ("(a) height above the equator [km] against theta [deg]", "(b) r - r_GEO [km]",
               "(c) SEP thrust [N]: |T| (solid), r / theta / phi (dotted)",
-              "(d) propellant used [g]")
+              "(d) propellant used [g]", "(e) sail cone angle acos(n.r_s) [deg]",
+              "(f) sail acceleration [mm/s^2]")
     for axis, title in zip(ax.flat, titles):
         axis.set_title(title, fontsize=10)
         axis.grid(True, alpha=0.3)
     ax[0, 0].set_xlabel("theta [deg]")
-    for axis in (ax[0, 1], ax[1, 0], ax[1, 1]):
+    for axis in list(ax.flat)[1:]:
         axis.set_xlabel("time [days]")
     ax[0, 0].legend(fontsize=8)
     return save(fig, out)

@@ -123,6 +123,21 @@ def test_transfer_of_table_4_1_at_150_km():
     assert h["mass_kg"][0] - h["mass_kg"][-1] == pytest.approx(s["propellant_g"] * 1e-3, abs=1e-12)
 
 
+def test_hybrid_transfer_of_fig_4_10_needs_no_propellant():
+    # Fig. 4.10: GEO to 35 km in winter at beta0 = 0.04 needs no SEP propellant (about a
+    # minute: one continuation step from the SEP optimum, the coarse refinement of the docs).
+    r = sailtraj.dgeo_transfer(h_km=35, m0_kg=2912, beta0=0.04, beta0_step=0.04,
+                               objective_tolerance=1e-3, switch_resolution=1e-2)
+    assert r["converged"], r["summary"]["message"]
+    assert r["summary"]["propellant_g"] < 1e-3
+    steps = r["continuation"]
+    assert [c["beta0"] for c in steps] == [0.0, 0.04]
+    assert steps[0]["propellant_g"] == pytest.approx(260.5, rel=5e-3)  # Table 4.1, SEP
+    h = r["history"]
+    assert h["sail_cone_deg"].max() <= 90 + 1e-7
+    assert len(h["sail_r"]) == len(h["t_days"])
+
+
 @pytest.mark.parametrize("kwargs, error, text", [
     (dict(h_km=0), ValueError, r"dgeo\.h_km: value 0"),
     (dict(segments=1.5), TypeError, "segments"),

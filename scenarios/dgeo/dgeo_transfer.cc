@@ -392,7 +392,8 @@ DgeoTransferResult DesignDgeoTransfer(const DgeoTransferOptions& options) {
   }
   const Scales s = ScalesOf(o);
   const double c = o.isp_s * kStandardGravityMS2;
-  res.impulsive_bound_g = o.kind == DgeoTransferKind::kGeoToDgeo
+  // The impulsive plane change bounds the SEP's propellant only: a sail's push is free.
+  res.impulsive_bound_g = o.kind == DgeoTransferKind::kGeoToDgeo && o.beta0 == 0
                               ? 1e3 * o.m0_kg * (1 - std::exp(-s.speed_m_s * s.phi_f / c))
                               : std::numeric_limits<double>::quiet_NaN();
 

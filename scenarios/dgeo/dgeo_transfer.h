@@ -114,7 +114,8 @@ struct DgeoTransferResult : Outcome {
   DgeoTransferOptions options;  // as solved (m0 filled in)
   double propellant_g = 0;      // m_prop(tf) [g]
   // m0 (1 - exp(-V_GEO phi_f / c)), one impulsive plane change, a lower bound of the
-  // GEO to displaced-GEO transfer [g]; NaN for the other kinds.
+  // GEO to displaced-GEO SEP transfer [g]; NaN for the other kinds and for hybrid transfers
+  // (the sail's push is free).
   double impulsive_bound_g = 0;
   double tf_days = 0;
   double theta0_deg = 0, thetaf_deg = 0;

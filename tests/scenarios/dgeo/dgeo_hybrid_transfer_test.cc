@@ -92,6 +92,8 @@ TEST(DgeoHybridTransfer, Fig410NoPropellantAtBeta004) {
   // thrust-on time is 3e-8 g).
   EXPECT_LT(r.propellant_g, 1e-3);
   EXPECT_LT(r.max_thrust_n, 1e-6);
+  EXPECT_TRUE(std::isnan(r.impulsive_bound_g));  // an SEP bound: the sail's push is free
+  EXPECT_FALSE(std::isnan(s.impulsive_bound_g));
   EXPECT_TRUE(r.second_order_certified);
   // Verified from the file: written, read back and re-propagated (dynamics, path constraints,
   // ends, propellant).

@@ -91,6 +91,30 @@ TEST(CliDgeo, TransferWritesAVerifiedOptimum) {
   EXPECT_TRUE(Has(v.output, "has no \"solution\" block")) << v.output;
 }
 
+TEST(CliDgeo, HybridTransferFileVerifiesAndATamperedCopyFails) {
+  // Fig. 4.10's propellant-free transfer (beta0 = 0.04, one continuation step; about a minute):
+  // `verify` re-propagates the file; a copy claiming 1 g more propellant fails that check.
+  const std::filesystem::path dir = cli_test::FreshTestDir("cli_dgeo_test");
+  const std::string out = (dir / "hybrid.json").string(), bad = (dir / "bad.json").string();
+  const CliRun r = Sailtraj(
+      "dgeo transfer --h-km 35 --m0-kg 2912 --beta0 0.04 --beta0-step 0.04 "
+      "--objective-tolerance 1e-3 --switch-resolution 1e-2 --quiet --out " +
+      out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(Has(r.output, "hybrid continuation (Fig. 4.10)")) << r.output;
+  const CliRun v = Sailtraj("verify " + out);
+  EXPECT_EQ(v.status, 0) << v.output;
+  EXPECT_TRUE(Has(v.output, "PASSED")) << v.output;
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(out));
+  EXPECT_LT(j["summary"]["propellant_g"].get<double>(), 1e-3);
+  j["summary"]["propellant_g"] = j["summary"]["propellant_g"].get<double>() + 1.0;
+  std::ofstream(bad) << j.dump(1);
+  const CliRun w = Sailtraj("verify " + bad);
+  EXPECT_EQ(w.status, 1) << w.output;
+  EXPECT_TRUE(Has(w.output, "FAIL")) << w.output;
+  EXPECT_TRUE(Has(w.output, "FAILED")) << w.output;
+}
+
 TEST(CliDgeo, BadInputExitsTwoNamingTheField) {
   const std::filesystem::path dir = cli_test::FreshTestDir("cli_dgeo_test");
   const std::string out = (dir / "never.json").string();
